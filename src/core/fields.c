@@ -1,0 +1,180 @@
+/*
+ * fields.c -- setting configuration fields by name, with range checks.
+ *
+ * Kept free of any scripting dependency so that the same validation serves
+ * Lua tables, `--set` text and the fuzz targets.
+ */
+#include "fields.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+const Field *field_find(const Field *table, const char *name)
+{
+    for (const Field *f = table; f->name; f++)
+        if (strcmp(f->name, name) == 0) return f;
+    return NULL;
+}
+
+static int fail(char *err, size_t len, const char *prefix, const Field *f,
+                const char *what)
+{
+    if (err && len) snprintf(err, len, "%s%s: %s", prefix ? prefix : "", f->name, what);
+    return -1;
+}
+
+static int check_range(const Field *f, double v, const char *prefix,
+                       char *err, size_t len)
+{
+    char msg[160];
+    if (!isfinite(v)) return fail(err, len, prefix, f, "must be a finite number");
+    if (v < f->lo || v > f->hi) {
+        snprintf(msg, sizeof msg, "%g is out of range [%g, %g]%s%s", v, f->lo, f->hi,
+                 f->unit && *f->unit ? " " : "", f->unit ? f->unit : "");
+        return fail(err, len, prefix, f, msg);
+    }
+    return 0;
+}
+
+int field_set_num(const Field *f, void *base, double v, const char *prefix,
+                  char *err, size_t len)
+{
+    char *p = (char *)base + f->offset;
+    switch (f->kind) {
+    case FIELD_NUM:
+        if (check_range(f, v, prefix, err, len)) return -1;
+        *(double *)p = v;
+        return 0;
+    case FIELD_INT:
+        if (check_range(f, v, prefix, err, len)) return -1;
+        if (v != floor(v)) return fail(err, len, prefix, f, "must be a whole number");
+        *(int *)p = (int)v;
+        return 0;
+    case FIELD_BOOL:
+        if (v != 0 && v != 1) return fail(err, len, prefix, f, "must be true or false");
+        *(int *)p = (int)v;
+        return 0;
+    default: {
+        char kind[128], msg[160];
+        snprintf(msg, sizeof msg, "expects %s, got a number", field_kind_name(f, kind, sizeof kind));
+        return fail(err, len, prefix, f, msg);
+    }
+    }
+}
+
+int field_set_vec(const Field *f, void *base, const double *v, int n,
+                  const char *prefix, char *err, size_t len)
+{
+    char msg[96];
+    if (f->kind != FIELD_VEC) return fail(err, len, prefix, f, "is not a list of numbers");
+    if (n != f->n) {
+        snprintf(msg, sizeof msg, "expects %d numbers, got %d", f->n, n);
+        return fail(err, len, prefix, f, msg);
+    }
+    for (int i = 0; i < n; i++)
+        if (check_range(f, v[i], prefix, err, len)) return -1;
+    memcpy((char *)base + f->offset, v, sizeof(double) * (size_t)n);
+    return 0;
+}
+
+int field_set_str(const Field *f, void *base, const char *s, const char *prefix,
+                  char *err, size_t len)
+{
+    char *p = (char *)base + f->offset;
+    if (f->kind == FIELD_ENUM) {
+        for (int i = 0; f->choices[i]; i++)
+            if (strcasecmp(f->choices[i], s) == 0) { *(int *)p = i; return 0; }
+        char kind[128], msg[200];
+        snprintf(msg, sizeof msg, "\"%.40s\" is not %s", s, field_kind_name(f, kind, sizeof kind));
+        return fail(err, len, prefix, f, msg);
+    }
+    if (f->kind == FIELD_STR) {
+        if (strlen(s) >= (size_t)f->n) return fail(err, len, prefix, f, "is too long");
+        memcpy(p, s, strlen(s) + 1);
+        return 0;
+    }
+    char kind[128], msg[160];
+    snprintf(msg, sizeof msg, "expects %s, got a string", field_kind_name(f, kind, sizeof kind));
+    return fail(err, len, prefix, f, msg);
+}
+
+/* strtod that insists on consuming the whole (trimmed) token. */
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    while (*s == ' ') s++;
+    if (!*s) return -1;
+    errno = 0;
+    *out = strtod(s, &end);
+    while (*end == ' ') end++;
+    return (*end || errno == ERANGE) ? -1 : 0;
+}
+
+int field_set_text(const Field *f, void *base, const char *text, const char *prefix,
+                   char *err, size_t len)
+{
+    double v;
+    switch (f->kind) {
+    case FIELD_NUM:
+    case FIELD_INT:
+        if (parse_double(text, &v)) return fail(err, len, prefix, f, "expects a number");
+        return field_set_num(f, base, v, prefix, err, len);
+    case FIELD_BOOL:
+        if (strcasecmp(text, "true") == 0 || strcmp(text, "1") == 0) v = 1;
+        else if (strcasecmp(text, "false") == 0 || strcmp(text, "0") == 0) v = 0;
+        else return fail(err, len, prefix, f, "expects true or false");
+        return field_set_num(f, base, v, prefix, err, len);
+    case FIELD_VEC: {
+        double vals[16];
+        int n = 0;
+        char buf[512];
+        if (strlen(text) >= sizeof buf) return fail(err, len, prefix, f, "value is too long");
+        strcpy(buf, text);
+        for (char *save = NULL, *tok = strtok_r(buf, ",", &save); tok;
+             tok = strtok_r(NULL, ",", &save)) {
+            if (n == 16 || parse_double(tok, &vals[n]))
+                return fail(err, len, prefix, f, "expects comma-separated numbers");
+            n++;
+        }
+        return field_set_vec(f, base, vals, n, prefix, err, len);
+    }
+    case FIELD_ENUM:
+    case FIELD_STR:
+        return field_set_str(f, base, text, prefix, err, len);
+    }
+    return fail(err, len, prefix, f, "has an unknown kind");
+}
+
+double field_get_num(const Field *f, const void *base)
+{
+    const char *p = (const char *)base + f->offset;
+    switch (f->kind) {
+    case FIELD_NUM: return *(const double *)p;
+    case FIELD_INT:
+    case FIELD_BOOL:
+    case FIELD_ENUM: return *(const int *)p;
+    default: return NAN;
+    }
+}
+
+const char *field_kind_name(const Field *f, char *buf, size_t len)
+{
+    switch (f->kind) {
+    case FIELD_NUM: snprintf(buf, len, "a number"); break;
+    case FIELD_INT: snprintf(buf, len, "a whole number"); break;
+    case FIELD_BOOL: snprintf(buf, len, "true or false"); break;
+    case FIELD_VEC: snprintf(buf, len, "a list of %d numbers", f->n); break;
+    case FIELD_STR: snprintf(buf, len, "a string"); break;
+    case FIELD_ENUM: {
+        size_t used = (size_t)snprintf(buf, len, "one of ");
+        for (int i = 0; f->choices[i] && used < len; i++)
+            used += (size_t)snprintf(buf + used, len - used, "%s%s", i ? "|" : "", f->choices[i]);
+        break;
+    }
+    }
+    return buf;
+}

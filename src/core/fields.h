@@ -1,0 +1,58 @@
+/*
+ * fields.h -- named, typed, range-checked fields of a configuration struct.
+ *
+ * Every configuration block of cablab (the vehicle parameter set, the road,
+ * the actuator, each controller) describes its C struct with a table of
+ * Field rows.  The Lua scenario loader, `--set key=value`, the JSON writer
+ * and the docs all walk these tables, so a name means the same thing
+ * everywhere and a bad value is rejected in one place, with the field named.
+ */
+#ifndef CABLAB_FIELDS_H
+#define CABLAB_FIELDS_H
+
+#include <stddef.h>
+
+typedef enum {
+    FIELD_NUM,    /* double, checked against [lo, hi] */
+    FIELD_INT,    /* int, checked against [lo, hi] */
+    FIELD_BOOL,   /* int 0/1 */
+    FIELD_ENUM,   /* int index into choices[] (NULL-terminated), given by name */
+    FIELD_VEC,    /* n doubles, each checked against [lo, hi] */
+    FIELD_STR     /* char[n], copied and truncated-checked */
+} FieldKind;
+
+typedef struct Field {
+    const char *name;
+    FieldKind kind;
+    size_t offset;                 /* offsetof() in the owning struct */
+    int n;                         /* FIELD_VEC: count; FIELD_STR: buffer size */
+    double lo, hi;                 /* accepted range (inclusive) */
+    const char *const *choices;    /* FIELD_ENUM only */
+    const char *unit;              /* for help and docs, may be "" */
+    const char *help;              /* one line */
+} Field;
+
+/* A table ends with a row whose name is NULL. */
+const Field *field_find(const Field *table, const char *name);
+
+/* Setters return 0, or -1 with a one-line reason in err naming the field
+ * (prefix is prepended, e.g. "road." so that messages show the full path). */
+int field_set_num(const Field *f, void *base, double v, const char *prefix,
+                  char *err, size_t errlen);
+int field_set_vec(const Field *f, void *base, const double *v, int n,
+                  const char *prefix, char *err, size_t errlen);
+int field_set_str(const Field *f, void *base, const char *s,
+                  const char *prefix, char *err, size_t errlen);
+
+/* Parses text the way `--set` gives it: a number, true/false, an enum name,
+ * a comma-separated vector, or a string. */
+int field_set_text(const Field *f, void *base, const char *text,
+                   const char *prefix, char *err, size_t errlen);
+
+/* Reads a field as a double (NUM, INT, BOOL, ENUM index); NAN otherwise. */
+double field_get_num(const Field *f, const void *base);
+
+/* "number", "integer", "boolean", "one of A|B|C", "3 numbers", "string". */
+const char *field_kind_name(const Field *f, char *buf, size_t len);
+
+#endif

@@ -1,0 +1,11 @@
+# The simulation core: physics, roads, controllers, metrics. No Lua, no curses.
+core_src = files(
+  'fields.c',
+  'params.c',
+)
+
+core_lib = static_library('cablab_core', core_src,
+  dependencies : [gsl_dep, m_dep])
+core_dep = declare_dependency(link_with : core_lib,
+  include_directories : include_directories('.'),
+  dependencies : [gsl_dep, m_dep])

@@ -1,0 +1,9 @@
+# Each test is one C file linked against the core; it prints what it checked and
+# exits non-zero on a failed assertion.
+core_tests = [
+  'test_fields',
+]
+foreach t : core_tests
+  exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])
+  test(t, exe, timeout : 120)
+endforeach
