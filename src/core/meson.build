@@ -2,6 +2,11 @@
 core_src = files(
   'fields.c',
   'params.c',
+  'element.c',
+  'actuator.c',
+  'model.c',
+  'linear.c',
+  'ctrl.c',
 )
 
 core_lib = static_library('cablab_core', core_src,

@@ -1,0 +1,107 @@
+/*
+ * scenario.c -- scenario defaults, dotted-path assignment and checks.
+ */
+#include "scenario.h"
+
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+void scenario_default(Scenario *s)
+{
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "unnamed scenario");
+    s->duration = 30;
+    s->dt = 0.001;
+    s->settle = 1;
+    road_cfg_default(&s->road);
+    params_default(&s->vehicle);
+    actuator_cfg_default(&s->actuator);
+}
+
+static const Field top_fields[] = {
+    { "name", FIELD_STR, offsetof(Scenario, name), sizeof ((Scenario *)0)->name, 0, 0, NULL, "", "shown in tables and the TUI" },
+    { "duration", FIELD_NUM, offsetof(Scenario, duration), 1, 0.01, 86400, NULL, "s", "simulated time" },
+    /* the upper limit is loose on purpose: sim_new explains a dt that cannot
+     * resolve the model's fastest mode */
+    { "dt", FIELD_NUM, offsetof(Scenario, dt), 1, 1e-5, 0.1, NULL, "s", "integration step" },
+    { "settle", FIELD_NUM, offsetof(Scenario, settle), 1, 0, 3600, NULL, "s", "time before metrics count" },
+    { 0 }
+};
+
+const ScenarioSection scenario_sections[] = {
+    { "", top_fields, 0 },
+    { "road", road_fields, offsetof(Scenario, road) },
+    { "vehicle", params_fields, offsetof(Scenario, vehicle) },
+    { "actuator", actuator_fields, offsetof(Scenario, actuator) },
+    { NULL, NULL, 0 }
+};
+
+const ScenarioSection *scenario_section(const char *name)
+{
+    for (const ScenarioSection *sec = scenario_sections; sec->fields; sec++)
+        if (strcmp(sec->name, name) == 0) return sec;
+    return NULL;
+}
+
+int scenario_set_text(Scenario *s, const char *assignment, char *err, size_t errlen)
+{
+    char path[128], section[64], prefix[80];
+    const char *eq = strchr(assignment, '=');
+    if (!eq || eq == assignment || (size_t)(eq - assignment) >= sizeof path) {
+        snprintf(err, errlen, "--set %.60s: expected key=value, e.g. road.speed=12", assignment);
+        return -1;
+    }
+    memcpy(path, assignment, (size_t)(eq - assignment));
+    path[eq - assignment] = 0;
+    const char *dot = strchr(path, '.'), *key = path;
+    section[0] = 0;
+    if (dot) {
+        if ((size_t)(dot - path) >= sizeof section) goto unknown;
+        memcpy(section, path, (size_t)(dot - path));
+        section[dot - path] = 0;
+        key = dot + 1;
+    }
+    const ScenarioSection *sec = scenario_section(section);
+    const Field *f = sec ? field_find(sec->fields, key) : NULL;
+    if (!f) goto unknown;
+    snprintf(prefix, sizeof prefix, "%s%s", section, *section ? "." : "");
+    return field_set_text(f, (char *)s + sec->offset, eq + 1, prefix, err, errlen);
+unknown:
+    snprintf(err, errlen, "--set %s: unknown setting (see `cablab run --help` for the names)", path);
+    return -1;
+}
+
+int scenario_add_controller(Scenario *s, const char *name, char *err, size_t errlen)
+{
+    if (!*name || strlen(name) >= SCENARIO_CTRL_NAME) {
+        snprintf(err, errlen, "controllers: a controller name must be 1 to %d characters", SCENARIO_CTRL_NAME - 1);
+        return -1;
+    }
+    for (int i = 0; i < s->ncontrollers; i++)
+        if (strcmp(s->controllers[i], name) == 0) {
+            snprintf(err, errlen, "controllers: \"%.60s\" is listed twice", name);
+            return -1;
+        }
+    if (s->ncontrollers == SCENARIO_MAX_CTRL) {
+        snprintf(err, errlen, "controllers: at most %d controllers per run", SCENARIO_MAX_CTRL);
+        return -1;
+    }
+    snprintf(s->controllers[s->ncontrollers++], SCENARIO_CTRL_NAME, "%s", name);
+    return 0;
+}
+
+int scenario_check(const Scenario *s, char *err, size_t errlen)
+{
+    const char *msg = params_check(&s->vehicle);
+    if (!msg) msg = actuator_cfg_check(&s->actuator);
+    if (msg) {
+        snprintf(err, errlen, "%s", msg);
+        return -1;
+    }
+    if (s->settle >= s->duration) {
+        snprintf(err, errlen, "settle: %g s leaves nothing to measure in a %g s run", s->settle, s->duration);
+        return -1;
+    }
+    return 0;
+}

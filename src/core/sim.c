@@ -1,0 +1,302 @@
+/*
+ * sim.c -- stepping every controller's truck over one shared road.
+ *
+ * Per step and lane: build the sensor view, ask the controller (timed), pass
+ * the request through the actuator lag, take one RK4 step, evaluate the
+ * forces at the new state, feed the metrics.  The road is advanced once per
+ * step for all lanes.
+ */
+#include "sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "linear.h"
+
+/* A step must resolve the fastest mode: this many steps per period at least. */
+#define SIM_STEPS_PER_PERIOD 10.0
+/* A displacement beyond this from equilibrium [m or rad] is a runaway. */
+#define SIM_RUNAWAY 2.0
+/* A request clipped by less than this [N] does not count as clipped. */
+#define SIM_CLIP_EPS 1e-6
+
+struct Sim {
+    Scenario scn;
+    Model model;
+    Road *road;
+    double t;
+    double road_now[NWHEEL];
+    int nlanes;
+    Lane lanes[SIM_MAX_LANES];
+    char err[320];
+};
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The fastest undamped mode, to tell whether dt can follow the model. */
+static double fastest_mode_hz(const Model *m)
+{
+    Linear lin;
+    Mode modes[NQ];
+    double f = 0;
+    if (linear_new(&lin, m)) return 0;
+    if (linear_modes(&lin, modes) == 0) f = modes[NQ - 1].freq_hz;
+    linear_free(&lin);
+    return f;
+}
+
+static void lane_to_equilibrium(Sim *sim, Lane *l)
+{
+    memset(l->x, 0, sizeof l->x);
+    memcpy(l->x, sim->model.q0, sizeof sim->model.q0);
+    memset(l->u_req, 0, sizeof l->u_req);
+    memset(l->u_cmd, 0, sizeof l->u_cmd);
+    model_deriv(&sim->model, l->x, sim->road_now, &sim->scn.actuator, l->u_cmd, l->xdot, &l->forces);
+    metrics_init(&l->metrics, sim->scn.dt, sim->scn.settle);
+    l->fallback = 0;
+    l->nfaults = 0;
+}
+
+/* Builds the truck for the scenario's vehicle, at equilibrium on the road
+ * heights under it now. */
+static int build_model(Sim *sim, char *err, size_t errlen)
+{
+    if (model_init(&sim->model, &sim->scn.vehicle, err, errlen)) return -1;
+    double fmax = fastest_mode_hz(&sim->model);
+    if (fmax > 0 && sim->scn.dt * fmax * SIM_STEPS_PER_PERIOD > 1) {
+        snprintf(err, errlen, "dt: %g s cannot resolve the fastest mode of the truck (%.0f Hz); use dt <= %.4f",
+                 sim->scn.dt, fmax, 1 / (fmax * SIM_STEPS_PER_PERIOD));
+        return -1;
+    }
+    if (model_equilibrium(&sim->model, sim->road_now)) {
+        snprintf(err, errlen, "road: no static equilibrium on the starting road heights");
+        return -1;
+    }
+    return 0;
+}
+
+static int build_road(Sim *sim, char *err, size_t errlen)
+{
+    RoadCfg rc = sim->scn.road;
+    rc.wheelbase = sim->scn.vehicle.d1 + sim->scn.vehicle.d2;
+    rc.track = sim->scn.vehicle.d3 + sim->scn.vehicle.d4;
+    road_free(sim->road);
+    sim->road = road_new(&rc, sim->scn.dt, err, errlen);
+    if (!sim->road) return -1;
+    road_heights(sim->road, sim->road_now);
+    sim->t = 0;
+    return 0;
+}
+
+Sim *sim_new(const Scenario *s, char *err, size_t errlen)
+{
+    Sim *sim = calloc(1, sizeof *sim);
+    if (!sim) {
+        snprintf(err, errlen, "out of memory");
+        return NULL;
+    }
+    sim->scn = *s;
+    if (scenario_check(s, err, errlen) || build_road(sim, err, errlen) || build_model(sim, err, errlen)) {
+        sim_free(sim);
+        return NULL;
+    }
+    return sim;
+}
+
+void sim_free(Sim *sim)
+{
+    if (!sim) return;
+    for (int i = 0; i < sim->nlanes; i++) ctrl_free(sim->lanes[i].ctrl);
+    road_free(sim->road);
+    free(sim);
+}
+
+int sim_add_lane(Sim *sim, Ctrl *c)
+{
+    if (sim->nlanes == SIM_MAX_LANES) return -1;
+    Lane *l = &sim->lanes[sim->nlanes];
+    memset(l, 0, sizeof *l);
+    l->ctrl = c;
+    l->enabled = 1;
+    lane_to_equilibrium(sim, l);
+    return sim->nlanes++;
+}
+
+void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c)
+{
+    Lane *l = &sim->lanes[lane];
+    ctrl_free(l->ctrl);
+    l->ctrl = c;
+    l->fallback = 0;
+}
+
+void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
+{
+    const Model *m = &sim->model;
+    double defl[NELEM], rate[NELEM];
+    s->t = sim->t;
+    s->dt = sim->scn.dt;
+    for (int j = 0; j < NQ; j++) {
+        s->q[j] = l->x[j] - m->q0[j];
+        s->qd[j] = l->x[NQ + j];
+    }
+    for (int r = 0; r < 3; r++) {
+        s->cab_vel[r] = l->x[NQ + Q_ZC + r];
+        s->cab_acc[r] = l->xdot[NQ + Q_ZC + r];
+    }
+    model_deflections(m, l->x, sim->road_now, defl);
+    model_deflections(m, l->x + NQ, (const double[NWHEEL]){ 0 }, rate);
+    for (int i = 0; i < NMOUNT; i++) {
+        s->mount_travel[i] = defl[E_MOUNT + i] - m->defl0[E_MOUNT + i];
+        s->mount_vel[i] = rate[E_MOUNT + i];
+        s->mount_passive[i] = damper_force(&m->damper[E_MOUNT + i], rate[E_MOUNT + i]);
+        actuator_band(&sim->scn.actuator, s->mount_passive[i], &s->band_lo[i], &s->band_hi[i]);
+        s->tire_force[i] = l->forces.elem[E_TIRE + i];
+        s->road[i] = sim->road_now[i];
+    }
+}
+
+static void record_fault(Sim *sim, Lane *l, const char *why)
+{
+    l->fallback = 1;
+    if (l->nfaults == SIM_MAX_FAULTS) return;
+    SimFault *f = &l->faults[l->nfaults++];
+    f->t = sim->t;
+    snprintf(f->msg, sizeof f->msg, "%s: %s; passive from t = %.3f s", l->ctrl->name, why, sim->t);
+}
+
+/* Asks the lane's controller for its forces, guarding against faults. */
+static void ask_controller(Sim *sim, Lane *l)
+{
+    Sensors s;
+    double u[NMOUNT] = { 0 };
+    if (!l->fallback) {
+        sim_sensors(sim, l, &s);
+        l->ctrl->err[0] = 0;
+        double t0 = now_s();
+        int rc = l->ctrl->ops->step(l->ctrl, &s, u);
+        l->step_time_s = now_s() - t0;
+        if (rc) {
+            record_fault(sim, l, l->ctrl->err[0] ? l->ctrl->err : "controller failed");
+        } else {
+            for (int i = 0; i < NMOUNT; i++)
+                if (!isfinite(u[i])) {
+                    record_fault(sim, l, "returned a non-finite force");
+                    break;
+                }
+        }
+        if (l->fallback) memset(u, 0, sizeof u);
+    } else {
+        l->step_time_s = 0;
+    }
+    memcpy(l->u_req, u, sizeof u);
+    for (int i = 0; i < NMOUNT; i++)
+        l->u_cmd[i] = actuator_lag(&sim->scn.actuator, l->u_cmd[i], u[i], sim->scn.dt);
+}
+
+static int check_state(Sim *sim, const Lane *l)
+{
+    for (int j = 0; j < NX; j++) {
+        double d = j < NQ ? l->x[j] - sim->model.q0[j] : 0;
+        if (!isfinite(l->x[j]) || fabs(d) > SIM_RUNAWAY) {
+            snprintf(sim->err, sizeof sim->err,
+                     "the simulation diverged at t = %.4f s: %s%s is %g under controller %s",
+                     sim->t, params_coord_name(j % NQ), j < NQ ? "" : " rate",
+                     j < NQ ? d : l->x[j], l->ctrl->name);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static void feed_metrics(Sim *sim, Lane *l, const double road[NWHEEL])
+{
+    const Model *m = &sim->model;
+    MetricsSample ms;
+    double defl[NELEM];
+    model_deflections(m, l->x, road, defl);
+    ms.n_clipped = 0;
+    ms.clip_excess = 0;
+    for (int i = 0; i < NMOUNT; i++) {
+        ms.mount_travel[i] = defl[E_MOUNT + i] - m->defl0[E_MOUNT + i];
+        ms.on_bumpstop[i] = l->forces.on_bumpstop[i];
+        ms.tire_force[i] = l->forces.elem[E_TIRE + i];
+        ms.tire_static[i] = m->f0[E_TIRE + i];
+        if (l->forces.mount_excess[i] > SIM_CLIP_EPS) {
+            ms.n_clipped++;
+            ms.clip_excess += l->forces.mount_excess[i];
+        }
+    }
+    for (int r = 0; r < 3; r++) ms.cab_acc[r] = l->xdot[NQ + Q_ZC + r];
+    ms.step_time_s = l->step_time_s;
+    metrics_add(&l->metrics, sim->t, &ms);
+}
+
+int sim_step(Sim *sim)
+{
+    double next[NWHEEL];
+    const double dt = sim->scn.dt;
+    road_advance(sim->road);
+    road_heights(sim->road, next);
+    for (int k = 0; k < sim->nlanes; k++) {
+        Lane *l = &sim->lanes[k];
+        if (!l->enabled) continue;
+        ask_controller(sim, l);
+        model_step(&sim->model, l->x, sim->road_now, next, &sim->scn.actuator, l->u_cmd, dt);
+        model_deriv(&sim->model, l->x, next, &sim->scn.actuator, l->u_cmd, l->xdot, &l->forces);
+        if (check_state(sim, l)) return -1;
+    }
+    sim->t += dt;
+    memcpy(sim->road_now, next, sizeof next);
+    for (int k = 0; k < sim->nlanes; k++)
+        if (sim->lanes[k].enabled) feed_metrics(sim, &sim->lanes[k], next);
+    return 0;
+}
+
+int sim_restart(Sim *sim)
+{
+    char err[256];
+    if (build_road(sim, err, sizeof err) || model_equilibrium(&sim->model, sim->road_now)) {
+        snprintf(sim->err, sizeof sim->err, "%s", err);
+        return -1;
+    }
+    for (int k = 0; k < sim->nlanes; k++) {
+        lane_to_equilibrium(sim, &sim->lanes[k]);
+        ctrl_reset(sim->lanes[k].ctrl);
+    }
+    return 0;
+}
+
+int sim_update(Sim *sim, const Scenario *s, char *err, size_t errlen)
+{
+    Scenario old = sim->scn;
+    Model old_model = sim->model;
+    sim->scn = *s;
+    sim->scn.dt = old.dt;          /* the step is fixed for the life of a run */
+    sim->scn.road = old.road;
+    if (scenario_check(&sim->scn, err, errlen) || build_model(sim, err, errlen)) {
+        sim->scn = old;
+        sim->model = old_model;
+        return -1;
+    }
+    /* each truck keeps its deviation from equilibrium, so the traces go on */
+    for (int k = 0; k < sim->nlanes; k++)
+        for (int j = 0; j < NQ; j++) sim->lanes[k].x[j] += sim->model.q0[j] - old_model.q0[j];
+    return 0;
+}
+
+const char *sim_error(const Sim *sim) { return sim->err; }
+double sim_time(const Sim *sim) { return sim->t; }
+int sim_nlanes(const Sim *sim) { return sim->nlanes; }
+Lane *sim_lane(Sim *sim, int i) { return &sim->lanes[i]; }
+Road *sim_road(Sim *sim) { return sim->road; }
+const Model *sim_model(const Sim *sim) { return &sim->model; }
+const Scenario *sim_scenario(const Sim *sim) { return &sim->scn; }
