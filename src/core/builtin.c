@@ -1,0 +1,47 @@
+/*
+ * builtin.c -- the registry of built-in controllers.
+ */
+#include "builtin.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef Ctrl *(*BuiltinMake)(const Scenario *s, const Model *m, char *err, size_t errlen);
+
+static Ctrl *make_passive(const Scenario *s, const Model *m, char *err, size_t errlen)
+{
+    (void)s, (void)m;
+    Ctrl *c = ctrl_passive_new();
+    if (!c) snprintf(err, errlen, "out of memory");
+    return c;
+}
+
+static const struct { const char *name; BuiltinMake make; } builtins[] = {
+    { "passive", make_passive },
+};
+#define NBUILTIN (sizeof builtins / sizeof builtins[0])
+
+int builtin_is(const char *name)
+{
+    for (size_t i = 0; i < NBUILTIN; i++)
+        if (strcmp(builtins[i].name, name) == 0) return 1;
+    return 0;
+}
+
+const char *builtin_names(void)
+{
+    static char list[128];
+    if (!list[0])
+        for (size_t i = 0, used = 0; i < NBUILTIN && used < sizeof list; i++)
+            used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", builtins[i].name);
+    return list;
+}
+
+Ctrl *builtin_new(const char *name, const Scenario *s, const Model *m, char *err, size_t errlen)
+{
+    for (size_t i = 0; i < NBUILTIN; i++)
+        if (strcmp(builtins[i].name, name) == 0) return builtins[i].make(s, m, err, errlen);
+    snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
+             name, builtin_names());
+    return NULL;
+}
