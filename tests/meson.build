@@ -2,6 +2,8 @@
 # exits non-zero on a failed assertion.
 core_tests = [
   'test_fields',
+  'test_iso2631',
+  'test_metrics',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])

@@ -2,6 +2,9 @@
 core_src = files(
   'fields.c',
   'params.c',
+  'filter.c',
+  'iso2631.c',
+  'metrics.c',
 )
 
 core_lib = static_library('cablab_core', core_src,

@@ -1,0 +1,108 @@
+/*
+ * metrics.c -- running sums behind the ride metrics.
+ *
+ * metrics_add only accumulates (squares, fourth powers, maxima, edge
+ * counts); every root and ratio is taken in metrics_result.  That keeps the
+ * per-step cost to three filter runs and a few dozen multiply-adds for each
+ * controller in a comparison.
+ */
+#include "metrics.h"
+
+#include "iso2631.h"
+
+#include <math.h>
+#include <string.h>
+
+#define MM_PER_M 1e3
+#define US_PER_S 1e6
+
+/* Weighting per axis: vertical Wk, rotational We (SPEC 5). */
+static const IsoWeighting axis_weighting[METRICS_NAXES] = {ISO_WK, ISO_WE, ISO_WE};
+
+int metrics_init(Metrics *m, double dt, double settle)
+{
+    memset(m, 0, sizeof *m);
+    if (!(dt > 0.0) || !(settle >= 0.0)) return -1;
+    m->dt = dt;
+    m->settle = settle;
+    for (int a = 0; a < METRICS_NAXES; a++)
+        if (iso_weighting_design(&m->weight[a], axis_weighting[a], 1.0 / dt) != 0) return -1;
+    return 0;
+}
+
+/* 1 on the step where flag goes from 0 to 1; remembers flag in *was. */
+static int rising(int *was, int flag)
+{
+    int edge = flag && !*was;
+    *was = flag;
+    return edge;
+}
+
+void metrics_add(Metrics *m, double t, const MetricsSample *s)
+{
+    double aw[METRICS_NAXES];
+    int edges_stop = 0, edges_lift = 0;
+    for (int a = 0; a < METRICS_NAXES; a++) aw[a] = filter_run(&m->weight[a], s->cab_acc[a]);
+    for (int i = 0; i < METRICS_NCORNERS; i++) {
+        edges_stop += rising(&m->was_on_stop[i], s->on_bumpstop[i] != 0);
+        edges_lift += rising(&m->was_lifted[i], s->tire_force[i] <= 0.0);
+    }
+    if (t < m->settle - 0.5 * m->dt) return;
+
+    m->n++;
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        double x = s->cab_acc[a], w2 = aw[a] * aw[a];
+        m->sq[a] += x * x;
+        m->peak[a] = fmax(m->peak[a], fabs(x));
+        m->wsq[a] += w2;
+        m->w4[a] += w2 * w2;
+        m->wpeak[a] = fmax(m->wpeak[a], fabs(aw[a]));
+    }
+    for (int i = 0; i < METRICS_NCORNERS; i++) {
+        double z = s->mount_travel[i], dyn = s->tire_force[i] - s->tire_static[i];
+        m->travel_sq += z * z;
+        m->travel_max = fmax(m->travel_max, fabs(z));
+        m->tire_sq += dyn * dyn;
+        /* a tire without static load has no meaningful ratio */
+        if (s->tire_static[i] > 0.0)
+            m->tire_ratio_max = fmax(m->tire_ratio_max, fabs(dyn) / s->tire_static[i]);
+    }
+    m->bumpstop_hits += edges_stop;
+    m->liftoffs += edges_lift;
+    m->clipped += s->n_clipped;
+    m->clip_excess += s->clip_excess;
+    m->step_sum += s->step_time_s;
+    m->step_max = fmax(m->step_max, s->step_time_s);
+}
+
+void metrics_result(const Metrics *m, MetricsResult *r)
+{
+    memset(r, 0, sizeof *r);
+    if (m->n == 0) return;
+    double n = (double)m->n, corners = n * METRICS_NCORNERS;
+    r->n = m->n;
+    r->duration = n * m->dt;
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        r->rms[a] = sqrt(m->sq[a] / n);
+        r->peak[a] = m->peak[a];
+        r->wrms[a] = sqrt(m->wsq[a] / n);
+        /* VDV = (integral of a_w^4 dt)^(1/4) */
+        r->vdv[a] = sqrt(sqrt(m->w4[a] * m->dt));
+        r->crest[a] = r->wrms[a] > 0.0 ? m->wpeak[a] / r->wrms[a] : 0.0;
+    }
+    r->mount_travel_rms_mm = sqrt(m->travel_sq / corners) * MM_PER_M;
+    r->mount_travel_max_mm = m->travel_max * MM_PER_M;
+    r->bumpstop_hits = m->bumpstop_hits;
+    r->tire_load_rms = sqrt(m->tire_sq / corners);
+    r->tire_load_ratio_max = m->tire_ratio_max;
+    r->liftoffs = m->liftoffs;
+    r->clip_fraction = m->clipped / corners;
+    r->clip_mean_n = m->clipped > 0 ? m->clip_excess / m->clipped : 0.0;
+    r->step_us_mean = m->step_sum / n * US_PER_S;
+    r->step_us_max = m->step_max * US_PER_S;
+}
+
+double metrics_reduction_pct(double value, double passive)
+{
+    return passive == 0.0 ? NAN : (passive - value) / passive * 100.0;
+}

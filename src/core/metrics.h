@@ -1,0 +1,82 @@
+/*
+ * metrics.h -- streaming ride metrics for one controller run.
+ *
+ * The simulation hands one MetricsSample per step to metrics_add; the
+ * accumulator keeps running sums (no buffers), so a run of any length costs
+ * a fixed few hundred bytes, nothing is allocated, and metrics_result can
+ * be read at any moment, which is how the TUI shows live values.  The
+ * ISO 2631-1 weighting filters run on every sample, settling time
+ * included, so that their start-up transient is gone by the time samples
+ * are counted.  Metrics is a plain struct so that a run can embed it; its
+ * members are private to metrics.c.
+ */
+#ifndef CABLAB_METRICS_H
+#define CABLAB_METRICS_H
+
+#include "filter.h"
+
+/* Cab axes, in this order in every array below. */
+enum { METRICS_HEAVE, METRICS_PITCH, METRICS_ROLL, METRICS_NAXES };
+#define METRICS_NCORNERS 4   /* cab mounts and tires alike */
+
+typedef struct MetricsSample {
+    double cab_acc[METRICS_NAXES];           /* heave m/s^2, pitch rad/s^2, roll rad/s^2 */
+    double mount_travel[METRICS_NCORNERS];   /* m, relative to static, compression + */
+    int on_bumpstop[METRICS_NCORNERS];       /* 1 while that mount is past its travel limit */
+    double tire_force[METRICS_NCORNERS];     /* N, current */
+    double tire_static[METRICS_NCORNERS];    /* N, static load */
+    int n_clipped;                           /* how many of the 4 requested forces were clipped */
+    double clip_excess;                      /* sum |requested - applied| this step, N */
+    double step_time_s;                      /* controller compute time this step */
+} MetricsSample;
+
+typedef struct MetricsResult {
+    double rms[METRICS_NAXES], peak[METRICS_NAXES];
+    double wrms[METRICS_NAXES];     /* ISO 2631 weighted: heave Wk, pitch and roll We */
+    double vdv[METRICS_NAXES];      /* vibration dose value of the weighted signals,
+                                     * m/s^1.75 (rad/s^1.75) */
+    double crest[METRICS_NAXES];    /* peak of the weighted signal / weighted RMS */
+    double mount_travel_rms_mm, mount_travel_max_mm;   /* over all four mounts, |travel| */
+    int bumpstop_hits;              /* entries onto a bump stop, rising edges per mount */
+    double tire_load_rms;           /* dynamic tire load RMS over all four, N */
+    double tire_load_ratio_max;     /* max |F - F_static| / F_static */
+    int liftoffs;                   /* transitions to zero tire force, rising edges per tire */
+    double clip_fraction;           /* clipped requests / all requests */
+    double clip_mean_n;             /* mean excess of the clipped ones, N (0 if none) */
+    double step_us_mean, step_us_max;
+    double duration;                /* seconds counted (after settle) */
+    long n;                         /* samples counted */
+} MetricsResult;
+
+typedef struct Metrics {
+    double dt, settle;
+    Filter weight[METRICS_NAXES];
+    long n;
+    double sq[METRICS_NAXES], peak[METRICS_NAXES];
+    double wsq[METRICS_NAXES], w4[METRICS_NAXES], wpeak[METRICS_NAXES];
+    double travel_sq, travel_max;
+    int was_on_stop[METRICS_NCORNERS], was_lifted[METRICS_NCORNERS];
+    int bumpstop_hits, liftoffs;
+    double tire_sq, tire_ratio_max;
+    long clipped;
+    double clip_excess;
+    double step_sum, step_max;
+} Metrics;
+
+/* Starts an empty accumulator for samples dt seconds apart; samples
+ * before settle seconds are not counted.  Returns 0, or -1 if dt or settle
+ * is not usable (dt <= 0, settle < 0, or 1/dt too low a rate for Wk). */
+int metrics_init(Metrics *m, double dt, double settle);
+
+/* Adds the sample taken at time t.  Samples with t < settle (within half a
+ * step, so that a t built by repeated addition does not decide it) only
+ * advance the weighting filters and the edge detectors. */
+void metrics_add(Metrics *m, double t, const MetricsSample *s);
+
+/* The metrics of the samples counted so far; all zero while none are. */
+void metrics_result(const Metrics *m, MetricsResult *r);
+
+/* (passive - value) / passive * 100, NAN if passive is 0. */
+double metrics_reduction_pct(double value, double passive);
+
+#endif
