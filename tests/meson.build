@@ -3,6 +3,8 @@
 core_tests = [
   'test_fields',
   'test_model',
+  'test_iso2631',
+  'test_metrics',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])

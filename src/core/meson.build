@@ -7,6 +7,9 @@ core_src = files(
   'model.c',
   'linear.c',
   'ctrl.c',
+  'filter.c',
+  'iso2631.c',
+  'metrics.c',
 )
 
 core_lib = static_library('cablab_core', core_src,
