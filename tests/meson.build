@@ -3,6 +3,8 @@
 core_tests = [
   'test_fields',
   'test_model',
+  'test_json',
+  'test_afile',
   'test_iso2631',
   'test_metrics',
 ]

@@ -10,6 +10,8 @@ core_src = files(
   'filter.c',
   'iso2631.c',
   'metrics.c',
+  'json.c',
+  'afile.c',
 )
 
 core_lib = static_library('cablab_core', core_src,
