@@ -81,17 +81,51 @@ int field_set_vec(const Field *f, void *base, const double *v, int n,
     return 0;
 }
 
+static int choice_index(const Field *f, const char *name)
+{
+    for (int i = 0; f->choices[i]; i++)
+        if (strcasecmp(f->choices[i], name) == 0) return i;
+    return -1;
+}
+
+/* All n names must parse before anything is stored. */
+static int set_enums(const Field *f, char *p, const char *s, const char *prefix,
+                     char *err, size_t len)
+{
+    signed char vals[256];
+    char buf[2048], msg[160];
+    int n = 0;
+    if (strlen(s) >= sizeof buf || f->n > (int)sizeof vals) return fail(err, len, prefix, f, "value is too long");
+    strcpy(buf, s);
+    for (char *save = NULL, *tok = strtok_r(buf, " ,;\t\n", &save); tok;
+         tok = strtok_r(NULL, " ,;\t\n", &save), n++) {
+        int k = choice_index(f, tok);
+        if (k < 0) {
+            snprintf(msg, sizeof msg, "\"%.20s\" (entry %d) is not one of the terms", tok, n + 1);
+            return fail(err, len, prefix, f, msg);
+        }
+        if (n < f->n) vals[n] = (signed char)k;
+    }
+    if (n != f->n) {
+        snprintf(msg, sizeof msg, "expects %d terms, got %d", f->n, n);
+        return fail(err, len, prefix, f, msg);
+    }
+    memcpy(p, vals, (size_t)n);
+    return 0;
+}
+
 int field_set_str(const Field *f, void *base, const char *s, const char *prefix,
                   char *err, size_t len)
 {
     char *p = (char *)base + f->offset;
     if (f->kind == FIELD_ENUM) {
-        for (int i = 0; f->choices[i]; i++)
-            if (strcasecmp(f->choices[i], s) == 0) { *(int *)p = i; return 0; }
+        int k = choice_index(f, s);
+        if (k >= 0) { *(int *)p = k; return 0; }
         char kind[128], msg[200];
         snprintf(msg, sizeof msg, "\"%.40s\" is not %s", s, field_kind_name(f, kind, sizeof kind));
         return fail(err, len, prefix, f, msg);
     }
+    if (f->kind == FIELD_ENUMS) return set_enums(f, p, s, prefix, err, len);
     if (f->kind == FIELD_STR) {
         if (strlen(s) >= (size_t)f->n) return fail(err, len, prefix, f, "is too long");
         memcpy(p, s, strlen(s) + 1);
@@ -144,6 +178,7 @@ int field_set_text(const Field *f, void *base, const char *text, const char *pre
     }
     case FIELD_ENUM:
     case FIELD_STR:
+    case FIELD_ENUMS:
         return field_set_str(f, base, text, prefix, err, len);
     }
     return fail(err, len, prefix, f, "has an unknown kind");
@@ -169,6 +204,7 @@ const char *field_kind_name(const Field *f, char *buf, size_t len)
     case FIELD_BOOL: snprintf(buf, len, "true or false"); break;
     case FIELD_VEC: snprintf(buf, len, "a list of %d numbers", f->n); break;
     case FIELD_STR: snprintf(buf, len, "a string"); break;
+    case FIELD_ENUMS: snprintf(buf, len, "%d terms", f->n); break;
     case FIELD_ENUM: {
         size_t used = (size_t)snprintf(buf, len, "one of ");
         for (int i = 0; f->choices[i] && used < len; i++)

@@ -18,14 +18,15 @@ typedef enum {
     FIELD_BOOL,   /* int 0/1 */
     FIELD_ENUM,   /* int index into choices[] (NULL-terminated), given by name */
     FIELD_VEC,    /* n doubles, each checked against [lo, hi] */
-    FIELD_STR     /* char[n], copied and truncated-checked */
+    FIELD_STR,    /* char[n], copied and truncated-checked */
+    FIELD_ENUMS   /* signed char[n], n names from choices[] (a rule table) */
 } FieldKind;
 
 typedef struct Field {
     const char *name;
     FieldKind kind;
     size_t offset;                 /* offsetof() in the owning struct */
-    int n;                         /* FIELD_VEC: count; FIELD_STR: buffer size */
+    int n;                         /* FIELD_VEC/ENUMS: count; FIELD_STR: buffer size */
     double lo, hi;                 /* accepted range (inclusive) */
     const char *const *choices;    /* FIELD_ENUM only */
     const char *unit;              /* for help and docs, may be "" */
@@ -45,7 +46,8 @@ int field_set_str(const Field *f, void *base, const char *s,
                   const char *prefix, char *err, size_t errlen);
 
 /* Parses text the way `--set` gives it: a number, true/false, an enum name,
- * a comma-separated vector, or a string. */
+ * a comma-separated vector, a string, or for FIELD_ENUMS the n names
+ * separated by spaces, commas or semicolons. */
 int field_set_text(const Field *f, void *base, const char *text,
                    const char *prefix, char *err, size_t errlen);
 

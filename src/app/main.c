@@ -1,0 +1,52 @@
+/*
+ * main.c -- the `cablab` program: picks the subcommand.
+ *
+ * Each command parses its own options and owns its --help, so this file is
+ * only the table below.  `cablab` alone opens the TUI on the default
+ * scenario.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct Command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} Command;
+
+static const Command commands[] = {
+    { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
+};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: cablab [COMMAND] [ARGS]\n\n"
+               "cablab simulates a ten-degree-of-freedom truck with a semi-active cab\n"
+               "suspension on ISO 8608 roads and compares cab mount controllers.\n\ncommands:\n");
+    for (size_t i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\n  cablab COMMAND --help   help on one command\n"
+               "  cablab --version        the version\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_INPUT;
+    }
+    if (cli_is_help(argv[1])) {
+        usage(stdout);
+        return EXIT_OK;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("cablab %s\n", CABLAB_VERSION_STRING);
+        return EXIT_OK;
+    }
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "cablab: unknown command \"%s\" (try `cablab --help`)\n", argv[1]);
+    return EXIT_INPUT;
+}
