@@ -2,6 +2,8 @@
 core_src = files(
   'fields.c',
   'params.c',
+  'psd.c',
+  'road.c',
 )
 
 core_lib = static_library('cablab_core', core_src,
