@@ -11,7 +11,7 @@
 #include <string.h>
 
 #define ROAD_LEN 2000.0     /* m of road per spectrum: ~40 Welch segments */
-#define SEG_LEN 80.0        /* m per Welch segment: bins 0.0125 cycles/m apart */
+#define SEG_LEN 80.0        /* m per Welch segment: bins ~0.012 cycles/m apart */
 
 /* Heights of all four wheels for n steps; rows of 4. */
 static double *drive(const RoadCfg *c, double dt, size_t n)
@@ -36,8 +36,9 @@ static double *column(const double *q, size_t n, int w)
     return x;
 }
 
-/* Spatial PSD of wheel w's track sampled every dx metres: the level at n0
- * (pxx (n/n0)^2 averaged over 0.07-0.14 cycles/m, flat for an ISO line) and
+/* Spatial PSD of wheel w's track sampled every dx metres: the level at n0 of
+ * the best n^-2 line (pxx (n/n0)^2, flat for an ISO line, averaged over
+ * 0.05-0.5 cycles/m: a few bins alone scatter by ~8 % from seed to seed) and
  * the least-squares log-log slope over 0.05-1 cycles/m. */
 static void spectrum(const double *q, size_t n, int w, double dx, double *level, double *slope)
 {
@@ -49,7 +50,7 @@ static void spectrum(const double *q, size_t n, int w, double dx, double *level,
     double lv = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     int nl = 0, ns = 0;
     for (size_t k = 1; k <= nseg / 2; k++) {
-        if (f[k] >= 0.07 && f[k] <= 0.14) { lv += p[k] * (f[k] / 0.1) * (f[k] / 0.1); nl++; }
+        if (f[k] >= 0.05 && f[k] <= 0.5) { lv += p[k] * (f[k] / 0.1) * (f[k] / 0.1); nl++; }
         if (f[k] >= 0.05 && f[k] <= 1.0) {
             double lx = log(f[k]), ly = log(p[k]);
             sx += lx; sy += ly; sxx += lx * lx; sxy += lx * ly; ns++;

@@ -23,9 +23,8 @@ int psd_welch(const double *x, size_t n, double fs, size_t nseg,
     size_t nbins = nseg / 2 + 1, hop = nseg / 2;
     size_t nsegs = 1 + (n - nseg) / hop;
 
-    /* Periodic Hann (as pwelch's default for spectral work): the 50 %
-     * overlapped windows then sum to a constant, so no sample is
-     * under-weighted. */
+    /* Periodic Hann: overlapped by half, the windows then sum to a
+     * constant, so every sample weighs the same. */
     double wpow = 0;
     for (size_t i = 0; i < nseg; i++) {
         w[i] = 0.5 * (1 - cos(2 * M_PI * (double)i / (double)nseg));
