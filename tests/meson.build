@@ -7,6 +7,7 @@ core_tests = [
   'test_afile',
   'test_iso2631',
   'test_metrics',
+  'test_road',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])

@@ -12,6 +12,8 @@ core_src = files(
   'metrics.c',
   'json.c',
   'afile.c',
+  'psd.c',
+  'road.c',
 )
 
 core_lib = static_library('cablab_core', core_src,
