@@ -12,6 +12,10 @@ core_src = files(
   'metrics.c',
   'json.c',
   'afile.c',
+  'scenario.c',
+  'sim.c',
+  'builtin.c',
+  'alloc.c',
   'psd.c',
   'road.c',
 )

@@ -170,7 +170,7 @@ static void record_fault(Sim *sim, Lane *l, const char *why)
     if (l->nfaults == SIM_MAX_FAULTS) return;
     SimFault *f = &l->faults[l->nfaults++];
     f->t = sim->t;
-    snprintf(f->msg, sizeof f->msg, "%s: %s; passive from t = %.3f s", l->ctrl->name, why, sim->t);
+    snprintf(f->msg, sizeof f->msg, "%s: %.250s; passive from t = %.3f s", l->ctrl->name, why, sim->t);
 }
 
 /* Asks the lane's controller for its forces, guarding against faults. */

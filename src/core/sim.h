@@ -22,7 +22,7 @@
 
 typedef struct SimFault {
     double t;
-    char msg[256];
+    char msg[384];
 } SimFault;
 
 typedef struct Lane {
