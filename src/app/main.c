@@ -18,6 +18,7 @@ typedef struct Command {
 
 static const Command commands[] = {
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
+    { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -1,0 +1,169 @@
+/*
+ * cmd_road.c -- `cablab road`: the road profile under the four wheels as
+ * CSV, and optionally its spatial PSD against the ISO 8608 line.
+ *
+ * Options are turned into scenario assignments ("road.speed=10"), so the
+ * same field tables validate them as a scenario file would.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "afile.h"
+#include "cli.h"
+#include "psd.h"
+#include "road.h"
+
+static const char usage[] =
+    "usage: cablab road (--class A..H | --gq G | --ruler-mm D) --speed U --duration T\n"
+    "                   [--seed S] [--dt DT] [--coherence pade|independent|wavelength]\n"
+    "                   --csv FILE [--psd]\n"
+    "\n"
+    "Generates the ISO 8608 road under the four wheels (1 FL, 2 FR, 3 RR, 4 RL) and\n"
+    "writes it as CSV with the header t,q1,q2,q3,q4 (seconds, metres).\n"
+    "\n"
+    "  --class C        ISO 8608 class A..H (G_q(n0) 16e-6 ... 262144e-6 m^3)\n"
+    "  --gq G           G_q(n0) in m^3 instead of a class, e.g. 20e-6\n"
+    "  --ruler-mm D     G_q(n0) from a 3 m straightedge reading D in mm\n"
+    "  --speed U        vehicle speed [m/s]\n"
+    "  --duration T     length of the record [s]\n"
+    "  --seed S         random stream (default 1): the same seed gives the same road\n"
+    "  --dt DT          sample step [s] (default 0.001)\n"
+    "  --coherence K    right track from the left (default pade)\n"
+    "  --csv FILE       output file, written atomically\n"
+    "  --psd            also print the spatial PSD of track 1 (Welch) against G_q(n)\n"
+    "  -h, --help       this text\n";
+
+#define PSD_SEGMENT_M 200.0   /* Welch segment length: resolves 0.005 cycles/m */
+
+/* Prints the Welch estimate in octave bands next to the ISO line, and the
+ * level at n0 and slope fitted over 0.05-1 cycles/m. */
+static void print_psd(const double *q, size_t n, double dt, double u, double gq, double n0)
+{
+    size_t nseg = 1;
+    while ((double)nseg * 2 * u * dt <= PSD_SEGMENT_M && nseg * 2 <= n) nseg *= 2;
+    size_t nb = nseg / 2 + 1;
+    double *f = malloc(nb * sizeof *f), *p = malloc(nb * sizeof *p);
+    if (!f || !p || psd_welch(q, n, 1 / dt, nseg, f, p)) {
+        fprintf(stderr, "cablab road: the record is too short for a PSD estimate\n");
+        goto done;
+    }
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int m = 0;
+    printf("   n [cycles/m]   G_q estimate [m^3]   ISO line [m^3]   ratio\n");
+    for (double lo = 0.0125; lo < 2.83; lo *= 2) {
+        double sum = 0;
+        int k = 0;
+        for (size_t i = 1; i < nb; i++) {
+            double ns = f[i] / u;
+            if (ns >= lo && ns < 2 * lo) sum += p[i] * u, k++;
+        }
+        if (!k) continue;
+        double nc = lo * sqrt(2), iso = gq * pow(nc / n0, -2), est = sum / k;
+        printf("   %12.4f   %18.4g   %14.4g   %5.2f\n", nc, est, iso, est / iso);
+    }
+    for (size_t i = 1; i < nb; i++) {
+        double ns = f[i] / u;
+        if (ns < 0.05 || ns > 1 || p[i] <= 0) continue;
+        double x = log10(ns / n0), y = log10(p[i] * u);
+        sx += x, sy += y, sxx += x * x, sxy += x * y, m++;
+    }
+    if (m > 2) {
+        double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx), icpt = (sy - slope * sx) / m;
+        printf("fit over 0.05-1 cycles/m: slope %.3f (ISO -2), G_q(n0) %.4g m^3 (set %.4g m^3)\n",
+               slope, pow(10, icpt), gq);
+    }
+done:
+    free(f);
+    free(p);
+}
+
+int cmd_road(int argc, char **argv)
+{
+    Scenario scn;
+    char err[320], set[300];
+    const char *csv = NULL;
+    int psd = 0, have_speed = 0, have_duration = 0;
+    static const struct { const char *flag, *path; } map[] = {
+        { "--class", "road.class" }, { "--gq", "road.gq_n0" }, { "--speed", "road.speed" },
+        { "--duration", "duration" }, { "--seed", "road.seed" }, { "--dt", "dt" },
+        { "--coherence", "road.coherence" },
+    };
+
+    scenario_default(&scn);
+    scn.settle = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        size_t k;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        }
+        if (strcmp(a, "--psd") == 0) {
+            psd = 1;
+            continue;
+        }
+        if (i + 1 >= argc) return cli_fail("road", "%s needs a value", a);
+        if (strcmp(a, "--csv") == 0) {
+            csv = argv[++i];
+            continue;
+        }
+        if (strcmp(a, "--ruler-mm") == 0) {
+            double d;
+            if (cli_number("road", a, argv[++i], 0.07, 100, &d)) return EXIT_INPUT;
+            scn.road.gq = road_gq_from_straightedge(d);
+            continue;
+        }
+        for (k = 0; k < sizeof map / sizeof map[0]; k++)
+            if (strcmp(a, map[k].flag) == 0) break;
+        if (k == sizeof map / sizeof map[0]) return cli_fail("road", "unknown argument \"%s\"", a);
+        snprintf(set, sizeof set, "%s=%s", map[k].path, argv[++i]);
+        if (scenario_set_text(&scn, set, err, sizeof err))
+            return cli_fail("road", "%s: %s", a, strchr(err, ':') ? strchr(err, ':') + 2 : err);
+        have_speed |= strcmp(a, "--speed") == 0;
+        have_duration |= strcmp(a, "--duration") == 0;
+    }
+    if (!have_speed || !have_duration || !csv)
+        return cli_fail("road", "--speed, --duration and --csv are required");
+
+    RoadCfg rc = scn.road;
+    rc.wheelbase = scn.vehicle.d1 + scn.vehicle.d2;
+    rc.track = scn.vehicle.d3 + scn.vehicle.d4;
+    Road *road = road_new(&rc, scn.dt, err, sizeof err);
+    if (!road) return cli_fail("road", "%s", err);
+
+    size_t n = (size_t)llround(scn.duration / scn.dt) + 1;
+    double *q1 = psd ? malloc(n * sizeof *q1) : NULL;
+    AFile af;
+    FILE *f = (psd && !q1) ? NULL : afile_open(&af, csv, err, sizeof err);
+    int rc_exit = EXIT_OK, tty = isatty(STDERR_FILENO);
+    if (!f) {
+        fprintf(stderr, "cablab road: %s\n", psd && !q1 ? "out of memory" : err);
+        rc_exit = EXIT_INPUT;
+        goto done;
+    }
+    afile_install_signal_cleanup();
+    fputs("t,q1,q2,q3,q4\n", f);
+    for (size_t i = 0; i < n; i++) {
+        double q[4];
+        road_heights(road, q);
+        fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", (double)i * scn.dt, q[0], q[1], q[2], q[3]);
+        if (q1) q1[i] = q[0];
+        road_advance(road);
+        if (tty && i % 200000 == 0 && n > 1000000)
+            fprintf(stderr, "\rcablab road: %3.0f%%", 100.0 * (double)i / (double)n);
+    }
+    if (tty && n > 1000000) fprintf(stderr, "\r                  \r");
+    if (afile_commit(&af, err, sizeof err)) {
+        fprintf(stderr, "cablab road: %s\n", err);
+        rc_exit = EXIT_INPUT;
+        goto done;
+    }
+    if (psd) print_psd(q1, n, scn.dt, rc.speed, road_cfg_gq(&rc), rc.n0);
+done:
+    free(q1);
+    road_free(road);
+    return rc_exit;
+}
