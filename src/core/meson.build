@@ -16,6 +16,7 @@ core_src = files(
   'sim.c',
   'builtin.c',
   'alloc.c',
+  'lqr.c',
   'psd.c',
   'road.c',
 )
