@@ -2,6 +2,7 @@
 core_src = files(
   'fields.c',
   'params.c',
+  'qp.c',
 )
 
 core_lib = static_library('cablab_core', core_src,

@@ -1,0 +1,638 @@
+/* qp.c -- Goldfarb-Idnani dual active-set QP solver with warm start.
+ *
+ * Goldfarb and Idnani (1983): start from the unconstrained minimum -H^-1 g and
+ * add violated constraints one at a time, dropping active ones whose multiplier
+ * would turn negative. Every iterate is the minimum over its active set, so
+ * no feasible starting point is needed (the MPC never has one) and strict
+ * convexity keeps every step well defined. The method maintains
+ *
+ *     J = L^-T Q,   J'N = [R; 0]     (H = L L', N = active normals, R upper
+ *                                     triangular, Q orthogonal)
+ *
+ * and updates J and R with Givens rotations as constraints enter and leave,
+ * O(n^2) per change; H is factored only once, in qp_set_hessian().
+ *
+ * Warm start: consecutive MPC problems differ little and their rows do not
+ * change, so the previous active set is kept together with its J and R. A
+ * triangular solve with R puts x on that set's face; members whose multiplier
+ * comes out negative are dropped, and the dual iteration goes on from there,
+ * usually a handful of changes instead of tens.
+ *
+ * Inside, every limit is a one-sided constraint n'x >= b: side +1 is a lower
+ * limit (n = a, b = lo), side -1 an upper one (n = -a, b = -hi); a soft row
+ * adds e_s to n. Ids 0..n-1 are the bounds on x, ids n.. the rows, so an id
+ * survives a change of m.
+ */
+#include "qp.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A constraint counts as violated when n'x - b < -QP_FEAS_TOL |n|. */
+#define QP_FEAS_TOL 1e-10
+/* A new normal is taken as dependent on the active ones when the part of
+ * L^-1 n outside their span has relative squared size below this (an angle
+ * of about 1e-9 rad): adding it would make R numerically singular. */
+#define QP_DEP_TOL 1e-18
+/* Largest relative asymmetry accepted in H; it is symmetrised anyway. */
+#define QP_SYM_TOL 1e-9
+/* Warm solves before J is rebuilt from L^-T, which bounds the drift of the
+ * rotations' rounding errors over a long run. */
+#define QP_REFRESH 256
+
+struct Qp {
+    int n, max_rows;
+    int have_h;         /* a good Hessian is set */
+    int q;              /* active constraints */
+    int m;              /* rows of the last solve (for qp_multipliers) */
+    int reuses;         /* warm solves since J was last rebuilt */
+    double *H;          /* n*n row-major, symmetrised */
+    double *J0;         /* L^-T, column-major: column k at J0 + k*n */
+    double *J;          /* current J, column-major */
+    double *R;          /* upper triangular q*q, column-major, column stride n */
+    double *N;          /* normal of active constraint k at N + k*n */
+    double *u;          /* n+1: active multipliers, then the entering one */
+    double *x_unc;      /* -H^-1 g */
+    double *d, *z, *r, *np, *w;  /* step workspace, n each (r: n+1) */
+    double *rscale;     /* max_rows: 1/|normal| to rank violations */
+    double *y, *zb;     /* multipliers for the KKT check: max_rows, n */
+    int *act;           /* n: id of active constraint k */
+    int *keep;          /* n: scratch for rebuilding the active set */
+    signed char *side;  /* n: side of active constraint k */
+    signed char *state; /* n+max_rows: side of each id when active, else 0 */
+    int *soft;          /* max_rows: slack variable of each row or -1 */
+};
+
+/* The data of one solve, passed around instead of eight arguments. */
+typedef struct Prob {
+    const double *g, *A, *lo, *hi, *lb, *ub;
+    int m;
+} Prob;
+
+Qp *qp_new(int n, int max_rows)
+{
+    if (n < 1 || max_rows < 0 || n > 4096 || max_rows > (1 << 20))
+        return NULL;
+    size_t nn = (size_t)n * n;
+    size_t nd = 5 * nn + 8 * (size_t)n + 2 + 2 * (size_t)max_rows;
+    size_t ni = 2 * (size_t)n + (size_t)max_rows;
+    size_t nc = 2 * (size_t)n + (size_t)max_rows;
+    Qp *qp = calloc(1, sizeof *qp);
+    char *mem = calloc(1, nd * sizeof(double) + ni * sizeof(int) + nc);
+    if (!qp || !mem) {
+        free(qp);
+        free(mem);
+        return NULL;
+    }
+    double *p = (double *)mem;
+    qp->n = n;
+    qp->max_rows = max_rows;
+    qp->H = p;  p += nn;
+    qp->J0 = p; p += nn;
+    qp->J = p;  p += nn;
+    qp->R = p;  p += nn;
+    qp->N = p;  p += nn;
+    qp->u = p;  p += n + 1;
+    qp->x_unc = p; p += n;
+    qp->d = p;  p += n;
+    qp->z = p;  p += n;
+    qp->r = p;  p += n + 1;
+    qp->np = p; p += n;
+    qp->w = p;  p += n;
+    qp->zb = p; p += n;
+    qp->rscale = p; p += max_rows;
+    qp->y = p;  p += max_rows;
+    int *ip = (int *)p;
+    qp->act = ip;  ip += n;
+    qp->keep = ip; ip += n;
+    qp->soft = ip; ip += max_rows;
+    qp->side = (signed char *)ip;
+    qp->state = qp->side + n;
+    for (int i = 0; i < max_rows; i++)
+        qp->soft[i] = -1;
+    return qp;
+}
+
+void qp_free(Qp *qp)
+{
+    if (!qp)
+        return;
+    free(qp->H);  /* the start of the one workspace block */
+    free(qp);
+}
+
+/* Forgets the active set: J = L^-T, nothing active. */
+static void reset(Qp *qp)
+{
+    memcpy(qp->J, qp->J0, (size_t)qp->n * qp->n * sizeof(double));
+    memset(qp->state, 0, (size_t)(qp->n + qp->max_rows));
+    qp->q = 0;
+    qp->reuses = 0;
+}
+
+int qp_set_hessian(Qp *qp, const double *H)
+{
+    int n = qp->n, rc = -1;
+    qp->have_h = 0;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j <= i; j++) {
+            double a = H[i * n + j], b = H[j * n + i];
+            if (!isfinite(a) || !isfinite(b) || fabs(a - b) > QP_SYM_TOL * (fabs(a) + fabs(b)))
+                return -1;
+            qp->H[i * n + j] = qp->H[j * n + i] = 0.5 * (a + b);
+        }
+    /* Factor in J0's storage: the lower triangle of the row-major L^-1 is,
+     * read column-major, exactly L^-T. GSL's handler would abort on a
+     * matrix that is not positive definite, so it is off meanwhile. */
+    memcpy(qp->J0, qp->H, (size_t)n * n * sizeof(double));
+    gsl_matrix_view v = gsl_matrix_view_array(qp->J0, n, n);
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    if (gsl_linalg_cholesky_decomp1(&v.matrix) == GSL_SUCCESS &&
+        gsl_linalg_tri_invert(CblasLower, CblasNonUnit, &v.matrix) == GSL_SUCCESS)
+        rc = 0;
+    gsl_set_error_handler(old);
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++)
+            qp->J0[i * n + j] = 0;
+    for (int i = 0; rc == 0 && i < n * n; i++)
+        if (!isfinite(qp->J0[i]))
+            rc = -1;
+    qp->have_h = rc == 0;
+    reset(qp);
+    return rc;
+}
+
+int qp_set_soft(Qp *qp, int row, int slack)
+{
+    if (row < 0 || row >= qp->max_rows || slack < -1 || slack >= qp->n)
+        return -1;
+    qp->soft[row] = slack;
+    return 0;
+}
+
+/* ---- constraints ---- */
+
+static double lower_of(const Prob *P, int n, int c)
+{
+    if (c < n)
+        return P->lb ? P->lb[c] : -INFINITY;
+    return P->lo[c - n];
+}
+
+static double upper_of(const Prob *P, int n, int c)
+{
+    if (c < n)
+        return P->ub ? P->ub[c] : INFINITY;
+    return P->hi[c - n];
+}
+
+/* b of constraint c on side s (n'x >= b). */
+static double rhs(const Prob *P, int n, int c, int s)
+{
+    return s > 0 ? lower_of(P, n, c) : -upper_of(P, n, c);
+}
+
+/* Equalities keep a free-signed multiplier and are never dropped. A soft row
+ * with lo == hi is two inequalities, as its sides relax apart. */
+static int is_equality(const Qp *qp, const Prob *P, int c)
+{
+    return lower_of(P, qp->n, c) == upper_of(P, qp->n, c) && (c < qp->n || qp->soft[c - qp->n] < 0);
+}
+
+static void build_normal(const Qp *qp, const Prob *P, int c, int s, double *out)
+{
+    int n = qp->n;
+    if (c < n) {
+        memset(out, 0, (size_t)n * sizeof(double));
+        out[c] = s;
+        return;
+    }
+    const double *a = P->A + (size_t)(c - n) * n;
+    for (int j = 0; j < n; j++)
+        out[j] = s * a[j];
+    if (qp->soft[c - n] >= 0)
+        out[qp->soft[c - n]] += 1;
+}
+
+/* ---- factorisation updates ---- */
+
+static void givens(double a, double b, double *c, double *s)
+{
+    double h = sqrt(a * a + b * b);
+    *c = h > 0 ? a / h : 1;
+    *s = h > 0 ? b / h : 0;
+}
+
+/* (x, y) <- (c x + s y, -s x + c y), the hot loop of every update. */
+static void rotate(double *restrict x, double *restrict y, int len, double c, double s)
+{
+    for (int i = 0; i < len; i++) {
+        double t = c * x[i] + s * y[i];
+        y[i] = c * y[i] - s * x[i];
+        x[i] = t;
+    }
+}
+
+/* out = R^-1 in for the leading q*q block. */
+static void back_solve(const Qp *qp, const double *in, double *out)
+{
+    int n = qp->n;
+    for (int i = qp->q - 1; i >= 0; i--) {
+        double t = in[i];
+        for (int k = i + 1; k < qp->q; k++)
+            t -= qp->R[k * n + i] * out[k];
+        out[i] = t / qp->R[i * n + i];
+    }
+}
+
+/* For the normal np of constraint (c, s): d = J'np, z = J2 d2 (the primal
+ * step), r = R^-1 d1 (the change of the active multipliers). Returns
+ * |d2|^2 = z'np and stores |d|^2 in *dd. */
+static double compute_step(Qp *qp, int c, int s, const double *np, double *dd)
+{
+    int n = qp->n, q = qp->q;
+    double *d = qp->d, *z = qp->z;
+    if (c < n) {  /* a bound: J'e_c is row c of J */
+        for (int j = 0; j < n; j++)
+            d[j] = s * qp->J[j * n + c];
+    } else {
+        for (int j = 0; j < n; j++) {
+            const double *col = qp->J + (size_t)j * n;
+            double t = 0;
+            for (int i = 0; i < n; i++)
+                t += col[i] * np[i];
+            d[j] = t;
+        }
+    }
+    memset(z, 0, (size_t)n * sizeof(double));
+    double d2 = 0, d1 = 0;
+    for (int j = q; j < n; j++) {
+        const double *col = qp->J + (size_t)j * n;
+        for (int i = 0; i < n; i++)
+            z[i] += d[j] * col[i];
+        d2 += d[j] * d[j];
+    }
+    for (int j = 0; j < q; j++)
+        d1 += d[j] * d[j];
+    back_solve(qp, d, qp->r);
+    *dd = d1 + d2;
+    return d2;
+}
+
+/* Appends (c, s) with normal np, using d from compute_step: rotations fold
+ * d2 into its first entry, which becomes R's new diagonal. */
+static void add_constraint(Qp *qp, int c, int s, const double *np)
+{
+    int n = qp->n, q = qp->q;
+    double *d = qp->d, cs, sn;
+    for (int j = n - 1; j > q; j--) {
+        if (d[j] == 0)
+            continue;
+        givens(d[j - 1], d[j], &cs, &sn);
+        d[j - 1] = cs * d[j - 1] + sn * d[j];
+        d[j] = 0;
+        rotate(qp->J + (size_t)(j - 1) * n, qp->J + (size_t)j * n, n, cs, sn);
+    }
+    memcpy(qp->R + (size_t)q * n, d, (size_t)(q + 1) * sizeof(double));
+    memcpy(qp->N + (size_t)q * n, np, (size_t)n * sizeof(double));
+    qp->act[q] = c;
+    qp->side[q] = (signed char)s;
+    qp->state[c] = (signed char)s;
+    qp->q++;
+}
+
+/* Removes active constraint l. R loses a column and turns Hessenberg from l
+ * on; rotations of row pairs restore it, and J's columns follow. The
+ * multiplier slot of an entering constraint (u[q]) moves down with the rest. */
+static void delete_constraint(Qp *qp, int l)
+{
+    int n = qp->n;
+    double cs, sn;
+    qp->state[qp->act[l]] = 0;
+    for (int k = l; k < qp->q - 1; k++) {
+        qp->act[k] = qp->act[k + 1];
+        qp->side[k] = qp->side[k + 1];
+        memcpy(qp->R + (size_t)k * n, qp->R + (size_t)(k + 1) * n, (size_t)(k + 2) * sizeof(double));
+        memcpy(qp->N + (size_t)k * n, qp->N + (size_t)(k + 1) * n, (size_t)n * sizeof(double));
+    }
+    for (int k = l; k < qp->q; k++)
+        qp->u[k] = qp->u[k + 1];
+    qp->q--;
+    for (int k = l; k < qp->q; k++) {
+        double *R = qp->R;
+        givens(R[k * n + k], R[k * n + k + 1], &cs, &sn);
+        for (int j = k; j < qp->q; j++) {
+            double a = R[j * n + k], b = R[j * n + k + 1];
+            R[j * n + k] = cs * a + sn * b;
+            R[j * n + k + 1] = cs * b - sn * a;
+        }
+        R[k * n + k + 1] = 0;
+        rotate(qp->J + (size_t)k * n, qp->J + (size_t)(k + 1) * n, n, cs, sn);
+    }
+}
+
+/* ---- the solve ---- */
+
+/* x and u of the active set's face: with J1 R = H^-1 N and R'R = N'H^-1 N,
+ * w = R^-T (b - N'x_unc), x = x_unc + J1 w, u = R^-1 w. */
+static void solve_face(Qp *qp, const Prob *P, double *x)
+{
+    int n = qp->n, q = qp->q;
+    double *w = qp->w;
+    for (int i = 0; i < q; i++) {
+        const double *nk = qp->N + (size_t)i * n;
+        double t = rhs(P, n, qp->act[i], qp->side[i]);
+        for (int j = 0; j < n; j++)
+            t -= nk[j] * qp->x_unc[j];
+        for (int k = 0; k < i; k++)
+            t -= qp->R[i * n + k] * w[k];
+        w[i] = t / qp->R[i * n + i];
+    }
+    memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
+    for (int k = 0; k < q; k++) {
+        const double *col = qp->J + (size_t)k * n;
+        for (int i = 0; i < n; i++)
+            x[i] += w[k] * col[i];
+    }
+    back_solve(qp, w, qp->u);
+}
+
+/* Keeps what is still valid of the previous active set (same side finite,
+ * bitwise same normal), periodically rebuilding J from L^-T, then drops
+ * members with negative multipliers until the face is dual feasible.
+ * Returns the active-set changes made. */
+static int warm_start(Qp *qp, const Prob *P, double *x)
+{
+    int n = qp->n, changes = 0;
+    for (int k = qp->q - 1; k >= 0; k--) {
+        int c = qp->act[k], s = qp->side[k];
+        int ok = (c < n || c - n < P->m) && isfinite(rhs(P, n, c, s));
+        if (ok) {
+            build_normal(qp, P, c, s, qp->np);
+            ok = memcmp(qp->np, qp->N + (size_t)k * n, (size_t)n * sizeof(double)) == 0;
+        }
+        if (!ok) {
+            delete_constraint(qp, k);
+            changes++;
+        }
+    }
+    if (++qp->reuses > QP_REFRESH) {
+        int kept = qp->q;
+        for (int k = 0; k < kept; k++)
+            qp->keep[k] = qp->act[k] * 2 + (qp->side[k] < 0);
+        reset(qp);
+        for (int k = 0; k < kept; k++) {
+            int c = qp->keep[k] / 2, s = qp->keep[k] % 2 ? -1 : 1;
+            double dd;
+            build_normal(qp, P, c, s, qp->np);
+            if (compute_step(qp, c, s, qp->np, &dd) > QP_DEP_TOL * dd)
+                add_constraint(qp, c, s, qp->np);
+        }
+    }
+    for (;;) {
+        solve_face(qp, P, x);
+        int worst = -1;
+        double most = 0;
+        for (int k = 0; k < qp->q; k++)
+            if (qp->u[k] < most && !is_equality(qp, P, qp->act[k])) {
+                most = qp->u[k];
+                worst = k;
+            }
+        if (worst < 0)
+            return changes;
+        delete_constraint(qp, worst);
+        changes++;
+    }
+}
+
+/* The most violated inactive constraint, relative to its normal's length:
+ * returns the violation (0 if none beyond tolerance, NAN if the data is) and
+ * sets *pc, *ps. The first pass of a solve also records the row lengths. */
+static double most_violated(Qp *qp, const Prob *P, const double *x, int first, int *pc, int *ps)
+{
+    int n = qp->n;
+    double best = QP_FEAS_TOL;
+    *pc = -1;
+    for (int j = 0; j < n; j++) {
+        if (qp->state[j])
+            continue;
+        double vl = lower_of(P, n, j) - x[j], vu = x[j] - upper_of(P, n, j);
+        if (vl > best) { best = vl; *pc = j; *ps = 1; }
+        if (vu > best) { best = vu; *pc = j; *ps = -1; }
+    }
+    for (int i = 0; i < P->m; i++) {
+        double lo = P->lo[i], hi = P->hi[i];
+        if (lo == -INFINITY && hi == INFINITY)
+            continue;
+        const double *a = P->A + (size_t)i * n;
+        double ax = 0;
+        if (first) {
+            double aa = 0;
+            for (int j = 0; j < n; j++) {
+                ax += a[j] * x[j];
+                aa += a[j] * a[j];
+            }
+            aa += qp->soft[i] >= 0;
+            qp->rscale[i] = aa > 0 ? 1 / sqrt(aa) : 1;
+        } else {
+            for (int j = 0; j < n; j++)
+                ax += a[j] * x[j];
+        }
+        if (isnan(ax))
+            return NAN;
+        if (qp->state[n + i])
+            continue;
+        double xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
+        double vl = (lo - ax - xs) * qp->rscale[i], vu = (ax - xs - hi) * qp->rscale[i];
+        if (vl > best) { best = vl; *pc = n + i; *ps = 1; }
+        if (vu > best) { best = vu; *pc = n + i; *ps = -1; }
+    }
+    return *pc < 0 ? 0 : best;
+}
+
+/* NaN anywhere, or crossed limits: the caller's bug, not an infeasible QP. */
+static int bad_input(const Qp *qp, const Prob *P)
+{
+    for (int j = 0; j < qp->n; j++) {
+        double l = lower_of(P, qp->n, j), u = upper_of(P, qp->n, j);
+        if (!isfinite(P->g[j]) || isnan(l) || isnan(u) || l > u)
+            return 1;
+    }
+    for (int i = 0; i < P->m; i++)
+        if (isnan(P->lo[i]) || isnan(P->hi[i]) || P->lo[i] > P->hi[i])
+            return 1;
+    return 0;
+}
+
+/* The dual iteration: add the most violated constraint, taking partial steps
+ * (dropping the blocking active constraint) until it can enter. */
+static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
+{
+    int n = qp->n, c = -1, s = 1;
+    for (int first = 1;; first = 0) {
+        double v = most_violated(qp, P, x, first, &c, &s);
+        if (isnan(v))
+            return QP_BAD_INPUT;
+        if (c < 0)
+            return QP_OK;
+        build_normal(qp, P, c, s, qp->np);
+        double sp = -rhs(P, n, c, s);
+        for (int j = 0; j < n; j++)
+            sp += qp->np[j] * x[j];
+        qp->u[qp->q] = 0;
+        for (;;) {
+            if (*iter >= max_iter)
+                return QP_MAX_ITER;
+            ++*iter;
+            double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
+            double t1 = INFINITY, t2 = INFINITY;
+            int l = -1;
+            for (int k = 0; k < qp->q; k++)
+                if (qp->r[k] > 0 && !is_equality(qp, P, qp->act[k])) {
+                    double t = fmax(qp->u[k], 0) / qp->r[k];
+                    if (t < t1) { t1 = t; l = k; }
+                }
+            if (d2 > QP_DEP_TOL * dd)
+                t2 = -sp / d2;
+            double t = fmin(t1, t2);
+            if (t == INFINITY)
+                return QP_INFEASIBLE;
+            if (t2 < INFINITY) {
+                for (int i = 0; i < n; i++)
+                    x[i] += t * qp->z[i];
+                sp += t * d2;
+            }
+            for (int k = 0; k < qp->q; k++)
+                qp->u[k] -= t * qp->r[k];
+            qp->u[qp->q] += t;
+            if (t2 <= t1) {
+                add_constraint(qp, c, s, qp->np);
+                break;
+            }
+            delete_constraint(qp, l);
+        }
+    }
+}
+
+int qp_solve(Qp *qp, const double *g, int m, const double *A,
+             const double *lo, const double *hi, const double *lb, const double *ub,
+             int max_iter, int flags, double *x, QpInfo *info)
+{
+    QpInfo local;
+    Prob P = {g, A, lo, hi, lb, ub, m};
+    int n = qp->n, iter = 0, status = QP_BAD_INPUT;
+    if (!info)
+        info = &local;
+    memset(info, 0, sizeof *info);
+    info->obj = info->kkt_residual = NAN;
+    if (!qp->have_h || !g || !x || m < 0 || m > qp->max_rows ||
+        (m > 0 && (!A || !lo || !hi)) || bad_input(qp, &P))
+        goto done;
+    if (!(flags & QP_WARM))
+        reset(qp);
+    /* x_unc = -H^-1 g = -J0 J0'g, J0 upper triangular. */
+    for (int k = 0; k < n; k++) {
+        const double *col = qp->J0 + (size_t)k * n;
+        double t = 0;
+        for (int i = 0; i <= k; i++)
+            t += col[i] * g[i];
+        qp->w[k] = t;
+    }
+    memset(qp->x_unc, 0, (size_t)n * sizeof(double));
+    for (int k = 0; k < n; k++) {
+        const double *col = qp->J0 + (size_t)k * n;
+        for (int i = 0; i <= k; i++)
+            qp->x_unc[i] -= qp->w[k] * col[i];
+    }
+    iter = warm_start(qp, &P, x);
+    status = iterate(qp, &P, x, max_iter, &iter);
+    if (status == QP_BAD_INPUT)
+        goto done;
+    if (status != QP_OK)
+        for (int j = 0; j < n; j++)
+            x[j] = fmin(fmax(x[j], lower_of(&P, n, j)), upper_of(&P, n, j));
+    qp->m = m;
+    qp_multipliers(qp, qp->y, qp->zb);
+    info->kkt_residual = qp_kkt_residual(qp, g, m, A, lo, hi, lb, ub, x, qp->y, qp->zb);
+    info->obj = 0;
+    for (int i = 0; i < n; i++) {
+        double hx = 0;
+        for (int j = 0; j < n; j++)
+            hx += qp->H[i * n + j] * x[j];
+        info->obj += x[i] * (0.5 * hx + g[i]);
+    }
+    info->n_active = qp->q;
+done:
+    if (status == QP_BAD_INPUT)
+        reset(qp);  /* the active set may hold normals of bad data */
+    info->status = status;
+    info->iterations = iter;
+    return status;
+}
+
+void qp_multipliers(const Qp *qp, double *y, double *z)
+{
+    int n = qp->n;
+    if (y)
+        memset(y, 0, (size_t)qp->m * sizeof(double));
+    if (z)
+        memset(z, 0, (size_t)n * sizeof(double));
+    for (int k = 0; k < qp->q; k++) {
+        int c = qp->act[k];
+        double v = -qp->side[k] * qp->u[k];
+        if (c < n && z)
+            z[c] = v;
+        else if (c >= n && y)
+            y[c - n] = v;
+    }
+}
+
+/* |mult| times the distance to its limit, or |mult| if that limit is absent. */
+static double comp_violation(double mult, double gap)
+{
+    return isfinite(gap) ? fabs(mult * gap) : fabs(mult);
+}
+
+double qp_kkt_residual(const Qp *qp, const double *g, int m, const double *A,
+                       const double *lo, const double *hi,
+                       const double *lb, const double *ub,
+                       const double *x, const double *y, const double *z)
+{
+    int n = qp->n;
+    double res = 0, *st = qp->w;  /* w is scratch between solves */
+    for (int i = 0; i < n; i++) {
+        double t = g[i] + z[i];
+        for (int j = 0; j < n; j++)
+            t += qp->H[i * n + j] * x[j];
+        st[i] = t;
+        double l = lb ? lb[i] : -INFINITY, u = ub ? ub[i] : INFINITY;
+        res = fmax(res, fmax(l - x[i], x[i] - u));
+        if (z[i] > 0)
+            res = fmax(res, comp_violation(z[i], u - x[i]));
+        else if (z[i] < 0)
+            res = fmax(res, comp_violation(z[i], x[i] - l));
+    }
+    for (int i = 0; i < m; i++) {
+        const double *a = A + (size_t)i * n;
+        if (lo[i] == -INFINITY && hi[i] == INFINITY && y[i] == 0)
+            continue;
+        double ax = 0, xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
+        for (int j = 0; j < n; j++) {
+            ax += a[j] * x[j];
+            st[j] += y[i] * a[j];
+        }
+        if (qp->soft[i] >= 0)
+            st[qp->soft[i]] -= fabs(y[i]);
+        res = fmax(res, fmax(lo[i] - xs - ax, ax - xs - hi[i]));
+        if (y[i] > 0)
+            res = fmax(res, comp_violation(y[i], hi[i] + xs - ax));
+        else if (y[i] < 0)
+            res = fmax(res, comp_violation(y[i], ax + xs - lo[i]));
+    }
+    for (int i = 0; i < n; i++)
+        res = fmax(res, fabs(st[i]));
+    return res;
+}
