@@ -5,6 +5,7 @@
 #include "testutil.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,6 +13,20 @@
 
 #define MAXN 96
 #define MAXM 200
+
+/* CHECK that also prints what it checked. */
+#define CHECKV(cond, ...) report((cond), __FILE__, __LINE__, __VA_ARGS__)
+
+static void report(int ok, const char *file, int line, const char *fmt, ...)
+{
+    char msg[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    printf("  %-70s %s\n", msg, ok ? "ok" : "FAIL");
+    tu_check(ok, file, line, "%s", msg);
+}
 
 static uint64_t rng = 0x9e3779b97f4a7c15ULL;
 
@@ -368,10 +383,10 @@ static void test_random_small(void)
         instances++;
         free(p);
     }
-    CHECK(agree_all == instances, "%d/%d random problems agree with enumeration (x, obj to 1e-6)",
+    CHECKV(agree_all == instances, "%d/%d random problems agree with enumeration (x, obj to 1e-6)",
           agree_all, instances);
-    CHECK(worst_kkt <= 1e-6, "worst KKT residual from the multipliers %.2e", worst_kkt);
-    CHECK(optimal > 300 && infeasible > 0, "both outcomes covered: %d optimal, %d infeasible",
+    CHECKV(worst_kkt <= 1e-6, "worst KKT residual from the multipliers %.2e", worst_kkt);
+    CHECKV(optimal > 300 && infeasible > 0, "both outcomes covered: %d optimal, %d infeasible",
           optimal, infeasible);
 }
 
@@ -383,32 +398,32 @@ static void test_handmade(void)
     double lb[2] = {-INFINITY, -INFINITY}, ub[2] = {INFINITY, INFINITY}, x[2], y[1], z[2];
     QpInfo info;
     Qp *qp = qp_new(2, 1);
-    CHECK(qp_set_hessian(qp, H) == 0, "identity Hessian accepted");
+    CHECKV(qp_set_hessian(qp, H) == 0, "identity Hessian accepted");
     qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info);
     qp_multipliers(qp, y, z);
-    CHECK(info.status == QP_OK, "equality row: status %d", info.status);
+    CHECKV(info.status == QP_OK, "equality row: status %d", info.status);
     CHECK_NEAR(x[0], 1.5, 1e-12, "equality row x0");
     CHECK_NEAR(x[1], -0.5, 1e-12, "equality row x1");
     CHECK_NEAR(y[0], 0.5, 1e-12, "equality multiplier (sign of the convention)");
     lb[1] = 0;
     qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, QP_WARM, x, &info);
     qp_multipliers(qp, y, z);
-    CHECK(fabs(x[0] - 1) < 1e-12 && fabs(x[1]) < 1e-12, "bound x1 >= 0 active: (%g, %g)", x[0], x[1]);
-    CHECK(z[1] < 0, "lower bound multiplier negative: %g", z[1]);
+    CHECKV(fabs(x[0] - 1) < 1e-12 && fabs(x[1]) < 1e-12, "bound x1 >= 0 active: (%g, %g)", x[0], x[1]);
+    CHECKV(z[1] < 0, "lower bound multiplier negative: %g", z[1]);
     hi[0] = INFINITY;
     qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, QP_WARM, x, &info);
-    CHECK(fabs(x[0] - 2) < 1e-12 && fabs(x[1]) < 1e-12 && info.n_active == 1,
+    CHECKV(fabs(x[0] - 2) < 1e-12 && fabs(x[1]) < 1e-12 && info.n_active == 1,
           "row relaxed to x0 + x1 >= 1: x = (%g, %g), %d active", x[0], x[1], info.n_active);
     double bad[4] = {1, 2, 2, 1};
-    CHECK(qp_set_hessian(qp, bad) == -1, "indefinite Hessian refused");
-    CHECK(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT,
+    CHECKV(qp_set_hessian(qp, bad) == -1, "indefinite Hessian refused");
+    CHECKV(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT,
           "no solve without a good Hessian");
     qp_set_hessian(qp, H);
     lo[0] = NAN;
-    CHECK(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT, "NaN limit refused");
+    CHECKV(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT, "NaN limit refused");
     lo[0] = 1;
     A[1] = NAN;
-    CHECK(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT, "NaN in A refused");
+    CHECKV(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT, "NaN in A refused");
     qp_free(qp);
 }
 
@@ -439,21 +454,22 @@ static void test_soft(void)
     p->lo[1] = -0.5;      p->hi[1] = 0.5;
     p->soft[0] = p->soft[1] = -1;
     Qp *qp = solver_for(p);
-    CHECK(solve(qp, p, 0, x, &info) == QP_INFEASIBLE, "hard travel limit: infeasible (status %d)",
-          info.status);
+    solve(qp, p, 0, x, &info);
+    CHECKV(info.status == QP_INFEASIBLE, "hard travel limit: infeasible (status %d)", info.status);
     qp_free(qp);
 
     p->soft[0] = 3;
     qp = solver_for(p);
-    CHECK(solve(qp, p, 0, x, &info) == QP_OK, "soft travel limit: solved (status %d)", info.status);
+    solve(qp, p, 0, x, &info);
+    CHECKV(info.status == QP_OK, "soft travel limit: solved (status %d)", info.status);
     qp_multipliers(qp, y, z);
-    CHECK(x[3] > 0.99, "slack takes the excess: %g", x[3]);
-    CHECK(kkt(p, x, y, z) <= 1e-9, "soft problem KKT %.2e", kkt(p, x, y, z));
-    CHECK(reference(p, xr), "penalised problem feasible for the enumeration");
+    CHECKV(x[3] > 0.99, "slack takes the excess: %g", x[3]);
+    CHECKV(kkt(p, x, y, z) <= 1e-9, "soft problem KKT %.2e", kkt(p, x, y, z));
+    CHECKV(reference(p, xr), "penalised problem feasible for the enumeration");
     double dx = 0;
     for (int j = 0; j < 4; j++)
         dx = fmax(dx, fabs(x[j] - xr[j]));
-    CHECK(dx < 1e-8, "soft solution matches the penalised optimum (|dx| %.1e)", dx);
+    CHECKV(dx < 1e-8, "soft solution matches the penalised optimum (|dx| %.1e)", dx);
     qp_free(qp);
 
     /* Random soft problems with a shared slack against the enumeration. */
@@ -479,8 +495,8 @@ static void test_soft(void)
         qp_free(qp);
         agree_all += agree && r <= 1e-6;
     }
-    CHECK(agree_all == count, "%d/%d random soft problems agree with enumeration", agree_all, count);
-    CHECK(slack_used > 5, "slack positive in %d of them", slack_used);
+    CHECKV(agree_all == count, "%d/%d random soft problems agree with enumeration", agree_all, count);
+    CHECKV(slack_used > 5, "slack positive in %d of them", slack_used);
     free(p);
 }
 
@@ -511,16 +527,15 @@ static void test_warm(void)
         for (int j = 0; j < p->n; j++)
             dx = fmax(dx, fabs(xw[j] - xc[j]));
         same += iw.status == QP_OK && ic.status == QP_OK && dx < 1e-9;
-        if (!(iw.status == QP_OK && ic.status == QP_OK && dx < 1e-9)) printf("DBG st %d %d dx %g it %d %d kkt %g %g\n", iw.status, ic.status, dx, iw.iterations, ic.iterations, iw.kkt_residual, ic.kkt_residual);
         fewer += iw.iterations <= ic.iterations;
         strictly += iw.iterations < ic.iterations;
         cold_total += ic.iterations;
         warm_total += iw.iterations;
     }
-    CHECK(same == count, "warm and cold agree on %d/%d perturbed problems", same, count);
-    CHECK(fewer == count, "warm needs <= iterations on %d/%d (strictly fewer on %d)", fewer, count,
+    CHECKV(same == count, "warm and cold agree on %d/%d perturbed problems", same, count);
+    CHECKV(fewer == count, "warm needs <= iterations on %d/%d (strictly fewer on %d)", fewer, count,
           strictly);
-    CHECK(warm_total * 2 < cold_total, "iterations: %d warm vs %d cold", warm_total, cold_total);
+    CHECKV(warm_total * 2 < cold_total, "iterations: %d warm vs %d cold", warm_total, cold_total);
     qp_free(warm);
     qp_free(cold);
     free(p);
@@ -559,6 +574,8 @@ static void mpc_limits(Mpc *c, double phase)
     for (int i = 0; i < MPC_NX; i++) {
         c->free1[i] = 1.5 * sin(0.3 * i + phase);
         c->free2[i] = 1.0 * cos(0.2 * i + 1.3 * phase);
+    }
+    for (int i = 0; i < MPC_NX; i++) {
         p->lo[i] = -1 - c->free1[i];
         p->hi[i] = 1 - c->free1[i];
         p->lo[MPC_NX + i] = -0.8 - c->free2[i];
@@ -611,13 +628,13 @@ static void test_mpc(void)
     double x[MAXN], y[MAXM], z[MAXN], worst = 0;
     QpInfo info;
     Qp *qp = solver_for(p);
-    CHECK(qp != NULL, "MPC Hessian factored");
+    CHECKV(qp != NULL, "MPC Hessian factored");
     solve(qp, p, 0, x, &info);
     qp_multipliers(qp, y, z);
-    CHECK(info.status == QP_OK, "MPC cold solve: status %d, %d iterations, %d active",
+    CHECKV(info.status == QP_OK, "MPC cold solve: status %d, %d iterations, %d active",
           info.status, info.iterations, info.n_active);
-    CHECK(kkt(p, x, y, z) <= 1e-6, "MPC KKT from multipliers %.2e", kkt(p, x, y, z));
-    CHECK(fabs(info.kkt_residual - kkt(p, x, y, z)) < 1e-9, "solver's own residual agrees");
+    CHECKV(kkt(p, x, y, z) <= 1e-6, "MPC KKT from multipliers %.2e", kkt(p, x, y, z));
+    CHECKV(fabs(info.kkt_residual - kkt(p, x, y, z)) < 1e-9, "solver's own residual agrees");
     int ok = 0, steps = 200, max_it = 0, total_it = 0, cold_it = info.iterations;
     for (int t = 1; t <= steps; t++) {
         mpc_limits(c, 0.05 * t);
@@ -630,18 +647,19 @@ static void test_mpc(void)
         max_it = info.iterations > max_it ? info.iterations : max_it;
         total_it += info.iterations;
     }
-    CHECK(ok == steps, "%d/%d warm MPC steps optimal, worst KKT %.2e", ok, steps, worst);
+    CHECKV(ok == steps, "%d/%d warm MPC steps optimal, worst KKT %.2e", ok, steps, worst);
     printf("  MPC: cold %d iterations; warm mean %.1f, max %d, %d active at the end\n", cold_it,
            (double)total_it / steps, max_it, info.n_active);
-    CHECK(solve(qp, p, QP_WARM, x, &info) == QP_OK && info.iterations == 0,
+    solve(qp, p, QP_WARM, x, &info);
+    CHECKV(info.status == QP_OK && info.iterations == 0,
           "re-solving the same problem warm takes 0 iterations (%d)", info.iterations);
     /* An iteration cap: the point is clipped into the bounds. */
-    CHECK(solve(qp, p, 0, x, &info) >= 0 && qp_solve(qp, p->g, p->m, p->A, p->lo, p->hi, p->lb,
-          p->ub, 3, 0, x, &info) == QP_MAX_ITER, "cap of 3 iterations reported");
+    qp_solve(qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, 3, 0, x, &info);
+    CHECKV(info.status == QP_MAX_ITER && info.iterations == 3, "cap of 3 iterations reported");
     int inside = 1;
     for (int j = 0; j < p->n; j++)
         inside &= x[j] >= p->lb[j] && x[j] <= p->ub[j];
-    CHECK(inside, "capped point within the bounds");
+    CHECKV(inside, "capped point within the bounds");
     qp_free(qp);
     free(c);
 }

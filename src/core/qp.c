@@ -39,16 +39,16 @@
 #define QP_DEP_TOL 1e-18
 /* Largest relative asymmetry accepted in H; it is symmetrised anyway. */
 #define QP_SYM_TOL 1e-9
-/* Warm solves before J is rebuilt from L^-T, which bounds the drift of the
- * rotations' rounding errors over a long run. */
-#define QP_REFRESH 256
+/* A warm solve whose KKT residual exceeds this, relative to 1 + |g|, is
+ * redone cold: a safety net against rounding drift in a J and R that have
+ * been updated over thousands of solves. */
+#define QP_RETRY_TOL 1e-7
 
 struct Qp {
     int n, max_rows;
     int have_h;         /* a good Hessian is set */
     int q;              /* active constraints */
     int m;              /* rows of the last solve (for qp_multipliers) */
-    int reuses;         /* warm solves since J was last rebuilt */
     double *H;          /* n*n row-major, symmetrised */
     double *J0;         /* L^-T, column-major: column k at J0 + k*n */
     double *J;          /* current J, column-major */
@@ -60,7 +60,6 @@ struct Qp {
     double *rscale;     /* max_rows: 1/|normal| to rank violations */
     double *y, *zb;     /* multipliers for the KKT check: max_rows, n */
     int *act;           /* n: id of active constraint k */
-    int *keep;          /* n: scratch for rebuilding the active set */
     signed char *side;  /* n: side of active constraint k */
     signed char *state; /* n+max_rows: side of each id when active, else 0 */
     int *soft;          /* max_rows: slack variable of each row or -1 */
@@ -78,7 +77,7 @@ Qp *qp_new(int n, int max_rows)
         return NULL;
     size_t nn = (size_t)n * n;
     size_t nd = 5 * nn + 8 * (size_t)n + 2 + 2 * (size_t)max_rows;
-    size_t ni = 2 * (size_t)n + (size_t)max_rows;
+    size_t ni = (size_t)n + (size_t)max_rows;
     size_t nc = 2 * (size_t)n + (size_t)max_rows;
     Qp *qp = calloc(1, sizeof *qp);
     char *mem = calloc(1, nd * sizeof(double) + ni * sizeof(int) + nc);
@@ -107,7 +106,6 @@ Qp *qp_new(int n, int max_rows)
     qp->y = p;  p += max_rows;
     int *ip = (int *)p;
     qp->act = ip;  ip += n;
-    qp->keep = ip; ip += n;
     qp->soft = ip; ip += max_rows;
     qp->side = (signed char *)ip;
     qp->state = qp->side + n;
@@ -130,7 +128,6 @@ static void reset(Qp *qp)
     memcpy(qp->J, qp->J0, (size_t)qp->n * qp->n * sizeof(double));
     memset(qp->state, 0, (size_t)(qp->n + qp->max_rows));
     qp->q = 0;
-    qp->reuses = 0;
 }
 
 int qp_set_hessian(Qp *qp, const double *H)
@@ -219,6 +216,29 @@ static void build_normal(const Qp *qp, const Prob *P, int c, int s, double *out)
 
 /* ---- factorisation updates ---- */
 
+/* Four partial sums: a single running sum waits on each addition's latency,
+ * which made the O(m n) passes over A the slowest part of a warm solve. */
+static double dot(const double *restrict a, const double *restrict b, int len)
+{
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    int i = 0;
+    for (; i + 4 <= len; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < len; i++)
+        s0 += a[i] * b[i];
+    return (s0 + s1) + (s2 + s3);
+}
+
+static void axpy(double *restrict y, double alpha, const double *restrict x, int len)
+{
+    for (int i = 0; i < len; i++)
+        y[i] += alpha * x[i];
+}
+
 static void givens(double a, double b, double *c, double *s)
 {
     double h = sqrt(a * a + b * b);
@@ -236,15 +256,14 @@ static void rotate(double *restrict x, double *restrict y, int len, double c, do
     }
 }
 
-/* out = R^-1 in for the leading q*q block. */
+/* out = R^-1 in for the leading q*q block, by columns of R (contiguous). */
 static void back_solve(const Qp *qp, const double *in, double *out)
 {
     int n = qp->n;
+    memcpy(out, in, (size_t)qp->q * sizeof(double));
     for (int i = qp->q - 1; i >= 0; i--) {
-        double t = in[i];
-        for (int k = i + 1; k < qp->q; k++)
-            t -= qp->R[k * n + i] * out[k];
-        out[i] = t / qp->R[i * n + i];
+        out[i] /= qp->R[i * n + i];
+        axpy(out, -out[i], qp->R + (size_t)i * n, i);
     }
 }
 
@@ -259,26 +278,15 @@ static double compute_step(Qp *qp, int c, int s, const double *np, double *dd)
         for (int j = 0; j < n; j++)
             d[j] = s * qp->J[j * n + c];
     } else {
-        for (int j = 0; j < n; j++) {
-            const double *col = qp->J + (size_t)j * n;
-            double t = 0;
-            for (int i = 0; i < n; i++)
-                t += col[i] * np[i];
-            d[j] = t;
-        }
+        for (int j = 0; j < n; j++)
+            d[j] = dot(qp->J + (size_t)j * n, np, n);
     }
     memset(z, 0, (size_t)n * sizeof(double));
-    double d2 = 0, d1 = 0;
-    for (int j = q; j < n; j++) {
-        const double *col = qp->J + (size_t)j * n;
-        for (int i = 0; i < n; i++)
-            z[i] += d[j] * col[i];
-        d2 += d[j] * d[j];
-    }
-    for (int j = 0; j < q; j++)
-        d1 += d[j] * d[j];
+    for (int j = q; j < n; j++)
+        axpy(z, d[j], qp->J + (size_t)j * n, n);
+    double d2 = dot(d + q, d + q, n - q);
     back_solve(qp, d, qp->r);
-    *dd = d1 + d2;
+    *dd = dot(d, d, q) + d2;
     return d2;
 }
 
@@ -343,25 +351,17 @@ static void solve_face(Qp *qp, const Prob *P, double *x)
     int n = qp->n, q = qp->q;
     double *w = qp->w;
     for (int i = 0; i < q; i++) {
-        const double *nk = qp->N + (size_t)i * n;
-        double t = rhs(P, n, qp->act[i], qp->side[i]);
-        for (int j = 0; j < n; j++)
-            t -= nk[j] * qp->x_unc[j];
-        for (int k = 0; k < i; k++)
-            t -= qp->R[i * n + k] * w[k];
-        w[i] = t / qp->R[i * n + i];
+        double t = rhs(P, n, qp->act[i], qp->side[i]) - dot(qp->N + (size_t)i * n, qp->x_unc, n);
+        w[i] = (t - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
     }
     memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
-    for (int k = 0; k < q; k++) {
-        const double *col = qp->J + (size_t)k * n;
-        for (int i = 0; i < n; i++)
-            x[i] += w[k] * col[i];
-    }
+    for (int k = 0; k < q; k++)
+        axpy(x, w[k], qp->J + (size_t)k * n, n);
     back_solve(qp, w, qp->u);
 }
 
 /* Keeps what is still valid of the previous active set (same side finite,
- * bitwise same normal), periodically rebuilding J from L^-T, then drops
+ * bitwise same normal), then drops
  * members with negative multipliers until the face is dual feasible.
  * Returns the active-set changes made. */
 static int warm_start(Qp *qp, const Prob *P, double *x)
@@ -377,19 +377,6 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         if (!ok) {
             delete_constraint(qp, k);
             changes++;
-        }
-    }
-    if (++qp->reuses > QP_REFRESH) {
-        int kept = qp->q;
-        for (int k = 0; k < kept; k++)
-            qp->keep[k] = qp->act[k] * 2 + (qp->side[k] < 0);
-        reset(qp);
-        for (int k = 0; k < kept; k++) {
-            int c = qp->keep[k] / 2, s = qp->keep[k] % 2 ? -1 : 1;
-            double dd;
-            build_normal(qp, P, c, s, qp->np);
-            if (compute_step(qp, c, s, qp->np, &dd) > QP_DEP_TOL * dd)
-                add_constraint(qp, c, s, qp->np);
         }
     }
     for (;;) {
@@ -428,18 +415,10 @@ static double most_violated(Qp *qp, const Prob *P, const double *x, int first, i
         if (lo == -INFINITY && hi == INFINITY)
             continue;
         const double *a = P->A + (size_t)i * n;
-        double ax = 0;
+        double ax = dot(a, x, n);
         if (first) {
-            double aa = 0;
-            for (int j = 0; j < n; j++) {
-                ax += a[j] * x[j];
-                aa += a[j] * a[j];
-            }
-            aa += qp->soft[i] >= 0;
+            double aa = dot(a, a, n) + (qp->soft[i] >= 0);
             qp->rscale[i] = aa > 0 ? 1 / sqrt(aa) : 1;
-        } else {
-            for (int j = 0; j < n; j++)
-                ax += a[j] * x[j];
         }
         if (isnan(ax))
             return NAN;
@@ -479,9 +458,7 @@ static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
         if (c < 0)
             return QP_OK;
         build_normal(qp, P, c, s, qp->np);
-        double sp = -rhs(P, n, c, s);
-        for (int j = 0; j < n; j++)
-            sp += qp->np[j] * x[j];
+        double sp = dot(qp->np, x, n) - rhs(P, n, c, s);
         qp->u[qp->q] = 0;
         for (;;) {
             if (*iter >= max_iter)
@@ -501,12 +478,10 @@ static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
             if (t == INFINITY)
                 return QP_INFEASIBLE;
             if (t2 < INFINITY) {
-                for (int i = 0; i < n; i++)
-                    x[i] += t * qp->z[i];
+                axpy(x, t, qp->z, n);
                 sp += t * d2;
             }
-            for (int k = 0; k < qp->q; k++)
-                qp->u[k] -= t * qp->r[k];
+            axpy(qp->u, -t, qp->r, qp->q);
             qp->u[qp->q] += t;
             if (t2 <= t1) {
                 add_constraint(qp, c, s, qp->np);
@@ -517,13 +492,34 @@ static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
     }
 }
 
+/* One solve from the active set in qp (empty unless warm). */
+static int solve_from(Qp *qp, const Prob *P, int max_iter, double *x, int *iter)
+{
+    int n = qp->n;
+    /* x_unc = -H^-1 g = -J0 J0'g, J0 upper triangular */
+    for (int k = 0; k < n; k++)
+        qp->w[k] = dot(qp->J0 + (size_t)k * n, P->g, k + 1);
+    memset(qp->x_unc, 0, (size_t)n * sizeof(double));
+    for (int k = 0; k < n; k++)
+        axpy(qp->x_unc, -qp->w[k], qp->J0 + (size_t)k * n, k + 1);
+    *iter += warm_start(qp, P, x);
+    int status = iterate(qp, P, x, max_iter, iter);
+    if (status == QP_MAX_ITER || status == QP_INFEASIBLE)
+        for (int j = 0; j < n; j++)
+            x[j] = fmin(fmax(x[j], lower_of(P, n, j)), upper_of(P, n, j));
+    return status;
+}
+
+static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const double *y,
+                       const double *z, double *obj);
+
 int qp_solve(Qp *qp, const double *g, int m, const double *A,
              const double *lo, const double *hi, const double *lb, const double *ub,
              int max_iter, int flags, double *x, QpInfo *info)
 {
     QpInfo local;
     Prob P = {g, A, lo, hi, lb, ub, m};
-    int n = qp->n, iter = 0, status = QP_BAD_INPUT;
+    int iter = 0, status = QP_BAD_INPUT;
     if (!info)
         info = &local;
     memset(info, 0, sizeof *info);
@@ -533,36 +529,19 @@ int qp_solve(Qp *qp, const double *g, int m, const double *A,
         goto done;
     if (!(flags & QP_WARM))
         reset(qp);
-    /* x_unc = -H^-1 g = -J0 J0'g, J0 upper triangular. */
-    for (int k = 0; k < n; k++) {
-        const double *col = qp->J0 + (size_t)k * n;
-        double t = 0;
-        for (int i = 0; i <= k; i++)
-            t += col[i] * g[i];
-        qp->w[k] = t;
-    }
-    memset(qp->x_unc, 0, (size_t)n * sizeof(double));
-    for (int k = 0; k < n; k++) {
-        const double *col = qp->J0 + (size_t)k * n;
-        for (int i = 0; i <= k; i++)
-            qp->x_unc[i] -= qp->w[k] * col[i];
-    }
-    iter = warm_start(qp, &P, x);
-    status = iterate(qp, &P, x, max_iter, &iter);
-    if (status == QP_BAD_INPUT)
-        goto done;
-    if (status != QP_OK)
-        for (int j = 0; j < n; j++)
-            x[j] = fmin(fmax(x[j], lower_of(&P, n, j)), upper_of(&P, n, j));
     qp->m = m;
-    qp_multipliers(qp, qp->y, qp->zb);
-    info->kkt_residual = qp_kkt_residual(qp, g, m, A, lo, hi, lb, ub, x, qp->y, qp->zb);
-    info->obj = 0;
-    for (int i = 0; i < n; i++) {
-        double hx = 0;
-        for (int j = 0; j < n; j++)
-            hx += qp->H[i * n + j] * x[j];
-        info->obj += x[i] * (0.5 * hx + g[i]);
+    for (int retry = !!(flags & QP_WARM);; retry = 0) {
+        status = solve_from(qp, &P, max_iter, x, &iter);
+        if (status == QP_BAD_INPUT)
+            goto done;
+        qp_multipliers(qp, qp->y, qp->zb);
+        info->kkt_residual = kkt_eval(qp, &P, x, qp->y, qp->zb, &info->obj);
+        double gmax = 0;
+        for (int j = 0; retry && j < qp->n; j++)
+            gmax = fmax(gmax, fabs(g[j]));
+        if (!retry || status != QP_OK || info->kkt_residual <= QP_RETRY_TOL * (1 + gmax))
+            break;
+        reset(qp);
     }
     info->n_active = qp->q;
 done:
@@ -596,43 +575,52 @@ static double comp_violation(double mult, double gap)
     return isfinite(gap) ? fabs(mult * gap) : fabs(mult);
 }
 
-double qp_kkt_residual(const Qp *qp, const double *g, int m, const double *A,
-                       const double *lo, const double *hi,
-                       const double *lb, const double *ub,
-                       const double *x, const double *y, const double *z)
+/* The KKT residual, and the objective on the way (obj may be NULL). */
+static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const double *y,
+                       const double *z, double *obj)
 {
     int n = qp->n;
-    double res = 0, *st = qp->w;  /* w is scratch between solves */
+    double res = 0, f = 0, *st = qp->w;  /* w is free between solves */
     for (int i = 0; i < n; i++) {
-        double t = g[i] + z[i];
-        for (int j = 0; j < n; j++)
-            t += qp->H[i * n + j] * x[j];
-        st[i] = t;
-        double l = lb ? lb[i] : -INFINITY, u = ub ? ub[i] : INFINITY;
+        double hx = dot(qp->H + (size_t)i * n, x, n);
+        double l = lower_of(P, n, i), u = upper_of(P, n, i);
+        f += x[i] * (0.5 * hx + P->g[i]);
+        st[i] = hx + P->g[i] + z[i];
         res = fmax(res, fmax(l - x[i], x[i] - u));
         if (z[i] > 0)
             res = fmax(res, comp_violation(z[i], u - x[i]));
         else if (z[i] < 0)
             res = fmax(res, comp_violation(z[i], x[i] - l));
     }
-    for (int i = 0; i < m; i++) {
-        const double *a = A + (size_t)i * n;
-        if (lo[i] == -INFINITY && hi[i] == INFINITY && y[i] == 0)
+    for (int i = 0; i < P->m; i++) {
+        const double *a = P->A + (size_t)i * n;
+        double lo = P->lo[i], hi = P->hi[i];
+        if (lo == -INFINITY && hi == INFINITY && y[i] == 0)
             continue;
-        double ax = 0, xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
-        for (int j = 0; j < n; j++) {
-            ax += a[j] * x[j];
-            st[j] += y[i] * a[j];
+        double ax = dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
+        if (y[i] != 0) {
+            axpy(st, y[i], a, n);
+            if (qp->soft[i] >= 0)
+                st[qp->soft[i]] -= fabs(y[i]);
         }
-        if (qp->soft[i] >= 0)
-            st[qp->soft[i]] -= fabs(y[i]);
-        res = fmax(res, fmax(lo[i] - xs - ax, ax - xs - hi[i]));
+        res = fmax(res, fmax(lo - xs - ax, ax - xs - hi));
         if (y[i] > 0)
-            res = fmax(res, comp_violation(y[i], hi[i] + xs - ax));
+            res = fmax(res, comp_violation(y[i], hi + xs - ax));
         else if (y[i] < 0)
-            res = fmax(res, comp_violation(y[i], ax + xs - lo[i]));
+            res = fmax(res, comp_violation(y[i], ax + xs - lo));
     }
     for (int i = 0; i < n; i++)
         res = fmax(res, fabs(st[i]));
+    if (obj)
+        *obj = f;
     return res;
+}
+
+double qp_kkt_residual(const Qp *qp, const double *g, int m, const double *A,
+                       const double *lo, const double *hi,
+                       const double *lb, const double *ub,
+                       const double *x, const double *y, const double *z)
+{
+    Prob P = {g, A, lo, hi, lb, ub, m};
+    return kkt_eval(qp, &P, x, y, z, NULL);
 }
