@@ -8,6 +8,7 @@ core_tests = [
   'test_iso2631',
   'test_metrics',
   'test_road',
+  'test_qp',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])

@@ -19,6 +19,7 @@ core_src = files(
   'lqr.c',
   'psd.c',
   'road.c',
+  'qp.c',
 )
 
 core_lib = static_library('cablab_core', core_src,
