@@ -2,6 +2,8 @@
 # exits non-zero on a failed assertion.
 core_tests = [
   'test_fields',
+  'test_fuzzy',
+  'test_fuzzylite',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])

@@ -1,6 +1,7 @@
 # The simulation core: physics, roads, controllers, metrics. No Lua, no curses.
 core_src = files(
   'fields.c',
+  'fuzzy.c',
   'params.c',
 )
 
