@@ -9,6 +9,8 @@ core_tests = [
   'test_metrics',
   'test_road',
   'test_qp',
+  'test_fuzzy',
+  'test_fuzzylite',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])
