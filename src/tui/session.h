@@ -1,0 +1,72 @@
+/*
+ * session.h -- what the TUI runs: a scenario file, its simulation, the
+ * recent traces, the live road settings and the state of hot reload.
+ *
+ * The session keeps the last scenario that loaded.  A reload builds
+ * everything new first (scenario, controllers) and touches the running
+ * simulation only when all of it succeeded: then the truck and actuator
+ * are rebuilt in place (sim_update) and each lane's controller is swapped
+ * by name, so the road and the traces go on.  Otherwise the old version
+ * keeps running and the error is kept for the status line.
+ */
+#ifndef CABLAB_SESSION_H
+#define CABLAB_SESSION_H
+
+#include <stddef.h>
+#include <time.h>
+
+#include "hist.h"
+#include "sim.h"
+#include "watch.h"
+
+/* A vehicle speed range the keys move in: walking pace to motorway. */
+#define SESSION_SPEED_MIN 1.0
+#define SESSION_SPEED_MAX 40.0
+
+typedef struct Session {
+    char path[1024];         /* the scenario file */
+    int trust;               /* --trust: no sandbox */
+    Scenario scn;            /* the last one that loaded */
+    Sim *sim;
+    Hist hist;
+    int cls;                 /* ISO class shown and moved by the keys, -1: the scenario's own G_q */
+    double speed;            /* vehicle speed now [m/s] */
+    int reload_failed;       /* 1 while the file on disk does not load */
+    time_t reload_at;        /* last successful reload, 0 for none yet */
+    char message[512];       /* the reload error ("file:line: ...") */
+} Session;
+
+/* Loads path and builds its simulation.  Returns 0, or the exit status of
+ * SPEC 8 (2 bad input, 3 script error) with a message in err. */
+int session_open(Session *s, const char *path, int trust, char *err, size_t errlen);
+void session_close(Session *s);
+
+/* One simulation step, recorded in the history.  -1 when the simulation
+ * diverged (sim_error(s->sim) says how). */
+int session_step(Session *s);
+
+/* Loads the file again and takes it over (see above).  Returns 0, or -1
+ * with s->message set and the old version still running. */
+int session_reload(Session *s);
+
+/* Watches the scenario and every file its last load read. */
+int session_watch(Session *s, Watch *w);
+
+/* The road from its seed, every truck at equilibrium, metrics and traces
+ * cleared; the live class and speed stay.  -1 on failure. */
+int session_restart(Session *s);
+
+/* Live road changes.  Each returns 0, or -1 when the road refused it. */
+int session_set_class(Session *s, int cls);
+int session_set_speed(Session *s, double u);
+int session_bump(Session *s, int side);
+
+/* "A", "B", ... or "bump" or "Gq 2e-05", for the status line. */
+const char *session_road_label(const Session *s, char *buf, size_t len);
+
+/* Writes the traces on screen to cablab-export-<time>.csv in the current
+ * directory, atomically.  Returns 0 and the file name in msg, or -1 and
+ * the error in msg. */
+int session_export(Session *s, char *msg, size_t len);
+
+#endif

@@ -1,0 +1,87 @@
+/*
+ * table.c -- the RMS table.
+ */
+#include "table.h"
+
+#include <curses.h>
+#include <math.h>
+#include <string.h>
+
+#include "chart.h"
+
+/* Width of the row labels ("pitch rad/s^2" and a gap). */
+#define LABEL_W 15
+/* A cell needs "0.123 -45%*"; wider columns are kept for longer names. */
+#define CELL_MIN 12
+#define CELL_MAX 20
+
+static const char *const row_labels[METRICS_NAXES] = { "heave m/s^2", "pitch rad/s^2", "roll  rad/s^2" };
+
+static int passive_lane(Sim *sim)
+{
+    for (int l = 0; l < sim_nlanes(sim); l++)
+        if (strcmp(sim_lane(sim, l)->ctrl->name, "passive") == 0) return l;
+    return -1;
+}
+
+/* The lane with the lowest RMS on axis among enabled lanes with samples. */
+static int best_lane(Sim *sim, const MetricsResult *r, int axis)
+{
+    int best = -1;
+    for (int l = 0; l < sim_nlanes(sim); l++) {
+        if (!sim_lane(sim, l)->enabled || r[l].n == 0) continue;
+        if (best < 0 || r[l].rms[axis] < r[best].rms[axis]) best = l;
+    }
+    return best;
+}
+
+/* Three significant digits in fixed notation, so a column's values line
+ * up and keep their trailing zeros ("0.240", "0.0934", "12.3"). */
+static int format_rms(char *buf, size_t len, double v)
+{
+    int decimals = v > 0 ? 2 - (int)floor(log10(v)) : 3;
+    if (decimals < 0) decimals = 0;
+    if (decimals > 6) decimals = 6;
+    return snprintf(buf, len, "%.*f", decimals, v);
+}
+
+void table_draw(Sim *sim, int top, int cols)
+{
+    int n = sim_nlanes(sim);
+    MetricsResult r[SIM_MAX_LANES];
+    for (int l = 0; l < n; l++) metrics_result(&sim_lane(sim, l)->metrics, &r[l]);
+    int cw = n ? (cols - LABEL_W) / n : CELL_MAX;
+    if (cw > CELL_MAX) cw = CELL_MAX;
+    if (cw < CELL_MIN) cw = CELL_MIN;     /* the last columns fall off a narrow screen */
+    int ref = passive_lane(sim);
+
+    mvprintw(top, 1, "RMS");
+    for (int l = 0; l < n; l++) {
+        const Lane *lane = sim_lane(sim, l);
+        int x = LABEL_W + l * cw;
+        if (x + CELL_MIN > cols) break;
+        attr_set(lane->enabled ? chart_lane_attr(l) : A_DIM, 0, NULL);
+        mvprintw(top, x, "%d %-*.*s", l + 1, cw - 3, cw - 3, lane->ctrl->name);
+        attr_set(A_NORMAL, 0, NULL);
+    }
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        int y = top + 1 + a, best = best_lane(sim, r, a);
+        mvprintw(y, 1, "%s", row_labels[a]);
+        for (int l = 0; l < n; l++) {
+            int x = LABEL_W + l * cw;
+            if (x + CELL_MIN > cols) break;
+            char cell[32];
+            if (r[l].n == 0) {
+                snprintf(cell, sizeof cell, "-");    /* still settling */
+            } else {
+                int len = format_rms(cell, sizeof cell, r[l].rms[a]);
+                double red = ref >= 0 && l != ref && r[ref].n ? metrics_reduction_pct(r[l].rms[a], r[ref].rms[a]) : NAN;
+                if (isfinite(red)) len += snprintf(cell + len, sizeof cell - (size_t)len, " %+.0f%%", -red);
+                if (l == best) snprintf(cell + len, sizeof cell - (size_t)len, "*");
+            }
+            attr_set(!sim_lane(sim, l)->enabled ? A_DIM : l == best ? A_BOLD : A_NORMAL, 0, NULL);
+            mvprintw(y, x, "%-.*s", cw - 1, cell);
+            attr_set(A_NORMAL, 0, NULL);
+        }
+    }
+}

@@ -1,0 +1,17 @@
+/*
+ * tui.h -- the live terminal workbench (`cablab` and `cablab tui`).
+ *
+ * tui_main parses its own command line, argv[0] being "tui":
+ *   cablab tui [SCENARIO] [--ascii] [--trust] [--help]
+ * and runs until q (exit 0).  It returns the exit status of SPEC 8: 2 for
+ * a bad command line or a scenario that does not load, 3 for a script
+ * error.  The terminal is restored on every way out.
+ */
+#ifndef CABLAB_TUI_H
+#define CABLAB_TUI_H
+
+#define TUI_DEFAULT_SCENARIO "scenarios/paper_class_a.lua"
+
+int tui_main(int argc, char **argv);
+
+#endif
