@@ -169,9 +169,11 @@ static void key(Tui *t, int ch)
         session_export(s, msg, sizeof msg);
         note(t, msg);
         break;
-    case 'y':
-        for (int a = 0; a < METRICS_NAXES; a++) t->view.scale[a].locked = !t->view.scale[0].locked;
+    case 'y': {
+        int lock = !t->view.scale[0].locked;
+        for (int a = 0; a < METRICS_NAXES; a++) t->view.scale[a].locked = lock;
         break;
+    }
     case '?': t->view.help = !t->view.help; break;
     case 27: t->view.help = 0; break;        /* Escape */
     case 'q': case 'Q': t->quit = 1; break;

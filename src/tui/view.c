@@ -72,7 +72,8 @@ static void draw_legend(const View *v, Sim *sim, int y, int from, int cols)
     int len = 0, n = sim_nlanes(sim);
     for (int l = 0; l < n; l++) {
         const Lane *lane = sim_lane(sim, l);
-        len += snprintf(item[l], sizeof item[l], " %d%s%s%s ", l + 1, v->ascii ? (char[3]){ ':', chart_lane_glyph(l), 0 } : ":",
+        char glyph[2] = { v->ascii ? chart_lane_glyph(l) : 0, 0 };   /* ASCII: " *1:passive " */
+        len += snprintf(item[l], sizeof item[l], " %s%d:%s%s ", glyph, l + 1,
                         lane->ctrl->name, lane->enabled ? "" : "(off)");
     }
     int x = cols - len - 1;
@@ -140,7 +141,7 @@ void view_draw(View *v, Session *s, double wall_dt, double now)
         v->canvas[a].ascii = v->ascii;
         chart_scale_update(&v->scale[a], &s->hist, s->sim, a, wall_dt);
         chart_draw(&v->canvas[a], &v->scale[a], &s->hist, s->sim, a, chart_titles[a], top, h, cols);
-        if (a == 0) draw_legend(v, s->sim, top, (int)strlen(chart_titles[0]) + 16, cols);
+        if (a == 0) draw_legend(v, s->sim, top, (int)strlen(chart_titles[0]) + 4, cols);
         top += h;
     }
     chart_draw_time_axis(&s->hist, top, cols, v->ascii);

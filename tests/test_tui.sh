@@ -1,0 +1,108 @@
+#!/bin/sh
+# test_tui.sh -- the TUI seen through tmux: layout, live traces, every key
+# and a clean quit.
+#
+# usage: test_tui.sh SOURCE_ROOT COMMAND...   (COMMAND runs the TUI, e.g.
+# "build/src/app/cablab tui"); the scenario is SOURCE_ROOT's
+# scenarios/paper_class_a.lua, copied with plugins/ into a temporary
+# directory that is also the working directory (exports land there).
+
+SRC=$1; shift
+case $1 in /*) ;; *) p=$PWD/$1; shift; set -- "$p" "$@" ;; esac    # the TUI runs elsewhere
+TUI="$*"
+TMP=$(mktemp -d)
+. "$(dirname "$0")/tui_lib.sh"
+
+for d in scenarios plugins; do [ -d "$SRC/$d" ] && cp -r "$SRC/$d" "$TMP/"; done
+SCN=scenarios/paper_class_a.lua
+BRAILLE=$(printf '\342[\240-\243]')     # U+2801..U+28FF in UTF-8, for a byte-wise grep
+
+# --help lists the keys without touching the terminal
+check "--help lists the keys" sh -c "$TUI --help | grep -q 'space' && $TUI --help | grep -q 'quit'"
+
+start_tui 100 40 "$SCN"
+need "three charts" wait_for "cab roll acceleration" 10
+check "RMS values appear (after the settling time)" wait_for '^ heave m/s\^2 +[0-9]+\.[0-9]+' 5
+s=$(screen)
+check "heave chart" sh -c "echo \"\$0\" | grep -q 'cab heave acceleration \[m/s^2\]'" "$s"
+check "pitch chart" sh -c "echo \"\$0\" | grep -q 'cab pitch acceleration \[rad/s^2\]'" "$s"
+check "time axis" sh -c "echo \"\$0\" | grep -q 't \[s\]'" "$s"
+check "braille traces" sh -c "echo \"\$0\" | LC_ALL=C grep -q '$BRAILLE'" "$s"
+# the RMS table: a numbered column per controller, one value per column in each row
+ncol=$(echo "$s" | grep '^ RMS' | grep -o ' [1-9] [^ ]' | wc -l)
+check "RMS table has a column per controller ($ncol)" [ "$ncol" -ge 2 ]
+nval=$(screen | grep '^ heave m/s^2' | grep -Eo '[0-9]+\.[0-9]+' | wc -l)
+check "a heave RMS per controller ($nval of $ncol)" [ "$nval" -eq "$ncol" ]
+check "best value marked" sh -c "screen() { $T capture-pane -p -t tui; }; screen | grep '^ heave' | grep -q '\*'"
+
+t1=$(sim_t); c1=$(screen | sed -n 2,12p); sleep 1
+t2=$(sim_t); c2=$(screen | sed -n 2,12p)
+check "time moves ($t1 -> $t2)" less "$t1" "$t2"
+check "traces change" [ "$c1" != "$c2" ]
+
+keys Space
+check "pause shown" wait_for "PAUSED"
+p1=$(sim_t); sleep 0.7; p2=$(sim_t)
+check "pause stops time ($p1 = $p2)" [ "$p1" = "$p2" ]
+keys Space
+check "run again" wait_gone "PAUSED"
+sleep 0.3
+check "time moves after pause" less "$p2" "$(sim_t)"
+
+keys +
+check "speed x2" wait_for " x2 "
+keys - -
+check "speed x0.5" wait_for " x0.5 "
+keys + + + +
+check "speed x10" wait_for " x10 "
+a=$(sim_t); sleep 1; b=$(sim_t)
+check "x10 runs about ten times real time ($a -> $b)" awk -v a="$a" -v b="$b" 'BEGIN { exit !(b - a > 6) }'
+
+road=$(screen | head -1 | sed -n 's/.* road \([A-H]\) .*/\1/p')
+next=$(echo "$road" | tr 'A-G' 'B-H')
+keys c
+check "road class up ($road -> $next)" wait_for " road $next "
+keys C
+check "road class down" wait_for " road $road "
+
+v=$(screen | head -1 | sed -n 's/.* \([0-9.]*\) m\/s .*/\1/p')
+keys ]
+check "vehicle speed up from $v" wait_for " $(awk -v v="$v" 'BEGIN { printf "%.1f", int(v) + 1 }') m/s "
+keys [
+check "vehicle speed down" wait_for " $v m/s "
+
+keys 2
+check "controller 2 off" wait_for " 2:[^ ]*\(off\)"
+keys 2
+check "controller 2 on" wait_gone "\(off\)"
+
+keys y
+check "y scale locked" wait_for "y locked"
+keys y
+check "y scale unlocked" wait_gone "y locked"
+
+keys b B
+sleep 0.3
+check "bumps do not stop it" wait_for "cab roll acceleration"
+
+keys e
+check "export noted" wait_for "exported [0-9]+ rows to cablab-export-"
+f=$(ls "$TMP"/cablab-export-*.csv 2>/dev/null | head -1)
+check "export file written" [ -s "$f" ]
+check "export header" sh -c "head -1 '$f' | grep -q '^t,.*_heave,.*_pitch,.*_roll'"
+check "no temporary file left" sh -c "! ls -a '$TMP' | grep -q tmp"
+
+keys ?
+check "help overlay" wait_for "cablab keys"
+check "help lists restart" wait_for "restart"
+keys ?
+check "help closes" wait_gone "cablab keys"
+
+keys r
+sleep 0.2
+check "restart brings time back" less "$(sim_t)" "$b"
+
+keys q
+check "q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
+
+finish

@@ -1,0 +1,89 @@
+# tui_lib.sh -- helpers for the tmux-driven TUI tests (sourced, not run).
+#
+# The TUI runs in a detached tmux session on a private server (-L), so the
+# tests never touch the user's own tmux sessions.  Screens are read back
+# with capture-pane; the program's exit status is written to a file by the
+# shell inside the session.
+#
+# Set before sourcing: TUI (the command, e.g. "cablab tui"), TMP (a fresh
+# directory, also the TUI's working directory).
+
+command -v tmux >/dev/null 2>&1 || { echo "SKIP: tmux is not installed (apt-get install tmux)"; exit 77; }
+
+SOCK="cablab-test-$$"
+T="tmux -L $SOCK"
+FAILS=0
+export LANG=C.UTF-8 LC_ALL=C.UTF-8
+
+cleanup() { $T kill-server 2>/dev/null; rm -rf "$TMP"; }
+trap cleanup EXIT INT TERM
+
+ok() { echo "ok: $*"; }
+fail() { echo "FAIL: $*"; FAILS=$((FAILS + 1)); }
+check() { # check WHAT COMMAND...: runs the command, reports
+    what=$1; shift
+    if "$@"; then ok "$what"; else fail "$what"; fi
+}
+
+# need WHAT COMMAND...: like check, but nothing after it makes sense without it.
+need() {
+    check "$@"
+    [ "$FAILS" -eq 0 ] || finish
+}
+
+# start_tui W H ARGS...: the TUI in a new session W x H, in $TMP, with
+# the environment TUI_ENV ("LANG=C") if set.
+start_tui() {
+    w=$1 h=$2; shift 2
+    $T kill-session -t tui 2>/dev/null
+    rm -f "$TMP/exit"
+    $T new-session -d -s tui -x "$w" -y "$h" -c "$TMP" \
+        "env $TUI_ENV $TUI $*; echo EXIT=\$? > '$TMP/exit'; sleep 2"
+}
+
+screen() { $T capture-pane -p -t tui 2>/dev/null; }
+keys() { $T send-keys -t tui "$@"; }
+
+# wait_for PATTERN [SECONDS]: until the screen matches (grep -E); 1 on timeout.
+wait_for() {
+    n=$(( ${2:-5} * 10 ))
+    while [ "$n" -gt 0 ]; do
+        screen | grep -Eq -- "$1" && return 0
+        sleep 0.1
+        n=$((n - 1))
+    done
+    return 1
+}
+
+# wait_gone PATTERN [SECONDS]: until the screen no longer matches.
+wait_gone() {
+    n=$(( ${2:-5} * 10 ))
+    while [ "$n" -gt 0 ]; do
+        screen | grep -Eq -- "$1" || return 0
+        sleep 0.1
+        n=$((n - 1))
+    done
+    return 1
+}
+
+# The simulated time on the status line ("t 12.34 s").
+sim_t() { screen | head -1 | sed -n 's/.* t \([0-9.]*\) s .*/\1/p'; }
+# 0 if $1 < $2 (numbers).
+less() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
+
+# wait_exit [SECONDS]: until the TUI has exited; prints its EXIT= line.
+wait_exit() {
+    n=$(( ${1:-5} * 10 ))
+    while [ "$n" -gt 0 ] && [ ! -s "$TMP/exit" ]; do sleep 0.1; n=$((n - 1)); done
+    cat "$TMP/exit" 2>/dev/null
+}
+
+finish() {
+    if [ "$FAILS" -gt 0 ]; then
+        echo "$FAILS check(s) failed; last screen:"
+        screen
+        exit 1
+    fi
+    echo "all checks passed"
+    exit 0
+}
