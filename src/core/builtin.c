@@ -3,6 +3,8 @@
  */
 #include "builtin.h"
 
+#include "pid.h"
+
 #include <stdio.h>
 #include <string.h>
 
@@ -16,8 +18,20 @@ static Ctrl *make_passive(const Scenario *s, const Model *m, char *err, size_t e
     return c;
 }
 
+static Ctrl *make_pid(const Scenario *s, const Model *m, char *err, size_t errlen)
+{
+    return pid_new(&s->pid, m, err, errlen);
+}
+
+static Ctrl *make_fuzzy_pid(const Scenario *s, const Model *m, char *err, size_t errlen)
+{
+    return fuzzy_pid_new(&s->fuzzy_pid, m, err, errlen);
+}
+
 static const struct { const char *name; BuiltinMake make; } builtins[] = {
     { "passive", make_passive },
+    { "pid", make_pid },
+    { "fuzzy_pid", make_fuzzy_pid },
 };
 #define NBUILTIN (sizeof builtins / sizeof builtins[0])
 

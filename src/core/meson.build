@@ -17,6 +17,7 @@ core_src = files(
   'sim.c',
   'builtin.c',
   'alloc.c',
+  'pid.c',
   'lqr.c',
   'psd.c',
   'road.c',

@@ -53,8 +53,8 @@ const Field pid_fields[] = { GAINS(PidCfg, ), { 0 } };
 
 static const char *const terms[] = { "NB", "NM", "NS", "ZE", "PS", "PM", "PB", NULL };
 
-#define RANGES(name, axis) \
-    { name, FIELD_VEC, offsetof(FuzzyPidCfg, fuzzy.axis[axis]), 5, 1e-9, 1e9, NULL, "", \
+#define RANGES(name, k) \
+    { name, FIELD_VEC, offsetof(FuzzyPidCfg, fuzzy.axis[k]), 5, 1e-9, 1e9, NULL, "", \
       "e, ec, dKp, dKi, dKd half-ranges" }
 #define RULES(name, out) \
     { name, FIELD_ENUMS, offsetof(FuzzyPidCfg, fuzzy.rules[out]), 49, 0, 0, terms, "", \

@@ -17,6 +17,8 @@ void scenario_default(Scenario *s)
     road_cfg_default(&s->road);
     params_default(&s->vehicle);
     actuator_cfg_default(&s->actuator);
+    pid_cfg_default(&s->pid);
+    fuzzy_pid_cfg_default(&s->fuzzy_pid);
 }
 
 static const Field top_fields[] = {
@@ -34,6 +36,8 @@ const ScenarioSection scenario_sections[] = {
     { "road", road_fields, offsetof(Scenario, road) },
     { "vehicle", params_fields, offsetof(Scenario, vehicle) },
     { "actuator", actuator_fields, offsetof(Scenario, actuator) },
+    { "pid", pid_fields, offsetof(Scenario, pid) },
+    { "fuzzy_pid", fuzzy_pid_fields, offsetof(Scenario, fuzzy_pid) },
     { NULL, NULL, 0 }
 };
 

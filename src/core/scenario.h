@@ -12,6 +12,7 @@
 #include "actuator.h"
 #include "fields.h"
 #include "params.h"
+#include "pid.h"
 #include "road.h"
 
 #define SCENARIO_MAX_CTRL 9
@@ -24,6 +25,8 @@ typedef struct Scenario {
     RoadCfg road;
     Params vehicle;
     ActuatorCfg actuator;
+    PidCfg pid;
+    FuzzyPidCfg fuzzy_pid;
     int ncontrollers;
     char controllers[SCENARIO_MAX_CTRL][SCENARIO_CTRL_NAME];  /* built-in name or a .lua path */
 } Scenario;
