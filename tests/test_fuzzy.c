@@ -41,13 +41,15 @@ static double reference(const FuzzyCfg *c, int axis, int o, double e, double ec)
 
 static void test_terms(void)
 {
-    printf("term names and memberships\n");
+    printf("term names (round trip, any case, unknown -> -1) and memberships\n");
     for (int i = 0; i < FUZZY_NTERMS; i++)
         CHECK(fuzzy_term_index(fuzzy_term_name(i)) == i, "name round trip %d", i);
     CHECK(fuzzy_term_index("pb") == 6 && fuzzy_term_index("Ze") == 3, "names are case-insensitive");
     CHECK(fuzzy_term_index("ZO") == -1 && fuzzy_term_index("") == -1 && fuzzy_term_index("NBB") == -1,
           "unknown names give -1");
     CHECK(fuzzy_term_name(7) == NULL && fuzzy_term_name(-1) == NULL, "term_name out of range");
+    CHECK(strcmp(fuzzy_output_name(FUZZY_DKI), "dKi") == 0 && strcmp(fuzzy_axis_name(FUZZY_ROLL), "roll") == 0 &&
+          fuzzy_output_name(3) == NULL && fuzzy_axis_name(-1) == NULL, "output and axis names");
 
     const double r = 0.6, h = r / 3;
     double worst_sum = 0, worst_centre = 0;
@@ -269,7 +271,7 @@ static void test_lut(void)
 
 static void test_cfg_and_fields(void)
 {
-    printf("configuration checks and fields\n");
+    printf("configuration checks (rule entries, lut_size) and fields (set, refuse, land)\n");
     FuzzyCfg c;
     char err[256];
     fuzzy_cfg_default(&c);
@@ -295,7 +297,7 @@ static void test_cfg_and_fields(void)
 
 static void test_fll_text(void)
 {
-    printf("FLL text\n");
+    printf("FLL text (rule lines, orientation, terms, per-axis names)\n");
     FuzzyCfg c;
     char *buf = NULL;
     size_t len = 0;

@@ -6,7 +6,7 @@
  * over the output range, while fuzzy_infer integrates exactly; the
  * aggregated set has slopes up to 3/R, so the midpoint rule misses by
  * roughly (2R/N)^2 * 3/R per kink, a few 1e-5 of the range at N = 1000.
- * Measured: about 1e-5; asserted: 2e-4 of the range. */
+ * Measured: 4.9e-6 of the range; asserted: 2e-4. */
 #include "fuzzy.h"
 #include "testutil.h"
 

@@ -99,13 +99,13 @@ const char *fuzzy_cfg_check(const FuzzyCfg *c)
 {
     static char msg[96];
     if (!lut_size_ok(c->lut_size))
-        return "fuzzy.lut_size: must be 12 k + 1 (13, 25, ..., 61, ..., 1201)";
+        return "fuzzy_pid.lut_size: must be 12 k + 1 (13, 25, ..., 121, ..., 1201)";
     for (int o = 0; o < FUZZY_NOUT; o++)
         for (int i = 0; i < FUZZY_NTERMS; i++)
             for (int j = 0; j < FUZZY_NTERMS; j++) {
                 int t = c->rules[o][i][j];
                 if (t < 0 || t >= FUZZY_NTERMS) {
-                    snprintf(msg, sizeof msg, "fuzzy rules.%s[%s][%s]: term index %d is not 0..6",
+                    snprintf(msg, sizeof msg, "fuzzy_pid.rules.%s[%s][%s]: term index %d is not 0..6",
                              output_names[o], term_names[i], term_names[j], t);
                     return msg;
                 }

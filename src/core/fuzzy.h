@@ -52,7 +52,8 @@ typedef struct FuzzyCfg {
 void fuzzy_cfg_default(FuzzyCfg *c);
 
 /* Checks what the field ranges cannot (the rule entries, lut_size = 12 k + 1);
- * returns NULL or a message naming the offending entry. */
+ * returns NULL or a message naming the offending entry (a static buffer,
+ * valid until the next call). */
 const char *fuzzy_cfg_check(const FuzzyCfg *c);
 
 /* "NB".."PB" (any case) -> 0..6; -1 for anything else. */
