@@ -3,6 +3,7 @@
  */
 #include "builtin.h"
 
+#include "mpc.h"
 #include "pid.h"
 
 #include <stdio.h>
@@ -28,10 +29,16 @@ static Ctrl *make_fuzzy_pid(const Scenario *s, const Model *m, char *err, size_t
     return fuzzy_pid_new(&s->fuzzy_pid, m, err, errlen);
 }
 
+static Ctrl *make_mpc(const Scenario *s, const Model *m, char *err, size_t errlen)
+{
+    return mpc_new(&s->mpc, m, &s->actuator, s->dt, err, errlen);
+}
+
 static const struct { const char *name; BuiltinMake make; } builtins[] = {
     { "passive", make_passive },
     { "pid", make_pid },
     { "fuzzy_pid", make_fuzzy_pid },
+    { "mpc", make_mpc },
 };
 #define NBUILTIN (sizeof builtins / sizeof builtins[0])
 

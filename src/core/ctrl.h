@@ -17,6 +17,7 @@
  * point rising towards the cab). */
 typedef struct Sensors {
     double t, dt;
+    double speed;                      /* vehicle speed [m/s] */
     double cab_vel[3], cab_acc[3];     /* heave [m/s, m/s^2], pitch, roll [rad/s, rad/s^2] */
     double mount_travel[NMOUNT];       /* [m] */
     double mount_vel[NMOUNT];          /* [m/s] */

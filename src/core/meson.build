@@ -18,6 +18,7 @@ core_src = files(
   'builtin.c',
   'alloc.c',
   'pid.c',
+  'mpc.c',
   'lqr.c',
   'psd.c',
   'road.c',

@@ -19,6 +19,7 @@ void scenario_default(Scenario *s)
     actuator_cfg_default(&s->actuator);
     pid_cfg_default(&s->pid);
     fuzzy_pid_cfg_default(&s->fuzzy_pid);
+    mpc_cfg_default(&s->mpc);
 }
 
 static const Field top_fields[] = {
@@ -38,6 +39,7 @@ const ScenarioSection scenario_sections[] = {
     { "actuator", actuator_fields, offsetof(Scenario, actuator) },
     { "pid", pid_fields, offsetof(Scenario, pid) },
     { "fuzzy_pid", fuzzy_pid_fields, offsetof(Scenario, fuzzy_pid) },
+    { "mpc", mpc_fields, offsetof(Scenario, mpc) },
     { NULL, NULL, 0 }
 };
 

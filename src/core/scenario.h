@@ -12,6 +12,7 @@
 #include "actuator.h"
 #include "fields.h"
 #include "params.h"
+#include "mpc.h"
 #include "pid.h"
 #include "road.h"
 
@@ -27,6 +28,7 @@ typedef struct Scenario {
     ActuatorCfg actuator;
     PidCfg pid;
     FuzzyPidCfg fuzzy_pid;
+    MpcCfg mpc;
     int ncontrollers;
     char controllers[SCENARIO_MAX_CTRL][SCENARIO_CTRL_NAME];  /* built-in name or a .lua path */
 } Scenario;

@@ -144,6 +144,7 @@ void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
     double defl[NELEM], rate[NELEM];
     s->t = sim->t;
     s->dt = sim->scn.dt;
+    s->speed = road_speed(sim->road);
     for (int j = 0; j < NQ; j++) {
         s->q[j] = l->x[j] - m->q0[j];
         s->qd[j] = l->x[NQ + j];

@@ -1,0 +1,620 @@
+/*
+ * mpc.c -- the condensed MPC (see mpc.h for what it does).
+ *
+ * All matrices that do not depend on the measured state are built once:
+ * the predictions of the state, of the mount velocities, travels and tire
+ * loads as affine functions of (x0, U, W), the Hessian and the gradient
+ * maps.  A sample then costs a few matrix-vector products, the rebuild of
+ * the band rows whose predicted velocity sign changed, and one QP solve.
+ *
+ * Units inside the QP are chosen so that its numbers are near one: forces
+ * in kN, travel in mm, tire loads in kN.
+ */
+#include "mpc.h"
+
+#include <gsl/gsl_blas.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "linear.h"
+#include "lqr.h"
+#include "qp.h"
+
+#define U_SCALE 1e-3        /* N -> kN */
+#define TRAVEL_SCALE 1e3    /* m -> mm */
+#define NSLACK 12           /* travel, tire and band slack per corner */
+#define MAX_TIMES 131072    /* solve times kept for the median (11 min at 5 ms) */
+#define HIST 16384          /* front road samples kept for preview (>= L/(u dt)) */
+
+typedef struct Mpc {
+    MpcCfg cfg;
+    ActuatorCfg act;
+    int N, nu, n, m, nsub, nband0;   /* nband0: first band row */
+    double dt;
+    double c_lin[NMOUNT];            /* the linear model's damper [N s/m] */
+    double c_side[NMOUNT][2];        /* compression, tension slope at 0 [N s/m] */
+    double road0[NWHEEL], wheelbase, s_max_mm, f_static_kn[NWHEEL];
+    double *H, *Gx, *Gw;             /* n x n, nu x NX, nu x nu */
+    double *Vx, *Vu, *Vw;            /* mount velocity at steps 0..N-1 */
+    double *Tx, *Tw, *Fx, *Fw;       /* travel [mm] and tire load [kN] offsets, steps 1..N */
+    double *A, *lo, *hi, *lb, *ub, *g, *U, *W, *voff, *vpred;
+    signed char *sign;               /* predicted sign of each band row's velocity */
+    double u_model[NMOUNT];          /* held force as the linear model sees it [N] */
+    int have_plan;
+    long count;
+    double hist_x[HIST], hist_q[HIST][2], pos;
+    long nhist;
+    float *times;
+    long ntimes, solves, fallbacks;
+    double it_sum, t_sum, t_max;
+    Qp *qp;
+} Mpc;
+
+void mpc_cfg_default(MpcCfg *c)
+{
+    *c = (MpcCfg){
+        .horizon = 20, .ts = 0.005,
+        .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
+        .terminal = 1, .band_horizon = 1, .preview = 0,
+        .rho_travel = 10, .rho_tire = 10, .rho_band = 100,
+        .max_iter = 200,
+    };
+}
+
+#define NUM(name, member, lo, hi, unit, help) \
+    { name, FIELD_NUM, offsetof(MpcCfg, member), 1, lo, hi, NULL, unit, help }
+#define VEC(name, member, help) \
+    { name, FIELD_VEC, offsetof(MpcCfg, member), 3, 0, 1e9, NULL, "", help }
+#define FLAG(name, member, help) \
+    { name, FIELD_BOOL, offsetof(MpcCfg, member), 1, 0, 1, NULL, "", help }
+
+const Field mpc_fields[] = {
+    { "horizon", FIELD_INT, offsetof(MpcCfg, horizon), 1, 1, 100, NULL, "steps", "prediction horizon N" },
+    NUM("ts", ts, 1e-4, 0.1, "s", "sample time, a multiple of dt"),
+    VEC("q_acc", q_acc, "weights on cab heave, pitch, roll acceleration"),
+    VEC("q_vel", q_vel, "weights on cab heave, pitch, roll velocity"),
+    NUM("q_travel", q_travel, 0, 1e6, "1/mm^2", "weight on each mount's travel"),
+    NUM("r", r, 1e-9, 1e6, "1/kN^2", "weight on each mount force"),
+    FLAG("terminal", terminal, "Riccati terminal cost"),
+    FLAG("band_horizon", band_horizon, "semi-active band over the whole horizon"),
+    FLAG("preview", preview, "rear wheels previewed from the front wheels' road"),
+    NUM("rho_travel", rho_travel, 1e-6, 1e9, "1/mm", "penalty on travel beyond the limit"),
+    NUM("rho_tire", rho_tire, 1e-6, 1e9, "1/kN", "penalty on tire load beyond static"),
+    NUM("rho_band", rho_band, 1e-6, 1e9, "1/kN", "penalty outside the predicted band"),
+    { "max_iter", FIELD_INT, offsetof(MpcCfg, max_iter), 1, 1, 100000, NULL, "", "QP active-set changes per solve" },
+    { 0 }
+};
+
+/* y[r] (+)= sum_c M[r][c] x[c], M row-major rows x cols. */
+static void matvec(const double *M, int rows, int cols, const double *x, double *y, int add)
+{
+    for (int r = 0; r < rows; r++) {
+        const double *row = M + (size_t)r * (size_t)cols;
+        double s = add ? y[r] : 0;
+        for (int c = 0; c < cols; c++) s += row[c] * x[c];
+        y[r] = s;
+    }
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---------- building ---------------------------------------------------- */
+
+/* Everything the build needs: the discrete model and the output rows. */
+typedef struct Build {
+    double Ad[NX][NX], Bd[NX][NMOUNT], Ed[NX][NWHEEL];   /* Bd in kN */
+    double Cy[NY][NX], Du[NY][NMOUNT], Dw[NY][NWHEEL];   /* Du in kN */
+    double Cv[NMOUNT][NX], Ct[NMOUNT][NX], Cf[NMOUNT][NX], Df[NMOUNT];
+    double *Sx, *Su, *Sw;    /* (N+1) blocks of NX rows: x_k = Sx x0 + Su U + Sw W */
+    double P[NX][NX];
+} Build;
+
+static void copy_gsl(const gsl_matrix *m, double *out, size_t cols, double scale)
+{
+    for (size_t i = 0; i < m->size1; i++)
+        for (size_t j = 0; j < m->size2; j++) out[i * cols + j] = gsl_matrix_get(m, i, j) * scale;
+}
+
+static int discretise(Build *b, const Model *m, double ts, Linear *lin)
+{
+    gsl_matrix *Ad = gsl_matrix_alloc(NX, NX), *Bd = gsl_matrix_alloc(NX, NMOUNT), *Ed = gsl_matrix_alloc(NX, NWHEEL);
+    int rc = -1;
+    if (!Ad || !Bd || !Ed || linear_discretize(lin, ts, Ad, Bd, Ed)) goto done;
+    copy_gsl(Ad, &b->Ad[0][0], NX, 1);
+    copy_gsl(Bd, &b->Bd[0][0], NMOUNT, 1 / U_SCALE);
+    copy_gsl(Ed, &b->Ed[0][0], NWHEEL, 1);
+    copy_gsl(lin->Cy, &b->Cy[0][0], NX, 1);
+    copy_gsl(lin->Du, &b->Du[0][0], NMOUNT, 1 / U_SCALE);
+    copy_gsl(lin->Dw, &b->Dw[0][0], NWHEEL, 1);
+    memset(b->Cv, 0, sizeof b->Cv);
+    memset(b->Ct, 0, sizeof b->Ct);
+    memset(b->Cf, 0, sizeof b->Cf);
+    for (int i = 0; i < NMOUNT; i++) {
+        for (int j = 0; j < NQ; j++) {
+            b->Cv[i][NQ + j] = m->jac[E_MOUNT + i][j];
+            b->Ct[i][j] = m->jac[E_MOUNT + i][j] * TRAVEL_SCALE;
+        }
+        /* dynamic tire load k_t (w - z_w), in kN */
+        b->Cf[i][Q_ZW1 + i] = -m->k[E_TIRE + i] * U_SCALE;
+        b->Df[i] = m->k[E_TIRE + i] * U_SCALE;
+    }
+    rc = 0;
+done:
+    gsl_matrix_free(Ad), gsl_matrix_free(Bd), gsl_matrix_free(Ed);
+    return rc;
+}
+
+/* x_{k+1} = Ad x_k + Bd u_k + Ed w_k, stacked for k = 0..N. */
+static void predict(Build *b, int N)
+{
+    int nu = NMOUNT * N;
+    for (int i = 0; i < NX; i++) b->Sx[i * NX + i] = 1;
+    for (int k = 0; k < N; k++) {
+        double *sx0 = b->Sx + (size_t)k * NX * NX, *sx1 = sx0 + NX * NX;
+        double *su0 = b->Su + (size_t)k * NX * nu, *su1 = su0 + NX * nu;
+        double *sw0 = b->Sw + (size_t)k * NX * nu, *sw1 = sw0 + NX * nu;
+        for (int i = 0; i < NX; i++) {
+            for (int l = 0; l < NX; l++) {
+                double a = b->Ad[i][l];
+                if (a == 0) continue;
+                for (int j = 0; j < NX; j++) sx1[i * NX + j] += a * sx0[l * NX + j];
+                for (int j = 0; j < nu; j++) {
+                    su1[i * nu + j] += a * su0[l * nu + j];
+                    sw1[i * nu + j] += a * sw0[l * nu + j];
+                }
+            }
+            for (int j = 0; j < NMOUNT; j++) {
+                su1[i * nu + NMOUNT * k + j] += b->Bd[i][j];
+                sw1[i * nu + NMOUNT * k + j] += b->Ed[i][j];
+            }
+        }
+    }
+}
+
+/* Rows R (nr x NX) applied to block k of the prediction: out_x = R Sx_k,
+ * out_u = R Su_k, out_w = R Sw_k (+ D at column block k for w). */
+static void rows_at(const Build *b, int N, int k, const double *R, int nr, const double *Dw_diag,
+                    double *ox, double *ou, double *ow)
+{
+    int nu = NMOUNT * N;
+    const double *sx = b->Sx + (size_t)k * NX * NX, *su = b->Su + (size_t)k * NX * nu,
+                 *sw = b->Sw + (size_t)k * NX * nu;
+    for (int r = 0; r < nr; r++) {
+        for (int j = 0; j < NX; j++) {
+            double s = 0;
+            for (int l = 0; l < NX; l++) s += R[r * NX + l] * sx[l * NX + j];
+            ox[r * NX + j] = s;
+        }
+        for (int j = 0; j < nu; j++) {
+            double s = 0, t = 0;
+            for (int l = 0; l < NX; l++) s += R[r * NX + l] * su[l * nu + j], t += R[r * NX + l] * sw[l * nu + j];
+            ou[r * nu + j] = s;
+            ow[r * nu + j] = t;
+        }
+        if (Dw_diag && k < N) ow[r * nu + NMOUNT * k + r] += Dw_diag[r];
+    }
+}
+
+/* The terminal weight: the DARE of the stage cost below. */
+static int terminal_cost(Build *b, const MpcCfg *c)
+{
+    gsl_matrix *A = gsl_matrix_alloc(NX, NX), *B = gsl_matrix_alloc(NX, NMOUNT), *Q = gsl_matrix_calloc(NX, NX);
+    gsl_matrix *R = gsl_matrix_calloc(NMOUNT, NMOUNT), *S = gsl_matrix_calloc(NX, NMOUNT), *P = gsl_matrix_alloc(NX, NX);
+    int rc = -1;
+    if (!A || !B || !Q || !R || !S || !P) goto done;
+    for (int i = 0; i < NX; i++) {
+        for (int j = 0; j < NX; j++) {
+            gsl_matrix_set(A, (size_t)i, (size_t)j, b->Ad[i][j]);
+            double q = 0;
+            for (int r = 0; r < NY; r++) q += b->Cy[r][i] * c->q_acc[r] * b->Cy[r][j];
+            gsl_matrix_set(Q, (size_t)i, (size_t)j, q);
+        }
+        for (int u = 0; u < NMOUNT; u++) {
+            gsl_matrix_set(B, (size_t)i, (size_t)u, b->Bd[i][u]);
+            double s = 0;
+            for (int r = 0; r < NY; r++) s += b->Cy[r][i] * c->q_acc[r] * b->Du[r][u];
+            gsl_matrix_set(S, (size_t)i, (size_t)u, s);
+        }
+    }
+    for (int r = 0; r < 3; r++) *gsl_matrix_ptr(Q, NQ + Q_ZC + r, NQ + Q_ZC + r) += c->q_vel[r];
+    for (int i = 0; i < NMOUNT; i++)
+        for (int j = 0; j < NX; j++)
+            for (int l = 0; l < NX; l++) *gsl_matrix_ptr(Q, (size_t)j, (size_t)l) += c->q_travel * b->Ct[i][j] * b->Ct[i][l];
+    for (int u = 0; u < NMOUNT; u++)
+        for (int v = 0; v < NMOUNT; v++) {
+            double s = u == v ? c->r : 0;
+            for (int r = 0; r < NY; r++) s += b->Du[r][u] * c->q_acc[r] * b->Du[r][v];
+            gsl_matrix_set(R, (size_t)u, (size_t)v, s);
+        }
+    if (lqr_dare(A, B, Q, R, S, P, NULL)) goto done;
+    copy_gsl(P, &b->P[0][0], NX, 1);
+    rc = 0;
+done:
+    gsl_matrix_free(A), gsl_matrix_free(B), gsl_matrix_free(Q);
+    gsl_matrix_free(R), gsl_matrix_free(S), gsl_matrix_free(P);
+    return rc;
+}
+
+/* H = L_u'L_u + Su_N' P Su_N and the gradient maps, from the stacked cost
+ * outputs sqrt(q_acc) acc_k, sqrt(q_vel) vel_k, sqrt(q_travel) travel_k and
+ * sqrt(r) u_k, k = 0..N-1. */
+static void cost(Mpc *p, const Build *b)
+{
+    const int N = p->N, nu = p->nu, n = p->n;
+    double *lx = calloc(NX, sizeof *lx), *lu = calloc((size_t)nu, sizeof *lu), *lw = calloc((size_t)nu, sizeof *lw);
+    for (int k = 0; k < N; k++) {
+        const double *sx = b->Sx + (size_t)k * NX * NX, *su = b->Su + (size_t)k * NX * nu,
+                     *sw = b->Sw + (size_t)k * NX * nu;
+        for (int o = 0; o < 6 + NMOUNT; o++) {
+            /* output row o: acceleration (o < 3), cab velocity (3..5), mount travel */
+            double wgt = sqrt(o < 3 ? p->cfg.q_acc[o] : o < 6 ? p->cfg.q_vel[o - 3] : p->cfg.q_travel);
+            double crow[NX] = { 0 };
+            if (wgt == 0) continue;
+            if (o < 3) memcpy(crow, b->Cy[o], sizeof crow);
+            else if (o < 6) crow[NQ + Q_ZC + o - 3] = 1;
+            else memcpy(crow, b->Ct[o - 6], sizeof crow);
+            for (int j = 0; j < NX; j++) {
+                double s = 0;
+                for (int l = 0; l < NX; l++) s += crow[l] * sx[l * NX + j];
+                lx[j] = wgt * s;
+            }
+            for (int j = 0; j < nu; j++) {
+                double s = 0, t = 0;
+                for (int l = 0; l < NX; l++) s += crow[l] * su[l * nu + j], t += crow[l] * sw[l * nu + j];
+                lu[j] = wgt * s;
+                lw[j] = wgt * t;
+            }
+            if (o < 3)
+                for (int i = 0; i < NMOUNT; i++) {
+                    lu[NMOUNT * k + i] += wgt * b->Du[o][i];
+                    lw[NMOUNT * k + i] += wgt * b->Dw[o][i];
+                }
+            for (int i = 0; i < nu; i++) {
+                if (lu[i] == 0) continue;
+                for (int j = 0; j < nu; j++) p->H[i * n + j] += lu[i] * lu[j], p->Gw[i * nu + j] += lu[i] * lw[j];
+                for (int j = 0; j < NX; j++) p->Gx[i * NX + j] += lu[i] * lx[j];
+            }
+        }
+    }
+    for (int i = 0; i < nu; i++) p->H[i * n + i] += p->cfg.r;
+    if (p->cfg.terminal) {
+        const double *sx = b->Sx + (size_t)N * NX * NX, *su = b->Su + (size_t)N * NX * nu,
+                     *sw = b->Sw + (size_t)N * NX * nu;
+        double *psu = calloc((size_t)NX * (size_t)nu, sizeof *psu);
+        for (int i = 0; i < NX; i++)
+            for (int l = 0; l < NX; l++)
+                for (int j = 0; j < nu; j++) psu[i * nu + j] += b->P[i][l] * su[l * nu + j];
+        for (int i = 0; i < nu; i++)
+            for (int l = 0; l < NX; l++) {
+                double a = su[l * nu + i];
+                if (a == 0) continue;
+                for (int j = 0; j < nu; j++) p->H[i * n + j] += a * psu[l * nu + j];
+                for (int j = 0; j < NX; j++) {
+                    double s = 0;
+                    for (int q = 0; q < NX; q++) s += b->P[l][q] * sx[q * NX + j];
+                    p->Gx[i * NX + j] += a * s;
+                }
+                for (int j = 0; j < nu; j++) {
+                    double s = 0;
+                    for (int q = 0; q < NX; q++) s += b->P[l][q] * sw[q * nu + j];
+                    p->Gw[i * nu + j] += a * s;
+                }
+            }
+        free(psu);
+    }
+    /* slacks: 1/2 rho s^2 + rho s */
+    const double rho[3] = { p->cfg.rho_travel, p->cfg.rho_tire, p->cfg.rho_band };
+    for (int s = 0; s < NSLACK; s++) p->H[(nu + s) * n + nu + s] = rho[s / NMOUNT];
+    /* keep H exactly symmetric */
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < i; j++) p->H[i * n + j] = p->H[j * n + i] = 0.5 * (p->H[i * n + j] + p->H[j * n + i]);
+    free(lx), free(lu), free(lw);
+}
+
+/* The rows that never change: travel and tire load at steps 1..N. */
+static void fixed_rows(Mpc *p, const Build *b)
+{
+    const int N = p->N, nu = p->nu, n = p->n;
+    double *ou = malloc((size_t)NMOUNT * (size_t)nu * sizeof *ou);
+    for (int k = 1; k <= N; k++) {
+        int base = NMOUNT * (k - 1);
+        rows_at(b, N, k, &b->Ct[0][0], NMOUNT, NULL, p->Tx + base * NX, ou, p->Tw + base * nu);
+        for (int i = 0; i < NMOUNT; i++) {
+            memcpy(p->A + (size_t)(base + i) * (size_t)n, ou + i * nu, (size_t)nu * sizeof *ou);
+            qp_set_soft(p->qp, base + i, nu + i);
+        }
+        rows_at(b, N, k, &b->Cf[0][0], NMOUNT, b->Df, p->Fx + base * NX, ou, p->Fw + base * nu);
+        for (int i = 0; i < NMOUNT; i++) {
+            memcpy(p->A + (size_t)(nu + base + i) * (size_t)n, ou + i * nu, (size_t)nu * sizeof *ou);
+            qp_set_soft(p->qp, nu + base + i, nu + NMOUNT + i);
+        }
+    }
+    for (int k = 0; k < N; k++)
+        rows_at(b, N, k, &b->Cv[0][0], NMOUNT, NULL, p->Vx + NMOUNT * k * NX, p->Vu + (size_t)NMOUNT * k * nu,
+                p->Vw + (size_t)NMOUNT * k * nu);
+    for (int r = p->nband0; r < p->m; r++) qp_set_soft(p->qp, r, nu + 2 * NMOUNT + (r - p->nband0) / 2 % NMOUNT);
+    free(ou);
+}
+
+/* ---------- running ----------------------------------------------------- */
+
+/* Coefficients of a band row pair for predicted velocity sign sg: the
+ * semi-active force lies between beta v and alpha v (in kN per m/s). */
+static void band_coeffs(const Mpc *p, int i, int sg, double *alpha, double *beta)
+{
+    double c = p->c_side[i][sg > 0 ? 0 : 1];
+    double hard = p->act.hard * c - p->c_lin[i], soft = p->act.soft * c - p->c_lin[i];
+    *alpha = (sg > 0 ? hard : soft) * U_SCALE;
+    *beta = (sg > 0 ? soft : hard) * U_SCALE;
+}
+
+static void write_band_row(Mpc *p, int k, int i, int sg)
+{
+    double alpha, beta;
+    const int nu = p->nu, n = p->n;
+    int r = p->nband0 + 2 * (NMOUNT * (k - 1) + i);
+    const double *vu = p->Vu + (size_t)(NMOUNT * k + i) * (size_t)nu;
+    band_coeffs(p, i, sg, &alpha, &beta);
+    double *ra = p->A + (size_t)r * (size_t)n, *rb = ra + n;
+    for (int j = 0; j < nu; j++) ra[j] = -alpha * vu[j], rb[j] = -beta * vu[j];
+    ra[NMOUNT * k + i] += 1;
+    rb[NMOUNT * k + i] += 1;
+}
+
+/* Front road height at a position already passed, for preview. */
+static int history_at(const Mpc *p, double x, double q[2])
+{
+    long lo = p->nhist > HIST ? p->nhist - HIST : 0, hi = p->nhist - 1;
+    if (hi < 1 || x < p->hist_x[lo % HIST] || x > p->hist_x[hi % HIST]) return -1;
+    while (hi - lo > 1) {
+        long mid = (lo + hi) / 2;
+        if (p->hist_x[mid % HIST] <= x) lo = mid;
+        else hi = mid;
+    }
+    double x0 = p->hist_x[lo % HIST], x1 = p->hist_x[hi % HIST], f = x1 > x0 ? (x - x0) / (x1 - x0) : 0;
+    for (int s = 0; s < 2; s++) q[s] = (1 - f) * p->hist_q[lo % HIST][s] + f * p->hist_q[hi % HIST][s];
+    return 0;
+}
+
+static void road_forecast(Mpc *p, const Sensors *s)
+{
+    for (int k = 0; k < p->N; k++) {
+        double *w = p->W + NMOUNT * k;
+        for (int i = 0; i < NWHEEL; i++) w[i] = s->road[i] - p->road0[i];
+        double q[2];
+        /* rear-right follows front-right, rear-left follows front-left */
+        if (p->cfg.preview && history_at(p, p->pos + s->speed * p->cfg.ts * k - p->wheelbase, q) == 0) {
+            w[2] = q[1] - p->road0[2];
+            w[3] = q[0] - p->road0[3];
+        }
+    }
+}
+
+static void record_time(Mpc *p, double t, int iters)
+{
+    p->solves++;
+    p->it_sum += iters;
+    p->t_sum += t;
+    if (t > p->t_max) p->t_max = t;
+    if (p->ntimes < MAX_TIMES) p->times[p->ntimes++] = (float)t;
+}
+
+static void solve(Mpc *p, const Sensors *s)
+{
+    const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
+    double x0[NX];
+    for (int j = 0; j < NQ; j++) x0[j] = s->q[j], x0[NQ + j] = s->qd[j];
+    road_forecast(p, s);
+
+    /* gradient */
+    matvec(p->Gx, nu, NX, x0, p->g, 0);
+    matvec(p->Gw, nu, nu, p->W, p->g, 1);
+    for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel
+                                                  : i < 2 * NMOUNT ? p->cfg.rho_tire : p->cfg.rho_band;
+    /* travel and tire rows: only their offsets move */
+    for (int r = 0; r < nu; r++) {
+        double to = 0, fo = 0;
+        for (int j = 0; j < NX; j++) to += p->Tx[r * NX + j] * x0[j], fo += p->Fx[r * NX + j] * x0[j];
+        for (int j = 0; j < nu; j++) to += p->Tw[r * nu + j] * p->W[j], fo += p->Fw[r * nu + j] * p->W[j];
+        p->lo[r] = -p->s_max_mm - to, p->hi[r] = p->s_max_mm - to;
+        p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fo, p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fo;
+    }
+    /* predicted mount velocities: free response plus the shifted last plan */
+    matvec(p->Vx, nu, NX, x0, p->voff, 0);
+    matvec(p->Vw, nu, nu, p->W, p->voff, 1);
+    memcpy(p->vpred, p->voff, (size_t)nu * sizeof *p->vpred);
+    if (p->have_plan) {
+        memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
+        matvec(p->Vu, nu, nu, p->U, p->vpred, 1);
+    }
+    if (semi && p->cfg.band_horizon)
+        for (int k = 1; k < N; k++)
+            for (int i = 0; i < NMOUNT; i++) {
+                int idx = NMOUNT * k + i, sg = p->vpred[idx] >= 0 ? 1 : -1;
+                int r = p->nband0 + 2 * (NMOUNT * (k - 1) + i);
+                double alpha, beta;
+                if (sg != p->sign[idx]) write_band_row(p, k, i, sg), p->sign[idx] = (signed char)sg;
+                band_coeffs(p, i, sg, &alpha, &beta);
+                p->lo[r] = -INFINITY, p->hi[r] = alpha * p->voff[idx];
+                p->lo[r + 1] = beta * p->voff[idx], p->hi[r + 1] = INFINITY;
+            }
+    /* bounds: the exact band (or force limit) at the first step */
+    for (int j = 0; j < n; j++) p->lb[j] = j < nu ? -INFINITY : 0, p->ub[j] = INFINITY;
+    for (int i = 0; i < NMOUNT; i++) {
+        double lin = p->c_lin[i] * s->mount_vel[i];
+        if (semi) {
+            p->lb[i] = (s->band_lo[i] - lin) * U_SCALE;
+            p->ub[i] = (s->band_hi[i] - lin) * U_SCALE;
+        } else {
+            for (int k = 0; k < N; k++) {
+                double shift = k ? 0 : s->mount_passive[i] - lin;
+                p->lb[NMOUNT * k + i] = (-p->act.f_max + shift) * U_SCALE;
+                p->ub[NMOUNT * k + i] = (p->act.f_max + shift) * U_SCALE;
+            }
+        }
+    }
+    QpInfo info;
+    double t0 = now_s();
+    int st = qp_solve(p->qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, p->cfg.max_iter,
+                      p->have_plan ? QP_WARM : 0, p->U, &info);
+    record_time(p, now_s() - t0, info.iterations);
+    if (st == QP_OK) {
+        for (int i = 0; i < NMOUNT; i++) p->u_model[i] = p->U[i] / U_SCALE;
+        p->have_plan = 1;
+    } else {
+        /* passive for this sample: the total force is the damper's own */
+        p->fallbacks++;
+        for (int i = 0; i < NMOUNT; i++) p->u_model[i] = s->mount_passive[i] - p->c_lin[i] * s->mount_vel[i];
+        p->have_plan = 0;
+        memset(p->U, 0, (size_t)n * sizeof *p->U);
+    }
+}
+
+static int mpc_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
+{
+    Mpc *p = c->state;
+    long h = p->nhist % HIST;
+    p->hist_x[h] = p->pos;
+    p->hist_q[h][0] = s->road[0], p->hist_q[h][1] = s->road[1];
+    p->nhist++;
+    if (p->count++ % p->nsub == 0) solve(p, s);
+    p->pos += s->speed * s->dt;
+    for (int i = 0; i < NMOUNT; i++) u[i] = p->u_model[i] + p->c_lin[i] * s->mount_vel[i] - s->mount_passive[i];
+    return 0;
+}
+
+static void mpc_reset(Ctrl *c)
+{
+    Mpc *p = c->state;
+    p->have_plan = 0;
+    p->count = 0;
+    p->nhist = 0;
+    p->pos = 0;
+    memset(p->u_model, 0, sizeof p->u_model);
+}
+
+static void mpc_free(Ctrl *c)
+{
+    Mpc *p = c->state;
+    if (!p) return;
+    qp_free(p->qp);
+    free(p->H), free(p->Gx), free(p->Gw), free(p->Vx), free(p->Vu), free(p->Vw);
+    free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw);
+    free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U), free(p->W);
+    free(p->voff), free(p->vpred), free(p->sign), free(p->times);
+    free(p);
+}
+
+static const CtrlOps mpc_ops = { mpc_step, mpc_reset, mpc_free };
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+int mpc_stats(const Ctrl *c, MpcStats *st)
+{
+    if (!c || c->ops != &mpc_ops) return -1;
+    const Mpc *p = c->state;
+    memset(st, 0, sizeof *st);
+    st->solves = p->solves;
+    st->fallbacks = p->fallbacks;
+    if (!p->solves) return 0;
+    st->us_mean = 1e6 * p->t_sum / (double)p->solves;
+    st->us_max = 1e6 * p->t_max;
+    st->iterations_mean = p->it_sum / (double)p->solves;
+    float *tmp = malloc((size_t)p->ntimes * sizeof *tmp);
+    if (tmp) {
+        memcpy(tmp, p->times, (size_t)p->ntimes * sizeof *tmp);
+        qsort(tmp, (size_t)p->ntimes, sizeof *tmp, cmp_float);
+        st->us_median = 1e6 * tmp[p->ntimes / 2];
+        free(tmp);
+    }
+    return 0;
+}
+
+#define ALLOC(ptr, count) ((ptr) = calloc((size_t)(count), sizeof *(ptr))) == NULL
+
+Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt,
+              char *err, size_t errlen)
+{
+    Mpc *p = calloc(1, sizeof *p);
+    Build *b = calloc(1, sizeof *b);
+    Linear lin = { 0 };
+    Ctrl *ctrl = NULL;
+    int have_lin = 0;
+    if (!p || !b) goto oom;
+    p->cfg = *c;
+    p->act = *act;
+    p->dt = dt;
+    p->nsub = (int)lround(c->ts / dt);
+    if (p->nsub < 1 || fabs(p->nsub * dt - c->ts) > 1e-9 * c->ts) {
+        snprintf(err, errlen, "mpc.ts: %g s is not a whole multiple of dt (%g s)", c->ts, dt);
+        goto fail;
+    }
+    const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, n = p->n = nu + NSLACK;
+    int band = act->mode == ACT_SEMI_ACTIVE && c->band_horizon;
+    p->nband0 = 2 * nu;
+    p->m = 2 * nu + (band ? 2 * NMOUNT * (N - 1) : 0);
+    for (int i = 0; i < NMOUNT; i++) {
+        const Damper *d = &m->damper[E_MOUNT + i];
+        p->c_lin[i] = damper_slope0(d);
+        p->c_side[i][0] = d->comp.c[2] * 1e3;
+        p->c_side[i][1] = d->tens.c[2] * 1e3;
+        p->road0[i] = m->road0[i];
+        p->f_static_kn[i] = m->f0[E_TIRE + i] * U_SCALE;
+    }
+    p->wheelbase = m->p.d1 + m->p.d2;
+    p->s_max_mm = m->p.s_max * TRAVEL_SCALE;
+
+    if (ALLOC(b->Sx, (N + 1) * NX * NX) || ALLOC(b->Su, (N + 1) * NX * nu) || ALLOC(b->Sw, (N + 1) * NX * nu))
+        goto oom;
+    if (linear_new(&lin, m)) goto oom;
+    have_lin = 1;
+    if (discretise(b, m, c->ts, &lin)) {
+        snprintf(err, errlen, "mpc: the linear model could not be discretised at ts = %g s", c->ts);
+        goto fail;
+    }
+    predict(b, N);
+    if (c->terminal && terminal_cost(b, c)) {
+        snprintf(err, errlen, "mpc: no Riccati terminal cost for these weights (set mpc.terminal = false?)");
+        goto fail;
+    }
+    if (ALLOC(p->H, n * n) || ALLOC(p->Gx, nu * NX) || ALLOC(p->Gw, nu * nu) || ALLOC(p->Vx, nu * NX) ||
+        ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
+        ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
+        ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
+        ALLOC(p->W, nu) || ALLOC(p->voff, nu) || ALLOC(p->vpred, nu) || ALLOC(p->sign, nu) ||
+        ALLOC(p->times, MAX_TIMES) || !(p->qp = qp_new(n, p->m)))
+        goto oom;
+    cost(p, b);
+    if (qp_set_hessian(p->qp, p->H)) {
+        snprintf(err, errlen, "mpc: the cost is not strictly convex (raise mpc.r)");
+        goto fail;
+    }
+    fixed_rows(p, b);
+    ctrl = ctrl_new(&mpc_ops, p, "mpc");
+    if (!ctrl) goto oom;
+    goto done;
+oom:
+    snprintf(err, errlen, "mpc: out of memory");
+fail:
+    if (p) {
+        Ctrl tmp = { .state = p };
+        mpc_free(&tmp);
+    }
+done:
+    if (have_lin) linear_free(&lin);
+    if (b) free(b->Sx), free(b->Su), free(b->Sw);
+    free(b);
+    return ctrl;
+}

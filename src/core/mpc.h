@@ -1,0 +1,61 @@
+/*
+ * mpc.h -- model predictive control of the four cab mounts (paper 3.4).
+ *
+ * Every ts seconds the controller predicts N steps of the linearised truck
+ * (zero-order hold), and chooses the mount forces that minimise the cab
+ * accelerations and velocities plus an input weight, with the infinite-
+ * horizon Riccati cost as terminal weight, subject to the semi-active band
+ * at every step of the horizon (exact at the first step, with the sign of
+ * the mount velocity predicted for the later ones), softened mount-travel
+ * and tire-load limits, and in active mode the force limit.  The condensed
+ * dense QP is solved by qp.h, warm started; if it fails, the mounts are
+ * passive for that sample.
+ *
+ * Between samples the chosen force is held as the linear model sees it:
+ * the damper's own nonlinear curve is compensated so that the total force
+ * follows c v + u with the model's linear damper c.
+ */
+#ifndef CABLAB_MPC_H
+#define CABLAB_MPC_H
+
+#include <stddef.h>
+
+#include "actuator.h"
+#include "ctrl.h"
+#include "fields.h"
+#include "model.h"
+
+typedef struct MpcCfg {
+    int horizon;            /* N steps */
+    double ts;              /* sample time [s] */
+    double q_acc[3];        /* weights on cab heave, pitch, roll acceleration */
+    double q_vel[3];        /* weights on cab heave, pitch, roll velocity */
+    double q_travel;        /* weight on each mount's travel [1/mm^2]: keeps an active cab from drifting */
+    double r;               /* weight on each mount force [1/kN^2] */
+    int terminal;           /* Riccati terminal cost */
+    int band_horizon;       /* semi-active band over the whole horizon (else first step only) */
+    int preview;            /* rear wheels meet what the front wheels met L/u earlier */
+    double rho_travel;      /* penalty per mm of travel beyond the limit */
+    double rho_tire;        /* penalty per kN of dynamic tire load beyond the static load */
+    double rho_band;        /* penalty per kN outside the predicted band */
+    int max_iter;           /* QP active-set changes before giving up */
+} MpcCfg;
+
+typedef struct MpcStats {
+    long solves, fallbacks;
+    double us_median, us_max, us_mean;
+    double iterations_mean;
+} MpcStats;
+
+void mpc_cfg_default(MpcCfg *c);
+extern const Field mpc_fields[];
+
+/* Builds the controller for truck m, actuator act, simulation step dt.
+ * NULL with a message naming the field on bad settings. */
+Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt,
+              char *err, size_t errlen);
+
+/* Solve statistics so far; -1 if c is not an MPC controller. */
+int mpc_stats(const Ctrl *c, MpcStats *st);
+
+#endif
