@@ -1,6 +1,7 @@
-/* test_road.c -- road profiles: ISO 8608 spectrum at any dt and speed, wheel
- * delays and coherence, seeds, bumps, live changes, refused configurations,
- * and the Welch estimator they are measured with. */
+/* test_road.c -- road profiles: ISO 8608 spectrum at any dt and speed, one
+ * profile q(x) for a seed whatever dt and speed, wheel delays and coherence,
+ * seeds, bumps, live changes, refused configurations, and the Welch
+ * estimator they are measured with. */
 #include "psd.h"
 #include "road.h"
 #include "testutil.h"
@@ -148,8 +149,82 @@ static double test_spectrum_at(double dt, double u)
 static void test_spectrum(void)
 {
     double l1 = test_spectrum_at(1e-3, 10), l2 = test_spectrum_at(0.5e-3, 10);
-    CHECK_REL(l2, l1, 0.15, "the level at dt 0.5 ms agrees with dt 1 ms");
+    /* the same road read every 5 mm instead of every 1 cm: Welch's segments
+     * cover the same metres, so only the finer sampling can move the level */
+    CHECK_REL(l2, l1, 1e-3, "same road: the level at dt 0.5 ms is the one at dt 1 ms");
     test_spectrum_at(1e-3, 25);
+    test_spectrum_at(2e-3, 5);
+    test_spectrum_at(0.3e-3, 33);   /* 9.9 mm steps, off the road's 1 cm grid */
+}
+
+/* Largest |a - b| over wheels 0..3 of rows ia[i], ib[i] of two drives, and
+ * the RMS of a's front-left heights. */
+static double worst_rel_diff(const double *a, const double *b, size_t n, size_t sa, size_t sb)
+{
+    double worst = 0, ms = 0;
+    for (size_t i = 0; i < n; i++) {
+        for (int w = 0; w < 4; w++) worst = fmax(worst, fabs(a[4 * i * sa + w] - b[4 * i * sb + w]));
+        ms += a[4 * i * sa] * a[4 * i * sa];
+    }
+    return worst / sqrt(ms / (double)n);
+}
+
+/* One seed, one profile q(x): the road is made on a distance grid, so a
+ * finer time step reads the same road more often, and a faster truck drives
+ * the same road sooner. */
+static void test_same_road(void)
+{
+    RoadCfg c;
+    road_cfg_default(&c);
+    size_t n = 20000;                                   /* 200 m at 10 m/s, 1 ms */
+    double *a = drive(&c, 1e-3, n), *b = drive(&c, 0.5e-3, 2 * n);
+    double d = worst_rel_diff(a, b, n, 1, 2);
+    printf("  dt 1 ms vs 0.5 ms at the same times: worst difference %.2g of the RMS\n", d);
+    CHECK(d < 1e-6, "dt 0.5 ms drives the road of dt 1 ms (worst %.2g of the RMS)", d);
+    free(b);
+
+    int coh[] = {ROAD_COH_PADE, ROAD_COH_WAVELENGTH};
+    for (int k = 0; k < 2; k++) {
+        c.coherence = coh[k];
+        c.speed = 10;
+        double *f = drive(&c, 1e-3, n);
+        c.speed = 5;
+        double *s = drive(&c, 1e-3, 2 * n);
+        d = worst_rel_diff(f, s, n, 1, 2);              /* sample i at 10 m/s, 2i at 5 m/s */
+        printf("  %s: 10 vs 5 m/s at the same positions: worst difference %.2g of the RMS\n",
+               k ? "wavelength" : "pade", d);
+        CHECK(d < 1e-6, "5 m/s drives the road of 10 m/s, all four wheels (worst %.2g of the RMS)", d);
+        free(f); free(s);
+    }
+    free(a);
+}
+
+/* Between its grid points the road is interpolated with its slopes: read
+ * every 1 mm, the slope under a wheel must change smoothly, as on the
+ * continuous road (a straight line between grid points would make the slope
+ * a staircase, jumping by ~0.6 of its RMS at grid points). */
+static void test_smooth(void)
+{
+    RoadCfg c;
+    road_cfg_default(&c);
+    double dt = 1e-4, dx = c.speed * dt;
+    size_t n = 100000;                                  /* 100 m */
+    double *q = drive(&c, dt, n);
+    for (int w = 0; w < 4; w += 3) {
+        double ms = 0, worst = 0, prev = 0;
+        for (size_t i = 1; i < n; i++) {
+            double v = (q[4 * i + w] - q[4 * (i - 1) + w]) / dx;
+            ms += v * v;
+            if (i > 1) worst = fmax(worst, fabs(v - prev));
+            prev = v;
+        }
+        double ratio = worst / sqrt(ms / (double)(n - 1));
+        printf("  wheel %d read every 1 mm: largest slope change %.3f of the slope RMS\n",
+               w + 1, ratio);
+        CHECK(ratio < 0.25, "the slope under wheel %d is continuous (largest change %.3f of "
+              "its RMS)", w + 1, ratio);
+    }
+    free(q);
 }
 
 static void test_delay_and_coherence(void)
@@ -220,7 +295,7 @@ static void test_stationary_start(void)
     enum { NSEED = 800 };
     RoadCfg c;
     road_cfg_default(&c);
-    c.speed = 40;   /* a short pre-fill: cheap roads */
+    c.speed = 40;
     double s1 = 0, s4 = 0, q[4];
     char err[256];
     for (int i = 0; i < NSEED; i++) {
@@ -318,7 +393,8 @@ static void test_live_changes(void)
 {
     RoadCfg c;
     road_cfg_default(&c);
-    double dt = 1e-3, err_rear = 0, jump = 0, jump_at = 0, q[4], prev[4];
+    double dt = 1e-3, err_rear = 0, err_lin = 0, ms = 0, jump = 0, jump_at = 0, q[4], prev[4];
+    int exact = 0;
     enum { N = 6000 };
     static double xs[N], f1[N], f2[N];
     char err[256];
@@ -329,13 +405,23 @@ static void test_live_changes(void)
         if (i == 2 * N / 3) CHECK(road_set_speed(r, 4) == 0, "speed lowered to 4 m/s");
         road_heights(r, q);
         xs[i] = road_position(r); f1[i] = q[0]; f2[i] = q[1];
-        /* the rear axle is at x - L; find what the front met there */
+        ms += q[0] * q[0];
+        /* The rear axle is at x - L; find what the front met there: exactly
+         * where the front was sampled at x - L (the steps are 1, 2 and 0.4 cm,
+         * so that is often), else between two front samples up to 2 cm
+         * apart, where a straight line is all the test has. */
         double xr = xs[i] - c.wheelbase;
         for (int k = 1; k < i; k++)
             if (xs[k] >= xr && xs[k - 1] <= xr) {
-                double w = (xr - xs[k - 1]) / (xs[k] - xs[k - 1]);
-                err_rear = fmax(err_rear, fabs(q[3] - (f1[k - 1] + w * (f1[k] - f1[k - 1]))));
-                err_rear = fmax(err_rear, fabs(q[2] - (f2[k - 1] + w * (f2[k] - f2[k - 1]))));
+                int j = fabs(xs[k] - xr) < 1e-9 ? k : fabs(xs[k - 1] - xr) < 1e-9 ? k - 1 : -1;
+                if (j >= 0) {
+                    err_rear = fmax(err_rear, fmax(fabs(q[3] - f1[j]), fabs(q[2] - f2[j])));
+                    exact++;
+                } else {
+                    double w = (xr - xs[k - 1]) / (xs[k] - xs[k - 1]);
+                    err_lin = fmax(err_lin, fabs(q[3] - (f1[k - 1] + w * (f1[k] - f1[k - 1]))));
+                    err_lin = fmax(err_lin, fabs(q[2] - (f2[k - 1] + w * (f2[k] - f2[k - 1]))));
+                }
                 break;
             }
         double d = fabs(q[0] - prev[0]) / (road_speed(r) * dt);   /* slope, per metre */
@@ -344,10 +430,14 @@ static void test_live_changes(void)
         memcpy(prev, q, sizeof q);
         road_advance(r);
     }
-    printf("  speed 10 -> 20 -> 4 m/s: rear vs front-by-distance worst %.2g m; slope at the "
-           "change %.3g, elsewhere up to %.3g\n", err_rear, jump_at, jump);
-    CHECK(err_rear < 1e-12, "rear wheels follow the front by distance through speed changes (%.2g m)",
-          err_rear);
+    double rms = sqrt(ms / N);
+    printf("  speed 10 -> 20 -> 4 m/s: rear vs front at the same position worst %.2g m over %d "
+           "points, between front samples %.2g of the RMS; slope at the change %.3g, elsewhere "
+           "up to %.3g\n", err_rear, exact, err_lin / rms, jump_at, jump);
+    CHECK(exact > 3000 && err_rear < 1e-12, "rear wheels follow the front by distance through "
+          "speed changes (%.2g m at %d points)", err_rear, exact);
+    CHECK(err_lin < 0.01 * rms, "between front samples the rear is within a line's error "
+          "(%.2g of the RMS)", err_lin / rms);
     CHECK(jump_at < jump, "the profile stays continuous at a speed change (slope %.3g vs %.3g)",
           jump_at, jump);
     CHECK_NEAR(road_position(r) - xs[N - 1], 4 * dt, 1e-12, "position moves at the new speed");
@@ -386,9 +476,15 @@ static void test_refused(void)
     d = c; d.kind = ROAD_BUMP; d.length = 0;
                                    refused(&d, 1e-3, "road.length", "zero bump length");
     refused(&c, 0, "dt", "dt 0");
-    refused(&c, 0.01, "dt too large for speed", "dt 10 ms at 10 m/s");
-    d = c; d.speed = 60;           refused(&d, 2e-3, "dt too large for speed", "dt 2 ms at 60 m/s");
+    refused(&c, NAN, "dt", "NaN dt");
+    refused(&c, 0.2, "m per step", "dt 0.2 s at 10 m/s (2 m of road per step)");
+    d = c; d.speed = 60;           refused(&d, 20e-3, "m per step", "dt 20 ms at 60 m/s");
+    d = c; d.n_max = 20;           refused(&d, 1e-3, "road.n_max", "n_max beyond the road grid");
     char err[256];
+    /* the road is a function of distance: a coarse step only reads it less often */
+    Road *r = road_new(&c, 0.01, err, sizeof err);
+    CHECK(r != NULL, "dt 10 ms at 10 m/s accepted: %s", r ? "ok" : err);
+    road_free(r);
     const Field *f = field_find(road_fields, "class");
     CHECK(f && field_set_text(f, &c, "C", "road.", err, sizeof err) == 0 && c.cls == 2,
           "class given by letter");
@@ -402,6 +498,8 @@ int main(void)
 {
     test_welch();
     test_spectrum();
+    test_same_road();
+    test_smooth();
     test_delay_and_coherence();
     test_stationary_start();
     test_seeds();

@@ -1,16 +1,40 @@
 /*
- * road.c -- ISO 8608 profiles sampled exactly, a distance history for the rear
- * axle, and bumps on top.
+ * road.c -- ISO 8608 profiles on a distance grid, sampled exactly and read
+ * under both axles by interpolation; bumps on top.
  *
- * The profile generator is a small linear system x' = A x + G w.  Sampling it
- * with Van Loan's method (one matrix exponential of [[-A, GWG'], [0, A']] dt)
- * gives the exact transition Phi and noise covariance Qd over one step, so the
- * sampled road has the continuous road's statistics at any dt.  Qd is nearly
- * singular at small steps (the noise enters one state and reaches the others
- * only through integrals), so it is factored by a Cholesky that tolerates
- * semi-definite matrices; the factor is lower triangular with the left-track
- * states first, which keeps the left track's random numbers, and so the left
- * track itself, independent of the coherence option.
+ * The profile is a function of distance, made before the truck drives it, not
+ * a function of time: the generator is a small linear system in x,
+ * ds/dx = A s + G w(x), with w spatial white noise.  SPEC 2's equation divided
+ * by u is the first state, dq/dx = -2 pi n_min q + 2 pi n0 sqrt(G_q(n0)) w(x);
+ * with w of one-sided PSD 1 per cycle/m its PSD is
+ * G_q(n0) n0^2 / (n^2 + n_min^2), the ISO line G_q(n0) (n/n0)^-2 above n_min,
+ * and at speed u it is the SPEC's temporal spectrum (G(f) = G_q(f/u)/u, with
+ * the cut-on at n_min u).  The n_max low-pass and the coherence filters are
+ * spatial too (their time constants divided by u are lengths), so every
+ * filter follows the speed by itself.  The system is stepped by the fixed
+ * ROAD_DX, so one seed gives one profile q(x) whatever dt and speed: runs at
+ * dt 1 ms and 0.5 ms, or at 5 and 10 m/s, drive the same road, and comparing
+ * them measures the truck model, not the sampling noise.
+ *
+ * Van Loan's method (one matrix exponential of [[-A, GWG'], [0, A']] ROAD_DX)
+ * gives the exact transition Phi and noise covariance Qd over one grid step,
+ * so the grid has the continuous road's statistics and starts from its
+ * stationary distribution.  Qd is nearly singular (the noise enters one state
+ * and reaches the others only through integrals), so it is factored by a
+ * Cholesky that tolerates semi-definite matrices; the factor is lower
+ * triangular with the left-track states first, which keeps the left track's
+ * random numbers, and so the left track itself, independent of the coherence
+ * option.  Qd and the stationary covariance are worked out for G_q(n0) =
+ * 1 m^3 and the draws scaled by sqrt(G_q(n0)), so a roughness change only
+ * rescales the noise.
+ *
+ * Between grid points heights are cubic Hermite interpolants of the heights
+ * and slopes at the grid points: the slopes are linear in the state (the
+ * noise drives only the raw first-order states, which no output reads
+ * directly), so the road under a wheel is continuous with a continuous slope
+ * wherever the wheel is.  Grid points are made ahead as the front axle
+ * advances and kept for one wheelbase, and the rear axle reads the same
+ * function at x - L.
  */
 #include "road.h"
 
@@ -28,38 +52,52 @@
 
 /* State layout.  A track filter is [raw first-order profile, low-passed
  * height y, slope dy/dx / (2 pi n_max)]; the slope is scaled so all entries
- * of A are of the order of the cut-off (good for the exponential) and so the
- * state does not depend on speed.  The independent track's filter follows
- * the left one; the coherence filter state, when there is one, comes last. */
+ * of A are of the order of the cut-off (good for the exponential).  The
+ * independent track's filter follows the left one; the coherence filter
+ * state, when there is one, comes last. */
 enum { S_RAW, S_Y, S_V, TRACK_NSTATE };
 #define S_IND TRACK_NSTATE          /* offset of the independent track's filter */
 #define NSTATE_MAX (2 * TRACK_NSTATE + 1)
 #define NN (NSTATE_MAX * NSTATE_MAX)
 
+/* m: grid step.  The shortest wavelength, 1/n_max = 0.35 m, spans 35 steps.
+ * Cubic Hermite interpolation then misses a sine at n_max by at most
+ * (2 pi n_max ROAD_DX)^4 / 384 = 2.6e-6 of its amplitude (linear
+ * interpolation would lose 1 - cos(pi n_max ROAD_DX) = 0.4 %).  On the ISO
+ * spectrum itself the interpolation error is 1.3e-5 of the height RMS and
+ * 0.5 % of the slope RMS (linear: 2e-4 and 7 %, the slope being a staircase). */
+#define ROAD_DX 0.01
+#define NMAX_MAX 10.0         /* cycles/m: keeps >= 10 grid steps per wavelength (Hermite
+                               * error <= 4e-4 of a sine); 10 cm waves are shorter than
+                               * any tire's contact patch, which envelopes them anyway */
+#define STEP_MAX 1.0          /* m of road per time step (17 ms at 60 m/s): far coarser
+                               * than any simulation step, so beyond it dt is a mistake */
+#define GRID_MARGIN 4         /* grid points beyond one wheelbase: the wheelbase spans
+                               * up to L/ROAD_DX + 3 points around the two axles */
 #define GQ_MAX 524288e-6      /* m^3: class H's upper limit, the roughest ISO 8608 road */
-#define DT_MIN 1e-5           /* s: finer steps would only bloat the distance history */
-#define DT_RESOLVE 0.25       /* max dt n_max u: at least four steps per cut-off period */
 #define SEMIDEF_TOL 1e-12     /* relative pivot below which a state is taken as
                                * determined by the states before it */
 #define DOUBLING_TOL 1e-15    /* |Phi^(2^k)| at which the Lyapunov sum has converged */
 #define DOUBLING_MAX 64
 #define RIGHT_SEED_OFFSET 0x80000000UL  /* right stream seed: never any left seed */
-#define HIST_MARGIN 8         /* history entries beyond one wheelbase (>= 3 needed) */
 
-typedef struct HistPt { double x, q1, q2; } HistPt;
+typedef struct GridPt { double q1, q2, m1, m2; } GridPt;   /* heights [m], slopes d/dx */
 typedef struct Bump { double x0, h, l; int side; } Bump;
 
 struct Road {
     RoadCfg cfg;              /* speed follows live changes */
-    double gq;                /* G_q(n0) now */
+    double gq;                /* G_q(n0) now: the draws are scaled by its root */
     double dt, t, x;          /* step, time, front axle position */
     int n;                    /* states in use */
-    double s[NSTATE_MAX];     /* generator state */
-    double phi[NN], chol[NN]; /* transition over dt; lower-triangular factor of Qd */
+    double s[NSTATE_MAX];     /* generator state at the newest grid point */
+    double phi[NN], chol[NN]; /* transition over ROAD_DX; factor of Qd at G_q 1 m^3 */
     double c1[NSTATE_MAX], c2[NSTATE_MAX];  /* left and right height from the state */
+    double d1[NSTATE_MAX], d2[NSTATE_MAX];  /* their slopes d/dx, c' A */
     gsl_rng *rng_left, *rng_right;
-    HistPt *hist;             /* ring of front-axle samples, oldest at hhead */
-    size_t hcap, hhead, hlen;
+    GridPt *grid;             /* ring: grid point k, at x = k ROAD_DX, in slot
+                               * (k - kbase) mod gcap */
+    size_t gcap;
+    long long kbase, kend;    /* first grid point made, one past the newest */
     Bump *bumps;
     size_t nbumps, bcap;
 };
@@ -86,7 +124,7 @@ const Field road_fields[] = {
     ENUM("coherence", coherence, coherence_names, 3, "right track from the left: paper's Pade all-pass, independent, or coherence falling with wavelength"),
     NUM("n0", n0, 0.01, 10, "cycles/m", "reference spatial frequency of G_q(n0)"),
     NUM("n_min", n_min, 1e-4, 1, "cycles/m", "low cut-on of the profile spectrum"),
-    NUM("n_max", n_max, 0.1, 100, "cycles/m", "cut-off of the tire-enveloping low-pass"),
+    NUM("n_max", n_max, 0.1, NMAX_MAX, "cycles/m", "cut-off of the tire-enveloping low-pass"),
     NUM("height", height, -0.5, 0.5, "m", "bump height (negative: a pothole)"),
     NUM("length", length, 0.01, 100, "m", "bump length"),
     ENUM("side", side, side_names, 3, "tracks the bump is on"),
@@ -139,15 +177,18 @@ static int fail(char *err, size_t len, const char *fmt, ...)
     return -1;
 }
 
-/* Step limit shared by road_new and road_set_speed. */
-static int check_dt(double dt, double n_max, double u, char *err, size_t len)
+/* Step limit shared by road_new and road_set_speed.  The road itself takes
+ * any positive step: the profile lives on its distance grid, and a step only
+ * says how far along it to read.  What is refused is a step that makes no
+ * sense as a simulation step (the truck model checks its own dt). */
+static int check_dt(double dt, double u, char *err, size_t len)
 {
-    if (!(dt >= DT_MIN) || !isfinite(dt))
-        return fail(err, len, "dt: %g s is not a usable step (at least %g s)", dt, DT_MIN);
-    if (dt * n_max * u > DT_RESOLVE)
-        return fail(err, len, "dt too large for speed: %g s at %g m/s cannot resolve the "
-                    "%g cycles/m low-pass (need dt <= %.3g s)", dt, u, n_max,
-                    DT_RESOLVE / (n_max * u));
+    if (!(dt > 0) || !isfinite(dt))
+        return fail(err, len, "dt: %g s is not a usable step (must be > 0 and finite)", dt);
+    if (u * dt > STEP_MAX)
+        return fail(err, len, "dt: %g s at %g m/s moves the axle %g m per step; a simulation "
+                    "step covers at most %g m of road (need dt <= %.3g s)", dt, u, u * dt,
+                    STEP_MAX, STEP_MAX / u);
     return 0;
 }
 
@@ -171,33 +212,45 @@ static int check_cfg(const RoadCfg *c, double dt, char *err, size_t len)
                     c->wheelbase);
     if (!(c->track > 0) || !isfinite(c->track))
         return fail(err, len, "road.track: %g m must be > 0 (d3 + d4 of the vehicle)", c->track);
-    return check_dt(dt, c->n_max, c->speed, err, len);
+    return check_dt(dt, c->speed, err, len);
 }
 
 /* ------------------------------------------------------------ generator */
 
-/* Sets A[i][j] = v inside the Van Loan matrix M = [[-A, Q], [0, A']] dt. */
-static void vl_set_a(gsl_matrix *m, int n, int i, int j, double v, double dt)
+/* One track filter at offset o, in x: raw' = -2 pi n_min raw + b w, then the
+ * Q = 1/sqrt 2 low-pass y'' + sqrt2 wc y' + wc^2 y = wc^2 raw with
+ * wc = 2 pi n_max and v = y'/wc.  w has a one-sided PSD of 1, i.e. intensity
+ * 1/2, so raw has the one-sided PSD b^2 / (4 pi^2 (n^2 + n_min^2)) (the
+ * paper's Eq. 13 in space); b^2 = 4 pi^2 n0^2 G_q(n0) makes it the ISO line.
+ * g2 gets the intensity at G_q(n0) = 1 m^3. */
+static void track_filter(double *a, double *g2, int n, int o, const RoadCfg *c)
 {
-    gsl_matrix_set(m, (size_t)i, (size_t)j, -v * dt);
-    gsl_matrix_set(m, (size_t)(n + j), (size_t)(n + i), v * dt);
+    double lc = 2 * M_PI * c->n_min, wc = 2 * M_PI * c->n_max;
+    a[(o + S_RAW) * n + o + S_RAW] = -lc;
+    a[(o + S_Y) * n + o + S_V] = wc;
+    a[(o + S_V) * n + o + S_RAW] = wc;
+    a[(o + S_V) * n + o + S_Y] = -wc;
+    a[(o + S_V) * n + o + S_V] = -M_SQRT2 * wc;
+    g2[o + S_RAW] = 4 * M_PI * M_PI * c->n0 * c->n0 / 2;
 }
 
-/* One track filter at offset o: raw' = -a raw + b w, then the Q = 1/sqrt 2
- * low-pass y'' + sqrt2 wc y' + wc^2 y = wc^2 raw with v = y'/wc.  w has a
- * one-sided PSD of 1, i.e. intensity 1/2, so raw has the one-sided PSD
- * b^2 / (w^2 + a^2), the paper's Eq. 13. */
-static void vl_track(gsl_matrix *m, int n, int o, double u, double gq,
-                     const RoadCfg *c, double dt)
+/* The whole generator ds/dx = A s + G w: a (n x n, zeroed by the caller) and
+ * the noise intensity of each state g2 (the white noises are independent). */
+static void generator(const Road *r, double *a, double *g2)
 {
-    double a = 2 * M_PI * c->n_min * u, wc = 2 * M_PI * c->n_max * u;
-    double b2 = 4 * M_PI * M_PI * c->n0 * c->n0 * gq * u;
-    vl_set_a(m, n, o + S_RAW, o + S_RAW, -a, dt);
-    vl_set_a(m, n, o + S_Y, o + S_V, wc, dt);
-    vl_set_a(m, n, o + S_V, o + S_RAW, wc, dt);
-    vl_set_a(m, n, o + S_V, o + S_Y, -wc, dt);
-    vl_set_a(m, n, o + S_V, o + S_V, -M_SQRT2 * wc, dt);
-    gsl_matrix_set(m, (size_t)(o + S_RAW), (size_t)(n + o + S_RAW), b2 / 2 * dt);
+    const RoadCfg *c = &r->cfg;
+    int n = r->n;
+    track_filter(a, g2, n, 0, c);
+    if (c->coherence != ROAD_COH_PADE) track_filter(a, g2, n, S_IND, c);
+    if (c->coherence != ROAD_COH_INDEPENDENT) {
+        /* p' = (d - p)/tau with d = y_left (pade) or y_left - y_ind; tau
+         * [m] is the temporal B/(2u) or B/u times u. */
+        int p = n - 1;
+        double tau = c->coherence == ROAD_COH_PADE ? c->track / 2 : c->track;
+        a[p * n + p] = -1 / tau;
+        a[p * n + S_Y] = 1 / tau;
+        if (c->coherence == ROAD_COH_WAVELENGTH) a[p * n + S_IND + S_Y] = -1 / tau;
+    }
 }
 
 /* Lower-triangular l with l l' = a for a symmetric positive semi-definite a:
@@ -218,28 +271,21 @@ static void semidef_cholesky(int n, const double *a, double *l)
     }
 }
 
-/* Exact discretisation at speed u and roughness gq: phi, the factor of the
- * step's noise covariance, and (when qd is not NULL) the covariance itself. */
-static int discretise(const Road *r, double u, double gq, double *phi, double *chol,
+/* Exact discretisation over one ROAD_DX: phi, the noise covariance qd and
+ * its factor chol, from M = [[-A, GWG'], [0, A']] ROAD_DX. */
+static int discretise(int n, const double *a, const double *g2, double *phi, double *chol,
                       double *qd)
 {
-    const RoadCfg *c = &r->cfg;
-    int n = r->n, n2 = 2 * r->n;
-    double mbuf[4 * NN], ebuf[4 * NN], q[NN];
+    int n2 = 2 * n;
+    double mbuf[4 * NN] = {0}, ebuf[4 * NN];
     gsl_matrix_view m = gsl_matrix_view_array(mbuf, (size_t)n2, (size_t)n2);
     gsl_matrix_view e = gsl_matrix_view_array(ebuf, (size_t)n2, (size_t)n2);
-
-    gsl_matrix_set_zero(&m.matrix);
-    vl_track(&m.matrix, n, 0, u, gq, c, r->dt);
-    if (c->coherence != ROAD_COH_PADE) vl_track(&m.matrix, n, S_IND, u, gq, c, r->dt);
-    if (c->coherence != ROAD_COH_INDEPENDENT) {
-        /* p' = (d - p)/tau with d = y_left (pade) or y_left - y_ind. */
-        int p = n - 1;
-        double tau = c->coherence == ROAD_COH_PADE ? c->track / (2 * u) : c->track / u;
-        vl_set_a(&m.matrix, n, p, p, -1 / tau, r->dt);
-        vl_set_a(&m.matrix, n, p, S_Y, 1 / tau, r->dt);
-        if (c->coherence == ROAD_COH_WAVELENGTH)
-            vl_set_a(&m.matrix, n, p, S_IND + S_Y, -1 / tau, r->dt);
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) {
+            mbuf[i * n2 + j] = -a[i * n + j] * ROAD_DX;
+            mbuf[(n + j) * n2 + n + i] = a[i * n + j] * ROAD_DX;
+        }
+        mbuf[i * n2 + n + i] = g2[i] * ROAD_DX;
     }
     if (gsl_linalg_exponential_ss(&m.matrix, &e.matrix, GSL_PREC_DOUBLE)) return -1;
 
@@ -252,13 +298,12 @@ static int discretise(const Road *r, double u, double gq, double *phi, double *c
             double s = 0;
             for (int k = 0; k < n; k++)
                 s += phi[i * n + k] * gsl_matrix_get(&e.matrix, (size_t)k, (size_t)(n + j));
-            q[i * n + j] = s;
+            qd[i * n + j] = s;
         }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < i; j++)
-            q[i * n + j] = q[j * n + i] = (q[i * n + j] + q[j * n + i]) / 2;
-    semidef_cholesky(n, q, chol);
-    if (qd) memcpy(qd, q, sizeof(double) * (size_t)(n * n));
+            qd[i * n + j] = qd[j * n + i] = (qd[i * n + j] + qd[j * n + i]) / 2;
+    semidef_cholesky(n, qd, chol);
     return 0;
 }
 
@@ -283,16 +328,18 @@ static void stationary_cov(int n, const double *phi, const double *qd, double *p
     }
 }
 
-/* out = l z with z unit normal: the left track's draws from its own stream. */
+/* out = sqrt(G_q) l z with z unit normal: the left track's draws from its
+ * own stream.  The numbers are drawn even on a flat road (G_q 0), so the
+ * streams stay in step through roughness changes. */
 static void draw(const Road *r, const double *l, double *out)
 {
-    double z[NSTATE_MAX];
+    double z[NSTATE_MAX], scale = sqrt(r->gq);
     for (int i = 0; i < r->n; i++)
         z[i] = gsl_ran_gaussian_ziggurat(i < TRACK_NSTATE ? r->rng_left : r->rng_right, 1.0);
     for (int i = 0; i < r->n; i++) {
         double s = 0;
         for (int k = 0; k <= i; k++) s += l[i * r->n + k] * z[k];
-        out[i] = s;
+        out[i] = scale * s;
     }
 }
 
@@ -312,62 +359,49 @@ static double dot(int n, const double *a, const double *b)
     return s;
 }
 
-/* -------------------------------------------------------------- history */
+/* ----------------------------------------------------------------- grid */
 
-/* Entries that one wheelbase spans at speed u, plus the margin. */
-static size_t hist_need(const Road *r, double u)
+/* Grid point k at or before x: x lies in [k, k + 1) ROAD_DX. */
+static long long grid_index(double x)
 {
-    return (size_t)ceil(r->cfg.wheelbase / (u * r->dt)) + HIST_MARGIN;
+    return (long long)floor(x / ROAD_DX);
 }
 
-/* Grows the ring (keeping its order) to hold a wheelbase at speed u.
- * Capacity never shrinks: after a slow-down the ring then always holds the
- * wheelbase, so a full ring's oldest entry is never needed. */
-static int hist_reserve(Road *r, double u)
+static const GridPt *grid_at(const Road *r, long long k)
 {
-    size_t need = hist_need(r, u);
-    if (need <= r->hcap) return 0;
-    HistPt *h = malloc(need * sizeof *h);
-    if (!h) return -1;
-    for (size_t i = 0; i < r->hlen; i++) h[i] = r->hist[(r->hhead + i) % r->hcap];
-    free(r->hist);
-    r->hist = h;
-    r->hcap = need;
-    r->hhead = 0;
-    return 0;
+    return &r->grid[(size_t)(k - r->kbase) % r->gcap];
 }
 
-static const HistPt *hist_at(const Road *r, size_t i)
+/* Appends the grid point of the current state, over the oldest. */
+static void grid_push(Road *r)
 {
-    return &r->hist[(r->hhead + i) % r->hcap];
+    r->grid[(size_t)(r->kend - r->kbase) % r->gcap] = (GridPt){
+        dot(r->n, r->c1, r->s), dot(r->n, r->c2, r->s),
+        dot(r->n, r->d1, r->s), dot(r->n, r->d2, r->s)};
+    r->kend++;
 }
 
-static void hist_push(Road *r)
+/* Makes the grid up to the point after x, so x can be interpolated. */
+static void grid_reach(Road *r, double x)
 {
-    if (r->hlen == r->hcap) {
-        r->hhead = (r->hhead + 1) % r->hcap;
-        r->hlen--;
+    long long k = grid_index(x);
+    while (r->kend <= k + 1) {
+        step_state(r);
+        grid_push(r);
     }
-    r->hist[(r->hhead + r->hlen) % r->hcap] =
-        (HistPt){r->x, dot(r->n, r->c1, r->s), dot(r->n, r->c2, r->s)};
-    r->hlen++;
 }
 
-/* Left and right heights the front axle met at position x, linearly
- * interpolated (clamped to the ends of the history). */
-static void hist_lookup(const Road *r, double x, double *q1, double *q2)
+/* Left and right heights at x: cubic Hermite between the grid points around
+ * it, from their heights and slopes. */
+static void grid_heights(const Road *r, double x, double *q1, double *q2)
 {
-    size_t lo = 0, hi = r->hlen - 1;
-    if (x <= hist_at(r, lo)->x) hi = lo;
-    else if (x >= hist_at(r, hi)->x) lo = hi;
-    while (hi - lo > 1) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (hist_at(r, mid)->x <= x) lo = mid; else hi = mid;
-    }
-    const HistPt *a = hist_at(r, lo), *b = hist_at(r, hi);
-    double w = hi == lo ? 0 : (x - a->x) / (b->x - a->x);
-    *q1 = a->q1 + w * (b->q1 - a->q1);
-    *q2 = a->q2 + w * (b->q2 - a->q2);
+    long long k = grid_index(x);
+    const GridPt *a = grid_at(r, k), *b = grid_at(r, k + 1);
+    double w = x / ROAD_DX - (double)k, w2 = w * w, w3 = w2 * w;
+    double h00 = 2 * w3 - 3 * w2 + 1, h01 = 1 - h00;
+    double h10 = (w3 - 2 * w2 + w) * ROAD_DX, h11 = (w3 - w2) * ROAD_DX;
+    *q1 = h00 * a->q1 + h10 * a->m1 + h01 * b->q1 + h11 * b->m1;
+    *q2 = h00 * a->q2 + h10 * a->m2 + h01 * b->q2 + h11 * b->m2;
 }
 
 /* ----------------------------------------------------------------- road */
@@ -396,29 +430,34 @@ Road *road_new(const RoadCfg *c, double dt, char *err, size_t errlen)
         r->c2[r->n - 1] = 1;
         break;
     }
+    double a[NN] = {0}, g2[NSTATE_MAX] = {0}, qd[NN], p[NN], lp[NN];
+    generator(r, a, g2);
+    for (int i = 0; i < r->n; i++)
+        for (int j = 0; j < r->n; j++) {
+            r->d1[j] += r->c1[i] * a[i * r->n + j];
+            r->d2[j] += r->c2[i] * a[i * r->n + j];
+        }
+
     r->rng_left = gsl_rng_alloc(gsl_rng_mt19937);
     r->rng_right = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!r->rng_left || !r->rng_right || hist_reserve(r, c->speed)) goto oom;
+    long long behind = (long long)ceil(c->wheelbase / ROAD_DX);
+    r->gcap = (size_t)behind + GRID_MARGIN;
+    r->grid = malloc(r->gcap * sizeof *r->grid);
+    if (!r->rng_left || !r->rng_right || !r->grid) goto oom;
     gsl_rng_set(r->rng_left, (unsigned long)c->seed);
     gsl_rng_set(r->rng_right, (unsigned long)c->seed + RIGHT_SEED_OFFSET);
 
-    double qd[NN], p[NN], lp[NN];
-    if (discretise(r, c->speed, r->gq, r->phi, r->chol, qd)) goto oom;
+    if (discretise(r->n, a, g2, r->phi, r->chol, qd)) goto oom;
     stationary_cov(r->n, r->phi, qd, p);
     semidef_cholesky(r->n, p, lp);
     draw(r, lp, r->s);
 
-    /* The truck has been driving: run the front axle up from one wheelbase
-     * behind the start, so the history already holds what the rear meets. */
-    size_t pre = hist_need(r, c->speed) - HIST_MARGIN / 2;
-    double step = c->speed * dt;
-    r->x = -(double)pre * step;
-    hist_push(r);
-    for (size_t i = pre; i-- > 0;) {
-        step_state(r);
-        r->x = -(double)i * step;
-        hist_push(r);
-    }
+    /* The truck has been driving: the grid starts a wheelbase (and a point,
+     * for rounding in floor) behind the start, so the rear wheels meet real
+     * road from t = 0. */
+    r->kbase = r->kend = -behind - 1;
+    grid_push(r);
+    grid_reach(r, 0);
     if (c->kind == ROAD_BUMP &&
         road_add_bump(r, c->height, c->length, c->side, c->bump_at)) goto oom;
     return r;
@@ -434,7 +473,7 @@ void road_free(Road *r)
     if (!r) return;
     gsl_rng_free(r->rng_left);
     gsl_rng_free(r->rng_right);
-    free(r->hist);
+    free(r->grid);
     free(r->bumps);
     free(r);
 }
@@ -453,20 +492,20 @@ static double bumps_at(const Road *r, double x, int side)
 
 void road_heights(const Road *r, double q[4])
 {
-    double xr = r->x - r->cfg.wheelbase, q1r, q2r;
-    hist_lookup(r, xr, &q1r, &q2r);
-    q[0] = dot(r->n, r->c1, r->s) + bumps_at(r, r->x, ROAD_SIDE_LEFT);
-    q[1] = dot(r->n, r->c2, r->s) + bumps_at(r, r->x, ROAD_SIDE_RIGHT);
+    double xr = r->x - r->cfg.wheelbase, q1, q2, q1r, q2r;
+    grid_heights(r, r->x, &q1, &q2);
+    grid_heights(r, xr, &q1r, &q2r);
+    q[0] = q1 + bumps_at(r, r->x, ROAD_SIDE_LEFT);
+    q[1] = q2 + bumps_at(r, r->x, ROAD_SIDE_RIGHT);
     q[2] = q2r + bumps_at(r, xr, ROAD_SIDE_RIGHT);
     q[3] = q1r + bumps_at(r, xr, ROAD_SIDE_LEFT);
 }
 
 void road_advance(Road *r)
 {
-    step_state(r);
     r->t += r->dt;
     r->x += r->cfg.speed * r->dt;
-    hist_push(r);
+    grid_reach(r, r->x);
 }
 
 double road_time(const Road *r) { return r->t; }
@@ -474,29 +513,19 @@ double road_position(const Road *r) { return r->x; }
 double road_speed(const Road *r) { return r->cfg.speed; }
 double road_gq(const Road *r) { return r->gq; }
 
-/* Swaps in the sampling for (u, gq), or changes nothing. */
-static int resample(Road *r, double u, double gq)
-{
-    double phi[NN], chol[NN];
-    if (hist_reserve(r, u) || discretise(r, u, gq, phi, chol, NULL)) return -1;
-    memcpy(r->phi, phi, sizeof phi);
-    memcpy(r->chol, chol, sizeof chol);
-    r->cfg.speed = u;
-    r->gq = gq;
-    return 0;
-}
-
 int road_set_speed(Road *r, double u)
 {
     const Field *f = field_find(road_fields, "speed");
-    if (!(u >= f->lo && u <= f->hi) || check_dt(r->dt, r->cfg.n_max, u, NULL, 0)) return -1;
-    return resample(r, u, r->gq);
+    if (!(u >= f->lo && u <= f->hi) || check_dt(r->dt, u, NULL, 0)) return -1;
+    r->cfg.speed = u;
+    return 0;
 }
 
 int road_set_gq(Road *r, double gq)
 {
     if (!(gq >= 0 && gq <= GQ_MAX)) return -1;
-    return resample(r, r->cfg.speed, gq);
+    r->gq = gq;
+    return 0;
 }
 
 int road_add_bump(Road *r, double height, double length, int side, double delay_s)

@@ -5,13 +5,15 @@
  * at n_min) followed by a second-order low-pass at n_max that stands in for
  * the tire's enveloping of short wavelengths.  The whole chain -- left track,
  * optional independent track, coherence filter -- is one continuous linear
- * system driven by white noise, sampled exactly (matrix exponential and the
- * discrete noise covariance, Van Loan's method) and started from its
- * stationary distribution.  So the PSD is right whatever dt is, there is no
- * start-up transient, and a change of speed only changes the sampling.
- *
- * The state is kept in spatial form (heights, and slopes scaled by 2 pi n_max),
- * so a live change of speed leaves the profile and its slope continuous.
+ * system in distance driven by spatial white noise, sampled exactly (matrix
+ * exponential and the discrete noise covariance, Van Loan's method) on a
+ * fixed 1 cm grid, started from its stationary distribution, and read
+ * between grid points by cubic Hermite interpolation of heights and slopes.
+ * So the profile q(x) is a function of distance alone: one seed gives the
+ * same road at any dt and any speed (runs at dt 1 ms and 0.5 ms, or at 5 and
+ * 10 m/s, can be compared without sampling noise), the PSD is right, there
+ * is no start-up transient, and a live change of speed only changes how fast
+ * the same road goes by, its height and slope continuous.
  *
  * Wheels: 1 FL, 2 FR, 3 RR, 4 RL.  Wheel 1 runs on the generated left track,
  * wheel 2 on the right track made from it by the chosen coherence:
@@ -86,10 +88,12 @@ double road_gq_from_straightedge(double d_mm);
 
 typedef struct Road Road;
 
-/* A road sampled every dt seconds, at t = 0 with the front axle at x = 0.
+/* A road read every dt seconds, at t = 0 with the front axle at x = 0.
  * Returns NULL with a message naming the field in err on a bad
- * configuration (also when dt is too coarse to resolve the n_max low-pass
- * at this speed, dt n_max u > 0.25) or when out of memory. */
+ * configuration (also when dt is not positive and finite, or moves the
+ * axle more than 1 m per step -- the road is a function of distance and
+ * takes any finer step; whether dt resolves the truck is the model's check)
+ * or when out of memory. */
 Road *road_new(const RoadCfg *c, double dt, char *err, size_t errlen);
 void road_free(Road *r);
 
@@ -105,7 +109,7 @@ double road_speed(const Road *r);
 double road_gq(const Road *r);
 
 /* Live changes (TUI); the profile continues, nothing restarts.  A new speed
- * changes only how fast the same kind of road goes by.  A new roughness
+ * changes only how fast the same road goes by.  A new roughness
  * scales the noise driving the profile, so the profile's level moves to the
  * new one over the profile's correlation length (about 1/(2 pi n_min), 15 m)
  * instead of jumping under the tires.  Both return 0, or -1 (nothing
