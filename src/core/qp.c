@@ -53,13 +53,15 @@ struct Qp {
     double *J0;         /* L^-T, column-major: column k at J0 + k*n */
     double *J;          /* current J, column-major */
     double *R;          /* upper triangular q*q, column-major, column stride n */
-    double *N;          /* normal of active constraint k at N + k*n */
+    double *N;          /* normal of active constraint k at N + slot[k]*n */
     double *u;          /* n+1: active multipliers, then the entering one */
     double *x_unc;      /* -H^-1 g */
     double *d, *z, *r, *np, *w;  /* step workspace, n each (r: n+1) */
-    double *rscale;     /* max_rows: 1/|normal| to rank violations */
+    double *ax;         /* max_rows: a_i'x at the last pricing pass */
     double *y, *zb;     /* multipliers for the KKT check: max_rows, n */
     int *act;           /* n: id of active constraint k */
+    int *slot;          /* n: a permutation; the first q entries are in use,
+                         * so a deletion moves ints, not normals */
     signed char *side;  /* n: side of active constraint k */
     signed char *state; /* n+max_rows: side of each id when active, else 0 */
     int *soft;          /* max_rows: slack variable of each row or -1 */
@@ -77,7 +79,7 @@ Qp *qp_new(int n, int max_rows)
         return NULL;
     size_t nn = (size_t)n * n;
     size_t nd = 5 * nn + 8 * (size_t)n + 2 + 2 * (size_t)max_rows;
-    size_t ni = (size_t)n + (size_t)max_rows;
+    size_t ni = 2 * (size_t)n + (size_t)max_rows;
     size_t nc = 2 * (size_t)n + (size_t)max_rows;
     Qp *qp = calloc(1, sizeof *qp);
     char *mem = calloc(1, nd * sizeof(double) + ni * sizeof(int) + nc);
@@ -102,10 +104,11 @@ Qp *qp_new(int n, int max_rows)
     qp->np = p; p += n;
     qp->w = p;  p += n;
     qp->zb = p; p += n;
-    qp->rscale = p; p += max_rows;
+    qp->ax = p; p += max_rows;
     qp->y = p;  p += max_rows;
     int *ip = (int *)p;
     qp->act = ip;  ip += n;
+    qp->slot = ip; ip += n;
     qp->soft = ip; ip += max_rows;
     qp->side = (signed char *)ip;
     qp->state = qp->side + n;
@@ -128,6 +131,8 @@ static void reset(Qp *qp)
     memcpy(qp->J, qp->J0, (size_t)qp->n * qp->n * sizeof(double));
     memset(qp->state, 0, (size_t)(qp->n + qp->max_rows));
     qp->q = 0;
+    for (int k = 0; k < qp->n; k++)
+        qp->slot[k] = k;
 }
 
 int qp_set_hessian(Qp *qp, const double *H)
@@ -216,8 +221,9 @@ static void build_normal(const Qp *qp, const Prob *P, int c, int s, double *out)
 
 /* ---- factorisation updates ---- */
 
-/* Four partial sums: a single running sum waits on each addition's latency,
- * which made the O(m n) passes over A the slowest part of a warm solve. */
+/* The kernels below are unrolled by four by hand: a single running sum
+ * waits on each addition's latency, and at -O2 GCC vectorises a loop of
+ * unknown length only when its body is already unrolled like this. */
 static double dot(const double *restrict a, const double *restrict b, int len)
 {
     double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
@@ -235,7 +241,14 @@ static double dot(const double *restrict a, const double *restrict b, int len)
 
 static void axpy(double *restrict y, double alpha, const double *restrict x, int len)
 {
-    for (int i = 0; i < len; i++)
+    int i = 0;
+    for (; i + 4 <= len; i += 4) {
+        y[i] += alpha * x[i];
+        y[i + 1] += alpha * x[i + 1];
+        y[i + 2] += alpha * x[i + 2];
+        y[i + 3] += alpha * x[i + 3];
+    }
+    for (; i < len; i++)
         y[i] += alpha * x[i];
 }
 
@@ -249,7 +262,20 @@ static void givens(double a, double b, double *c, double *s)
 /* (x, y) <- (c x + s y, -s x + c y), the hot loop of every update. */
 static void rotate(double *restrict x, double *restrict y, int len, double c, double s)
 {
-    for (int i = 0; i < len; i++) {
+    int i = 0;
+    for (; i + 4 <= len; i += 4) {
+        double t0 = c * x[i] + s * y[i], t1 = c * x[i + 1] + s * y[i + 1];
+        double t2 = c * x[i + 2] + s * y[i + 2], t3 = c * x[i + 3] + s * y[i + 3];
+        y[i] = c * y[i] - s * x[i];
+        y[i + 1] = c * y[i + 1] - s * x[i + 1];
+        y[i + 2] = c * y[i + 2] - s * x[i + 2];
+        y[i + 3] = c * y[i + 3] - s * x[i + 3];
+        x[i] = t0;
+        x[i + 1] = t1;
+        x[i + 2] = t2;
+        x[i + 3] = t3;
+    }
+    for (; i < len; i++) {
         double t = c * x[i] + s * y[i];
         y[i] = c * y[i] - s * x[i];
         x[i] = t;
@@ -305,7 +331,7 @@ static void add_constraint(Qp *qp, int c, int s, const double *np)
         rotate(qp->J + (size_t)(j - 1) * n, qp->J + (size_t)j * n, n, cs, sn);
     }
     memcpy(qp->R + (size_t)q * n, d, (size_t)(q + 1) * sizeof(double));
-    memcpy(qp->N + (size_t)q * n, np, (size_t)n * sizeof(double));
+    memcpy(qp->N + (size_t)qp->slot[q] * n, np, (size_t)n * sizeof(double));
     qp->act[q] = c;
     qp->side[q] = (signed char)s;
     qp->state[c] = (signed char)s;
@@ -319,13 +345,15 @@ static void delete_constraint(Qp *qp, int l)
 {
     int n = qp->n;
     double cs, sn;
+    int freed = qp->slot[l];
     qp->state[qp->act[l]] = 0;
     for (int k = l; k < qp->q - 1; k++) {
         qp->act[k] = qp->act[k + 1];
         qp->side[k] = qp->side[k + 1];
+        qp->slot[k] = qp->slot[k + 1];
         memcpy(qp->R + (size_t)k * n, qp->R + (size_t)(k + 1) * n, (size_t)(k + 2) * sizeof(double));
-        memcpy(qp->N + (size_t)k * n, qp->N + (size_t)(k + 1) * n, (size_t)n * sizeof(double));
     }
+    qp->slot[qp->q - 1] = freed;
     for (int k = l; k < qp->q; k++)
         qp->u[k] = qp->u[k + 1];
     qp->q--;
@@ -351,7 +379,7 @@ static void solve_face(Qp *qp, const Prob *P, double *x)
     int n = qp->n, q = qp->q;
     double *w = qp->w;
     for (int i = 0; i < q; i++) {
-        double t = rhs(P, n, qp->act[i], qp->side[i]) - dot(qp->N + (size_t)i * n, qp->x_unc, n);
+        double t = rhs(P, n, qp->act[i], qp->side[i]) - dot(qp->N + (size_t)qp->slot[i] * n, qp->x_unc, n);
         w[i] = (t - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
     }
     memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
@@ -372,7 +400,7 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         int ok = (c < n || c - n < P->m) && isfinite(rhs(P, n, c, s));
         if (ok) {
             build_normal(qp, P, c, s, qp->np);
-            ok = memcmp(qp->np, qp->N + (size_t)k * n, (size_t)n * sizeof(double)) == 0;
+            ok = memcmp(qp->np, qp->N + (size_t)qp->slot[k] * n, (size_t)n * sizeof(double)) == 0;
         }
         if (!ok) {
             delete_constraint(qp, k);
@@ -397,8 +425,8 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
 
 /* The most violated inactive constraint, relative to its normal's length:
  * returns the violation (0 if none beyond tolerance, NAN if the data is) and
- * sets *pc, *ps. The first pass of a solve also records the row lengths. */
-static double most_violated(Qp *qp, const Prob *P, const double *x, int first, int *pc, int *ps)
+ * sets *pc, *ps. Leaves a_i'x in qp->ax for the final KKT check. */
+static double most_violated(Qp *qp, const Prob *P, const double *x, int *pc, int *ps)
 {
     int n = qp->n;
     double best = QP_FEAS_TOL;
@@ -415,19 +443,16 @@ static double most_violated(Qp *qp, const Prob *P, const double *x, int first, i
         if (lo == -INFINITY && hi == INFINITY)
             continue;
         const double *a = P->A + (size_t)i * n;
-        double ax = dot(a, x, n);
-        if (first) {
-            double aa = dot(a, a, n) + (qp->soft[i] >= 0);
-            qp->rscale[i] = aa > 0 ? 1 / sqrt(aa) : 1;
-        }
+        double ax = qp->ax[i] = dot(a, x, n);
         if (isnan(ax))
             return NAN;
-        if (qp->state[n + i])
-            continue;
         double xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
-        double vl = (lo - ax - xs) * qp->rscale[i], vu = (ax - xs - hi) * qp->rscale[i];
-        if (vl > best) { best = vl; *pc = n + i; *ps = 1; }
-        if (vu > best) { best = vu; *pc = n + i; *ps = -1; }
+        double vl = lo - ax - xs, vu = ax - xs - hi;
+        if (qp->state[n + i] || fmax(vl, vu) <= best * 1e-3)
+            continue;  /* the row's length is worth computing only now */
+        double aa = dot(a, a, n) + (qp->soft[i] >= 0), scale = aa > 0 ? 1 / sqrt(aa) : 1;
+        if (vl * scale > best) { best = vl * scale; *pc = n + i; *ps = 1; }
+        if (vu * scale > best) { best = vu * scale; *pc = n + i; *ps = -1; }
     }
     return *pc < 0 ? 0 : best;
 }
@@ -451,8 +476,8 @@ static int bad_input(const Qp *qp, const Prob *P)
 static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
 {
     int n = qp->n, c = -1, s = 1;
-    for (int first = 1;; first = 0) {
-        double v = most_violated(qp, P, x, first, &c, &s);
+    for (;;) {
+        double v = most_violated(qp, P, x, &c, &s);
         if (isnan(v))
             return QP_BAD_INPUT;
         if (c < 0)
@@ -511,7 +536,7 @@ static int solve_from(Qp *qp, const Prob *P, int max_iter, double *x, int *iter)
 }
 
 static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const double *y,
-                       const double *z, double *obj);
+                       const double *z, const double *ax, double *obj);
 
 int qp_solve(Qp *qp, const double *g, int m, const double *A,
              const double *lo, const double *hi, const double *lb, const double *ub,
@@ -535,7 +560,9 @@ int qp_solve(Qp *qp, const double *g, int m, const double *A,
         if (status == QP_BAD_INPUT)
             goto done;
         qp_multipliers(qp, qp->y, qp->zb);
-        info->kkt_residual = kkt_eval(qp, &P, x, qp->y, qp->zb, &info->obj);
+        /* after QP_OK the last pricing pass saw the returned x */
+        info->kkt_residual = kkt_eval(qp, &P, x, qp->y, qp->zb, status == QP_OK ? qp->ax : NULL,
+                                      &info->obj);
         double gmax = 0;
         for (int j = 0; retry && j < qp->n; j++)
             gmax = fmax(gmax, fabs(g[j]));
@@ -575,9 +602,10 @@ static double comp_violation(double mult, double gap)
     return isfinite(gap) ? fabs(mult * gap) : fabs(mult);
 }
 
-/* The KKT residual, and the objective on the way (obj may be NULL). */
+/* The KKT residual, and the objective on the way (obj may be NULL). ax holds
+ * the row values a_i'x if known (rows with a finite side), else NULL. */
 static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const double *y,
-                       const double *z, double *obj)
+                       const double *z, const double *ax_known, double *obj)
 {
     int n = qp->n;
     double res = 0, f = 0, *st = qp->w;  /* w is free between solves */
@@ -597,7 +625,7 @@ static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const doubl
         double lo = P->lo[i], hi = P->hi[i];
         if (lo == -INFINITY && hi == INFINITY && y[i] == 0)
             continue;
-        double ax = dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
+        double ax = ax_known && (lo > -INFINITY || hi < INFINITY) ? ax_known[i] : dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
         if (y[i] != 0) {
             axpy(st, y[i], a, n);
             if (qp->soft[i] >= 0)
@@ -622,5 +650,5 @@ double qp_kkt_residual(const Qp *qp, const double *g, int m, const double *A,
                        const double *x, const double *y, const double *z)
 {
     Prob P = {g, A, lo, hi, lb, ub, m};
-    return kkt_eval(qp, &P, x, y, z, NULL);
+    return kkt_eval(qp, &P, x, y, z, NULL, NULL);
 }
