@@ -56,6 +56,7 @@ struct Qp {
     double *N;          /* normal of active constraint k at N + slot[k]*n */
     double *u;          /* n+1: active multipliers, then the entering one */
     double *x_unc;      /* -H^-1 g */
+    double *gap;        /* n, by slot: b - n'x_unc of the active constraints */
     double *d, *z, *r, *np, *w;  /* step workspace, n each (r: n+1) */
     double *ax;         /* max_rows: a_i'x at the last pricing pass */
     double *y, *zb;     /* multipliers for the KKT check: max_rows, n */
@@ -78,7 +79,7 @@ Qp *qp_new(int n, int max_rows)
     if (n < 1 || max_rows < 0 || n > 4096 || max_rows > (1 << 20))
         return NULL;
     size_t nn = (size_t)n * n;
-    size_t nd = 5 * nn + 8 * (size_t)n + 2 + 2 * (size_t)max_rows;
+    size_t nd = 5 * nn + 9 * (size_t)n + 2 + 2 * (size_t)max_rows;
     size_t ni = 2 * (size_t)n + (size_t)max_rows;
     size_t nc = 2 * (size_t)n + (size_t)max_rows;
     Qp *qp = calloc(1, sizeof *qp);
@@ -98,6 +99,7 @@ Qp *qp_new(int n, int max_rows)
     qp->N = p;  p += nn;
     qp->u = p;  p += n + 1;
     qp->x_unc = p; p += n;
+    qp->gap = p; p += n;
     qp->d = p;  p += n;
     qp->z = p;  p += n;
     qp->r = p;  p += n + 1;
@@ -372,35 +374,32 @@ static void delete_constraint(Qp *qp, int l)
 
 /* ---- the solve ---- */
 
-/* x and u of the active set's face: with J1 R = H^-1 N and R'R = N'H^-1 N,
- * w = R^-T (b - N'x_unc), x = x_unc + J1 w, u = R^-1 w. */
-static void solve_face(Qp *qp, const Prob *P, double *x)
+/* Multipliers of the active set's face: with J1 R = H^-1 N and
+ * R'R = N'H^-1 N, w = R^-T (b - N'x_unc) and u = R^-1 w; the point is then
+ * x_unc + J1 w. b - N'x_unc comes from gap[] (by slot), filled once a solve. */
+static void face_multipliers(Qp *qp)
 {
-    int n = qp->n, q = qp->q;
+    int n = qp->n;
     double *w = qp->w;
-    for (int i = 0; i < q; i++) {
-        double t = rhs(P, n, qp->act[i], qp->side[i]) - dot(qp->N + (size_t)qp->slot[i] * n, qp->x_unc, n);
-        w[i] = (t - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
-    }
-    memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
-    for (int k = 0; k < q; k++)
-        axpy(x, w[k], qp->J + (size_t)k * n, n);
+    for (int i = 0; i < qp->q; i++)
+        w[i] = (qp->gap[qp->slot[i]] - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
     back_solve(qp, w, qp->u);
 }
 
 /* Keeps what is still valid of the previous active set (same side finite,
- * bitwise same normal), then drops
- * members with negative multipliers until the face is dual feasible.
- * Returns the active-set changes made. */
+ * bitwise same normal), then drops the most negative multiplier until the
+ * face is dual feasible, and puts x on it. Returns the active-set changes. */
 static int warm_start(Qp *qp, const Prob *P, double *x)
 {
     int n = qp->n, changes = 0;
     for (int k = qp->q - 1; k >= 0; k--) {
         int c = qp->act[k], s = qp->side[k];
-        int ok = (c < n || c - n < P->m) && isfinite(rhs(P, n, c, s));
+        double b = 0;
+        int ok = (c < n || c - n < P->m) && isfinite(b = rhs(P, n, c, s));
         if (ok) {
             build_normal(qp, P, c, s, qp->np);
             ok = memcmp(qp->np, qp->N + (size_t)qp->slot[k] * n, (size_t)n * sizeof(double)) == 0;
+            qp->gap[qp->slot[k]] = b - dot(qp->np, qp->x_unc, n);
         }
         if (!ok) {
             delete_constraint(qp, k);
@@ -408,7 +407,7 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         }
     }
     for (;;) {
-        solve_face(qp, P, x);
+        face_multipliers(qp);
         int worst = -1;
         double most = 0;
         for (int k = 0; k < qp->q; k++)
@@ -417,10 +416,14 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
                 worst = k;
             }
         if (worst < 0)
-            return changes;
+            break;
         delete_constraint(qp, worst);
         changes++;
     }
+    memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
+    for (int k = 0; k < qp->q; k++)
+        axpy(x, qp->w[k], qp->J + (size_t)k * n, n);
+    return changes;
 }
 
 /* The most violated inactive constraint, relative to its normal's length:
