@@ -336,8 +336,24 @@ static int solve_cold_status(const Problem *p)
     return info.status;
 }
 
+/* What the optimum exercised: active bounds, active equality rows, active
+ * rows with one infinite side, fixed variables (lb == ub). */
+typedef struct Cover { int bound, equality, one_sided, fixed; } Cover;
+
+static void cover(const Problem *p, const double *y, const double *z, Cover *cv)
+{
+    for (int j = 0; j < p->n; j++) {
+        cv->bound += z[j] != 0;
+        cv->fixed += z[j] != 0 && p->lb[j] == p->ub[j];
+    }
+    for (int i = 0; i < p->m; i++) {
+        cv->equality += y[i] != 0 && p->lo[i] == p->hi[i];
+        cv->one_sided += y[i] != 0 && (p->lo[i] == -INFINITY || p->hi[i] == INFINITY);
+    }
+}
+
 /* Solver against the enumeration; returns the KKT residual computed here. */
-static double compare(const Problem *p, int *status_out, int *agree)
+static double compare(const Problem *p, int *status_out, int *agree, Cover *cv)
 {
     double x[MAXN], xr[MAXN], y[MAXM], z[MAXN];
     QpInfo info;
@@ -353,6 +369,7 @@ static double compare(const Problem *p, int *status_out, int *agree)
             dx = fmax(dx, fabs(x[j] - xr[j]));
         *agree = dx < 1e-6 && fabs(info.obj - objective(p, xr)) < 1e-6 * (1 + fabs(info.obj));
         res = kkt(p, x, y, z);
+        cover(p, y, z, cv);
     } else {
         *agree = !feasible && st == QP_INFEASIBLE;
         res = 0;
@@ -364,6 +381,7 @@ static double compare(const Problem *p, int *status_out, int *agree)
 static void test_random_small(void)
 {
     int instances = 0, agree_all = 0, infeasible = 0, optimal = 0;
+    Cover cv = {0, 0, 0, 0};
     double worst_kkt = 0;
     while (instances < 400) {
         Problem *p = calloc(1, sizeof *p);
@@ -373,7 +391,7 @@ static void test_random_small(void)
         while (p->m > 0 && p->m + n > 12 + (8 - n) * 2)
             p->m--;
         int st, agree;
-        double r = compare(p, &st, &agree);
+        double r = compare(p, &st, &agree, &cv);
         worst_kkt = fmax(worst_kkt, r);
         agree_all += agree;
         infeasible += st == QP_INFEASIBLE;
@@ -388,6 +406,9 @@ static void test_random_small(void)
     CHECKV(worst_kkt <= 1e-6, "worst KKT residual from the multipliers %.2e", worst_kkt);
     CHECKV(optimal > 300 && infeasible > 0, "both outcomes covered: %d optimal, %d infeasible",
           optimal, infeasible);
+    CHECKV(cv.bound > 100 && cv.equality > 100 && cv.one_sided > 40 && cv.fixed > 20,
+          "optima had %d active bounds (%d fixed variables), %d equality rows, %d one-sided rows",
+          cv.bound, cv.fixed, cv.equality, cv.one_sided);
 }
 
 /* Hand-made: min 1/2|x|^2 - 2 x0 on x0 + x1 = 1 gives (1.5, -0.5); adding
@@ -474,6 +495,7 @@ static void test_soft(void)
 
     /* Random soft problems with a shared slack against the enumeration. */
     int agree_all = 0, slack_used = 0, count = 60;
+    Cover cv = {0, 0, 0, 0};
     for (int t = 0; t < count; t++) {
         int n = 3 + (int)(urand() * 3), m = 2 + (int)(urand() * 3), st, agree;
         random_problem(p, n, m);
@@ -488,7 +510,7 @@ static void test_soft(void)
             p->A[i * n + s] = 0;
             p->soft[i] = urand() < 0.7 ? s : -1;
         }
-        double r = compare(p, &st, &agree);
+        double r = compare(p, &st, &agree, &cv);
         qp = solver_for(p);
         solve(qp, p, 0, x, &info);
         slack_used += info.status == QP_OK && x[s] > 1e-6;

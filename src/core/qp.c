@@ -451,7 +451,7 @@ static double most_violated(Qp *qp, const Prob *P, const double *x, int *pc, int
             return NAN;
         double xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
         double vl = lo - ax - xs, vu = ax - xs - hi;
-        if (qp->state[n + i] || fmax(vl, vu) <= best * 1e-3)
+        if (qp->state[n + i] || fmax(vl, vu) <= 0)
             continue;  /* the row's length is worth computing only now */
         double aa = dot(a, a, n) + (qp->soft[i] >= 0), scale = aa > 0 ? 1 / sqrt(aa) : 1;
         if (vl * scale > best) { best = vl * scale; *pc = n + i; *ps = 1; }
