@@ -670,8 +670,8 @@ static void test_mpc(void)
         total_it += info.iterations;
     }
     CHECKV(ok == steps, "%d/%d warm MPC steps optimal, worst KKT %.2e", ok, steps, worst);
-    printf("  MPC: cold %d iterations; warm mean %.1f, max %d, %d active at the end\n", cold_it,
-           (double)total_it / steps, max_it, info.n_active);
+    CHECKV(total_it * 4 < steps * cold_it, "warm start pays: mean %.1f iterations warm (max %d) vs "
+           "%d cold, %d active", (double)total_it / steps, max_it, cold_it, info.n_active);
     solve(qp, p, QP_WARM, x, &info);
     CHECKV(info.status == QP_OK && info.iterations == 0,
           "re-solving the same problem warm takes 0 iterations (%d)", info.iterations);
