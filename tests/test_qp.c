@@ -657,7 +657,7 @@ static void test_mpc(void)
           info.status, info.iterations, info.n_active);
     CHECKV(kkt(p, x, y, z) <= 1e-6, "MPC KKT from multipliers %.2e", kkt(p, x, y, z));
     CHECKV(fabs(info.kkt_residual - kkt(p, x, y, z)) < 1e-9, "solver's own residual agrees");
-    int ok = 0, steps = 200, max_it = 0, total_it = 0, cold_it = info.iterations;
+    int ok = 0, steps = 1000, max_it = 0, total_it = 0, cold_it = info.iterations;
     for (int t = 1; t <= steps; t++) {
         mpc_limits(c, 0.05 * t);
         p->g[MPC_NX] = p->g[MPC_NX + 1] = 50;
