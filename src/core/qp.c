@@ -18,6 +18,10 @@
  * comes out negative are dropped, and the dual iteration goes on from there,
  * usually a handful of changes instead of tens.
  *
+ * Pricing (finding violated constraints) costs O(m n) a pass, so one pass
+ * hands several of the most violated to the iteration, each rechecked in
+ * O(n) before it enters.
+ *
  * Inside, every limit is a one-sided constraint n'x >= b: side +1 is a lower
  * limit (n = a, b = lo), side -1 an upper one (n = -a, b = -hi); a soft row
  * adds e_s to n. Ids 0..n-1 are the bounds on x, ids n.. the rows, so an id
@@ -43,6 +47,8 @@
  * redone cold: a safety net against rounding drift in a J and R that have
  * been updated over thousands of solves. */
 #define QP_RETRY_TOL 1e-7
+/* Violated constraints one pricing pass hands to the iteration. */
+#define QP_CANDIDATES 8
 
 struct Qp {
     int n, max_rows;
@@ -66,6 +72,9 @@ struct Qp {
     signed char *side;  /* n: side of active constraint k */
     signed char *state; /* n+max_rows: side of each id when active, else 0 */
     int *soft;          /* max_rows: slack variable of each row or -1 */
+    int n_cand;         /* candidates of the last pricing pass */
+    int cand_c[QP_CANDIDATES];     /* 2*id + (side < 0), most violated first */
+    double cand_v[QP_CANDIDATES];  /* their violations */
 };
 
 /* The data of one solve, passed around instead of eight arguments. */
@@ -426,38 +435,65 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
     return changes;
 }
 
-/* The most violated inactive constraint, relative to its normal's length:
- * returns the violation (0 if none beyond tolerance, NAN if the data is) and
- * sets *pc, *ps. Leaves a_i'x in qp->ax for the final KKT check. */
-static double most_violated(Qp *qp, const Prob *P, const double *x, int *pc, int *ps)
+/* Violation of inactive constraint (c, s) at x relative to its normal's
+ * length, from ax = a'x for a row; <= 0 when satisfied. */
+static double violation(const Qp *qp, const Prob *P, int c, int s, const double *x, double ax)
 {
     int n = qp->n;
-    double best = QP_FEAS_TOL;
-    *pc = -1;
-    for (int j = 0; j < n; j++) {
-        if (qp->state[j])
-            continue;
-        double vl = lower_of(P, n, j) - x[j], vu = x[j] - upper_of(P, n, j);
-        if (vl > best) { best = vl; *pc = j; *ps = 1; }
-        if (vu > best) { best = vu; *pc = j; *ps = -1; }
+    if (c < n)
+        return s > 0 ? lower_of(P, n, c) - x[c] : x[c] - upper_of(P, n, c);
+    int i = c - n, sl = qp->soft[i];
+    double xs = sl >= 0 ? x[sl] : 0;
+    double v = s > 0 ? P->lo[i] - ax - xs : ax - xs - P->hi[i];
+    if (v <= 0)
+        return v;  /* the row's length is worth computing only now */
+    const double *a = P->A + (size_t)i * n;
+    double aa = dot(a, a, n) + (sl >= 0);
+    return aa > 0 ? v / sqrt(aa) : v;
+}
+
+/* Keeps (c, s, v) among the QP_CANDIDATES most violated, largest first. */
+static void note_candidate(Qp *qp, int c, int s, double v)
+{
+    int k = qp->n_cand < QP_CANDIDATES ? qp->n_cand++ : QP_CANDIDATES;
+    if (k == QP_CANDIDATES && v <= qp->cand_v[k - 1])
+        return;
+    if (k == QP_CANDIDATES)
+        k--;
+    for (; k > 0 && qp->cand_v[k - 1] < v; k--) {
+        qp->cand_v[k] = qp->cand_v[k - 1];
+        qp->cand_c[k] = qp->cand_c[k - 1];
     }
+    qp->cand_v[k] = v;
+    qp->cand_c[k] = 2 * c + (s < 0);
+}
+
+/* Full pricing pass: collects the most violated inactive constraints into
+ * the candidate list and leaves a_i'x in qp->ax (the final pass thus serves
+ * the KKT check). Returns the number of candidates, -1 on NaN data. */
+static int price(Qp *qp, const Prob *P, const double *x)
+{
+    int n = qp->n;
+    qp->n_cand = 0;
+    for (int j = 0; j < n; j++)
+        for (int s = 1; !qp->state[j] && s >= -1; s -= 2) {
+            double v = violation(qp, P, j, s, x, 0);
+            if (v > QP_FEAS_TOL)
+                note_candidate(qp, j, s, v);
+        }
     for (int i = 0; i < P->m; i++) {
-        double lo = P->lo[i], hi = P->hi[i];
-        if (lo == -INFINITY && hi == INFINITY)
+        if (P->lo[i] == -INFINITY && P->hi[i] == INFINITY)
             continue;
-        const double *a = P->A + (size_t)i * n;
-        double ax = qp->ax[i] = dot(a, x, n);
+        double ax = qp->ax[i] = dot(P->A + (size_t)i * n, x, n);
         if (isnan(ax))
-            return NAN;
-        double xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
-        double vl = lo - ax - xs, vu = ax - xs - hi;
-        if (qp->state[n + i] || fmax(vl, vu) <= 0)
-            continue;  /* the row's length is worth computing only now */
-        double aa = dot(a, a, n) + (qp->soft[i] >= 0), scale = aa > 0 ? 1 / sqrt(aa) : 1;
-        if (vl * scale > best) { best = vl * scale; *pc = n + i; *ps = 1; }
-        if (vu * scale > best) { best = vu * scale; *pc = n + i; *ps = -1; }
+            return -1;
+        for (int s = 1; !qp->state[n + i] && s >= -1; s -= 2) {
+            double v = violation(qp, P, n + i, s, x, ax);
+            if (v > QP_FEAS_TOL)
+                note_candidate(qp, n + i, s, v);
+        }
     }
-    return *pc < 0 ? 0 : best;
+    return qp->n_cand;
 }
 
 /* NaN anywhere, or crossed limits: the caller's bug, not an infeasible QP. */
@@ -474,48 +510,69 @@ static int bad_input(const Qp *qp, const Prob *P)
     return 0;
 }
 
-/* The dual iteration: add the most violated constraint, taking partial steps
- * (dropping the blocking active constraint) until it can enter. */
+/* Makes violated constraint (c, s) active: dual steps drop the active
+ * constraint that blocks, until the full step is possible. */
+static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, int *iter)
+{
+    int n = qp->n;
+    build_normal(qp, P, c, s, qp->np);
+    double sp = dot(qp->np, x, n) - rhs(P, n, c, s);
+    qp->u[qp->q] = 0;
+    for (;;) {
+        if (*iter >= max_iter)
+            return QP_MAX_ITER;
+        ++*iter;
+        double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
+        double t1 = INFINITY, t2 = INFINITY;
+        int l = -1;
+        for (int k = 0; k < qp->q; k++)
+            if (qp->r[k] > 0 && !is_equality(qp, P, qp->act[k])) {
+                double t = fmax(qp->u[k], 0) / qp->r[k];
+                if (t < t1) { t1 = t; l = k; }
+            }
+        if (d2 > QP_DEP_TOL * dd)
+            t2 = -sp / d2;
+        double t = fmin(t1, t2);
+        if (t == INFINITY)
+            return QP_INFEASIBLE;
+        if (t2 < INFINITY) {
+            axpy(x, t, qp->z, n);
+            sp += t * d2;
+        }
+        axpy(qp->u, -t, qp->r, qp->q);
+        qp->u[qp->q] += t;
+        if (t2 <= t1) {
+            add_constraint(qp, c, s, qp->np);
+            return QP_OK;
+        }
+        delete_constraint(qp, l);
+    }
+}
+
+/* The dual iteration. One pricing pass over all rows feeds several entries:
+ * each later candidate is rechecked at the moved x, O(n), and skipped if no
+ * longer violated; new violations are found by the next pass. Any violated
+ * constraint is a valid choice for the method, and passes are the dominant
+ * O(m n) cost. Optimal when a pass finds nothing. */
 static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
 {
-    int n = qp->n, c = -1, s = 1;
+    int n = qp->n;
     for (;;) {
-        double v = most_violated(qp, P, x, &c, &s);
-        if (isnan(v))
+        int nc = price(qp, P, x);
+        if (nc < 0)
             return QP_BAD_INPUT;
-        if (c < 0)
+        if (nc == 0)
             return QP_OK;
-        build_normal(qp, P, c, s, qp->np);
-        double sp = dot(qp->np, x, n) - rhs(P, n, c, s);
-        qp->u[qp->q] = 0;
-        for (;;) {
-            if (*iter >= max_iter)
-                return QP_MAX_ITER;
-            ++*iter;
-            double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
-            double t1 = INFINITY, t2 = INFINITY;
-            int l = -1;
-            for (int k = 0; k < qp->q; k++)
-                if (qp->r[k] > 0 && !is_equality(qp, P, qp->act[k])) {
-                    double t = fmax(qp->u[k], 0) / qp->r[k];
-                    if (t < t1) { t1 = t; l = k; }
-                }
-            if (d2 > QP_DEP_TOL * dd)
-                t2 = -sp / d2;
-            double t = fmin(t1, t2);
-            if (t == INFINITY)
-                return QP_INFEASIBLE;
-            if (t2 < INFINITY) {
-                axpy(x, t, qp->z, n);
-                sp += t * d2;
+        for (int k = 0; k < nc; k++) {
+            int c = qp->cand_c[k] / 2, s = qp->cand_c[k] % 2 ? -1 : 1;
+            if (k > 0) {
+                double ax = c < n ? 0 : dot(P->A + (size_t)(c - n) * n, x, n);
+                if (qp->state[c] || violation(qp, P, c, s, x, ax) <= QP_FEAS_TOL)
+                    continue;
             }
-            axpy(qp->u, -t, qp->r, qp->q);
-            qp->u[qp->q] += t;
-            if (t2 <= t1) {
-                add_constraint(qp, c, s, qp->np);
-                break;
-            }
-            delete_constraint(qp, l);
+            int status = enter(qp, P, c, s, x, max_iter, iter);
+            if (status != QP_OK)
+                return status;
         }
     }
 }
