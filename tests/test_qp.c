@@ -195,7 +195,7 @@ static void ref_search(Ref *R, int from, int k)
     }
 }
 
-/* x of the optimum by enumeration; 0 if none (infeasible). */
+/* x of the optimum by enumeration (n <= 16); 0 if none (infeasible). */
 static int reference(const Problem *p, double *x)
 {
     static Ref R;
@@ -361,8 +361,7 @@ static double compare(const Problem *p, int *status_out, int *agree, Cover *cv)
     int st = solve(qp, p, 0, x, &info), feasible = reference(p, xr);
     qp_multipliers(qp, y, z);
     *status_out = st;
-    *agree = 0;
-    double res = INFINITY;
+    double res = 0;
     if (feasible && st == QP_OK) {
         double dx = 0;
         for (int j = 0; j < p->n; j++)
@@ -372,7 +371,6 @@ static double compare(const Problem *p, int *status_out, int *agree, Cover *cv)
         cover(p, y, z, cv);
     } else {
         *agree = !feasible && st == QP_INFEASIBLE;
-        res = 0;
     }
     qp_free(qp);
     return res;
