@@ -433,7 +433,8 @@ static void test_handmade(void)
     qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, QP_WARM, x, &info);
     CHECKV(fabs(x[0] - 2) < 1e-12 && fabs(x[1]) < 1e-12 && info.n_active == 1,
           "row relaxed to x0 + x1 >= 1: x = (%g, %g), %d active", x[0], x[1], info.n_active);
-    double bad[4] = {1, 2, 2, 1};
+    double bad[4] = {1, 2, 2, 1}, skew[4] = {1, 0.5, 0, 1};
+    CHECKV(qp_set_hessian(qp, skew) == -1, "asymmetric Hessian refused");
     CHECKV(qp_set_hessian(qp, bad) == -1, "indefinite Hessian refused");
     CHECKV(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT,
           "no solve without a good Hessian");

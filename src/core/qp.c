@@ -148,13 +148,12 @@ static void reset(Qp *qp)
 
 int qp_set_hessian(Qp *qp, const double *H)
 {
-    int n = qp->n, rc = -1;
-    qp->have_h = 0;
+    int n = qp->n, rc = 0;
     for (int i = 0; i < n; i++)
         for (int j = 0; j <= i; j++) {
             double a = H[i * n + j], b = H[j * n + i];
             if (!isfinite(a) || !isfinite(b) || fabs(a - b) > QP_SYM_TOL * (fabs(a) + fabs(b)))
-                return -1;
+                rc = -1;
             qp->H[i * n + j] = qp->H[j * n + i] = 0.5 * (a + b);
         }
     /* Factor in J0's storage: the lower triangle of the row-major L^-1 is,
@@ -163,9 +162,9 @@ int qp_set_hessian(Qp *qp, const double *H)
     memcpy(qp->J0, qp->H, (size_t)n * n * sizeof(double));
     gsl_matrix_view v = gsl_matrix_view_array(qp->J0, n, n);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
-    if (gsl_linalg_cholesky_decomp1(&v.matrix) == GSL_SUCCESS &&
-        gsl_linalg_tri_invert(CblasLower, CblasNonUnit, &v.matrix) == GSL_SUCCESS)
-        rc = 0;
+    if (rc == 0 && (gsl_linalg_cholesky_decomp1(&v.matrix) != GSL_SUCCESS ||
+                    gsl_linalg_tri_invert(CblasLower, CblasNonUnit, &v.matrix) != GSL_SUCCESS))
+        rc = -1;
     gsl_set_error_handler(old);
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
