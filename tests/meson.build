@@ -5,6 +5,7 @@ core_tests = [
   'test_model',
   'test_json',
   'test_afile',
+  'test_mpc',
   'test_iso2631',
   'test_metrics',
   'test_road',

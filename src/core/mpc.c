@@ -4,8 +4,7 @@
  * All matrices that do not depend on the measured state are built once:
  * the predictions of the state, of the mount velocities, travels and tire
  * loads as affine functions of (x0, U, W), the Hessian and the gradient
- * maps.  A sample then costs a few matrix-vector products, the rebuild of
- * the band rows whose predicted velocity sign changed, and one QP solve.
+ * maps.  A sample then costs a few matrix-vector products and one QP solve.
  *
  * Units inside the QP are chosen so that its numbers are near one: forces
  * in kN, travel in mm, tire loads in kN.
@@ -13,6 +12,7 @@
 #include "mpc.h"
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,14 +25,14 @@
 
 #define U_SCALE 1e-3        /* N -> kN */
 #define TRAVEL_SCALE 1e3    /* m -> mm */
-#define NSLACK 12           /* travel, tire and band slack per corner */
+#define NSLACK 8            /* travel and tire-load slack per corner */
 #define MAX_TIMES 131072    /* solve times kept for the median (11 min at 5 ms) */
 #define HIST 16384          /* front road samples kept for preview (>= L/(u dt)) */
 
 typedef struct Mpc {
     MpcCfg cfg;
     ActuatorCfg act;
-    int N, nu, n, m, nsub, nband0;   /* nband0: first band row */
+    int N, nu, n, m, nsub;
     double dt;
     double c_lin[NMOUNT];            /* the linear model's damper [N s/m] */
     double c_side[NMOUNT][2];        /* compression, tension slope at 0 [N s/m] */
@@ -41,7 +41,6 @@ typedef struct Mpc {
     double *Vx, *Vu, *Vw;            /* mount velocity at steps 0..N-1 */
     double *Tx, *Tw, *Fx, *Fw;       /* travel [mm] and tire load [kN] offsets, steps 1..N */
     double *A, *lo, *hi, *lb, *ub, *g, *U, *W, *voff, *vpred;
-    signed char *sign;               /* predicted sign of each band row's velocity */
     double u_model[NMOUNT];          /* held force as the linear model sees it [N] */
     int have_plan;
     long count;
@@ -59,7 +58,7 @@ void mpc_cfg_default(MpcCfg *c)
         .horizon = 20, .ts = 0.005,
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .preview = 0,
-        .rho_travel = 10, .rho_tire = 10, .rho_band = 100,
+        .rho_travel = 10, .rho_tire = 0.1,
         .max_iter = 200,
     };
 }
@@ -83,7 +82,6 @@ const Field mpc_fields[] = {
     FLAG("preview", preview, "rear wheels previewed from the front wheels' road"),
     NUM("rho_travel", rho_travel, 1e-6, 1e9, "1/mm", "penalty on travel beyond the limit"),
     NUM("rho_tire", rho_tire, 1e-6, 1e9, "1/kN", "penalty on tire load beyond static"),
-    NUM("rho_band", rho_band, 1e-6, 1e9, "1/kN", "penalty outside the predicted band"),
     { "max_iter", FIELD_INT, offsetof(MpcCfg, max_iter), 1, 1, 100000, NULL, "", "QP active-set changes per solve" },
     { 0 }
 };
@@ -115,6 +113,7 @@ typedef struct Build {
     double Cv[NMOUNT][NX], Ct[NMOUNT][NX], Cf[NMOUNT][NX], Df[NMOUNT];
     double *Sx, *Su, *Sw;    /* (N+1) blocks of NX rows: x_k = Sx x0 + Su U + Sw W */
     double P[NX][NX];
+    double Xss[NX][NWHEEL];  /* static state under a held road: (I - Ad)^-1 Ed */
 } Build;
 
 static void copy_gsl(const gsl_matrix *m, double *out, size_t cols, double scale)
@@ -146,7 +145,20 @@ static int discretise(Build *b, const Model *m, double ts, Linear *lin)
         b->Cf[i][Q_ZW1 + i] = -m->k[E_TIRE + i] * U_SCALE;
         b->Df[i] = m->k[E_TIRE + i] * U_SCALE;
     }
+    /* where the truck settles if the road stays where it is */
+    gsl_matrix_scale(Ad, -1);
+    gsl_matrix_add_diagonal(Ad, 1);
+    int sign;
+    gsl_permutation *perm = gsl_permutation_alloc(NX);
+    if (!perm || gsl_linalg_LU_decomp(Ad, perm, &sign)) goto done_perm;
+    for (size_t k = 0; k < NWHEEL; k++) {
+        gsl_vector_view col = gsl_matrix_column(Ed, k);
+        if (gsl_linalg_LU_svx(Ad, perm, &col.vector)) goto done_perm;
+        for (size_t i = 0; i < NX; i++) b->Xss[i][k] = gsl_vector_get(&col.vector, i);
+    }
     rc = 0;
+done_perm:
+    gsl_permutation_free(perm);
 done:
     gsl_matrix_free(Ad), gsl_matrix_free(Bd), gsl_matrix_free(Ed);
     return rc;
@@ -286,6 +298,8 @@ static void cost(Mpc *p, const Build *b)
     }
     for (int i = 0; i < nu; i++) p->H[i * n + i] += p->cfg.r;
     if (p->cfg.terminal) {
+        /* terminal cost on the distance from where the held road would
+         * leave the truck at rest, (x_N - Xss w_N-1)' P (...) */
         const double *sx = b->Sx + (size_t)N * NX * NX, *su = b->Su + (size_t)N * NX * nu,
                      *sw = b->Sw + (size_t)N * NX * nu;
         double *psu = calloc((size_t)NX * (size_t)nu, sizeof *psu);
@@ -304,14 +318,18 @@ static void cost(Mpc *p, const Build *b)
                 }
                 for (int j = 0; j < nu; j++) {
                     double s = 0;
-                    for (int q = 0; q < NX; q++) s += b->P[l][q] * sw[q * nu + j];
+                    for (int q = 0; q < NX; q++) {
+                        double w = sw[q * nu + j];
+                        if (j >= nu - NWHEEL) w -= b->Xss[q][j - (nu - NWHEEL)];
+                        s += b->P[l][q] * w;
+                    }
                     p->Gw[i * nu + j] += a * s;
                 }
             }
         free(psu);
     }
     /* slacks: 1/2 rho s^2 + rho s */
-    const double rho[3] = { p->cfg.rho_travel, p->cfg.rho_tire, p->cfg.rho_band };
+    const double rho[2] = { p->cfg.rho_travel, p->cfg.rho_tire };
     for (int s = 0; s < NSLACK; s++) p->H[(nu + s) * n + nu + s] = rho[s / NMOUNT];
     /* keep H exactly symmetric */
     for (int i = 0; i < n; i++)
@@ -340,33 +358,20 @@ static void fixed_rows(Mpc *p, const Build *b)
     for (int k = 0; k < N; k++)
         rows_at(b, N, k, &b->Cv[0][0], NMOUNT, NULL, p->Vx + NMOUNT * k * NX, p->Vu + (size_t)NMOUNT * k * nu,
                 p->Vw + (size_t)NMOUNT * k * nu);
-    for (int r = p->nband0; r < p->m; r++) qp_set_soft(p->qp, r, nu + 2 * NMOUNT + (r - p->nband0) / 2 % NMOUNT);
     free(ou);
 }
 
 /* ---------- running ----------------------------------------------------- */
 
-/* Coefficients of a band row pair for predicted velocity sign sg: the
- * semi-active force lies between beta v and alpha v (in kN per m/s). */
-static void band_coeffs(const Mpc *p, int i, int sg, double *alpha, double *beta)
+/* The band of the model's input u = f - c v for a mount moving at v: the
+ * total force f lies between soft and hard times the passive force, with
+ * the compression or tension slope as v has (in kN). */
+static void band_at(const Mpc *p, int i, double v, double *lo, double *hi)
 {
-    double c = p->c_side[i][sg > 0 ? 0 : 1];
-    double hard = p->act.hard * c - p->c_lin[i], soft = p->act.soft * c - p->c_lin[i];
-    *alpha = (sg > 0 ? hard : soft) * U_SCALE;
-    *beta = (sg > 0 ? soft : hard) * U_SCALE;
-}
-
-static void write_band_row(Mpc *p, int k, int i, int sg)
-{
-    double alpha, beta;
-    const int nu = p->nu, n = p->n;
-    int r = p->nband0 + 2 * (NMOUNT * (k - 1) + i);
-    const double *vu = p->Vu + (size_t)(NMOUNT * k + i) * (size_t)nu;
-    band_coeffs(p, i, sg, &alpha, &beta);
-    double *ra = p->A + (size_t)r * (size_t)n, *rb = ra + n;
-    for (int j = 0; j < nu; j++) ra[j] = -alpha * vu[j], rb[j] = -beta * vu[j];
-    ra[NMOUNT * k + i] += 1;
-    rb[NMOUNT * k + i] += 1;
+    double c = p->c_side[i][v >= 0 ? 0 : 1];
+    double a = (p->act.soft * c - p->c_lin[i]) * v, b = (p->act.hard * c - p->c_lin[i]) * v;
+    *lo = fmin(a, b) * U_SCALE;
+    *hi = fmax(a, b) * U_SCALE;
 }
 
 /* Front road height at a position already passed, for preview. */
@@ -417,8 +422,7 @@ static void solve(Mpc *p, const Sensors *s)
     /* gradient */
     matvec(p->Gx, nu, NX, x0, p->g, 0);
     matvec(p->Gw, nu, nu, p->W, p->g, 1);
-    for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel
-                                                  : i < 2 * NMOUNT ? p->cfg.rho_tire : p->cfg.rho_band;
+    for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel : p->cfg.rho_tire;
     /* travel and tire rows: only their offsets move */
     for (int r = 0; r < nu; r++) {
         double to = 0, fo = 0;
@@ -435,24 +439,16 @@ static void solve(Mpc *p, const Sensors *s)
         memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
         matvec(p->Vu, nu, nu, p->U, p->vpred, 1);
     }
-    if (semi && p->cfg.band_horizon)
-        for (int k = 1; k < N; k++)
-            for (int i = 0; i < NMOUNT; i++) {
-                int idx = NMOUNT * k + i, sg = p->vpred[idx] >= 0 ? 1 : -1;
-                int r = p->nband0 + 2 * (NMOUNT * (k - 1) + i);
-                double alpha, beta;
-                if (sg != p->sign[idx]) write_band_row(p, k, i, sg), p->sign[idx] = (signed char)sg;
-                band_coeffs(p, i, sg, &alpha, &beta);
-                p->lo[r] = -INFINITY, p->hi[r] = alpha * p->voff[idx];
-                p->lo[r + 1] = beta * p->voff[idx], p->hi[r + 1] = INFINITY;
-            }
-    /* bounds: the exact band (or force limit) at the first step */
+    /* bounds: the exact band (or force limit) at the first step, the band
+     * at the predicted mount velocity over the rest of the horizon */
     for (int j = 0; j < n; j++) p->lb[j] = j < nu ? -INFINITY : 0, p->ub[j] = INFINITY;
     for (int i = 0; i < NMOUNT; i++) {
         double lin = p->c_lin[i] * s->mount_vel[i];
         if (semi) {
             p->lb[i] = (s->band_lo[i] - lin) * U_SCALE;
             p->ub[i] = (s->band_hi[i] - lin) * U_SCALE;
+            for (int k = 1; k < N && p->cfg.band_horizon; k++)
+                band_at(p, i, p->vpred[NMOUNT * k + i], &p->lb[NMOUNT * k + i], &p->ub[NMOUNT * k + i]);
         } else {
             for (int k = 0; k < N; k++) {
                 double shift = k ? 0 : s->mount_passive[i] - lin;
@@ -509,7 +505,7 @@ static void mpc_free(Ctrl *c)
     free(p->H), free(p->Gx), free(p->Gw), free(p->Vx), free(p->Vu), free(p->Vw);
     free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw);
     free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U), free(p->W);
-    free(p->voff), free(p->vpred), free(p->sign), free(p->times);
+    free(p->voff), free(p->vpred), free(p->times);
     free(p);
 }
 
@@ -562,9 +558,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, n = p->n = nu + NSLACK;
-    int band = act->mode == ACT_SEMI_ACTIVE && c->band_horizon;
-    p->nband0 = 2 * nu;
-    p->m = 2 * nu + (band ? 2 * NMOUNT * (N - 1) : 0);
+    p->m = 2 * nu;
     for (int i = 0; i < NMOUNT; i++) {
         const Damper *d = &m->damper[E_MOUNT + i];
         p->c_lin[i] = damper_slope0(d);
@@ -593,7 +587,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
-        ALLOC(p->W, nu) || ALLOC(p->voff, nu) || ALLOC(p->vpred, nu) || ALLOC(p->sign, nu) ||
+        ALLOC(p->W, nu) || ALLOC(p->voff, nu) || ALLOC(p->vpred, nu) ||
         ALLOC(p->times, MAX_TIMES) || !(p->qp = qp_new(n, p->m)))
         goto oom;
     cost(p, b);

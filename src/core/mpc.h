@@ -37,7 +37,6 @@ typedef struct MpcCfg {
     int preview;            /* rear wheels meet what the front wheels met L/u earlier */
     double rho_travel;      /* penalty per mm of travel beyond the limit */
     double rho_tire;        /* penalty per kN of dynamic tire load beyond the static load */
-    double rho_band;        /* penalty per kN outside the predicted band */
     int max_iter;           /* QP active-set changes before giving up */
 } MpcCfg;
 

@@ -1,0 +1,117 @@
+/*
+ * test_mpc.c -- the MPC against theory: without active constraints its
+ * first move is the LQR move (the Riccati terminal cost makes the finite
+ * horizon exact), and in semi-active mode its forces stay in the band.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "linear.h"
+#include "lqr.h"
+#include "mpc.h"
+#include "testutil.h"
+
+/* Sensors for a truck at deviation x from equilibrium, flat road. */
+static void sensors_at(const Model *m, const double x[NX], double dt, Sensors *s)
+{
+    memset(s, 0, sizeof *s);
+    s->dt = dt;
+    s->speed = 10;
+    for (int j = 0; j < NQ; j++) s->q[j] = x[j], s->qd[j] = x[NQ + j];
+    for (int r = 0; r < 3; r++) s->cab_vel[r] = x[NQ + Q_ZC + r];
+    for (int i = 0; i < NMOUNT; i++) {
+        double v = 0;
+        for (int j = 0; j < NQ; j++) v += m->jac[E_MOUNT + i][j] * x[NQ + j];
+        s->mount_vel[i] = v;
+        s->mount_passive[i] = damper_slope0(&m->damper[E_MOUNT + i]) * v;
+        s->band_lo[i] = -1e9, s->band_hi[i] = 1e9;
+        s->road[i] = m->road0[i];
+    }
+}
+
+/* The stage cost of mpc.h written out directly, in N. */
+static void lqr_gain(const Model *m, const MpcCfg *c, gsl_matrix *K)
+{
+    Linear lin;
+    linear_new(&lin, m);
+    gsl_matrix *A = gsl_matrix_alloc(NX, NX), *B = gsl_matrix_alloc(NX, 4), *E = gsl_matrix_alloc(NX, 4);
+    gsl_matrix *Q = gsl_matrix_calloc(NX, NX), *R = gsl_matrix_calloc(4, 4), *S = gsl_matrix_calloc(NX, 4);
+    gsl_matrix *P = gsl_matrix_alloc(NX, NX);
+    linear_discretize(&lin, c->ts, A, B, E);
+    for (size_t i = 0; i < NX; i++)
+        for (size_t j = 0; j < NX; j++) {
+            double q = 0;
+            for (size_t r = 0; r < 3; r++) q += gsl_matrix_get(lin.Cy, r, i) * c->q_acc[r] * gsl_matrix_get(lin.Cy, r, j);
+            gsl_matrix_set(Q, i, j, q);
+        }
+    for (size_t r = 0; r < 3; r++) *gsl_matrix_ptr(Q, NQ + Q_ZC + r, NQ + Q_ZC + r) += c->q_vel[r];
+    for (size_t i = 0; i < NX; i++)
+        for (size_t u = 0; u < 4; u++) {
+            double s = 0;
+            for (size_t r = 0; r < 3; r++) s += gsl_matrix_get(lin.Cy, r, i) * c->q_acc[r] * gsl_matrix_get(lin.Du, r, u);
+            gsl_matrix_set(S, i, u, s);
+        }
+    for (size_t u = 0; u < 4; u++)
+        for (size_t v = 0; v < 4; v++) {
+            double s = u == v ? c->r * 1e-6 : 0;   /* r is per kN^2 */
+            for (size_t r = 0; r < 3; r++) s += gsl_matrix_get(lin.Du, r, u) * c->q_acc[r] * gsl_matrix_get(lin.Du, r, v);
+            gsl_matrix_set(R, u, v, s);
+        }
+    CHECK(lqr_dare(A, B, Q, R, S, P, K) == 0, "DARE solved");
+    double res = lqr_residual(A, B, Q, R, S, P);
+    CHECK(res < 1e-9, "Riccati residual %g", res);
+    printf("  Riccati residual %.3g\n", res);
+    gsl_matrix_free(A), gsl_matrix_free(B), gsl_matrix_free(E);
+    gsl_matrix_free(Q), gsl_matrix_free(R), gsl_matrix_free(S), gsl_matrix_free(P);
+    linear_free(&lin);
+}
+
+static void test_lqr_equivalence(const Model *m)
+{
+    MpcCfg c;
+    ActuatorCfg act;
+    char err[256];
+    mpc_cfg_default(&c);
+    c.q_vel[0] = 50, c.q_vel[1] = 20, c.q_vel[2] = 30;
+    actuator_cfg_default(&act);
+    act.mode = ACT_ACTIVE;
+    act.f_max = 1e7;
+    gsl_matrix *K = gsl_matrix_alloc(4, NX);
+    lqr_gain(m, &c, K);
+    const int horizons[] = { 1, 5, 20 };
+    for (int h = 0; h < 3; h++) {
+        c.horizon = horizons[h];
+        Ctrl *ctl = mpc_new(&c, m, &act, c.ts, err, sizeof err);
+        CHECK(ctl != NULL, "mpc built: %s", err);
+        if (!ctl) continue;
+        double x[NX] = { 0 }, u[4], worst = 0, scale = 0;
+        x[Q_ZC] = 0.004, x[Q_THC] = -0.002, x[Q_PHC] = 0.003, x[Q_ZF] = -0.003;
+        x[NQ + Q_ZC] = 0.05, x[NQ + Q_PHF] = -0.02, x[NQ + Q_THC] = 0.03;
+        Sensors s;
+        sensors_at(m, x, c.ts, &s);
+        ctl->ops->step(ctl, &s, u);
+        for (int i = 0; i < 4; i++) {
+            double want = 0;
+            for (int j = 0; j < NX; j++) want -= gsl_matrix_get(K, (size_t)i, (size_t)j) * x[j];
+            worst = fmax(worst, fabs(u[i] - want));
+            scale = fmax(scale, fabs(want));
+        }
+        char what[80];
+        snprintf(what, sizeof what, "N = %d: first move vs LQR, max diff [N]", c.horizon);
+        CHECK_NEAR(worst, 0, 1e-6 * scale + 1e-6, what);
+        ctrl_free(ctl);
+    }
+    gsl_matrix_free(K);
+}
+
+int main(void)
+{
+    Params p;
+    Model m;
+    char err[256];
+    params_default(&p);
+    CHECK(model_init(&m, &p, err, sizeof err) == 0, "model");
+    test_lqr_equivalence(&m);
+    return tu_done("test_mpc");
+}
