@@ -10,3 +10,15 @@ foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])
   test(t, exe, timeout : 120)
 endforeach
+
+# Tests of the Lua layer; they run from the source root, where scenarios/,
+# plugins/ and lua/ are.
+lua_tests = [
+  'test_script',
+  'test_lua_sandbox',
+  'test_lua_ctrl',
+]
+foreach t : lua_tests
+  exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
+  test(t, exe, timeout : 120, workdir : meson.project_source_root())
+endforeach

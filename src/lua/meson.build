@@ -1,1 +1,15 @@
-# filled in by the lua layer
+# The Lua scripting layer: scenarios, the cablab module, Lua controllers,
+# the sandbox.  Thin over the core; the app and the TUI use script.h.
+lua_src = files(
+  'sandbox.c',
+  'lcablab.c',
+  'luactrl.c',
+  'script.c',
+)
+
+lua_lib = static_library('cablab_lua', lua_src,
+  c_args : ['-DCABLAB_VERSION="' + meson.project_version() + '"'],
+  dependencies : [core_dep, lua_dep])
+lua_layer_dep = declare_dependency(link_with : lua_lib,
+  include_directories : include_directories('.'),
+  dependencies : [core_dep, lua_dep])

@@ -1,0 +1,716 @@
+/*
+ * lcablab.c -- the `cablab` Lua module: scenarios, controllers, runs, and
+ * the model's parameters, equilibrium, modes, linear matrices and roads.
+ *
+ * Scenario tables are checked against the core's field tables
+ * (scenario_sections), the same ones `--set` uses, so a name or a range
+ * means the same thing from Lua and from the command line.  Bad values are
+ * raised as input errors (exit status 2) carrying the line of the
+ * cablab.scenario call; everything else a script does wrong is a plain Lua
+ * error (status 3).
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <lauxlib.h>
+
+#include "linear.h"
+#include "lualayer.h"
+#include "metrics.h"
+#include "road.h"
+#include "sim.h"
+
+#ifndef CABLAB_VERSION
+#define CABLAB_VERSION "unknown"
+#endif
+
+#define INPUT_ERROR_MT "cablab.InputError"
+/* Weak-keyed registry sets of the tables cablab.scenario and
+ * cablab.controller made (the value is the call site / true). */
+static const char scenario_marks = 0, controller_marks = 0;
+
+/* A message longer than this is cut; messages are one line anyway. */
+#define MSG_LEN 512
+/* Longest vector field (params: 4); anything longer is a user error. */
+#define MAX_VEC 16
+/* cablab.road refuses to build more samples than this (80 MB of numbers). */
+#define ROAD_MAX_SAMPLES 2000000
+
+/* ---- input errors --------------------------------------------------- */
+
+static int input_error_tostring(lua_State *L)
+{
+    lua_rawgeti(L, 1, 1);
+    return 1;
+}
+
+int lcablab_input_error(lua_State *L, const char *where, const char *fmt, ...)
+{
+    char msg[MSG_LEN];
+    va_list ap;
+    size_t wl = strlen(where);
+    /* luaL_where ends with a space already */
+    int used = snprintf(msg, sizeof msg, "%s%s", where, wl && where[wl - 1] != ' ' ? " " : "");
+    va_start(ap, fmt);
+    if (used >= 0 && (size_t)used < sizeof msg) vsnprintf(msg + used, sizeof msg - (size_t)used, fmt, ap);
+    va_end(ap);
+    lua_createtable(L, 1, 0);
+    lua_pushstring(L, msg);
+    lua_rawseti(L, -2, 1);
+    luaL_setmetatable(L, INPUT_ERROR_MT);
+    return lua_error(L);
+}
+
+int lcablab_input_message(lua_State *L, int idx)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_type(L, idx) != LUA_TTABLE || !lua_getmetatable(L, idx)) return 0;
+    luaL_getmetatable(L, INPUT_ERROR_MT);
+    int same = lua_rawequal(L, -1, -2);
+    lua_pop(L, 2);
+    if (!same) return 0;
+    lua_rawgeti(L, idx, 1);
+    return 1;
+}
+
+/* ---- suggestions ------------------------------------------------------ */
+
+/* Edit distance, capped: names are short, so the O(nm) table is fine. */
+static int edit_distance(const char *a, const char *b)
+{
+    enum { MAXN = 48 };
+    size_t n = strlen(a), m = strlen(b);
+    int row[MAXN + 1];
+    if (n > MAXN || m > MAXN) return MAXN;
+    for (size_t j = 0; j <= m; j++) row[j] = (int)j;
+    for (size_t i = 1; i <= n; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= m; j++) {
+            int up = row[j], best = diag + (a[i - 1] != b[j - 1]);
+            if (up + 1 < best) best = up + 1;
+            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+            diag = up;
+            row[j] = best;
+        }
+    }
+    return row[m];
+}
+
+void lcablab_suggest(Suggest *sg, const char *candidate)
+{
+    int d = edit_distance(sg->name, candidate);
+    /* a typo is a slip of a few letters, not a different word */
+    int limit = strlen(sg->name) < 5 ? 1 : 2;
+    if (d <= limit && (!sg->best || d < sg->dist)) {
+        sg->best = candidate;
+        sg->dist = d;
+    }
+}
+
+/* ---- tables to structs ------------------------------------------------ */
+
+static int is_marked(lua_State *L, const void *key, int idx)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_rawgetp(L, LUA_REGISTRYINDEX, key) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        return 0;
+    }
+    lua_pushvalue(L, idx);
+    lua_rawget(L, -2);
+    lua_remove(L, -2);
+    return 1;  /* leaves the mark (or nil) */
+}
+
+/* marks the table at idx with the value on top (popped) */
+static void mark(lua_State *L, const void *key, int idx)
+{
+    idx = lua_absindex(L, idx);
+    if (lua_rawgetp(L, LUA_REGISTRYINDEX, key) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_newtable(L);
+        lua_pushliteral(L, "k");
+        lua_setfield(L, -2, "__mode");
+        lua_setmetatable(L, -2);
+        lua_pushvalue(L, -1);
+        lua_rawsetp(L, LUA_REGISTRYINDEX, key);
+    }
+    lua_insert(L, -2);        /* value, marks -> marks, value */
+    lua_pushvalue(L, idx);
+    lua_insert(L, -2);        /* marks, t, value */
+    lua_rawset(L, -3);
+    lua_pop(L, 1);
+}
+
+const char *lcablab_scenario_where(lua_State *L, int idx)
+{
+    if (!is_marked(L, &scenario_marks, idx)) return NULL;
+    const char *where = lua_tostring(L, -1);
+    lua_pop(L, 1);   /* the string stays alive in the marks table */
+    return where;
+}
+
+int lcablab_is_controller(lua_State *L, int idx)
+{
+    if (!is_marked(L, &controller_marks, idx)) return 0;
+    int yes = lua_toboolean(L, -1);
+    lua_pop(L, 1);
+    return yes;
+}
+
+int lcablab_ctrl_stem(const char *name, char *stem, size_t len)
+{
+    size_t n = strlen(name);
+    if (n < 5 || strcmp(name + n - 4, ".lua") != 0) return -1;
+    const char *base = strrchr(name, '/');
+    base = base ? base + 1 : name;
+    size_t sn = (size_t)(name + n - 4 - base);
+    if (sn == 0 || sn >= len) return -1;
+    memcpy(stem, base, sn);
+    stem[sn] = 0;
+    return 0;
+}
+
+static void set_field(lua_State *L, const Field *f, void *base, int v, const char *prefix,
+                      const char *where)
+{
+    char err[MSG_LEN], kind[128];
+    int rc;
+    switch (lua_type(L, v)) {
+    case LUA_TNUMBER:
+        rc = field_set_num(f, base, lua_tonumber(L, v), prefix, err, sizeof err);
+        break;
+    case LUA_TSTRING:
+        rc = field_set_str(f, base, lua_tostring(L, v), prefix, err, sizeof err);
+        break;
+    case LUA_TBOOLEAN:
+        if (f->kind != FIELD_BOOL) goto mismatch;
+        rc = field_set_num(f, base, lua_toboolean(L, v), prefix, err, sizeof err);
+        break;
+    case LUA_TTABLE: {
+        double vec[MAX_VEC];
+        lua_Integer n = (lua_Integer)lua_rawlen(L, v);
+        if (f->kind != FIELD_VEC) goto mismatch;
+        if (n > MAX_VEC) n = MAX_VEC + 1;   /* field_set_vec then names the count */
+        for (lua_Integer i = 1; i <= n && i <= MAX_VEC; i++) {
+            if (lua_rawgeti(L, v, i) != LUA_TNUMBER)
+                lcablab_input_error(L, where, "%s%s: expects %s, got a %s at [%d]", prefix, f->name,
+                                    field_kind_name(f, kind, sizeof kind), luaL_typename(L, -1), (int)i);
+            vec[i - 1] = lua_tonumber(L, -1);
+            lua_pop(L, 1);
+        }
+        rc = field_set_vec(f, base, vec, (int)n, prefix, err, sizeof err);
+        break;
+    }
+    default:
+        goto mismatch;
+    }
+    if (rc) lcablab_input_error(L, where, "%s", err);
+    return;
+mismatch:
+    lcablab_input_error(L, where, "%s%s: expects %s, got %s", prefix, f->name,
+                        field_kind_name(f, kind, sizeof kind), luaL_typename(L, v));
+}
+
+/* Sets every key of the table at idx on the struct at base; keys listed in
+ * skip are the caller's and pass. */
+static void fill_fields(lua_State *L, int idx, const Field *fields, void *base, const char *prefix,
+                        const char *where, const char *const *skip)
+{
+    idx = lua_absindex(L, idx);
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        if (lua_type(L, -2) != LUA_TSTRING)
+            lcablab_input_error(L, where, "%s: unexpected list entry (fields are name = value)",
+                                *prefix ? prefix : "scenario");
+        const char *key = lua_tostring(L, -2);
+        int skipped = 0;
+        for (int i = 0; skip && skip[i] && !skipped; i++) skipped = strcmp(skip[i], key) == 0;
+        if (skipped) continue;
+        const Field *f = field_find(fields, key);
+        if (!f) {
+            Suggest sg = { key, NULL, 0 };
+            for (const Field *c = fields; c->name; c++) lcablab_suggest(&sg, c->name);
+            lcablab_input_error(L, where, "unknown field %s%s%s%s%s%s", prefix, key,
+                                sg.best ? " (did you mean " : "", sg.best ? prefix : "", sg.best ? sg.best : "",
+                                sg.best ? "?)" : "");
+        }
+        set_field(L, f, base, -1, prefix, where);
+    }
+}
+
+/* The controllers list, and the stems of its .lua entries for the keys
+ * that carry plugin parameters. */
+static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *where)
+{
+    char err[MSG_LEN];
+    if (lua_getfield(L, idx, "controllers") == LUA_TNIL) {
+        lua_pop(L, 1);
+        return;
+    }
+    if (!lua_istable(L, -1))
+        lcablab_input_error(L, where, "controllers: expects a list of names, got %s", luaL_typename(L, -1));
+    scn->ncontrollers = 0;
+    lua_Integer n = (lua_Integer)lua_rawlen(L, -1);
+    for (lua_Integer i = 1; i <= n; i++) {
+        if (lua_rawgeti(L, -1, i) != LUA_TSTRING)
+            lcablab_input_error(L, where, "controllers[%d]: expects a name, got %s", (int)i, luaL_typename(L, -1));
+        if (scenario_add_controller(scn, lua_tostring(L, -1), err, sizeof err))
+            lcablab_input_error(L, where, "%s", err);
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+}
+
+static int is_plugin_key(const Scenario *scn, const char *key)
+{
+    char stem[SCENARIO_CTRL_NAME];
+    for (int i = 0; i < scn->ncontrollers; i++)
+        if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0 && strcmp(stem, key) == 0)
+            return 1;
+    return 0;
+}
+
+static void unknown_top_key(lua_State *L, const Scenario *scn, const char *key, const char *where)
+{
+    char stem[SCENARIO_CTRL_NAME];
+    Suggest sg = { key, NULL, 0 };
+    for (const ScenarioSection *sec = scenario_sections; sec->fields; sec++) {
+        if (*sec->name) lcablab_suggest(&sg, sec->name);
+        else for (const Field *f = sec->fields; f->name; f++) lcablab_suggest(&sg, f->name);
+    }
+    lcablab_suggest(&sg, "controllers");
+    for (int i = 0; i < scn->ncontrollers; i++)
+        if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0) lcablab_suggest(&sg, stem);
+    /* the suggestion may point into stem, so the message is made here */
+    lcablab_input_error(L, where, "unknown field %s%s%s%s", key, sg.best ? " (did you mean " : "",
+                        sg.best ? sg.best : "", sg.best ? "?)" : "");
+}
+
+void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where)
+{
+    char prefix[80], err[MSG_LEN];
+    idx = lua_absindex(L, idx);
+    luaL_checkstack(L, 8, "scenario");
+    read_controllers(L, idx, scn, where);
+    /* every key must be a field, a section, the list or a plugin's parameters */
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        if (lua_type(L, -2) != LUA_TSTRING)
+            lcablab_input_error(L, where, "scenario: unexpected list entry (fields are name = value)");
+        const char *key = lua_tostring(L, -2);
+        const ScenarioSection *sec = scenario_section(key);
+        if (sec && *sec->name) {
+            if (!lua_istable(L, -1))
+                lcablab_input_error(L, where, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
+            snprintf(prefix, sizeof prefix, "%s.", key);
+            fill_fields(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);
+        } else if (is_plugin_key(scn, key)) {
+            if (!lua_istable(L, -1))
+                lcablab_input_error(L, where, "%s: expects a table of plugin parameters, got %s", key,
+                                    luaL_typename(L, -1));
+        } else if (strcmp(key, "controllers") != 0 && !field_find(scenario_sections[0].fields, key)) {
+            unknown_top_key(L, scn, key, where);
+        }
+    }
+    for (const Field *f = scenario_sections[0].fields; f->name; f++) {
+        if (lua_getfield(L, idx, f->name) != LUA_TNIL) set_field(L, f, scn, -1, "", where);
+        lua_pop(L, 1);
+    }
+    if (scenario_check(scn, err, sizeof err)) lcablab_input_error(L, where, "%s", err);
+}
+
+void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
+{
+    lua_newtable(L);
+    for (const Field *f = fields; f->name; f++) {
+        const char *p = (const char *)base + f->offset;
+        switch (f->kind) {
+        case FIELD_NUM: lua_pushnumber(L, *(const double *)p); break;
+        case FIELD_INT: lua_pushinteger(L, *(const int *)p); break;
+        case FIELD_BOOL: lua_pushboolean(L, *(const int *)p); break;
+        case FIELD_ENUM: lua_pushstring(L, f->choices[*(const int *)p]); break;
+        case FIELD_STR: lua_pushstring(L, p); break;
+        case FIELD_VEC:
+            lua_createtable(L, f->n, 0);
+            for (int i = 0; i < f->n; i++) {
+                lua_pushnumber(L, ((const double *)p)[i]);
+                lua_rawseti(L, -2, i + 1);
+            }
+            break;
+        }
+        lua_setfield(L, -2, f->name);
+    }
+}
+
+/* The "file:line:" of the Lua code calling the current C function. */
+static const char *caller_where(lua_State *L)
+{
+    luaL_where(L, 1);
+    return lua_tostring(L, -1);   /* left on the stack, so it stays alive */
+}
+
+/* ---- cablab.scenario / cablab.controller ------------------------------ */
+
+static int l_scenario(lua_State *L)
+{
+    Scenario scn;
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 1);
+    const char *where = caller_where(L);
+    scenario_default(&scn);
+    lcablab_to_scenario(L, 1, &scn, where);
+    lua_pushvalue(L, 2);
+    mark(L, &scenario_marks, 1);
+    lua_settop(L, 1);
+    return 1;
+}
+
+static int l_controller(lua_State *L)
+{
+    static const struct { const char *key; int type; int required; } keys[] = {
+        { "step", LUA_TFUNCTION, 1 }, { "init", LUA_TFUNCTION, 0 }, { "reset", LUA_TFUNCTION, 0 },
+        { "params", LUA_TTABLE, 0 }, { "name", LUA_TSTRING, 0 },
+    };
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 1);
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        int t = lua_getfield(L, 1, keys[i].key);
+        if (t != keys[i].type && (keys[i].required || t != LUA_TNIL))
+            luaL_error(L, "cablab.controller: %s must be a %s, got %s", keys[i].key,
+                       lua_typename(L, keys[i].type), luaL_typename(L, -1));
+        lua_pop(L, 1);
+    }
+    lua_pushboolean(L, 1);
+    mark(L, &controller_marks, 1);
+    lua_settop(L, 1);
+    return 1;
+}
+
+/* ---- cablab.run ------------------------------------------------------- */
+
+static int sim_box_gc(lua_State *L)
+{
+    Sim **box = lua_touserdata(L, 1);
+    sim_free(*box);
+    *box = NULL;
+    return 0;
+}
+
+static void push_result(lua_State *L, Lane *lane)
+{
+    static const char *const axes[] = { "heave", "pitch", "roll" };
+    MetricsResult r;
+    metrics_result(&lane->metrics, &r);
+    lua_newtable(L);
+    lua_pushstring(L, lane->ctrl->name);
+    lua_setfield(L, -2, "controller");
+    lua_newtable(L);
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        lua_pushnumber(L, r.rms[a]);
+        lua_setfield(L, -2, axes[a]);
+    }
+    lua_setfield(L, -2, "rms");
+    lua_newtable(L);
+    lua_pushnumber(L, r.wrms[METRICS_HEAVE]);
+    lua_setfield(L, -2, "heave_wk");
+    lua_pushnumber(L, r.wrms[METRICS_PITCH]);
+    lua_setfield(L, -2, "pitch_we");
+    lua_pushnumber(L, r.wrms[METRICS_ROLL]);
+    lua_setfield(L, -2, "roll_we");
+    lua_pushnumber(L, r.vdv[METRICS_HEAVE]);
+    lua_setfield(L, -2, "vdv_heave");
+    lua_setfield(L, -2, "iso2631");
+    const struct { const char *name; double v; } nums[] = {
+        { "mount_travel_max_mm", r.mount_travel_max_mm }, { "mount_travel_rms_mm", r.mount_travel_rms_mm },
+        { "bumpstop_hits", r.bumpstop_hits }, { "tire_load_ratio_max", r.tire_load_ratio_max },
+        { "tire_load_rms", r.tire_load_rms }, { "liftoffs", r.liftoffs },
+        { "clip_fraction", r.clip_fraction },
+    };
+    for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++) {
+        lua_pushnumber(L, nums[i].v);
+        lua_setfield(L, -2, nums[i].name);
+    }
+    lua_newtable(L);
+    lua_pushnumber(L, r.step_us_mean);
+    lua_setfield(L, -2, "mean");
+    lua_pushnumber(L, r.step_us_max);
+    lua_setfield(L, -2, "max");
+    lua_setfield(L, -2, "step_time_us");
+    lua_pushboolean(L, lane->fallback);
+    lua_setfield(L, -2, "fallback");
+    lua_createtable(L, lane->nfaults, 0);
+    for (int i = 0; i < lane->nfaults; i++) {
+        lua_createtable(L, 0, 2);
+        lua_pushnumber(L, lane->faults[i].t);
+        lua_setfield(L, -2, "t");
+        lua_pushstring(L, lane->faults[i].msg);
+        lua_setfield(L, -2, "msg");
+        lua_rawseti(L, -2, i + 1);
+    }
+    lua_setfield(L, -2, "faults");
+}
+
+/* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
+ * passive = <the same table>, ... } */
+static int l_run(lua_State *L)
+{
+    Script *s = script_of(L);
+    Scenario scn;
+    char err[MSG_LEN];
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 1);
+    const char *where = lcablab_scenario_where(L, 1);
+    if (!where) where = caller_where(L);
+    scenario_default(&scn);
+    lcablab_to_scenario(L, 1, &scn, where);
+    if (scn.ncontrollers == 0) scenario_add_controller(&scn, "passive", err, sizeof err);
+    script_note_run(s);
+
+    Sim **box = lua_newuserdatauv(L, sizeof *box, 0);   /* frees the sim on any error */
+    *box = NULL;
+    lua_createtable(L, 0, 1);
+    lua_pushcfunction(L, sim_box_gc);
+    lua_setfield(L, -2, "__gc");
+    lua_setmetatable(L, -2);
+    if (!(*box = sim_new(&scn, err, sizeof err))) lcablab_input_error(L, where, "%s", err);
+    for (int i = 0; i < scn.ncontrollers; i++) {
+        int status;
+        Ctrl *c = script_ctrl_new(s, L, 1, &scn, sim_model(*box), scn.controllers[i], &status, err, sizeof err);
+        if (!c) {
+            if (status == SCRIPT_BAD_INPUT) lcablab_input_error(L, "", "%s", err);
+            return luaL_error(L, "%s", err);
+        }
+        if (sim_add_lane(*box, c) < 0) {
+            ctrl_free(c);
+            return luaL_error(L, "cablab.run: too many controllers");
+        }
+    }
+    long nsteps = lround(scn.duration / scn.dt);
+    for (long k = 0; k < nsteps; k++)
+        if (sim_step(*box)) return luaL_error(L, "cablab.run: %s", sim_error(*box));
+    lua_createtable(L, scn.ncontrollers, scn.ncontrollers);
+    for (int i = 0; i < sim_nlanes(*box); i++) {
+        Lane *lane = sim_lane(*box, i);
+        push_result(L, lane);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, -3, lane->ctrl->name);
+        lua_rawseti(L, -2, i + 1);
+    }
+    sim_free(*box);
+    *box = NULL;
+    return 1;
+}
+
+/* ---- the model -------------------------------------------------------- */
+
+/* The parameter set with the overrides of the optional table at idx. */
+static void read_vehicle(lua_State *L, int idx, Params *p)
+{
+    params_default(p);
+    if (lua_isnoneornil(L, idx)) return;
+    luaL_checktype(L, idx, LUA_TTABLE);
+    const char *where = caller_where(L);
+    fill_fields(L, idx, params_fields, p, "vehicle.", where, NULL);
+    const char *msg = params_check(p);
+    if (msg) lcablab_input_error(L, where, "%s", msg);
+}
+
+static void make_model(lua_State *L, int idx, Model *m)
+{
+    Params p;
+    char err[MSG_LEN];
+    read_vehicle(L, idx, &p);
+    if (model_init(m, &p, err, sizeof err)) lcablab_input_error(L, caller_where(L), "%s", err);
+}
+
+static void push_vec(lua_State *L, const double *v, int n)
+{
+    lua_createtable(L, n, 0);
+    for (int i = 0; i < n; i++) {
+        lua_pushnumber(L, v[i]);
+        lua_rawseti(L, -2, i + 1);
+    }
+}
+
+static int l_params(lua_State *L)
+{
+    Params p;
+    read_vehicle(L, 1, &p);
+    lcablab_push_fields(L, params_fields, &p);
+    return 1;
+}
+
+/* cablab.equilibrium(vehicle) -> { q = {10}, coords = {names}, tire_force = {4},
+ * mount_force = {4}, deflection = {12} } (static, absolute) */
+static int l_equilibrium(lua_State *L)
+{
+    Model m;
+    make_model(L, 1, &m);
+    lua_newtable(L);
+    push_vec(L, m.q0, NQ);
+    lua_setfield(L, -2, "q");
+    lua_createtable(L, NQ, 0);
+    for (int j = 0; j < NQ; j++) {
+        lua_pushstring(L, params_coord_name(j));
+        lua_rawseti(L, -2, j + 1);
+    }
+    lua_setfield(L, -2, "coords");
+    push_vec(L, m.f0 + E_TIRE, NWHEEL);
+    lua_setfield(L, -2, "tire_force");
+    push_vec(L, m.f0 + E_MOUNT, NMOUNT);
+    lua_setfield(L, -2, "mount_force");
+    push_vec(L, m.defl0, NELEM);
+    lua_setfield(L, -2, "deflection");
+    return 1;
+}
+
+/* The linear model of the vehicle at idx.  Linear holds GSL memory, so
+ * callers copy out what they need and free it before touching Lua again:
+ * a Lua error in between would leak it. */
+static void make_linear(lua_State *L, int idx, Linear *lin)
+{
+    Model m;
+    make_model(L, idx, &m);
+    if (linear_new(lin, &m)) luaL_error(L, "out of memory");
+}
+
+/* cablab.modes(vehicle) -> { {freq_hz =, damping_ratio =, dominant =, shape = {10}}, ... } */
+static int l_modes(lua_State *L)
+{
+    Linear lin;
+    Mode modes[NQ];
+    make_linear(L, 1, &lin);
+    int rc = linear_modes(&lin, modes);
+    linear_free(&lin);
+    if (rc) return luaL_error(L, "cablab.modes: the eigenvalue solver failed");
+    lua_createtable(L, NQ, 0);
+    for (int k = 0; k < NQ; k++) {
+        lua_createtable(L, 0, 4);
+        lua_pushnumber(L, modes[k].freq_hz);
+        lua_setfield(L, -2, "freq_hz");
+        lua_pushnumber(L, modes[k].damping_ratio);
+        lua_setfield(L, -2, "damping_ratio");
+        lua_pushstring(L, modes[k].dominant);
+        lua_setfield(L, -2, "dominant");
+        push_vec(L, modes[k].shape, NQ);
+        lua_setfield(L, -2, "shape");
+        lua_rawseti(L, -2, k + 1);
+    }
+    return 1;
+}
+
+/* cablab.linear(vehicle) -> { A =, Bu =, Bw =, Cy =, Du =, Dw = }, each a
+ * list of rows */
+static int l_linear(lua_State *L)
+{
+    enum { NMAT = 6 };
+    static const char *const names[NMAT] = { "A", "Bu", "Bw", "Cy", "Du", "Dw" };
+    double buf[NMAT][NX * NX];
+    size_t rows[NMAT], cols[NMAT];
+    Linear lin;
+    make_linear(L, 1, &lin);
+    const gsl_matrix *mats[NMAT] = { lin.A, lin.Bu, lin.Bw, lin.Cy, lin.Du, lin.Dw };
+    for (int i = 0; i < NMAT; i++) {
+        rows[i] = mats[i]->size1;
+        cols[i] = mats[i]->size2;
+        gsl_matrix_view v = gsl_matrix_view_array(buf[i], rows[i], cols[i]);
+        gsl_matrix_memcpy(&v.matrix, mats[i]);
+    }
+    linear_free(&lin);
+    lua_newtable(L);
+    for (int i = 0; i < NMAT; i++) {
+        lua_createtable(L, (int)rows[i], 0);
+        for (size_t r = 0; r < rows[i]; r++) {
+            push_vec(L, buf[i] + r * cols[i], (int)cols[i]);
+            lua_rawseti(L, -2, (lua_Integer)r + 1);
+        }
+        lua_setfield(L, -2, names[i]);
+    }
+    return 1;
+}
+
+static int road_box_gc(lua_State *L)
+{
+    Road **box = lua_touserdata(L, 1);
+    road_free(*box);
+    *box = NULL;
+    return 0;
+}
+
+static double opt_number(lua_State *L, int idx, const char *key, double def, const char *where)
+{
+    int t = lua_getfield(L, idx, key);
+    if (t != LUA_TNIL && t != LUA_TNUMBER)
+        lcablab_input_error(L, where, "%s: expects a number, got %s", key, luaL_typename(L, -1));
+    double v = t == LUA_TNUMBER ? lua_tonumber(L, -1) : def;
+    lua_pop(L, 1);
+    return v;
+}
+
+/* cablab.road{ class =, speed =, seed =, ..., duration =, dt = } ->
+ * { t = {...}, q1 = {...}, ..., q4 = {...} } */
+static int l_road(lua_State *L)
+{
+    static const char *const skip[] = { "duration", "dt", NULL };
+    RoadCfg rc;
+    Params p;
+    char err[MSG_LEN];
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 1);
+    const char *where = caller_where(L);
+    double duration = opt_number(L, 1, "duration", 10, where), dt = opt_number(L, 1, "dt", 0.001, where);
+    if (!(duration > 0) || !(dt > 0) || duration / dt > ROAD_MAX_SAMPLES)
+        lcablab_input_error(L, where, "cablab.road: duration/dt must give 1 to %d samples", ROAD_MAX_SAMPLES);
+    road_cfg_default(&rc);
+    fill_fields(L, 1, road_fields, &rc, "road.", where, skip);
+    params_default(&p);
+    rc.wheelbase = p.d1 + p.d2;
+    rc.track = p.d3 + p.d4;
+    Road **box = lua_newuserdatauv(L, sizeof *box, 0);
+    *box = NULL;
+    lua_createtable(L, 0, 1);
+    lua_pushcfunction(L, road_box_gc);
+    lua_setfield(L, -2, "__gc");
+    lua_setmetatable(L, -2);
+    if (!(*box = road_new(&rc, dt, err, sizeof err))) lcablab_input_error(L, where, "%s", err);
+    long n = lround(duration / dt) + 1;
+    lua_newtable(L);
+    int out = lua_gettop(L);
+    static const char *const cols[] = { "t", "q1", "q2", "q3", "q4" };
+    for (int c = 0; c < 5; c++) {
+        lua_createtable(L, (int)n, 0);
+        lua_setfield(L, out, cols[c]);
+    }
+    for (long k = 0; k < n; k++) {
+        double q[NWHEEL];
+        road_heights(*box, q);
+        for (int c = 0; c < 5; c++) {
+            lua_getfield(L, out, cols[c]);
+            lua_pushnumber(L, c ? q[c - 1] : (double)k * dt);
+            lua_rawseti(L, -2, k + 1);
+            lua_pop(L, 1);
+        }
+        road_advance(*box);
+    }
+    return 1;
+}
+
+int luaopen_cablab(lua_State *L)
+{
+    static const luaL_Reg funcs[] = {
+        { "scenario", l_scenario }, { "controller", l_controller }, { "run", l_run },
+        { "params", l_params }, { "equilibrium", l_equilibrium }, { "modes", l_modes },
+        { "linear", l_linear }, { "road", l_road }, { NULL, NULL },
+    };
+    luaL_newmetatable(L, INPUT_ERROR_MT);
+    lua_pushcfunction(L, input_error_tostring);
+    lua_setfield(L, -2, "__tostring");
+    lua_pop(L, 1);
+    luaL_newlib(L, funcs);
+    lua_pushliteral(L, CABLAB_VERSION);
+    lua_setfield(L, -2, "version");
+    return 1;
+}

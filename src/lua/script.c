@@ -1,0 +1,468 @@
+/*
+ * script.c -- the Lua state, scenario loading, controller lookup and the
+ * sandboxed require.
+ *
+ * Every entry point runs its Lua work inside lua_pcall with a fresh
+ * instruction budget, so that no error, limit or out-of-memory condition
+ * can reach Lua's panic handler, and turns the outcome into a status of
+ * SPEC 8 and one line of text.  Each file (scenario, plugin, module) runs
+ * in its own environment table; a reload makes new ones, and the module
+ * cache is emptied so that edited modules are read again.
+ */
+#include "script.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <lauxlib.h>
+
+#include "builtin.h"
+#include "lualayer.h"
+#include "sandbox.h"
+
+#define SCRIPT_PATH 1024
+/* Files remembered for watching; a scenario with more is unusual, and
+ * the rest is simply not watched. */
+#define SCRIPT_MAX_FILES 64
+#define MIB (1024u * 1024u)
+
+/* Defaults (script.h says why these sizes). */
+#define DEFAULT_BUDGET 2000000L
+#define DEFAULT_LOAD_BUDGET 50000000L
+#define DEFAULT_MEM_CAP (64u * MIB)
+
+struct Script {
+    Sandbox sb;
+    lua_State *L;
+    ScriptOpts opts;
+    char data_dir[SCRIPT_PATH];
+    int refs;              /* the owner plus one per live Lua controller */
+    int scn_ref;           /* the last good scenario table (plugin parameters) */
+    int program, ran;      /* the last file was a program; the file being run called cablab.run */
+    int status;            /* of the last failure */
+    char dir[SCRIPT_PATH]; /* folder of the scenario file, "" for the current dir */
+    int nfiles;
+    char files[SCRIPT_MAX_FILES][SCRIPT_PATH];
+};
+
+/* registry keys */
+static const char script_key = 0, module_key = 0, cache_key = 0;
+
+/* the library names require hands out from a sandboxed environment */
+static const char *const safe_modules[] = { "string", "table", "math", "utf8", "coroutine", NULL };
+static const char *const closed_modules[] = { "io", "os", "package", "debug", NULL };
+
+void script_opts_default(ScriptOpts *o)
+{
+    o->trust = 0;
+    o->budget = DEFAULT_BUDGET;
+    o->load_budget = DEFAULT_LOAD_BUDGET;
+    o->mem_cap = DEFAULT_MEM_CAP;
+    o->data_dir = NULL;
+}
+
+Script *script_of(lua_State *L)
+{
+    lua_rawgetp(L, LUA_REGISTRYINDEX, &script_key);
+    Script *s = lua_touserdata(L, -1);
+    lua_pop(L, 1);
+    return s;
+}
+
+const ScriptOpts *script_opts(const Script *s) { return &s->opts; }
+void script_note_run(Script *s) { s->ran = 1; }
+int script_status(const Script *s) { return s->status; }
+int script_nfiles(const Script *s) { return s->nfiles; }
+const char *script_file(const Script *s, int i) { return i >= 0 && i < s->nfiles ? s->files[i] : NULL; }
+int script_is_program(const Script *s) { return s->program; }
+
+static void add_file(Script *s, const char *path)
+{
+    for (int i = 0; i < s->nfiles; i++)
+        if (strcmp(s->files[i], path) == 0) return;
+    if (s->nfiles < SCRIPT_MAX_FILES) snprintf(s->files[s->nfiles++], SCRIPT_PATH, "%s", path);
+}
+
+/* copies src into dst as one line: error messages end up in a status line */
+static void copy_line(char *dst, size_t len, const char *src)
+{
+    snprintf(dst, len, "%s", src);
+    for (char *p = dst; *p; p++)
+        if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+}
+
+/* Runs f(ud, arg) protected on L with the load budget, arg being the
+ * value at index arg of the caller (nil when 0); returns 0, or 2/3 with the
+ * message in err (what names the file for a memory error). */
+static int protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, const char *per,
+                   const char *what, char *err, size_t errlen)
+{
+    SandboxBudget saved = sandbox_budget_push(L, s->opts.load_budget, per);
+    if (arg) arg = lua_absindex(L, arg);
+    lua_pushcfunction(L, f);
+    lua_pushlightuserdata(L, ud);
+    if (arg) lua_pushvalue(L, arg);
+    else lua_pushnil(L);
+    int rc = lua_pcall(L, 2, 0, 0);
+    sandbox_budget_pop(L, saved);
+    if (rc == LUA_OK) return 0;
+    char msg[512];
+    int status = SCRIPT_ERROR;
+    if (rc == LUA_ERRMEM) {
+        snprintf(msg, sizeof msg, "%s: memory limit exceeded (%zu MiB for all scripts)", what, s->opts.mem_cap / MIB);
+    } else if (lcablab_input_message(L, -1)) {
+        status = SCRIPT_BAD_INPUT;
+        snprintf(msg, sizeof msg, "%s", lua_tostring(L, -1));
+        lua_pop(L, 1);
+    } else if (lua_type(L, -1) == LUA_TSTRING) {
+        snprintf(msg, sizeof msg, "%s", lua_tostring(L, -1));
+    } else {
+        snprintf(msg, sizeof msg, "%s: raised a %s value", what, luaL_typename(L, -1));
+    }
+    lua_pop(L, 1);
+    copy_line(err, errlen, msg);
+    s->status = status;
+    return status;
+}
+
+static int script_require(lua_State *L);
+
+/* Pushes a new environment for one file: the sandbox, cablab, require. */
+static void push_env(Script *s, lua_State *L)
+{
+    sandbox_push_env(L, s->opts.trust);
+    lua_rawgetp(L, LUA_REGISTRYINDEX, &module_key);
+    lua_setfield(L, -2, "cablab");
+    lua_pushvalue(L, -1);
+    lua_pushcclosure(L, script_require, 1);
+    lua_setfield(L, -2, "require");
+}
+
+/* Loads path into a new environment and pushes the function; a file that
+ * cannot be read is the user's input (2), a syntax error a script error. */
+static void load_file(Script *s, lua_State *L, const char *path)
+{
+    push_env(s, L);
+    add_file(s, path);
+    int rc = sandbox_load_file(L, path, -1);
+    lua_remove(L, -2);
+    if (rc == LUA_ERRFILE) lcablab_input_error(L, "", "%s", lua_tostring(L, -1));
+    if (rc != LUA_OK) lua_error(L);
+}
+
+static int readable(const char *path) { return access(path, R_OK) == 0; }
+
+/* require(name): modules come only from the scenario's folder, lua/ and
+ * plugins/ (and the data dir's), loaded as text into their own sandbox. */
+static int script_require(lua_State *L)
+{
+    Script *s = script_of(L);
+    const char *name = luaL_checkstring(L, 1);
+    char rel[SCRIPT_PATH], path[SCRIPT_PATH];
+    for (int i = 0; safe_modules[i]; i++)
+        if (strcmp(name, safe_modules[i]) == 0) {
+            lua_getfield(L, lua_upvalueindex(1), name);
+            return 1;
+        }
+    for (int i = 0; !s->opts.trust && closed_modules[i]; i++)
+        if (strcmp(name, closed_modules[i]) == 0)
+            return luaL_error(L, "require \"%s\": not available in the sandbox (os.clock, os.time and os.date "
+                                 "are there already; run with --trust for the rest)", name);
+    if (lua_rawgetp(L, LUA_REGISTRYINDEX, &cache_key) == LUA_TTABLE && lua_getfield(L, -1, name) != LUA_TNIL)
+        return 1;
+    lua_settop(L, 1);
+    size_t n = strlen(name);
+    int ok = n > 0 && n < 128 && name[0] != '.' && !strstr(name, "..");
+    for (size_t i = 0; ok && i < n; i++) {
+        char ch = name[i];
+        ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+             ch == '-' || ch == '.';
+        rel[i] = ch == '.' ? '/' : ch;
+    }
+    if (!ok) return luaL_error(L, "require \"%s\": a module name is letters, digits, _ - and dots", name);
+    rel[n] = 0;
+    const char *data = s->opts.data_dir;
+    const char *dirs[] = { s->dir, "lua", "plugins", data ? data : "", data ? data : "" };
+    const char *subs[] = { "", "", "", "/lua", "/plugins" };
+    for (size_t d = 0; d < sizeof dirs / sizeof dirs[0]; d++) {
+        if (d >= 3 && !data) break;
+        int w = snprintf(path, sizeof path, "%s%s%s%s.lua", dirs[d], subs[d], *dirs[d] ? "/" : "", rel);
+        if (w < 0 || (size_t)w >= sizeof path || !readable(path)) continue;
+        load_file(s, L, path);
+        lua_pushvalue(L, 1);
+        lua_call(L, 1, 1);
+        if (lua_isnil(L, -1)) {
+            lua_pop(L, 1);
+            lua_pushboolean(L, 1);
+        }
+        lua_rawgetp(L, LUA_REGISTRYINDEX, &cache_key);
+        lua_pushvalue(L, -2);
+        lua_setfield(L, -2, name);
+        lua_pop(L, 1);
+        return 1;
+    }
+    if (s->opts.trust) {
+        lua_getglobal(L, "require");
+        lua_pushvalue(L, 1);
+        lua_call(L, 1, 1);
+        return 1;
+    }
+    return luaL_error(L, "require \"%s\": no %s.lua beside the scenario, in lua/ or in plugins/", name, rel);
+}
+
+static int init_protected(lua_State *L)
+{
+    lua_settop(L, 1);
+    lua_pushvalue(L, 1);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &script_key);
+    luaopen_cablab(L);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &module_key);
+    lua_newtable(L);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &cache_key);
+    return 0;
+}
+
+Script *script_new(const ScriptOpts *o, char *err, size_t errlen)
+{
+    Script *s = calloc(1, sizeof *s);
+    err[0] = 0;
+    if (!s) goto fail;
+    s->opts = *o;
+    snprintf(s->data_dir, sizeof s->data_dir, "%s", o->data_dir ? o->data_dir : "");
+    s->opts.data_dir = *s->data_dir ? s->data_dir : NULL;
+    s->sb.cap = o->mem_cap;
+    s->refs = 1;
+    s->scn_ref = LUA_NOREF;
+    if (!(s->L = sandbox_state_new(&s->sb))) goto fail;
+    if (protect(s, s->L, init_protected, s, 0, "to start", "cablab", err, errlen)) goto fail;
+    return s;
+fail:
+    if (s && s->L) lua_close(s->L);
+    free(s);
+    if (!err[0]) snprintf(err, errlen, "cannot start Lua: out of memory");
+    return NULL;
+}
+
+void script_retain(Script *s) { s->refs++; }
+
+void script_release(Script *s)
+{
+    if (!s || --s->refs > 0) return;
+    /* finalizers a script left behind run here, under a budget too */
+    sandbox_budget_push(s->L, s->opts.load_budget, "to close");
+    lua_close(s->L);
+    free(s);
+}
+
+void script_free(Script *s) { script_release(s); }
+
+typedef struct LoadCtx {
+    Script *s;
+    const char *path;
+    Scenario *scn;
+} LoadCtx;
+
+static int load_protected(lua_State *L)
+{
+    LoadCtx *c = lua_touserdata(L, 1);
+    char where[SCRIPT_PATH + 2];
+    load_file(c->s, L, c->path);
+    lua_call(L, 0, 1);
+    if (lua_istable(L, -1)) {
+        const char *w = lcablab_scenario_where(L, -1);
+        if (!w) {
+            snprintf(where, sizeof where, "%s:", c->path);
+            w = where;
+        }
+        lcablab_to_scenario(L, -1, c->scn, w);
+        luaL_unref(L, LUA_REGISTRYINDEX, c->s->scn_ref);
+        c->s->scn_ref = luaL_ref(L, LUA_REGISTRYINDEX);
+    } else if (lua_isnil(L, -1) && c->s->ran) {
+        c->s->program = 1;
+    } else {
+        lcablab_input_error(L, "", "%s: a scenario file returns cablab.scenario{...} or calls cablab.run, "
+                            "this one returned %s", c->path, luaL_typename(L, -1));
+    }
+    return 0;
+}
+
+int script_load_scenario(Script *s, const char *path, Scenario *scn, char *err, size_t errlen)
+{
+    Scenario tmp;
+    LoadCtx c = { s, path, &tmp };
+    const char *slash = strrchr(path, '/');
+    scenario_default(&tmp);
+    snprintf(tmp.file, sizeof tmp.file, "%s", path);
+    snprintf(s->dir, sizeof s->dir, "%.*s", slash ? (int)(slash - path) : 0, path);
+    s->nfiles = 0;
+    s->program = s->ran = 0;
+    lua_newtable(s->L);   /* a reload reads edited modules again */
+    lua_rawsetp(s->L, LUA_REGISTRYINDEX, &cache_key);
+    int rc = protect(s, s->L, load_protected, &c, 0, "to load a file", path, err, errlen);
+    if (rc == 0) *scn = tmp;
+    return rc;
+}
+
+/* Where a .lua controller name is looked for, in order. */
+static int find_plugin(const Script *s, const char *name, char *path, size_t len)
+{
+    const char *data = s->opts.data_dir;
+    if (name[0] == '/') {
+        snprintf(path, len, "%s", name);
+        return readable(path) ? 0 : -1;
+    }
+    const char *pre[] = { s->dir, "", "plugins", data, data, "lua", data };
+    const char *sub[] = { "", "", "", "/plugins", "", "", "/lua" };
+    for (size_t i = 0; i < sizeof pre / sizeof pre[0]; i++) {
+        if (!pre[i] || (i == 0 && !*pre[i])) continue;
+        int n = snprintf(path, len, "%s%s%s%s", pre[i], sub[i], *pre[i] ? "/" : "", name);
+        if (n >= 0 && (size_t)n < len && readable(path)) return 0;
+    }
+    return -1;
+}
+
+typedef struct CtrlCtx {
+    Script *s;
+    int tbl;               /* index of the scenario table inside the protected call, 0 if none */
+    const Scenario *scn;
+    const char *path, *stem;
+    Ctrl *ctrl;
+} CtrlCtx;
+
+/* self.params: the plugin's defaults, overridden by the scenario's
+ * `stem = {...}` table; names and types must match the defaults. */
+static void merge_params(lua_State *L, const CtrlCtx *c, int self)
+{
+    char where[SCRIPT_PATH + 2];
+    const char *w = c->tbl ? lcablab_scenario_where(L, c->tbl) : NULL;
+    if (!w) {
+        snprintf(where, sizeof where, "%s%s", c->scn->file, *c->scn->file ? ":" : "");
+        w = where;
+    }
+    lua_newtable(L);
+    int params = lua_gettop(L);
+    if (lua_getfield(L, self, "params") == LUA_TTABLE)
+        for (lua_pushnil(L); lua_next(L, -2);) {
+            lua_pushvalue(L, -2);
+            lua_insert(L, -2);
+            lua_rawset(L, params);
+        }
+    lua_pop(L, 1);
+    if (c->tbl && lua_getfield(L, c->tbl, c->stem) == LUA_TTABLE)
+        for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1)) {
+            const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+            lua_pushvalue(L, -2);
+            int t = lua_rawget(L, params);
+            lua_pop(L, 1);
+            if (t == LUA_TNIL) {
+                Suggest sg = { key, NULL, 0 };
+                for (lua_pushnil(L); lua_next(L, params); lua_pop(L, 1))
+                    if (lua_type(L, -2) == LUA_TSTRING) lcablab_suggest(&sg, lua_tostring(L, -2));
+                lcablab_input_error(L, w, "%s.%s: unknown parameter of %s%s%s%s", c->stem, key, c->path,
+                                    sg.best ? " (did you mean " : "", sg.best ? sg.best : "", sg.best ? "?)" : "");
+            }
+            if (t != lua_type(L, -1))
+                lcablab_input_error(L, w, "%s.%s: expects a %s, got %s", c->stem, key, lua_typename(L, t),
+                                    luaL_typename(L, -1));
+            lua_pushvalue(L, -2);
+            lua_pushvalue(L, -2);
+            lua_rawset(L, params);
+        }
+    lua_settop(L, params);
+    lua_setfield(L, self, "params");
+}
+
+static int ctrl_protected(lua_State *L)
+{
+    CtrlCtx *c = lua_touserdata(L, 1);
+    c->tbl = lua_istable(L, 2) ? 2 : 0;
+    load_file(c->s, L, c->path);
+    lua_call(L, 0, 1);
+    int self = lua_gettop(L);
+    if (!lcablab_is_controller(L, self))
+        return luaL_error(L, "%s: a plugin returns cablab.controller{...}, this one returned %s", c->path,
+                          luaL_typename(L, self));
+    merge_params(L, c, self);
+    lcablab_push_fields(L, params_fields, &c->scn->vehicle);
+    lua_setfield(L, self, "vehicle");
+    c->ctrl = luactrl_new(L, self, c->stem, c->path);
+    return 0;
+}
+
+Ctrl *script_ctrl_new(Script *s, lua_State *L, int tbl, const Scenario *scn, const Model *m, const char *name,
+                      int *status, char *err, size_t errlen)
+{
+    char stem[SCENARIO_CTRL_NAME], path[SCRIPT_PATH];
+    *status = SCRIPT_BAD_INPUT;
+    if (lcablab_ctrl_stem(name, stem, sizeof stem)) {
+        Ctrl *c = builtin_new(name, scn, m, err, errlen);
+        if (!c) s->status = *status;
+        return c;
+    }
+    if (find_plugin(s, name, path, sizeof path)) {
+        snprintf(err, errlen, "controllers: %s not found beside the scenario, in the current dir, "
+                 "plugins/ or lua/", name);
+        s->status = *status;
+        return NULL;
+    }
+    CtrlCtx c = { s, 0, scn, path, stem, NULL };
+    *status = protect(s, L, ctrl_protected, &c, tbl, "to load a plugin", path, err, errlen);
+    return c.ctrl;
+}
+
+Ctrl *script_make_ctrl(Script *s, const Scenario *scn, const Model *m, const char *name, char *err,
+                       size_t errlen)
+{
+    int status;
+    int t = lua_rawgeti(s->L, LUA_REGISTRYINDEX, s->scn_ref);
+    Ctrl *c = script_ctrl_new(s, s->L, t == LUA_TTABLE ? -1 : 0, scn, m, name, &status, err, errlen);
+    lua_pop(s->L, 1);
+    return c;
+}
+
+typedef struct SetCtx {
+    Script *s;
+    const char *stem, *key, *value;
+} SetCtx;
+
+/* A number, true/false, or else the text itself; the plugin's defaults
+ * decide later whether the type is right. */
+static int set_protected(lua_State *L)
+{
+    SetCtx *c = lua_touserdata(L, 1);
+    lua_rawgeti(L, LUA_REGISTRYINDEX, c->s->scn_ref);
+    if (lua_getfield(L, -1, c->stem) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, -3, c->stem);
+    }
+    if (strcmp(c->value, "true") == 0 || strcmp(c->value, "false") == 0)
+        lua_pushboolean(L, c->value[0] == 't');
+    else if (!lua_stringtonumber(L, c->value))
+        lua_pushstring(L, c->value);
+    lua_setfield(L, -2, c->key);
+    return 0;
+}
+
+int script_set_text(Script *s, Scenario *scn, const char *assignment, char *err, size_t errlen)
+{
+    char stem[SCENARIO_CTRL_NAME], section[SCENARIO_CTRL_NAME], msg[512];
+    if (scenario_set_text(scn, assignment, msg, sizeof msg) == 0) return 0;
+    const char *dot = strchr(assignment, '.'), *eq = strchr(assignment, '=');
+    if (dot && eq && dot < eq && s->scn_ref != LUA_NOREF && (size_t)(dot - assignment) < sizeof section) {
+        snprintf(section, sizeof section, "%.*s", (int)(dot - assignment), assignment);
+        for (int i = 0; i < scn->ncontrollers; i++) {
+            if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) || strcmp(stem, section)) continue;
+            char key[128];
+            snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
+            SetCtx c = { s, stem, key, eq + 1 };
+            return protect(s, s->L, set_protected, &c, 0, "to set", "--set", err, errlen);
+        }
+    }
+    copy_line(err, errlen, msg);
+    s->status = SCRIPT_BAD_INPUT;
+    return SCRIPT_BAD_INPUT;
+}
