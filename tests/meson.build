@@ -5,6 +5,7 @@ core_tests = [
   'test_model',
   'test_json',
   'test_afile',
+  'test_mpc',
   'test_iso2631',
   'test_metrics',
   'test_road',
@@ -24,4 +25,14 @@ foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_tui_dev],
     depends : cablab_tui_dev, timeout : 60, is_parallel : false)
+# Tests of the Lua layer; they run from the source root, where scenarios/,
+# plugins/ and lua/ are.
+lua_tests = [
+  'test_script',
+  'test_lua_sandbox',
+  'test_lua_ctrl',
+]
+foreach t : lua_tests
+  exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
+  test(t, exe, timeout : 120, workdir : meson.project_source_root())
 endforeach

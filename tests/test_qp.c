@@ -195,7 +195,7 @@ static void ref_search(Ref *R, int from, int k)
     }
 }
 
-/* x of the optimum by enumeration; 0 if none (infeasible). */
+/* x of the optimum by enumeration (n <= 16); 0 if none (infeasible). */
 static int reference(const Problem *p, double *x)
 {
     static Ref R;
@@ -336,8 +336,24 @@ static int solve_cold_status(const Problem *p)
     return info.status;
 }
 
+/* What the optimum exercised: active bounds, active equality rows, active
+ * rows with one infinite side, fixed variables (lb == ub). */
+typedef struct Cover { int bound, equality, one_sided, fixed; } Cover;
+
+static void cover(const Problem *p, const double *y, const double *z, Cover *cv)
+{
+    for (int j = 0; j < p->n; j++) {
+        cv->bound += z[j] != 0;
+        cv->fixed += z[j] != 0 && p->lb[j] == p->ub[j];
+    }
+    for (int i = 0; i < p->m; i++) {
+        cv->equality += y[i] != 0 && p->lo[i] == p->hi[i];
+        cv->one_sided += y[i] != 0 && (p->lo[i] == -INFINITY || p->hi[i] == INFINITY);
+    }
+}
+
 /* Solver against the enumeration; returns the KKT residual computed here. */
-static double compare(const Problem *p, int *status_out, int *agree)
+static double compare(const Problem *p, int *status_out, int *agree, Cover *cv)
 {
     double x[MAXN], xr[MAXN], y[MAXM], z[MAXN];
     QpInfo info;
@@ -345,17 +361,16 @@ static double compare(const Problem *p, int *status_out, int *agree)
     int st = solve(qp, p, 0, x, &info), feasible = reference(p, xr);
     qp_multipliers(qp, y, z);
     *status_out = st;
-    *agree = 0;
-    double res = INFINITY;
+    double res = 0;
     if (feasible && st == QP_OK) {
         double dx = 0;
         for (int j = 0; j < p->n; j++)
             dx = fmax(dx, fabs(x[j] - xr[j]));
         *agree = dx < 1e-6 && fabs(info.obj - objective(p, xr)) < 1e-6 * (1 + fabs(info.obj));
         res = kkt(p, x, y, z);
+        cover(p, y, z, cv);
     } else {
         *agree = !feasible && st == QP_INFEASIBLE;
-        res = 0;
     }
     qp_free(qp);
     return res;
@@ -364,6 +379,7 @@ static double compare(const Problem *p, int *status_out, int *agree)
 static void test_random_small(void)
 {
     int instances = 0, agree_all = 0, infeasible = 0, optimal = 0;
+    Cover cv = {0, 0, 0, 0};
     double worst_kkt = 0;
     while (instances < 400) {
         Problem *p = calloc(1, sizeof *p);
@@ -373,7 +389,7 @@ static void test_random_small(void)
         while (p->m > 0 && p->m + n > 12 + (8 - n) * 2)
             p->m--;
         int st, agree;
-        double r = compare(p, &st, &agree);
+        double r = compare(p, &st, &agree, &cv);
         worst_kkt = fmax(worst_kkt, r);
         agree_all += agree;
         infeasible += st == QP_INFEASIBLE;
@@ -388,6 +404,9 @@ static void test_random_small(void)
     CHECKV(worst_kkt <= 1e-6, "worst KKT residual from the multipliers %.2e", worst_kkt);
     CHECKV(optimal > 300 && infeasible > 0, "both outcomes covered: %d optimal, %d infeasible",
           optimal, infeasible);
+    CHECKV(cv.bound > 100 && cv.equality > 100 && cv.one_sided > 40 && cv.fixed > 20,
+          "optima had %d active bounds (%d fixed variables), %d equality rows, %d one-sided rows",
+          cv.bound, cv.fixed, cv.equality, cv.one_sided);
 }
 
 /* Hand-made: min 1/2|x|^2 - 2 x0 on x0 + x1 = 1 gives (1.5, -0.5); adding
@@ -414,7 +433,8 @@ static void test_handmade(void)
     qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, QP_WARM, x, &info);
     CHECKV(fabs(x[0] - 2) < 1e-12 && fabs(x[1]) < 1e-12 && info.n_active == 1,
           "row relaxed to x0 + x1 >= 1: x = (%g, %g), %d active", x[0], x[1], info.n_active);
-    double bad[4] = {1, 2, 2, 1};
+    double bad[4] = {1, 2, 2, 1}, skew[4] = {1, 0.5, 0, 1};
+    CHECKV(qp_set_hessian(qp, skew) == -1, "asymmetric Hessian refused");
     CHECKV(qp_set_hessian(qp, bad) == -1, "indefinite Hessian refused");
     CHECKV(qp_solve(qp, g, 1, A, lo, hi, lb, ub, 50, 0, x, &info) == QP_BAD_INPUT,
           "no solve without a good Hessian");
@@ -474,6 +494,7 @@ static void test_soft(void)
 
     /* Random soft problems with a shared slack against the enumeration. */
     int agree_all = 0, slack_used = 0, count = 60;
+    Cover cv = {0, 0, 0, 0};
     for (int t = 0; t < count; t++) {
         int n = 3 + (int)(urand() * 3), m = 2 + (int)(urand() * 3), st, agree;
         random_problem(p, n, m);
@@ -488,7 +509,7 @@ static void test_soft(void)
             p->A[i * n + s] = 0;
             p->soft[i] = urand() < 0.7 ? s : -1;
         }
-        double r = compare(p, &st, &agree);
+        double r = compare(p, &st, &agree, &cv);
         qp = solver_for(p);
         solve(qp, p, 0, x, &info);
         slack_used += info.status == QP_OK && x[s] > 1e-6;
@@ -635,7 +656,7 @@ static void test_mpc(void)
           info.status, info.iterations, info.n_active);
     CHECKV(kkt(p, x, y, z) <= 1e-6, "MPC KKT from multipliers %.2e", kkt(p, x, y, z));
     CHECKV(fabs(info.kkt_residual - kkt(p, x, y, z)) < 1e-9, "solver's own residual agrees");
-    int ok = 0, steps = 200, max_it = 0, total_it = 0, cold_it = info.iterations;
+    int ok = 0, steps = 1000, max_it = 0, total_it = 0, cold_it = info.iterations;
     for (int t = 1; t <= steps; t++) {
         mpc_limits(c, 0.05 * t);
         p->g[MPC_NX] = p->g[MPC_NX + 1] = 50;
@@ -648,8 +669,8 @@ static void test_mpc(void)
         total_it += info.iterations;
     }
     CHECKV(ok == steps, "%d/%d warm MPC steps optimal, worst KKT %.2e", ok, steps, worst);
-    printf("  MPC: cold %d iterations; warm mean %.1f, max %d, %d active at the end\n", cold_it,
-           (double)total_it / steps, max_it, info.n_active);
+    CHECKV(total_it * 4 < steps * cold_it, "warm start pays: mean %.1f iterations warm (max %d) vs "
+           "%d cold, %d active", (double)total_it / steps, max_it, cold_it, info.n_active);
     solve(qp, p, QP_WARM, x, &info);
     CHECKV(info.status == QP_OK && info.iterations == 0,
           "re-solving the same problem warm takes 0 iterations (%d)", info.iterations);

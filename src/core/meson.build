@@ -17,6 +17,8 @@ core_src = files(
   'sim.c',
   'builtin.c',
   'alloc.c',
+  'pid.c',
+  'mpc.c',
   'lqr.c',
   'psd.c',
   'road.c',

@@ -18,6 +18,10 @@
  * comes out negative are dropped, and the dual iteration goes on from there,
  * usually a handful of changes instead of tens.
  *
+ * Pricing (finding violated constraints) costs O(m n) a pass, so one pass
+ * hands several of the most violated to the iteration, each rechecked in
+ * O(n) before it enters.
+ *
  * Inside, every limit is a one-sided constraint n'x >= b: side +1 is a lower
  * limit (n = a, b = lo), side -1 an upper one (n = -a, b = -hi); a soft row
  * adds e_s to n. Ids 0..n-1 are the bounds on x, ids n.. the rows, so an id
@@ -43,6 +47,8 @@
  * redone cold: a safety net against rounding drift in a J and R that have
  * been updated over thousands of solves. */
 #define QP_RETRY_TOL 1e-7
+/* Violated constraints one pricing pass hands to the iteration. */
+#define QP_CANDIDATES 8
 
 struct Qp {
     int n, max_rows;
@@ -53,16 +59,22 @@ struct Qp {
     double *J0;         /* L^-T, column-major: column k at J0 + k*n */
     double *J;          /* current J, column-major */
     double *R;          /* upper triangular q*q, column-major, column stride n */
-    double *N;          /* normal of active constraint k at N + k*n */
+    double *N;          /* normal of active constraint k at N + slot[k]*n */
     double *u;          /* n+1: active multipliers, then the entering one */
     double *x_unc;      /* -H^-1 g */
+    double *gap;        /* n, by slot: b - n'x_unc of the active constraints */
     double *d, *z, *r, *np, *w;  /* step workspace, n each (r: n+1) */
-    double *rscale;     /* max_rows: 1/|normal| to rank violations */
+    double *ax;         /* max_rows: a_i'x at the last pricing pass */
     double *y, *zb;     /* multipliers for the KKT check: max_rows, n */
     int *act;           /* n: id of active constraint k */
+    int *slot;          /* n: a permutation; the first q entries are in use,
+                         * so a deletion moves ints, not normals */
     signed char *side;  /* n: side of active constraint k */
     signed char *state; /* n+max_rows: side of each id when active, else 0 */
     int *soft;          /* max_rows: slack variable of each row or -1 */
+    int n_cand;         /* candidates of the last pricing pass */
+    int cand_c[QP_CANDIDATES];     /* 2*id + (side < 0), most violated first */
+    double cand_v[QP_CANDIDATES];  /* their violations */
 };
 
 /* The data of one solve, passed around instead of eight arguments. */
@@ -76,8 +88,8 @@ Qp *qp_new(int n, int max_rows)
     if (n < 1 || max_rows < 0 || n > 4096 || max_rows > (1 << 20))
         return NULL;
     size_t nn = (size_t)n * n;
-    size_t nd = 5 * nn + 8 * (size_t)n + 2 + 2 * (size_t)max_rows;
-    size_t ni = (size_t)n + (size_t)max_rows;
+    size_t nd = 5 * nn + 9 * (size_t)n + 2 + 2 * (size_t)max_rows;
+    size_t ni = 2 * (size_t)n + (size_t)max_rows;
     size_t nc = 2 * (size_t)n + (size_t)max_rows;
     Qp *qp = calloc(1, sizeof *qp);
     char *mem = calloc(1, nd * sizeof(double) + ni * sizeof(int) + nc);
@@ -96,16 +108,18 @@ Qp *qp_new(int n, int max_rows)
     qp->N = p;  p += nn;
     qp->u = p;  p += n + 1;
     qp->x_unc = p; p += n;
+    qp->gap = p; p += n;
     qp->d = p;  p += n;
     qp->z = p;  p += n;
     qp->r = p;  p += n + 1;
     qp->np = p; p += n;
     qp->w = p;  p += n;
     qp->zb = p; p += n;
-    qp->rscale = p; p += max_rows;
+    qp->ax = p; p += max_rows;
     qp->y = p;  p += max_rows;
     int *ip = (int *)p;
     qp->act = ip;  ip += n;
+    qp->slot = ip; ip += n;
     qp->soft = ip; ip += max_rows;
     qp->side = (signed char *)ip;
     qp->state = qp->side + n;
@@ -128,17 +142,18 @@ static void reset(Qp *qp)
     memcpy(qp->J, qp->J0, (size_t)qp->n * qp->n * sizeof(double));
     memset(qp->state, 0, (size_t)(qp->n + qp->max_rows));
     qp->q = 0;
+    for (int k = 0; k < qp->n; k++)
+        qp->slot[k] = k;
 }
 
 int qp_set_hessian(Qp *qp, const double *H)
 {
-    int n = qp->n, rc = -1;
-    qp->have_h = 0;
+    int n = qp->n, rc = 0;
     for (int i = 0; i < n; i++)
         for (int j = 0; j <= i; j++) {
             double a = H[i * n + j], b = H[j * n + i];
             if (!isfinite(a) || !isfinite(b) || fabs(a - b) > QP_SYM_TOL * (fabs(a) + fabs(b)))
-                return -1;
+                rc = -1;
             qp->H[i * n + j] = qp->H[j * n + i] = 0.5 * (a + b);
         }
     /* Factor in J0's storage: the lower triangle of the row-major L^-1 is,
@@ -147,9 +162,9 @@ int qp_set_hessian(Qp *qp, const double *H)
     memcpy(qp->J0, qp->H, (size_t)n * n * sizeof(double));
     gsl_matrix_view v = gsl_matrix_view_array(qp->J0, n, n);
     gsl_error_handler_t *old = gsl_set_error_handler_off();
-    if (gsl_linalg_cholesky_decomp1(&v.matrix) == GSL_SUCCESS &&
-        gsl_linalg_tri_invert(CblasLower, CblasNonUnit, &v.matrix) == GSL_SUCCESS)
-        rc = 0;
+    if (rc == 0 && (gsl_linalg_cholesky_decomp1(&v.matrix) != GSL_SUCCESS ||
+                    gsl_linalg_tri_invert(CblasLower, CblasNonUnit, &v.matrix) != GSL_SUCCESS))
+        rc = -1;
     gsl_set_error_handler(old);
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
@@ -216,8 +231,9 @@ static void build_normal(const Qp *qp, const Prob *P, int c, int s, double *out)
 
 /* ---- factorisation updates ---- */
 
-/* Four partial sums: a single running sum waits on each addition's latency,
- * which made the O(m n) passes over A the slowest part of a warm solve. */
+/* The kernels below are unrolled by four by hand: a single running sum
+ * waits on each addition's latency, and at -O2 GCC vectorises a loop of
+ * unknown length only when its body is already unrolled like this. */
 static double dot(const double *restrict a, const double *restrict b, int len)
 {
     double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
@@ -235,7 +251,14 @@ static double dot(const double *restrict a, const double *restrict b, int len)
 
 static void axpy(double *restrict y, double alpha, const double *restrict x, int len)
 {
-    for (int i = 0; i < len; i++)
+    int i = 0;
+    for (; i + 4 <= len; i += 4) {
+        y[i] += alpha * x[i];
+        y[i + 1] += alpha * x[i + 1];
+        y[i + 2] += alpha * x[i + 2];
+        y[i + 3] += alpha * x[i + 3];
+    }
+    for (; i < len; i++)
         y[i] += alpha * x[i];
 }
 
@@ -249,7 +272,20 @@ static void givens(double a, double b, double *c, double *s)
 /* (x, y) <- (c x + s y, -s x + c y), the hot loop of every update. */
 static void rotate(double *restrict x, double *restrict y, int len, double c, double s)
 {
-    for (int i = 0; i < len; i++) {
+    int i = 0;
+    for (; i + 4 <= len; i += 4) {
+        double t0 = c * x[i] + s * y[i], t1 = c * x[i + 1] + s * y[i + 1];
+        double t2 = c * x[i + 2] + s * y[i + 2], t3 = c * x[i + 3] + s * y[i + 3];
+        y[i] = c * y[i] - s * x[i];
+        y[i + 1] = c * y[i + 1] - s * x[i + 1];
+        y[i + 2] = c * y[i + 2] - s * x[i + 2];
+        y[i + 3] = c * y[i + 3] - s * x[i + 3];
+        x[i] = t0;
+        x[i + 1] = t1;
+        x[i + 2] = t2;
+        x[i + 3] = t3;
+    }
+    for (; i < len; i++) {
         double t = c * x[i] + s * y[i];
         y[i] = c * y[i] - s * x[i];
         x[i] = t;
@@ -305,7 +341,7 @@ static void add_constraint(Qp *qp, int c, int s, const double *np)
         rotate(qp->J + (size_t)(j - 1) * n, qp->J + (size_t)j * n, n, cs, sn);
     }
     memcpy(qp->R + (size_t)q * n, d, (size_t)(q + 1) * sizeof(double));
-    memcpy(qp->N + (size_t)q * n, np, (size_t)n * sizeof(double));
+    memcpy(qp->N + (size_t)qp->slot[q] * n, np, (size_t)n * sizeof(double));
     qp->act[q] = c;
     qp->side[q] = (signed char)s;
     qp->state[c] = (signed char)s;
@@ -319,13 +355,15 @@ static void delete_constraint(Qp *qp, int l)
 {
     int n = qp->n;
     double cs, sn;
+    int freed = qp->slot[l];
     qp->state[qp->act[l]] = 0;
     for (int k = l; k < qp->q - 1; k++) {
         qp->act[k] = qp->act[k + 1];
         qp->side[k] = qp->side[k + 1];
+        qp->slot[k] = qp->slot[k + 1];
         memcpy(qp->R + (size_t)k * n, qp->R + (size_t)(k + 1) * n, (size_t)(k + 2) * sizeof(double));
-        memcpy(qp->N + (size_t)k * n, qp->N + (size_t)(k + 1) * n, (size_t)n * sizeof(double));
     }
+    qp->slot[qp->q - 1] = freed;
     for (int k = l; k < qp->q; k++)
         qp->u[k] = qp->u[k + 1];
     qp->q--;
@@ -344,35 +382,32 @@ static void delete_constraint(Qp *qp, int l)
 
 /* ---- the solve ---- */
 
-/* x and u of the active set's face: with J1 R = H^-1 N and R'R = N'H^-1 N,
- * w = R^-T (b - N'x_unc), x = x_unc + J1 w, u = R^-1 w. */
-static void solve_face(Qp *qp, const Prob *P, double *x)
+/* Multipliers of the active set's face: with J1 R = H^-1 N and
+ * R'R = N'H^-1 N, w = R^-T (b - N'x_unc) and u = R^-1 w; the point is then
+ * x_unc + J1 w. b - N'x_unc comes from gap[] (by slot), filled once a solve. */
+static void face_multipliers(Qp *qp)
 {
-    int n = qp->n, q = qp->q;
+    int n = qp->n;
     double *w = qp->w;
-    for (int i = 0; i < q; i++) {
-        double t = rhs(P, n, qp->act[i], qp->side[i]) - dot(qp->N + (size_t)i * n, qp->x_unc, n);
-        w[i] = (t - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
-    }
-    memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
-    for (int k = 0; k < q; k++)
-        axpy(x, w[k], qp->J + (size_t)k * n, n);
+    for (int i = 0; i < qp->q; i++)
+        w[i] = (qp->gap[qp->slot[i]] - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
     back_solve(qp, w, qp->u);
 }
 
 /* Keeps what is still valid of the previous active set (same side finite,
- * bitwise same normal), then drops
- * members with negative multipliers until the face is dual feasible.
- * Returns the active-set changes made. */
+ * bitwise same normal), then drops the most negative multiplier until the
+ * face is dual feasible, and puts x on it. Returns the active-set changes. */
 static int warm_start(Qp *qp, const Prob *P, double *x)
 {
     int n = qp->n, changes = 0;
     for (int k = qp->q - 1; k >= 0; k--) {
         int c = qp->act[k], s = qp->side[k];
-        int ok = (c < n || c - n < P->m) && isfinite(rhs(P, n, c, s));
+        double b = 0;
+        int ok = (c < n || c - n < P->m) && isfinite(b = rhs(P, n, c, s));
         if (ok) {
             build_normal(qp, P, c, s, qp->np);
-            ok = memcmp(qp->np, qp->N + (size_t)k * n, (size_t)n * sizeof(double)) == 0;
+            ok = memcmp(qp->np, qp->N + (size_t)qp->slot[k] * n, (size_t)n * sizeof(double)) == 0;
+            qp->gap[qp->slot[k]] = b - dot(qp->np, qp->x_unc, n);
         }
         if (!ok) {
             delete_constraint(qp, k);
@@ -380,7 +415,7 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         }
     }
     for (;;) {
-        solve_face(qp, P, x);
+        face_multipliers(qp);
         int worst = -1;
         double most = 0;
         for (int k = 0; k < qp->q; k++)
@@ -389,47 +424,75 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
                 worst = k;
             }
         if (worst < 0)
-            return changes;
+            break;
         delete_constraint(qp, worst);
         changes++;
     }
+    memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
+    for (int k = 0; k < qp->q; k++)
+        axpy(x, qp->w[k], qp->J + (size_t)k * n, n);
+    return changes;
 }
 
-/* The most violated inactive constraint, relative to its normal's length:
- * returns the violation (0 if none beyond tolerance, NAN if the data is) and
- * sets *pc, *ps. The first pass of a solve also records the row lengths. */
-static double most_violated(Qp *qp, const Prob *P, const double *x, int first, int *pc, int *ps)
+/* Violation of inactive constraint (c, s) at x relative to its normal's
+ * length, from ax = a'x for a row; <= 0 when satisfied. */
+static double violation(const Qp *qp, const Prob *P, int c, int s, const double *x, double ax)
 {
     int n = qp->n;
-    double best = QP_FEAS_TOL;
-    *pc = -1;
-    for (int j = 0; j < n; j++) {
-        if (qp->state[j])
-            continue;
-        double vl = lower_of(P, n, j) - x[j], vu = x[j] - upper_of(P, n, j);
-        if (vl > best) { best = vl; *pc = j; *ps = 1; }
-        if (vu > best) { best = vu; *pc = j; *ps = -1; }
+    if (c < n)
+        return s > 0 ? lower_of(P, n, c) - x[c] : x[c] - upper_of(P, n, c);
+    int i = c - n, sl = qp->soft[i];
+    double xs = sl >= 0 ? x[sl] : 0;
+    double v = s > 0 ? P->lo[i] - ax - xs : ax - xs - P->hi[i];
+    if (v <= 0)
+        return v;  /* the row's length is worth computing only now */
+    const double *a = P->A + (size_t)i * n;
+    double aa = dot(a, a, n) + (sl >= 0);
+    return aa > 0 ? v / sqrt(aa) : v;
+}
+
+/* Keeps (c, s, v) among the QP_CANDIDATES most violated, largest first. */
+static void note_candidate(Qp *qp, int c, int s, double v)
+{
+    int k = qp->n_cand < QP_CANDIDATES ? qp->n_cand++ : QP_CANDIDATES;
+    if (k == QP_CANDIDATES && v <= qp->cand_v[k - 1])
+        return;
+    if (k == QP_CANDIDATES)
+        k--;
+    for (; k > 0 && qp->cand_v[k - 1] < v; k--) {
+        qp->cand_v[k] = qp->cand_v[k - 1];
+        qp->cand_c[k] = qp->cand_c[k - 1];
     }
-    for (int i = 0; i < P->m; i++) {
-        double lo = P->lo[i], hi = P->hi[i];
-        if (lo == -INFINITY && hi == INFINITY)
-            continue;
-        const double *a = P->A + (size_t)i * n;
-        double ax = dot(a, x, n);
-        if (first) {
-            double aa = dot(a, a, n) + (qp->soft[i] >= 0);
-            qp->rscale[i] = aa > 0 ? 1 / sqrt(aa) : 1;
+    qp->cand_v[k] = v;
+    qp->cand_c[k] = 2 * c + (s < 0);
+}
+
+/* Full pricing pass: collects the most violated inactive constraints into
+ * the candidate list and leaves a_i'x in qp->ax (the final pass thus serves
+ * the KKT check). Returns the number of candidates, -1 on NaN data. */
+static int price(Qp *qp, const Prob *P, const double *x)
+{
+    int n = qp->n;
+    qp->n_cand = 0;
+    for (int j = 0; j < n; j++)
+        for (int s = 1; !qp->state[j] && s >= -1; s -= 2) {
+            double v = violation(qp, P, j, s, x, 0);
+            if (v > QP_FEAS_TOL)
+                note_candidate(qp, j, s, v);
         }
-        if (isnan(ax))
-            return NAN;
-        if (qp->state[n + i])
+    for (int i = 0; i < P->m; i++) {
+        if (P->lo[i] == -INFINITY && P->hi[i] == INFINITY)
             continue;
-        double xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
-        double vl = (lo - ax - xs) * qp->rscale[i], vu = (ax - xs - hi) * qp->rscale[i];
-        if (vl > best) { best = vl; *pc = n + i; *ps = 1; }
-        if (vu > best) { best = vu; *pc = n + i; *ps = -1; }
+        double ax = qp->ax[i] = dot(P->A + (size_t)i * n, x, n);
+        if (isnan(ax))
+            return -1;
+        for (int s = 1; !qp->state[n + i] && s >= -1; s -= 2) {
+            double v = violation(qp, P, n + i, s, x, ax);
+            if (v > QP_FEAS_TOL)
+                note_candidate(qp, n + i, s, v);
+        }
     }
-    return *pc < 0 ? 0 : best;
+    return qp->n_cand;
 }
 
 /* NaN anywhere, or crossed limits: the caller's bug, not an infeasible QP. */
@@ -446,48 +509,69 @@ static int bad_input(const Qp *qp, const Prob *P)
     return 0;
 }
 
-/* The dual iteration: add the most violated constraint, taking partial steps
- * (dropping the blocking active constraint) until it can enter. */
+/* Makes violated constraint (c, s) active: dual steps drop the active
+ * constraint that blocks, until the full step is possible. */
+static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, int *iter)
+{
+    int n = qp->n;
+    build_normal(qp, P, c, s, qp->np);
+    double sp = dot(qp->np, x, n) - rhs(P, n, c, s);
+    qp->u[qp->q] = 0;
+    for (;;) {
+        if (*iter >= max_iter)
+            return QP_MAX_ITER;
+        ++*iter;
+        double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
+        double t1 = INFINITY, t2 = INFINITY;
+        int l = -1;
+        for (int k = 0; k < qp->q; k++)
+            if (qp->r[k] > 0 && !is_equality(qp, P, qp->act[k])) {
+                double t = fmax(qp->u[k], 0) / qp->r[k];
+                if (t < t1) { t1 = t; l = k; }
+            }
+        if (d2 > QP_DEP_TOL * dd)
+            t2 = -sp / d2;
+        double t = fmin(t1, t2);
+        if (t == INFINITY)
+            return QP_INFEASIBLE;
+        if (t2 < INFINITY) {
+            axpy(x, t, qp->z, n);
+            sp += t * d2;
+        }
+        axpy(qp->u, -t, qp->r, qp->q);
+        qp->u[qp->q] += t;
+        if (t2 <= t1) {
+            add_constraint(qp, c, s, qp->np);
+            return QP_OK;
+        }
+        delete_constraint(qp, l);
+    }
+}
+
+/* The dual iteration. One pricing pass over all rows feeds several entries:
+ * each later candidate is rechecked at the moved x, O(n), and skipped if no
+ * longer violated; new violations are found by the next pass. Any violated
+ * constraint is a valid choice for the method, and passes are the dominant
+ * O(m n) cost. Optimal when a pass finds nothing. */
 static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
 {
-    int n = qp->n, c = -1, s = 1;
-    for (int first = 1;; first = 0) {
-        double v = most_violated(qp, P, x, first, &c, &s);
-        if (isnan(v))
+    int n = qp->n;
+    for (;;) {
+        int nc = price(qp, P, x);
+        if (nc < 0)
             return QP_BAD_INPUT;
-        if (c < 0)
+        if (nc == 0)
             return QP_OK;
-        build_normal(qp, P, c, s, qp->np);
-        double sp = dot(qp->np, x, n) - rhs(P, n, c, s);
-        qp->u[qp->q] = 0;
-        for (;;) {
-            if (*iter >= max_iter)
-                return QP_MAX_ITER;
-            ++*iter;
-            double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
-            double t1 = INFINITY, t2 = INFINITY;
-            int l = -1;
-            for (int k = 0; k < qp->q; k++)
-                if (qp->r[k] > 0 && !is_equality(qp, P, qp->act[k])) {
-                    double t = fmax(qp->u[k], 0) / qp->r[k];
-                    if (t < t1) { t1 = t; l = k; }
-                }
-            if (d2 > QP_DEP_TOL * dd)
-                t2 = -sp / d2;
-            double t = fmin(t1, t2);
-            if (t == INFINITY)
-                return QP_INFEASIBLE;
-            if (t2 < INFINITY) {
-                axpy(x, t, qp->z, n);
-                sp += t * d2;
+        for (int k = 0; k < nc; k++) {
+            int c = qp->cand_c[k] / 2, s = qp->cand_c[k] % 2 ? -1 : 1;
+            if (k > 0) {
+                double ax = c < n ? 0 : dot(P->A + (size_t)(c - n) * n, x, n);
+                if (qp->state[c] || violation(qp, P, c, s, x, ax) <= QP_FEAS_TOL)
+                    continue;
             }
-            axpy(qp->u, -t, qp->r, qp->q);
-            qp->u[qp->q] += t;
-            if (t2 <= t1) {
-                add_constraint(qp, c, s, qp->np);
-                break;
-            }
-            delete_constraint(qp, l);
+            int status = enter(qp, P, c, s, x, max_iter, iter);
+            if (status != QP_OK)
+                return status;
         }
     }
 }
@@ -511,7 +595,7 @@ static int solve_from(Qp *qp, const Prob *P, int max_iter, double *x, int *iter)
 }
 
 static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const double *y,
-                       const double *z, double *obj);
+                       const double *z, const double *ax, double *obj);
 
 int qp_solve(Qp *qp, const double *g, int m, const double *A,
              const double *lo, const double *hi, const double *lb, const double *ub,
@@ -535,7 +619,9 @@ int qp_solve(Qp *qp, const double *g, int m, const double *A,
         if (status == QP_BAD_INPUT)
             goto done;
         qp_multipliers(qp, qp->y, qp->zb);
-        info->kkt_residual = kkt_eval(qp, &P, x, qp->y, qp->zb, &info->obj);
+        /* after QP_OK the last pricing pass saw the returned x */
+        info->kkt_residual = kkt_eval(qp, &P, x, qp->y, qp->zb, status == QP_OK ? qp->ax : NULL,
+                                      &info->obj);
         double gmax = 0;
         for (int j = 0; retry && j < qp->n; j++)
             gmax = fmax(gmax, fabs(g[j]));
@@ -575,9 +661,10 @@ static double comp_violation(double mult, double gap)
     return isfinite(gap) ? fabs(mult * gap) : fabs(mult);
 }
 
-/* The KKT residual, and the objective on the way (obj may be NULL). */
+/* The KKT residual, and the objective on the way (obj may be NULL). ax holds
+ * the row values a_i'x if known (rows with a finite side), else NULL. */
 static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const double *y,
-                       const double *z, double *obj)
+                       const double *z, const double *ax_known, double *obj)
 {
     int n = qp->n;
     double res = 0, f = 0, *st = qp->w;  /* w is free between solves */
@@ -597,7 +684,7 @@ static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const doubl
         double lo = P->lo[i], hi = P->hi[i];
         if (lo == -INFINITY && hi == INFINITY && y[i] == 0)
             continue;
-        double ax = dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
+        double ax = ax_known && (lo > -INFINITY || hi < INFINITY) ? ax_known[i] : dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
         if (y[i] != 0) {
             axpy(st, y[i], a, n);
             if (qp->soft[i] >= 0)
@@ -622,5 +709,5 @@ double qp_kkt_residual(const Qp *qp, const double *g, int m, const double *A,
                        const double *x, const double *y, const double *z)
 {
     Prob P = {g, A, lo, hi, lb, ub, m};
-    return kkt_eval(qp, &P, x, y, z, NULL);
+    return kkt_eval(qp, &P, x, y, z, NULL, NULL);
 }
