@@ -18,13 +18,6 @@ foreach t : core_tests
   test(t, exe, timeout : 120)
 endforeach
 
-# The TUI through tmux (each script skips with 77 when tmux is missing).
-# They drive the TUI driver until the program links the TUI.
-tui_tests = ['test_tui', 'test_tui_screen']
-foreach t : tui_tests
-  test(t, find_program(t + '.sh'),
-    args : [meson.project_source_root(), cablab_tui_dev],
-    depends : cablab_tui_dev, timeout : 60, is_parallel : false)
 # Tests of the Lua layer; they run from the source root, where scenarios/,
 # plugins/ and lua/ are.
 lua_tests = [
@@ -35,4 +28,13 @@ lua_tests = [
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
   test(t, exe, timeout : 120, workdir : meson.project_source_root())
+endforeach
+
+# The TUI through tmux (each script skips with 77 when tmux is missing).
+# They drive the TUI driver until the program links the TUI.
+tui_tests = ['test_tui', 'test_tui_screen']
+foreach t : tui_tests
+  test(t, find_program(t + '.sh'),
+    args : [meson.project_source_root(), cablab_tui_dev],
+    depends : cablab_tui_dev, timeout : 60, is_parallel : false)
 endforeach
