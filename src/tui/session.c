@@ -1,8 +1,9 @@
 /*
  * session.c -- loading, reloading and live changes of one TUI run.
  *
- * load() is the one place that turns the file into a scenario and a
- * controller per listed name; everything else works on its Loaded result.
+ * load_scenario() and load_ctrls() are the one place that turns the file
+ * into a scenario and a controller per listed name, in a fresh Script;
+ * everything else works on their Loaded result.
  */
 #include "session.h"
 
@@ -11,53 +12,49 @@
 #include <string.h>
 
 #include "afile.h"
-#include "builtin.h"
-
-/* Until the Lua layer lands the file is not read: the default scenario
- * runs with these lanes, so the screen shows several traces. */
-static const char *const interim_lanes[] = { "passive", "passive-2", "passive-3", "passive-4" };
-#define NINTERIM ((int)(sizeof interim_lanes / sizeof interim_lanes[0]))
+#include "script.h"
 
 typedef struct Loaded {
+    Script *script;          /* the fresh Lua state the load ran in */
     Scenario scn;
     int nctrl;
     Ctrl *ctrl[SIM_MAX_LANES];
 } Loaded;
 
+/* Drops what a load made that nobody took over.  The Script goes at once:
+ * controllers handed to the sim keep their Lua state alive on their own. */
 static void loaded_free(Loaded *ld)
 {
     for (int i = 0; i < ld->nctrl; i++) ctrl_free(ld->ctrl[i]);
     ld->nctrl = 0;
+    script_free(ld->script);
+    ld->script = NULL;
 }
 
-/* A controller for name under the loaded scenario, for truck m. */
-static Ctrl *make_ctrl(Loaded *ld, const Model *m, const char *name, char *err, size_t errlen)
-{
-    Ctrl *c = builtin_new("passive", &ld->scn, m, err, errlen);
-    if (c) snprintf(c->name, sizeof c->name, "%s", name);
-    return c;
-}
-
-/* Reads the scenario; the controllers are made once the truck exists
- * (load_ctrls), since they are designed for it. */
+/* Reads the scenario into a fresh Script.  Returns 0, 2 or 3 (SPEC 8).
+ * The controllers are made once the truck exists (load_ctrls), since they
+ * are designed for it. */
 static int load_scenario(Session *s, Loaded *ld, char *err, size_t errlen)
 {
+    ScriptOpts o;
     memset(ld, 0, sizeof *ld);
-    scenario_default(&ld->scn);
-    snprintf(ld->scn.file, sizeof ld->scn.file, "%s", s->path);
-    for (int i = 0; i < NINTERIM; i++)
-        if (scenario_add_controller(&ld->scn, interim_lanes[i], err, errlen)) return 2;
-    return 0;
+    script_opts_default(&o);
+    o.trust = s->trust;
+    ld->script = script_new(&o, err, errlen);
+    if (!ld->script) return 3;
+    int rc = script_load_scenario(ld->script, s->path, &ld->scn, err, errlen);
+    if (!rc && script_is_program(ld->script)) {
+        snprintf(err, errlen, "%s: a program, not a scenario (run it with `cablab run`)", s->path);
+        rc = 2;
+    }
+    return rc;
 }
 
 static int load_ctrls(Loaded *ld, const Model *m, char *err, size_t errlen)
 {
     for (int i = 0; i < ld->scn.ncontrollers; i++) {
-        ld->ctrl[i] = make_ctrl(ld, m, ld->scn.controllers[i], err, errlen);
-        if (!ld->ctrl[i]) {
-            loaded_free(ld);
-            return 3;
-        }
+        ld->ctrl[i] = script_make_ctrl(ld->script, &ld->scn, m, ld->scn.controllers[i], err, errlen);
+        if (!ld->ctrl[i]) return script_status(ld->script);
         ld->nctrl = i + 1;
     }
     return 0;
@@ -70,15 +67,16 @@ int session_open(Session *s, const char *path, int trust, char *err, size_t errl
     snprintf(s->path, sizeof s->path, "%s", path);
     s->trust = trust;
     int rc = load_scenario(s, &ld, err, errlen);
-    if (rc) return rc;
-    s->sim = sim_new(&ld.scn, err, errlen);
-    if (!s->sim) return 2;
-    rc = load_ctrls(&ld, sim_model(s->sim), err, errlen);
+    if (!rc && !(s->sim = sim_new(&ld.scn, err, errlen))) rc = 2;
+    if (!rc) rc = load_ctrls(&ld, sim_model(s->sim), err, errlen);
     if (rc) {
+        loaded_free(&ld);
         session_close(s);
         return rc;
     }
     for (int i = 0; i < ld.nctrl; i++) sim_add_lane(s->sim, ld.ctrl[i]);
+    ld.nctrl = 0;
+    s->script = ld.script;
     s->scn = ld.scn;
     s->cls = ld.scn.road.kind == ROAD_ISO8608 && ld.scn.road.gq == 0 ? ld.scn.road.cls : -1;
     s->speed = ld.scn.road.speed;
@@ -90,6 +88,9 @@ void session_close(Session *s)
 {
     sim_free(s->sim);
     s->sim = NULL;
+    script_free(s->script);
+    script_free(s->failed);
+    s->script = s->failed = NULL;
 }
 
 int session_step(Session *s)
@@ -107,9 +108,8 @@ static int find_lane(Sim *sim, const char *name)
 }
 
 /* Hands the loaded controllers to the lanes of the same name; new names
- * get new lanes.  Lanes whose name is gone keep running their name made
- * afresh (no controller may outlive the load that made it) but are
- * switched off. */
+ * get new lanes.  A lane whose name is no longer listed is switched off
+ * (its controller, and the Lua state behind it, lives on with the lane). */
 static void take_ctrls(Session *s, Loaded *ld)
 {
     Sim *sim = s->sim;
@@ -122,15 +122,8 @@ static void take_ctrls(Session *s, Loaded *ld)
         ld->ctrl[i] = NULL;
     }
     ld->nctrl = 0;
-    for (int l = 0; l < sim_nlanes(sim); l++) {
-        if (listed[l]) continue;
-        Lane *lane = sim_lane(sim, l);
-        char err[256];
-        Ctrl *c = make_ctrl(ld, sim_model(sim), lane->ctrl->name, err, sizeof err);
-        if (!c && (c = ctrl_passive_new())) snprintf(c->name, sizeof c->name, "%s", lane->ctrl->name);
-        if (c) sim_replace_ctrl(sim, l, c);
-        lane->enabled = 0;
-    }
+    for (int l = 0; l < sim_nlanes(sim); l++)
+        if (!listed[l]) sim_lane(sim, l)->enabled = 0;
 }
 
 /* A roughness given in the file: a class, or G_q(n0) itself. */
@@ -147,12 +140,19 @@ int session_reload(Session *s)
     int rc = load_scenario(s, &ld, err, sizeof err);
     if (!rc && sim_update(s->sim, &ld.scn, err, sizeof err)) rc = 2;
     if (!rc) rc = load_ctrls(&ld, sim_model(s->sim), err, sizeof err);
+    script_free(s->failed);
+    s->failed = NULL;
     if (rc) {
         snprintf(s->message, sizeof s->message, "%s", err);
         s->reload_failed = 1;
+        s->failed = ld.script;      /* kept for the files it read: fixing one recovers */
+        ld.script = NULL;
+        loaded_free(&ld);
         return -1;
     }
     take_ctrls(s, &ld);
+    script_free(s->script);
+    s->script = ld.script;
     /* the file's road speed and roughness, where they changed, apply live */
     if (ld.scn.road.speed != s->scn.road.speed) session_set_speed(s, ld.scn.road.speed);
     if (ld.scn.road.cls != s->scn.road.cls || ld.scn.road.gq != s->scn.road.gq) apply_roughness(s, &ld.scn.road);
@@ -166,7 +166,10 @@ int session_reload(Session *s)
 int session_watch(Session *s, Watch *w)
 {
     watch_clear(w);
-    return watch_add(w, s->path);
+    int rc = watch_add(w, s->path);
+    for (int i = 0; s->script && i < script_nfiles(s->script); i++) rc |= watch_add(w, script_file(s->script, i));
+    for (int i = 0; s->failed && i < script_nfiles(s->failed); i++) rc |= watch_add(w, script_file(s->failed, i));
+    return rc;
 }
 
 int session_restart(Session *s)

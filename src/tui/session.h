@@ -16,6 +16,7 @@
 #include <time.h>
 
 #include "hist.h"
+#include "script.h"
 #include "sim.h"
 #include "watch.h"
 
@@ -27,6 +28,8 @@ typedef struct Session {
     char path[1024];         /* the scenario file */
     int trust;               /* --trust: no sandbox */
     Scenario scn;            /* the last one that loaded */
+    Script *script;          /* the Lua state it loaded in */
+    Script *failed;          /* the last failed attempt, for its file list; NULL */
     Sim *sim;
     Hist hist;
     int cls;                 /* ISO class shown and moved by the keys, -1: the scenario's own G_q */
