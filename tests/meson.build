@@ -32,7 +32,7 @@ endforeach
 
 # The TUI through tmux (each script skips with 77 when tmux is missing).
 # They drive the TUI driver until the program links the TUI.
-tui_tests = ['test_tui', 'test_tui_screen']
+tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_tui_dev],
