@@ -3,8 +3,8 @@
 # and a clean quit.
 #
 # usage: test_tui.sh SOURCE_ROOT COMMAND...   (COMMAND runs the TUI, e.g.
-# "build/src/app/cablab tui"); the scenario is SOURCE_ROOT's
-# scenarios/paper_class_a.lua, copied with plugins/ into a temporary
+# "build/src/app/cablab tui").  The scenario (four controllers, one of
+# them SOURCE_ROOT's plugins/skyhook.lua) is written to a temporary
 # directory that is also the working directory (exports land there).
 
 SRC=$1; shift
@@ -13,8 +13,8 @@ TUI="$*"
 TMP=$(mktemp -d)
 . "$(dirname "$0")/tui_lib.sh"
 
-for d in scenarios plugins; do [ -d "$SRC/$d" ] && cp -r "$SRC/$d" "$TMP/"; done
-SCN=scenarios/paper_class_a.lua
+four_lanes "$SRC"
+SCN=four.lua
 BRAILLE=$(printf '\342[\240-\243]')     # U+2801..U+28FF in UTF-8, for a byte-wise grep
 
 # --help lists the keys without touching the terminal

@@ -11,8 +11,8 @@ TUI="$*"
 TMP=$(mktemp -d)
 . "$(dirname "$0")/tui_lib.sh"
 
-for d in scenarios plugins; do [ -d "$SRC/$d" ] && cp -r "$SRC/$d" "$TMP/"; done
-SCN=scenarios/paper_class_a.lua
+four_lanes "$SRC"
+SCN=four.lua
 BRAILLE=$(printf '\342[\240-\243]')     # U+2801..U+28FF in UTF-8, for a byte-wise grep
 no_braille() { ! screen | LC_ALL=C grep -q "$BRAILLE"; }
 glyphs() { screen | sed -n 2,12p | grep -q '[*+]'; }

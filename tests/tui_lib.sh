@@ -5,8 +5,8 @@
 # with capture-pane; the program's exit status is written to a file by the
 # shell inside the session.
 #
-# Set before sourcing: TUI (the command, e.g. "cablab tui"), TMP (a fresh
-# directory, also the TUI's working directory).
+# Set before sourcing: TUI (the command, e.g. "/path/cablab tui"), TMP (a
+# fresh directory, also the TUI's working directory).
 
 command -v tmux >/dev/null 2>&1 || { echo "SKIP: tmux is not installed (apt-get install tmux)"; exit 77; }
 
@@ -23,6 +23,20 @@ fail() { echo "FAIL: $*"; FAILS=$((FAILS + 1)); }
 check() { # check WHAT COMMAND...: runs the command, reports
     what=$1; shift
     if "$@"; then ok "$what"; else fail "$what"; fi
+}
+
+# four_lanes SRC: writes $TMP/four.lua, four controllers on a class A road
+# (the tests own their scenario, so shipped ones can change freely).
+four_lanes() {
+    mkdir -p "$TMP/plugins"
+    cp "$1/plugins/skyhook.lua" "$TMP/plugins/"
+    cat > "$TMP/four.lua" <<'LUA'
+return cablab.scenario {
+  name = "TUI test: four controllers",
+  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
+  controllers = { "passive", "pid", "fuzzy_pid", "plugins/skyhook.lua" },
+}
+LUA
 }
 
 # need WHAT COMMAND...: like check, but nothing after it makes sense without it.
