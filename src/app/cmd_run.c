@@ -1,0 +1,152 @@
+/*
+ * cmd_run.c -- `cablab run`: a scenario headless, every controller on the
+ * same road, results as a table or one JSON document.
+ */
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "afile.h"
+#include "cli.h"
+#include "report.h"
+#include "setup.h"
+#include "watch.h"
+
+#define MAX_SETS 64
+
+static const char usage[] =
+    "usage: cablab run SCENARIO [--json] [--csv FILE] [--set KEY=VALUE]... [--watch]\n"
+    "                  [--trust] [--budget N] [--mem-mb M]\n"
+    "\n"
+    "Runs a scenario headless: every controller it lists drives the same truck over\n"
+    "the same road.  Prints a table of ride figures (RMS of cab heave, pitch and\n"
+    "roll acceleration, ISO 2631 weighted values, travel, tire loads, clipping),\n"
+    "with the reduction against passive and the best value of each row marked *.\n"
+    "\n"
+    "  --json          print one JSON document instead (names in docs/cli.md)\n"
+    "  --csv FILE      write the time series (road, cab accelerations, damper forces),\n"
+    "                  atomically: an interrupted run leaves no partial file\n"
+    "  --set K=V       override a scenario field: road.speed=12, duration=60,\n"
+    "                  mpc.horizon=30, vehicle.cab_mass=1100, skyhook.c_sky=4000\n"
+    "  --watch         run again whenever the scenario or a file it loaded changes\n"
+    "  --trust         give scripts the full Lua libraries (io, os, ...): only for\n"
+    "                  files you trust (docs/security.md)\n"
+    "  --budget N      Lua instructions per controller step (default 2000000)\n"
+    "  --mem-mb M      memory cap of the Lua interpreter in MiB (default 64)\n"
+    "  -h, --help      this text\n"
+    "\n"
+    "exit status: 0 ok, 1 the simulation diverged, 2 bad input, 3 a script error or\n"
+    "limit, or a controller that faulted and fell back to passive.\n";
+
+typedef struct RunArgs {
+    const char *scenario, *csv;
+    int json, watch;
+    char *sets[MAX_SETS];
+    int nsets;
+    ScriptOpts opts;
+} RunArgs;
+
+static int parse(int argc, char **argv, RunArgs *a)
+{
+    memset(a, 0, sizeof *a);
+    setup_opts(&a->opts);
+    for (int i = 1; i < argc; i++) {
+        const char *s = argv[i];
+        double v;
+        if (cli_is_help(s)) {
+            fputs(usage, stdout);
+            return -1;
+        } else if (strcmp(s, "--json") == 0) {
+            a->json = 1;
+        } else if (strcmp(s, "--watch") == 0) {
+            a->watch = 1;
+        } else if (strcmp(s, "--trust") == 0) {
+            a->opts.trust = 1;
+        } else if (strcmp(s, "--csv") == 0 && i + 1 < argc) {
+            a->csv = argv[++i];
+        } else if (strcmp(s, "--set") == 0 && i + 1 < argc) {
+            if (a->nsets == MAX_SETS) return cli_fail("run", "at most %d --set options", MAX_SETS);
+            a->sets[a->nsets++] = argv[++i];
+        } else if (strcmp(s, "--budget") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1e3, 1e12, &v)) return EXIT_INPUT;
+            a->opts.budget = (long)v;
+        } else if (strcmp(s, "--mem-mb") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, 65536, &v)) return EXIT_INPUT;
+            a->opts.mem_cap = (size_t)v << 20;
+        } else if (s[0] == '-') {
+            return cli_fail("run", "unknown option \"%s\"%s", s,
+                            strcmp(s, "--set") == 0 || strcmp(s, "--csv") == 0 ? " without a value" : "");
+        } else if (!a->scenario) {
+            a->scenario = s;
+        } else {
+            return cli_fail("run", "one scenario at a time (got \"%s\" and \"%s\")", a->scenario, s);
+        }
+    }
+    if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
+    return 0;
+}
+
+/* One run: load, simulate, report; w (may be NULL) is given every file the
+ * load read.  Returns the exit status. */
+static int run_once(const RunArgs *a, Watch *w)
+{
+    Setup su;
+    AFile af;
+    FILE *csv = NULL;
+    char err[512];
+    int rc = setup_load(&su, a->scenario, &a->opts, a->sets, a->nsets, err, sizeof err);
+    if (w) {
+        watch_clear(w);
+        watch_add(w, a->scenario);
+        for (int i = 0; su.script && i < script_nfiles(su.script); i++) watch_add(w, script_file(su.script, i));
+    }
+    if (rc) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        goto done;
+    }
+    if (!su.sim) goto done;     /* a program: it did its own work */
+    if (a->csv && !(csv = afile_open(&af, a->csv, err, sizeof err))) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        rc = EXIT_INPUT;
+        goto done;
+    }
+    rc = setup_run(&su, csv);
+    if (rc == EXIT_SIM) fprintf(stderr, "cablab run: %s\n", sim_error(su.sim));
+    if (csv && afile_commit(&af, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    if (a->json) report_json(stdout, su.sim, rc == EXIT_SIM ? sim_error(su.sim) : NULL);
+    else report_table(stdout, su.sim);
+    fflush(stdout);
+    if (report_faults(stderr, su.sim) && !rc) rc = EXIT_SCRIPT;
+done:
+    setup_free(&su);
+    return rc;
+}
+
+/* --watch: run again on every change, until interrupted. */
+static int run_watch(const RunArgs *a)
+{
+    Watch *w = watch_new();
+    if (!w) return run_once(a, NULL);
+    for (;;) {
+        run_once(a, w);
+        fprintf(stderr, "cablab run: watching %s and the files it loads (Ctrl-C to stop)\n", a->scenario);
+        while (!watch_check(w)) {
+            struct pollfd pfd = { watch_fd(w), POLLIN, 0 };
+            poll(&pfd, pfd.fd >= 0 ? 1 : 0, watch_timeout_ms(w));
+        }
+        fprintf(stderr, "cablab run: changed, running again\n");
+    }
+}
+
+int cmd_run(int argc, char **argv)
+{
+    RunArgs a;
+    int rc = parse(argc, argv, &a);
+    if (rc) return rc < 0 ? EXIT_OK : rc;
+    afile_install_signal_cleanup();
+    return a.watch ? run_watch(&a) : run_once(&a, NULL);
+}
