@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "tui.h"
 
 typedef struct Command {
     const char *name;
@@ -16,7 +17,11 @@ typedef struct Command {
     const char *summary;
 } Command;
 
+static int cmd_tui(int argc, char **argv) { return tui_main(argc, argv); }
+
 static const Command commands[] = {
+    { "tui", cmd_tui, "the live terminal workbench (the default)" },
+    { "run", cmd_run, "a scenario headless: table, JSON or CSV of every controller" },
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
     { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
 };
@@ -35,8 +40,8 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
-        usage(stderr);
-        return EXIT_INPUT;
+        char *tui_argv[] = { "tui", NULL };
+        return tui_main(1, tui_argv);
     }
     if (cli_is_help(argv[1])) {
         usage(stdout);

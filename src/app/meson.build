@@ -4,7 +4,14 @@ app_src = files(
   'cli.c',
   'cmd_modes.c',
   'cmd_road.c',
+  'cmd_run.c',
+  'report.c',
+  'setup.c',
 )
+# Plugins, Lua helpers and scenarios are found beside the scenario, in the
+# current directory, then here: the source tree the program was built from.
+app_args = ['-DCABLAB_DATADIR="' + meson.project_source_root() + '"']
 cablab_exe = executable('cablab', app_src,
-  dependencies : [core_dep],
+  c_args : app_args,
+  dependencies : [core_dep, lua_layer_dep, tui_dep],
   install : true)
