@@ -22,6 +22,7 @@ static int cmd_tui(int argc, char **argv) { return tui_main(argc, argv); }
 static const Command commands[] = {
     { "tui", cmd_tui, "the live terminal workbench (the default)" },
     { "run", cmd_run, "a scenario headless: table, JSON or CSV of every controller" },
+    { "tune", cmd_tune, "find controller gains by Nelder-Mead on the ride objective" },
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
     { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
 };

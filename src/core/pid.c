@@ -30,7 +30,7 @@ void pid_cfg_default(PidCfg *c)
     *c = (PidCfg){
         .kp = { 6000, 1500, 3000 },
         .ki = { 0, 0, 0 },
-        .kd = { 0, 0, 0 },
+        .kd = { 50, 10, 20 },
         .beta = { 1, 1, 1 },
         .i_limit = { 0.05, 0.02, 0.02 },
     };

@@ -1,0 +1,286 @@
+/*
+ * cmd_tune.c -- `cablab tune`: find a controller's gains by minimising the
+ * ride objective on a scenario's road, and write them as Lua.
+ *
+ * The objective is the mean, over cab heave, pitch and roll, of the
+ * controller's RMS acceleration relative to the passive truck's on the same
+ * road: J = (1/3) sum rms/rms_passive.  J = 1 is passive, lower is better.
+ * GSL's Nelder-Mead simplex (nmsimplex2) searches in log space, so every
+ * gain stays positive and the steps are relative.
+ */
+#include <gsl/gsl_multimin.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "afile.h"
+#include "cli.h"
+#include "setup.h"
+
+#define MAX_PARAMS 12
+#define MAX_SETS 64
+#define INITIAL_STEP 0.5     /* in log space: the first simplex spans x0.6 .. x1.65 */
+
+static const char usage[] =
+    "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
+    "                   [--evaluations N] [--set KEY=VALUE]... [--out FILE]\n"
+    "\n"
+    "Tunes a controller on the scenario's road by Nelder-Mead (GSL nmsimplex2),\n"
+    "minimising J = mean over heave, pitch, roll of rms / rms_passive of the cab\n"
+    "acceleration (1 = passive).  Gains are searched in log space (they stay\n"
+    "positive).  The result is printed as a Lua table for the controller's\n"
+    "section of a scenario, e.g. `pid = require \"gains.class_a_pid\"`.\n"
+    "\n"
+    "  --controller N   pid, fuzzy_pid, mpc, or a plugin such as plugins/skyhook.lua\n"
+    "  --param P[=V]    a field to tune (a whole vector is tuned entry by entry);\n"
+    "                   defaults: pid and fuzzy_pid kp, kd; mpc q_acc, q_vel, r.\n"
+    "                   Plugin parameters need a start value: skyhook.c_sky=5000\n"
+    "  --evaluations N  simulations to spend (default 80)\n"
+    "  --set K=V        scenario overrides, e.g. duration=20 to tune faster\n"
+    "  --out FILE       write the Lua table there (atomically) instead of stdout\n"
+    "  -h, --help       this text\n";
+
+/* One tuned scalar: entry `index` of the field at `path`. */
+typedef struct Param {
+    char path[96];
+    int index, n;             /* entry and length of the field (1 for a number) */
+    double value;
+} Param;
+
+typedef struct Tune {
+    Setup su;
+    const char *name;
+    Param p[MAX_PARAMS];
+    int np;
+    double passive[3];
+    int evals, max_evals;
+    double best;
+    char err[512];
+    int failed;
+} Tune;
+
+/* The current values of the field at path (built-in sections only). */
+static int field_values(const Scenario *s, const char *path, double *v, int *n)
+{
+    char sec[64];
+    const char *dot = strchr(path, '.');
+    if (!dot || (size_t)(dot - path) >= sizeof sec) return -1;
+    memcpy(sec, path, (size_t)(dot - path));
+    sec[dot - path] = 0;
+    const ScenarioSection *ss = scenario_section(sec);
+    const Field *f = ss ? field_find(ss->fields, dot + 1) : NULL;
+    if (!f || (f->kind != FIELD_NUM && f->kind != FIELD_VEC)) return -1;
+    *n = f->kind == FIELD_VEC ? f->n : 1;
+    memcpy(v, (const char *)s + ss->offset + f->offset, sizeof(double) * (size_t)*n);
+    return 0;
+}
+
+static int add_param(Tune *t, const char *spec)
+{
+    char path[96];
+    double v[16];
+    int n = 1;
+    const char *eq = strchr(spec, '=');
+    size_t len = eq ? (size_t)(eq - spec) : strlen(spec);
+    if (len >= sizeof path) return cli_fail("tune", "--param %s: name too long", spec);
+    memcpy(path, spec, len);
+    path[len] = 0;
+    if (eq) {
+        if (cli_number("tune", "--param", eq + 1, 1e-12, 1e12, &v[0])) return EXIT_INPUT;
+    } else if (field_values(&t->su.scn, path, v, &n)) {
+        return cli_fail("tune", "--param %s: not a numeric field (give plugin parameters a start value, P=V)", path);
+    }
+    for (int i = 0; i < n; i++) {
+        if (t->np == MAX_PARAMS) return cli_fail("tune", "at most %d tuned numbers", MAX_PARAMS);
+        if (!(v[i] > 0)) continue;     /* a zero gain stays off: log space cannot start there */
+        Param *p = &t->p[t->np++];
+        snprintf(p->path, sizeof p->path, "%s", path);
+        p->index = i, p->n = n, p->value = v[i];
+    }
+    return 0;
+}
+
+/* Writes the parameters into the scenario (through the script, so plugin
+ * parameters work too). */
+static int apply(Tune *t)
+{
+    for (int i = 0; i < t->np; i++) {
+        char set[512];
+        int used = snprintf(set, sizeof set, "%s=", t->p[i].path);
+        double v[16];
+        int n = 1;
+        if (t->p[i].n > 1) field_values(&t->su.scn, t->p[i].path, v, &n);
+        v[t->p[i].index] = t->p[i].value;
+        for (int k = 0; k < n; k++) used += snprintf(set + used, sizeof set - (size_t)used, "%s%.6g", k ? "," : "", v[k]);
+        if (script_set_text(t->su.script, &t->su.scn, set, t->err, sizeof t->err)) return -1;
+    }
+    return 0;
+}
+
+/* Runs the scenario with one controller; rms[3] out. */
+static int simulate(Tune *t, const char *name, double rms[3])
+{
+    MetricsResult r;
+    t->su.scn.ncontrollers = 0;
+    scenario_add_controller(&t->su.scn, name, t->err, sizeof t->err);
+    if (setup_build(&t->su, t->err, sizeof t->err) || setup_run(&t->su, NULL)) {
+        if (t->su.sim && sim_error(t->su.sim)[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(t->su.sim));
+        return -1;
+    }
+    metrics_result(&sim_lane(t->su.sim, 0)->metrics, &r);
+    memcpy(rms, r.rms, sizeof r.rms);
+    return 0;
+}
+
+static double objective(const gsl_vector *x, void *ctx)
+{
+    Tune *t = ctx;
+    double rms[3];
+    for (int i = 0; i < t->np; i++) t->p[i].value = exp(gsl_vector_get(x, (size_t)i));
+    t->evals++;
+    if (apply(t) || simulate(t, t->name, rms)) {
+        t->failed = 1;
+        return 1e3;          /* a diverged or refused point is simply bad */
+    }
+    double j = (rms[0] / t->passive[0] + rms[1] / t->passive[1] + rms[2] / t->passive[2]) / 3;
+    if (j < t->best) {
+        t->best = j;
+        fprintf(stderr, "\rcablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)   ", t->evals,
+                t->max_evals, j, rms[0], rms[1], rms[2]);
+    }
+    return j;
+}
+
+static void write_result(FILE *f, const Tune *t, const char *scenario, double j0)
+{
+    char date[32];
+    time_t now = time(NULL);
+    strftime(date, sizeof date, "%Y-%m-%d", localtime(&now));
+    fprintf(f, "-- Gains for %s found by `cablab tune %s --controller %s` on %s\n", t->name, scenario, t->name, date);
+    fprintf(f, "-- (%d simulations of %g s).  Objective J = mean over heave, pitch and roll of\n", t->evals,
+            t->su.scn.duration);
+    fprintf(f, "-- rms / rms_passive of the cab acceleration: %.4f at the start, %.4f tuned.\n", j0, t->best);
+    fprintf(f, "return {\n");
+    for (int i = 0; i < t->np; i++) {
+        if (t->p[i].index > 0) continue;
+        double v[16];
+        int n = 1;
+        const char *key = strchr(t->p[i].path, '.') + 1;
+        if (t->p[i].n > 1) field_values(&t->su.scn, t->p[i].path, v, &n);
+        else v[0] = t->p[i].value;
+        fprintf(f, "  %s = ", key);
+        if (n > 1) fputs("{ ", f);
+        for (int k = 0; k < n; k++) fprintf(f, "%s%.5g", k ? ", " : "", v[k]);
+        fprintf(f, "%s,\n", n > 1 ? " }" : "");
+    }
+    fprintf(f, "}\n");
+}
+
+int cmd_tune(int argc, char **argv)
+{
+    static Tune t;
+    const char *scenario = NULL, *out = NULL, *params[MAX_PARAMS];
+    char *sets[MAX_SETS];
+    int nparams = 0, nsets = 0, rc;
+    ScriptOpts opts;
+    double v;
+
+    memset(&t, 0, sizeof t);
+    t.max_evals = 80;
+    setup_opts(&opts);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        }
+        if (a[0] != '-') {
+            if (scenario) return cli_fail("tune", "one scenario at a time");
+            scenario = a;
+            continue;
+        }
+        if (!val) return cli_fail("tune", "%s needs a value", a);
+        i++;
+        if (strcmp(a, "--controller") == 0) t.name = val;
+        else if (strcmp(a, "--out") == 0) out = val;
+        else if (strcmp(a, "--param") == 0 && nparams < MAX_PARAMS) params[nparams++] = val;
+        else if (strcmp(a, "--set") == 0 && nsets < MAX_SETS) sets[nsets++] = argv[i];
+        else if (strcmp(a, "--evaluations") == 0) {
+            if (cli_number("tune", a, val, 2, 1e6, &v)) return EXIT_INPUT;
+            t.max_evals = (int)v;
+        } else return cli_fail("tune", "unknown option \"%s\"", a);
+    }
+    if (!scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
+
+    rc = setup_load(&t.su, scenario, &opts, sets, nsets, t.err, sizeof t.err);
+    if (rc || !t.su.sim) {
+        fprintf(stderr, "cablab tune: %s\n", rc ? t.err : "the scenario is a program, not a scenario table");
+        goto done;
+    }
+    if (nparams == 0) {
+        static const char *const defaults[][3] = {
+            { "pid", "pid.kp", "pid.kd" }, { "fuzzy_pid", "fuzzy_pid.kp", "fuzzy_pid.kd" },
+            { "mpc", "mpc.q_acc", "mpc.q_vel" },
+        };
+        for (size_t d = 0; d < sizeof defaults / sizeof defaults[0]; d++)
+            if (strcmp(t.name, defaults[d][0]) == 0) params[nparams++] = defaults[d][1], params[nparams++] = defaults[d][2];
+        if (strcmp(t.name, "mpc") == 0) params[nparams++] = "mpc.r";
+        if (!nparams) {
+            rc = cli_fail("tune", "name the parameters of %s with --param", t.name);
+            goto done;
+        }
+    }
+    for (int i = 0; i < nparams; i++)
+        if ((rc = add_param(&t, params[i]))) goto done;
+    if (t.np == 0) {
+        rc = cli_fail("tune", "no positive parameter to tune");
+        goto done;
+    }
+    if (simulate(&t, "passive", t.passive)) {
+        fprintf(stderr, "cablab tune: %s\n", t.err);
+        rc = EXIT_SIM;
+        goto done;
+    }
+
+    gsl_multimin_fminimizer *mm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)t.np);
+    gsl_vector *x = gsl_vector_alloc((size_t)t.np), *step = gsl_vector_alloc((size_t)t.np);
+    gsl_multimin_function fn = { objective, (size_t)t.np, &t };
+    for (int i = 0; i < t.np; i++) gsl_vector_set(x, (size_t)i, log(t.p[i].value));
+    gsl_vector_set_all(step, INITIAL_STEP);
+    t.best = INFINITY;
+    double j0 = objective(x, &t);
+    gsl_multimin_fminimizer_set(mm, &fn, x, step);
+    while (t.evals < t.max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
+        if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
+    fputc('\n', stderr);
+    for (int i = 0; i < t.np; i++) t.p[i].value = exp(gsl_vector_get(mm->x, (size_t)i));
+    apply(&t);
+    t.best = mm->fval;
+    gsl_multimin_fminimizer_free(mm);
+    gsl_vector_free(x);
+    gsl_vector_free(step);
+
+    if (out) {
+        AFile af;
+        FILE *f = afile_open(&af, out, t.err, sizeof t.err);
+        if (!f) {
+            fprintf(stderr, "cablab tune: %s\n", t.err);
+            rc = EXIT_INPUT;
+            goto done;
+        }
+        write_result(f, &t, scenario, j0);
+        if (afile_commit(&af, t.err, sizeof t.err)) {
+            fprintf(stderr, "cablab tune: %s\n", t.err);
+            rc = EXIT_INPUT;
+            goto done;
+        }
+        fprintf(stderr, "cablab tune: wrote %s (J %.4f -> %.4f)\n", out, j0, t.best);
+    } else {
+        write_result(stdout, &t, scenario, j0);
+    }
+done:
+    setup_free(&t.su);
+    return rc;
+}
