@@ -2,9 +2,11 @@
  * cmd_tune.c -- `cablab tune`: find a controller's gains by minimising the
  * ride objective on a scenario's road, and write them as Lua.
  *
- * The objective is the mean, over cab heave, pitch and roll, of the
- * controller's RMS acceleration relative to the passive truck's on the same
- * road: J = (1/3) sum rms/rms_passive.  J = 1 is passive, lower is better.
+ * The objective compares the controller's RMS cab acceleration with the
+ * passive truck's on the same road, axis by axis (heave, pitch, roll):
+ * "mean" is J = (1/3) sum rms/rms_passive, "max" is the worst of the three
+ * ratios, which will not buy one axis with another.  J = 1 is passive,
+ * lower is better.
  * GSL's Nelder-Mead simplex (nmsimplex2) searches in log space, so every
  * gain stays positive and the steps are relative.
  */
@@ -25,11 +27,13 @@
 
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
-    "                   [--evaluations N] [--set KEY=VALUE]... [--out FILE]\n"
+    "                   [--objective mean|max] [--reference NAME] [--evaluations N]\n"
+    "                   [--set KEY=VALUE]... [--out FILE]\n"
     "\n"
     "Tunes a controller on the scenario's road by Nelder-Mead (GSL nmsimplex2),\n"
-    "minimising J = mean over heave, pitch, roll of rms / rms_passive of the cab\n"
-    "acceleration (1 = passive).  Gains are searched in log space (they stay\n"
+    "minimising J over the ratios rms / rms_passive of the cab heave, pitch and\n"
+    "roll acceleration (1 = passive): their mean, or with --objective max the\n"
+    "worst of the three.  Gains are searched in log space (they stay\n"
     "positive).  The result is printed as a Lua table for the controller's\n"
     "section of a scenario, e.g. `pid = require \"gains.class_a_pid\"`.\n"
     "\n"
@@ -37,6 +41,9 @@ static const char usage[] =
     "  --param P[=V]    a field to tune (a whole vector is tuned entry by entry);\n"
     "                   defaults: pid and fuzzy_pid kp, kd; mpc q_acc, q_vel, r.\n"
     "                   Plugin parameters need a start value: skyhook.c_sky=5000\n"
+    "  --objective O    mean (default) or max of the three ratios\n"
+    "  --reference R    the controller the ratios compare with (default passive),\n"
+    "                   e.g. plugins/skyhook.lua: J < 1 with max beats it on every axis\n"
     "  --evaluations N  simulations to spend (default 80)\n"
     "  --set K=V        scenario overrides, e.g. duration=20 to tune faster\n"
     "  --out FILE       write the Lua table there (atomically) instead of stdout\n"
@@ -51,11 +58,12 @@ typedef struct Param {
 
 typedef struct Tune {
     Setup su;
-    const char *name;
+    const char *name, *reference;
     Param p[MAX_PARAMS];
     int np;
-    double passive[3];
+    double passive[3];           /* RMS of the reference controller */
     int evals, max_evals;
+    int worst;                 /* objective: 1 max of the ratios, 0 their mean */
     double best;
     char err[512];
     int failed;
@@ -144,7 +152,11 @@ static double objective(const gsl_vector *x, void *ctx)
         t->failed = 1;
         return 1e3;          /* a diverged or refused point is simply bad */
     }
-    double j = (rms[0] / t->passive[0] + rms[1] / t->passive[1] + rms[2] / t->passive[2]) / 3;
+    double j = 0;
+    for (int a = 0; a < 3; a++) {
+        double ratio = rms[a] / t->passive[a];
+        j = t->worst ? fmax(j, ratio) : j + ratio / 3;
+    }
     if (j < t->best) {
         t->best = j;
         fprintf(stderr, "\rcablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)   ", t->evals,
@@ -159,9 +171,10 @@ static void write_result(FILE *f, const Tune *t, const char *scenario, double j0
     time_t now = time(NULL);
     strftime(date, sizeof date, "%Y-%m-%d", localtime(&now));
     fprintf(f, "-- Gains for %s found by `cablab tune %s --controller %s` on %s\n", t->name, scenario, t->name, date);
-    fprintf(f, "-- (%d simulations of %g s).  Objective J = mean over heave, pitch and roll of\n", t->evals,
-            t->su.scn.duration);
-    fprintf(f, "-- rms / rms_passive of the cab acceleration: %.4f at the start, %.4f tuned.\n", j0, t->best);
+    fprintf(f, "-- (%d simulations of %g s).  Objective J = %s over heave, pitch and roll of\n", t->evals,
+            t->su.scn.duration, t->worst ? "the largest" : "the mean");
+    fprintf(f, "-- rms / rms_%s of the cab acceleration: %.4f at the start, %.4f tuned.\n", t->reference, j0,
+            t->best);
     fprintf(f, "return {\n");
     for (int i = 0; i < t->np; i++) {
         if (t->p[i].index > 0) continue;
@@ -181,7 +194,7 @@ static void write_result(FILE *f, const Tune *t, const char *scenario, double j0
 int cmd_tune(int argc, char **argv)
 {
     static Tune t;
-    const char *scenario = NULL, *out = NULL, *params[MAX_PARAMS];
+    const char *scenario = NULL, *out = NULL, *reference = "passive", *params[MAX_PARAMS];
     char *sets[MAX_SETS];
     int nparams = 0, nsets = 0, rc;
     ScriptOpts opts;
@@ -205,6 +218,11 @@ int cmd_tune(int argc, char **argv)
         i++;
         if (strcmp(a, "--controller") == 0) t.name = val;
         else if (strcmp(a, "--out") == 0) out = val;
+        else if (strcmp(a, "--reference") == 0) reference = val;
+        else if (strcmp(a, "--objective") == 0) {
+            if (strcmp(val, "mean") && strcmp(val, "max")) return cli_fail("tune", "--objective: mean or max, not \"%s\"", val);
+            t.worst = strcmp(val, "max") == 0;
+        }
         else if (strcmp(a, "--param") == 0 && nparams < MAX_PARAMS) params[nparams++] = val;
         else if (strcmp(a, "--set") == 0 && nsets < MAX_SETS) sets[nsets++] = argv[i];
         else if (strcmp(a, "--evaluations") == 0) {
@@ -213,6 +231,7 @@ int cmd_tune(int argc, char **argv)
         } else return cli_fail("tune", "unknown option \"%s\"", a);
     }
     if (!scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
+    t.reference = reference;
 
     rc = setup_load(&t.su, scenario, &opts, sets, nsets, t.err, sizeof t.err);
     if (rc || !t.su.sim) {
@@ -238,7 +257,7 @@ int cmd_tune(int argc, char **argv)
         rc = cli_fail("tune", "no positive parameter to tune");
         goto done;
     }
-    if (simulate(&t, "passive", t.passive)) {
+    if (simulate(&t, reference, t.passive)) {
         fprintf(stderr, "cablab tune: %s\n", t.err);
         rc = EXIT_SIM;
         goto done;

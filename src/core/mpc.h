@@ -40,10 +40,13 @@ typedef struct MpcCfg {
     int max_iter;           /* QP active-set changes before giving up */
 } MpcCfg;
 
+/* Solve figures in this thread's CPU time.  solves and the times are the
+ * warm-started solves; cold ones (first of a run, after a fallback) apart. */
 typedef struct MpcStats {
-    long solves, fallbacks;
+    long solves, cold_solves, fallbacks;
     double us_median, us_max, us_mean;
     double iterations_mean;
+    double cold_us_max;
 } MpcStats;
 
 void mpc_cfg_default(MpcCfg *c);
