@@ -42,8 +42,17 @@ static void sandbox_hook(lua_State *L, lua_Debug *ar)
 {
     Sandbox *sb;
     lua_getallocf(L, (void **)&sb);
-    sb->remaining -= SANDBOX_TICK;
-    if (sb->remaining > 0) return;
+    /* Once the budget is gone the hook fires on every instruction, so that
+     * a pcall around the runaway code cannot swallow the error and go on:
+     * the first instruction after it fails too.  The next call with a
+     * fresh budget puts the tick back. */
+    int exhausted = lua_gethookcount(L) == 1;
+    if (!exhausted) sb->remaining -= SANDBOX_TICK;
+    if (sb->remaining > 0) {
+        if (exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, SANDBOX_TICK);
+        return;
+    }
+    if (!exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, 1);
     lua_getinfo(L, "Sl", ar);
     lua_pushfstring(L, "%s:%d: instruction budget exceeded (%I %s; raise it with --budget)",
                     ar->short_src, ar->currentline, (lua_Integer)sb->budget, sb->per);
