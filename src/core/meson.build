@@ -1,6 +1,7 @@
 # The simulation core: physics, roads, controllers, metrics. No Lua, no curses.
 core_src = files(
   'fields.c',
+  'fuzzy.c',
   'params.c',
   'element.c',
   'actuator.c',
@@ -10,6 +11,18 @@ core_src = files(
   'filter.c',
   'iso2631.c',
   'metrics.c',
+  'json.c',
+  'afile.c',
+  'scenario.c',
+  'sim.c',
+  'builtin.c',
+  'alloc.c',
+  'pid.c',
+  'mpc.c',
+  'lqr.c',
+  'psd.c',
+  'road.c',
+  'qp.c',
 )
 
 core_lib = static_library('cablab_core', core_src,

@@ -144,6 +144,7 @@ void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
     double defl[NELEM], rate[NELEM];
     s->t = sim->t;
     s->dt = sim->scn.dt;
+    s->speed = road_speed(sim->road);
     for (int j = 0; j < NQ; j++) {
         s->q[j] = l->x[j] - m->q0[j];
         s->qd[j] = l->x[NQ + j];
@@ -170,7 +171,7 @@ static void record_fault(Sim *sim, Lane *l, const char *why)
     if (l->nfaults == SIM_MAX_FAULTS) return;
     SimFault *f = &l->faults[l->nfaults++];
     f->t = sim->t;
-    snprintf(f->msg, sizeof f->msg, "%s: %s; passive from t = %.3f s", l->ctrl->name, why, sim->t);
+    snprintf(f->msg, sizeof f->msg, "%s: %.250s; passive from t = %.3f s", l->ctrl->name, why, sim->t);
 }
 
 /* Asks the lane's controller for its forces, guarding against faults. */

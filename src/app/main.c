@@ -1,0 +1,59 @@
+/*
+ * main.c -- the `cablab` program: picks the subcommand.
+ *
+ * Each command parses its own options and owns its --help, so this file is
+ * only the table below.  `cablab` alone opens the TUI on the default
+ * scenario.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "tui.h"
+
+typedef struct Command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} Command;
+
+static int cmd_tui(int argc, char **argv) { return tui_main(argc, argv); }
+
+static const Command commands[] = {
+    { "tui", cmd_tui, "the live terminal workbench (the default)" },
+    { "run", cmd_run, "a scenario headless: table, JSON or CSV of every controller" },
+    { "tune", cmd_tune, "find controller gains by Nelder-Mead on the ride objective" },
+    { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
+    { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
+};
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: cablab [COMMAND] [ARGS]\n\n"
+               "cablab simulates a ten-degree-of-freedom truck with a semi-active cab\n"
+               "suspension on ISO 8608 roads and compares cab mount controllers.\n\ncommands:\n");
+    for (size_t i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\n  cablab COMMAND --help   help on one command\n"
+               "  cablab --version        the version\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        char *tui_argv[] = { "tui", NULL };
+        return tui_main(1, tui_argv);
+    }
+    if (cli_is_help(argv[1])) {
+        usage(stdout);
+        return EXIT_OK;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("cablab %s\n", CABLAB_VERSION_STRING);
+        return EXIT_OK;
+    }
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "cablab: unknown command \"%s\" (try `cablab --help`)\n", argv[1]);
+    return EXIT_INPUT;
+}
