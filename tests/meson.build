@@ -22,6 +22,8 @@ endforeach
 # plugins/ and lua/ are.
 lua_tests = [
   'test_script',
+  'test_lua_sandbox',
+  'test_lua_ctrl',
 ]
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])

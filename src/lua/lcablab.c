@@ -35,6 +35,8 @@ static const char scenario_marks = 0, controller_marks = 0;
 #define MSG_LEN 512
 /* Longest vector field (params: 4); anything longer is a user error. */
 #define MAX_VEC 16
+/* Room for a rule table's names (7 x 7 short terms). */
+#define NAMES_LEN 2048
 /* cablab.road refuses to build more samples than this (80 MB of numbers). */
 #define ROAD_MAX_SAMPLES 2000000
 
@@ -175,6 +177,31 @@ int lcablab_ctrl_stem(const char *name, char *stem, size_t len)
     return 0;
 }
 
+/* A rule table (FIELD_ENUMS) given as a list of names, or as a list of
+ * rows of names, becomes the space-separated text the core parses. */
+static void join_names(lua_State *L, int v, const Field *f, const char *prefix, const char *where, char *buf,
+                       size_t len)
+{
+    size_t used = 0;
+    buf[0] = 0;
+    for (lua_Integer i = 1; i <= (lua_Integer)lua_rawlen(L, v); i++) {
+        int row = lua_rawgeti(L, v, i) == LUA_TTABLE;
+        lua_Integer n = row ? (lua_Integer)lua_rawlen(L, -1) : 1;
+        for (lua_Integer j = 1; j <= n; j++) {
+            if (row) lua_rawgeti(L, -1, j);
+            if (lua_type(L, -1) != LUA_TSTRING)
+                lcablab_input_error(L, where, "%s%s: expects %d names, got a %s at [%d]", prefix, f->name, f->n,
+                                    luaL_typename(L, -1), (int)i);
+            int w = snprintf(buf + used, len - used, "%s%s", used ? " " : "", lua_tostring(L, -1));
+            if (w < 0 || (size_t)w >= len - used)
+                lcablab_input_error(L, where, "%s%s: too many names", prefix, f->name);
+            used += (size_t)w;
+            if (row) lua_pop(L, 1);
+        }
+        lua_pop(L, 1);
+    }
+}
+
 static void set_field(lua_State *L, const Field *f, void *base, int v, const char *prefix,
                       const char *where)
 {
@@ -193,7 +220,13 @@ static void set_field(lua_State *L, const Field *f, void *base, int v, const cha
         break;
     case LUA_TTABLE: {
         double vec[MAX_VEC];
+        char names[NAMES_LEN];
         lua_Integer n = (lua_Integer)lua_rawlen(L, v);
+        if (f->kind == FIELD_ENUMS) {
+            join_names(L, lua_absindex(L, v), f, prefix, where, names, sizeof names);
+            rc = field_set_str(f, base, names, prefix, err, sizeof err);
+            break;
+        }
         if (f->kind != FIELD_VEC) goto mismatch;
         if (n > MAX_VEC) n = MAX_VEC + 1;   /* field_set_vec then names the count */
         for (lua_Integer i = 1; i <= n && i <= MAX_VEC; i++) {
@@ -337,6 +370,13 @@ void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
             lua_createtable(L, f->n, 0);
             for (int i = 0; i < f->n; i++) {
                 lua_pushnumber(L, ((const double *)p)[i]);
+                lua_rawseti(L, -2, i + 1);
+            }
+            break;
+        case FIELD_ENUMS:
+            lua_createtable(L, f->n, 0);
+            for (int i = 0; i < f->n; i++) {
+                lua_pushstring(L, f->choices[((const signed char *)p)[i]]);
                 lua_rawseti(L, -2, i + 1);
             }
             break;
