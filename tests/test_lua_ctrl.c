@@ -125,7 +125,7 @@ static const struct { const char *file, *text, *want; double t_fault; } broken[]
 static void faults_fall_back(void)
 {
     Scenario scn, ref_scn;
-    char text[2048], err[512];
+    char text[2048];
     int used = snprintf(text, sizeof text, "return cablab.scenario { duration = 2, settle = 0.2,\n"
                         "  road = { class = 'C', speed = 12 },\n  controllers = { 'passive', 'plugins/skyhook.lua'");
     for (int i = 0; i < NBROKEN; i++) {
@@ -161,7 +161,6 @@ static void faults_fall_back(void)
     CHECK(!sim_lane(sim, 1)->fallback, "skyhook kept running beside the memory hog");
     sim_free(ref);
     sim_free(sim);
-    (void)err;
     script_free(s);
 }
 

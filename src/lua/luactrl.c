@@ -142,7 +142,7 @@ static int luactrl_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
         return -1;
     }
     lc->in = s;
-    SandboxBudget saved = sandbox_budget_push(lc->T, lc->budget, "per call");
+    SandboxBudget saved = sandbox_budget_push(lc->T, lc->budget, "per call; raise it with --budget");
     lua_pushcfunction(lc->T, step_protected);
     lua_pushlightuserdata(lc->T, lc);
     int status = lua_pcall(lc->T, 1, 0, 0);

@@ -54,7 +54,7 @@ static void sandbox_hook(lua_State *L, lua_Debug *ar)
     }
     if (!exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, 1);
     lua_getinfo(L, "Sl", ar);
-    lua_pushfstring(L, "%s:%d: instruction budget exceeded (%I %s; raise it with --budget)",
+    lua_pushfstring(L, "%s:%d: instruction budget exceeded (%I %s)",
                     ar->short_src, ar->currentline, (lua_Integer)sb->budget, sb->per);
     lua_error(L);
 }

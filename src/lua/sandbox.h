@@ -21,7 +21,7 @@ typedef struct Sandbox {
     size_t used, cap;      /* bytes held by the state, and the ceiling */
     long remaining;        /* VM instructions left in the current call */
     long budget;           /* what the current call started with (messages) */
-    const char *per;       /* "per call", "to load a file" (messages) */
+    const char *per;       /* "to load a file", "per call; raise it with --budget" */
 } Sandbox;
 
 /* A budget saved by sandbox_budget_push, to be handed back to _pop. */
