@@ -30,18 +30,11 @@ foreach t : lua_tests
   test(t, exe, timeout : 120, workdir : meson.project_source_root())
 endforeach
 
-# The TUI through tmux (each script skips with 77 when tmux is missing):
-# the program itself as `cablab tui`, or the TUI driver where there is none.
-if is_variable('cablab_exe')
-  tui_exe = cablab_exe
-  tui_args = [cablab_exe, 'tui']
-else
-  tui_exe = cablab_tui_dev
-  tui_args = [cablab_tui_dev]
-endif
+# The TUI through tmux, as `cablab tui` (each script skips with 77 when
+# tmux is missing).
 tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
-    args : [meson.project_source_root()] + tui_args,
-    depends : tui_exe, timeout : 60, is_parallel : false)
+    args : [meson.project_source_root(), cablab_exe, 'tui'],
+    depends : cablab_exe, timeout : 60, is_parallel : false)
 endforeach

@@ -15,5 +15,3 @@ tui_dep = declare_dependency(link_with : tui_lib,
   include_directories : include_directories('.'),
   dependencies : [core_dep, lua_layer_dep, curses_dep])
 
-# Runs tui_main alone, for trying the screen before the program links it.
-cablab_tui_dev = executable('cablab-tui-dev', 'tui_dev.c', dependencies : [tui_dep])
