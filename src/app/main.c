@@ -23,6 +23,8 @@ static const Command commands[] = {
     { "tui", cmd_tui, "the live terminal workbench (the default)" },
     { "run", cmd_run, "a scenario headless: table, JSON or CSV of every controller" },
     { "tune", cmd_tune, "find controller gains by Nelder-Mead on the ride objective" },
+    { "fuzzy", cmd_fuzzy, "export the fuzzy PID system to fuzzylite FLL, or evaluate it" },
+    { "bench", cmd_bench, "performance figures: steps/s, real-time factors, QP times" },
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
     { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
 };

@@ -6,6 +6,8 @@ app_src = files(
   'cmd_road.c',
   'cmd_run.c',
   'cmd_tune.c',
+  'cmd_fuzzy.c',
+  'cmd_bench.c',
   'report.c',
   'setup.c',
 )

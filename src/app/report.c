@@ -12,6 +12,16 @@
 
 static const char *const class_names = "ABCDEFGH";
 
+/* Below this a passive figure is round-off, not motion (a flat road's roll):
+ * no reduction is shown against it. */
+#define REF_EPS 1e-9
+
+/* Reduction in % against the passive value, NAN when there is none. */
+static double reduction(double v, double passive)
+{
+    return passive > REF_EPS ? metrics_reduction_pct(v, passive) : NAN;
+}
+
 /* The lane named "passive", the reference of the reductions; -1 if none. */
 static int passive_lane(Sim *sim)
 {
@@ -85,8 +95,9 @@ void report_table(FILE *f, Sim *sim)
             char cell[40], num[24];
             double v = rows[r].get(&res[i]);
             snprintf(num, sizeof num, rows[r].fmt, v);
-            if (rows[r].reduction && ref >= 0 && i != ref)
-                snprintf(cell, sizeof cell, "%s %+.0f%%", num, -metrics_reduction_pct(v, rows[r].get(&res[ref])));
+            double red = ref >= 0 ? reduction(v, rows[r].get(&res[ref])) : NAN;
+            if (rows[r].reduction && i != ref && isfinite(red))
+                snprintf(cell, sizeof cell, "%s %+.0f%%", num, -red);
             else
                 snprintf(cell, sizeof cell, "%s", num);
             fprintf(f, "  %-15.15s%c", cell, i == best && n > 1 ? '*' : ' ');
@@ -158,7 +169,7 @@ void report_json(FILE *f, Sim *sim, const char *diverged)
         json_axes(&j, "peak", r.peak, axes);
         if (ref >= 0) {
             double red[3];
-            for (int a = 0; a < 3; a++) red[a] = metrics_reduction_pct(r.rms[a], pr.rms[a]);
+            for (int a = 0; a < 3; a++) red[a] = reduction(r.rms[a], pr.rms[a]);
             json_axes(&j, "reduction_pct", red, axes);
         }
         json_key(&j, "iso2631");

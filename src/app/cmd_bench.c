@@ -1,0 +1,184 @@
+/*
+ * cmd_bench.c -- `cablab bench`: the performance figures of SPEC 10 on this
+ * machine, measured, not assumed.
+ *
+ *   model steps per second   one passive truck, RK4 at dt
+ *   real-time factor         simulated / wall time, one controller per run
+ *   MPC QP                   median and max warm solve time (thread CPU
+ *                            time), iterations, from an MPC run
+ *   four controllers, 60 s   passive, pid, fuzzy_pid, mpc in lockstep
+ *   resident memory          peak RSS of this process
+ */
+#include <stdio.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "cli.h"
+#include "json.h"
+#include "mpc.h"
+#include "setup.h"
+
+#define BENCH_RUN_S 10.0          /* simulated seconds per controller */
+#define FOUR_RUN_S 60.0
+#define TARGET_QP_MEDIAN_US 50.0
+#define TARGET_QP_MAX_US 500.0
+#define TARGET_FOUR_S 2.0
+#define TARGET_RSS_MB 50.0
+
+static const char usage[] =
+    "usage: cablab bench [--json] [--scenario FILE]\n"
+    "\n"
+    "Measures on this machine: model steps per second, the real-time factor of\n"
+    "each controller of the scenario (default scenarios/paper_class_a.lua), the\n"
+    "MPC's QP solve time (median and max of the warm-started solves, in thread\n"
+    "CPU time) and iterations, a 60 s run of passive, pid, fuzzy_pid and mpc\n"
+    "together, and the peak resident memory, each against the SPEC 10 target.\n"
+    "\n"
+    "  --json          one JSON document: {\"qp\": {\"median_us\", \"max_us\",\n"
+    "                  \"iterations_mean\", ...}, \"controllers\": [{\"controller\",\n"
+    "                  \"realtime_factor\", \"step_us_mean\"}], \"four_controller_60s_s\", ...}\n"
+    "  --scenario F    the scenario whose road, truck and gains are used\n"
+    "  -h, --help      this text\n";
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct Result {
+    char name[64];
+    double rtf, step_us;
+} Result;
+
+/* Runs the scenario for `seconds` with the given controllers; wall time out. */
+static int timed_run(Setup *su, const char *const *names, int n, double seconds, double *wall, char *err,
+                     size_t errlen)
+{
+    su->scn.ncontrollers = 0;
+    su->scn.duration = seconds;
+    for (int i = 0; i < n; i++)
+        if (scenario_add_controller(&su->scn, names[i], err, errlen)) return EXIT_INPUT;
+    int rc = setup_build(su, err, errlen);
+    if (rc) return rc;
+    double t0 = wall_s();
+    rc = setup_run(su, NULL);
+    *wall = wall_s() - t0;
+    if (rc) snprintf(err, errlen, "%s", sim_error(su->sim));
+    return rc;
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    const char *scenario = "scenarios/paper_class_a.lua";
+    int json = 0, rc, nres = 0;
+    char err[512];
+    Setup su;
+    ScriptOpts opts;
+    Result res[SCENARIO_MAX_CTRL];
+    MpcStats qp = { 0 };
+    double wall, four_s = 0, steps_per_s = 0;
+
+    for (int i = 1; i < argc; i++) {
+        if (cli_is_help(argv[i])) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
+            scenario = argv[++i];
+        } else {
+            return cli_fail("bench", "unknown argument \"%s\"", argv[i]);
+        }
+    }
+    setup_opts(&opts);
+    if ((rc = setup_load(&su, scenario, &opts, NULL, 0, err, sizeof err)) || !su.sim) goto fail;
+    Scenario listed = su.scn;
+    su.scn.settle = 0;
+
+    /* one passive truck: the cost of the model itself */
+    const char *passive[] = { "passive" };
+    if ((rc = timed_run(&su, passive, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
+    steps_per_s = BENCH_RUN_S / su.scn.dt / wall;
+
+    for (int i = 0; i < listed.ncontrollers; i++) {
+        const char *name[] = { listed.controllers[i] };
+        MetricsResult mr;
+        if ((rc = timed_run(&su, name, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
+        Lane *l = sim_lane(su.sim, 0);
+        metrics_result(&l->metrics, &mr);
+        snprintf(res[nres].name, sizeof res[nres].name, "%s", l->ctrl->name);
+        res[nres].rtf = BENCH_RUN_S / wall;
+        res[nres++].step_us = mr.step_us_mean;
+        if (!qp.solves) mpc_stats(l->ctrl, &qp);
+    }
+    const char *four[] = { "passive", "pid", "fuzzy_pid", "mpc" };
+    if ((rc = timed_run(&su, four, 4, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;
+    if (!qp.solves) mpc_stats(sim_lane(su.sim, 3)->ctrl, &qp);
+
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    double rss_mb = (double)ru.ru_maxrss / 1024.0;
+
+    if (json) {
+        Json j;
+        json_init(&j, stdout);
+        json_object(&j);
+        json_kstr(&j, "cablab", CABLAB_VERSION_STRING);
+        json_kstr(&j, "scenario", scenario);
+        json_knum(&j, "model_steps_per_s", steps_per_s);
+        json_key(&j, "qp");
+        json_object(&j);
+        json_knum(&j, "median_us", qp.us_median);
+        json_knum(&j, "max_us", qp.us_max);
+        json_knum(&j, "mean_us", qp.us_mean);
+        json_knum(&j, "iterations_mean", qp.iterations_mean);
+        json_kint(&j, "solves", qp.solves);
+        json_kint(&j, "fallbacks", qp.fallbacks);
+        json_knum(&j, "cold_max_us", qp.cold_us_max);
+        json_kint(&j, "horizon", su.scn.mpc.horizon);
+        json_knum(&j, "ts", su.scn.mpc.ts);
+        json_end(&j);
+        json_key(&j, "controllers");
+        json_array(&j);
+        for (int i = 0; i < nres; i++) {
+            json_object(&j);
+            json_kstr(&j, "controller", res[i].name);
+            json_knum(&j, "realtime_factor", res[i].rtf);
+            json_knum(&j, "step_us_mean", res[i].step_us);
+            json_end(&j);
+        }
+        json_end(&j);
+        json_knum(&j, "four_controller_60s_s", four_s);
+        json_knum(&j, "rss_mb", rss_mb);
+        json_key(&j, "targets");
+        json_object(&j);
+        json_knum(&j, "qp_median_us", TARGET_QP_MEDIAN_US);
+        json_knum(&j, "qp_max_us", TARGET_QP_MAX_US);
+        json_knum(&j, "four_controller_60s_s", TARGET_FOUR_S);
+        json_knum(&j, "rss_mb", TARGET_RSS_MB);
+        json_end(&j);
+        json_end(&j);
+        fputc('\n', stdout);
+    } else {
+        printf("cablab bench on %s\n\n", scenario);
+        printf("model                    %.0f steps/s (dt %g s: x%.0f real time)\n", steps_per_s, su.scn.dt,
+               steps_per_s * su.scn.dt);
+        for (int i = 0; i < nres; i++)
+            printf("%-24s x%-8.1f real time, %.2f us per step\n", res[i].name, res[i].rtf, res[i].step_us);
+        printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), max %.1f us (target < %.0f),\n"
+               "                         %.1f iterations, %ld solves, %ld fallbacks, cold start %.0f us\n",
+               su.scn.mpc.horizon, 4 * su.scn.mpc.horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_max,
+               TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.fallbacks, qp.cold_us_max);
+        printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
+        printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);
+    }
+    setup_free(&su);
+    return EXIT_OK;
+fail:
+    fprintf(stderr, "cablab bench: %s\n", err);
+    setup_free(&su);
+    return rc ? rc : EXIT_INPUT;
+}
