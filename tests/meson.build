@@ -6,6 +6,7 @@ core_tests = [
   'test_json',
   'test_afile',
   'test_mpc',
+  'test_sim',
   'test_iso2631',
   'test_metrics',
   'test_road',
