@@ -1,2 +1,7 @@
--- Starting gains, before `cablab tune` (see docs/controllers.md).
-return { kp = { 13000, 44000, 3000 }, kd = { 50, 10, 20 } }
+-- Gains for pid found by `cablab tune scenarios/paper_bump.lua --controller pid` on 2026-12-14
+-- (80 simulations of 5 s).  Objective J = the largest over heave, pitch and roll of
+-- rms / rms_passive of the cab acceleration: 0.8212 at the start, 0.7881 tuned.
+return {
+  kp = { 23021, 48220, 3010.1 },
+  kd = { 53.854, 7.8937, 20.219 },
+}

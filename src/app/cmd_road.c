@@ -40,7 +40,7 @@ static const char usage[] =
 
 /* Prints the Welch estimate in octave bands next to the ISO line, and the
  * level at n0 and slope fitted over 0.05-1 cycles/m. */
-static void print_psd(const double *q, size_t n, double dt, double u, double gq, double n0)
+static void print_psd(const double *q, size_t n, double dt, double u, double gq, double n0, double n_max)
 {
     size_t nseg = 1;
     while ((double)nseg * 2 * u * dt <= PSD_SEGMENT_M && nseg * 2 <= n) nseg *= 2;
@@ -53,7 +53,7 @@ static void print_psd(const double *q, size_t n, double dt, double u, double gq,
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int m = 0;
     printf("   n [cycles/m]   G_q estimate [m^3]   ISO line [m^3]   ratio\n");
-    for (double lo = 0.0125; lo < 2.83; lo *= 2) {
+    for (double lo = 0.0125; lo < n_max; lo *= 2) {
         double sum = 0;
         int k = 0;
         for (size_t i = 1; i < nb; i++) {
@@ -161,7 +161,7 @@ int cmd_road(int argc, char **argv)
         rc_exit = EXIT_INPUT;
         goto done;
     }
-    if (psd) print_psd(q1, n, scn.dt, rc.speed, road_cfg_gq(&rc), rc.n0);
+    if (psd) print_psd(q1, n, scn.dt, rc.speed, road_cfg_gq(&rc), rc.n0, rc.n_max);
 done:
     free(q1);
     road_free(road);

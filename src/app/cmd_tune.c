@@ -24,6 +24,7 @@
 #define MAX_PARAMS 12
 #define MAX_SETS 64
 #define INITIAL_STEP 0.5     /* in log space: the first simplex spans x0.6 .. x1.65 */
+#define FAILED_J 1e3         /* objective of a point whose simulation failed */
 
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
@@ -65,8 +66,9 @@ typedef struct Tune {
     int evals, max_evals;
     int worst;                 /* objective: 1 max of the ratios, 0 their mean */
     double best;
+    double best_x[MAX_PARAMS];   /* the parameters of the best J seen */
     char err[512];
-    int failed;
+    int failed;                  /* simulations that failed */
 } Tune;
 
 /* The current values of the field at path (built-in sections only). */
@@ -127,12 +129,14 @@ static int apply(Tune *t)
     return 0;
 }
 
-/* Runs the scenario with one controller; rms[3] out. */
-static int simulate(Tune *t, const char *name, double rms[3])
+/* Runs the scenario with one controller (with the current parameters when
+ * it is the tuned one); rms[3] out. */
+static int simulate(Tune *t, const char *name, int tuned, double rms[3])
 {
     MetricsResult r;
     t->su.scn.ncontrollers = 0;
     scenario_add_controller(&t->su.scn, name, t->err, sizeof t->err);
+    if (tuned && apply(t)) return -1;
     if (setup_build(&t->su, t->err, sizeof t->err) || setup_run(&t->su, NULL)) {
         if (t->su.sim && sim_error(t->su.sim)[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(t->su.sim));
         return -1;
@@ -147,10 +151,11 @@ static double objective(const gsl_vector *x, void *ctx)
     Tune *t = ctx;
     double rms[3];
     for (int i = 0; i < t->np; i++) t->p[i].value = exp(gsl_vector_get(x, (size_t)i));
+    if (t->evals >= t->max_evals) return t->best + 1;   /* spent: no more simulations */
     t->evals++;
-    if (apply(t) || simulate(t, t->name, rms)) {
-        t->failed = 1;
-        return 1e3;          /* a diverged or refused point is simply bad */
+    if (simulate(t, t->name, 1, rms)) {
+        t->failed++;
+        return FAILED_J;     /* a diverged or refused point is simply bad */
     }
     double j = 0;
     for (int a = 0; a < 3; a++) {
@@ -159,6 +164,7 @@ static double objective(const gsl_vector *x, void *ctx)
     }
     if (j < t->best) {
         t->best = j;
+        for (int i = 0; i < t->np; i++) t->best_x[i] = t->p[i].value;
         fprintf(stderr, "\rcablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)   ", t->evals,
                 t->max_evals, j, rms[0], rms[1], rms[2]);
     }
@@ -257,7 +263,7 @@ int cmd_tune(int argc, char **argv)
         rc = cli_fail("tune", "no positive parameter to tune");
         goto done;
     }
-    if (simulate(&t, reference, t.passive)) {
+    if (simulate(&t, reference, 0, t.passive)) {
         fprintf(stderr, "cablab tune: %s\n", t.err);
         rc = EXIT_SIM;
         goto done;
@@ -270,16 +276,23 @@ int cmd_tune(int argc, char **argv)
     gsl_vector_set_all(step, INITIAL_STEP);
     t.best = INFINITY;
     double j0 = objective(x, &t);
+    if (j0 >= FAILED_J) {
+        fprintf(stderr, "cablab tune: the starting point does not run: %s\n", t.err);
+        rc = EXIT_INPUT;
+        goto done_min;
+    }
     gsl_multimin_fminimizer_set(mm, &fn, x, step);
     while (t.evals < t.max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
         if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
     fputc('\n', stderr);
-    for (int i = 0; i < t.np; i++) t.p[i].value = exp(gsl_vector_get(mm->x, (size_t)i));
+    if (t.failed) fprintf(stderr, "cablab tune: %d of %d simulations failed (last: %s)\n", t.failed, t.evals, t.err);
+    for (int i = 0; i < t.np; i++) t.p[i].value = t.best_x[i];
     apply(&t);
-    t.best = mm->fval;
+done_min:
     gsl_multimin_fminimizer_free(mm);
     gsl_vector_free(x);
     gsl_vector_free(step);
+    if (rc) goto done;
 
     if (out) {
         AFile af;

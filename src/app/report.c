@@ -148,7 +148,10 @@ void report_json(FILE *f, Sim *sim, const char *diverged)
     json_key(&j, "road");
     json_object(&j);
     json_kstr(&j, "kind", kinds[s->road.kind]);
-    json_kstr(&j, "class", cls);
+    /* a class only describes a random road whose G_q it set */
+    json_key(&j, "class");
+    if (s->road.kind == ROAD_ISO8608 && s->road.gq == 0) json_str(&j, cls);
+    else json_null(&j);
     json_knum(&j, "gq_n0", road_cfg_gq(&s->road));
     json_knum(&j, "speed", s->road.speed);
     json_kint(&j, "seed", s->road.seed);

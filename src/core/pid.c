@@ -64,7 +64,7 @@ const Field fuzzy_pid_fields[] = {
     GAINS(FuzzyPidCfg, pid.),
     RANGES("ranges_heave", 0), RANGES("ranges_pitch", 1), RANGES("ranges_roll", 2),
     RULES("rules_kp", 0), RULES("rules_ki", 1), RULES("rules_kd", 2),
-    { "lut_size", FIELD_INT, offsetof(FuzzyPidCfg, fuzzy.lut_size), 1, 3, 1001, NULL, "", "LUT points per input" },
+    { "lut_size", FIELD_INT, offsetof(FuzzyPidCfg, fuzzy.lut_size), 1, 13, 1201, NULL, "", "LUT points per input, 12k+1" },
     { "use_lut", FIELD_BOOL, offsetof(FuzzyPidCfg, fuzzy.use_lut), 1, 0, 1, NULL, "", "table lookup (true) or direct inference" },
     { 0 }
 };
