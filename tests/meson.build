@@ -25,6 +25,7 @@ lua_tests = [
   'test_script',
   'test_lua_sandbox',
   'test_lua_ctrl',
+  'test_controllers',
 ]
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
