@@ -25,6 +25,7 @@
 #define MAX_SETS 64
 #define INITIAL_STEP 0.5     /* in log space: the first simplex spans x0.6 .. x1.65 */
 #define FAILED_J 1e3         /* objective of a point whose simulation failed */
+#define REF_EPS 1e-9         /* a reference RMS below this is round-off, not motion */
 
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
@@ -158,10 +159,14 @@ static double objective(const gsl_vector *x, void *ctx)
         return FAILED_J;     /* a diverged or refused point is simply bad */
     }
     double j = 0;
+    int axes = 0;
     for (int a = 0; a < 3; a++) {
+        if (t->passive[a] < REF_EPS) continue;     /* no motion to compare: a bump across both tracks has no roll */
         double ratio = rms[a] / t->passive[a];
-        j = t->worst ? fmax(j, ratio) : j + ratio / 3;
+        j = t->worst ? fmax(j, ratio) : j + ratio;
+        axes++;
     }
+    if (!t->worst && axes) j /= axes;
     if (j < t->best) {
         t->best = j;
         for (int i = 0; i < t->np; i++) t->best_x[i] = t->p[i].value;
