@@ -1,7 +1,7 @@
 -- Gains for fuzzy_pid found by `cablab tune scenarios/paper_class_b.lua --controller fuzzy_pid` on 2026-12-14
--- (81 simulations of 15 s).  Objective J = the largest over heave, pitch and roll of
--- rms / rms_passive of the cab acceleration: 0.9864 at the start, 0.8886 tuned.
+-- (80 simulations of 15 s).  Objective J = the largest over heave, pitch and roll of
+-- rms / rms_passive of the cab acceleration: 0.8886 at the start, 0.7249 tuned.
 return {
-  kp = { 5112.7, 19521, 15910 },
-  kd = { 371.64, 1.7951, 212.88 },
+  kp = { 43023, 1.5135e+05, 478 },
+  kd = { 923.02, 0.043545, 2200.6 },
 }

@@ -33,21 +33,28 @@ typedef struct Mpc {
     MpcCfg cfg;
     ActuatorCfg act;
     int N, nu, n, m, nsub;
+    int shift;                       /* re-solving every ts: shift the last plan by a step */
     double dt;
     double c_lin[NMOUNT];            /* the linear model's damper [N s/m] */
     double c_side[NMOUNT][2];        /* compression, tension slope at 0 [N s/m] */
     double road0[NWHEEL], wheelbase, s_max_mm, f_static_kn[NWHEEL];
-    double *H, *Gx, *Gw;             /* n x n, nu x NX, nu x nu */
-    double *Vx, *Vu, *Vw;            /* mount velocity at steps 0..N-1 */
-    double *Tx, *Tw, *Fx, *Fw;       /* travel [mm] and tire load [kN] offsets, steps 1..N */
-    double *A, *lo, *hi, *lb, *ub, *g, *U, *W, *voff, *vpred;
+    double *H;                       /* n x n */
+    double *Gx, *Gw, *Vx, *Vw;       /* build only: gradient and mount velocity maps */
+    double *Tx, *Tw, *Fx, *Fw;       /* build only: travel [mm] and tire load [kN] maps */
+    double *Vu;                      /* mount velocity at steps 0..N-1 from the plan */
+    /* Everything that moves with the measurement, as one map Off z of
+     * z = [x0; road now; rear preview - road now]: rows are the gradient,
+     * the travel and tire-load offsets and the free mount velocities. */
+    double *Off, *z, *off;
+    int noff;
+    double *A, *lo, *hi, *lb, *ub, *g, *U, *vpred;
     double u_model[NMOUNT];          /* held force as the linear model sees it [N] */
     int have_plan;
     long count;
     double hist_x[HIST], hist_q[HIST][2], pos;
     long nhist;
     float *times;
-    long ntimes, solves, colds, fallbacks;
+    long ntimes, solves, colds, fallbacks, capped;
     double it_sum, t_sum, t_max, t_cold;
     Qp *qp;
 } Mpc;
@@ -55,7 +62,7 @@ typedef struct Mpc {
 void mpc_cfg_default(MpcCfg *c)
 {
     *c = (MpcCfg){
-        .horizon = 20, .ts = 0.005,
+        .horizon = 20, .ts = 0.005, .resolve = 0,
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .preview = 0,
         .rho_travel = 10, .rho_tire = 0.1,
@@ -72,7 +79,8 @@ void mpc_cfg_default(MpcCfg *c)
 
 const Field mpc_fields[] = {
     { "horizon", FIELD_INT, offsetof(MpcCfg, horizon), 1, 1, 100, NULL, "steps", "prediction horizon N" },
-    NUM("ts", ts, 1e-4, 0.1, "s", "sample time, a multiple of dt"),
+    NUM("ts", ts, 1e-4, 0.1, "s", "sample time of the prediction model"),
+    NUM("resolve", resolve, 0, 0.1, "s", "re-solve period, a multiple of dt; 0 = ts"),
     VEC("q_acc", q_acc, "weights on cab heave, pitch, roll acceleration"),
     VEC("q_vel", q_vel, "weights on cab heave, pitch, roll velocity"),
     NUM("q_travel", q_travel, 0, 1e6, "1/mm^2", "weight on each mount's travel"),
@@ -363,6 +371,28 @@ static void fixed_rows(Mpc *p, const Build *b)
     free(ou);
 }
 
+/* Folds the four maps of (x0, W) into Off over z: the road held at its
+ * present heights sums the W columns of each wheel; with preview the rear
+ * wheels' columns also act on their difference from that. */
+static void assemble_offsets(Mpc *p)
+{
+    const int nu = p->nu;
+    const double *mx[4] = { p->Gx, p->Tx, p->Fx, p->Vx }, *mw[4] = { p->Gw, p->Tw, p->Fw, p->Vw };
+    for (int f = 0; f < 4; f++)
+        for (int r = 0; r < nu; r++) {
+            double *row = p->Off + (size_t)(f * nu + r) * (size_t)p->noff;
+            const double *wrow = mw[f] + (size_t)r * (size_t)nu;
+            memcpy(row, mx[f] + (size_t)r * NX, NX * sizeof *row);
+            for (int k = 0; k < p->N; k++) {
+                for (int i = 0; i < NWHEEL; i++) row[NX + i] += wrow[NMOUNT * k + i];
+                row[NX + NWHEEL + 2 * k] = wrow[NMOUNT * k + 2];
+                row[NX + NWHEEL + 2 * k + 1] = wrow[NMOUNT * k + 3];
+            }
+        }
+    free(p->Gx), free(p->Gw), free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Vx), free(p->Vw);
+    p->Gx = p->Gw = p->Tx = p->Tw = p->Fx = p->Fw = p->Vx = p->Vw = NULL;
+}
+
 /* ---------- running ----------------------------------------------------- */
 
 /* The band of the model's input u = f - c v for a mount moving at v: the
@@ -391,17 +421,18 @@ static int history_at(const Mpc *p, double x, double q[2])
     return 0;
 }
 
+/* The road part of z: heights now (held over the horizon) and, with
+ * preview, how far the rear wheels will be from them at each step. */
 static void road_forecast(Mpc *p, const Sensors *s)
 {
-    for (int k = 0; k < p->N; k++) {
-        double *w = p->W + NMOUNT * k;
-        for (int i = 0; i < NWHEEL; i++) w[i] = s->road[i] - p->road0[i];
+    double *w0 = p->z + NX, *rear = w0 + NWHEEL;
+    for (int i = 0; i < NWHEEL; i++) w0[i] = s->road[i] - p->road0[i];
+    for (int k = 0; k < p->N && p->cfg.preview; k++) {
         double q[2];
         /* rear-right follows front-right, rear-left follows front-left */
-        if (p->cfg.preview && history_at(p, p->pos + s->speed * p->cfg.ts * k - p->wheelbase, q) == 0) {
-            w[2] = q[1] - p->road0[2];
-            w[3] = q[0] - p->road0[3];
-        }
+        int seen = history_at(p, p->pos + s->speed * p->cfg.ts * k - p->wheelbase, q) == 0;
+        rear[2 * k] = seen ? q[1] - s->road[2] : 0;
+        rear[2 * k + 1] = seen ? q[0] - s->road[3] : 0;
     }
 }
 
@@ -424,28 +455,28 @@ static void record_time(Mpc *p, double t, int iters, int warm)
 static void solve(Mpc *p, const Sensors *s)
 {
     const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
-    double x0[NX];
-    for (int j = 0; j < NQ; j++) x0[j] = s->q[j], x0[NQ + j] = s->qd[j];
+    for (int j = 0; j < NQ; j++) p->z[j] = s->q[j], p->z[NQ + j] = s->qd[j];
     road_forecast(p, s);
-
-    /* gradient */
-    matvec(p->Gx, nu, NX, x0, p->g, 0);
-    matvec(p->Gw, nu, nu, p->W, p->g, 1);
+    /* without preview the rear columns of Off are zero: leave them out */
+    int cols = p->cfg.preview ? p->noff : NX + NWHEEL;
+    for (int r = 0; r < 4 * nu; r++) {
+        const double *row = p->Off + (size_t)r * (size_t)p->noff;
+        double acc = 0;
+        for (int c = 0; c < cols; c++) acc += row[c] * p->z[c];
+        p->off[r] = acc;
+    }
+    const double *tof = p->off + nu, *fof = p->off + 2 * nu, *voff = p->off + 3 * nu;
+    memcpy(p->g, p->off, (size_t)nu * sizeof *p->g);
     for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel : p->cfg.rho_tire;
     /* travel and tire rows: only their offsets move */
     for (int r = 0; r < nu; r++) {
-        double to = 0, fo = 0;
-        for (int j = 0; j < NX; j++) to += p->Tx[r * NX + j] * x0[j], fo += p->Fx[r * NX + j] * x0[j];
-        for (int j = 0; j < nu; j++) to += p->Tw[r * nu + j] * p->W[j], fo += p->Fw[r * nu + j] * p->W[j];
-        p->lo[r] = -p->s_max_mm - to, p->hi[r] = p->s_max_mm - to;
-        p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fo, p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fo;
+        p->lo[r] = -p->s_max_mm - tof[r], p->hi[r] = p->s_max_mm - tof[r];
+        p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fof[r], p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fof[r];
     }
     /* predicted mount velocities: free response plus the shifted last plan */
-    matvec(p->Vx, nu, NX, x0, p->voff, 0);
-    matvec(p->Vw, nu, nu, p->W, p->voff, 1);
-    memcpy(p->vpred, p->voff, (size_t)nu * sizeof *p->vpred);
+    memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
     if (p->have_plan) {
-        memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
+        if (p->shift) memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
         matvec(p->Vu, nu, nu, p->U, p->vpred, 1);
     }
     /* bounds: the exact band (or force limit) at the first step, the band
@@ -472,9 +503,12 @@ static void solve(Mpc *p, const Sensors *s)
     int st = qp_solve(p->qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, p->cfg.max_iter,
                       warm ? QP_WARM : 0, p->U, &info);
     record_time(p, cpu_s() - t0, info.iterations, warm);
-    if (st == QP_OK) {
+    if (st == QP_OK || st == QP_MAX_ITER) {
+        /* a capped solve still holds its bounds, the exact band of the
+         * first step: a safe command, if not the optimal one */
         for (int i = 0; i < NMOUNT; i++) p->u_model[i] = p->U[i] / U_SCALE;
         p->have_plan = 1;
+        p->capped += st == QP_MAX_ITER;
     } else {
         /* passive for this sample: the total force is the damper's own */
         p->fallbacks++;
@@ -513,9 +547,9 @@ static void mpc_free(Ctrl *c)
     if (!p) return;
     qp_free(p->qp);
     free(p->H), free(p->Gx), free(p->Gw), free(p->Vx), free(p->Vu), free(p->Vw);
-    free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw);
-    free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U), free(p->W);
-    free(p->voff), free(p->vpred), free(p->times);
+    free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Off), free(p->z), free(p->off);
+    free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U);
+    free(p->vpred), free(p->times);
     free(p);
 }
 
@@ -536,6 +570,7 @@ int mpc_stats(const Ctrl *c, MpcStats *st)
     st->cold_solves = p->colds;
     st->cold_us_max = 1e6 * p->t_cold;
     st->fallbacks = p->fallbacks;
+    st->capped = p->capped;
     if (!p->solves) return 0;
     st->us_mean = 1e6 * p->t_sum / (double)p->solves;
     st->us_max = 1e6 * p->t_max;
@@ -564,11 +599,19 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     p->cfg = *c;
     p->act = *act;
     p->dt = dt;
-    p->nsub = (int)lround(c->ts / dt);
-    if (p->nsub < 1 || fabs(p->nsub * dt - c->ts) > 1e-9 * c->ts) {
-        snprintf(err, errlen, "mpc.ts: %g s is not a whole multiple of dt (%g s)", c->ts, dt);
+    double period = c->resolve > 0 ? c->resolve : c->ts;
+    p->nsub = (int)lround(period / dt);
+    if (p->nsub < 1 || fabs(p->nsub * dt - period) > 1e-9 * period) {
+        snprintf(err, errlen, "mpc.%s: %g s is not a whole multiple of dt (%g s)", c->resolve > 0 ? "resolve" : "ts",
+                 period, dt);
         goto fail;
     }
+    if (period > c->ts * (1 + 1e-9)) {
+        snprintf(err, errlen, "mpc.resolve: %g s is longer than the model step mpc.ts = %g s", period, c->ts);
+        goto fail;
+    }
+    /* the last plan moves on by one model step per solve only when the two agree */
+    p->shift = fabs(period - c->ts) <= 1e-9 * c->ts;
     const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, n = p->n = nu + NSLACK;
     p->m = 2 * nu;
     for (int i = 0; i < NMOUNT; i++) {
@@ -599,7 +642,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
-        ALLOC(p->W, nu) || ALLOC(p->voff, nu) || ALLOC(p->vpred, nu) ||
+        ALLOC(p->Off, 4 * nu * (NX + NWHEEL + 2 * N)) || ALLOC(p->z, NX + NWHEEL + 2 * N) ||
+        ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
         ALLOC(p->times, MAX_TIMES) || !(p->qp = qp_new(n, p->m)))
         goto oom;
     cost(p, b);
@@ -608,6 +652,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     fixed_rows(p, b);
+    p->noff = NX + NWHEEL + 2 * N;
+    assemble_offsets(p);
     ctrl = ctrl_new(&mpc_ops, p, "mpc");
     if (!ctrl) goto oom;
     goto done;

@@ -5,11 +5,12 @@
  * (zero-order hold), and chooses the mount forces that minimise the cab
  * accelerations and velocities plus an input weight, with the infinite-
  * horizon Riccati cost as terminal weight, subject to the semi-active band
- * at every step of the horizon (exact at the first step, with the sign of
- * the mount velocity predicted for the later ones), softened mount-travel
+ * at every step of the horizon (exact at the first step; at the later ones
+ * taken at the mount velocity the last plan predicts), softened mount-travel
  * and tire-load limits, and in active mode the force limit.  The condensed
- * dense QP is solved by qp.h, warm started; if it fails, the mounts are
- * passive for that sample.
+ * dense QP is solved by qp.h, warm started, with an iteration cap: a
+ * capped solve's first move still lies in the band and is used; a failed
+ * one leaves the mounts passive for that sample.
  *
  * Between samples the chosen force is held as the linear model sees it:
  * the damper's own nonlinear curve is compensated so that the total force
@@ -27,7 +28,8 @@
 
 typedef struct MpcCfg {
     int horizon;            /* N steps */
-    double ts;              /* sample time [s] */
+    double ts;              /* sample time of the prediction model [s] */
+    double resolve;         /* re-solve period [s], a multiple of dt; 0 = ts */
     double q_acc[3];        /* weights on cab heave, pitch, roll acceleration */
     double q_vel[3];        /* weights on cab heave, pitch, roll velocity */
     double q_travel;        /* weight on each mount's travel [1/mm^2]: keeps an active cab from drifting */
@@ -44,6 +46,7 @@ typedef struct MpcCfg {
  * warm-started solves; cold ones (first of a run, after a fallback) apart. */
 typedef struct MpcStats {
     long solves, cold_solves, fallbacks;
+    long capped;             /* solves stopped by max_iter (their first move still in the band) */
     double us_median, us_max, us_mean;
     double iterations_mean;
     double cold_us_max;
