@@ -40,3 +40,8 @@ foreach t : tui_tests
     args : [meson.project_source_root(), cablab_exe, 'tui'],
     depends : cablab_exe, timeout : 60, is_parallel : false)
 endforeach
+
+# An interrupted run leaves no half-written output file.
+test('test_atomic', find_program('test_atomic.sh'),
+  args : [meson.project_source_root(), cablab_exe],
+  depends : cablab_exe, timeout : 60)
