@@ -7,11 +7,7 @@
 # them SOURCE_ROOT's plugins/skyhook.lua) is written to a temporary
 # directory that is also the working directory (exports land there).
 
-SRC=$1; shift
-case $1 in /*) ;; *) p=$PWD/$1; shift; set -- "$p" "$@" ;; esac    # the TUI runs elsewhere
-TUI="$*"
-TMP=$(mktemp -d)
-. "$(dirname "$0")/tui_lib.sh"
+. "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
 
 four_lanes "$SRC"
 SCN=four.lua

@@ -6,11 +6,7 @@
 #
 # usage: test_tui_reload.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
 
-SRC=$1; shift
-case $1 in /*) ;; *) p=$PWD/$1; shift; set -- "$p" "$@" ;; esac    # the TUI runs elsewhere
-TUI="$*"
-TMP=$(mktemp -d)
-. "$(dirname "$0")/tui_lib.sh"
+. "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
 
 mkdir -p "$TMP/plugins"
 cp "$SRC/plugins/skyhook.lua" "$TMP/plugins/"

@@ -5,11 +5,7 @@
 #
 # usage: test_tui_screen.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
 
-SRC=$1; shift
-case $1 in /*) ;; *) p=$PWD/$1; shift; set -- "$p" "$@" ;; esac    # the TUI runs elsewhere
-TUI="$*"
-TMP=$(mktemp -d)
-. "$(dirname "$0")/tui_lib.sh"
+. "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
 
 four_lanes "$SRC"
 SCN=four.lua

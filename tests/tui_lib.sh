@@ -5,8 +5,14 @@
 # with capture-pane; the program's exit status is written to a file by the
 # shell inside the session.
 #
-# Set before sourcing: TUI (the command, e.g. "/path/cablab tui"), TMP (a
-# fresh directory, also the TUI's working directory).
+# Sourced with the test's arguments, SOURCE_ROOT COMMAND...: sets SRC, TUI
+# (the command, e.g. "/path/cablab tui", made absolute since the TUI runs
+# in TMP) and TMP (a fresh directory, also the TUI's working directory).
+
+SRC=$1; shift
+case $1 in /*) ;; *) p=$PWD/$1; shift; set -- "$p" "$@" ;; esac
+TUI="$*"
+TMP=$(mktemp -d)
 
 command -v tmux >/dev/null 2>&1 || { echo "SKIP: tmux is not installed (apt-get install tmux)"; exit 77; }
 
