@@ -93,7 +93,7 @@ int cmd_bench(int argc, char **argv)
             return cli_fail("bench", "unknown argument \"%s\"", argv[i]);
         }
     }
-    setup_opts(&opts);
+    script_opts_default(&opts);
     if ((rc = setup_load(&su, scenario, &opts, NULL, 0, err, sizeof err)) || !su.sim) goto fail;
     Scenario listed = su.scn;
     su.scn.settle = 0;

@@ -70,7 +70,7 @@ int cmd_fuzzy(int argc, char **argv)
     memset(&su, 0, sizeof su);
     if (scenario) {
         ScriptOpts opts;
-        setup_opts(&opts);
+        script_opts_default(&opts);
         su.script = script_new(&opts, err, sizeof err);
         if (!su.script) return EXIT_SCRIPT;
         if ((rc = script_load_scenario(su.script, scenario, &scn, err, sizeof err))) goto fail;

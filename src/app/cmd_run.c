@@ -50,7 +50,7 @@ typedef struct RunArgs {
 static int parse(int argc, char **argv, RunArgs *a)
 {
     memset(a, 0, sizeof *a);
-    setup_opts(&a->opts);
+    script_opts_default(&a->opts);
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i];
         double v;

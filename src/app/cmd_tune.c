@@ -213,7 +213,7 @@ int cmd_tune(int argc, char **argv)
 
     memset(&t, 0, sizeof t);
     t.max_evals = 80;
-    setup_opts(&opts);
+    script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (cli_is_help(a)) {

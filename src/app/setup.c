@@ -13,11 +13,6 @@
 /* Progress is worth showing only for runs longer than this [s of wall time]. */
 #define PROGRESS_AFTER_S 1.0
 
-void setup_opts(ScriptOpts *o)
-{
-    script_opts_default(o);
-    o->data_dir = CABLAB_DATADIR;
-}
 
 int setup_build(Setup *su, char *err, size_t errlen)
 {

@@ -33,7 +33,4 @@ int setup_run(Setup *su, FILE *csv);
 
 void setup_free(Setup *su);
 
-/* The default ScriptOpts with the program's data directory. */
-void setup_opts(ScriptOpts *o);
-
 #endif

@@ -8,7 +8,9 @@ lua_src = files(
 )
 
 lua_lib = static_library('cablab_lua', lua_src,
-  c_args : ['-DCABLAB_VERSION="' + meson.project_version() + '"'],
+  # plugins/ and lua/ are also looked for in the tree cablab was built from
+  c_args : ['-DCABLAB_VERSION="' + meson.project_version() + '"',
+            '-DCABLAB_DATADIR="' + meson.project_source_root() + '"'],
   dependencies : [core_dep, lua_dep])
 lua_layer_dep = declare_dependency(link_with : lua_lib,
   include_directories : include_directories('.'),

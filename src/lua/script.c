@@ -60,7 +60,9 @@ void script_opts_default(ScriptOpts *o)
     o->budget = DEFAULT_BUDGET;
     o->load_budget = DEFAULT_LOAD_BUDGET;
     o->mem_cap = DEFAULT_MEM_CAP;
-    o->data_dir = NULL;
+    o->data_dir = CABLAB_DATADIR;
+    o->print = NULL;
+    o->print_ud = NULL;
 }
 
 Script *script_of(lua_State *L)
@@ -129,10 +131,37 @@ static int protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, 
 
 static int script_require(lua_State *L);
 
-/* Pushes a new environment for one file: the sandbox, cablab, require. */
+/* print(...): as Lua's, tab-separated tostring of the arguments, but to
+ * the sink the options name. */
+static int script_print(lua_State *L)
+{
+    Script *s = script_of(L);
+    luaL_Buffer b;
+    int n = lua_gettop(L);
+    luaL_buffinit(L, &b);
+    for (int i = 1; i <= n; i++) {
+        if (i > 1) luaL_addchar(&b, '\t');
+        luaL_tolstring(L, i, NULL);
+        luaL_addvalue(&b);
+    }
+    luaL_pushresult(&b);
+    const char *line = lua_tostring(L, -1);
+    if (s->opts.print) {
+        s->opts.print(s->opts.print_ud, line);
+    } else {
+        fputs(line, stdout);
+        fputc('\n', stdout);
+    }
+    return 0;
+}
+
+/* Pushes a new environment for one file: the sandbox, cablab, require,
+ * print. */
 static void push_env(Script *s, lua_State *L)
 {
     sandbox_push_env(L, s->opts.trust);
+    lua_pushcfunction(L, script_print);
+    lua_setfield(L, -2, "print");
     lua_rawgetp(L, LUA_REGISTRYINDEX, &module_key);
     lua_setfield(L, -2, "cablab");
     lua_pushvalue(L, -1);

@@ -27,10 +27,15 @@ typedef struct ScriptOpts {
                              * plugin, and per cablab.* call of a program */
     size_t mem_cap;         /* bytes the whole Lua state may hold */
     const char *data_dir;   /* the program's data dir (plugins/, lua/), may be NULL */
+    /* Where Lua's print goes: NULL writes lines to stdout; the TUI, whose
+     * screen stdout is, catches them here instead. */
+    void (*print)(void *ud, const char *line);
+    void *print_ud;
 } ScriptOpts;
 
 /* trust 0, budget 2e6 (about 10 ms of Lua per 1 ms step), load_budget 50e6
- * (well under a second), mem_cap 64 MiB, no data dir. */
+ * (well under a second), mem_cap 64 MiB, the data dir the program was
+ * built with, print to stdout. */
 void script_opts_default(ScriptOpts *o);
 
 typedef struct Script Script;

@@ -34,12 +34,21 @@ static void loaded_free(Loaded *ld)
 /* Reads the scenario into a fresh Script.  Returns 0, 2 or 3 (SPEC 8).
  * The controllers are made once the truck exists (load_ctrls), since they
  * are designed for it. */
+static void catch_print(void *ud, const char *line)
+{
+    Session *s = ud;
+    snprintf(s->printed, sizeof s->printed, "%s", line);
+    s->printed_new = 1;
+}
+
 static int load_scenario(Session *s, Loaded *ld, char *err, size_t errlen)
 {
     ScriptOpts o;
     memset(ld, 0, sizeof *ld);
     script_opts_default(&o);
     o.trust = s->trust;
+    o.print = catch_print;
+    o.print_ud = s;
     ld->script = script_new(&o, err, errlen);
     if (!ld->script) return 3;
     int rc = script_load_scenario(ld->script, s->path, &ld->scn, err, errlen);

@@ -37,6 +37,8 @@ typedef struct Session {
     int reload_failed;       /* 1 while the file on disk does not load */
     time_t reload_at;        /* last successful reload, 0 for none yet */
     char message[512];       /* the reload error ("file:line: ...") */
+    char printed[256];       /* the last line a script printed (stdout is the screen) */
+    int printed_new;         /* 1 until the screen has shown it */
 } Session;
 
 /* Loads path and builds its simulation.  Returns 0, or the exit status of

@@ -25,7 +25,9 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "script.h"
 #include "session.h"
 #include "view.h"
 #include "watch.h"
@@ -237,6 +239,13 @@ static void run(Tui *t)
         if (!t->view.paused && !t->diverged) advance(t, now - last);
         last = now;
         if (t->reload_due > 0 && now >= t->reload_due) reload(t);
+        if (t->session.printed_new) {
+            char msg[sizeof t->view.note];
+            snprintf(msg, sizeof msg, "print: %.240s", t->session.printed);
+            note(t, msg);
+            t->session.printed_new = 0;
+            t->dirty = 1;
+        }
         if (now >= next_frame && (t->dirty || now - last_frame >= IDLE_REDRAW_S)) {
             t->view.factor = factors[t->factor_idx];
             view_draw(&t->view, &t->session, now - last_frame, now);
@@ -248,6 +257,17 @@ static void run(Tui *t)
         int busy = t->dirty || (!t->view.paused && !t->diverged);
         wait_events(t, busy ? next_frame : last_frame + IDLE_REDRAW_S);
     }
+}
+
+/* The default scenario here, else in the tree the program was built from. */
+static const char *default_scenario(void)
+{
+    static char path[1100];
+    ScriptOpts o;
+    script_opts_default(&o);
+    if (access(TUI_DEFAULT_SCENARIO, R_OK) == 0 || !o.data_dir) return TUI_DEFAULT_SCENARIO;
+    snprintf(path, sizeof path, "%s/%s", o.data_dir, TUI_DEFAULT_SCENARIO);
+    return path;
 }
 
 static int parse_args(int argc, char **argv, const char **path, int *ascii, int *trust)
@@ -269,7 +289,7 @@ static int parse_args(int argc, char **argv, const char **path, int *ascii, int 
             *path = a;
         }
     }
-    if (!*path) *path = TUI_DEFAULT_SCENARIO;
+    if (!*path) *path = default_scenario();
     return -1;
 }
 

@@ -86,11 +86,27 @@ static void draw_legend(const View *v, Sim *sim, int y, int from, int cols)
     }
 }
 
+/* The latest controller fault of any lane, or NULL. */
+static const SimFault *last_fault(Sim *sim)
+{
+    const SimFault *f = NULL;
+    for (int l = 0; l < sim_nlanes(sim); l++) {
+        const Lane *lane = sim_lane(sim, l);
+        if (lane->nfaults && (!f || lane->faults[lane->nfaults - 1].t >= f->t)) f = &lane->faults[lane->nfaults - 1];
+    }
+    return f;
+}
+
 static void draw_bottom(const View *v, Session *s, int y, int cols, double now)
 {
+    const SimFault *fault = last_fault(s->sim);
     if (s->reload_failed) {
         attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
         mvprintw(y, 1, "error: %.*s", cols - 9, s->message);
+    } else if (fault && now >= v->note_until) {
+        /* a controller on passive fallback stays announced */
+        attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
+        mvprintw(y, 1, "fault: %.*s", cols - 9, fault->msg);
     } else if (now < v->note_until) {
         attr_set(A_BOLD, 0, NULL);
         mvprintw(y, 1, "%.*s", cols - 2, v->note);
