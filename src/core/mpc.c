@@ -64,7 +64,7 @@ void mpc_cfg_default(MpcCfg *c)
     *c = (MpcCfg){
         .horizon = 20, .ts = 0.005, .resolve = 0,
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
-        .terminal = 1, .band_horizon = 1, .preview = 0,
+        .terminal = 1, .band_horizon = 1, .preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
         .max_iter = 200,
     };
@@ -88,6 +88,7 @@ const Field mpc_fields[] = {
     FLAG("terminal", terminal, "Riccati terminal cost"),
     FLAG("band_horizon", band_horizon, "semi-active band over the whole horizon"),
     FLAG("preview", preview, "rear wheels previewed from the front wheels' road"),
+    FLAG("tire_rows", tire_rows, "soft dynamic tire-load limit (off: see docs/controllers.md)"),
     NUM("rho_travel", rho_travel, 1e-6, 1e9, "1/mm", "penalty on travel beyond the limit"),
     NUM("rho_tire", rho_tire, 1e-6, 1e9, "1/kN", "penalty on tire load beyond static"),
     { "max_iter", FIELD_INT, offsetof(MpcCfg, max_iter), 1, 1, 100000, NULL, "", "QP active-set changes per solve" },
@@ -225,8 +226,9 @@ static void rows_at(const Build *b, int N, int k, const double *R, int nr, const
     }
 }
 
-/* The terminal weight: the DARE of the stage cost below. */
-static int terminal_cost(Build *b, const MpcCfg *c)
+/* The terminal weight: the DARE of the stage cost below, into b->P; the
+ * LQR gain into K (kN per state unit, may be NULL). */
+static int terminal_cost(Build *b, const MpcCfg *c, gsl_matrix *K)
 {
     gsl_matrix *A = gsl_matrix_alloc(NX, NX), *B = gsl_matrix_alloc(NX, NMOUNT), *Q = gsl_matrix_calloc(NX, NX);
     gsl_matrix *R = gsl_matrix_calloc(NMOUNT, NMOUNT), *S = gsl_matrix_calloc(NX, NMOUNT), *P = gsl_matrix_alloc(NX, NX);
@@ -256,7 +258,7 @@ static int terminal_cost(Build *b, const MpcCfg *c)
             for (int r = 0; r < NY; r++) s += b->Du[r][u] * c->q_acc[r] * b->Du[r][v];
             gsl_matrix_set(R, (size_t)u, (size_t)v, s);
         }
-    if (lqr_dare(A, B, Q, R, S, P, NULL)) goto done;
+    if (lqr_dare(A, B, Q, R, S, P, K)) goto done;
     copy_gsl(P, &b->P[0][0], NX, 1);
     rc = 0;
 done:
@@ -360,7 +362,7 @@ static void fixed_rows(Mpc *p, const Build *b)
             qp_set_soft(p->qp, base + i, nu + i);
         }
         rows_at(b, N, k, &b->Cf[0][0], NMOUNT, b->Df, p->Fx + base * NX, ou, p->Fw + base * nu);
-        for (int i = 0; i < NMOUNT; i++) {
+        for (int i = 0; i < NMOUNT && p->cfg.tire_rows; i++) {
             memcpy(p->A + (size_t)(nu + base + i) * (size_t)n, ou + i * nu, (size_t)nu * sizeof *ou);
             qp_set_soft(p->qp, nu + base + i, nu + NMOUNT + i);
         }
@@ -460,6 +462,7 @@ static void solve(Mpc *p, const Sensors *s)
     /* without preview the rear columns of Off are zero: leave them out */
     int cols = p->cfg.preview ? p->noff : NX + NWHEEL;
     for (int r = 0; r < 4 * nu; r++) {
+        if (r == 2 * nu && !p->cfg.tire_rows) r = 3 * nu;
         const double *row = p->Off + (size_t)r * (size_t)p->noff;
         double acc = 0;
         for (int c = 0; c < cols; c++) acc += row[c] * p->z[c];
@@ -471,7 +474,8 @@ static void solve(Mpc *p, const Sensors *s)
     /* travel and tire rows: only their offsets move */
     for (int r = 0; r < nu; r++) {
         p->lo[r] = -p->s_max_mm - tof[r], p->hi[r] = p->s_max_mm - tof[r];
-        p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fof[r], p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fof[r];
+        if (p->cfg.tire_rows)
+            p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fof[r], p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fof[r];
     }
     /* predicted mount velocities: free response plus the shifted last plan */
     memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
@@ -613,7 +617,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     /* the last plan moves on by one model step per solve only when the two agree */
     p->shift = fabs(period - c->ts) <= 1e-9 * c->ts;
     const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, n = p->n = nu + NSLACK;
-    p->m = 2 * nu;
+    p->m = c->tire_rows ? 2 * nu : nu;
     for (int i = 0; i < NMOUNT; i++) {
         const Damper *d = &m->damper[E_MOUNT + i];
         p->c_lin[i] = damper_slope0(d);
@@ -634,7 +638,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     predict(b, N);
-    if (c->terminal && terminal_cost(b, c)) {
+    if (c->terminal && terminal_cost(b, c, NULL)) {
         snprintf(err, errlen, "mpc: no Riccati terminal cost for these weights (set mpc.terminal = false?)");
         goto fail;
     }
@@ -669,4 +673,29 @@ done:
     if (b) free(b->Sx), free(b->Su), free(b->Sw);
     free(b);
     return ctrl;
+}
+
+int mpc_lqr_gain(const MpcCfg *c, const Model *m, double K[NMOUNT][NX], char *err, size_t errlen)
+{
+    Build *b = calloc(1, sizeof *b);
+    gsl_matrix *Kk = gsl_matrix_alloc(NMOUNT, NX);
+    Linear lin;
+    int rc = -1;
+    if (!b || !Kk || linear_new(&lin, m)) {
+        snprintf(err, errlen, "lqr: out of memory");
+        goto done_alloc;
+    }
+    if (discretise(b, m, c->ts, &lin) || terminal_cost(b, c, Kk)) {
+        snprintf(err, errlen, "lqr: no Riccati solution for these weights");
+        goto done;
+    }
+    for (int i = 0; i < NMOUNT; i++)
+        for (int j = 0; j < NX; j++) K[i][j] = gsl_matrix_get(Kk, (size_t)i, (size_t)j) / U_SCALE;
+    rc = 0;
+done:
+    linear_free(&lin);
+done_alloc:
+    gsl_matrix_free(Kk);
+    free(b);
+    return rc;
 }

@@ -6,8 +6,9 @@
  * accelerations and velocities plus an input weight, with the infinite-
  * horizon Riccati cost as terminal weight, subject to the semi-active band
  * at every step of the horizon (exact at the first step; at the later ones
- * taken at the mount velocity the last plan predicts), softened mount-travel
- * and tire-load limits, and in active mode the force limit.  The condensed
+ * taken at the mount velocity the last plan predicts), a softened
+ * mount-travel limit (and, if asked, tire-load limit), and in active mode
+ * the force limit.  The condensed
  * dense QP is solved by qp.h, warm started, with an iteration cap: a
  * capped solve's first move still lies in the band and is used; a failed
  * one leaves the mounts passive for that sample.
@@ -37,6 +38,8 @@ typedef struct MpcCfg {
     int terminal;           /* Riccati terminal cost */
     int band_horizon;       /* semi-active band over the whole horizon (else first step only) */
     int preview;            /* rear wheels meet what the front wheels met L/u earlier */
+    int tire_rows;          /* soft tire-load limit: off by default, the stiff tire turns
+                             * mm of road forecast error into kN of predicted load */
     double rho_travel;      /* penalty per mm of travel beyond the limit */
     double rho_tire;        /* penalty per kN of dynamic tire load beyond the static load */
     int max_iter;           /* QP active-set changes before giving up */
@@ -59,6 +62,11 @@ extern const Field mpc_fields[];
  * NULL with a message naming the field on bad settings. */
 Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt,
               char *err, size_t errlen);
+
+/* The infinite-horizon LQR of the same stage cost at sample time c->ts:
+ * u = -K [q; qd] (N per m, rad, m/s, rad/s, deviations from equilibrium),
+ * u on top of the linear damper c v.  Returns 0, or -1 with a message. */
+int mpc_lqr_gain(const MpcCfg *c, const Model *m, double K[NMOUNT][NX], char *err, size_t errlen);
 
 /* Solve statistics so far; -1 if c is not an MPC controller. */
 int mpc_stats(const Ctrl *c, MpcStats *st);

@@ -672,6 +672,32 @@ static int l_linear(lua_State *L)
     return 1;
 }
 
+/* cablab.lqr(vehicle, weights) -> K, 4 rows of 20: the LQR of the MPC's
+ * stage cost (weights as in a scenario's mpc = {...}: q_acc, q_vel,
+ * q_travel, r, ts), for u = -K [q; qd] on top of the linear damper. */
+static int l_lqr(lua_State *L)
+{
+    Model m;
+    MpcCfg c;
+    double K[NMOUNT][NX];
+    char err[MSG_LEN];
+    lua_settop(L, 2);
+    const char *where = caller_where(L);
+    make_model(L, 1, &m);
+    mpc_cfg_default(&c);
+    if (!lua_isnil(L, 2)) {
+        luaL_checktype(L, 2, LUA_TTABLE);
+        fill_fields(L, 2, mpc_fields, &c, "lqr.", where, NULL);
+    }
+    if (mpc_lqr_gain(&c, &m, K, err, sizeof err)) lcablab_input_error(L, where, "%s", err);
+    lua_createtable(L, NMOUNT, 0);
+    for (int i = 0; i < NMOUNT; i++) {
+        push_vec(L, K[i], NX);
+        lua_rawseti(L, -2, i + 1);
+    }
+    return 1;
+}
+
 static int road_box_gc(lua_State *L)
 {
     Road **box = lua_touserdata(L, 1);
@@ -743,7 +769,7 @@ int luaopen_cablab(lua_State *L)
     static const luaL_Reg funcs[] = {
         { "scenario", l_scenario }, { "controller", l_controller }, { "run", l_run },
         { "params", l_params }, { "equilibrium", l_equilibrium }, { "modes", l_modes },
-        { "linear", l_linear }, { "road", l_road }, { NULL, NULL },
+        { "linear", l_linear }, { "lqr", l_lqr }, { "road", l_road }, { NULL, NULL },
     };
     luaL_newmetatable(L, INPUT_ERROR_MT);
     lua_pushcfunction(L, input_error_tostring);
