@@ -50,6 +50,29 @@ const ScenarioSection *scenario_section(const char *name)
     return NULL;
 }
 
+/* "controllers=passive,mpc,plugins/skyhook.lua": the list replaced whole,
+ * and only if every name fits. */
+static int set_controllers(Scenario *s, const char *list, char *err, size_t errlen)
+{
+    Scenario tmp = *s;
+    char buf[SCENARIO_MAX_CTRL * SCENARIO_CTRL_NAME];
+    if (strlen(list) >= sizeof buf) {
+        snprintf(err, errlen, "--set controllers: the list is too long");
+        return -1;
+    }
+    strcpy(buf, list);
+    tmp.ncontrollers = 0;
+    for (char *save = NULL, *name = strtok_r(buf, ",", &save); name; name = strtok_r(NULL, ",", &save))
+        if (scenario_add_controller(&tmp, name, err, errlen)) return -1;
+    if (tmp.ncontrollers == 0) {
+        snprintf(err, errlen, "--set controllers: name at least one, e.g. controllers=passive,mpc");
+        return -1;
+    }
+    memcpy(s->controllers, tmp.controllers, sizeof s->controllers);
+    s->ncontrollers = tmp.ncontrollers;
+    return 0;
+}
+
 int scenario_set_text(Scenario *s, const char *assignment, char *err, size_t errlen)
 {
     char path[128], section[64], prefix[80];
@@ -60,6 +83,7 @@ int scenario_set_text(Scenario *s, const char *assignment, char *err, size_t err
     }
     memcpy(path, assignment, (size_t)(eq - assignment));
     path[eq - assignment] = 0;
+    if (strcmp(path, "controllers") == 0) return set_controllers(s, eq + 1, err, errlen);
     const char *dot = strchr(path, '.'), *key = path;
     section[0] = 0;
     if (dot) {
