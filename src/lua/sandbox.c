@@ -8,9 +8,11 @@
 #include "sandbox.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <lauxlib.h>
 #include <lualib.h>
@@ -18,6 +20,11 @@
 /* The hook runs every SANDBOX_TICK instructions: small enough that a budget
  * is honoured to a fraction of a percent, large enough to cost nothing. */
 #define SANDBOX_TICK 1000
+/* The time a call may take, per instruction of its budget: several times
+ * what the VM needs for plain code, so only work hidden inside library
+ * calls (string.rep, table.concat of huge strings) runs into it. */
+#define SANDBOX_S_PER_INSTRUCTION 40e-9
+#define SANDBOX_MIN_S 0.5      /* and never less: a budget is not a real-time deadline */
 /* A source file larger than this is not a scenario or a plugin. */
 #define SANDBOX_MAX_SOURCE (16u << 20)
 
@@ -38,6 +45,20 @@ static void *sandbox_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
     return p;
 }
 
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* The wall time a call with this budget may take. */
+static double call_time_s(const Sandbox *sb)
+{
+    double t = (double)sb->budget * SANDBOX_S_PER_INSTRUCTION;
+    return t > SANDBOX_MIN_S ? t : SANDBOX_MIN_S;
+}
+
 static void sandbox_hook(lua_State *L, lua_Debug *ar)
 {
     Sandbox *sb;
@@ -48,14 +69,19 @@ static void sandbox_hook(lua_State *L, lua_Debug *ar)
      * fresh budget puts the tick back. */
     int exhausted = lua_gethookcount(L) == 1;
     if (!exhausted) sb->remaining -= SANDBOX_TICK;
-    if (sb->remaining > 0) {
+    int late = now_s() > sb->deadline;
+    if (sb->remaining > 0 && !late) {
         if (exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, SANDBOX_TICK);
         return;
     }
     if (!exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, 1);
     lua_getinfo(L, "Sl", ar);
-    lua_pushfstring(L, "%s:%d: instruction budget exceeded (%I %s)",
-                    ar->short_src, ar->currentline, (lua_Integer)sb->budget, sb->per);
+    if (late)
+        lua_pushfstring(L, "%s:%d: time limit exceeded (%f s for a budget of %I instructions %s)", ar->short_src,
+                        ar->currentline, call_time_s(sb), (lua_Integer)sb->budget, sb->per);
+    else
+        lua_pushfstring(L, "%s:%d: instruction budget exceeded (%I %s)", ar->short_src, ar->currentline,
+                        (lua_Integer)sb->budget, sb->per);
     lua_error(L);
 }
 
@@ -76,6 +102,7 @@ lua_State *sandbox_state_new(Sandbox *sb)
 {
     lua_State *L = lua_newstate(sandbox_alloc, sb);
     if (!L) return NULL;
+    sb->deadline = HUGE_VAL;     /* until a call sets one */
     lua_pushcfunction(L, sandbox_setup);
     if (lua_pcall(L, 0, 0, 0) != LUA_OK) {
         lua_close(L);
@@ -89,9 +116,10 @@ SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per)
 {
     Sandbox *sb;
     lua_getallocf(L, (void **)&sb);
-    SandboxBudget saved = { sb->remaining, sb->budget, sb->per };
+    SandboxBudget saved = { sb->remaining, sb->budget, sb->per, sb->deadline, now_s() };
     sb->remaining = sb->budget = n;
     sb->per = per;
+    sb->deadline = saved.started + call_time_s(sb);
     return saved;
 }
 
@@ -102,6 +130,8 @@ void sandbox_budget_pop(lua_State *L, SandboxBudget saved)
     sb->remaining = saved.remaining;
     sb->budget = saved.budget;
     sb->per = saved.per;
+    /* the outer call's clock does not run while the inner one works */
+    sb->deadline = saved.deadline + (now_s() - saved.started);
 }
 
 static const char *const safe_base[] = {

@@ -4,11 +4,14 @@
  * Scenario files and plugins come from anywhere (a colleague, a course
  * page), so by default they run with the pure-computation parts of Lua only
  * (SPEC 7, docs/security.md): no io, no os beyond clock/time/date, no
- * package, no debug, no bytecode, no file loading.  Two limits stop runaway
+ * package, no debug, no bytecode, no file loading.  Limits stop runaway
  * code with a message naming the script: a budget of VM instructions per
- * call (a count hook) and a cap on the bytes the whole state may hold (a
- * counting allocator).  Budgets nest: a controller step started from inside
- * a scenario program gets its own budget and the program's resumes after.
+ * call (a count hook), a wall-clock limit per call that grows with the
+ * budget (the same hook: one instruction can be a string.rep of megabytes),
+ * and a cap on the bytes the whole state may hold (a counting allocator).
+ * Budgets nest: a controller step started from inside a scenario program
+ * gets its own budget, and the program's resumes after, its clock moved on
+ * by the time the inner call took.
  */
 #ifndef CABLAB_SANDBOX_H
 #define CABLAB_SANDBOX_H
@@ -22,12 +25,14 @@ typedef struct Sandbox {
     long remaining;        /* VM instructions left in the current call */
     long budget;           /* what the current call started with (messages) */
     const char *per;       /* "to load a file", "per call; raise it with --budget" */
+    double deadline;       /* monotonic seconds: the current call must end by then */
 } Sandbox;
 
 /* A budget saved by sandbox_budget_push, to be handed back to _pop. */
 typedef struct SandboxBudget {
     long remaining, budget;
     const char *per;
+    double deadline, started;
 } SandboxBudget;
 
 /* A new state with the standard libraries, the allocator capped at sb->cap
