@@ -12,6 +12,7 @@ core_tests = [
   'test_qp',
   'test_fuzzy',
   'test_fuzzylite',
+  'test_csv',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])

@@ -13,6 +13,7 @@ core_src = files(
   'metrics.c',
   'json.c',
   'afile.c',
+  'csv.c',
   'scenario.c',
   'sim.c',
   'builtin.c',

@@ -1,0 +1,273 @@
+/*
+ * csv.c -- see csv.h.
+ *
+ * One line at a time goes into a fixed buffer (so a line costs no
+ * allocation and cannot grow without bound), is split in place into
+ * fields, and only the two columns wanted are converted and appended to
+ * arrays that grow by doubling up to CSV_MAX_ROWS.  Every failure is
+ * written into the caller's err by fail() and leaves through the single
+ * exit of csv_read, which frees what was allocated.
+ */
+#include "csv.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define FIRST_CAPACITY 1024   /* rows: a few seconds of a typical record */
+#define SHOWN_CHARS 40        /* of a bad value or a name quoted in a message */
+
+typedef struct Reader {
+    FILE *f;
+    long line;                       /* number of the line in buf, 1-based */
+    char buf[CSV_MAX_LINE + 1];
+    size_t len;
+    char *field[CSV_MAX_COLUMNS];    /* into buf, after split() */
+    int nfield;
+    char head[CSV_MAX_LINE + 1];     /* the header line, split */
+    char *name[CSV_MAX_COLUMNS];     /* into head */
+    int nname;
+    char *err;
+    size_t errlen;
+} Reader;
+
+/* Writes "LINE: message" into the reader's err; returns -1. */
+static int fail(Reader *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int fail(Reader *r, const char *fmt, ...)
+{
+    va_list ap;
+    int used = snprintf(r->err, r->errlen, "%ld: ", r->line);
+    va_start(ap, fmt);
+    if (used >= 0 && (size_t)used < r->errlen) vsnprintf(r->err + used, r->errlen - (size_t)used, fmt, ap);
+    va_end(ap);
+    return -1;
+}
+
+/* A printable excerpt of s for a message: the message must stay one line
+ * whatever bytes the file holds, so control bytes become '?'. */
+static const char *shown(const char *s, char *buf, size_t len)
+{
+    size_t i = 0;
+    for (; s[i] && i < SHOWN_CHARS && i + 1 < len; i++)
+        buf[i] = (unsigned char)s[i] < 0x20 || s[i] == 0x7f ? '?' : s[i];
+    buf[i] = 0;
+    return buf;
+}
+
+/* Reads the next line into r->buf without its LF or CRLF.  Returns 1, 0 at
+ * the end of the file, or -1 (message) for a line too long, a NUL byte or
+ * a read error. */
+static int read_line(Reader *r)
+{
+    int c = getc(r->f);
+    if (c == EOF) return ferror(r->f) ? fail(r, "read error") : 0;
+    r->line++;
+    r->len = 0;
+    for (; c != EOF && c != '\n'; c = getc(r->f)) {
+        if (c == 0) return fail(r, "a NUL byte: this is not a text file");
+        if (r->len == CSV_MAX_LINE) return fail(r, "line longer than %d bytes", CSV_MAX_LINE);
+        r->buf[r->len++] = (char)c;
+    }
+    if (ferror(r->f)) return fail(r, "read error");
+    if (r->len && r->buf[r->len - 1] == '\r') r->len--;
+    r->buf[r->len] = 0;
+    /* Spreadsheets start UTF-8 files with a byte order mark. */
+    if (r->line == 1 && strncmp(r->buf, "\xEF\xBB\xBF", 3) == 0) {
+        memmove(r->buf, r->buf + 3, r->len - 2);
+        r->len -= 3;
+    }
+    return 1;
+}
+
+static int is_space(char c) { return c == ' ' || c == '\t'; }
+
+static int is_blank(const char *s)
+{
+    while (is_space(*s)) s++;
+    return *s == 0;
+}
+
+/* Splits r->buf in place into r->field[]: fields are separated by commas,
+ * trimmed of spaces, and may be quoted ("a, b" and "say ""hi""").  The
+ * write position never passes the read position, so unquoting in place
+ * is safe.  Returns 0, or -1 (message) for too many columns or a bad
+ * quote. */
+static int split(Reader *r)
+{
+    char *p = r->buf, *w = r->buf;
+    r->nfield = 0;
+    for (;;) {
+        if (r->nfield == CSV_MAX_COLUMNS) return fail(r, "more than %d columns", CSV_MAX_COLUMNS);
+        int col = r->nfield + 1;
+        r->field[r->nfield++] = w;
+        while (is_space(*p)) p++;
+        if (*p == '"') {
+            for (p++;; p++) {
+                if (!*p) return fail(r, "column %d: the quote is not closed (quoted line breaks are not supported)", col);
+                if (*p == '"' && p[1] != '"') break;
+                if (*p == '"') p++;
+                *w++ = *p;
+            }
+            p++;
+            while (is_space(*p)) p++;
+            if (*p && *p != ',') return fail(r, "column %d: text after the closing quote", col);
+        } else {
+            char *end = w;
+            for (; *p && *p != ','; p++) {
+                *w++ = *p;
+                if (!is_space(*p)) end = w;
+            }
+            w = end;
+        }
+        int more = *p == ',';
+        *w++ = 0;
+        if (!more) return 0;
+        p++;
+    }
+}
+
+/* A finite decimal number and nothing else: strtod alone would also take
+ * "nan", "inf", hex floats and leading spaces. */
+static int parse_number(const char *s, double *v)
+{
+    char *end;
+    if (!*s || s[strspn(s, "0123456789+-.eE")]) return -1;
+    *v = strtod(s, &end);
+    return *end || !isfinite(*v) ? -1 : 0;
+}
+
+static int is_time_name(const char *s)
+{
+    return strcasecmp(s, "t") == 0 || strcasecmp(s, "time") == 0 || strcasecmp(s, "time_s") == 0;
+}
+
+/* Keeps the header now split in r and finds in it the time column and,
+ * when asked by name, the data column.  *vcol stays -1 when the data column
+ * is to be chosen from the first data row. */
+static int read_header(Reader *r, const char *column, CsvSeries *out, int *tcol, int *vcol)
+{
+    char a[SHOWN_CHARS + 1];
+    memcpy(r->head, r->buf, r->len + 1);
+    r->nname = r->nfield;
+    for (int i = 0; i < r->nfield; i++) r->name[i] = r->head + (r->field[i] - r->buf);
+    *tcol = *vcol = -1;
+    for (int i = 0; i < r->nfield; i++) {
+        if (*tcol < 0 && is_time_name(r->field[i])) *tcol = i;
+        if (column && strcmp(r->field[i], column) == 0) {
+            if (*vcol >= 0) return fail(r, "column \"%s\" appears twice in the header", shown(column, a, sizeof a));
+            *vcol = i;
+        }
+    }
+    if (*tcol >= 0) snprintf(out->time, sizeof out->time, "%s", r->field[*tcol]);
+    /* so that choose_column always has a column to choose */
+    if (!column && r->nfield == 1 && *tcol == 0) return fail(r, "no data column besides the time column");
+    if (!column || *vcol >= 0) return 0;
+    fail(r, "no column \"%s\"; columns are:", shown(column, a, sizeof a));
+    for (int i = 0; i < r->nfield; i++) {
+        size_t used = strlen(r->err);
+        if (used + 1 < r->errlen)
+            snprintf(r->err + used, r->errlen - used, "%s %s", i ? "," : "", shown(r->field[i], a, sizeof a));
+    }
+    return -1;
+}
+
+/* The default data column, from the first data row now split in r: the
+ * first column after the time column that holds a number, else the first
+ * one after it at all, whose bad value is then reported as such. */
+static int choose_column(const Reader *r, int tcol)
+{
+    double v;
+    int first = -1;
+    for (int i = 0; i < r->nfield; i++) {
+        if (i == tcol) continue;
+        if (parse_number(r->field[i], &v) == 0) return i;
+        if (first < 0) first = i;
+    }
+    return first;
+}
+
+/* Appends one data row of the split line in r. */
+static int read_row(Reader *r, int tcol, int *vcol, CsvSeries *out, size_t *cap)
+{
+    char a[SHOWN_CHARS + 1];
+    double t = 0, v;
+    if (r->nfield != r->nname) return fail(r, "%d fields where the header has %d", r->nfield, r->nname);
+    if (*vcol < 0) *vcol = choose_column(r, tcol);
+    if (tcol >= 0 && parse_number(r->field[tcol], &t))
+        return fail(r, "column %d: \"%s\" is not a number", tcol + 1, shown(r->field[tcol], a, sizeof a));
+    if (parse_number(r->field[*vcol], &v))
+        return fail(r, "column %d: \"%s\" is not a number", *vcol + 1, shown(r->field[*vcol], a, sizeof a));
+    if (tcol >= 0 && out->n > 0 && !(t > out->t[out->n - 1]))
+        return fail(r, "column %d: time %g does not come after %g", tcol + 1, t, out->t[out->n - 1]);
+    if (out->n == CSV_MAX_ROWS) return fail(r, "more than %d data rows", CSV_MAX_ROWS);
+    if (out->n == *cap) {
+        size_t want = *cap ? *cap * 2 : FIRST_CAPACITY;
+        if (want > CSV_MAX_ROWS) want = CSV_MAX_ROWS;
+        double *nv = realloc(out->v, want * sizeof *nv);
+        if (nv) out->v = nv;
+        double *nt = nv && tcol >= 0 ? realloc(out->t, want * sizeof *nt) : NULL;
+        if (nt) out->t = nt;
+        if (!nv || (tcol >= 0 && !nt)) return fail(r, "out of memory");
+        *cap = want;
+    }
+    if (tcol >= 0) out->t[out->n] = t;
+    out->v[out->n++] = v;
+    return 0;
+}
+
+int csv_read(FILE *f, const char *column, CsvSeries *out, char *err, size_t errlen)
+{
+    /* two line buffers and their field pointers, some 12 KB: on the heap
+     * rather than on a stack whose size the caller chose */
+    Reader *r = calloc(1, sizeof *r);
+    size_t cap = 0;
+    int tcol = -1, vcol = -1, rc = -1, got;
+    long blank = 0;   /* first blank line after the header, 0 if none */
+
+    memset(out, 0, sizeof *out);
+    if (!r) {
+        snprintf(err, errlen, "0: out of memory");
+        return -1;
+    }
+    r->f = f, r->err = err, r->errlen = errlen;
+    while ((got = read_line(r)) == 1 && is_blank(r->buf)) {}
+    if (got < 0) goto done;
+    if (got == 0) {
+        r->line += !r->line;
+        fail(r, "the file is empty: expected a header row such as t,az");
+        goto done;
+    }
+    if (split(r) || read_header(r, column, out, &tcol, &vcol)) goto done;
+    while ((got = read_line(r)) == 1) {
+        if (is_blank(r->buf)) {
+            if (!blank) blank = r->line;
+            continue;
+        }
+        if (blank) {
+            r->line = blank;
+            fail(r, "a blank line between data rows");
+            goto done;
+        }
+        if (split(r) || read_row(r, tcol, &vcol, out, &cap)) goto done;
+    }
+    if (got < 0) goto done;
+    if (out->n == 0) {
+        fail(r, "a header but no data rows");
+        goto done;
+    }
+    snprintf(out->column, sizeof out->column, "%s", r->name[vcol]);
+    rc = 0;
+done:
+    if (rc) csv_free(out);
+    free(r);
+    return rc;
+}
+
+void csv_free(CsvSeries *s)
+{
+    free(s->t);
+    free(s->v);
+    memset(s, 0, sizeof *s);
+}
