@@ -25,6 +25,7 @@ static const Command commands[] = {
     { "tune", cmd_tune, "find controller gains by Nelder-Mead on the ride objective" },
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
     { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
+    { "validate", cmd_validate, "the passive model against a measured cab acceleration" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

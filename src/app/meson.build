@@ -6,6 +6,7 @@ app_src = files(
   'cmd_road.c',
   'cmd_run.c',
   'cmd_tune.c',
+  'cmd_validate.c',
   'report.c',
   'setup.c',
 )

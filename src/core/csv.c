@@ -10,6 +10,7 @@
  */
 #include "csv.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -62,7 +63,7 @@ static const char *shown(const char *s, char *buf, size_t len)
 static int read_line(Reader *r)
 {
     int c = getc(r->f);
-    if (c == EOF) return ferror(r->f) ? fail(r, "read error") : 0;
+    if (c == EOF && !ferror(r->f)) return 0;
     r->line++;
     r->len = 0;
     for (; c != EOF && c != '\n'; c = getc(r->f)) {
@@ -70,7 +71,7 @@ static int read_line(Reader *r)
         if (r->len == CSV_MAX_LINE) return fail(r, "line longer than %d bytes", CSV_MAX_LINE);
         r->buf[r->len++] = (char)c;
     }
-    if (ferror(r->f)) return fail(r, "read error");
+    if (ferror(r->f)) return fail(r, "read error: %s", strerror(errno));
     if (r->len && r->buf[r->len - 1] == '\r') r->len--;
     r->buf[r->len] = 0;
     /* Spreadsheets start UTF-8 files with a byte order mark. */
