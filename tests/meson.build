@@ -37,3 +37,9 @@ foreach t : tui_tests
     args : [meson.project_source_root(), cablab_tui_dev],
     depends : cablab_tui_dev, timeout : 60, is_parallel : false)
 endforeach
+
+# The real program on bad input, as a user would give it: exit status, one
+# line on stderr, nothing on stdout; JSON that parses; --help everywhere.
+test('test_cli', find_program('test_cli.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 120,
+  workdir : meson.project_source_root())

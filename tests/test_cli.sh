@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# test_cli.sh -- the real program on bad input, as a new user would try it
+# (SPEC 8 and 11): each mistake must end with exit status 2 (bad input) or
+# 3 (a script error), exactly one line on stderr that names the file, line
+# or field, and nothing on stdout.  Also: every --json document parses
+# whatever the scenario's name holds, and --help works for every command.
+#
+# usage: test_cli.sh CABLAB   (run from the source root, where scenarios/ is)
+set -u
+cablab=${1:?usage: test_cli.sh CABLAB}
+tmp=$(mktemp -d /tmp/cablab-cli-XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+failed=0
+
+fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+# expect STATUS WANT -- ARGS...: the run of cablab ARGS must exit with
+# STATUS, print nothing on stdout and one line on stderr containing WANT.
+expect() {
+    local status=$1 want=$2
+    shift 3
+    "$cablab" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+    local rc=$? lines
+    lines=$(wc -l <"$tmp/err")
+    if [ "$rc" -ne "$status" ]; then fail "cablab $*: exit $rc, want $status"
+    elif [ -s "$tmp/out" ]; then fail "cablab $*: wrote on stdout: $(head -c 200 "$tmp/out")"
+    elif [ "$lines" -ne 1 ]; then fail "cablab $*: $lines lines on stderr, want 1: $(cat "$tmp/err")"
+    elif ! grep -qF -- "$want" "$tmp/err"; then fail "cablab $*: message lacks \"$want\": $(cat "$tmp/err")"
+    else echo "ok  $status  $(cat "$tmp/err")"
+    fi
+}
+
+scenario() {  # scenario NAME LUA: a scenario file in the temp dir
+    printf '%s\n' "$2" >"$tmp/$1.lua"
+}
+
+scenario syntax 'return cablab.scenario { road = { speed = 10 }'
+scenario speed 'return cablab.scenario { road = { speed = -3 } }'
+scenario class 'return cablab.scenario { road = { class = "Z" } }'
+scenario dt 'return cablab.scenario { dt = 0.5 }'
+scenario coarse 'return cablab.scenario { dt = 0.05 }'
+printf 't,az\n0,1\n0.01,2\n0.02,1.2.3\n' >"$tmp/bad.csv"
+printf 't,ax,ay,az_g\n0,1,2,3\n' >"$tmp/cols.csv"
+
+expect 2 "missing.lua" -- run "$tmp/missing.lua"
+expect 3 "syntax.lua:2:" -- run "$tmp/syntax.lua"
+expect 2 "road.speed: -3 is out of range" -- run "$tmp/speed.lua"
+expect 2 "road.class: \"Z\"" -- run "$tmp/class.lua"
+expect 2 "dt: 0.5 is out of range" -- run "$tmp/dt.lua"
+expect 2 "cannot resolve" -- run "$tmp/coarse.lua"
+expect 2 "road.nope: unknown setting" -- run scenarios/paper_class_a.lua --set road.nope=1
+expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3
+expect 2 "unknown option" -- run scenarios/paper_class_a.lua --jsn
+expect 2 "--class: \"Z\"" -- road --class Z --speed 10 --duration 1 --csv "$tmp/road.csv"
+[ -e "$tmp/road.csv" ] && fail "cablab road --class Z left a file behind"
+expect 2 "bad.csv:4: column 2: \"1.2.3\" is not a number" -- \
+    validate --measured "$tmp/bad.csv" --speed 20 --gq 20e-6
+expect 2 "cols.csv:1: no column \"az\"; columns are: t, ax, ay, az_g" -- \
+    validate --measured "$tmp/cols.csv" --speed 20 --gq 20e-6 --column az
+expect 2 "none.csv: cannot open" -- validate --measured "$tmp/none.csv" --speed 20 --gq 20e-6
+expect 2 "--speed: -3" -- validate --measured docs/examples/measured_20kmh.csv --speed -3 --gq 20e-6
+expect 2 "--gq G or --ruler-mm D" -- validate --measured docs/examples/measured_20kmh.csv --speed 20
+expect 2 "--gq G or --ruler-mm D" -- \
+    validate --measured docs/examples/measured_20kmh.csv --speed 20 --gq 20e-6 --ruler-mm 3
+expect 2 "unknown command" -- frobnicate
+
+# JSON stays JSON whatever the name holds: quotes, backslashes, a control byte.
+scenario name 'return cablab.scenario { name = "say \"hi\" \\ back\1slash\n", duration = 2, controllers = { "passive" } }'
+json_ok() {  # json_ok WHAT: stdout of the last command parses as JSON
+    if ! command -v python3 >/dev/null; then echo "skip $1: no python3 to parse JSON"
+    elif python3 -m json.tool "$tmp/json" >/dev/null 2>"$tmp/jerr"; then echo "ok  0  $1 parses as JSON"
+    else fail "$1 is not JSON: $(cat "$tmp/jerr")"
+    fi
+}
+"$cablab" run "$tmp/name.lua" --json >"$tmp/json" 2>"$tmp/err" || fail "run --json: exit $?: $(cat "$tmp/err")"
+json_ok "run --json with quotes, backslashes and a control byte in the name"
+"$cablab" validate --measured docs/examples/measured_20kmh.csv --speed 20 --ruler-mm 3 --json >"$tmp/json" 2>"$tmp/err" ||
+    fail "validate --json: exit $?: $(cat "$tmp/err")"
+json_ok "validate --json"
+
+# --help for the program and every command it lists.
+commands=$("$cablab" --help | awk '/^commands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { exit }')
+[ -n "$commands" ] || fail "cablab --help lists no commands"
+for c in $commands; do
+    if "$cablab" "$c" --help >"$tmp/out" 2>"$tmp/err" && grep -q "usage: cablab $c" "$tmp/out" && [ ! -s "$tmp/err" ]; then
+        echo "ok  0  cablab $c --help"
+    else
+        fail "cablab $c --help: $(head -c 200 "$tmp/err")"
+    fi
+done
+
+[ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
+[ "$failed" -eq 0 ]
