@@ -17,3 +17,6 @@ subdir('src/lua')
 subdir('src/tui')
 subdir('src/app')
 subdir('tests')
+if get_option('fuzz')
+  subdir('fuzz')
+endif

@@ -94,6 +94,10 @@ static void test_limits(void)
 {
     size_t n = 3 * CSV_MAX_LINE;
     char *big = malloc(n + 16);
+    if (!big) {
+        CHECK(0, "out of memory");
+        return;
+    }
     memcpy(big, "t,az\n0,", 7);
     memset(big + 7, '1', n);
     memcpy(big + 7 + n, "\n", 2);

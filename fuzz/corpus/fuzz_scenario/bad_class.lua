@@ -1,0 +1,1 @@
+return cablab.scenario { road = { class = "Z" } }

@@ -1,0 +1,1 @@
+return cablab.scenario { dt = "fast", vehicle = { cab_mass = -1 }, nope = 1 }

@@ -1,0 +1,1 @@
+return cablab.scenario { controllers = { "passive", "pid", "pid", "plugins/none.lua" }, pid = { kp = {1, 2} } }

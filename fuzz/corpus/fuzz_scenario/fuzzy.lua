@@ -1,0 +1,1 @@
+return cablab.scenario { fuzzy_pid = { rules_kp = { "NB" }, ranges_heave = {1,2,3,4,5} }, mpc = { horizon = 1e9 } }

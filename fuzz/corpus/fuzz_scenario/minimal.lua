@@ -1,0 +1,1 @@
+return cablab.scenario { duration = 5, road = { class = "B", speed = 5 } }

@@ -1,0 +1,1 @@
+return cablab.scenario { name = "q\"b\\c\1", duration = 1, settle = 2 }
