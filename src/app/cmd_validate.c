@@ -130,6 +130,19 @@ static int set_num(Scenario *scn, const char *flag, const char *path, double v, 
     return set(scn, flag, path, text, err, errlen);
 }
 
+/* The options that take a value, so that a misspelt one is called unknown
+ * rather than short of a value. */
+static const char *const value_options[] = {
+    "--measured", "--column", "--fs", "--speed", "--gq", "--ruler-mm", "--duration", "--seed", NULL
+};
+
+static int takes_value(const char *s)
+{
+    for (const char *const *o = value_options; *o; o++)
+        if (strcmp(s, *o) == 0) return 1;
+    return 0;
+}
+
 /* Returns 0, 1 after --help, or EXIT_INPUT (message printed). */
 static int parse(int argc, char **argv, ValArgs *a)
 {
@@ -151,7 +164,8 @@ static int parse(int argc, char **argv, ValArgs *a)
             a->json = 1;
             continue;
         }
-        if (s[0] != '-') return cli_fail("validate", "unexpected argument \"%s\"", s);
+        if (!takes_value(s))
+            return cli_fail("validate", "%s \"%s\"", s[0] == '-' ? "unknown option" : "unexpected argument", s);
         if (!val) return cli_fail("validate", "%s needs a value", s);
         i++;
         if (strcmp(s, "--measured") == 0) {
@@ -168,7 +182,8 @@ static int parse(int argc, char **argv, ValArgs *a)
             have_speed = 1;
         } else if (strcmp(s, "--gq") == 0) {
             if (set(&a->scn, s, "road.gq_n0", val, err, sizeof err)) return cli_fail("validate", "%s", err);
-            /* 0 means "from the class" in a scenario; here it would be a flat road */
+            /* in a scenario 0 means "G_q from the class", which is not what
+             * someone giving --gq asked for */
             if (!(a->scn.road.gq > 0)) return cli_fail("validate", "--gq: G_q(n0) must be above 0 m^3");
             nrough++;
         } else if (strcmp(s, "--ruler-mm") == 0) {
@@ -179,10 +194,8 @@ static int parse(int argc, char **argv, ValArgs *a)
         } else if (strcmp(s, "--duration") == 0) {
             if (set(&a->scn, s, "duration", val, err, sizeof err)) return cli_fail("validate", "%s", err);
             a->have_duration = 1;
-        } else if (strcmp(s, "--seed") == 0) {
+        } else {   /* --seed, the last of value_options */
             if (set(&a->scn, s, "road.seed", val, err, sizeof err)) return cli_fail("validate", "%s", err);
-        } else {
-            return cli_fail("validate", "unknown option \"%s\"", s);
         }
     }
     if (!a->measured || !have_speed) return cli_fail("validate", "--measured and --speed are required");
