@@ -175,8 +175,8 @@ static int read_header(Reader *r, const char *column, CsvSeries *out, int *tcol,
 }
 
 /* The default data column, from the first data row now split in r: the
- * first column after the time column that holds a number, else the first
- * one after it at all, whose bad value is then reported as such. */
+ * first column other than the time column that holds a number, else the
+ * first other column at all, whose bad value is then reported as such. */
 static int choose_column(const Reader *r, int tcol)
 {
     double v;
