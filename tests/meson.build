@@ -13,6 +13,7 @@ core_tests = [
   'test_qp',
   'test_fuzzy',
   'test_fuzzylite',
+  'test_csv',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])
@@ -45,3 +46,8 @@ endforeach
 test('test_atomic', find_program('test_atomic.sh'),
   args : [meson.project_source_root(), cablab_exe],
   depends : cablab_exe, timeout : 60)
+# The real program on bad input, as a user would give it: exit status, one
+# line on stderr, nothing on stdout; JSON that parses; --help everywhere.
+test('test_cli', find_program('test_cli.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 120,
+  workdir : meson.project_source_root())

@@ -8,6 +8,7 @@ app_src = files(
   'cmd_tune.c',
   'cmd_fuzzy.c',
   'cmd_bench.c',
+  'cmd_validate.c',
   'report.c',
   'setup.c',
 )
