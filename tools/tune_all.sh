@@ -2,14 +2,16 @@
 # tune_all.sh -- redo the gains shipped in scenarios/gains/ (docs/controllers.md).
 # Each controller is tuned on its scenario's road by `cablab tune` with the
 # "max" objective: the worst of the heave, pitch and roll RMS ratios to passive.
+# CONTROLLERS="mpc" redoes one controller only; EVALS sets the simulations each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cablab=./build/src/app/cablab
 evals=${EVALS:-80}
+controllers=${CONTROLLERS:-pid fuzzy_pid mpc}
 for case in class_a class_b bump; do
   scenario=scenarios/paper_$case.lua
   [ "$case" = bump ] && dur=5 || dur=15
-  for ctrl in pid fuzzy_pid mpc; do
+  for ctrl in $controllers; do
     "$cablab" tune "$scenario" --controller "$ctrl" --objective max --evaluations "$evals" \
       --set duration=$dur --out "scenarios/gains/${case}_${ctrl}.lua"
   done
