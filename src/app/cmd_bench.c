@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "json.h"
@@ -57,6 +58,8 @@ typedef struct Result {
 static int timed_run(Setup *su, const char *const *names, int n, double seconds, double *wall, char *err,
                      size_t errlen)
 {
+    if (isatty(STDERR_FILENO))
+        fprintf(stderr, "\rcablab bench: %g s of %s%s          ", seconds, names[0], n > 1 ? " and the others" : "");
     su->scn.ncontrollers = 0;
     su->scn.duration = seconds;
     for (int i = 0; i < n; i++)
@@ -118,6 +121,7 @@ int cmd_bench(int argc, char **argv)
     if ((rc = timed_run(&su, four, 4, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;
     if (!qp.solves) mpc_stats(sim_lane(su.sim, 3)->ctrl, &qp);
 
+    if (isatty(STDERR_FILENO)) fprintf(stderr, "\r%70s\r", "");
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     double rss_mb = (double)ru.ru_maxrss / 1024.0;

@@ -43,10 +43,8 @@ static void catch_print(void *ud, const char *line)
 
 static int load_scenario(Session *s, Loaded *ld, char *err, size_t errlen)
 {
-    ScriptOpts o;
+    ScriptOpts o = s->opts;
     memset(ld, 0, sizeof *ld);
-    script_opts_default(&o);
-    o.trust = s->trust;
     o.print = catch_print;
     o.print_ud = s;
     ld->script = script_new(&o, err, errlen);
@@ -69,12 +67,12 @@ static int load_ctrls(Loaded *ld, const Model *m, char *err, size_t errlen)
     return 0;
 }
 
-int session_open(Session *s, const char *path, int trust, char *err, size_t errlen)
+int session_open(Session *s, const char *path, const ScriptOpts *opts, char *err, size_t errlen)
 {
     Loaded ld;
     memset(s, 0, sizeof *s);
     snprintf(s->path, sizeof s->path, "%s", path);
-    s->trust = trust;
+    s->opts = *opts;
     int rc = load_scenario(s, &ld, err, errlen);
     if (!rc && !(s->sim = sim_new(&ld.scn, err, errlen))) rc = 2;
     if (!rc) rc = load_ctrls(&ld, sim_model(s->sim), err, errlen);

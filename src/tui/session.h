@@ -26,7 +26,7 @@
 
 typedef struct Session {
     char path[1024];         /* the scenario file */
-    int trust;               /* --trust: no sandbox */
+    ScriptOpts opts;         /* --trust, --budget, --mem-mb: every reload uses them */
     Scenario scn;            /* the last one that loaded */
     Script *script;          /* the Lua state it loaded in */
     Script *failed;          /* the last failed attempt, for its file list; NULL */
@@ -43,7 +43,7 @@ typedef struct Session {
 
 /* Loads path and builds its simulation.  Returns 0, or the exit status of
  * SPEC 8 (2 bad input, 3 script error) with a message in err. */
-int session_open(Session *s, const char *path, int trust, char *err, size_t errlen);
+int session_open(Session *s, const char *path, const ScriptOpts *opts, char *err, size_t errlen);
 void session_close(Session *s);
 
 /* One simulation step, recorded in the history.  -1 when the simulation

@@ -23,6 +23,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -86,12 +87,14 @@ static double now_s(void)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablab tui [SCENARIO] [--ascii] [--trust]\n\n"
+    fprintf(f, "usage: cablab tui [SCENARIO] [--ascii] [--trust] [--budget N] [--mem-mb M]\n\n"
                "Live charts of cab heave, pitch and roll acceleration of every controller\n"
                "in SCENARIO (default %s), with their running RMS.\n"
                "The scenario and every file it loads are watched and reloaded on change.\n\n"
-               "  --ascii   plain ASCII drawing (also chosen when the locale is not UTF-8)\n"
-               "  --trust   run the scenario's Lua without the sandbox\n\nkeys:\n",
+               "  --ascii        plain ASCII drawing (also chosen when the locale is not UTF-8)\n"
+               "  --trust        run the scenario's Lua without the sandbox (docs/security.md)\n"
+               "  --budget N     Lua instructions per controller step (default 2000000)\n"
+               "  --mem-mb M     memory cap of the Lua interpreter in MiB (default 64)\n\nkeys:\n",
             TUI_DEFAULT_SCENARIO);
     for (int i = 0; view_keys[i][0]; i++) fprintf(f, "  %-7s %s\n", view_keys[i][0], view_keys[i][1]);
 }
@@ -270,7 +273,15 @@ static const char *default_scenario(void)
     return path;
 }
 
-static int parse_args(int argc, char **argv, const char **path, int *ascii, int *trust)
+/* A whole number within [lo, hi] from text, or -1. */
+static long parse_count(const char *text, long lo, long hi)
+{
+    char *end;
+    long v = text ? strtol(text, &end, 10) : -1;
+    return text && *text && !*end && v >= lo && v <= hi ? v : -1;
+}
+
+static int parse_args(int argc, char **argv, const char **path, int *ascii, ScriptOpts *opts)
 {
     *path = NULL;
     for (int i = 1; i < argc; i++) {
@@ -281,7 +292,17 @@ static int parse_args(int argc, char **argv, const char **path, int *ascii, int 
         } else if (strcmp(a, "--ascii") == 0) {
             *ascii = 1;
         } else if (strcmp(a, "--trust") == 0) {
-            *trust = 1;
+            opts->trust = 1;
+        } else if (strcmp(a, "--budget") == 0 || strcmp(a, "--mem-mb") == 0) {
+            int mem = a[2] == 'm';
+            long v = parse_count(i + 1 < argc ? argv[++i] : NULL, mem ? 1 : 1000, mem ? 65536 : 1000000000000L);
+            if (v < 0) {
+                fprintf(stderr, "cablab tui: %s needs a whole number (%s) (try `cablab tui --help`)\n", a,
+                        mem ? "1 to 65536 MiB" : "at least 1000 instructions");
+                return 2;
+            }
+            if (mem) opts->mem_cap = (size_t)v << 20;
+            else opts->budget = v;
         } else if (a[0] == '-' || *path) {
             fprintf(stderr, "cablab tui: unexpected argument \"%s\" (try `cablab tui --help`)\n", a);
             return 2;
@@ -310,13 +331,15 @@ int tui_main(int argc, char **argv)
 {
     static Tui t;            /* large (the traces); one per process */
     const char *path;
-    int ascii = 0, trust = 0;
-    int rc = parse_args(argc, argv, &path, &ascii, &trust);
+    int ascii = 0;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    int rc = parse_args(argc, argv, &path, &ascii, &opts);
     if (rc >= 0) return rc;
     setlocale(LC_ALL, "");
     if (strcmp(nl_langinfo(CODESET), "UTF-8") != 0) ascii = 1;
     char err[512];
-    rc = session_open(&t.session, path, trust, err, sizeof err);
+    rc = session_open(&t.session, path, &opts, err, sizeof err);
     if (rc) {
         fprintf(stderr, "cablab tui: %s\n", err);
         return rc;
