@@ -20,7 +20,7 @@ fuzz_core_dep = declare_dependency(link_with : fuzz_core_lib,
   include_directories : include_directories('../src/core'),
   dependencies : [gsl_dep, m_dep])
 fuzz_lua_lib = static_library('fuzz_lua', lua_src,
-  c_args : fuzz_lib_args + ['-DCABLAB_VERSION="' + meson.project_version() + '"'],
+  c_args : fuzz_lib_args + lua_args,
   dependencies : [fuzz_core_dep, lua_dep])
 fuzz_lua_dep = declare_dependency(link_with : fuzz_lua_lib,
   include_directories : include_directories('../src/lua'),

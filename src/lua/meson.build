@@ -7,10 +7,12 @@ lua_src = files(
   'script.c',
 )
 
+# plugins/ and lua/ are also looked for in the tree cablab was built from
+lua_args = ['-DCABLAB_VERSION="' + meson.project_version() + '"',
+            '-DCABLAB_DATADIR="' + meson.project_source_root() + '"']
+
 lua_lib = static_library('cablab_lua', lua_src,
-  # plugins/ and lua/ are also looked for in the tree cablab was built from
-  c_args : ['-DCABLAB_VERSION="' + meson.project_version() + '"',
-            '-DCABLAB_DATADIR="' + meson.project_source_root() + '"'],
+  c_args : lua_args,
   dependencies : [core_dep, lua_dep])
 lua_layer_dep = declare_dependency(link_with : lua_lib,
   include_directories : include_directories('.'),

@@ -24,7 +24,7 @@
  * what the VM needs for plain code, so only work hidden inside library
  * calls (string.rep, table.concat of huge strings) runs into it. */
 #define SANDBOX_S_PER_INSTRUCTION 40e-9
-#define SANDBOX_MIN_S 0.5      /* and never less: a budget is not a real-time deadline */
+#define SANDBOX_MIN_S 2.0      /* and never less: a budget is not a real-time deadline */
 /* A source file larger than this is not a scenario or a plugin. */
 #define SANDBOX_MAX_SOURCE (16u << 20)
 
