@@ -97,7 +97,12 @@ int cmd_bench(int argc, char **argv)
         }
     }
     script_opts_default(&opts);
-    if ((rc = setup_load(&su, scenario, &opts, NULL, 0, err, sizeof err)) || !su.sim) goto fail;
+    if ((rc = setup_load(&su, scenario, &opts, NULL, 0, err, sizeof err))) goto fail;
+    if (!su.sim) {
+        snprintf(err, sizeof err, "%s is a program, not a scenario table", scenario);
+        rc = EXIT_INPUT;
+        goto fail;
+    }
     Scenario listed = su.scn;
     su.scn.settle = 0;
 

@@ -72,7 +72,10 @@ int cmd_fuzzy(int argc, char **argv)
         ScriptOpts opts;
         script_opts_default(&opts);
         su.script = script_new(&opts, err, sizeof err);
-        if (!su.script) return EXIT_SCRIPT;
+        if (!su.script) {
+            fprintf(stderr, "cablab fuzzy: %s\n", err[0] ? err : "the Lua interpreter could not start");
+            return EXIT_SCRIPT;
+        }
         if ((rc = script_load_scenario(su.script, scenario, &scn, err, sizeof err))) goto fail;
     } else {
         scenario_default(&scn);

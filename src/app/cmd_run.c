@@ -47,6 +47,13 @@ typedef struct RunArgs {
     ScriptOpts opts;
 } RunArgs;
 
+/* With --json, stdout holds one document: scripts print to stderr. */
+static void print_stderr(void *ud, const char *line)
+{
+    (void)ud;
+    fprintf(stderr, "%s\n", line);
+}
+
 static int parse(int argc, char **argv, RunArgs *a)
 {
     memset(a, 0, sizeof *a);
@@ -59,6 +66,7 @@ static int parse(int argc, char **argv, RunArgs *a)
             return -1;
         } else if (strcmp(s, "--json") == 0) {
             a->json = 1;
+            a->opts.print = print_stderr;
         } else if (strcmp(s, "--watch") == 0) {
             a->watch = 1;
         } else if (strcmp(s, "--trust") == 0) {

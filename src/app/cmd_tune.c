@@ -176,19 +176,25 @@ static double objective(const gsl_vector *x, void *ctx)
     return j;
 }
 
-static void write_result(FILE *f, const Tune *t, const char *scenario, double j0)
+/* The Lua table of the tuned fields (each field once, whole), headed by
+ * the command that found them so that it can be run again. */
+static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j0)
 {
     char date[32];
     time_t now = time(NULL);
     strftime(date, sizeof date, "%Y-%m-%d", localtime(&now));
-    fprintf(f, "-- Gains for %s found by `cablab tune %s --controller %s` on %s\n", t->name, scenario, t->name, date);
+    fprintf(f, "-- Gains for %s found on %s by\n--   cablab", t->name, date);
+    for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
+    fputc('\n', f);
     fprintf(f, "-- (%d simulations of %g s).  Objective J = %s over heave, pitch and roll of\n", t->evals,
             t->su.scn.duration, t->worst ? "the largest" : "the mean");
     fprintf(f, "-- rms / rms_%s of the cab acceleration: %.4f at the start, %.4f tuned.\n", t->reference, j0,
             t->best);
     fprintf(f, "return {\n");
     for (int i = 0; i < t->np; i++) {
-        if (t->p[i].index > 0) continue;
+        int seen = 0;
+        for (int k = 0; k < i; k++) seen |= strcmp(t->p[k].path, t->p[i].path) == 0;
+        if (seen) continue;
         double v[16];
         int n = 1;
         const char *key = strchr(t->p[i].path, '.') + 1;
@@ -234,8 +240,13 @@ int cmd_tune(int argc, char **argv)
             if (strcmp(val, "mean") && strcmp(val, "max")) return cli_fail("tune", "--objective: mean or max, not \"%s\"", val);
             t.worst = strcmp(val, "max") == 0;
         }
-        else if (strcmp(a, "--param") == 0 && nparams < MAX_PARAMS) params[nparams++] = val;
-        else if (strcmp(a, "--set") == 0 && nsets < MAX_SETS) sets[nsets++] = argv[i];
+        else if (strcmp(a, "--param") == 0) {
+            if (nparams == MAX_PARAMS) return cli_fail("tune", "at most %d --param options", MAX_PARAMS);
+            params[nparams++] = val;
+        } else if (strcmp(a, "--set") == 0) {
+            if (nsets == MAX_SETS) return cli_fail("tune", "at most %d --set options", MAX_SETS);
+            sets[nsets++] = argv[i];
+        }
         else if (strcmp(a, "--evaluations") == 0) {
             if (cli_number("tune", a, val, 2, 1e6, &v)) return EXIT_INPUT;
             t.max_evals = (int)v;
@@ -245,8 +256,12 @@ int cmd_tune(int argc, char **argv)
     t.reference = reference;
 
     rc = setup_load(&t.su, scenario, &opts, sets, nsets, t.err, sizeof t.err);
-    if (rc || !t.su.sim) {
-        fprintf(stderr, "cablab tune: %s\n", rc ? t.err : "the scenario is a program, not a scenario table");
+    if (!rc && !t.su.sim) {
+        snprintf(t.err, sizeof t.err, "%s is a program, not a scenario table: nothing to tune", scenario);
+        rc = EXIT_INPUT;
+    }
+    if (rc) {
+        fprintf(stderr, "cablab tune: %s\n", t.err);
         goto done;
     }
     if (nparams == 0) {
@@ -307,7 +322,7 @@ done_min:
             rc = EXIT_INPUT;
             goto done;
         }
-        write_result(f, &t, scenario, j0);
+        write_result(f, &t, argc, argv, j0);
         if (afile_commit(&af, t.err, sizeof t.err)) {
             fprintf(stderr, "cablab tune: %s\n", t.err);
             rc = EXIT_INPUT;
@@ -315,7 +330,7 @@ done_min:
         }
         fprintf(stderr, "cablab tune: wrote %s (J %.4f -> %.4f)\n", out, j0, t.best);
     } else {
-        write_result(stdout, &t, scenario, j0);
+        write_result(stdout, &t, argc, argv, j0);
     }
 done:
     setup_free(&t.su);

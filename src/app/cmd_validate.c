@@ -39,7 +39,7 @@ static const char usage[] =
     "  --measured FILE  CSV with a header row, acceleration in m/s^2; a column\n"
     "                   named t, time or time_s gives the times in seconds\n"
     "  --column NAME    the acceleration column (default: the first numeric one\n"
-    "                   after the time column)\n"
+    "                   other than the time column)\n"
     "  --fs HZ          sample rate of FILE: needed without a time column, and\n"
     "                   used instead of it when given\n"
     "  --speed KMH      the test speed in km/h\n"

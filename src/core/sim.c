@@ -136,6 +136,7 @@ void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c)
     ctrl_free(l->ctrl);
     l->ctrl = c;
     l->fallback = 0;
+    l->nfaults = 0;          /* the faults were the old controller's */
 }
 
 void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)

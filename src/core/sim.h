@@ -51,7 +51,8 @@ void sim_free(Sim *sim);
  * index or -1 when full. */
 int sim_add_lane(Sim *sim, Ctrl *c);
 
-/* Swaps a lane's controller (hot reload): the truck state and metrics go on. */
+/* Swaps a lane's controller (hot reload): the truck state and metrics go
+ * on; the old controller's faults are forgotten with it. */
 void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c);
 
 /* Advances every enabled lane by dt.  Returns 0, or -1 when the simulation

@@ -17,9 +17,10 @@
 #include <lauxlib.h>
 #include <lualib.h>
 
-/* The hook runs every SANDBOX_TICK instructions: small enough that a budget
- * is honoured to a fraction of a percent, large enough to cost nothing. */
-#define SANDBOX_TICK 1000
+/* The hook runs every SANDBOX_TICK instructions: often enough that the
+ * clock is read before a hundred calls of string.rep can pile up, rarely
+ * enough to cost about a percent. */
+#define SANDBOX_TICK 100
 /* The time a call may take, per instruction of its budget: several times
  * what the VM needs for plain code, so only work hidden inside library
  * calls (string.rep, table.concat of huge strings) runs into it. */
