@@ -118,11 +118,8 @@ static int step_protected(lua_State *T)
  * its memory (a runaway table, say) becomes garbage for the other lanes. */
 static void fail(Ctrl *c, LuaCtrl *lc, int status)
 {
-    const Sandbox *sb;
-    lua_getallocf(lc->T, (void **)&sb);
     if (status == LUA_ERRMEM)
-        snprintf(c->err, sizeof c->err, "%.160s: memory limit exceeded (%zu MiB for all scripts)", lc->file,
-                 sb->cap >> 20);
+        sandbox_errmem_message(lc->T, lc->file, c->err, sizeof c->err);
     else if (lua_type(lc->T, -1) == LUA_TSTRING)
         snprintf(c->err, sizeof c->err, "%s", lua_tostring(lc->T, -1));
     else
@@ -142,15 +139,14 @@ static int luactrl_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
         return -1;
     }
     lc->in = s;
-    SandboxBudget saved = sandbox_budget_push(lc->T, lc->budget, "per call; raise it with --budget");
-    lua_pushcfunction(lc->T, step_protected);
-    lua_pushlightuserdata(lc->T, lc);
-    int status = lua_pcall(lc->T, 1, 0, 0);
-    sandbox_budget_pop(lc->T, saved);
-    if (status != LUA_OK) {
-        fail(c, lc, status);
-        return -1;
-    }
+    lua_State *T = lc->T;                          /* fail() lets go of lc->T */
+    SandboxBudget saved = sandbox_budget_push(T, lc->budget, "per call; raise it with --budget");
+    lua_pushcfunction(T, step_protected);
+    lua_pushlightuserdata(T, lc);
+    int status = lua_pcall(T, 1, 0, 0);
+    if (status != LUA_OK) fail(c, lc, status);    /* before the pop: the message needs the call's limits */
+    sandbox_budget_pop(T, saved);
+    if (status != LUA_OK) return -1;
     memcpy(u, lc->out, sizeof lc->out);
     return 0;
 }
@@ -176,12 +172,13 @@ static void luactrl_reset(Ctrl *c)
     LuaCtrl *lc = c->state;
     if (!lc->T) return;
     const ScriptOpts *o = script_opts(lc->script);
-    SandboxBudget saved = sandbox_budget_push(lc->T, o->load_budget, "to reset a controller");
-    lua_pushcfunction(lc->T, reset_protected);
-    lua_pushlightuserdata(lc->T, lc);
-    int status = lua_pcall(lc->T, 1, 0, 0);
-    sandbox_budget_pop(lc->T, saved);
+    lua_State *T = lc->T;
+    SandboxBudget saved = sandbox_budget_push(T, o->load_budget, "to reset a controller");
+    lua_pushcfunction(T, reset_protected);
+    lua_pushlightuserdata(T, lc);
+    int status = lua_pcall(T, 1, 0, 0);
     if (status != LUA_OK) fail(c, lc, status);   /* the next step reports it */
+    sandbox_budget_pop(T, saved);
 }
 
 static void luactrl_free(Ctrl *c)

@@ -26,8 +26,14 @@
  * calls (string.rep, table.concat of huge strings) runs into it. */
 #define SANDBOX_S_PER_INSTRUCTION 40e-9
 #define SANDBOX_MIN_S 2.0      /* and never less: a budget is not a real-time deadline */
+/* Allocations this large look at the clock (small ones are too many, and
+ * too cheap to hide much work). */
+#define SANDBOX_TIMED_ALLOC 4096
 /* A source file larger than this is not a scenario or a plugin. */
 #define SANDBOX_MAX_SOURCE (16u << 20)
+
+static double now_s(void);
+static double call_time_s(const Sandbox *sb);
 
 static void *sandbox_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
 {
@@ -39,8 +45,14 @@ static void *sandbox_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
         sb->used -= old;
         return NULL;
     }
-    /* Lua requires that shrinking never fails, so only growth is refused */
+    /* Lua requires that shrinking never fails, so only growth is refused:
+     * beyond the cap, or past the call's time (the count hook cannot see a
+     * library call that builds megabytes, but it allocates them) */
     if (nsize > old && sb->used - old + nsize > sb->cap) return NULL;
+    if (nsize > old && nsize >= SANDBOX_TIMED_ALLOC && now_s() > sb->deadline) {
+        sb->late = 1;
+        return NULL;
+    }
     void *p = realloc(ptr, nsize);
     if (p) sb->used = sb->used - old + nsize;
     return p;
@@ -113,11 +125,23 @@ lua_State *sandbox_state_new(Sandbox *sb)
     return L;
 }
 
+void sandbox_errmem_message(lua_State *L, const char *name, char *buf, size_t len)
+{
+    Sandbox *sb;
+    lua_getallocf(L, (void **)&sb);
+    if (sb->late)
+        snprintf(buf, len, "%.160s: time limit exceeded (%.1f s for a budget of %ld instructions %s)", name,
+                 call_time_s(sb), sb->budget, sb->per);
+    else
+        snprintf(buf, len, "%.160s: memory limit exceeded (%zu MiB for all scripts)", name, sb->cap >> 20);
+}
+
 SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per)
 {
     Sandbox *sb;
     lua_getallocf(L, (void **)&sb);
-    SandboxBudget saved = { sb->remaining, sb->budget, sb->per, sb->deadline, now_s() };
+    SandboxBudget saved = { sb->remaining, sb->budget, sb->per, sb->deadline, now_s(), sb->late };
+    sb->late = 0;
     sb->remaining = sb->budget = n;
     sb->per = per;
     sb->deadline = saved.started + call_time_s(sb);
@@ -131,6 +155,7 @@ void sandbox_budget_pop(lua_State *L, SandboxBudget saved)
     sb->remaining = saved.remaining;
     sb->budget = saved.budget;
     sb->per = saved.per;
+    sb->late = saved.late;
     /* the outer call's clock does not run while the inner one works */
     sb->deadline = saved.deadline + (now_s() - saved.started);
 }

@@ -26,6 +26,7 @@ typedef struct Sandbox {
     long budget;           /* what the current call started with (messages) */
     const char *per;       /* "to load a file", "per call; raise it with --budget" */
     double deadline;       /* monotonic seconds: the current call must end by then */
+    int late;              /* the allocator refused memory because the time was up */
 } Sandbox;
 
 /* A budget saved by sandbox_budget_push, to be handed back to _pop. */
@@ -33,12 +34,18 @@ typedef struct SandboxBudget {
     long remaining, budget;
     const char *per;
     double deadline, started;
+    int late;
 } SandboxBudget;
 
 /* A new state with the standard libraries, the allocator capped at sb->cap
  * and the budget hook installed (inherited by every coroutine).  NULL when
  * out of memory. */
 lua_State *sandbox_state_new(Sandbox *sb);
+
+/* "NAME: memory limit exceeded (...)" or, when the allocator refused
+ * because the call's time was up, "NAME: time limit exceeded (...)": the
+ * message of a LUA_ERRMEM from this state. */
+void sandbox_errmem_message(lua_State *L, const char *name, char *buf, size_t len);
 
 /* Starts a call with n instructions; returns what to restore afterwards. */
 SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per);

@@ -108,12 +108,13 @@ static int protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, 
     if (arg) lua_pushvalue(L, arg);
     else lua_pushnil(L);
     int rc = lua_pcall(L, 2, 0, 0);
+    char msg[512];
+    if (rc == LUA_ERRMEM) sandbox_errmem_message(L, what, msg, sizeof msg);
     sandbox_budget_pop(L, saved);
     if (rc == LUA_OK) return 0;
-    char msg[512];
     int status = SCRIPT_ERROR;
     if (rc == LUA_ERRMEM) {
-        snprintf(msg, sizeof msg, "%s: memory limit exceeded (%zu MiB for all scripts)", what, s->opts.mem_cap / MIB);
+        /* the message is in msg already */
     } else if (lcablab_input_message(L, -1)) {
         status = SCRIPT_BAD_INPUT;
         snprintf(msg, sizeof msg, "%s", lua_tostring(L, -1));
