@@ -141,7 +141,9 @@ int cmd_bench(int argc, char **argv)
         json_key(&j, "qp");
         json_object(&j);
         json_knum(&j, "median_us", qp.us_median);
+        json_knum(&j, "p99_us", qp.us_p99);
         json_knum(&j, "max_us", qp.us_max);
+        json_kint(&j, "capped", qp.capped);
         json_knum(&j, "mean_us", qp.us_mean);
         json_knum(&j, "iterations_mean", qp.iterations_mean);
         json_kint(&j, "solves", qp.solves);
@@ -177,10 +179,11 @@ int cmd_bench(int argc, char **argv)
                steps_per_s * su.scn.dt);
         for (int i = 0; i < nres; i++)
             printf("%-24s x%-8.1f real time, %.2f us per step\n", res[i].name, res[i].rtf, res[i].step_us);
-        printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), max %.1f us (target < %.0f),\n"
-               "                         %.1f iterations, %ld solves, %ld fallbacks, cold start %.0f us\n",
-               su.scn.mpc.horizon, 4 * su.scn.mpc.horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_max,
-               TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.fallbacks, qp.cold_us_max);
+        printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us,\n"
+               "                         max %.1f us (target < %.0f), %.1f iterations, %ld solves,\n"
+               "                         %ld capped, %ld fallbacks, cold start %.0f us\n",
+               su.scn.mpc.horizon, 4 * su.scn.mpc.horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99,
+               qp.us_max, TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.capped, qp.fallbacks, qp.cold_us_max);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
         printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);
     }

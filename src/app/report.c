@@ -204,7 +204,9 @@ void report_json(FILE *f, Sim *sim, const char *diverged)
             json_kint(&j, "solves", ms.solves);
             json_kint(&j, "fallbacks", ms.fallbacks);
             json_knum(&j, "median_us", ms.us_median);
+            json_knum(&j, "p99_us", ms.us_p99);
             json_knum(&j, "max_us", ms.us_max);
+            json_kint(&j, "capped", ms.capped);
             json_knum(&j, "iterations_mean", ms.iterations_mean);
             json_end(&j);
         }

@@ -96,14 +96,27 @@ const Field mpc_fields[] = {
 };
 
 /* y[r] (+)= sum_c M[r][c] x[c], M row-major rows x cols. */
-static void matvec(const double *M, int rows, int cols, const double *x, double *y, int add)
+/* a . b over n entries with four running sums: one sum would wait on its
+ * own additions, and the compiler may not reorder floating-point sums. */
+static double dotn(const double *a, const double *b, int n)
 {
-    for (int r = 0; r < rows; r++) {
-        const double *row = M + (size_t)r * (size_t)cols;
-        double s = add ? y[r] : 0;
-        for (int c = 0; c < cols; c++) s += row[c] * x[c];
-        y[r] = s;
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
     }
+    for (; i < n; i++) s0 += a[i] * b[i];
+    return (s0 + s1) + (s2 + s3);
+}
+
+/* y[r] (+)= M[r] . x for each row; M row-major with `stride` columns, of
+ * which the first `cols` are used. */
+static void matvec(const double *M, int rows, int cols, int stride, const double *x, double *y, int add)
+{
+    for (int r = 0; r < rows; r++) y[r] = (add ? y[r] : 0) + dotn(M + (size_t)r * (size_t)stride, x, cols);
 }
 
 /* Solve times are this thread's CPU time: what the solver costs, without
@@ -461,13 +474,8 @@ static void solve(Mpc *p, const Sensors *s)
     road_forecast(p, s);
     /* without preview the rear columns of Off are zero: leave them out */
     int cols = p->cfg.preview ? p->noff : NX + NWHEEL;
-    for (int r = 0; r < 4 * nu; r++) {
-        if (r == 2 * nu && !p->cfg.tire_rows) r = 3 * nu;
-        const double *row = p->Off + (size_t)r * (size_t)p->noff;
-        double acc = 0;
-        for (int c = 0; c < cols; c++) acc += row[c] * p->z[c];
-        p->off[r] = acc;
-    }
+    matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
+    matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
     const double *tof = p->off + nu, *fof = p->off + 2 * nu, *voff = p->off + 3 * nu;
     memcpy(p->g, p->off, (size_t)nu * sizeof *p->g);
     for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel : p->cfg.rho_tire;
@@ -481,7 +489,7 @@ static void solve(Mpc *p, const Sensors *s)
     memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
     if (p->have_plan) {
         if (p->shift) memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
-        matvec(p->Vu, nu, nu, p->U, p->vpred, 1);
+        matvec(p->Vu, nu, nu, nu, p->U, p->vpred, 1);
     }
     /* bounds: the exact band (or force limit) at the first step, the band
      * at the predicted mount velocity over the rest of the horizon */
@@ -584,6 +592,7 @@ int mpc_stats(const Ctrl *c, MpcStats *st)
         memcpy(tmp, p->times, (size_t)p->ntimes * sizeof *tmp);
         qsort(tmp, (size_t)p->ntimes, sizeof *tmp, cmp_float);
         st->us_median = 1e6 * tmp[p->ntimes / 2];
+        st->us_p99 = 1e6 * tmp[p->ntimes * 99 / 100];
         free(tmp);
     }
     return 0;

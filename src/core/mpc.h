@@ -50,7 +50,7 @@ typedef struct MpcCfg {
 typedef struct MpcStats {
     long solves, cold_solves, fallbacks;
     long capped;             /* solves stopped by max_iter (their first move still in the band) */
-    double us_median, us_max, us_mean;
+    double us_median, us_p99, us_max, us_mean;
     double iterations_mean;
     double cold_us_max;
 } MpcStats;
