@@ -21,6 +21,7 @@
 
 #define FUZZ_LOAD_BUDGET 200000      /* VM instructions: well under 10 ms */
 #define FUZZ_MEM_CAP (8u << 20)      /* bytes of Lua heap */
+#define FUZZ_MAX_SIM_S 1.0           /* simulated seconds per input, all cablab.run/road calls */
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -49,6 +50,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     script_opts_default(&o);
     o.budget = o.load_budget = FUZZ_LOAD_BUDGET;
     o.mem_cap = FUZZ_MEM_CAP;
+    o.max_sim_s = FUZZ_MAX_SIM_S;
     Script *s = script_new(&o, err, sizeof err);
     if (!s) abort();
     int rc = script_load_scenario(s, path, &scn, err, sizeof err);

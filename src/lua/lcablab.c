@@ -495,6 +495,14 @@ static void push_result(lua_State *L, Lane *lane)
 
 /* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
  * passive = <the same table>, ... } */
+/* Refuses a simulation that takes the Script over its max_sim_s. */
+static void check_sim_time(lua_State *L, Script *s, double seconds, const char *what, const char *where)
+{
+    if (script_charge_sim(s, seconds))
+        lcablab_input_error(L, where, "%s: %g s more of simulation is over this session's limit of %g s", what,
+                            seconds, script_opts(s)->max_sim_s);
+}
+
 static int l_run(lua_State *L)
 {
     Script *s = script_of(L);
@@ -506,6 +514,7 @@ static int l_run(lua_State *L)
     if (!where) where = caller_where(L);
     scenario_default(&scn);
     lcablab_to_scenario(L, 1, &scn, where);
+    check_sim_time(L, s, scn.duration, "cablab.run", where);
     if (scn.ncontrollers == 0) scenario_add_controller(&scn, "passive", err, sizeof err);
     script_note_run(s);
 
@@ -730,6 +739,7 @@ static int l_road(lua_State *L)
     double duration = opt_number(L, 1, "duration", 10, where), dt = opt_number(L, 1, "dt", 0.001, where);
     if (!(duration > 0) || !(dt > 0) || duration / dt > ROAD_MAX_SAMPLES)
         lcablab_input_error(L, where, "cablab.road: duration/dt must give 1 to %d samples", ROAD_MAX_SAMPLES);
+    check_sim_time(L, script_of(L), duration, "cablab.road", where);
     road_cfg_default(&rc);
     fill_fields(L, 1, road_fields, &rc, "road.", where, skip);
     params_default(&p);

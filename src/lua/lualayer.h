@@ -37,6 +37,10 @@ Ctrl *script_ctrl_new(Script *s, lua_State *L, int tbl, const Scenario *scn, con
 /* Records that the file being loaded ran cablab.run (a program). */
 void script_note_run(Script *s);
 
+/* Adds the simulated seconds a cablab.run or cablab.road call asks for;
+ * -1 when that takes the Script over ScriptOpts.max_sim_s. */
+int script_charge_sim(Script *s, double seconds);
+
 /* Keeps the Script alive while a controller of it lives (script_free only
  * drops the owner's reference). */
 void script_retain(Script *s);

@@ -42,6 +42,7 @@ struct Script {
     int scn_ref;           /* the last good scenario table (plugin parameters) */
     int program, ran;      /* the last file was a program; the file being run called cablab.run */
     int status;            /* of the last failure */
+    double sim_s;          /* simulated time the state's cablab.run/road calls asked for */
     char dir[SCRIPT_PATH]; /* folder of the scenario file, "" for the current dir */
     int nfiles;
     char files[SCRIPT_MAX_FILES][SCRIPT_PATH];
@@ -63,6 +64,7 @@ void script_opts_default(ScriptOpts *o)
     o->data_dir = CABLAB_DATADIR;
     o->print = NULL;
     o->print_ud = NULL;
+    o->max_sim_s = 0;
 }
 
 Script *script_of(lua_State *L)
@@ -75,6 +77,12 @@ Script *script_of(lua_State *L)
 
 const ScriptOpts *script_opts(const Script *s) { return &s->opts; }
 void script_note_run(Script *s) { s->ran = 1; }
+
+int script_charge_sim(Script *s, double seconds)
+{
+    s->sim_s += seconds;
+    return s->opts.max_sim_s > 0 && s->sim_s > s->opts.max_sim_s ? -1 : 0;
+}
 int script_status(const Script *s) { return s->status; }
 int script_nfiles(const Script *s) { return s->nfiles; }
 const char *script_file(const Script *s, int i) { return i >= 0 && i < s->nfiles ? s->files[i] : NULL; }

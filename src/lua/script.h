@@ -31,11 +31,16 @@ typedef struct ScriptOpts {
      * screen stdout is, catches them here instead. */
     void (*print)(void *ud, const char *line);
     void *print_ud;
+    /* Simulated time all cablab.run and cablab.road calls of one Script
+     * may ask for together [s]; 0 = no limit.  C work is not charged to the
+     * instruction budget, so a harness that must finish (the fuzz target)
+     * bounds it here. */
+    double max_sim_s;
 } ScriptOpts;
 
 /* trust 0, budget 2e6 (about 10 ms of Lua per 1 ms step), load_budget 50e6
  * (well under a second), mem_cap 64 MiB, the data dir the program was
- * built with, print to stdout. */
+ * built with, print to stdout, no limit on simulated time. */
 void script_opts_default(ScriptOpts *o);
 
 typedef struct Script Script;
