@@ -22,6 +22,7 @@
 #include "linear.h"
 #include "lqr.h"
 #include "qp.h"
+#include "vec.h"
 
 #define U_SCALE 1e-3        /* N -> kN */
 #define TRAVEL_SCALE 1e3    /* m -> mm */
@@ -96,27 +97,11 @@ const Field mpc_fields[] = {
 };
 
 /* y[r] (+)= sum_c M[r][c] x[c], M row-major rows x cols. */
-/* a . b over n entries with four running sums: one sum would wait on its
- * own additions, and the compiler may not reorder floating-point sums. */
-static double dotn(const double *a, const double *b, int n)
-{
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    int i = 0;
-    for (; i + 4 <= n; i += 4) {
-        s0 += a[i] * b[i];
-        s1 += a[i + 1] * b[i + 1];
-        s2 += a[i + 2] * b[i + 2];
-        s3 += a[i + 3] * b[i + 3];
-    }
-    for (; i < n; i++) s0 += a[i] * b[i];
-    return (s0 + s1) + (s2 + s3);
-}
-
 /* y[r] (+)= M[r] . x for each row; M row-major with `stride` columns, of
  * which the first `cols` are used. */
 static void matvec(const double *M, int rows, int cols, int stride, const double *x, double *y, int add)
 {
-    for (int r = 0; r < rows; r++) y[r] = (add ? y[r] : 0) + dotn(M + (size_t)r * (size_t)stride, x, cols);
+    for (int r = 0; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
 }
 
 /* Solve times are this thread's CPU time: what the solver costs, without

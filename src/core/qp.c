@@ -29,6 +29,8 @@
  */
 #include "qp.h"
 
+#include "vec.h"
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
@@ -231,37 +233,7 @@ static void build_normal(const Qp *qp, const Prob *P, int c, int s, double *out)
 
 /* ---- factorisation updates ---- */
 
-/* The kernels below are unrolled by four by hand: a single running sum
- * waits on each addition's latency, and at -O2 GCC vectorises a loop of
- * unknown length only when its body is already unrolled like this. */
-static double dot(const double *restrict a, const double *restrict b, int len)
-{
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    int i = 0;
-    for (; i + 4 <= len; i += 4) {
-        s0 += a[i] * b[i];
-        s1 += a[i + 1] * b[i + 1];
-        s2 += a[i + 2] * b[i + 2];
-        s3 += a[i + 3] * b[i + 3];
-    }
-    for (; i < len; i++)
-        s0 += a[i] * b[i];
-    return (s0 + s1) + (s2 + s3);
-}
-
-static void axpy(double *restrict y, double alpha, const double *restrict x, int len)
-{
-    int i = 0;
-    for (; i + 4 <= len; i += 4) {
-        y[i] += alpha * x[i];
-        y[i + 1] += alpha * x[i + 1];
-        y[i + 2] += alpha * x[i + 2];
-        y[i + 3] += alpha * x[i + 3];
-    }
-    for (; i < len; i++)
-        y[i] += alpha * x[i];
-}
-
+/* The dot and axpy kernels are vec.h's; the rotation is unrolled the same way. */
 static void givens(double a, double b, double *c, double *s)
 {
     double h = sqrt(a * a + b * b);
@@ -299,7 +271,7 @@ static void back_solve(const Qp *qp, const double *in, double *out)
     memcpy(out, in, (size_t)qp->q * sizeof(double));
     for (int i = qp->q - 1; i >= 0; i--) {
         out[i] /= qp->R[i * n + i];
-        axpy(out, -out[i], qp->R + (size_t)i * n, i);
+        vec_axpy(out, -out[i], qp->R + (size_t)i * n, i);
     }
 }
 
@@ -315,14 +287,14 @@ static double compute_step(Qp *qp, int c, int s, const double *np, double *dd)
             d[j] = s * qp->J[j * n + c];
     } else {
         for (int j = 0; j < n; j++)
-            d[j] = dot(qp->J + (size_t)j * n, np, n);
+            d[j] = vec_dot(qp->J + (size_t)j * n, np, n);
     }
     memset(z, 0, (size_t)n * sizeof(double));
     for (int j = q; j < n; j++)
-        axpy(z, d[j], qp->J + (size_t)j * n, n);
-    double d2 = dot(d + q, d + q, n - q);
+        vec_axpy(z, d[j], qp->J + (size_t)j * n, n);
+    double d2 = vec_dot(d + q, d + q, n - q);
     back_solve(qp, d, qp->r);
-    *dd = dot(d, d, q) + d2;
+    *dd = vec_dot(d, d, q) + d2;
     return d2;
 }
 
@@ -390,7 +362,7 @@ static void face_multipliers(Qp *qp)
     int n = qp->n;
     double *w = qp->w;
     for (int i = 0; i < qp->q; i++)
-        w[i] = (qp->gap[qp->slot[i]] - dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
+        w[i] = (qp->gap[qp->slot[i]] - vec_dot(qp->R + (size_t)i * n, w, i)) / qp->R[i * n + i];
     back_solve(qp, w, qp->u);
 }
 
@@ -407,7 +379,7 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         if (ok) {
             build_normal(qp, P, c, s, qp->np);
             ok = memcmp(qp->np, qp->N + (size_t)qp->slot[k] * n, (size_t)n * sizeof(double)) == 0;
-            qp->gap[qp->slot[k]] = b - dot(qp->np, qp->x_unc, n);
+            qp->gap[qp->slot[k]] = b - vec_dot(qp->np, qp->x_unc, n);
         }
         if (!ok) {
             delete_constraint(qp, k);
@@ -430,7 +402,7 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
     }
     memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
     for (int k = 0; k < qp->q; k++)
-        axpy(x, qp->w[k], qp->J + (size_t)k * n, n);
+        vec_axpy(x, qp->w[k], qp->J + (size_t)k * n, n);
     return changes;
 }
 
@@ -447,7 +419,7 @@ static double violation(const Qp *qp, const Prob *P, int c, int s, const double 
     if (v <= 0)
         return v;  /* the row's length is worth computing only now */
     const double *a = P->A + (size_t)i * n;
-    double aa = dot(a, a, n) + (sl >= 0);
+    double aa = vec_dot(a, a, n) + (sl >= 0);
     return aa > 0 ? v / sqrt(aa) : v;
 }
 
@@ -483,7 +455,7 @@ static int price(Qp *qp, const Prob *P, const double *x)
     for (int i = 0; i < P->m; i++) {
         if (P->lo[i] == -INFINITY && P->hi[i] == INFINITY)
             continue;
-        double ax = qp->ax[i] = dot(P->A + (size_t)i * n, x, n);
+        double ax = qp->ax[i] = vec_dot(P->A + (size_t)i * n, x, n);
         if (isnan(ax))
             return -1;
         for (int s = 1; !qp->state[n + i] && s >= -1; s -= 2) {
@@ -515,7 +487,7 @@ static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, i
 {
     int n = qp->n;
     build_normal(qp, P, c, s, qp->np);
-    double sp = dot(qp->np, x, n) - rhs(P, n, c, s);
+    double sp = vec_dot(qp->np, x, n) - rhs(P, n, c, s);
     qp->u[qp->q] = 0;
     for (;;) {
         if (*iter >= max_iter)
@@ -535,10 +507,10 @@ static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, i
         if (t == INFINITY)
             return QP_INFEASIBLE;
         if (t2 < INFINITY) {
-            axpy(x, t, qp->z, n);
+            vec_axpy(x, t, qp->z, n);
             sp += t * d2;
         }
-        axpy(qp->u, -t, qp->r, qp->q);
+        vec_axpy(qp->u, -t, qp->r, qp->q);
         qp->u[qp->q] += t;
         if (t2 <= t1) {
             add_constraint(qp, c, s, qp->np);
@@ -565,7 +537,7 @@ static int iterate(Qp *qp, const Prob *P, double *x, int max_iter, int *iter)
         for (int k = 0; k < nc; k++) {
             int c = qp->cand_c[k] / 2, s = qp->cand_c[k] % 2 ? -1 : 1;
             if (k > 0) {
-                double ax = c < n ? 0 : dot(P->A + (size_t)(c - n) * n, x, n);
+                double ax = c < n ? 0 : vec_dot(P->A + (size_t)(c - n) * n, x, n);
                 if (qp->state[c] || violation(qp, P, c, s, x, ax) <= QP_FEAS_TOL)
                     continue;
             }
@@ -582,10 +554,10 @@ static int solve_from(Qp *qp, const Prob *P, int max_iter, double *x, int *iter)
     int n = qp->n;
     /* x_unc = -H^-1 g = -J0 J0'g, J0 upper triangular */
     for (int k = 0; k < n; k++)
-        qp->w[k] = dot(qp->J0 + (size_t)k * n, P->g, k + 1);
+        qp->w[k] = vec_dot(qp->J0 + (size_t)k * n, P->g, k + 1);
     memset(qp->x_unc, 0, (size_t)n * sizeof(double));
     for (int k = 0; k < n; k++)
-        axpy(qp->x_unc, -qp->w[k], qp->J0 + (size_t)k * n, k + 1);
+        vec_axpy(qp->x_unc, -qp->w[k], qp->J0 + (size_t)k * n, k + 1);
     *iter += warm_start(qp, P, x);
     int status = iterate(qp, P, x, max_iter, iter);
     if (status == QP_MAX_ITER || status == QP_INFEASIBLE)
@@ -669,7 +641,7 @@ static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const doubl
     int n = qp->n;
     double res = 0, f = 0, *st = qp->w;  /* w is free between solves */
     for (int i = 0; i < n; i++) {
-        double hx = dot(qp->H + (size_t)i * n, x, n);
+        double hx = vec_dot(qp->H + (size_t)i * n, x, n);
         double l = lower_of(P, n, i), u = upper_of(P, n, i);
         f += x[i] * (0.5 * hx + P->g[i]);
         st[i] = hx + P->g[i] + z[i];
@@ -684,9 +656,9 @@ static double kkt_eval(const Qp *qp, const Prob *P, const double *x, const doubl
         double lo = P->lo[i], hi = P->hi[i];
         if (lo == -INFINITY && hi == INFINITY && y[i] == 0)
             continue;
-        double ax = ax_known && (lo > -INFINITY || hi < INFINITY) ? ax_known[i] : dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
+        double ax = ax_known && (lo > -INFINITY || hi < INFINITY) ? ax_known[i] : vec_dot(a, x, n), xs = qp->soft[i] >= 0 ? x[qp->soft[i]] : 0;
         if (y[i] != 0) {
-            axpy(st, y[i], a, n);
+            vec_axpy(st, y[i], a, n);
             if (qp->soft[i] >= 0)
                 st[qp->soft[i]] -= fabs(y[i]);
         }
