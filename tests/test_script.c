@@ -55,8 +55,11 @@ int main(void)
     CHECK(script_nfiles(s) == 1, "a missing scenario is still watched");
 
     expect("syntax.lua", "return cablab.scenario {\n  duration = 3,\n  dt = = 0.001,\n}\n", 3, "syntax.lua:3:", NULL);
+    /* the message points at the line that writes the bad value */
     expect("speed.lua", "local x = 1\nreturn cablab.scenario {\n  road = { speed = -3 },\n}\n", 2,
-           "speed.lua:2: road.speed: -3 is out of range [0.5, 60]", NULL);
+           "speed.lua:3: road.speed: -3 is out of range [0.5, 60]", NULL);
+    expect("speed2.lua", "return cablab.scenario {\n  name = 'speed = 3',\n  road = {\n    class = 'A',\n"
+           "    speed = -3,\n  },\n}\n", 2, "speed2.lua:5: road.speed", NULL);
     expect("class.lua", "return cablab.scenario { road = { class = 'Z' } }\n", 2, "road.class", "\"Z\"");
     expect("dtstr.lua", "return cablab.scenario { dt = '0.001' }\n", 2, "dt: expects a number, got a string", NULL);
     expect("spede.lua", "return cablab.scenario { road = { spede = 10 } }\n", 2,

@@ -9,9 +9,11 @@
  * cablab.scenario call; everything else a script does wrong is a plain Lua
  * error (status 3).
  */
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <lauxlib.h>
@@ -48,16 +50,97 @@ static int input_error_tostring(lua_State *L)
     return 1;
 }
 
+/* Longest source line the key search reads; longer ones are skipped. */
+#define KEY_LINE_MAX 1024
+
+/* Where `text` assigns `key` ("key =", not "key ==" nor "other_key ="),
+ * or NULL. */
+static const char *find_assign(const char *text, const char *key, size_t klen)
+{
+    for (const char *p = strstr(text, key); p; p = strstr(p + 1, key)) {
+        int starts = p == text || !(isalnum((unsigned char)p[-1]) || p[-1] == '_');
+        const char *q = p + klen;
+        while (*q == ' ' || *q == '\t') q++;
+        if (starts && q[0] == '=' && q[1] != '=') return p;
+    }
+    return NULL;
+}
+
+/* A table constructor keeps no line numbers, so an error about field
+ * "road.speed" found through "file:12:" (where cablab.scenario was called)
+ * is moved to the line that writes it: from line 12 on, the first place
+ * assigning "road", then from there the first assigning "speed".  When the
+ * file cannot be read or a key is not found as written, where stays. */
+static void refine_where(const char *where, const char *path, char *out, size_t len)
+{
+    char file[256], line[KEY_LINE_MAX];
+    snprintf(out, len, "%s", where);
+    /* where is "file:N:" or "file:N: " */
+    const char *end = where + strlen(where);
+    while (end > where && end[-1] == ' ') end--;
+    if (end == where || end[-1] != ':') return;
+    const char *num = end - 1;
+    while (num > where && num[-1] >= '0' && num[-1] <= '9') num--;
+    if (num == end - 1 || num == where || num[-1] != ':' || (size_t)(num - 1 - where) >= sizeof file) return;
+    memcpy(file, where, (size_t)(num - 1 - where));
+    file[num - 1 - where] = 0;
+    long from = strtol(num, NULL, 10), lineno = 0, found = 0;
+    FILE *f = fopen(file, "r");
+    if (!f) return;
+    const char *key = path, *pos = NULL;   /* pos: where in `line` the search goes on */
+    while (*key) {
+        const char *dot = strchr(key, '.');
+        size_t klen = dot ? (size_t)(dot - key) : strlen(key);
+        char k[64];
+        if (klen == 0 || klen >= sizeof k) break;
+        memcpy(k, key, klen);
+        k[klen] = 0;
+        const char *hit = NULL;
+        while (!(hit = pos ? find_assign(pos, k, klen) : NULL)) {
+            if (!fgets(line, sizeof line, f)) break;
+            pos = ++lineno >= from ? line : NULL;
+        }
+        if (!hit) {
+            found = 0;
+            break;
+        }
+        found = lineno;
+        pos = hit + klen;
+        key = dot ? dot + 1 : key + klen;
+    }
+    fclose(f);
+    if (found && !*key) snprintf(out, len, "%s:%ld: ", file, found);
+}
+
+/* The field path an input message is about: "road.speed: ..." or
+ * "unknown field road.spede ...". */
+static int message_path(const char *msg, char *path, size_t len)
+{
+    static const char unknown[] = "unknown field ";
+    const char *p = strncmp(msg, unknown, sizeof unknown - 1) == 0 ? msg + sizeof unknown - 1 : msg;
+    size_t n = strspn(p, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.");
+    if (n == 0 || n >= len || (p == msg && p[n] != ':')) return 0;
+    memcpy(path, p, n);
+    path[n] = 0;
+    return 1;
+}
+
 int lcablab_input_error(lua_State *L, const char *where, const char *fmt, ...)
 {
-    char msg[MSG_LEN];
+    char msg[MSG_LEN], body[MSG_LEN], path[128], at[300];
     va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(body, sizeof body, fmt, ap);
+    va_end(ap);
+    if (message_path(body, path, sizeof path)) {
+        refine_where(where, path, at, sizeof at);
+        where = at;
+    }
     size_t wl = strlen(where);
     /* luaL_where ends with a space already */
-    int used = snprintf(msg, sizeof msg, "%s%s", where, wl && where[wl - 1] != ' ' ? " " : "");
-    va_start(ap, fmt);
-    if (used >= 0 && (size_t)used < sizeof msg) vsnprintf(msg + used, sizeof msg - (size_t)used, fmt, ap);
-    va_end(ap);
+    /* where is a file:line, short next to the message */
+    snprintf(msg, sizeof msg, "%.200s%s%.*s", where, wl && where[wl - 1] != ' ' ? " " : "",
+             (int)sizeof msg - 202, body);
     lua_createtable(L, 1, 0);
     lua_pushstring(L, msg);
     lua_rawseti(L, -2, 1);
