@@ -18,6 +18,7 @@
 #include "cli.h"
 #include "json.h"
 #include "mpc.h"
+#include "report.h"
 #include "setup.h"
 
 #define BENCH_RUN_S 10.0          /* simulated seconds per controller */
@@ -140,15 +141,7 @@ int cmd_bench(int argc, char **argv)
         json_knum(&j, "model_steps_per_s", steps_per_s);
         json_key(&j, "qp");
         json_object(&j);
-        json_knum(&j, "median_us", qp.us_median);
-        json_knum(&j, "p99_us", qp.us_p99);
-        json_knum(&j, "max_us", qp.us_max);
-        json_kint(&j, "capped", qp.capped);
-        json_knum(&j, "mean_us", qp.us_mean);
-        json_knum(&j, "iterations_mean", qp.iterations_mean);
-        json_kint(&j, "solves", qp.solves);
-        json_kint(&j, "fallbacks", qp.fallbacks);
-        json_knum(&j, "cold_max_us", qp.cold_us_max);
+        report_qp_fields(&j, &qp);
         json_kint(&j, "horizon", su.scn.mpc.horizon);
         json_knum(&j, "ts", su.scn.mpc.ts);
         json_end(&j);

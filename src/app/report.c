@@ -124,6 +124,19 @@ static void json_axes(Json *j, const char *key, const double v[3], const char *c
     json_end(j);
 }
 
+void report_qp_fields(Json *j, const MpcStats *ms)
+{
+    json_kint(j, "solves", ms->solves);
+    json_kint(j, "fallbacks", ms->fallbacks);
+    json_kint(j, "capped", ms->capped);
+    json_knum(j, "median_us", ms->us_median);
+    json_knum(j, "p99_us", ms->us_p99);
+    json_knum(j, "max_us", ms->us_max);
+    json_knum(j, "mean_us", ms->us_mean);
+    json_knum(j, "iterations_mean", ms->iterations_mean);
+    json_knum(j, "cold_max_us", ms->cold_us_max);
+}
+
 void report_json(FILE *f, Sim *sim, const char *diverged)
 {
     static const char *const axes[3] = { "heave", "pitch", "roll" };
@@ -201,13 +214,7 @@ void report_json(FILE *f, Sim *sim, const char *diverged)
         if (mpc_stats(l->ctrl, &ms) == 0) {
             json_key(&j, "qp");
             json_object(&j);
-            json_kint(&j, "solves", ms.solves);
-            json_kint(&j, "fallbacks", ms.fallbacks);
-            json_knum(&j, "median_us", ms.us_median);
-            json_knum(&j, "p99_us", ms.us_p99);
-            json_knum(&j, "max_us", ms.us_max);
-            json_kint(&j, "capped", ms.capped);
-            json_knum(&j, "iterations_mean", ms.iterations_mean);
+            report_qp_fields(&j, &ms);
             json_end(&j);
         }
         json_key(&j, "faults");
