@@ -6,6 +6,8 @@ project('cablab', 'c',
 
 cc = meson.get_compiler('c')
 add_project_arguments('-D_POSIX_C_SOURCE=200809L', '-D_DEFAULT_SOURCE', language : 'c')
+# The version is written once, above; every part that prints it takes it from here.
+add_project_arguments('-DCABLAB_VERSION="' + meson.project_version() + '"', language : 'c')
 # No fused multiply-adds behind the code's back: results then do not depend
 # on the CPU or on -march (a Lua controller and its C twin agree to the bit).
 add_project_arguments(cc.get_supported_arguments('-ffp-contract=off'), language : 'c')

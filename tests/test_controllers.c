@@ -1,63 +1,87 @@
 /*
- * test_controllers.c -- the shipped paper scenarios, as a user runs them:
- * every controller stays honest to the semi-active damper at every step,
- * travel stays inside the bump stops on the random roads, and pid,
- * fuzzy_pid and mpc each ride better (cab heave RMS) than passive.
+ * test_controllers.c -- the shipped paper scenarios, run as a user runs them
+ * (through the run pipeline): every controller stays honest to the
+ * semi-active damper at every step, travel stays inside the bump stops on
+ * the random roads, the cab RMS of every controller is where
+ * docs/controllers.md says it is (so a change that moves a published
+ * figure is seen), and pid, fuzzy_pid and mpc each ride better than passive.
  */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "script.h"
-#include "sim.h"
+#include "run.h"
+#include "status.h"
 #include "testutil.h"
 
 /* A force of this size [N] with no relative velocity is round-off. */
 #define FORCE_EPS 1e-6
+/* The published figures have four digits; this is their last one and a half. */
+#define PIN_REL 2e-3
 
-static void check_scenario(const char *path, double duration, int random_road)
+/* The cab RMS (heave, pitch, roll) docs/controllers.md publishes for each
+ * scenario, in its full length. */
+typedef struct Pinned {
+    const char *controller;
+    double rms[3];
+} Pinned;
+
+static const Pinned class_a[] = {
+    { "passive", { 0.2731, 0.1830, 0.0903 } }, { "pid", { 0.2274, 0.1498, 0.0743 } },
+    { "fuzzy_pid", { 0.2205, 0.1447, 0.0627 } }, { "mpc", { 0.1725, 0.1187, 0.0590 } },
+    { "skyhook", { 0.1831, 0.1059, 0.0434 } }, { NULL, { 0 } },
+};
+static const Pinned class_b[] = {
+    { "passive", { 0.2655, 0.1793, 0.1479 } }, { "pid", { 0.2085, 0.1300, 0.1068 } },
+    { "fuzzy_pid", { 0.1924, 0.1306, 0.1032 } }, { "mpc", { 0.1658, 0.1160, 0.0899 } },
+    { "skyhook", { 0.1929, 0.1093, 0.0820 } }, { NULL, { 0 } },
+};
+static const Pinned bump[] = {
+    { "passive", { 3.6434, 6.7265, -1 } }, { "pid", { 2.4109, 4.4251, -1 } },
+    { "fuzzy_pid", { 2.4107, 4.4437, -1 } }, { "mpc", { 2.3050, 4.2457, -1 } },
+    { "skyhook", { 2.3042, 3.7413, -1 } }, { NULL, { 0 } },
+};
+
+typedef struct Honesty {
+    long pushing, samples;
+} Honesty;
+
+/* After each step: every damper force has the sign of its mount's
+ * compression rate (the semi-active damper only dissipates). */
+static int count_pushing(void *ud, Sim *sim)
+{
+    Honesty *h = ud;
+    for (int l = 0; l < sim_nlanes(sim); l++) {
+        Sensors se;
+        Lane *lane = sim_lane(sim, l);
+        sim_sensors(sim, lane, &se);
+        for (int i = 0; i < NMOUNT; i++, h->samples++) {
+            double f = lane->forces.mount_damper[i], v = se.mount_vel[i];
+            if (f * v < 0 || (v == 0 && fabs(f) > FORCE_EPS)) h->pushing++;
+        }
+    }
+    return 0;
+}
+
+static void check_scenario(const char *path, const Pinned *pins, int random_road)
 {
     ScriptOpts o;
-    Scenario s;
+    Run *run;
     char err[512];
+    Honesty h = { 0, 0 };
     script_opts_default(&o);
-    Script *sc = script_new(&o, err, sizeof err);
-    CHECK(sc && script_load_scenario(sc, path, &s, err, sizeof err) == 0, "%s loads: %s", path, err);
-    s.duration = duration;
-    Sim *sim = sim_new(&s, err, sizeof err);
-    CHECK(sim != NULL, "%s: sim: %s", path, err);
-    if (!sim) return;
-    for (int i = 0; i < s.ncontrollers; i++) {
-        Ctrl *c = script_make_ctrl(sc, &s, sim_model(sim), s.controllers[i], err, sizeof err);
-        CHECK(c != NULL, "%s: controller %s: %s", path, s.controllers[i], err);
-        if (c) sim_add_lane(sim, c);
-    }
-    long n = (long)llround(s.duration / s.dt), pushing = 0, samples = 0;
-    for (long k = 0; k < n; k++) {
-        if (sim_step(sim)) {
-            CHECK(0, "%s: %s", path, sim_error(sim));
-            break;
-        }
-        for (int l = 0; l < sim_nlanes(sim); l++) {
-            Sensors se;
-            Lane *lane = sim_lane(sim, l);
-            sim_sensors(sim, lane, &se);
-            for (int i = 0; i < NMOUNT; i++, samples++) {
-                double f = lane->forces.mount_damper[i], v = se.mount_vel[i];
-                /* dissipative: the damper force has the sign of the compression rate */
-                if (f * v < 0 || (v == 0 && fabs(f) > FORCE_EPS)) pushing++;
-            }
-        }
-    }
-    CHECK(pushing == 0, "%s: %ld of %ld damper forces pushed along the motion", path, pushing, samples);
-    printf("  %s: %ld damper forces checked, %ld pushing along the motion\n", path, samples, pushing);
+    int rc = run_open(&run, path, &o, NULL, 0, err, sizeof err);
+    CHECK(rc == 0, "%s opens: %s", path, err);
+    if (rc) return;
+    CHECK(run_to_end(run, count_pushing, &h) == EXIT_OK, "%s runs: %s", path, sim_error(run_sim(run)));
+    CHECK(h.pushing == 0, "%s: %ld of %ld damper forces pushed along the motion", path, h.pushing, h.samples);
+    printf("  %s: %ld damper forces checked, %ld pushing along the motion\n", path, h.samples, h.pushing);
 
+    Sim *sim = run_sim(run);
+    int ref = sim_passive_lane(sim);
     MetricsResult pr;
-    int ref = -1;
-    for (int l = 0; l < sim_nlanes(sim); l++)
-        if (strcmp(sim_lane(sim, l)->ctrl->name, "passive") == 0) ref = l;
     CHECK(ref >= 0, "%s lists passive", path);
-    if (ref < 0) return;
+    if (ref < 0) goto done;
     metrics_result(&sim_lane(sim, ref)->metrics, &pr);
     for (int l = 0; l < sim_nlanes(sim); l++) {
         MetricsResult r;
@@ -66,20 +90,27 @@ static void check_scenario(const char *path, double duration, int random_road)
         if (random_road)
             CHECK(r.bumpstop_hits == 0, "%s: %s hits the bump stop %d times (travel %.1f mm)", path, name,
                   r.bumpstop_hits, r.mount_travel_max_mm);
-        if (strcmp(name, "pid") && strcmp(name, "fuzzy_pid") && strcmp(name, "mpc")) continue;
-        char what[160];
-        snprintf(what, sizeof what, "%s: %s cab heave RMS below passive (%.4f)", path, name, pr.rms[0]);
-        CHECK(r.rms[0] < pr.rms[0], "%s: %.4f vs %.4f", what, r.rms[0], pr.rms[0]);
-        printf("  %-60s %.4f (%+.1f%%)\n", what, r.rms[0], -metrics_reduction_pct(r.rms[0], pr.rms[0]));
+        const Pinned *p = pins;
+        while (p->controller && strcmp(p->controller, name)) p++;
+        CHECK(p->controller != NULL, "%s: %s has published figures", path, name);
+        for (int a = 0; p->controller && a < 3; a++)
+            if (p->rms[a] >= 0)
+                CHECK(fabs(r.rms[a] - p->rms[a]) <= PIN_REL * p->rms[a],
+                      "%s: %s cab RMS on axis %d is %.4f, published %.4f", path, name, a, r.rms[a], p->rms[a]);
+        if (strcmp(name, "passive") == 0) continue;
+        CHECK(r.rms[0] < pr.rms[0], "%s: %s cab heave RMS %.4f below passive %.4f", path, name, r.rms[0],
+              pr.rms[0]);
+        printf("  %-40s %-10s %.4f (%+.1f%%)\n", path, name, r.rms[0],
+               -metrics_reduction_pct(r.rms[0], pr.rms[0]));
     }
-    sim_free(sim);
-    script_free(sc);
+done:
+    run_free(run);
 }
 
 int main(void)
 {
-    check_scenario("scenarios/paper_class_a.lua", 10, 1);
-    check_scenario("scenarios/paper_class_b.lua", 10, 1);
-    check_scenario("scenarios/paper_bump.lua", 5, 0);
+    check_scenario("scenarios/paper_class_a.lua", class_a, 1);
+    check_scenario("scenarios/paper_class_b.lua", class_b, 1);
+    check_scenario("scenarios/paper_bump.lua", bump, 0);
     return tu_done("test_controllers");
 }

@@ -26,7 +26,7 @@ static int csky_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     return 0;
 }
 
-static const CtrlOps csky_ops = { csky_step, NULL, NULL };
+static const CtrlOps csky_ops = { csky_step, NULL, NULL, NULL };
 
 /* Runs every controller of the loaded scenario (plus extra, may be NULL)
  * to the end; returns the sim for inspection. */

@@ -6,11 +6,8 @@
 #define CABLAB_CLI_H
 
 #include "scenario.h"
+#include "status.h"
 
-/* Exit statuses of SPEC 8. */
-enum { EXIT_OK = 0, EXIT_SIM = 1, EXIT_INPUT = 2, EXIT_SCRIPT = 3 };
-
-#define CABLAB_VERSION_STRING "0.1.0"
 
 /* Prints "cablab CMD: message (try `cablab CMD --help`)" on stderr and
  * returns EXIT_INPUT. */

@@ -19,7 +19,7 @@
 #include "json.h"
 #include "mpc.h"
 #include "report.h"
-#include "setup.h"
+#include "run.h"
 
 #define BENCH_RUN_S 10.0          /* simulated seconds per controller */
 #define FOUR_RUN_S 60.0
@@ -56,22 +56,31 @@ typedef struct Result {
 } Result;
 
 /* Runs the scenario for `seconds` with the given controllers; wall time out. */
-static int timed_run(Setup *su, const char *const *names, int n, double seconds, double *wall, char *err,
+static int timed_run(Run *r, const char *const *names, int n, double seconds, double *wall, char *err,
                      size_t errlen)
 {
+    Scenario *scn = run_scenario(r);
     if (isatty(STDERR_FILENO))
         fprintf(stderr, "\rcablab bench: %g s of %s%s          ", seconds, names[0], n > 1 ? " and the others" : "");
-    su->scn.ncontrollers = 0;
-    su->scn.duration = seconds;
+    scn->ncontrollers = 0;
+    scn->duration = seconds;
     for (int i = 0; i < n; i++)
-        if (scenario_add_controller(&su->scn, names[i], err, errlen)) return EXIT_INPUT;
-    int rc = setup_build(su, err, errlen);
+        if (scenario_add_controller(scn, names[i], err, errlen)) return EXIT_INPUT;
+    int rc = run_rebuild(r, err, errlen);
     if (rc) return rc;
     double t0 = wall_s();
-    rc = setup_run(su, NULL);
+    rc = run_to_end(r, NULL, NULL);
     *wall = wall_s() - t0;
-    if (rc) snprintf(err, errlen, "%s", sim_error(su->sim));
+    if (rc) snprintf(err, errlen, "%s", sim_error(run_sim(r)));
     return rc;
+}
+
+/* The lane whose controller reports its own figures (the MPC), or -1. */
+static int qp_lane(Sim *sim)
+{
+    for (int i = 0; i < sim_nlanes(sim); i++)
+        if (sim_lane(sim, i)->ctrl->ops->emit) return i;
+    return -1;
 }
 
 int cmd_bench(int argc, char **argv)
@@ -79,7 +88,7 @@ int cmd_bench(int argc, char **argv)
     const char *scenario = "scenarios/paper_class_a.lua";
     int json = 0, rc, nres = 0;
     char err[512];
-    Setup su;
+    Run *run = NULL;
     ScriptOpts opts;
     Result res[SCENARIO_MAX_CTRL];
     MpcStats qp = { 0 };
@@ -98,34 +107,36 @@ int cmd_bench(int argc, char **argv)
         }
     }
     script_opts_default(&opts);
-    if ((rc = setup_load(&su, scenario, &opts, NULL, 0, err, sizeof err))) goto fail;
-    if (!su.sim) {
+    if ((rc = run_open(&run, scenario, &opts, NULL, 0, err, sizeof err))) goto fail;
+    if (!run_sim(run)) {
         snprintf(err, sizeof err, "%s is a program, not a scenario table", scenario);
         rc = EXIT_INPUT;
         goto fail;
     }
-    Scenario listed = su.scn;
-    su.scn.settle = 0;
+    Scenario listed = *run_scenario(run);
+    run_scenario(run)->settle = 0;
 
     /* one passive truck: the cost of the model itself */
     const char *passive[] = { "passive" };
-    if ((rc = timed_run(&su, passive, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
-    steps_per_s = BENCH_RUN_S / su.scn.dt / wall;
+    if ((rc = timed_run(run, passive, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
+    steps_per_s = BENCH_RUN_S / listed.dt / wall;
 
     for (int i = 0; i < listed.ncontrollers; i++) {
         const char *name[] = { listed.controllers[i] };
         MetricsResult mr;
-        if ((rc = timed_run(&su, name, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
-        Lane *l = sim_lane(su.sim, 0);
+        if ((rc = timed_run(run, name, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
+        Lane *l = sim_lane(run_sim(run), 0);
         metrics_result(&l->metrics, &mr);
         snprintf(res[nres].name, sizeof res[nres].name, "%s", l->ctrl->name);
         res[nres].rtf = BENCH_RUN_S / wall;
         res[nres++].step_us = mr.step_us_mean;
-        if (!qp.solves) mpc_stats(l->ctrl, &qp);
     }
+    /* the QP figures are those of the MPC in the four-controller run */
     const char *four[] = { "passive", "pid", "fuzzy_pid", "mpc" };
-    if ((rc = timed_run(&su, four, 4, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;
-    if (!qp.solves) mpc_stats(sim_lane(su.sim, 3)->ctrl, &qp);
+    if ((rc = timed_run(run, four, 4, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;
+    Sim *sim = run_sim(run);
+    int q = qp_lane(sim);
+    if (q >= 0) mpc_stats(sim_lane(sim, q)->ctrl, &qp);
 
     if (isatty(STDERR_FILENO)) fprintf(stderr, "\r%70s\r", "");
     struct rusage ru;
@@ -134,17 +145,14 @@ int cmd_bench(int argc, char **argv)
 
     if (json) {
         Json j;
+        Emit e;
         json_init(&j, stdout);
+        report_json_emit(&e, &j);
         json_object(&j);
-        json_kstr(&j, "cablab", CABLAB_VERSION_STRING);
+        json_kstr(&j, "cablab", CABLAB_VERSION);
         json_kstr(&j, "scenario", scenario);
         json_knum(&j, "model_steps_per_s", steps_per_s);
-        json_key(&j, "qp");
-        json_object(&j);
-        report_qp_fields(&j, &qp);
-        json_kint(&j, "horizon", su.scn.mpc.horizon);
-        json_knum(&j, "ts", su.scn.mpc.ts);
-        json_end(&j);
+        if (q >= 0) sim_lane(sim, q)->ctrl->ops->emit(sim_lane(sim, q)->ctrl, &e);
         json_key(&j, "controllers");
         json_array(&j);
         for (int i = 0; i < nres; i++) {
@@ -168,22 +176,22 @@ int cmd_bench(int argc, char **argv)
         fputc('\n', stdout);
     } else {
         printf("cablab bench on %s\n\n", scenario);
-        printf("model                    %.0f steps/s (dt %g s: x%.0f real time)\n", steps_per_s, su.scn.dt,
-               steps_per_s * su.scn.dt);
+        printf("model                    %.0f steps/s (dt %g s: x%.0f real time)\n", steps_per_s, listed.dt,
+               steps_per_s * listed.dt);
         for (int i = 0; i < nres; i++)
             printf("%-24s x%-8.1f real time, %.2f us per step\n", res[i].name, res[i].rtf, res[i].step_us);
         printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us,\n"
                "                         max %.1f us (target < %.0f), %.1f iterations, %ld solves,\n"
                "                         %ld capped, %ld fallbacks, cold start %.0f us\n",
-               su.scn.mpc.horizon, 4 * su.scn.mpc.horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99,
+               listed.mpc.horizon, 4 * listed.mpc.horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99,
                qp.us_max, TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.capped, qp.fallbacks, qp.cold_us_max);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
         printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);
     }
-    setup_free(&su);
+    run_free(run);
     return EXIT_OK;
 fail:
     fprintf(stderr, "cablab bench: %s\n", err);
-    setup_free(&su);
+    run_free(run);
     return rc ? rc : EXIT_INPUT;
 }

@@ -8,7 +8,7 @@
 #include "afile.h"
 #include "cli.h"
 #include "fuzzy.h"
-#include "setup.h"
+#include "run.h"
 
 static const char usage[] =
     "usage: cablab fuzzy [SCENARIO] (--export-fll FILE [--axis heave|pitch|roll]\n"
@@ -39,7 +39,7 @@ int cmd_fuzzy(int argc, char **argv)
     char *sets[32], err[512];
     int nsets = 0, axis = -1, rc = EXIT_OK;
     double e = 0, ec = 0;
-    Setup su;
+    Script *script = NULL;
     Scenario scn;
 
     for (int i = 1; i < argc; i++) {
@@ -67,23 +67,17 @@ int cmd_fuzzy(int argc, char **argv)
     if (!out && !eval_axis) return cli_fail("fuzzy", "--export-fll FILE or --eval AXIS E EC is needed");
     if (eval_axis && axis_index(eval_axis) < 0) return cli_fail("fuzzy", "--eval: the axis is heave, pitch or roll");
 
-    memset(&su, 0, sizeof su);
     if (scenario) {
         ScriptOpts opts;
         script_opts_default(&opts);
-        su.script = script_new(&opts, err, sizeof err);
-        if (!su.script) {
-            fprintf(stderr, "cablab fuzzy: %s\n", err[0] ? err : "the Lua interpreter could not start");
-            return EXIT_SCRIPT;
-        }
-        if ((rc = script_load_scenario(su.script, scenario, &scn, err, sizeof err))) goto fail;
+        if ((rc = run_load(scenario, &opts, sets, nsets, &script, &scn, err, sizeof err))) goto fail;
     } else {
         scenario_default(&scn);
-    }
-    for (int i = 0; i < nsets; i++) {
-        rc = su.script ? script_set_text(su.script, &scn, sets[i], err, sizeof err)
-                       : (scenario_set_text(&scn, sets[i], err, sizeof err) ? EXIT_INPUT : 0);
-        if (rc) goto fail;
+        for (int i = 0; i < nsets; i++)
+            if (scenario_set_text(&scn, sets[i], err, sizeof err)) {
+                rc = EXIT_INPUT;
+                goto fail;
+            }
     }
     const FuzzyCfg *fz = &scn.fuzzy_pid.fuzzy;
     const char *bad = fuzzy_cfg_check(fz);
@@ -122,10 +116,10 @@ int cmd_fuzzy(int argc, char **argv)
             goto fail;
         }
     }
-    script_free(su.script);
+    script_free(script);
     return EXIT_OK;
 fail:
     fprintf(stderr, "cablab fuzzy: %s\n", err);
-    script_free(su.script);
+    script_free(script);
     return rc;
 }

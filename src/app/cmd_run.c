@@ -10,7 +10,7 @@
 #include "afile.h"
 #include "cli.h"
 #include "report.h"
-#include "setup.h"
+#include "run.h"
 #include "watch.h"
 
 #define MAX_SETS 64
@@ -95,42 +95,86 @@ static int parse(int argc, char **argv, RunArgs *a)
     return 0;
 }
 
+/* A header cell "NAME_suffix", quoted as CSV wants when the name needs it. */
+static void csv_name(FILE *f, const char *name, const char *suffix)
+{
+    if (!strpbrk(name, ",\"\r\n")) {
+        fprintf(f, ",%s_%s", name, suffix);
+        return;
+    }
+    fputs(",\"", f);
+    for (const char *p = name; *p; p++) {
+        if (*p == '"') fputc('"', f);
+        fputc(*p, f);
+    }
+    fprintf(f, "_%s\"", suffix);
+}
+
+static void csv_header(FILE *f, Sim *sim)
+{
+    static const char *const cols[] = { "heave", "pitch", "roll", "f1", "f2", "f3", "f4" };
+    fputs("t,q1,q2,q3,q4", f);
+    for (int i = 0; i < sim_nlanes(sim); i++)
+        for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) csv_name(f, sim_lane(sim, i)->ctrl->name, cols[c]);
+    fputc('\n', f);
+}
+
+/* One CSV row per step; a write error stops the run. */
+static int csv_row(void *ud, Sim *sim)
+{
+    FILE *f = ud;
+    Sensors s;
+    sim_sensors(sim, sim_lane(sim, 0), &s);
+    fprintf(f, "%.6f,%.6g,%.6g,%.6g,%.6g", sim_time(sim), s.road[0], s.road[1], s.road[2], s.road[3]);
+    for (int i = 0; i < sim_nlanes(sim); i++) {
+        const Lane *l = sim_lane(sim, i);
+        fprintf(f, ",%.6g,%.6g,%.6g", l->xdot[NQ + Q_ZC], l->xdot[NQ + Q_THC], l->xdot[NQ + Q_PHC]);
+        for (int m = 0; m < NMOUNT; m++) fprintf(f, ",%.6g", l->forces.mount_damper[m]);
+    }
+    fputc('\n', f);
+    return ferror(f) ? -1 : 0;
+}
+
 /* One run: load, simulate, report; w (may be NULL) is given every file the
  * load read.  Returns the exit status. */
 static int run_once(const RunArgs *a, Watch *w)
 {
-    Setup su;
+    Run *run = NULL;
     AFile af;
     FILE *csv = NULL;
     char err[512];
-    int rc = setup_load(&su, a->scenario, &a->opts, a->sets, a->nsets, err, sizeof err);
+    int rc = run_open(&run, a->scenario, &a->opts, a->sets, a->nsets, err, sizeof err);
     if (w) {
         watch_clear(w);
         watch_add(w, a->scenario);
-        for (int i = 0; su.script && i < script_nfiles(su.script); i++) watch_add(w, script_file(su.script, i));
+        for (int i = 1; run && i < run_nfiles(run); i++) watch_add(w, run_file(run, i));
     }
     if (rc) {
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
-    if (!su.sim) goto done;     /* a program: it did its own work */
+    Sim *sim = run_sim(run);
+    if (!sim) goto done;     /* a program: it did its own work */
     if (a->csv && !(csv = afile_open(&af, a->csv, err, sizeof err))) {
         fprintf(stderr, "cablab run: %s\n", err);
         rc = EXIT_INPUT;
         goto done;
     }
-    rc = setup_run(&su, csv);
-    if (rc == EXIT_SIM) fprintf(stderr, "cablab run: %s\n", sim_error(su.sim));
-    if (csv && afile_commit(&af, err, sizeof err)) {
+    if (csv) csv_header(csv, sim);
+    rc = run_to_end(run, csv ? csv_row : NULL, csv);
+    if (rc == EXIT_SIM) fprintf(stderr, "cablab run: %s\n", sim_error(sim));
+    if (rc == EXIT_INPUT) fprintf(stderr, "cablab run: %s: write error, the run stopped\n", a->csv);
+    if (csv && rc == EXIT_INPUT) afile_abort(&af);
+    else if (csv && afile_commit(&af, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
-    if (a->json) report_json(stdout, su.sim, rc == EXIT_SIM ? sim_error(su.sim) : NULL);
-    else report_table(stdout, su.sim);
+    if (a->json) report_json(stdout, sim, rc == EXIT_SIM ? sim_error(sim) : NULL);
+    else report_table(stdout, sim);
     fflush(stdout);
-    if (report_faults(stderr, su.sim) && !rc) rc = EXIT_SCRIPT;
+    if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
 done:
-    setup_free(&su);
+    run_free(run);
     return rc;
 }
 

@@ -19,7 +19,7 @@
 
 #include "afile.h"
 #include "cli.h"
-#include "setup.h"
+#include "run.h"
 
 #define MAX_PARAMS 12
 #define MAX_SETS 64
@@ -59,7 +59,7 @@ typedef struct Param {
 } Param;
 
 typedef struct Tune {
-    Setup su;
+    Run *run;
     const char *name, *reference;
     Param p[MAX_PARAMS];
     int np;
@@ -100,7 +100,7 @@ static int add_param(Tune *t, const char *spec)
     path[len] = 0;
     if (eq) {
         if (cli_number("tune", "--param", eq + 1, 1e-12, 1e12, &v[0])) return EXIT_INPUT;
-    } else if (field_values(&t->su.scn, path, v, &n)) {
+    } else if (field_values(run_scenario(t->run), path, v, &n)) {
         return cli_fail("tune", "--param %s: not a numeric field (give plugin parameters a start value, P=V)", path);
     }
     for (int i = 0; i < n; i++) {
@@ -122,10 +122,10 @@ static int apply(Tune *t)
         int used = snprintf(set, sizeof set, "%s=", t->p[i].path);
         double v[16];
         int n = 1;
-        if (t->p[i].n > 1) field_values(&t->su.scn, t->p[i].path, v, &n);
+        if (t->p[i].n > 1) field_values(run_scenario(t->run), t->p[i].path, v, &n);
         v[t->p[i].index] = t->p[i].value;
         for (int k = 0; k < n; k++) used += snprintf(set + used, sizeof set - (size_t)used, "%s%.6g", k ? "," : "", v[k]);
-        if (script_set_text(t->su.script, &t->su.scn, set, t->err, sizeof t->err)) return -1;
+        if (script_set_text(run_script(t->run), run_scenario(t->run), set, t->err, sizeof t->err)) return -1;
     }
     return 0;
 }
@@ -135,14 +135,14 @@ static int apply(Tune *t)
 static int simulate(Tune *t, const char *name, int tuned, double rms[3])
 {
     MetricsResult r;
-    t->su.scn.ncontrollers = 0;
-    scenario_add_controller(&t->su.scn, name, t->err, sizeof t->err);
+    run_scenario(t->run)->ncontrollers = 0;
+    scenario_add_controller(run_scenario(t->run), name, t->err, sizeof t->err);
     if (tuned && apply(t)) return -1;
-    if (setup_build(&t->su, t->err, sizeof t->err) || setup_run(&t->su, NULL)) {
-        if (t->su.sim && sim_error(t->su.sim)[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(t->su.sim));
+    if (run_rebuild(t->run, t->err, sizeof t->err) || run_to_end(t->run, NULL, NULL)) {
+        if (sim_error(run_sim(t->run))[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(run_sim(t->run)));
         return -1;
     }
-    metrics_result(&sim_lane(t->su.sim, 0)->metrics, &r);
+    metrics_result(&sim_lane(run_sim(t->run), 0)->metrics, &r);
     memcpy(rms, r.rms, sizeof r.rms);
     return 0;
 }
@@ -187,7 +187,7 @@ static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j
     for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
     fputc('\n', f);
     fprintf(f, "-- (%d simulations of %g s).  Objective J = %s over heave, pitch and roll of\n", t->evals,
-            t->su.scn.duration, t->worst ? "the largest" : "the mean");
+            run_scenario(t->run)->duration, t->worst ? "the largest" : "the mean");
     fprintf(f, "-- rms / rms_%s of the cab acceleration: %.4f at the start, %.4f tuned.\n", t->reference, j0,
             t->best);
     fprintf(f, "return {\n");
@@ -198,7 +198,7 @@ static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j
         double v[16];
         int n = 1;
         const char *key = strchr(t->p[i].path, '.') + 1;
-        if (t->p[i].n > 1) field_values(&t->su.scn, t->p[i].path, v, &n);
+        if (t->p[i].n > 1) field_values(run_scenario(t->run), t->p[i].path, v, &n);
         else v[0] = t->p[i].value;
         fprintf(f, "  %s = ", key);
         if (n > 1) fputs("{ ", f);
@@ -255,8 +255,8 @@ int cmd_tune(int argc, char **argv)
     if (!scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
     t.reference = reference;
 
-    rc = setup_load(&t.su, scenario, &opts, sets, nsets, t.err, sizeof t.err);
-    if (!rc && !t.su.sim) {
+    rc = run_open(&t.run, scenario, &opts, sets, nsets, t.err, sizeof t.err);
+    if (!rc && !run_sim(t.run)) {
         snprintf(t.err, sizeof t.err, "%s is a program, not a scenario table: nothing to tune", scenario);
         rc = EXIT_INPUT;
     }
@@ -333,6 +333,6 @@ done_min:
         write_result(stdout, &t, argc, argv, j0);
     }
 done:
-    setup_free(&t.su);
+    run_free(t.run);
     return rc;
 }

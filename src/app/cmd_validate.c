@@ -271,14 +271,19 @@ done:
     return rc;
 }
 
+/* Feeds each step's cab heave acceleration to the band-pass RMS. */
+static int band_sample(void *ud, Sim *sim)
+{
+    band_rms_add(ud, sim_lane(sim, 0)->xdot[NQ + Q_ZC]);
+    return 0;
+}
+
 /* Runs the passive truck and band-passes its cab heave acceleration: fills
  * the simulated half of *r.  Returns an exit status. */
 static int simulate(ValArgs *a, ValResult *r, char *err, size_t errlen)
 {
     BandRms b;
     int rc = EXIT_INPUT;
-    Sim *sim = NULL;
-    Ctrl *c = NULL;
 
     if (!a->have_duration && set_num(&a->scn, "--measured", "duration", r->measured_s, err, errlen)) return EXIT_INPUT;
     const Scenario *scn = &a->scn;
@@ -290,22 +295,16 @@ static int simulate(ValArgs *a, ValResult *r, char *err, size_t errlen)
         snprintf(err, errlen, "dt: %g s is too coarse for the %g Hz band edge", scn->dt, BAND_HI_HZ);
         return EXIT_INPUT;
     }
-    if (!(sim = sim_new(scn, err, errlen)) || !(c = builtin_new("passive", scn, sim_model(sim), err, errlen)))
-        goto done;
-    sim_add_lane(sim, c);
-    const Lane *lane = sim_lane(sim, 0);
-    long n = lround(scn->duration / scn->dt);
-    for (long k = 0; k < n; k++) {
-        if (sim_step(sim)) {
-            snprintf(err, errlen, "%s", sim_error(sim));
-            rc = EXIT_SIM;
-            goto done;
-        }
-        band_rms_add(&b, lane->xdot[NQ + Q_ZC]);
+    Scenario passive = *scn;
+    passive.ncontrollers = 0;          /* the passive truck alone */
+    Sim *sim = sim_build(&passive, NULL, NULL, &rc, err, errlen);
+    if (!sim) return rc;
+    if (sim_run(sim, band_sample, &b)) {
+        snprintf(err, errlen, "%s", sim_error(sim));
+        rc = EXIT_SIM;
+    } else {
+        r->simulated_rms = band_rms(&b);
     }
-    r->simulated_rms = band_rms(&b);
-    rc = EXIT_OK;
-done:
     sim_free(sim);
     return rc;
 }

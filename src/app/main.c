@@ -5,6 +5,7 @@
  * only the table below.  `cablab` alone opens the TUI on the default
  * scenario.
  */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -41,7 +42,7 @@ static void usage(FILE *f)
                "  cablab --version        the version\n");
 }
 
-int main(int argc, char **argv)
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         char *tui_argv[] = { "tui", NULL };
@@ -52,11 +53,25 @@ int main(int argc, char **argv)
         return EXIT_OK;
     }
     if (strcmp(argv[1], "--version") == 0) {
-        printf("cablab %s\n", CABLAB_VERSION_STRING);
+        printf("cablab %s\n", CABLAB_VERSION);
         return EXIT_OK;
     }
     for (size_t i = 0; i < NCOMMANDS; i++)
         if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
     fprintf(stderr, "cablab: unknown command \"%s\" (try `cablab --help`)\n", argv[1]);
     return EXIT_INPUT;
+}
+
+/* Every command's output on stdout, checked in one place: a result that
+ * could not be written (a full disk, a closed pipe) is a failure. */
+static int checked(int rc)
+{
+    if (fflush(stdout) == 0 && !ferror(stdout)) return rc;
+    fprintf(stderr, "cablab: writing the output failed: %s\n", errno ? strerror(errno) : "write error");
+    return rc ? rc : EXIT_INPUT;
+}
+
+int main(int argc, char **argv)
+{
+    return checked(dispatch(argc, argv));
 }

@@ -10,7 +10,6 @@ app_src = files(
   'cmd_bench.c',
   'cmd_validate.c',
   'report.c',
-  'setup.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, lua_layer_dep, tui_dep],

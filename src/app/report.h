@@ -1,14 +1,18 @@
 /*
  * report.h -- the results of a run, as a readable table or as the JSON
- * document of SPEC 8.
+ * document of the command line reference (docs/cli.md).
+ *
+ * Both walk the core's schemas (metrics_fields through sim_emit_lane), as
+ * the Lua module and the TUI do, so every writer shows the same figures
+ * under the same names.
  */
 #ifndef CABLAB_REPORT_H
 #define CABLAB_REPORT_H
 
 #include <stdio.h>
 
+#include "emit.h"
 #include "json.h"
-#include "mpc.h"
 #include "sim.h"
 
 /* The table of RMS and ride figures, one column per controller, reductions
@@ -18,9 +22,8 @@ void report_table(FILE *f, Sim *sim);
 /* One JSON document; `diverged` (may be NULL) goes in as "error". */
 void report_json(FILE *f, Sim *sim, const char *diverged);
 
-/* The MPC's solve figures as fields of the JSON object being written
- * (run --json "qp", bench --json "qp"). */
-void report_qp_fields(Json *j, const MpcStats *ms);
+/* An Emit that writes into the JSON document being written by j. */
+void report_json_emit(Emit *e, Json *j);
 
 /* The faults of every lane, one line each, as warnings on f. */
 int report_faults(FILE *f, Sim *sim);

@@ -60,8 +60,15 @@ const char *builtin_names(void)
 
 Ctrl *builtin_new(const char *name, const Scenario *s, const Model *m, char *err, size_t errlen)
 {
-    for (size_t i = 0; i < NBUILTIN; i++)
-        if (strcmp(builtins[i].name, name) == 0) return builtins[i].make(s, m, err, errlen);
+    for (size_t i = 0; i < NBUILTIN; i++) {
+        if (strcmp(builtins[i].name, name) != 0) continue;
+        Ctrl *c = builtins[i].make(s, m, err, errlen);
+        /* its settings are the scenario section of its name, if it has one */
+        const ScenarioSection *sec = scenario_section(name);
+        if (c) c->fp = field_hash_bytes(FIELD_HASH_SEED, name, strlen(name));
+        if (c && sec) c->fp = field_hash(sec->fields, (const char *)s + sec->offset, c->fp);
+        return c;
+    }
     snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
              name, builtin_names());
     return NULL;

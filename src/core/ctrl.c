@@ -3,9 +3,32 @@
  */
 #include "ctrl.h"
 
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+static const char *const axis_keys[] = { "heave", "pitch", "roll" };
+
+#define S1(name, member, unit, help) { name, offsetof(Sensors, member), 1, NULL, unit, help }
+#define SV(name, member, n, keys, unit, help) { name, offsetof(Sensors, member), n, keys, unit, help }
+const SensorField sensor_fields[] = {
+    S1("t", t, "s", "simulated time at the start of the step"),
+    S1("dt", dt, "s", "simulation step"),
+    S1("speed", speed, "m/s", "vehicle speed"),
+    SV("cab_vel", cab_vel, 3, axis_keys, "m/s, rad/s", "cab heave (up +), pitch (nose up +), roll (left up +) velocity"),
+    SV("cab_acc", cab_acc, 3, axis_keys, "m/s^2, rad/s^2", "cab accelerations, from the model (measured, not differentiated)"),
+    SV("mount_travel", mount_travel, NMOUNT, NULL, "m", "mount deflection from static, compression +"),
+    SV("mount_vel", mount_vel, NMOUNT, NULL, "m/s", "mount compression rate"),
+    SV("mount_passive", mount_passive, NMOUNT, NULL, "N", "passive damper force at mount_vel"),
+    SV("band_lo", band_lo, NMOUNT, NULL, "N", "lowest total damper force the actuator can give now"),
+    SV("band_hi", band_hi, NMOUNT, NULL, "N", "highest total damper force the actuator can give now"),
+    SV("tire_force", tire_force, NWHEEL, NULL, "N", "tire force, static load included"),
+    SV("road", road, NWHEEL, NULL, "m", "road height under each wheel"),
+    SV("q", q, NQ, NULL, "m, rad", "all ten coordinates from static equilibrium"),
+    SV("qd", qd, NQ, NULL, "m/s, rad/s", "their rates"),
+    { NULL, 0, 0, NULL, NULL, NULL }
+};
 
 Ctrl *ctrl_new(const CtrlOps *ops, void *state, const char *name)
 {
@@ -36,6 +59,6 @@ static int passive_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     return 0;
 }
 
-static const CtrlOps passive_ops = { passive_step, NULL, NULL };
+static const CtrlOps passive_ops = { passive_step, NULL, NULL, NULL };
 
 Ctrl *ctrl_passive_new(void) { return ctrl_new(&passive_ops, NULL, "passive"); }

@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 
+#include "emit.h"
 #include "params.h"
 
 /* What every controller sees each step.  Displacements are relative to the
@@ -28,6 +29,20 @@ typedef struct Sensors {
     double q[NQ], qd[NQ];              /* full state, relative to equilibrium */
 } Sensors;
 
+/* The sensor view as a schema: one row per field of Sensors, walked by
+ * every writer of it (the Lua controllers' sensors table, docs/controllers.md),
+ * so a new sensor is one row here and one member above. */
+typedef struct SensorField {
+    const char *name;
+    size_t offset;                     /* of the first double in Sensors */
+    int n;                             /* 1: a number; more: a list or named axes */
+    const char *const *keys;           /* names of the n values, or NULL: a list 1..n */
+    const char *unit, *help;
+} SensorField;
+
+/* Ends with a row whose name is NULL. */
+extern const SensorField sensor_fields[];
+
 typedef struct Ctrl Ctrl;
 
 typedef struct CtrlOps {
@@ -36,6 +51,8 @@ typedef struct CtrlOps {
     int (*step)(Ctrl *c, const Sensors *s, double u[NMOUNT]);
     void (*reset)(Ctrl *c);      /* forget integrators and history (may be NULL) */
     void (*free)(Ctrl *c);       /* releases c->state (may be NULL) */
+    void (*emit)(Ctrl *c, Emit *e);  /* its own figures in a result, e.g. the MPC's
+                                      * solve times as "qp" (may be NULL) */
 } CtrlOps;
 
 struct Ctrl {
@@ -43,6 +60,10 @@ struct Ctrl {
     void *state;
     char name[64];
     char err[256];
+    /* What made it (kind, settings, source text), hashed: a reload keeps a
+     * running controller, its integrators and plans, when the new one would
+     * have the same fingerprint. */
+    unsigned long long fp;
 };
 
 /* Allocates a Ctrl with the given ops and state; NULL on failure. */

@@ -214,3 +214,52 @@ const char *field_kind_name(const Field *f, char *buf, size_t len)
     }
     return buf;
 }
+
+/* The bytes a field's value takes in its struct. */
+static size_t field_size(const Field *f)
+{
+    switch (f->kind) {
+    case FIELD_NUM: return sizeof(double);
+    case FIELD_VEC: return (size_t)f->n * sizeof(double);
+    case FIELD_STR: return (size_t)f->n;
+    case FIELD_ENUMS: return (size_t)f->n;
+    default: return sizeof(int);
+    }
+}
+
+unsigned long long field_hash_bytes(unsigned long long h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+/* A string field counts up to its terminator: bytes after it are not the value. */
+static size_t value_size(const Field *f, const void *base)
+{
+    return f->kind == FIELD_STR ? strnlen((const char *)base + f->offset, (size_t)f->n) : field_size(f);
+}
+
+unsigned long long field_hash(const Field *table, const void *base, unsigned long long h)
+{
+    for (const Field *f = table; f->name; f++)
+        h = field_hash_bytes(h, (const char *)base + f->offset, value_size(f, base));
+    return h;
+}
+
+static int skipped(const char *name, const char *const *skip)
+{
+    for (; skip && *skip; skip++)
+        if (strcmp(*skip, name) == 0) return 1;
+    return 0;
+}
+
+int field_equal(const Field *table, const void *a, const void *b, const char *const *skip)
+{
+    for (const Field *f = table; f->name; f++) {
+        size_t n = value_size(f, a);
+        if (skipped(f->name, skip)) continue;
+        if (n != value_size(f, b) || memcmp((const char *)a + f->offset, (const char *)b + f->offset, n)) return 0;
+    }
+    return 1;
+}

@@ -54,6 +54,18 @@ int field_set_text(const Field *f, void *base, const char *text,
 /* Reads a field as a double (NUM, INT, BOOL, ENUM index); NAN otherwise. */
 double field_get_num(const Field *f, const void *base);
 
+/* FNV-1a of n bytes, continuing from h (start with FIELD_HASH_SEED). */
+#define FIELD_HASH_SEED 14695981039346656037ull
+unsigned long long field_hash_bytes(unsigned long long h, const void *p, size_t n);
+
+/* A hash of every field's value in the struct at base: equal settings give
+ * equal hashes (what a reload compares). */
+unsigned long long field_hash(const Field *table, const void *base, unsigned long long h);
+
+/* 1 if the structs at a and b hold the same value in every field of table
+ * except those named in skip (NULL-terminated, may be NULL). */
+int field_equal(const Field *table, const void *a, const void *b, const char *const *skip);
+
 /* "number", "integer", "boolean", "one of A|B|C", "3 numbers", "string". */
 const char *field_kind_name(const Field *f, char *buf, size_t len);
 

@@ -102,7 +102,66 @@ void metrics_result(const Metrics *m, MetricsResult *r)
     r->step_us_max = m->step_max * US_PER_S;
 }
 
+/* Below this a passive figure is round-off, not motion. */
+#define METRICS_REF_EPS 1e-9
+
+#define MF(group, key, label, fmt, member, best, red, live) \
+    { group, key, label, fmt, offsetof(MetricsResult, member), 0, best, red, live }
+#define MI(group, key, label, member) \
+    { group, key, label, "%.0f", offsetof(MetricsResult, member), 1, 1, 0, 0 }
+const MetricsField metrics_fields[] = {
+    MF("rms", "heave", "heave rms     m/s^2", "%.4f", rms[METRICS_HEAVE], 1, 1, 1),
+    MF("rms", "pitch", "pitch rms   rad/s^2", "%.4f", rms[METRICS_PITCH], 1, 1, 1),
+    MF("rms", "roll", "roll  rms   rad/s^2", "%.4f", rms[METRICS_ROLL], 1, 1, 1),
+    MF("peak", "heave", NULL, "%.4f", peak[METRICS_HEAVE], 1, 0, 0),
+    MF("peak", "pitch", NULL, "%.4f", peak[METRICS_PITCH], 1, 0, 0),
+    MF("peak", "roll", NULL, "%.4f", peak[METRICS_ROLL], 1, 0, 0),
+    MF("iso2631", "heave_wk", "heave Wk      m/s^2", "%.4f", wrms[METRICS_HEAVE], 1, 1, 0),
+    MF("iso2631", "pitch_we", "pitch We    rad/s^2", "%.4f", wrms[METRICS_PITCH], 1, 1, 0),
+    MF("iso2631", "roll_we", "roll  We    rad/s^2", "%.4f", wrms[METRICS_ROLL], 1, 1, 0),
+    MF("iso2631", "vdv_heave", "heave VDV  m/s^1.75", "%.4f", vdv[METRICS_HEAVE], 1, 1, 0),
+    MF("iso2631", "vdv_pitch", NULL, "%.4f", vdv[METRICS_PITCH], 1, 0, 0),
+    MF("iso2631", "vdv_roll", NULL, "%.4f", vdv[METRICS_ROLL], 1, 0, 0),
+    MF("iso2631", "crest_heave", NULL, "%.2f", crest[METRICS_HEAVE], 1, 0, 0),
+    MF(NULL, "mount_travel_max_mm", "travel max       mm", "%.2f", mount_travel_max_mm, 1, 0, 0),
+    MF(NULL, "mount_travel_rms_mm", NULL, "%.2f", mount_travel_rms_mm, 1, 0, 0),
+    MI(NULL, "bumpstop_hits", "bump-stop hits     ", bumpstop_hits),
+    MF(NULL, "tire_load_rms_n", NULL, "%.1f", tire_load_rms, 1, 0, 0),
+    MF(NULL, "tire_load_ratio_max", "tire load max/stat ", "%.3f", tire_load_ratio_max, 1, 0, 0),
+    MI(NULL, "liftoffs", "lift-offs          ", liftoffs),
+    MF(NULL, "clip_fraction", "clipped fraction   ", "%.3f", clip_fraction, 0, 0, 0),
+    MF(NULL, "clip_mean_n", NULL, "%.1f", clip_mean_n, 0, 0, 0),
+    MF("step_time_us", "mean", "step time        us", "%.2f", step_us_mean, 0, 0, 0),
+    MF("step_time_us", "max", NULL, "%.2f", step_us_max, 0, 0, 0),
+    { NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0 }
+};
+
+double metrics_value(const MetricsField *f, const MetricsResult *r)
+{
+    const char *p = (const char *)r + f->offset;
+    return f->is_int ? (double)*(const int *)p : *(const double *)p;
+}
+
 double metrics_reduction_pct(double value, double passive)
 {
-    return passive == 0.0 ? NAN : (passive - value) / passive * 100.0;
+    return fabs(passive) > METRICS_REF_EPS ? (passive - value) / passive * 100.0 : NAN;
+}
+
+void metrics_emit(Emit *e, const MetricsResult *r, const MetricsResult *ref)
+{
+    const char *open = NULL;     /* the group being written */
+    for (const MetricsField *f = metrics_fields; f->key; f++) {
+        if (open && (!f->group || strcmp(open, f->group) != 0)) {
+            e->close(e);
+            open = NULL;
+        }
+        if (f->group && !open) e->open(e, open = f->group, 0);
+        e->num(e, f->key, metrics_value(f, r));
+    }
+    if (open) e->close(e);
+    if (!ref) return;
+    e->open(e, "reduction_pct", 0);
+    for (const MetricsField *f = metrics_fields; f->key; f++)
+        if (f->reduction) e->num(e, f->key, metrics_reduction_pct(metrics_value(f, r), metrics_value(f, ref)));
+    e->close(e);
 }

@@ -13,6 +13,9 @@
 #ifndef CABLAB_METRICS_H
 #define CABLAB_METRICS_H
 
+#include <stddef.h>
+
+#include "emit.h"
 #include "filter.h"
 
 /* Cab axes, in this order in every array below. */
@@ -48,6 +51,25 @@ typedef struct MetricsResult {
     long n;                         /* samples counted */
 } MetricsResult;
 
+/* The metrics as a schema: one row per figure of MetricsResult, walked by
+ * every writer (the text table, run --json, the Lua result, the TUI's
+ * table), so a new metric is one row here and its computation in
+ * metrics.c. */
+typedef struct MetricsField {
+    const char *group;       /* the object it sits in ("rms", "iso2631"), or NULL: the result itself */
+    const char *key;         /* its name there */
+    const char *label;       /* text table row, NULL: not in the table */
+    const char *fmt;         /* printf format of the table */
+    size_t offset;           /* of the value in MetricsResult */
+    int is_int;              /* an int there, not a double */
+    int lower_is_better;     /* the table marks the best controller */
+    int reduction;           /* the % reduction against passive is reported */
+    int live;                /* also in the TUI's running table */
+} MetricsField;
+
+/* Ends with a row whose key is NULL. */
+extern const MetricsField metrics_fields[];
+
 typedef struct Metrics {
     double dt, settle;
     Filter weight[METRICS_NAXES];
@@ -76,7 +98,17 @@ void metrics_add(Metrics *m, double t, const MetricsSample *s);
 /* The metrics of the samples counted so far; all zero while none are. */
 void metrics_result(const Metrics *m, MetricsResult *r);
 
-/* (passive - value) / passive * 100, NAN if passive is 0. */
+/* The value of field f in r. */
+double metrics_value(const MetricsField *f, const MetricsResult *r);
+
+/* (passive - value) / passive * 100; NAN when the passive figure is
+ * round-off rather than motion (a flat road's roll, a bump's roll), since a
+ * percentage of nothing means nothing. */
 double metrics_reduction_pct(double value, double passive);
+
+/* Writes r through e, grouped as the schema says, and, when ref (the
+ * passive result; may be NULL) is given, "reduction_pct" with one entry per
+ * field that reports one, keyed by the field's key. */
+void metrics_emit(Emit *e, const MetricsResult *r, const MetricsResult *ref);
 
 #endif

@@ -550,12 +550,34 @@ static void mpc_free(Ctrl *c)
     free(p);
 }
 
-static const CtrlOps mpc_ops = { mpc_step, mpc_reset, mpc_free };
+static void mpc_emit(Ctrl *c, Emit *e);
+static const CtrlOps mpc_ops = { mpc_step, mpc_reset, mpc_free, mpc_emit };
 
 static int cmp_float(const void *a, const void *b)
 {
     float x = *(const float *)a, y = *(const float *)b;
     return (x > y) - (x < y);
+}
+
+/* The solver's figures, the "qp" object of run --json and bench --json. */
+static void mpc_emit(Ctrl *c, Emit *e)
+{
+    MpcStats st;
+    const Mpc *p = c->state;
+    mpc_stats(c, &st);
+    e->open(e, "qp", 0);
+    e->num(e, "horizon", p->cfg.horizon);
+    e->num(e, "ts", p->cfg.ts);
+    e->num(e, "solves", (double)st.solves);
+    e->num(e, "fallbacks", (double)st.fallbacks);
+    e->num(e, "capped", (double)st.capped);
+    e->num(e, "median_us", st.us_median);
+    e->num(e, "p99_us", st.us_p99);
+    e->num(e, "max_us", st.us_max);
+    e->num(e, "mean_us", st.us_mean);
+    e->num(e, "iterations_mean", st.iterations_mean);
+    e->num(e, "cold_max_us", st.cold_us_max);
+    e->close(e);
 }
 
 int mpc_stats(const Ctrl *c, MpcStats *st)

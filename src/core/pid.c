@@ -117,7 +117,7 @@ static void pid_free(Ctrl *c)
     free(p);
 }
 
-static const CtrlOps pid_ops = { pid_step, pid_reset, pid_free };
+static const CtrlOps pid_ops = { pid_step, pid_reset, pid_free, NULL };
 
 static Ctrl *make(const PidCfg *cfg, const FuzzyCfg *fz, const Model *m, const char *name,
                   char *err, size_t errlen)

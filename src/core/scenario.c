@@ -121,6 +121,11 @@ int scenario_add_controller(Scenario *s, const char *name, char *err, size_t err
     return 0;
 }
 
+void scenario_fill_controllers(Scenario *s)
+{
+    if (s->ncontrollers == 0) snprintf(s->controllers[s->ncontrollers++], SCENARIO_CTRL_NAME, "passive");
+}
+
 int scenario_check(const Scenario *s, char *err, size_t errlen)
 {
     const char *msg = params_check(&s->vehicle);

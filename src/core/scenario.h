@@ -55,6 +55,9 @@ int scenario_set_text(Scenario *s, const char *assignment, char *err, size_t err
  * name is empty or repeated. */
 int scenario_add_controller(Scenario *s, const char *name, char *err, size_t errlen);
 
+/* An empty controller list means the passive truck alone. */
+void scenario_fill_controllers(Scenario *s);
+
 /* Checks what single fields cannot: settle < duration, the vehicle, the
  * actuator.  Returns 0, or -1 with a message. */
 int scenario_check(const Scenario *s, char *err, size_t errlen);

@@ -14,7 +14,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "builtin.h"
 #include "linear.h"
+#include "status.h"
 
 /* A step must resolve the fastest mode: this many steps per period at least. */
 #define SIM_STEPS_PER_PERIOD 10.0
@@ -28,6 +30,7 @@ struct Sim {
     Model model;
     Road *road;
     double t;
+    double road0[NWHEEL];        /* under the wheels at t = 0: the equilibrium's road */
     double road_now[NWHEEL];
     int nlanes;
     Lane lanes[SIM_MAX_LANES];
@@ -61,22 +64,23 @@ static void lane_to_equilibrium(Sim *sim, Lane *l)
     memset(l->u_cmd, 0, sizeof l->u_cmd);
     model_deriv(&sim->model, l->x, sim->road_now, &sim->scn.actuator, l->u_cmd, l->xdot, &l->forces);
     metrics_init(&l->metrics, sim->scn.dt, sim->scn.settle);
+    l->since = 0;
     l->fallback = 0;
     l->nfaults = 0;
 }
 
-/* Builds the truck for the scenario's vehicle, at equilibrium on the road
- * heights under it now. */
-static int build_model(Sim *sim, char *err, size_t errlen)
+/* The truck of scenario s at its equilibrium on the road heights road0,
+ * checked against the step s->dt. */
+static int build_model(const Scenario *s, const double road0[NWHEEL], Model *m, char *err, size_t errlen)
 {
-    if (model_init(&sim->model, &sim->scn.vehicle, err, errlen)) return -1;
-    double fmax = fastest_mode_hz(&sim->model);
-    if (fmax > 0 && sim->scn.dt * fmax * SIM_STEPS_PER_PERIOD > 1) {
+    if (model_init(m, &s->vehicle, err, errlen)) return -1;
+    double fmax = fastest_mode_hz(m);
+    if (fmax > 0 && s->dt * fmax * SIM_STEPS_PER_PERIOD > 1) {
         snprintf(err, errlen, "dt: %g s cannot resolve the fastest mode of the truck (%.0f Hz); use dt <= %.4f",
-                 sim->scn.dt, fmax, 1 / (fmax * SIM_STEPS_PER_PERIOD));
+                 s->dt, fmax, 1 / (fmax * SIM_STEPS_PER_PERIOD));
         return -1;
     }
-    if (model_equilibrium(&sim->model, sim->road_now)) {
+    if (model_equilibrium(m, road0)) {
         snprintf(err, errlen, "road: no static equilibrium on the starting road heights");
         return -1;
     }
@@ -92,6 +96,7 @@ static int build_road(Sim *sim, char *err, size_t errlen)
     sim->road = road_new(&rc, sim->scn.dt, err, errlen);
     if (!sim->road) return -1;
     road_heights(sim->road, sim->road_now);
+    memcpy(sim->road0, sim->road_now, sizeof sim->road0);
     sim->t = 0;
     return 0;
 }
@@ -104,11 +109,42 @@ Sim *sim_new(const Scenario *s, char *err, size_t errlen)
         return NULL;
     }
     sim->scn = *s;
-    if (scenario_check(s, err, errlen) || build_road(sim, err, errlen) || build_model(sim, err, errlen)) {
+    if (scenario_check(s, err, errlen) || build_road(sim, err, errlen) ||
+        build_model(&sim->scn, sim->road0, &sim->model, err, errlen)) {
         sim_free(sim);
         return NULL;
     }
     return sim;
+}
+
+Sim *sim_build(const Scenario *s, SimMakeCtrl make, void *ud, int *status, char *err, size_t errlen)
+{
+    Sim *sim = sim_new(s, err, errlen);
+    *status = EXIT_INPUT;
+    if (!sim) return NULL;
+    scenario_fill_controllers(&sim->scn);
+    for (int i = 0; i < sim->scn.ncontrollers; i++) {
+        const char *name = sim->scn.controllers[i];
+        Ctrl *c = make ? make(ud, &sim->scn, &sim->model, name, status, err, errlen)
+                       : builtin_new(name, &sim->scn, &sim->model, err, errlen);
+        if (!c) {
+            sim_free(sim);
+            return NULL;
+        }
+        sim_add_lane(sim, c);
+    }
+    *status = EXIT_OK;
+    return sim;
+}
+
+int sim_run(Sim *sim, SimObserver obs, void *ud)
+{
+    long n = lround(sim->scn.duration / sim->scn.dt);
+    for (long k = 0; k < n; k++) {
+        if (sim_step(sim)) return -1;
+        if (obs && obs(ud, sim)) return 1;
+    }
+    return 0;
 }
 
 void sim_free(Sim *sim)
@@ -266,7 +302,8 @@ int sim_step(Sim *sim)
 int sim_restart(Sim *sim)
 {
     char err[256];
-    if (build_road(sim, err, sizeof err) || model_equilibrium(&sim->model, sim->road_now)) {
+    /* the same seed gives the same road, so the truck is still the same */
+    if (build_road(sim, err, sizeof err)) {
         snprintf(sim->err, sizeof sim->err, "%s", err);
         return -1;
     }
@@ -277,22 +314,64 @@ int sim_restart(Sim *sim)
     return 0;
 }
 
-int sim_update(Sim *sim, const Scenario *s, char *err, size_t errlen)
+int sim_model_for(const Sim *sim, const Scenario *s, Model *m, char *err, size_t errlen)
 {
-    Scenario old = sim->scn;
-    Model old_model = sim->model;
+    Scenario t = *s;
+    t.dt = sim->scn.dt;            /* the step is fixed for the life of a run */
+    if (scenario_check(&t, err, errlen)) return -1;
+    return build_model(&t, sim->road0, m, err, errlen);
+}
+
+void sim_take(Sim *sim, const Scenario *s, const Model *m)
+{
+    double dt = sim->scn.dt;
     sim->scn = *s;
-    sim->scn.dt = old.dt;          /* the step is fixed for the life of a run */
-    sim->scn.road = old.road;
-    if (scenario_check(&sim->scn, err, errlen) || build_model(sim, err, errlen)) {
-        sim->scn = old;
-        sim->model = old_model;
-        return -1;
-    }
+    sim->scn.dt = dt;
+    if (!m) return;
     /* each truck keeps its deviation from equilibrium, so the traces go on */
     for (int k = 0; k < sim->nlanes; k++)
-        for (int j = 0; j < NQ; j++) sim->lanes[k].x[j] += sim->model.q0[j] - old_model.q0[j];
-    return 0;
+        for (int j = 0; j < NQ; j++) sim->lanes[k].x[j] += m->q0[j] - sim->model.q0[j];
+    sim->model = *m;
+}
+
+void sim_metrics_restart(Sim *sim)
+{
+    for (int k = 0; k < sim->nlanes; k++) {
+        Lane *l = &sim->lanes[k];
+        metrics_init(&l->metrics, sim->scn.dt, sim->t + sim->scn.settle);
+        l->since = sim->t;
+    }
+}
+
+int sim_passive_lane(const Sim *sim)
+{
+    for (int i = 0; i < sim->nlanes; i++)
+        if (strcmp(sim->lanes[i].ctrl->name, "passive") == 0) return i;
+    return -1;
+}
+
+void sim_emit_lane(Sim *sim, int i, Emit *e)
+{
+    const Lane *l = &sim->lanes[i];
+    int ref = sim_passive_lane(sim);
+    MetricsResult r, pr;
+    metrics_result(&l->metrics, &r);
+    if (ref >= 0) metrics_result(&sim->lanes[ref].metrics, &pr);
+    e->open(e, NULL, 0);
+    e->str(e, "controller", l->ctrl->name);
+    metrics_emit(e, &r, ref >= 0 ? &pr : NULL);
+    e->num(e, "counted_from_s", l->since + sim->scn.settle);
+    e->boolean(e, "fallback", l->fallback);
+    if (l->ctrl->ops->emit) l->ctrl->ops->emit(l->ctrl, e);
+    e->open(e, "faults", 1);
+    for (int k = 0; k < l->nfaults; k++) {
+        e->open(e, NULL, 0);
+        e->num(e, "t", l->faults[k].t);
+        e->str(e, "message", l->faults[k].msg);
+        e->close(e);
+    }
+    e->close(e);
+    e->close(e);
 }
 
 const char *sim_error(const Sim *sim) { return sim->err; }

@@ -7,11 +7,16 @@
  * controller that fails (error, non-finite or wrong output) falls back to
  * passive for the rest of the run, as a real semi-active system does, and
  * the fault is recorded.  A non-finite or runaway state stops the run.
+ *
+ * The truck's static equilibrium is always solved on the road heights under
+ * the wheels at t = 0, so a truck rebuilt later (a reload) is the same
+ * truck when its parameters are the same.
  */
 #ifndef CABLAB_SIM_H
 #define CABLAB_SIM_H
 
 #include "ctrl.h"
+#include "emit.h"
 #include "metrics.h"
 #include "model.h"
 #include "road.h"
@@ -37,15 +42,36 @@ typedef struct Lane {
     double u_cmd[NMOUNT];        /* after the actuator lag */
     ModelForces forces;          /* at the end of the last step */
     Metrics metrics;
+    double since;                /* time the metrics count from (before settle) [s] */
     double step_time_s;          /* controller compute time, last step */
 } Lane;
 
 typedef struct Sim Sim;
 
+/* Makes the controller `name` of scenario s for truck m: the hook through
+ * which a front end supplies the controllers it knows (the Lua layer's
+ * plugins).  NULL with a message and *status (status.h) on failure. */
+typedef Ctrl *(*SimMakeCtrl)(void *ud, const Scenario *s, const Model *m, const char *name,
+                             int *status, char *err, size_t errlen);
+
+/* The one way from a scenario to a runnable Sim: the truck, the road, and a
+ * lane per listed controller (passive when none is listed), each made by
+ * make (NULL: built-ins only).  All or nothing: NULL with a message and
+ * *status set when any part fails. */
+Sim *sim_build(const Scenario *s, SimMakeCtrl make, void *ud, int *status, char *err, size_t errlen);
+
 /* Builds the truck and the road of a scenario (no lanes yet).  NULL with a
  * message naming the field when the scenario cannot run. */
 Sim *sim_new(const Scenario *s, char *err, size_t errlen);
 void sim_free(Sim *sim);
+
+/* Called after each step of sim_run; returns 0 to go on, -1 to stop. */
+typedef int (*SimObserver)(void *ud, Sim *sim);
+
+/* Steps to the scenario's duration, calling obs (may be NULL) after every
+ * step.  Returns 0, -1 when the simulation diverged (sim_error says why),
+ * or 1 when obs stopped it. */
+int sim_run(Sim *sim, SimObserver obs, void *ud);
 
 /* Adds a lane; the sim owns the controller from then on.  Returns the lane
  * index or -1 when full. */
@@ -62,10 +88,28 @@ int sim_step(Sim *sim);
 /* Back to equilibrium, a fresh road from the seed, metrics cleared. */
 int sim_restart(Sim *sim);
 
-/* Rebuilds the truck with new vehicle and actuator settings (hot reload);
- * each lane keeps its deviation from equilibrium and its metrics, and the
- * road continues. */
-int sim_update(Sim *sim, const Scenario *s, char *err, size_t errlen);
+/* Builds into *m the truck of scenario s at its equilibrium on the road
+ * this sim started on (off to the side: sim is not touched).  Returns 0, or
+ * -1 with a message naming the field. */
+int sim_model_for(const Sim *sim, const Scenario *s, Model *m, char *err, size_t errlen);
+
+/* Takes over scenario s and, when m is not NULL, the truck m built for it by
+ * sim_model_for (hot reload): each lane keeps its deviation from
+ * equilibrium.  The step dt stays, and so does the road object: what of
+ * s->road may change on a running road (speed, roughness) the caller sets
+ * on it; sim_restart then starts from s->road. */
+void sim_take(Sim *sim, const Scenario *s, const Model *m);
+
+/* Every lane's metrics start again now: they count from now + settle. */
+void sim_metrics_restart(Sim *sim);
+
+/* The lane named "passive", the reference of every reduction; -1 if none. */
+int sim_passive_lane(const Sim *sim);
+
+/* Writes lane i's result through e: the controller's name, its metrics
+ * with the reductions against the passive lane, fallback, the controller's
+ * own figures, the faults, and the time its figures count from. */
+void sim_emit_lane(Sim *sim, int i, Emit *e);
 
 const char *sim_error(const Sim *sim);
 double sim_time(const Sim *sim);

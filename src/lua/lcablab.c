@@ -18,15 +18,12 @@
 
 #include <lauxlib.h>
 
+#include "emit.h"
 #include "linear.h"
 #include "lualayer.h"
 #include "metrics.h"
 #include "road.h"
 #include "sim.h"
-
-#ifndef CABLAB_VERSION
-#define CABLAB_VERSION "unknown"
-#endif
 
 #define INPUT_ERROR_MT "cablab.InputError"
 /* Weak-keyed registry sets of the tables cablab.scenario and
@@ -512,7 +509,65 @@ static int l_controller(lua_State *L)
     return 1;
 }
 
+/* ---- Emit over Lua: results as tables ---------------------------------- */
+
+/* The open table is on top; a keyed value goes in by name, an unkeyed one
+ * (inside an array) at the end. */
+static void le_set(Emit *e, const char *key)
+{
+    lua_State *L = e->ud;
+    if (key) lua_setfield(L, -2, key);
+    else lua_rawseti(L, -2, (lua_Integer)lua_rawlen(L, -2) + 1);
+}
+
+static void le_open(Emit *e, const char *key, int is_array)
+{
+    (void)is_array;
+    lua_newtable((lua_State *)e->ud);
+    lua_pushstring((lua_State *)e->ud, key ? key : "");   /* remembered for close */
+    lua_insert((lua_State *)e->ud, -2);
+}
+
+/* The stack is parent, key, table: the table goes into the parent. */
+static void le_close(Emit *e)
+{
+    lua_State *L = e->ud;
+    const char *key = lua_tostring(L, -2);
+    if (*key) {
+        lua_setfield(L, -3, key);
+        lua_pop(L, 1);
+    } else {
+        lua_remove(L, -2);
+        le_set(e, NULL);
+    }
+}
+
+static void le_num(Emit *e, const char *key, double v)
+{
+    if (isfinite(v)) lua_pushnumber((lua_State *)e->ud, v);
+    else lua_pushnil((lua_State *)e->ud);          /* as JSON's null */
+    le_set(e, key);
+}
+
+static void le_str(Emit *e, const char *key, const char *v)
+{
+    lua_pushstring((lua_State *)e->ud, v);
+    le_set(e, key);
+}
+
+static void le_bool(Emit *e, const char *key, int v)
+{
+    lua_pushboolean((lua_State *)e->ud, v);
+    le_set(e, key);
+}
+
 /* ---- cablab.run ------------------------------------------------------- */
+
+/* cablab.run inside a controller inside cablab.run...: each level is a C
+ * stack of the interpreter and the simulation, and Lua's own C-stack limit
+ * does not see them (each controller has its own Lua thread). */
+#define RUN_MAX_DEPTH 3
+static _Thread_local int run_depth;
 
 static int sim_box_gc(lua_State *L)
 {
@@ -522,62 +577,6 @@ static int sim_box_gc(lua_State *L)
     return 0;
 }
 
-static void push_result(lua_State *L, Lane *lane)
-{
-    static const char *const axes[] = { "heave", "pitch", "roll" };
-    MetricsResult r;
-    metrics_result(&lane->metrics, &r);
-    lua_newtable(L);
-    lua_pushstring(L, lane->ctrl->name);
-    lua_setfield(L, -2, "controller");
-    lua_newtable(L);
-    for (int a = 0; a < METRICS_NAXES; a++) {
-        lua_pushnumber(L, r.rms[a]);
-        lua_setfield(L, -2, axes[a]);
-    }
-    lua_setfield(L, -2, "rms");
-    lua_newtable(L);
-    lua_pushnumber(L, r.wrms[METRICS_HEAVE]);
-    lua_setfield(L, -2, "heave_wk");
-    lua_pushnumber(L, r.wrms[METRICS_PITCH]);
-    lua_setfield(L, -2, "pitch_we");
-    lua_pushnumber(L, r.wrms[METRICS_ROLL]);
-    lua_setfield(L, -2, "roll_we");
-    lua_pushnumber(L, r.vdv[METRICS_HEAVE]);
-    lua_setfield(L, -2, "vdv_heave");
-    lua_setfield(L, -2, "iso2631");
-    const struct { const char *name; double v; } nums[] = {
-        { "mount_travel_max_mm", r.mount_travel_max_mm }, { "mount_travel_rms_mm", r.mount_travel_rms_mm },
-        { "bumpstop_hits", r.bumpstop_hits }, { "tire_load_ratio_max", r.tire_load_ratio_max },
-        { "tire_load_rms", r.tire_load_rms }, { "liftoffs", r.liftoffs },
-        { "clip_fraction", r.clip_fraction },
-    };
-    for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++) {
-        lua_pushnumber(L, nums[i].v);
-        lua_setfield(L, -2, nums[i].name);
-    }
-    lua_newtable(L);
-    lua_pushnumber(L, r.step_us_mean);
-    lua_setfield(L, -2, "mean");
-    lua_pushnumber(L, r.step_us_max);
-    lua_setfield(L, -2, "max");
-    lua_setfield(L, -2, "step_time_us");
-    lua_pushboolean(L, lane->fallback);
-    lua_setfield(L, -2, "fallback");
-    lua_createtable(L, lane->nfaults, 0);
-    for (int i = 0; i < lane->nfaults; i++) {
-        lua_createtable(L, 0, 2);
-        lua_pushnumber(L, lane->faults[i].t);
-        lua_setfield(L, -2, "t");
-        lua_pushstring(L, lane->faults[i].msg);
-        lua_setfield(L, -2, "msg");
-        lua_rawseti(L, -2, i + 1);
-    }
-    lua_setfield(L, -2, "faults");
-}
-
-/* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
- * passive = <the same table>, ... } */
 /* Refuses a simulation that takes the Script over its max_sim_s. */
 static void check_sim_time(lua_State *L, Script *s, double seconds, const char *what, const char *where)
 {
@@ -586,11 +585,28 @@ static void check_sim_time(lua_State *L, Script *s, double seconds, const char *
                             seconds, script_opts(s)->max_sim_s);
 }
 
+typedef struct RunCtx {
+    Script *s;
+    lua_State *L;
+} RunCtx;
+
+/* sim_build's maker: plugins take their parameters from the scenario table
+ * at index 1. */
+static Ctrl *run_make(void *ud, const Scenario *scn, const Model *m, const char *name, int *status, char *err,
+                      size_t errlen)
+{
+    RunCtx *c = ud;
+    return script_ctrl_new(c->s, c->L, 1, scn, m, name, status, err, errlen);
+}
+
+/* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
+ * passive = <the same table>, ... }: the same records as run --json. */
 static int l_run(lua_State *L)
 {
     Script *s = script_of(L);
     Scenario scn;
     char err[MSG_LEN];
+    int status;
     luaL_checktype(L, 1, LUA_TTABLE);
     lua_settop(L, 1);
     const char *where = lcablab_scenario_where(L, 1);
@@ -598,7 +614,9 @@ static int l_run(lua_State *L)
     scenario_default(&scn);
     lcablab_to_scenario(L, 1, &scn, where);
     check_sim_time(L, s, scn.duration, "cablab.run", where);
-    if (scn.ncontrollers == 0) scenario_add_controller(&scn, "passive", err, sizeof err);
+    if (run_depth >= RUN_MAX_DEPTH)
+        return luaL_error(L, "%s cablab.run: runs nested %d deep (a controller that runs a scenario listing "
+                          "itself?)", where, run_depth);
     script_note_run(s);
 
     Sim **box = lua_newuserdatauv(L, sizeof *box, 0);   /* frees the sim on any error */
@@ -607,29 +625,22 @@ static int l_run(lua_State *L)
     lua_pushcfunction(L, sim_box_gc);
     lua_setfield(L, -2, "__gc");
     lua_setmetatable(L, -2);
-    if (!(*box = sim_new(&scn, err, sizeof err))) lcablab_input_error(L, where, "%s", err);
-    for (int i = 0; i < scn.ncontrollers; i++) {
-        int status;
-        Ctrl *c = script_ctrl_new(s, L, 1, &scn, sim_model(*box), scn.controllers[i], &status, err, sizeof err);
-        if (!c) {
-            if (status == SCRIPT_BAD_INPUT) lcablab_input_error(L, "", "%s", err);
-            return luaL_error(L, "%s", err);
-        }
-        if (sim_add_lane(*box, c) < 0) {
-            ctrl_free(c);
-            return luaL_error(L, "cablab.run: too many controllers");
-        }
+    RunCtx ctx = { s, L };
+    run_depth++;                 /* neither call raises, so the count comes back down */
+    *box = sim_build(&scn, run_make, &ctx, &status, err, sizeof err);
+    int diverged = *box && sim_run(*box, NULL, NULL);
+    run_depth--;
+    if (!*box) {
+        if (status == EXIT_INPUT) lcablab_input_error(L, where, "%s", err);
+        return luaL_error(L, "%s", err);
     }
-    long nsteps = lround(scn.duration / scn.dt);
-    for (long k = 0; k < nsteps; k++)
-        if (sim_step(*box)) return luaL_error(L, "cablab.run: %s", sim_error(*box));
-    lua_createtable(L, scn.ncontrollers, scn.ncontrollers);
+    if (diverged) return luaL_error(L, "cablab.run: %s", sim_error(*box));
+    Emit e = { L, le_open, le_close, le_num, le_str, le_bool };
+    lua_createtable(L, sim_nlanes(*box), sim_nlanes(*box));
     for (int i = 0; i < sim_nlanes(*box); i++) {
-        Lane *lane = sim_lane(*box, i);
-        push_result(L, lane);
-        lua_pushvalue(L, -1);
-        lua_setfield(L, -3, lane->ctrl->name);
-        lua_rawseti(L, -2, i + 1);
+        sim_emit_lane(*box, i, &e);              /* appended at [i + 1] */
+        lua_rawgeti(L, -1, i + 1);
+        lua_setfield(L, -2, sim_lane(*box, i)->ctrl->name);
     }
     sim_free(*box);
     *box = NULL;

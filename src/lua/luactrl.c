@@ -26,48 +26,45 @@
  * under one registry reference. */
 enum { H_SELF = 1, H_SENSORS, H_THREAD, H_SUB };
 
-static const char *const axis_keys[] = { "heave", "pitch", "roll" };
-
-/* The sensor view as Lua sees it: named axes for the cab, lists 1..4 for
- * mounts and wheels, lists 1..10 (params.h order) for the state. */
-static const struct SensorRow {
-    const char *name;
-    size_t offset;
-    int n;
-    const char *const *keys;   /* NULL: a list */
-} sensor_rows[] = {
-    { "cab_vel", offsetof(Sensors, cab_vel), 3, axis_keys },
-    { "cab_acc", offsetof(Sensors, cab_acc), 3, axis_keys },
-    { "mount_travel", offsetof(Sensors, mount_travel), NMOUNT, NULL },
-    { "mount_vel", offsetof(Sensors, mount_vel), NMOUNT, NULL },
-    { "mount_passive", offsetof(Sensors, mount_passive), NMOUNT, NULL },
-    { "band_lo", offsetof(Sensors, band_lo), NMOUNT, NULL },
-    { "band_hi", offsetof(Sensors, band_hi), NMOUNT, NULL },
-    { "tire_force", offsetof(Sensors, tire_force), NWHEEL, NULL },
-    { "road", offsetof(Sensors, road), NWHEEL, NULL },
-    { "q", offsetof(Sensors, q), NQ, NULL },
-    { "qd", offsetof(Sensors, qd), NQ, NULL },
-};
-#define NROWS ((int)(sizeof sensor_rows / sizeof sensor_rows[0]))
+/* The sensor view is the core's sensor_fields schema: numbers for the
+ * scalars, named axes for the cab, lists 1..n for mounts, wheels and the
+ * state (params.h order).  Subtables are made once, in holder slots
+ * H_SUB + row. */
+static int nrows(void)
+{
+    static int n;
+    if (!n)
+        while (sensor_fields[n].name) n++;
+    return n;
+}
 
 typedef struct LuaCtrl {
     Script *script;
     lua_State *T;          /* the controller's thread; NULL once it failed */
     int ref;               /* registry reference to the holder table */
     long budget;
+    int retained;          /* holds a reference to its Script (luactrl_retain) */
     char file[160];        /* shorter than Ctrl.err, so messages keep their tail */
     const Sensors *in;     /* the step's input and output, for the protected call */
     double out[NMOUNT];
 } LuaCtrl;
 
-static void fill_row(lua_State *T, const struct SensorRow *row, const Sensors *s)
+/* Sets field row of the sensors table at index 3 from s. */
+static void fill_row(lua_State *T, int holder, int r, const Sensors *s)
 {
+    const SensorField *row = &sensor_fields[r];
     const double *v = (const double *)((const char *)s + row->offset);
-    for (int i = 0; i < row->n; i++) {
-        lua_pushnumber(T, v[i]);
-        if (row->keys) lua_setfield(T, -2, row->keys[i]);
-        else lua_rawseti(T, -2, i + 1);
+    if (row->n == 1) {
+        lua_pushnumber(T, v[0]);
+    } else {
+        lua_rawgeti(T, holder, H_SUB + r);
+        for (int i = 0; i < row->n; i++) {
+            lua_pushnumber(T, v[i]);
+            if (row->keys) lua_setfield(T, -2, row->keys[i]);
+            else lua_rawseti(T, -2, i + 1);
+        }
     }
+    lua_setfield(T, 3, row->name);
 }
 
 static int step_protected(lua_State *T)
@@ -76,15 +73,7 @@ static int step_protected(lua_State *T)
     const Sensors *s = lc->in;
     lua_rawgeti(T, LUA_REGISTRYINDEX, lc->ref);   /* 2: holder */
     lua_rawgeti(T, 2, H_SENSORS);                 /* 3: sensors */
-    lua_pushnumber(T, s->t);
-    lua_setfield(T, 3, "t");
-    lua_pushnumber(T, s->dt);
-    lua_setfield(T, 3, "dt");
-    for (int r = 0; r < NROWS; r++) {
-        lua_rawgeti(T, 2, H_SUB + r);
-        fill_row(T, &sensor_rows[r], s);
-        lua_setfield(T, 3, sensor_rows[r].name);
-    }
+    for (int r = 0; r < nrows(); r++) fill_row(T, 2, r, s);
     lua_rawgeti(T, 2, H_SELF);                    /* 4: self */
     int base = lua_gettop(T);
     lua_getfield(T, 4, "step");
@@ -185,11 +174,58 @@ static void luactrl_free(Ctrl *c)
 {
     LuaCtrl *lc = c->state;
     if (lc->T) luaL_unref(lc->T, LUA_REGISTRYINDEX, lc->ref);
-    script_release(lc->script);
+    if (lc->retained) script_release(lc->script);
     free(lc);
 }
 
-static const CtrlOps luactrl_ops = { luactrl_step, luactrl_reset, luactrl_free };
+static const CtrlOps luactrl_ops = { luactrl_step, luactrl_reset, luactrl_free, NULL };
+
+/* Nesting of parameter tables the fingerprint follows; deeper ones count
+ * as changed on every reload, which is safe. */
+#define FP_DEPTH 4
+
+/* An order-free hash of a parameter table at idx: the sum of one hash per
+ * (path, value), so that pairs()'s order does not matter. */
+static unsigned long long params_fp(lua_State *L, int idx, unsigned long long path, int depth)
+{
+    unsigned long long sum = 0;
+    idx = lua_absindex(L, idx);
+    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        size_t n;
+        lua_pushvalue(L, -2);                      /* tostring on a copy: lua_next needs the key */
+        const char *k = lua_tolstring(L, -1, &n);
+        unsigned long long h = field_hash_bytes(path, k ? k : "?", k ? n : 1);
+        lua_pop(L, 1);
+        int t = lua_type(L, -1);
+        h = field_hash_bytes(h, &t, sizeof t);
+        if (t == LUA_TTABLE) {
+            sum += depth < FP_DEPTH ? params_fp(L, -1, h, depth + 1) : (unsigned long long)lua_topointer(L, -1);
+        } else if (t == LUA_TNUMBER) {
+            double v = lua_tonumber(L, -1);
+            sum += field_hash_bytes(h, &v, sizeof v);
+        } else if (t == LUA_TSTRING || t == LUA_TBOOLEAN) {
+            const char *v = lua_toboolean(L, -1) ? "1" : "0";
+            size_t vn = 1;
+            if (t == LUA_TSTRING) v = lua_tolstring(L, -1, &vn);
+            sum += field_hash_bytes(h, v, vn);
+        } else {
+            sum += (unsigned long long)lua_topointer(L, -1);   /* a function: new each load */
+        }
+    }
+    return sum;
+}
+
+/* The plugin's source as it is on disk now, hashed. */
+static unsigned long long file_fp(const char *path, unsigned long long h)
+{
+    char buf[4096];
+    size_t n;
+    FILE *f = fopen(path, "rb");
+    if (!f) return h;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = field_hash_bytes(h, buf, n);
+    fclose(f);
+    return h;
+}
 
 Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file)
 {
@@ -202,16 +238,18 @@ Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file
     } else {
         lua_pop(L, 1);
     }
-    lua_createtable(L, H_SUB + NROWS, 0);
+    lua_createtable(L, H_SUB + nrows(), 0);
     int holder = lua_gettop(L);
     lua_pushvalue(L, ctrl_idx);
     lua_rawseti(L, holder, H_SELF);
-    lua_createtable(L, 0, NROWS + 2);
+    lua_createtable(L, 0, nrows());
     lua_rawseti(L, holder, H_SENSORS);
     lua_State *T = lua_newthread(L);
     lua_rawseti(L, holder, H_THREAD);
-    for (int r = 0; r < NROWS; r++) {
-        lua_createtable(L, sensor_rows[r].keys ? 0 : sensor_rows[r].n, sensor_rows[r].keys ? sensor_rows[r].n : 0);
+    for (int r = 0; r < nrows(); r++) {
+        const SensorField *row = &sensor_fields[r];
+        if (row->n == 1) continue;
+        lua_createtable(L, row->keys ? 0 : row->n, row->keys ? row->n : 0);
         lua_rawseti(L, holder, H_SUB + r);
     }
     int ref = luaL_ref(L, LUA_REGISTRYINDEX);   /* pops the holder */
@@ -222,11 +260,22 @@ Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file
         luaL_unref(L, LUA_REGISTRYINDEX, ref);
         luaL_error(L, "%s: out of memory", file);
     }
+    lua_getfield(L, ctrl_idx, "params");
+    c->fp = file_fp(file, field_hash_bytes(FIELD_HASH_SEED, name, strlen(name)));
+    if (lua_istable(L, -1)) c->fp += params_fp(L, -1, c->fp, 0);
+    lua_pop(L, 1);
     lc->ref = ref;
     lc->script = s;
     lc->T = T;
     lc->budget = script_opts(s)->budget;
     snprintf(lc->file, sizeof lc->file, "%s", file);
-    script_retain(s);
     return c;
+}
+
+void luactrl_retain(Ctrl *c)
+{
+    LuaCtrl *lc = c->state;
+    if (c->ops != &luactrl_ops || lc->retained) return;
+    lc->retained = 1;
+    script_retain(lc->script);
 }

@@ -20,9 +20,8 @@
 #include "model.h"
 #include "scenario.h"
 #include "script.h"
+#include "status.h"
 
-/* Exit statuses of SPEC 8 that the layer reports. */
-enum { SCRIPT_BAD_INPUT = 2, SCRIPT_ERROR = 3 };
 
 /* The Script that owns L (any of its threads). */
 Script *script_of(lua_State *L);
@@ -88,5 +87,11 @@ int luaopen_cablab(lua_State *L);
  * file names it in messages.  Calls init.  Runs inside a protected call:
  * raises on failure. */
 Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file);
+
+/* A controller that leaves its state (handed to a Sim outside it) keeps its
+ * Script alive; one that a cablab.run inside the state made must not, or
+ * the state and the controller would hold each other for ever.  No-op for
+ * built-in controllers. */
+void luactrl_retain(Ctrl *c);
 
 #endif

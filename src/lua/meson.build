@@ -5,11 +5,11 @@ lua_src = files(
   'lcablab.c',
   'luactrl.c',
   'script.c',
+  'run.c',
 )
 
 # plugins/ and lua/ are also looked for in the tree cablab was built from
-lua_args = ['-DCABLAB_VERSION="' + meson.project_version() + '"',
-            '-DCABLAB_DATADIR="' + meson.project_source_root() + '"']
+lua_args = ['-DCABLAB_DATADIR="' + meson.project_source_root() + '"']
 
 lua_lib = static_library('cablab_lua', lua_src,
   c_args : lua_args,

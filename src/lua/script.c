@@ -120,11 +120,11 @@ static int protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, 
     if (rc == LUA_ERRMEM) sandbox_errmem_message(L, what, msg, sizeof msg);
     sandbox_budget_pop(L, saved);
     if (rc == LUA_OK) return 0;
-    int status = SCRIPT_ERROR;
+    int status = EXIT_SCRIPT;
     if (rc == LUA_ERRMEM) {
         /* the message is in msg already */
     } else if (lcablab_input_message(L, -1)) {
-        status = SCRIPT_BAD_INPUT;
+        status = EXIT_INPUT;
         snprintf(msg, sizeof msg, "%s", lua_tostring(L, -1));
         lua_pop(L, 1);
     } else if (lua_type(L, -1) == LUA_TSTRING) {
@@ -433,7 +433,7 @@ Ctrl *script_ctrl_new(Script *s, lua_State *L, int tbl, const Scenario *scn, con
                       int *status, char *err, size_t errlen)
 {
     char stem[SCENARIO_CTRL_NAME], path[SCRIPT_PATH];
-    *status = SCRIPT_BAD_INPUT;
+    *status = EXIT_INPUT;
     if (lcablab_ctrl_stem(name, stem, sizeof stem)) {
         Ctrl *c = builtin_new(name, scn, m, err, errlen);
         if (!c) s->status = *status;
@@ -457,6 +457,7 @@ Ctrl *script_make_ctrl(Script *s, const Scenario *scn, const Model *m, const cha
     int t = lua_rawgeti(s->L, LUA_REGISTRYINDEX, s->scn_ref);
     Ctrl *c = script_ctrl_new(s, s->L, t == LUA_TTABLE ? -1 : 0, scn, m, name, &status, err, errlen);
     lua_pop(s->L, 1);
+    if (c) luactrl_retain(c);
     return c;
 }
 
@@ -501,6 +502,6 @@ int script_set_text(Script *s, Scenario *scn, const char *assignment, char *err,
         }
     }
     copy_line(err, errlen, msg);
-    s->status = SCRIPT_BAD_INPUT;
-    return SCRIPT_BAD_INPUT;
+    s->status = EXIT_INPUT;
+    return EXIT_INPUT;
 }

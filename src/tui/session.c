@@ -1,9 +1,9 @@
 /*
  * session.c -- loading, reloading and live changes of one TUI run.
  *
- * load_scenario() and load_ctrls() are the one place that turns the file
- * into a scenario and a controller per listed name, in a fresh Script;
- * everything else works on their Loaded result.
+ * The run pipeline (run.h) does the loading and the reload transaction;
+ * this file keeps the screen's side in step with it: the traces, the road
+ * label and speed the keys move, and the state the status line shows.
  */
 #include "session.h"
 
@@ -12,28 +12,9 @@
 #include <string.h>
 
 #include "afile.h"
-#include "script.h"
+#include "status.h"
 
-typedef struct Loaded {
-    Script *script;          /* the fresh Lua state the load ran in */
-    Scenario scn;
-    int nctrl;
-    Ctrl *ctrl[SIM_MAX_LANES];
-} Loaded;
-
-/* Drops what a load made that nobody took over.  The Script goes at once:
- * controllers handed to the sim keep their Lua state alive on their own. */
-static void loaded_free(Loaded *ld)
-{
-    for (int i = 0; i < ld->nctrl; i++) ctrl_free(ld->ctrl[i]);
-    ld->nctrl = 0;
-    script_free(ld->script);
-    ld->script = NULL;
-}
-
-/* Reads the scenario into a fresh Script.  Returns 0, 2 or 3 (SPEC 8).
- * The controllers are made once the truck exists (load_ctrls), since they
- * are designed for it. */
+/* Lua's print goes to the bottom line: stdout is the screen. */
 static void catch_print(void *ud, const char *line)
 {
     Session *s = ud;
@@ -41,63 +22,42 @@ static void catch_print(void *ud, const char *line)
     s->printed_new = 1;
 }
 
-static int load_scenario(Session *s, Loaded *ld, char *err, size_t errlen)
+/* The live class and speed from the road as the scenario set it up. */
+static void road_from_scenario(Session *s)
 {
-    ScriptOpts o = s->opts;
-    memset(ld, 0, sizeof *ld);
-    o.print = catch_print;
-    o.print_ud = s;
-    ld->script = script_new(&o, err, errlen);
-    if (!ld->script) return 3;
-    int rc = script_load_scenario(ld->script, s->path, &ld->scn, err, errlen);
-    if (!rc && script_is_program(ld->script)) {
-        snprintf(err, errlen, "%s: a program, not a scenario (run it with `cablab run`)", s->path);
-        rc = 2;
-    }
-    return rc;
-}
-
-static int load_ctrls(Loaded *ld, const Model *m, char *err, size_t errlen)
-{
-    for (int i = 0; i < ld->scn.ncontrollers; i++) {
-        ld->ctrl[i] = script_make_ctrl(ld->script, &ld->scn, m, ld->scn.controllers[i], err, errlen);
-        if (!ld->ctrl[i]) return script_status(ld->script);
-        ld->nctrl = i + 1;
-    }
-    return 0;
+    const RoadCfg *rc = &s->scn.road;
+    s->cls = rc->kind == ROAD_ISO8608 && rc->gq == 0 ? rc->cls : -1;
+    s->speed = road_speed(sim_road(s->sim));
 }
 
 int session_open(Session *s, const char *path, const ScriptOpts *opts, char *err, size_t errlen)
 {
-    Loaded ld;
+    ScriptOpts o = *opts;
     memset(s, 0, sizeof *s);
     snprintf(s->path, sizeof s->path, "%s", path);
-    s->opts = *opts;
-    int rc = load_scenario(s, &ld, err, errlen);
-    if (!rc && !(s->sim = sim_new(&ld.scn, err, errlen))) rc = 2;
-    if (!rc) rc = load_ctrls(&ld, sim_model(s->sim), err, errlen);
+    o.print = catch_print;
+    o.print_ud = s;
+    int rc = run_open(&s->run, path, &o, NULL, 0, err, errlen);
+    if (!rc && !run_sim(s->run)) {
+        snprintf(err, errlen, "%s: a program, not a scenario (run it with `cablab run`)", path);
+        rc = EXIT_INPUT;
+    }
     if (rc) {
-        loaded_free(&ld);
         session_close(s);
         return rc;
     }
-    for (int i = 0; i < ld.nctrl; i++) sim_add_lane(s->sim, ld.ctrl[i]);
-    ld.nctrl = 0;
-    s->script = ld.script;
-    s->scn = ld.scn;
-    s->cls = ld.scn.road.kind == ROAD_ISO8608 && ld.scn.road.gq == 0 ? ld.scn.road.cls : -1;
-    s->speed = ld.scn.road.speed;
+    s->sim = run_sim(s->run);
+    s->scn = *run_scenario(s->run);
+    road_from_scenario(s);
     hist_reset(&s->hist, 0);
     return 0;
 }
 
 void session_close(Session *s)
 {
-    sim_free(s->sim);
+    run_free(s->run);
+    s->run = NULL;
     s->sim = NULL;
-    script_free(s->script);
-    script_free(s->failed);
-    s->script = s->failed = NULL;
 }
 
 int session_step(Session *s)
@@ -107,63 +67,27 @@ int session_step(Session *s)
     return 0;
 }
 
-static int find_lane(Sim *sim, const char *name)
-{
-    for (int l = 0; l < sim_nlanes(sim); l++)
-        if (strcmp(sim_lane(sim, l)->ctrl->name, name) == 0) return l;
-    return -1;
-}
-
-/* Hands the loaded controllers to the lanes of the same name; new names
- * get new lanes.  A lane whose name is no longer listed is switched off
- * (its controller, and the Lua state behind it, lives on with the lane). */
-static void take_ctrls(Session *s, Loaded *ld)
-{
-    Sim *sim = s->sim;
-    int listed[SIM_MAX_LANES] = { 0 };
-    for (int i = 0; i < ld->nctrl; i++) {
-        int l = find_lane(sim, ld->ctrl[i]->name);
-        if (l >= 0) sim_replace_ctrl(sim, l, ld->ctrl[i]);
-        else if ((l = sim_add_lane(sim, ld->ctrl[i])) < 0) ctrl_free(ld->ctrl[i]);   /* no room */
-        if (l >= 0) listed[l] = 1;
-        ld->ctrl[i] = NULL;
-    }
-    ld->nctrl = 0;
-    for (int l = 0; l < sim_nlanes(sim); l++)
-        if (!listed[l]) sim_lane(sim, l)->enabled = 0;
-}
-
-/* A roughness given in the file: a class, or G_q(n0) itself. */
-static void apply_roughness(Session *s, const RoadCfg *rc)
-{
-    if (rc->gq <= 0) session_set_class(s, rc->cls);
-    else if (road_set_gq(sim_road(s->sim), rc->gq) == 0) s->cls = -1;
-}
-
 int session_reload(Session *s)
 {
-    Loaded ld;
     char err[sizeof s->message];
-    int rc = load_scenario(s, &ld, err, sizeof err);
-    if (!rc && sim_update(s->sim, &ld.scn, err, sizeof err)) rc = 2;
-    if (!rc) rc = load_ctrls(&ld, sim_model(s->sim), err, sizeof err);
-    script_free(s->failed);
-    s->failed = NULL;
-    if (rc) {
+    RunReload what;
+    if (run_reload(s->run, &what, err, sizeof err)) {
         snprintf(s->message, sizeof s->message, "%s", err);
         s->reload_failed = 1;
-        s->failed = ld.script;      /* kept for the files it read: fixing one recovers */
-        ld.script = NULL;
-        loaded_free(&ld);
         return -1;
     }
-    take_ctrls(s, &ld);
-    script_free(s->script);
-    s->script = ld.script;
-    /* the file's road speed and roughness, where they changed, apply live */
-    if (ld.scn.road.speed != s->scn.road.speed) session_set_speed(s, ld.scn.road.speed);
-    if (ld.scn.road.cls != s->scn.road.cls || ld.scn.road.gq != s->scn.road.gq) apply_roughness(s, &ld.scn.road);
-    s->scn = ld.scn;
+    const Scenario *now = run_scenario(s->run);
+    /* the keys' road settings stay unless the file changed that setting */
+    int cls_changed = now->road.cls != s->scn.road.cls || now->road.gq != s->scn.road.gq;
+    int cls = s->cls;
+    s->scn = *now;
+    if (what == RUN_RELOAD_RESTARTED) {
+        s->sim = run_sim(s->run);
+        hist_reset(&s->hist, 0);
+    }
+    road_from_scenario(s);
+    if (what != RUN_RELOAD_RESTARTED && !cls_changed) s->cls = cls;
+    s->reloaded = what;
     s->reload_failed = 0;
     s->message[0] = 0;
     s->reload_at = time(NULL);
@@ -173,9 +97,8 @@ int session_reload(Session *s)
 int session_watch(Session *s, Watch *w)
 {
     watch_clear(w);
-    int rc = watch_add(w, s->path);
-    for (int i = 0; s->script && i < script_nfiles(s->script); i++) rc |= watch_add(w, script_file(s->script, i));
-    for (int i = 0; s->failed && i < script_nfiles(s->failed); i++) rc |= watch_add(w, script_file(s->failed, i));
+    int rc = 0;
+    for (int i = 0; i < run_nfiles(s->run); i++) rc |= watch_add(w, run_file(s->run, i));
     return rc;
 }
 

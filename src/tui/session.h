@@ -2,12 +2,11 @@
  * session.h -- what the TUI runs: a scenario file, its simulation, the
  * recent traces, the live road settings and the state of hot reload.
  *
- * The session keeps the last scenario that loaded.  A reload builds
- * everything new first (scenario, controllers) and touches the running
- * simulation only when all of it succeeded: then the truck and actuator
- * are rebuilt in place (sim_update) and each lane's controller is swapped
- * by name, so the road and the traces go on.  Otherwise the old version
- * keeps running and the error is kept for the status line.
+ * The scenario runs through the run pipeline (run.h), whose reload is a
+ * transaction: a version that does not load changes nothing, and one that
+ * changes nothing keeps every lane as it was.  The session adds what only
+ * the screen needs: the traces, the live road settings of the keys, and
+ * the reload state for the status line.
  */
 #ifndef CABLAB_SESSION_H
 #define CABLAB_SESSION_H
@@ -16,8 +15,7 @@
 #include <time.h>
 
 #include "hist.h"
-#include "script.h"
-#include "sim.h"
+#include "run.h"
 #include "watch.h"
 
 /* A vehicle speed range the keys move in: walking pace to motorway. */
@@ -26,23 +24,22 @@
 
 typedef struct Session {
     char path[1024];         /* the scenario file */
-    ScriptOpts opts;         /* --trust, --budget, --mem-mb: every reload uses them */
+    Run *run;
     Scenario scn;            /* the last one that loaded */
-    Script *script;          /* the Lua state it loaded in */
-    Script *failed;          /* the last failed attempt, for its file list; NULL */
-    Sim *sim;
+    Sim *sim;                /* run_sim(run), which a restarting reload replaces */
     Hist hist;
     int cls;                 /* ISO class shown and moved by the keys, -1: the scenario's own G_q */
     double speed;            /* vehicle speed now [m/s] */
     int reload_failed;       /* 1 while the file on disk does not load */
     time_t reload_at;        /* last successful reload, 0 for none yet */
+    RunReload reloaded;      /* what it changed */
     char message[512];       /* the reload error ("file:line: ...") */
     char printed[256];       /* the last line a script printed (stdout is the screen) */
     int printed_new;         /* 1 until the screen has shown it */
 } Session;
 
-/* Loads path and builds its simulation.  Returns 0, or the exit status of
- * SPEC 8 (2 bad input, 3 script error) with a message in err. */
+/* Loads path and builds its simulation.  Returns 0, or the exit status
+ * (status.h: 2 bad input, 3 script error) with a message in err. */
 int session_open(Session *s, const char *path, const ScriptOpts *opts, char *err, size_t errlen);
 void session_close(Session *s);
 
@@ -50,8 +47,8 @@ void session_close(Session *s);
  * diverged (sim_error(s->sim) says how). */
 int session_step(Session *s);
 
-/* Loads the file again and takes it over (see above).  Returns 0, or -1
- * with s->message set and the old version still running. */
+/* Loads the file again (run_reload).  Returns 0, or -1 with s->message
+ * set and the old version still running as it was. */
 int session_reload(Session *s);
 
 /* Watches the scenario and every file its last load read. */
