@@ -27,6 +27,7 @@ gsl_dep = dependency('gsl')
 lua_dep = dependency('lua5.4')
 curses_dep = dependency('ncursesw')
 
+subdir('src/io')
 subdir('src/core')
 subdir('src/lua')
 subdir('src/tui')

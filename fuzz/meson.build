@@ -3,8 +3,9 @@
 # with -Dfuzz=true and clang:
 #   CC=clang meson setup build-fuzz -Dfuzz=true -Db_lundef=false
 #   ninja -C build-fuzz && build-fuzz/fuzz/fuzz_csv fuzz/corpus/fuzz_csv
-# The core and the Lua layer are compiled again here, instrumented, so that
-# the fuzzer sees coverage inside them and not only in the small target.
+# The I/O helpers, the core and the Lua layer are compiled again here,
+# instrumented, so that the fuzzer sees coverage inside them and not only in
+# the small target.
 if cc.get_id() != 'clang'
   error('-Dfuzz=true needs clang: CC=clang meson setup build-fuzz -Dfuzz=true -Db_lundef=false')
 endif
@@ -14,6 +15,11 @@ fuzz_sanitize = ['-fsanitize=address,undefined', '-fno-sanitize-recover=all', '-
 fuzz_lib_args = fuzz_sanitize + ['-fsanitize=fuzzer-no-link']
 fuzz_exe_args = fuzz_sanitize + ['-fsanitize=fuzzer']
 
+fuzz_io_lib = static_library('fuzz_io', io_src,
+  c_args : fuzz_lib_args, dependencies : [m_dep])
+fuzz_io_dep = declare_dependency(link_with : fuzz_io_lib,
+  include_directories : include_directories('../src/io'),
+  dependencies : [m_dep])
 fuzz_core_lib = static_library('fuzz_core', core_src,
   c_args : fuzz_lib_args, dependencies : [gsl_dep, m_dep])
 fuzz_core_dep = declare_dependency(link_with : fuzz_core_lib,
@@ -29,7 +35,7 @@ fuzz_lua_dep = declare_dependency(link_with : fuzz_lua_lib,
 fuzz_targets = {
   'fuzz_set' : fuzz_core_dep,
   'fuzz_fields' : fuzz_core_dep,
-  'fuzz_csv' : fuzz_core_dep,
+  'fuzz_csv' : fuzz_io_dep,
   'fuzz_scenario' : fuzz_lua_dep,
 }
 foreach name, dep : fuzz_targets

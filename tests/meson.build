@@ -1,5 +1,5 @@
-# Each test is one C file linked against the core; it prints what it checked and
-# exits non-zero on a failed assertion.
+# Each test is one C file linked against the core and the I/O helpers; it
+# prints what it checked and exits non-zero on a failed assertion.
 core_tests = [
   'test_fields',
   'test_model',
@@ -16,7 +16,7 @@ core_tests = [
   'test_csv',
 ]
 foreach t : core_tests
-  exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep])
+  exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep, io_dep])
   test(t, exe, timeout : 120)
 endforeach
 

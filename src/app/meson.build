@@ -13,5 +13,5 @@ app_src = files(
   'setup.c',
 )
 cablab_exe = executable('cablab', app_src,
-  dependencies : [core_dep, lua_layer_dep, tui_dep],
+  dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],
   install : true)

@@ -1,4 +1,5 @@
-# The simulation core: physics, roads, controllers, metrics. No Lua, no curses.
+# The simulation core: physics, roads, controllers, metrics. No Lua, no curses,
+# no file formats (those are in src/io).
 core_src = files(
   'fields.c',
   'fuzzy.c',
@@ -11,9 +12,6 @@ core_src = files(
   'filter.c',
   'iso2631.c',
   'metrics.c',
-  'json.c',
-  'afile.c',
-  'csv.c',
   'scenario.c',
   'sim.c',
   'builtin.c',
