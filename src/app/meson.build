@@ -12,5 +12,5 @@ app_src = files(
   'report.c',
 )
 cablab_exe = executable('cablab', app_src,
-  dependencies : [core_dep, lua_layer_dep, tui_dep],
+  dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],
   install : true)
