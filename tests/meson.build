@@ -27,6 +27,7 @@ lua_tests = [
   'test_lua_sandbox',
   'test_lua_ctrl',
   'test_controllers',
+  'test_run',
 ]
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
@@ -35,7 +36,7 @@ endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
 # tmux is missing).
-tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload']
+tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_exe, 'tui'],

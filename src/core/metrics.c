@@ -105,35 +105,35 @@ void metrics_result(const Metrics *m, MetricsResult *r)
 /* Below this a passive figure is round-off, not motion. */
 #define METRICS_REF_EPS 1e-9
 
-#define MF(group, key, label, fmt, member, best, red, live) \
-    { group, key, label, fmt, offsetof(MetricsResult, member), 0, best, red, live }
+#define MF(group, key, label, unit, fmt, member, best, red, live) \
+    { group, key, label, unit, fmt, offsetof(MetricsResult, member), 0, best, red, live }
 #define MI(group, key, label, member) \
-    { group, key, label, "%.0f", offsetof(MetricsResult, member), 1, 1, 0, 0 }
+    { group, key, label, "", "%.0f", offsetof(MetricsResult, member), 1, 1, 0, 0 }
 const MetricsField metrics_fields[] = {
-    MF("rms", "heave", "heave rms     m/s^2", "%.4f", rms[METRICS_HEAVE], 1, 1, 1),
-    MF("rms", "pitch", "pitch rms   rad/s^2", "%.4f", rms[METRICS_PITCH], 1, 1, 1),
-    MF("rms", "roll", "roll  rms   rad/s^2", "%.4f", rms[METRICS_ROLL], 1, 1, 1),
-    MF("peak", "heave", NULL, "%.4f", peak[METRICS_HEAVE], 1, 0, 0),
-    MF("peak", "pitch", NULL, "%.4f", peak[METRICS_PITCH], 1, 0, 0),
-    MF("peak", "roll", NULL, "%.4f", peak[METRICS_ROLL], 1, 0, 0),
-    MF("iso2631", "heave_wk", "heave Wk      m/s^2", "%.4f", wrms[METRICS_HEAVE], 1, 1, 0),
-    MF("iso2631", "pitch_we", "pitch We    rad/s^2", "%.4f", wrms[METRICS_PITCH], 1, 1, 0),
-    MF("iso2631", "roll_we", "roll  We    rad/s^2", "%.4f", wrms[METRICS_ROLL], 1, 1, 0),
-    MF("iso2631", "vdv_heave", "heave VDV  m/s^1.75", "%.4f", vdv[METRICS_HEAVE], 1, 1, 0),
-    MF("iso2631", "vdv_pitch", NULL, "%.4f", vdv[METRICS_PITCH], 1, 0, 0),
-    MF("iso2631", "vdv_roll", NULL, "%.4f", vdv[METRICS_ROLL], 1, 0, 0),
-    MF("iso2631", "crest_heave", NULL, "%.2f", crest[METRICS_HEAVE], 1, 0, 0),
-    MF(NULL, "mount_travel_max_mm", "travel max       mm", "%.2f", mount_travel_max_mm, 1, 0, 0),
-    MF(NULL, "mount_travel_rms_mm", NULL, "%.2f", mount_travel_rms_mm, 1, 0, 0),
+    MF("rms", "heave", "heave rms     m/s^2", "m/s^2", "%.4f", rms[METRICS_HEAVE], 1, 1, 1),
+    MF("rms", "pitch", "pitch rms   rad/s^2", "rad/s^2", "%.4f", rms[METRICS_PITCH], 1, 1, 1),
+    MF("rms", "roll", "roll  rms   rad/s^2", "rad/s^2", "%.4f", rms[METRICS_ROLL], 1, 1, 1),
+    MF("peak", "heave", NULL, "m/s^2", "%.4f", peak[METRICS_HEAVE], 1, 0, 0),
+    MF("peak", "pitch", NULL, "rad/s^2", "%.4f", peak[METRICS_PITCH], 1, 0, 0),
+    MF("peak", "roll", NULL, "rad/s^2", "%.4f", peak[METRICS_ROLL], 1, 0, 0),
+    MF("iso2631", "heave_wk", "heave Wk      m/s^2", "m/s^2", "%.4f", wrms[METRICS_HEAVE], 1, 1, 0),
+    MF("iso2631", "pitch_we", "pitch We    rad/s^2", "rad/s^2", "%.4f", wrms[METRICS_PITCH], 1, 1, 0),
+    MF("iso2631", "roll_we", "roll  We    rad/s^2", "rad/s^2", "%.4f", wrms[METRICS_ROLL], 1, 1, 0),
+    MF("iso2631", "vdv_heave", "heave VDV  m/s^1.75", "m/s^1.75", "%.4f", vdv[METRICS_HEAVE], 1, 1, 0),
+    MF("iso2631", "vdv_pitch", NULL, "rad/s^1.75", "%.4f", vdv[METRICS_PITCH], 1, 0, 0),
+    MF("iso2631", "vdv_roll", NULL, "rad/s^1.75", "%.4f", vdv[METRICS_ROLL], 1, 0, 0),
+    MF("iso2631", "crest_heave", NULL, "", "%.2f", crest[METRICS_HEAVE], 1, 0, 0),
+    MF(NULL, "mount_travel_max_mm", "travel max       mm", "mm", "%.2f", mount_travel_max_mm, 1, 0, 0),
+    MF(NULL, "mount_travel_rms_mm", NULL, "mm", "%.2f", mount_travel_rms_mm, 1, 0, 0),
     MI(NULL, "bumpstop_hits", "bump-stop hits     ", bumpstop_hits),
-    MF(NULL, "tire_load_rms_n", NULL, "%.1f", tire_load_rms, 1, 0, 0),
-    MF(NULL, "tire_load_ratio_max", "tire load max/stat ", "%.3f", tire_load_ratio_max, 1, 0, 0),
+    MF(NULL, "tire_load_rms_n", NULL, "N", "%.1f", tire_load_rms, 1, 0, 0),
+    MF(NULL, "tire_load_ratio_max", "tire load max/stat ", "", "%.3f", tire_load_ratio_max, 1, 0, 0),
     MI(NULL, "liftoffs", "lift-offs          ", liftoffs),
-    MF(NULL, "clip_fraction", "clipped fraction   ", "%.3f", clip_fraction, 0, 0, 0),
-    MF(NULL, "clip_mean_n", NULL, "%.1f", clip_mean_n, 0, 0, 0),
-    MF("step_time_us", "mean", "step time        us", "%.2f", step_us_mean, 0, 0, 0),
-    MF("step_time_us", "max", NULL, "%.2f", step_us_max, 0, 0, 0),
-    { NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0 }
+    MF(NULL, "clip_fraction", "clipped fraction   ", "", "%.3f", clip_fraction, 0, 0, 0),
+    MF(NULL, "clip_mean_n", NULL, "N", "%.1f", clip_mean_n, 0, 0, 0),
+    MF("step_time_us", "mean", "step time        us", "us", "%.2f", step_us_mean, 0, 0, 0),
+    MF("step_time_us", "max", NULL, "us", "%.2f", step_us_max, 0, 0, 0),
+    { NULL, NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0 }
 };
 
 double metrics_value(const MetricsField *f, const MetricsResult *r)

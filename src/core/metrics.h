@@ -59,6 +59,7 @@ typedef struct MetricsField {
     const char *group;       /* the object it sits in ("rms", "iso2631"), or NULL: the result itself */
     const char *key;         /* its name there */
     const char *label;       /* text table row, NULL: not in the table */
+    const char *unit;
     const char *fmt;         /* printf format of the table */
     size_t offset;           /* of the value in MetricsResult */
     int is_int;              /* an int there, not a double */

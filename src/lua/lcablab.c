@@ -542,10 +542,11 @@ static void le_close(Emit *e)
     }
 }
 
+/* A figure that does not exist (a reduction against nothing) is NaN, where
+ * JSON has null: a nil would drop the key. */
 static void le_num(Emit *e, const char *key, double v)
 {
-    if (isfinite(v)) lua_pushnumber((lua_State *)e->ud, v);
-    else lua_pushnil((lua_State *)e->ud);          /* as JSON's null */
+    lua_pushnumber((lua_State *)e->ud, v);
     le_set(e, key);
 }
 

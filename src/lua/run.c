@@ -233,11 +233,13 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen)
                   !field_equal(actuator_fields, &r->scn.actuator, &scn.actuator, NULL);
     rc = EXIT_INPUT;
     if (vehicle && sim_model_for(r->sim, &scn, &model, err, errlen)) goto fail;
-    int modules_same = modules_fp(r, ns) == r->modules_fp;
-    for (int i = 0; i < scn.ncontrollers; i++) {
+    for (int i = 0; i < scn.ncontrollers; i++)
         if (!(made[i] = make_ctrl(ns, &scn, vehicle ? &model : sim_model(r->sim), scn.controllers[i], &rc, err,
                                   errlen)))
             goto fail;
+    /* after the plugins loaded: they are among the files */
+    int modules_same = modules_fp(r, ns) == r->modules_fp;
+    for (int i = 0; i < scn.ncontrollers; i++) {
         int l = lane_of[i] = find_lane(r->sim, made[i]->name);
         const Lane *lane = l >= 0 ? sim_lane(r->sim, l) : NULL;
         int lua = strstr(scn.controllers[i], ".lua") != NULL;

@@ -15,22 +15,13 @@
 #define CELL_MIN 12
 #define CELL_MAX 20
 
-static const char *const row_labels[METRICS_NAXES] = { "heave m/s^2", "pitch rad/s^2", "roll  rad/s^2" };
-
-static int passive_lane(Sim *sim)
-{
-    for (int l = 0; l < sim_nlanes(sim); l++)
-        if (strcmp(sim_lane(sim, l)->ctrl->name, "passive") == 0) return l;
-    return -1;
-}
-
-/* The lane with the lowest RMS on axis among enabled lanes with samples. */
-static int best_lane(Sim *sim, const MetricsResult *r, int axis)
+/* The lane with the lowest value of f among enabled lanes with samples. */
+static int best_lane(Sim *sim, const MetricsResult *r, const MetricsField *f)
 {
     int best = -1;
     for (int l = 0; l < sim_nlanes(sim); l++) {
         if (!sim_lane(sim, l)->enabled || r[l].n == 0) continue;
-        if (best < 0 || r[l].rms[axis] < r[best].rms[axis]) best = l;
+        if (best < 0 || metrics_value(f, &r[l]) < metrics_value(f, &r[best])) best = l;
     }
     return best;
 }
@@ -53,9 +44,13 @@ void table_draw(Sim *sim, int top, int cols)
     int cw = n ? (cols - LABEL_W) / n : CELL_MAX;
     if (cw > CELL_MAX) cw = CELL_MAX;
     if (cw < CELL_MIN) cw = CELL_MIN;     /* the last columns fall off a narrow screen */
-    int ref = passive_lane(sim);
+    int ref = sim_passive_lane(sim);
+    double since = 0;
+    for (int l = 0; l < n; l++) since = fmax(since, sim_lane(sim, l)->since);
 
-    mvprintw(top, 1, "RMS");
+    /* after a reload that changed something the figures count from it */
+    if (since > 0) mvprintw(top, 1, "RMS from %.1fs", since);
+    else mvprintw(top, 1, "RMS");
     for (int l = 0; l < n; l++) {
         const Lane *lane = sim_lane(sim, l);
         int x = LABEL_W + l * cw;
@@ -64,9 +59,11 @@ void table_draw(Sim *sim, int top, int cols)
         mvprintw(top, x, "%d %-*.*s", l + 1, cw - 3, cw - 3, lane->ctrl->name);
         attr_set(A_NORMAL, 0, NULL);
     }
-    for (int a = 0; a < METRICS_NAXES; a++) {
-        int y = top + 1 + a, best = best_lane(sim, r, a);
-        mvprintw(y, 1, "%s", row_labels[a]);
+    int y = top;
+    for (const MetricsField *f = metrics_fields; f->key; f++) {
+        if (!f->live) continue;
+        int best = best_lane(sim, r, f);
+        mvprintw(++y, 1, "%-5s %s", f->key, f->unit);
         for (int l = 0; l < n; l++) {
             int x = LABEL_W + l * cw;
             if (x + CELL_MIN > cols) break;
@@ -74,8 +71,9 @@ void table_draw(Sim *sim, int top, int cols)
             if (r[l].n == 0) {
                 snprintf(cell, sizeof cell, "-");    /* still settling */
             } else {
-                int len = format_rms(cell, sizeof cell, r[l].rms[a]);
-                double red = ref >= 0 && l != ref && r[ref].n ? metrics_reduction_pct(r[l].rms[a], r[ref].rms[a]) : NAN;
+                double v = metrics_value(f, &r[l]);
+                int len = format_rms(cell, sizeof cell, v);
+                double red = ref >= 0 && l != ref && r[ref].n ? metrics_reduction_pct(v, metrics_value(f, &r[ref])) : NAN;
                 if (isfinite(red)) len += snprintf(cell + len, sizeof cell - (size_t)len, " %+.0f%%", -red);
                 if (l == best) snprintf(cell + len, sizeof cell - (size_t)len, "*");
             }

@@ -1,0 +1,201 @@
+/*
+ * test_run.c -- the run pipeline's reload, as a transaction:
+ *   - a reload of an unchanged file changes nothing: the same controller
+ *     objects, the same truck states, and at the end figures identical to
+ *     a run that was never reloaded;
+ *   - a reload that fails (a controller that does not load, together with
+ *     a new cab mass) leaves the running truck exactly as it was;
+ *   - a changed plugin parameter replaces that plugin only (the MPC keeps
+ *     its state) and restarts the figures from the reload;
+ *   - a new cab mass rebuilds the truck without a jolt: the trucks keep
+ *     their deviation from equilibrium;
+ *   - a new wheelbase restarts the run, so the rear wheels read the road
+ *     at the new wheelbase.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "run.h"
+#include "status.h"
+#include "testutil.h"
+
+/* The scenario, in a fresh directory (its plugins come from the data dir). */
+static char dir[] = "/tmp/cablab-test-run-XXXXXX", scn_path[64], new_path[64];
+#define SCN scn_path
+
+/* Writes the test scenario with the given cab mass, skyhook gain, extra
+ * controller (may be "") and wheelbase term d1. */
+static void write_scenario(double cab_mass, double c_sky, const char *extra, double d1)
+{
+    FILE *f = fopen(new_path, "w");
+    fprintf(f,
+            "return cablab.scenario {\n"
+            "  name = 'reload test', duration = 4, settle = 0.5,\n"
+            "  road = { class = 'B', speed = 10, seed = 3 },\n"
+            "  vehicle = { cab_mass = %.17g, d1 = %.17g },\n"
+            "  controllers = { 'passive', 'mpc', 'plugins/skyhook.lua'%s },\n"
+            "  skyhook = { c_sky = %.17g },\n"
+            "}\n",
+            cab_mass, d1, extra, c_sky);
+    fclose(f);
+    rename(new_path, SCN);       /* as editors save */
+}
+
+static Run *open_run(void)
+{
+    ScriptOpts o;
+    Run *r;
+    char err[512];
+    script_opts_default(&o);
+    int rc = run_open(&r, SCN, &o, NULL, 0, err, sizeof err);
+    CHECK(rc == EXIT_OK, "the scenario opens: %s", err);
+    return rc ? NULL : r;
+}
+
+static void steps(Run *r, double seconds)
+{
+    long n = lround(seconds / sim_scenario(run_sim(r))->dt);
+    for (long k = 0; k < n; k++)
+        if (run_step(r)) {
+            CHECK(0, "steps: %s", sim_error(run_sim(r)));
+            return;
+        }
+}
+
+/* Every lane's state and controller, for "nothing changed". */
+typedef struct Snapshot {
+    int n;
+    Ctrl *ctrl[SIM_MAX_LANES];
+    double x[SIM_MAX_LANES][NX];
+    double cab_mass, t;
+} Snapshot;
+
+static void snap(Run *r, Snapshot *s)
+{
+    Sim *sim = run_sim(r);
+    s->n = sim_nlanes(sim);
+    for (int l = 0; l < s->n; l++) {
+        s->ctrl[l] = sim_lane(sim, l)->ctrl;
+        memcpy(s->x[l], sim_lane(sim, l)->x, sizeof s->x[l]);
+    }
+    s->cab_mass = sim_model(sim)->p.m_cab;
+    s->t = sim_time(sim);
+}
+
+static int same(const Snapshot *a, const Snapshot *b)
+{
+    if (a->n != b->n || a->cab_mass != b->cab_mass || a->t != b->t) return 0;
+    for (int l = 0; l < a->n; l++)
+        if (a->ctrl[l] != b->ctrl[l] || memcmp(a->x[l], b->x[l], sizeof a->x[l])) return 0;
+    return 1;
+}
+
+static void unchanged_reloads(void)
+{
+    char err[512];
+    RunReload what;
+    Snapshot before, after;
+    write_scenario(980, 5000, "", 2.4);
+    Run *a = open_run(), *b = open_run();
+    if (!a || !b) return;
+    steps(a, 1.5);
+    snap(a, &before);
+    write_scenario(980, 5000, "", 2.4);              /* the same text, saved again */
+    CHECK(run_reload(a, &what, err, sizeof err) == EXIT_OK, "an unchanged reload succeeds: %s", err);
+    snap(a, &after);
+    CHECK(what == RUN_RELOAD_NOTHING, "an unchanged reload says nothing changed (%d)", (int)what);
+    CHECK(same(&before, &after), "an unchanged reload keeps every controller and truck state");
+    steps(a, 1.0);
+    CHECK(run_reload(a, &what, err, sizeof err) == EXIT_OK && what == RUN_RELOAD_NOTHING, "a second one too");
+    steps(a, 1.5);
+    steps(b, 4.0);
+    for (int l = 0; l < sim_nlanes(run_sim(a)); l++) {
+        MetricsResult ra, rb;
+        metrics_result(&sim_lane(run_sim(a), l)->metrics, &ra);
+        metrics_result(&sim_lane(run_sim(b), l)->metrics, &rb);
+        CHECK(memcmp(ra.rms, rb.rms, sizeof ra.rms) == 0,
+              "%s: RMS after two unchanged reloads %.6f %.6f %.6f, without %.6f %.6f %.6f",
+              sim_lane(run_sim(a), l)->ctrl->name, ra.rms[0], ra.rms[1], ra.rms[2], rb.rms[0], rb.rms[1], rb.rms[2]);
+    }
+    run_free(a);
+    run_free(b);
+}
+
+static void failed_reload(void)
+{
+    char err[512] = "";
+    RunReload what;
+    Snapshot before, after;
+    write_scenario(980, 5000, "", 2.4);
+    Run *r = open_run();
+    if (!r) return;
+    steps(r, 1.0);
+    snap(r, &before);
+    write_scenario(1200, 5000, ", 'plugins/no_such_plugin.lua'", 2.4);
+    int rc = run_reload(r, &what, err, sizeof err);
+    CHECK(rc == EXIT_INPUT, "a reload with a missing plugin fails with %d: %s", rc, err);
+    CHECK(strstr(err, "no_such_plugin") != NULL, "its message names the plugin: %s", err);
+    snap(r, &after);
+    CHECK(same(&before, &after), "the running truck is exactly as it was (cab mass %g, lanes %d)", after.cab_mass,
+          after.n);
+    CHECK(run_scenario(r)->vehicle.m_cab == 980, "the running scenario keeps its cab mass");
+    run_free(r);
+}
+
+static void changed_reloads(void)
+{
+    char err[512];
+    RunReload what;
+    Snapshot before;
+    write_scenario(980, 5000, "", 2.4);
+    Run *r = open_run();
+    if (!r) return;
+    steps(r, 1.0);
+    snap(r, &before);
+    Sim *sim = run_sim(r);
+
+    write_scenario(980, 3000, "", 2.4);
+    CHECK(run_reload(r, &what, err, sizeof err) == EXIT_OK && what == RUN_RELOAD_CONTROLLERS,
+          "a new skyhook gain replaces controllers: %s", err);
+    CHECK(sim_lane(sim, 0)->ctrl == before.ctrl[0] && sim_lane(sim, 1)->ctrl == before.ctrl[1],
+          "passive and the MPC keep their controller objects");
+    CHECK(sim_lane(sim, 2)->ctrl != before.ctrl[2], "the skyhook is new");
+    CHECK(sim_lane(sim, 0)->since == sim_time(sim), "the figures count from the reload");
+    CHECK(memcmp(sim_lane(sim, 1)->x, before.x[1], sizeof before.x[1]) == 0, "the trucks did not move");
+
+    double dev[NQ];
+    for (int j = 0; j < NQ; j++) dev[j] = sim_lane(sim, 0)->x[j] - sim_model(sim)->q0[j];
+    write_scenario(1100, 3000, "", 2.4);
+    CHECK(run_reload(r, &what, err, sizeof err) == EXIT_OK && what == RUN_RELOAD_VEHICLE,
+          "a new cab mass rebuilds the truck: %s", err);
+    CHECK(sim_model(sim)->p.m_cab == 1100, "the truck has the new cab mass");
+    CHECK(sim_lane(sim, 1)->ctrl != before.ctrl[1], "the MPC is made again for the new truck");
+    int kept = 1;
+    for (int j = 0; j < NQ; j++) kept &= fabs(sim_lane(sim, 0)->x[j] - sim_model(sim)->q0[j] - dev[j]) < 1e-12;
+    CHECK(kept, "each truck keeps its deviation from equilibrium (no jolt)");
+    steps(r, 0.5);
+
+    write_scenario(1100, 3000, "", 2.6);
+    CHECK(run_reload(r, &what, err, sizeof err) == EXIT_OK && what == RUN_RELOAD_RESTARTED,
+          "a new wheelbase restarts the run: %s", err);
+    CHECK(sim_time(run_sim(r)) == 0, "from t = 0");
+    CHECK(sim_model(run_sim(r))->p.d1 == 2.6, "with the new d1");
+    steps(r, 0.5);
+    run_free(r);
+}
+
+int main(void)
+{
+    if (!mkdtemp(dir)) return 1;
+    snprintf(scn_path, sizeof scn_path, "%s/reload.lua", dir);
+    snprintf(new_path, sizeof new_path, "%s/.reload.lua.new", dir);
+    unchanged_reloads();
+    failed_reload();
+    changed_reloads();
+    unlink(SCN);
+    rmdir(dir);
+    return tu_done("test_run");
+}
