@@ -62,7 +62,7 @@ function lab.print_results(results)
     print(line)
   end
   for _, r in ipairs(results) do
-    for _, f in ipairs(r.faults) do print("fault: " .. f.msg) end
+    for _, f in ipairs(r.faults) do print("fault: " .. f.message) end
   end
 end
 

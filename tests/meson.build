@@ -49,6 +49,10 @@ test('test_atomic', find_program('test_atomic.sh'),
   depends : cablab_exe, timeout : 60)
 # The real program on bad input, as a user would give it: exit status, one
 # line on stderr, nothing on stdout; JSON that parses; --help everywhere.
+# The key paths of a result in run --json, cablab.run and docs/cli.md.
+test('test_schema', find_program('test_schema.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 60,
+  workdir : meson.project_source_root())
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root())

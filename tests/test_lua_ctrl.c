@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "run.h"
 #include "sim.h"
 #include "test_lua_util.h"
 #include "testutil.h"
@@ -33,21 +34,12 @@ static const CtrlOps csky_ops = { csky_step, NULL, NULL, NULL };
 static Sim *run(Script *s, const Scenario *scn, Ctrl *extra)
 {
     char err[512];
-    Sim *sim = sim_new(scn, err, sizeof err);
+    int status;
+    Sim *sim = sim_build(scn, run_make_ctrl, s, &status, err, sizeof err);
     CHECK(sim != NULL, "sim: %s", err);
     if (!sim) return NULL;
-    for (int i = 0; i < scn->ncontrollers; i++) {
-        Ctrl *c = script_make_ctrl(s, scn, sim_model(sim), scn->controllers[i], err, sizeof err);
-        CHECK(c != NULL, "controller %s: %s", scn->controllers[i], err);
-        if (c) sim_add_lane(sim, c);
-    }
     if (extra) sim_add_lane(sim, extra);
-    long n = lround(scn->duration / scn->dt);
-    for (long k = 0; k < n; k++)
-        if (sim_step(sim)) {
-            CHECK(0, "sim diverged: %s", sim_error(sim));
-            break;
-        }
+    CHECK(sim_run(sim, NULL, NULL) == 0, "sim diverged: %s", sim_error(sim));
     return sim;
 }
 
@@ -197,8 +189,36 @@ static void script_outlived_by_controller(void)
     sim_free(sim);
 }
 
+/* Every field of the sensor view reaches a Lua controller, by the names
+ * and shapes of the schema (sensor_fields); a plugin that finds one wrong
+ * errors, and its lane would fall back. */
+static void sensor_view(void)
+{
+    Scenario scn;
+    tl_write("view.lua",
+        "return cablab.controller{ step = function(self, s)\n"
+        "  assert(s.speed == 12.5, 'speed ' .. tostring(s.speed))\n"
+        "  assert(s.dt == 0.001 and s.t >= 0, 'time')\n"
+        "  for _, a in ipairs{ 'heave', 'pitch', 'roll' } do\n"
+        "    assert(type(s.cab_vel[a]) == 'number' and type(s.cab_acc[a]) == 'number', a) end\n"
+        "  for _, k in ipairs{ 'mount_travel', 'mount_vel', 'mount_passive', 'band_lo', 'band_hi', 'tire_force', 'road' } do\n"
+        "    assert(#s[k] == 4, k) end\n"
+        "  assert(#s.q == 10 and #s.qd == 10, 'state')\n"
+        "  assert(s.tire_force[1] > 1000, 'tire force includes the static load')\n"
+        "  return 0, 0, 0, 0 end }\n");
+    Script *s = load(tl_write("viewscn.lua", "return cablab.scenario { duration = 0.2, settle = 0,\n"
+                                             "  road = { speed = 12.5 }, controllers = { 'view.lua' } }\n"), 0, &scn);
+    Sim *sim = run(s, &scn, NULL);
+    const Lane *l = sim ? sim_lane(sim, 0) : NULL;
+    CHECK(l && !l->fallback, "a Lua controller sees every sensor field (speed 12.5 m/s among them): %s",
+          l && l->nfaults ? l->faults[0].msg : "ok");
+    sim_free(sim);
+    script_free(s);
+}
+
 int main(void)
 {
+    sensor_view();
     skyhook_matches_c();
     faults_fall_back();
     fault_nan_scenario();

@@ -32,8 +32,8 @@ struct Run {
     Sim *sim;
 };
 
-static Ctrl *make_ctrl(void *ud, const Scenario *s, const Model *m, const char *name, int *status, char *err,
-                       size_t errlen)
+Ctrl *run_make_ctrl(void *ud, const Scenario *s, const Model *m, const char *name, int *status, char *err,
+                    size_t errlen)
 {
     Script *sc = ud;
     Ctrl *c = script_make_ctrl(sc, s, m, name, err, errlen);
@@ -91,7 +91,7 @@ int run_open(Run **out, const char *path, const ScriptOpts *opts, char *const *s
     r->nsets = nsets;
     rc = load(r, &r->script, &r->scn, err, errlen);
     if (!rc && !script_is_program(r->script))
-        r->sim = sim_build(&r->scn, make_ctrl, r->script, &rc, err, errlen);
+        r->sim = sim_build(&r->scn, run_make_ctrl, r->script, &rc, err, errlen);
     if (rc) {
         run_free(r);
         return rc;
@@ -159,7 +159,7 @@ int run_to_end(Run *r, RunRow row, void *ud)
 int run_rebuild(Run *r, char *err, size_t errlen)
 {
     int rc;
-    Sim *sim = sim_build(&r->scn, make_ctrl, r->script, &rc, err, errlen);
+    Sim *sim = sim_build(&r->scn, run_make_ctrl, r->script, &rc, err, errlen);
     if (!sim) return rc;
     sim_free(r->sim);
     r->sim = sim;
@@ -221,7 +221,7 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen)
     }
     if (rc) goto fail;
     if (needs_restart(&r->scn, &scn)) {
-        Sim *sim = sim_build(&scn, make_ctrl, ns, &rc, err, errlen);
+        Sim *sim = sim_build(&scn, run_make_ctrl, ns, &rc, err, errlen);
         if (!sim) goto fail;
         sim_free(r->sim);
         r->sim = sim;
@@ -234,7 +234,7 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen)
     rc = EXIT_INPUT;
     if (vehicle && sim_model_for(r->sim, &scn, &model, err, errlen)) goto fail;
     for (int i = 0; i < scn.ncontrollers; i++)
-        if (!(made[i] = make_ctrl(ns, &scn, vehicle ? &model : sim_model(r->sim), scn.controllers[i], &rc, err,
+        if (!(made[i] = run_make_ctrl(ns, &scn, vehicle ? &model : sim_model(r->sim), scn.controllers[i], &rc, err,
                                   errlen)))
             goto fail;
     /* after the plugins loaded: they are among the files */

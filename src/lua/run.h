@@ -53,6 +53,11 @@ typedef enum {
     RUN_RELOAD_RESTARTED     /* the run began again at t = 0 */
 } RunReload;
 
+/* sim_build's maker for the controllers of a Script (built-ins and its
+ * plugins): ud is the Script. */
+Ctrl *run_make_ctrl(void *ud, const Scenario *s, const Model *m, const char *name, int *status, char *err,
+                    size_t errlen);
+
 /* Loads path with opts, applies the `--set` assignments and builds the Sim.
  * Returns EXIT_OK with *out set, or a status (status.h) with a message; on
  * failure *out is NULL.  A file that is a program (it called cablab.run

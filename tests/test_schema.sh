@@ -1,0 +1,78 @@
+#!/bin/sh
+# test_schema.sh -- one result, one set of names: the key paths of the
+# result records in `cablab run --json`, in the tables cablab.run returns
+# to Lua, and in the field tables of docs/cli.md are the same set.
+#
+# usage: test_schema.sh CABLAB   (run from the source root)
+CABLAB=$1
+command -v python3 >/dev/null || { echo "SKIP: no python3 to read JSON"; exit 77; }
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT INT TERM
+
+"$CABLAB" run tests/schema/keys.lua --json > "$TMP/run.json" 2>/dev/null
+[ -s "$TMP/run.json" ] || { echo "FAIL: run --json wrote nothing"; exit 1; }
+"$CABLAB" run tests/schema/keys_program.lua > "$TMP/lua.txt" 2>/dev/null
+[ -s "$TMP/lua.txt" ] || { echo "FAIL: the Lua program printed nothing"; exit 1; }
+
+python3 - "$TMP/run.json" "$TMP/lua.txt" docs/cli.md <<'PY'
+import json, re, sys
+
+def walk(v, prefix, out):
+    """Key paths of v: objects by name, arrays as [], empty ones as themselves."""
+    if isinstance(v, dict) and v:
+        for k, x in v.items():
+            walk(x, prefix + ("." if prefix else "") + k, out)
+    elif isinstance(v, list) and v:
+        for x in v:
+            walk(x, prefix + "[]", out)
+    elif prefix:
+        out.add(prefix)
+
+def leaves(paths):
+    """Drops a path that another one extends (an empty faults list beside a full one)."""
+    return {p for p in paths if not any(q != p and (q.startswith(p + ".") or q.startswith(p + "[]")) for q in paths)}
+
+doc = json.load(open(sys.argv[1]))
+run = set()
+for record in doc["results"]:
+    walk(record, "", run)
+run = leaves(run)
+lua = leaves({line.strip() for line in open(sys.argv[2]) if line.strip()})
+
+# docs/cli.md: the first column of the tables under "### `results[i]`" and
+# "### `qp`"; "`rms.heave`, `.pitch`" means rms.heave and rms.pitch.
+docs, section = set(), None
+for line in open(sys.argv[3], encoding="utf-8"):
+    head = re.match(r"^#+ (.*)", line)
+    if head:
+        title = head.group(1)
+        section = "" if title.startswith("`results[i]`") else "qp." if title.startswith("`qp`") else None
+        continue
+    if section is None or not line.startswith("| `"):
+        continue
+    names = re.findall(r"`([^`]+)`", line.split("|")[1])
+    base = ""
+    for n in names:
+        if n.startswith("."):
+            n = base + n
+        else:
+            base = n.rsplit(".", 1)[0] if "." in n else ""
+        docs.add(section + n)
+docs = leaves(docs)
+
+ok = True
+for name, got in (("run --json", run), ("cablab.run", lua), ("docs/cli.md", docs)):
+    for other_name, other in (("run --json", run), ("cablab.run", lua), ("docs/cli.md", docs)):
+        if other_name <= name:
+            continue
+        if got != other:
+            ok = False
+            print("FAIL: %s and %s differ" % (name, other_name))
+            for p in sorted(got - other):
+                print("  only in %s: %s" % (name, p))
+            for p in sorted(other - got):
+                print("  only in %s: %s" % (other_name, p))
+if ok:
+    print("ok: %d key paths, the same in run --json, cablab.run and docs/cli.md" % len(run))
+sys.exit(0 if ok else 1)
+PY
