@@ -1,6 +1,7 @@
 /* test_fuzzy.c -- fuzzy inference: terms, rule orientation, exact centroid,
  * clamping, symmetry, the lookup table and the FLL text. */
 #include "fuzzy.h"
+#include "pid.h"
 #include "testutil.h"
 
 #include <math.h>
@@ -279,20 +280,22 @@ static void test_cfg_and_fields(void)
     c.rules[FUZZY_DKI][2][5] = 7;
     const char *msg = fuzzy_cfg_check(&c);
     CHECK(msg && strstr(msg, "dKi[NS][PM]"), "bad rule entry named: %s", msg ? msg : "(none)");
-    fuzzy_cfg_default(&c);
-    const Field *f = field_find(fuzzy_fields, "pitch_out_range");
-    CHECK(f && field_set_text(f, &c, "300,10,2", "fuzzy.", err, sizeof err) == 0 &&
-          c.axis[FUZZY_PITCH].out_range[FUZZY_DKI] == 10, "pitch_out_range set");
-    CHECK(f && field_set_text(f, &c, "300,0,2", "fuzzy.", err, sizeof err) == -1,
+    /* the settings as a scenario writes them (fuzzy_pid_fields) */
+    FuzzyPidCfg fp;
+    fuzzy_pid_cfg_default(&fp);
+    const Field *f = field_find(fuzzy_pid_fields, "ranges_pitch");
+    CHECK(f && field_set_text(f, &fp, "0.6,0.06,300,10,2", "fuzzy_pid.", err, sizeof err) == 0 &&
+          fp.fuzzy.axis[FUZZY_PITCH].out_range[FUZZY_DKI] == 10, "ranges_pitch set");
+    CHECK(f && field_set_text(f, &fp, "0.6,0.06,300,0,2", "fuzzy_pid.", err, sizeof err) == -1,
           "zero range refused: %s", err);
-    f = field_find(fuzzy_fields, "roll_ec_range");
-    CHECK(f && field_set_text(f, &c, "0.2", "", err, sizeof err) == 0 &&
-          c.axis[FUZZY_ROLL].ec_range == 0.2 && c.axis[FUZZY_PITCH].ec_range == 0.06,
-          "roll_ec_range lands on roll only");
-    f = field_find(fuzzy_fields, "lut_size");
-    CHECK(f && field_set_text(f, &c, "1", "", err, sizeof err) == -1, "lut_size 1 refused: %s", err);
-    f = field_find(fuzzy_fields, "use_lut");
-    CHECK(f && field_set_text(f, &c, "false", "", err, sizeof err) == 0 && c.use_lut == 0, "use_lut off");
+    f = field_find(fuzzy_pid_fields, "ranges_roll");
+    CHECK(f && field_set_text(f, &fp, "0.6,0.2,400,20,4", "", err, sizeof err) == 0 &&
+          fp.fuzzy.axis[FUZZY_ROLL].ec_range == 0.2 && fp.fuzzy.axis[FUZZY_PITCH].ec_range == 0.06,
+          "ranges_roll lands on roll only");
+    f = field_find(fuzzy_pid_fields, "lut_size");
+    CHECK(f && field_set_text(f, &fp, "1", "", err, sizeof err) == -1, "lut_size 1 refused: %s", err);
+    f = field_find(fuzzy_pid_fields, "use_lut");
+    CHECK(f && field_set_text(f, &fp, "false", "", err, sizeof err) == 0 && fp.fuzzy.use_lut == 0, "use_lut off");
 }
 
 static void test_fll_text(void)

@@ -23,20 +23,7 @@
 /* Intervals between the seven term centres of a variable. */
 #define NSEG (FUZZY_NTERMS - 1)
 
-/* Accepted half-widths of the variable ranges: positive so that the
- * triangles are not degenerate; the bounds only catch typing errors. */
-#define RANGE_MIN 1e-9
-#define RANGE_MAX 1e9
-
-/* LUT grid sizes: (n - 1) must be a multiple of 2 * NSEG, so that term
- * centres and the midlines between them, where the inference surface has
- * kinks, fall on grid lines (see fuzzy_lut_eval).  The largest grid holds
- * 9 tables of n*n doubles, about 26 MB. */
-#define LUT_STEP (2 * NSEG)
-#define LUT_MIN (LUT_STEP + 1)
-#define LUT_MAX (100 * LUT_STEP + 1)
-
-static const char *const term_names[FUZZY_NTERMS] = {"NB", "NM", "NS", "ZE", "PS", "PM", "PB"};
+const char *const fuzzy_term_names[FUZZY_NTERMS + 1] = {"NB", "NM", "NS", "ZE", "PS", "PM", "PB", NULL};
 static const char *const axis_names[FUZZY_NAXES] = {"heave", "pitch", "roll"};
 static const char *const output_names[FUZZY_NOUT] = {"dKp", "dKi", "dKd"};
 
@@ -92,7 +79,7 @@ void fuzzy_cfg_default(FuzzyCfg *c)
 
 static int lut_size_ok(int n)
 {
-    return n >= LUT_MIN && n <= LUT_MAX && (n - 1) % LUT_STEP == 0;
+    return n >= FUZZY_LUT_MIN && n <= FUZZY_LUT_MAX && (n - 1) % FUZZY_LUT_STEP == 0;
 }
 
 const char *fuzzy_cfg_check(const FuzzyCfg *c)
@@ -106,7 +93,7 @@ const char *fuzzy_cfg_check(const FuzzyCfg *c)
                 int t = c->rules[o][i][j];
                 if (t < 0 || t >= FUZZY_NTERMS) {
                     snprintf(msg, sizeof msg, "fuzzy_pid.rules.%s[%s][%s]: term index %d is not 0..6",
-                             output_names[o], term_names[i], term_names[j], t);
+                             output_names[o], fuzzy_term_names[i], fuzzy_term_names[j], t);
                     return msg;
                 }
             }
@@ -116,13 +103,13 @@ const char *fuzzy_cfg_check(const FuzzyCfg *c)
 int fuzzy_term_index(const char *name)
 {
     for (int i = 0; i < FUZZY_NTERMS; i++)
-        if (strcasecmp(name, term_names[i]) == 0) return i;
+        if (strcasecmp(name, fuzzy_term_names[i]) == 0) return i;
     return -1;
 }
 
 const char *fuzzy_term_name(int i)
 {
-    return i >= 0 && i < FUZZY_NTERMS ? term_names[i] : NULL;
+    return i >= 0 && i < FUZZY_NTERMS ? fuzzy_term_names[i] : NULL;
 }
 
 const char *fuzzy_axis_name(int axis)
@@ -310,7 +297,7 @@ static void write_terms(double range, FILE *f)
     double h = range / 3;
     for (int k = 0; k < FUZZY_NTERMS; k++) {
         double m = term_centre(range, k);
-        fprintf(f, "  term: %s Triangle %.12g %.12g %.12g\n", term_names[k], m - h, m, m + h);
+        fprintf(f, "  term: %s Triangle %.12g %.12g %.12g\n", fuzzy_term_names[k], m - h, m, m + h);
     }
 }
 
@@ -356,9 +343,9 @@ static void write_rules(const FuzzyCfg *c, int axis, int suffixed, FILE *f)
             axis_names[axis]);
     for (int i = 0; i < FUZZY_NTERMS; i++)
         for (int j = 0; j < FUZZY_NTERMS; j++) {
-            fprintf(f, "  rule: if %s is %s and %s is %s then", e, term_names[i], ec, term_names[j]);
+            fprintf(f, "  rule: if %s is %s and %s is %s then", e, fuzzy_term_names[i], ec, fuzzy_term_names[j]);
             for (int o = 0; o < FUZZY_NOUT; o++)
-                fprintf(f, "%s %s is %s", o ? " and" : "", out[o], term_names[c->rules[o][i][j]]);
+                fprintf(f, "%s %s is %s", o ? " and" : "", out[o], fuzzy_term_names[c->rules[o][i][j]]);
             fputc('\n', f);
         }
 }
@@ -386,26 +373,3 @@ int fuzzy_export_fll_all(const FuzzyCfg *c, FILE *f)
     return write_engine(c, 0, FUZZY_NAXES - 1, f);
 }
 
-/* ---- fields -------------------------------------------------------------- */
-
-#define RANGE(name, member, unit, help) \
-    { name, FIELD_NUM, offsetof(FuzzyCfg, member), 1, RANGE_MIN, RANGE_MAX, NULL, unit, help }
-#define OUT_RANGE(name, member, help) \
-    { name, FIELD_VEC, offsetof(FuzzyCfg, member), FUZZY_NOUT, RANGE_MIN, RANGE_MAX, NULL, "", help }
-
-const Field fuzzy_fields[] = {
-    RANGE("heave_e_range", axis[FUZZY_HEAVE].e_range, "m/s", "heave error e spans [-R, R]"),
-    RANGE("heave_ec_range", axis[FUZZY_HEAVE].ec_range, "m/s^2", "heave error rate ec spans [-R, R]"),
-    OUT_RANGE("heave_out_range", axis[FUZZY_HEAVE].out_range, "heave dKp, dKi, dKd span [-R, R]"),
-    RANGE("pitch_e_range", axis[FUZZY_PITCH].e_range, "rad/s", "pitch error e spans [-R, R]"),
-    RANGE("pitch_ec_range", axis[FUZZY_PITCH].ec_range, "rad/s^2", "pitch error rate ec spans [-R, R]"),
-    OUT_RANGE("pitch_out_range", axis[FUZZY_PITCH].out_range, "pitch dKp, dKi, dKd span [-R, R]"),
-    RANGE("roll_e_range", axis[FUZZY_ROLL].e_range, "rad/s", "roll error e spans [-R, R]"),
-    RANGE("roll_ec_range", axis[FUZZY_ROLL].ec_range, "rad/s^2", "roll error rate ec spans [-R, R]"),
-    OUT_RANGE("roll_out_range", axis[FUZZY_ROLL].out_range, "roll dKp, dKi, dKd span [-R, R]"),
-    { "lut_size", FIELD_INT, offsetof(FuzzyCfg, lut_size), 1, LUT_MIN, LUT_MAX, NULL, "",
-      "LUT grid points per input, 12 k + 1" },
-    { "use_lut", FIELD_BOOL, offsetof(FuzzyCfg, use_lut), 1, 0, 1, NULL, "",
-      "read the precomputed table instead of inferring at every step" },
-    { NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL }
-};

@@ -109,8 +109,38 @@ int fuzzy_export_fll(const FuzzyCfg *c, int axis, FILE *f);
  * (named after it).  Returns 0, or -1 on a write error. */
 int fuzzy_export_fll_all(const FuzzyCfg *c, FILE *f);
 
-/* Ranges per axis, lut_size, use_lut.  The rule tables are not fields: the
- * Lua layer sets them by name through fuzzy_term_index. */
-extern const Field fuzzy_fields[];
+/* Accepted half-widths of the variable ranges: positive so that the
+ * triangles are not degenerate; the bounds only catch typing errors. */
+#define FUZZY_RANGE_MIN 1e-9
+#define FUZZY_RANGE_MAX 1e9
+/* LUT grid sizes: (n - 1) must be a multiple of 2 (FUZZY_NTERMS - 1), so
+ * that term centres and the midlines between them, where the inference
+ * surface has kinks, fall on grid lines (see fuzzy_lut_eval).  The largest
+ * grid holds 9 tables of n*n doubles, about 26 MB. */
+#define FUZZY_LUT_STEP (2 * (FUZZY_NTERMS - 1))
+#define FUZZY_LUT_MIN (FUZZY_LUT_STEP + 1)
+#define FUZZY_LUT_MAX (100 * FUZZY_LUT_STEP + 1)
+
+/* "NB" .. "PB" and a NULL: the choices of a rule table field. */
+extern const char *const fuzzy_term_names[];
+
+/* The fuzzy system's settings as Field rows of a struct T that holds its
+ * FuzzyCfg at member `base` (FUZZY_FIELDS(FuzzyPidCfg, fuzzy.)): the
+ * ranges of each axis, the three rule tables, the LUT.  One list, for
+ * whichever struct embeds the system. */
+#define FUZZY_RANGES(name, T, base, k) \
+    { name, FIELD_VEC, offsetof(T, base axis[k]), 2 + FUZZY_NOUT, FUZZY_RANGE_MIN, FUZZY_RANGE_MAX, NULL, "", \
+      "half-ranges R of e, ec, dKp, dKi, dKd" }
+#define FUZZY_RULES(name, T, base, out) \
+    { name, FIELD_ENUMS, offsetof(T, base rules[out]), FUZZY_NTERMS * FUZZY_NTERMS, 0, 0, fuzzy_term_names, "", \
+      "7x7 rule table, rows e NB..PB, columns ec NB..PB" }
+#define FUZZY_FIELDS(T, base)                                                                                  \
+    FUZZY_RANGES("ranges_heave", T, base, FUZZY_HEAVE), FUZZY_RANGES("ranges_pitch", T, base, FUZZY_PITCH),     \
+    FUZZY_RANGES("ranges_roll", T, base, FUZZY_ROLL), FUZZY_RULES("rules_kp", T, base, FUZZY_DKP),              \
+    FUZZY_RULES("rules_ki", T, base, FUZZY_DKI), FUZZY_RULES("rules_kd", T, base, FUZZY_DKD),                   \
+    { "lut_size", FIELD_INT, offsetof(T, base lut_size), 1, FUZZY_LUT_MIN, FUZZY_LUT_MAX, NULL, "",             \
+      "LUT grid points per input, 12 k + 1" },                                                                  \
+    { "use_lut", FIELD_BOOL, offsetof(T, base use_lut), 1, 0, 1, NULL, "",                                      \
+      "read the precomputed table instead of inferring at every step" }
 
 #endif

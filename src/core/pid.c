@@ -51,23 +51,7 @@ void fuzzy_pid_cfg_default(FuzzyPidCfg *c)
 
 const Field pid_fields[] = { GAINS(PidCfg, ), { 0 } };
 
-static const char *const terms[] = { "NB", "NM", "NS", "ZE", "PS", "PM", "PB", NULL };
-
-#define RANGES(name, k) \
-    { name, FIELD_VEC, offsetof(FuzzyPidCfg, fuzzy.axis[k]), 5, 1e-9, 1e9, NULL, "", \
-      "e, ec, dKp, dKi, dKd half-ranges" }
-#define RULES(name, out) \
-    { name, FIELD_ENUMS, offsetof(FuzzyPidCfg, fuzzy.rules[out]), 49, 0, 0, terms, "", \
-      "7x7 rule table, rows e NB..PB, columns ec NB..PB" }
-
-const Field fuzzy_pid_fields[] = {
-    GAINS(FuzzyPidCfg, pid.),
-    RANGES("ranges_heave", 0), RANGES("ranges_pitch", 1), RANGES("ranges_roll", 2),
-    RULES("rules_kp", 0), RULES("rules_ki", 1), RULES("rules_kd", 2),
-    { "lut_size", FIELD_INT, offsetof(FuzzyPidCfg, fuzzy.lut_size), 1, 13, 1201, NULL, "", "LUT points per input, 12k+1" },
-    { "use_lut", FIELD_BOOL, offsetof(FuzzyPidCfg, fuzzy.use_lut), 1, 0, 1, NULL, "", "table lookup (true) or direct inference" },
-    { 0 }
-};
+const Field fuzzy_pid_fields[] = { GAINS(FuzzyPidCfg, pid.), FUZZY_FIELDS(FuzzyPidCfg, fuzzy.), { 0 } };
 
 static int clipping(const Pid *p, const Sensors *s)
 {
