@@ -26,7 +26,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(text, data, size);
     text[size] = 0;
     scenario_default(&def);
-    for (const ScenarioSection *sec = scenario_sections; sec->fields; sec++) {
+    const ScenarioSection *sec;
+    for (int i = 0; (sec = scenario_section_at(i)); i++) {
         snprintf(prefix, sizeof prefix, "%s%s", sec->name, *sec->name ? "." : "");
         for (const Field *f = sec->fields; f->name; f++) {
             s = def;

@@ -15,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "builtin.h"
 #include "cli.h"
 #include "json.h"
 #include "mpc.h"
@@ -114,6 +115,7 @@ int cmd_bench(int argc, char **argv)
         goto fail;
     }
     Scenario listed = *run_scenario(run);
+    const MpcCfg *mpc = scenario_ctrl_cfg(&listed, "mpc");
     run_scenario(run)->settle = 0;
 
     /* one passive truck: the cost of the model itself */
@@ -131,9 +133,11 @@ int cmd_bench(int argc, char **argv)
         res[nres].rtf = BENCH_RUN_S / wall;
         res[nres++].step_us = mr.step_us_mean;
     }
-    /* the QP figures are those of the MPC in the four-controller run */
-    const char *four[] = { "passive", "pid", "fuzzy_pid", "mpc" };
-    if ((rc = timed_run(run, four, 4, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;
+    /* every built-in together; the QP figures are those of its MPC */
+    const char *all[SCENARIO_MAX_BUILTIN];
+    int nall = 0;
+    for (const Builtin *b = builtin_ctrls; b->name; b++) all[nall++] = b->name;
+    if ((rc = timed_run(run, all, nall, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;
     Sim *sim = run_sim(run);
     int q = qp_lane(sim);
     if (q >= 0) mpc_stats(sim_lane(sim, q)->ctrl, &qp);
@@ -183,7 +187,7 @@ int cmd_bench(int argc, char **argv)
         printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us,\n"
                "                         max %.1f us (target < %.0f), %.1f iterations, %ld solves,\n"
                "                         %ld capped, %ld fallbacks, cold start %.0f us\n",
-               listed.mpc.horizon, 4 * listed.mpc.horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99,
+               mpc->horizon, 4 * mpc->horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99,
                qp.us_max, TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.capped, qp.fallbacks, qp.cold_us_max);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
         printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);

@@ -8,6 +8,7 @@
 #include "afile.h"
 #include "cli.h"
 #include "fuzzy.h"
+#include "pid.h"
 #include "run.h"
 
 static const char usage[] =
@@ -79,7 +80,7 @@ int cmd_fuzzy(int argc, char **argv)
                 goto fail;
             }
     }
-    const FuzzyCfg *fz = &scn.fuzzy_pid.fuzzy;
+    const FuzzyCfg *fz = &((const FuzzyPidCfg *)scenario_ctrl_cfg(&scn, "fuzzy_pid"))->fuzzy;
     const char *bad = fuzzy_cfg_check(fz);
     if (bad) {
         snprintf(err, sizeof err, "%s", bad);

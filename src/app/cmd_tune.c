@@ -18,6 +18,7 @@
 #include <time.h>
 
 #include "afile.h"
+#include "builtin.h"
 #include "cli.h"
 #include "run.h"
 
@@ -265,13 +266,8 @@ int cmd_tune(int argc, char **argv)
         goto done;
     }
     if (nparams == 0) {
-        static const char *const defaults[][3] = {
-            { "pid", "pid.kp", "pid.kd" }, { "fuzzy_pid", "fuzzy_pid.kp", "fuzzy_pid.kd" },
-            { "mpc", "mpc.q_acc", "mpc.q_vel" },
-        };
-        for (size_t d = 0; d < sizeof defaults / sizeof defaults[0]; d++)
-            if (strcmp(t.name, defaults[d][0]) == 0) params[nparams++] = defaults[d][1], params[nparams++] = defaults[d][2];
-        if (strcmp(t.name, "mpc") == 0) params[nparams++] = "mpc.r";
+        const Builtin *b = builtin_find(t.name);
+        for (int i = 0; b && b->tunable && b->tunable[i] && nparams < MAX_PARAMS; i++) params[nparams++] = b->tunable[i];
         if (!nparams) {
             rc = cli_fail("tune", "name the parameters of %s with --param", t.name);
             goto done;

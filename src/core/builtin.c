@@ -1,75 +1,97 @@
 /*
- * builtin.c -- the registry of built-in controllers.
+ * builtin.c -- see builtin.h.
  */
 #include "builtin.h"
 
 #include "mpc.h"
 #include "pid.h"
 
+#include <assert.h>
 #include <stdio.h>
 #include <string.h>
 
-typedef Ctrl *(*BuiltinMake)(const Scenario *s, const Model *m, char *err, size_t errlen);
-
-static Ctrl *make_passive(const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_passive(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
 {
-    (void)s, (void)m;
+    (void)cfg, (void)s, (void)m;
     Ctrl *c = ctrl_passive_new();
     if (!c) snprintf(err, errlen, "out of memory");
     return c;
 }
 
-static Ctrl *make_pid(const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_pid(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
 {
-    return pid_new(&s->pid, m, err, errlen);
+    (void)s;
+    return pid_new(cfg, m, err, errlen);
 }
 
-static Ctrl *make_fuzzy_pid(const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_fuzzy_pid(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
 {
-    return fuzzy_pid_new(&s->fuzzy_pid, m, err, errlen);
+    (void)s;
+    return fuzzy_pid_new(cfg, m, err, errlen);
 }
 
-static Ctrl *make_mpc(const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_mpc(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
 {
-    return mpc_new(&s->mpc, m, &s->actuator, s->dt, err, errlen);
+    return mpc_new(cfg, m, &s->actuator, s->dt, err, errlen);
 }
 
-static const struct { const char *name; BuiltinMake make; } builtins[] = {
-    { "passive", make_passive },
-    { "pid", make_pid },
-    { "fuzzy_pid", make_fuzzy_pid },
-    { "mpc", make_mpc },
+static void pid_defaults(void *cfg) { pid_cfg_default(cfg); }
+static void fuzzy_pid_defaults(void *cfg) { fuzzy_pid_cfg_default(cfg); }
+static void mpc_defaults(void *cfg) { mpc_cfg_default(cfg); }
+
+/* What tune varies: the gains on velocity and acceleration of the PID
+ * loops; the MPC's weights on cab acceleration and velocity against force. */
+static const char *const pid_tunable[] = { "pid.kp", "pid.kd", NULL };
+static const char *const fuzzy_pid_tunable[] = { "fuzzy_pid.kp", "fuzzy_pid.kd", NULL };
+static const char *const mpc_tunable[] = { "mpc.q_acc", "mpc.q_vel", "mpc.r", NULL };
+
+const Builtin builtin_ctrls[] = {
+    { "passive", "the passive dampers, no request", NULL, 0, NULL, make_passive, NULL },
+    { "pid", "three PID loops (heave, pitch, roll) and a weighted allocation", pid_fields, sizeof(PidCfg),
+      pid_defaults, make_pid, pid_tunable },
+    { "fuzzy_pid", "the PID loops with gains scheduled by Mamdani inference", fuzzy_pid_fields,
+      sizeof(FuzzyPidCfg), fuzzy_pid_defaults, make_fuzzy_pid, fuzzy_pid_tunable },
+    { "mpc", "model predictive control on the linearised truck, semi-active band over the horizon", mpc_fields,
+      sizeof(MpcCfg), mpc_defaults, make_mpc, mpc_tunable },
+    { NULL, NULL, NULL, 0, NULL, NULL, NULL }
 };
-#define NBUILTIN (sizeof builtins / sizeof builtins[0])
 
-int builtin_is(const char *name)
+static_assert(sizeof(PidCfg) <= SCENARIO_CFG_BYTES && sizeof(FuzzyPidCfg) <= SCENARIO_CFG_BYTES &&
+                  sizeof(MpcCfg) <= SCENARIO_CFG_BYTES,
+              "a controller's settings must fit a scenario slot: raise SCENARIO_CFG_BYTES");
+static_assert(sizeof builtin_ctrls / sizeof builtin_ctrls[0] - 1 <= SCENARIO_MAX_BUILTIN,
+              "more built-in controllers than scenario slots: raise SCENARIO_MAX_BUILTIN");
+
+const Builtin *builtin_find(const char *name)
 {
-    for (size_t i = 0; i < NBUILTIN; i++)
-        if (strcmp(builtins[i].name, name) == 0) return 1;
-    return 0;
+    for (const Builtin *b = builtin_ctrls; b->name; b++)
+        if (strcmp(b->name, name) == 0) return b;
+    return NULL;
 }
+
+int builtin_is(const char *name) { return builtin_find(name) != NULL; }
 
 const char *builtin_names(void)
 {
     static char list[128];
     if (!list[0])
-        for (size_t i = 0, used = 0; i < NBUILTIN && used < sizeof list; i++)
-            used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", builtins[i].name);
+        for (size_t i = 0, used = 0; builtin_ctrls[i].name && used < sizeof list; i++)
+            used += (size_t)snprintf(list + used, sizeof list - used, "%s%s", i ? ", " : "", builtin_ctrls[i].name);
     return list;
 }
 
 Ctrl *builtin_new(const char *name, const Scenario *s, const Model *m, char *err, size_t errlen)
 {
-    for (size_t i = 0; i < NBUILTIN; i++) {
-        if (strcmp(builtins[i].name, name) != 0) continue;
-        Ctrl *c = builtins[i].make(s, m, err, errlen);
-        /* its settings are the scenario section of its name, if it has one */
-        const ScenarioSection *sec = scenario_section(name);
-        if (c) c->fp = field_hash_bytes(FIELD_HASH_SEED, name, strlen(name));
-        if (c && sec) c->fp = field_hash(sec->fields, (const char *)s + sec->offset, c->fp);
-        return c;
+    const Builtin *b = builtin_find(name);
+    if (!b) {
+        snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
+                 name, builtin_names());
+        return NULL;
     }
-    snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
-             name, builtin_names());
-    return NULL;
+    const void *cfg = scenario_ctrl_cfg_const(s, name);
+    Ctrl *c = b->make(cfg, s, m, err, errlen);
+    if (!c) return NULL;
+    c->fp = field_hash_bytes(FIELD_HASH_SEED, name, strlen(name));
+    if (b->fields) c->fp = field_hash(b->fields, cfg, c->fp);
+    return c;
 }

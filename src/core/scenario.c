@@ -3,6 +3,8 @@
  */
 #include "scenario.h"
 
+#include "builtin.h"
+
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
@@ -17,9 +19,8 @@ void scenario_default(Scenario *s)
     road_cfg_default(&s->road);
     params_default(&s->vehicle);
     actuator_cfg_default(&s->actuator);
-    pid_cfg_default(&s->pid);
-    fuzzy_pid_cfg_default(&s->fuzzy_pid);
-    mpc_cfg_default(&s->mpc);
+    for (int i = 0; builtin_ctrls[i].name; i++)
+        if (builtin_ctrls[i].defaults) builtin_ctrls[i].defaults(s->ctrl_cfg[i].bytes);
 }
 
 static const Field top_fields[] = {
@@ -32,23 +33,53 @@ static const Field top_fields[] = {
     { 0 }
 };
 
-const ScenarioSection scenario_sections[] = {
+static const ScenarioSection base_sections[] = {
     { "", top_fields, 0 },
     { "road", road_fields, offsetof(Scenario, road) },
     { "vehicle", params_fields, offsetof(Scenario, vehicle) },
     { "actuator", actuator_fields, offsetof(Scenario, actuator) },
-    { "pid", pid_fields, offsetof(Scenario, pid) },
-    { "fuzzy_pid", fuzzy_pid_fields, offsetof(Scenario, fuzzy_pid) },
-    { "mpc", mpc_fields, offsetof(Scenario, mpc) },
-    { NULL, NULL, 0 }
 };
+#define NBASE ((int)(sizeof base_sections / sizeof base_sections[0]))
+
+/* The controllers' sections, from the registry: the same for the whole
+ * program, so built once (by the first caller, before any thread starts:
+ * every front end reads a scenario first). */
+static ScenarioSection ctrl_sections[SCENARIO_MAX_BUILTIN];
+static int nctrl_sections = -1;
+
+static void build_ctrl_sections(void)
+{
+    nctrl_sections = 0;
+    for (int i = 0; builtin_ctrls[i].name; i++)
+        if (builtin_ctrls[i].fields)
+            ctrl_sections[nctrl_sections++] = (ScenarioSection){
+                builtin_ctrls[i].name, builtin_ctrls[i].fields,
+                offsetof(Scenario, ctrl_cfg) + (size_t)i * sizeof ((Scenario *)0)->ctrl_cfg[0] };
+}
+
+const ScenarioSection *scenario_section_at(int i)
+{
+    if (nctrl_sections < 0) build_ctrl_sections();
+    if (i < 0) return NULL;
+    if (i < NBASE) return &base_sections[i];
+    return i - NBASE < nctrl_sections ? &ctrl_sections[i - NBASE] : NULL;
+}
 
 const ScenarioSection *scenario_section(const char *name)
 {
-    for (const ScenarioSection *sec = scenario_sections; sec->fields; sec++)
+    const ScenarioSection *sec;
+    for (int i = 0; (sec = scenario_section_at(i)); i++)
         if (strcmp(sec->name, name) == 0) return sec;
     return NULL;
 }
+
+const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name)
+{
+    const Builtin *b = builtin_find(name);
+    return b && b->fields ? s->ctrl_cfg[b - builtin_ctrls].bytes : NULL;
+}
+
+void *scenario_ctrl_cfg(Scenario *s, const char *name) { return (void *)scenario_ctrl_cfg_const(s, name); }
 
 /* "controllers=passive,mpc,plugins/skyhook.lua": the list replaced whole,
  * and only if every name fits. */

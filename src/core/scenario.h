@@ -2,22 +2,28 @@
  * scenario.h -- everything one run needs, as plain data.
  *
  * A scenario is filled from defaults, then from a Lua table (src/lua), then
- * from `--set path=value`.  The sections table maps the dotted names of
- * SPEC 7 ("road.speed", "vehicle.cab_mass", "mpc.horizon") onto the C
- * structs, so every front end validates the same way.
+ * from `--set path=value`.  The sections map the dotted names
+ * ("road.speed", "vehicle.cab_mass", "mpc.horizon") onto the C structs, so
+ * every front end validates the same way.  The built-in controllers'
+ * settings are opaque slots here, one per row of the registry (builtin.h),
+ * which gives their sections.
  */
 #ifndef CABLAB_SCENARIO_H
 #define CABLAB_SCENARIO_H
 
+#include <stddef.h>
+
 #include "actuator.h"
 #include "fields.h"
 #include "params.h"
-#include "mpc.h"
-#include "pid.h"
 #include "road.h"
 
 #define SCENARIO_MAX_CTRL 9
 #define SCENARIO_CTRL_NAME 256
+/* Slots for the built-in controllers' settings: room for more than today's
+ * four, each larger than the largest settings struct (checked in builtin.c). */
+#define SCENARIO_MAX_BUILTIN 8
+#define SCENARIO_CFG_BYTES 1024
 
 typedef struct Scenario {
     char name[128];
@@ -26,9 +32,10 @@ typedef struct Scenario {
     RoadCfg road;
     Params vehicle;
     ActuatorCfg actuator;
-    PidCfg pid;
-    FuzzyPidCfg fuzzy_pid;
-    MpcCfg mpc;
+    union {
+        max_align_t align;
+        unsigned char bytes[SCENARIO_CFG_BYTES];
+    } ctrl_cfg[SCENARIO_MAX_BUILTIN];  /* builtin_ctrls[i]'s settings in slot i */
     int ncontrollers;
     char controllers[SCENARIO_MAX_CTRL][SCENARIO_CTRL_NAME];  /* built-in name or a .lua path */
 } Scenario;
@@ -39,13 +46,19 @@ typedef struct ScenarioSection {
     size_t offset;           /* of the section's struct in Scenario */
 } ScenarioSection;
 
-/* Ends with a row whose fields is NULL. */
-extern const ScenarioSection scenario_sections[];
-
 void scenario_default(Scenario *s);
+
+/* The i-th section: the top level (""), road, vehicle, actuator, then one
+ * per built-in controller with settings; NULL past the last. */
+const ScenarioSection *scenario_section_at(int i);
 
 /* Finds the section named `name` ("" = top level); NULL if there is none. */
 const ScenarioSection *scenario_section(const char *name);
+
+/* The settings of built-in controller `name` in s (an MpcCfg for "mpc"),
+ * NULL when there is no such controller. */
+void *scenario_ctrl_cfg(Scenario *s, const char *name);
+const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name);
 
 /* Applies one `path=value` assignment ("road.speed=12", "duration=60").
  * Returns 0, or -1 with a message naming the path. */

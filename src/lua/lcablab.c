@@ -3,7 +3,7 @@
  * the model's parameters, equilibrium, modes, linear matrices and roads.
  *
  * Scenario tables are checked against the core's field tables
- * (scenario_sections), the same ones `--set` uses, so a name or a range
+ * (scenario_section_at), the same ones `--set` uses, so a name or a range
  * means the same thing from Lua and from the command line.  Bad values are
  * raised as input errors (exit status 2) carrying the line of the
  * cablab.scenario call; everything else a script does wrong is a plain Lua
@@ -22,6 +22,7 @@
 #include "linear.h"
 #include "lualayer.h"
 #include "metrics.h"
+#include "mpc.h"
 #include "road.h"
 #include "sim.h"
 
@@ -391,7 +392,8 @@ static void unknown_top_key(lua_State *L, const Scenario *scn, const char *key, 
 {
     char stem[SCENARIO_CTRL_NAME];
     Suggest sg = { key, NULL, 0 };
-    for (const ScenarioSection *sec = scenario_sections; sec->fields; sec++) {
+    const ScenarioSection *sec;
+    for (int i = 0; (sec = scenario_section_at(i)); i++) {
         if (*sec->name) lcablab_suggest(&sg, sec->name);
         else for (const Field *f = sec->fields; f->name; f++) lcablab_suggest(&sg, f->name);
     }
@@ -424,11 +426,11 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
             if (!lua_istable(L, -1))
                 lcablab_input_error(L, where, "%s: expects a table of plugin parameters, got %s", key,
                                     luaL_typename(L, -1));
-        } else if (strcmp(key, "controllers") != 0 && !field_find(scenario_sections[0].fields, key)) {
+        } else if (strcmp(key, "controllers") != 0 && !field_find(scenario_section("")->fields, key)) {
             unknown_top_key(L, scn, key, where);
         }
     }
-    for (const Field *f = scenario_sections[0].fields; f->name; f++) {
+    for (const Field *f = scenario_section("")->fields; f->name; f++) {
         if (lua_getfield(L, idx, f->name) != LUA_TNIL) set_field(L, f, scn, -1, "", where);
         lua_pop(L, 1);
     }

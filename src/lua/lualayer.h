@@ -52,7 +52,7 @@ int lcablab_input_error(lua_State *L, const char *where, const char *fmt, ...);
 int lcablab_input_message(lua_State *L, int idx);
 
 /* Fills scn (which holds defaults or earlier values) from the scenario
- * table at idx, checking every key against scenario_sections; raises an
+ * table at idx, checking every key against the scenario's sections; raises an
  * input error naming the field path, prefixed by where. */
 void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where);
 
