@@ -1,5 +1,6 @@
 # Each test is one C file linked against the core and the I/O helpers; it
-# prints what it checked and exits non-zero on a failed assertion.
+# prints what it checked and exits non-zero on a failed assertion.  Suites
+# by layer: meson test -C build --suite core (lua, tui, cli).
 core_tests = [
   'test_fields',
   'test_model',
@@ -17,7 +18,7 @@ core_tests = [
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep, io_dep])
-  test(t, exe, timeout : 120)
+  test(t, exe, timeout : 120, suite : 'core')
 endforeach
 
 # Tests of the Lua layer; they run from the source root, where scenarios/,
@@ -31,7 +32,7 @@ lua_tests = [
 ]
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
-  test(t, exe, timeout : 120, workdir : meson.project_source_root())
+  test(t, exe, timeout : 120, workdir : meson.project_source_root(), suite : 'lua')
 endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
@@ -40,19 +41,19 @@ tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_exe, 'tui'],
-    depends : cablab_exe, timeout : 60, is_parallel : false)
+    depends : cablab_exe, timeout : 60, is_parallel : false, suite : 'tui')
 endforeach
 
 # An interrupted run leaves no half-written output file.
 test('test_atomic', find_program('test_atomic.sh'),
   args : [meson.project_source_root(), cablab_exe],
-  depends : cablab_exe, timeout : 60)
-# The real program on bad input, as a user would give it: exit status, one
-# line on stderr, nothing on stdout; JSON that parses; --help everywhere.
+  depends : cablab_exe, timeout : 60, suite : 'cli')
 # The key paths of a result in run --json, cablab.run and docs/cli.md.
 test('test_schema', find_program('test_schema.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 60,
-  workdir : meson.project_source_root())
+  workdir : meson.project_source_root(), suite : 'cli')
+# The real program on bad input, as a user would give it: exit status, one
+# line on stderr, nothing on stdout; JSON that parses; --help everywhere.
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
-  workdir : meson.project_source_root())
+  workdir : meson.project_source_root(), suite : 'cli')

@@ -78,6 +78,16 @@ json_ok "run --json with quotes, backslashes and a control byte in the name"
     fail "validate --json: exit $?: $(cat "$tmp/err")"
 json_ok "validate --json"
 
+# A result that cannot be written is a failure, named on stderr.
+if [ -w /dev/full ]; then
+    "$cablab" run scenarios/paper_class_a.lua --set duration=2 --json >/dev/full 2>"$tmp/err"
+    rc=$?
+    if [ "$rc" -ne 2 ]; then fail "run --json > /dev/full: exit $rc, want 2"
+    elif ! grep -q "writing the output failed" "$tmp/err"; then fail "run --json > /dev/full: $(cat "$tmp/err")"
+    else echo "ok  2  $(cat "$tmp/err")"
+    fi
+fi
+
 # --help for the program and every command it lists.
 commands=$("$cablab" --help | awk '/^commands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { exit }')
 [ -n "$commands" ] || fail "cablab --help lists no commands"

@@ -105,6 +105,52 @@ static void test_lqr_equivalence(const Model *m)
     gsl_matrix_free(K);
 }
 
+/* Semi-active: from many states, with the band the actuator gives at each
+ * mount's velocity, the MPC's request at a solve keeps the total damper
+ * force (passive + u) inside [band_lo, band_hi] -- it asks only for what a
+ * dissipative damper can give.  (Between solves, every ts, the command is
+ * held and the actuator clips it.)  A fixed pseudo-random sequence of
+ * states, velocities of both signs; the simulation step is ts, so every
+ * step solves. */
+static void test_semi_active_band(const Model *m)
+{
+    MpcCfg c;
+    ActuatorCfg act;
+    char err[256];
+    mpc_cfg_default(&c);
+    actuator_cfg_default(&act);              /* semi-active, soft 0.2, hard 3.0 */
+    Ctrl *ctl = mpc_new(&c, m, &act, c.ts, err, sizeof err);
+    CHECK(ctl != NULL, "semi-active mpc built: %s", err);
+    if (!ctl) return;
+    unsigned seed = 12345;
+    long outside = 0, binding = 0, n = 0;
+    double worst = 0;
+    for (int trial = 0; trial < 300; trial++) {
+        double x[NX] = { 0 }, u[4];
+        for (int j = 0; j < NX; j++) {
+            seed = seed * 1103515245u + 12345u;
+            double r = ((seed >> 8) & 0xffff) / 32768.0 - 1;       /* -1 .. 1 */
+            x[j] = j < NQ ? 0.004 * r : 0.15 * r;
+        }
+        Sensors s;
+        sensors_at(m, x, c.ts, &s);
+        s.t = trial * c.ts;
+        for (int i = 0; i < NMOUNT; i++) actuator_band(&act, s.mount_passive[i], &s.band_lo[i], &s.band_hi[i]);
+        CHECK(ctl->ops->step(ctl, &s, u) == 0, "step %d", trial);
+        for (int i = 0; i < NMOUNT; i++, n++) {
+            double f = s.mount_passive[i] + u[i], tol = 1e-6 * (1 + fabs(s.band_hi[i] - s.band_lo[i]));
+            double over = fmax(s.band_lo[i] - f, f - s.band_hi[i]);
+            worst = fmax(worst, over);
+            if (over > tol) outside++;
+            if (over > -tol) binding++;
+        }
+    }
+    CHECK(outside == 0, "semi-active: %ld of %ld requests outside the band (worst %.3g N)", outside, n, worst);
+    CHECK(binding > 0, "the band binds for some requests (%ld of %ld), so the test tests something", binding, n);
+    printf("  semi-active band: %ld requests, %ld on a band edge, none outside (worst %.2g N)\n", n, binding, worst);
+    ctrl_free(ctl);
+}
+
 int main(void)
 {
     Params p;
@@ -113,5 +159,6 @@ int main(void)
     params_default(&p);
     CHECK(model_init(&m, &p, err, sizeof err) == 0, "model");
     test_lqr_equivalence(&m);
+    test_semi_active_band(&m);
     return tu_done("test_mpc");
 }

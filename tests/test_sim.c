@@ -9,6 +9,8 @@
 
 #include "alloc.h"
 #include "builtin.h"
+#include "fuzzy.h"
+#include "pid.h"
 #include "sim.h"
 #include "testutil.h"
 
@@ -17,17 +19,15 @@ static void run_passive(double dt, double rms[3])
 {
     Scenario s;
     char err[256];
+    int status;
     MetricsResult r;
     scenario_default(&s);
     s.duration = 60;
     s.dt = dt;
-    Sim *sim = sim_new(&s, err, sizeof err);
+    Sim *sim = sim_build(&s, NULL, NULL, &status, err, sizeof err);
     CHECK(sim != NULL, "sim: %s", err);
     if (!sim) return;
-    sim_add_lane(sim, builtin_new("passive", &s, sim_model(sim), err, sizeof err));
-    long n = (long)llround(s.duration / dt);
-    for (long k = 0; k < n; k++)
-        if (sim_step(sim)) break;
+    CHECK(sim_run(sim, NULL, NULL) == 0, "passive runs: %s", sim_error(sim));
     metrics_result(&sim_lane(sim, 0)->metrics, &r);
     memcpy(rms, r.rms, sizeof r.rms);
     sim_free(sim);
@@ -86,21 +86,79 @@ static void test_allocation(void)
     CHECK_NEAR(back[0], 600, 1e-9, "beta scales the heave command");
     CHECK_NEAR(back[1], -700, 1e-9, "beta scales the pitch command");
     CHECK_NEAR(back[2], 0, 1e-9, "beta 0 drops the roll command");
-    /* the allocation is the minimum-norm one: orthogonal to G's null space */
-    double null[NMOUNT] = { 1, -1, 1, -1 }, dot = 0;   /* a twist: no heave, pitch, roll? */
-    alloc_axes(&a, null, back);
-    if (fabs(back[0]) + fabs(back[1]) + fabs(back[2]) < 1e-9) {
-        alloc_apply(&a, beta, tau, u);
-        for (int i = 0; i < NMOUNT; i++) dot += u[i] * null[i];
-        CHECK_NEAR(dot, 0, 1e-9, "no force spent on the twist that moves nothing");
-    } else {
-        /* geometry without a pure twist in this sign pattern: find the null space by G */
-        CHECK(1, "");
+    /* the allocation is the minimum-norm one: orthogonal to the null space
+     * of G (3 x 4, columns: what each mount force does to heave, pitch,
+     * roll), whose vector is the signed 3 x 3 minors of G */
+    double G[3][NMOUNT], null[NMOUNT], norm = 0, dot = 0;
+    for (int i = 0; i < NMOUNT; i++) {
+        double e[NMOUNT] = { 0 };
+        e[i] = 1;
+        alloc_axes(&a, e, back);
+        for (int r = 0; r < 3; r++) G[r][i] = back[r];
     }
+    for (int i = 0; i < NMOUNT; i++) {
+        int c[3], k = 0;
+        for (int j = 0; j < NMOUNT; j++)
+            if (j != i) c[k++] = j;
+        double det = G[0][c[0]] * (G[1][c[1]] * G[2][c[2]] - G[1][c[2]] * G[2][c[1]]) -
+                     G[0][c[1]] * (G[1][c[0]] * G[2][c[2]] - G[1][c[2]] * G[2][c[0]]) +
+                     G[0][c[2]] * (G[1][c[0]] * G[2][c[1]] - G[1][c[1]] * G[2][c[0]]);
+        null[i] = i % 2 ? -det : det;
+        norm += null[i] * null[i];
+    }
+    CHECK(norm > 1e-12, "the mount geometry has a twist that moves nothing (|n|^2 = %g)", norm);
+    alloc_axes(&a, null, back);
+    CHECK_NEAR(fabs(back[0]) + fabs(back[1]) + fabs(back[2]), 0, 1e-9 * sqrt(norm), "G n = 0");
+    alloc_apply(&a, beta, tau, u);
+    for (int i = 0; i < NMOUNT; i++) dot += u[i] * null[i];
+    CHECK_NEAR(dot / sqrt(norm), 0, 1e-9, "no force spent on the twist that moves nothing");
+}
+
+/* The fuzzy scheduler on and off: with output ranges too small to move
+ * the gains, fuzzy_pid is the PID with its initial gains K0, to round-off;
+ * with the scheduler on, the same K0 ride differently -- though only a
+ * little, since the paper's dK ranges (Kp +-400) are small beside the
+ * tuned K0. */
+static void test_fuzzy_on_off(void)
+{
+    Scenario s;
+    char err[256];
+    int status;
+    scenario_default(&s);
+    s.duration = 5;
+    s.road.cls = 1;
+    PidCfg *pid = scenario_ctrl_cfg(&s, "pid");
+    FuzzyPidCfg *fz = scenario_ctrl_cfg(&s, "fuzzy_pid");
+    *pid = fz->pid;                                   /* the same K0 */
+    scenario_add_controller(&s, "pid", err, sizeof err);
+    scenario_add_controller(&s, "fuzzy_pid", err, sizeof err);
+    Sim *sim = sim_build(&s, NULL, NULL, &status, err, sizeof err);
+    CHECK(sim != NULL, "sim: %s", err);
+    if (!sim) return;
+    FuzzyPidCfg off = *fz;
+    for (int a = 0; a < 3; a++)
+        for (int o = 0; o < FUZZY_NOUT; o++) off.fuzzy.axis[a].out_range[o] = FUZZY_RANGE_MIN;
+    Ctrl *c = fuzzy_pid_new(&off, sim_model(sim), err, sizeof err);
+    CHECK(c != NULL, "fuzzy_pid with the scheduler off: %s", err);
+    if (c) sim_add_lane(sim, c);
+    CHECK(sim_run(sim, NULL, NULL) == 0, "runs: %s", sim_error(sim));
+    MetricsResult rp, ron, roff;
+    metrics_result(&sim_lane(sim, 0)->metrics, &rp);
+    metrics_result(&sim_lane(sim, 1)->metrics, &ron);
+    metrics_result(&sim_lane(sim, 2)->metrics, &roff);
+    CHECK(fabs(roff.rms[0] - rp.rms[0]) <= 1e-6 * rp.rms[0],
+          "scheduler off: fuzzy_pid heave RMS %.6f = PID with K0 %.6f", roff.rms[0], rp.rms[0]);
+    CHECK(fabs(ron.rms[0] - rp.rms[0]) > 1e-4 * rp.rms[0],
+          "scheduler on: heave RMS %.6f differs from the PID with K0 (%.6f) by more than 0.01 %%", ron.rms[0],
+          rp.rms[0]);
+    printf("  class B 5 s, heave RMS: PID with K0 %.4f, fuzzy on %.4f, fuzzy off %.4f\n", rp.rms[0], ron.rms[0],
+           roff.rms[0]);
+    sim_free(sim);
 }
 
 int main(void)
 {
+    test_fuzzy_on_off();
     test_step_independence();
     test_lockstep();
     test_allocation();
