@@ -1,7 +1,8 @@
 #!/bin/sh
 # test_schema.sh -- one result, one set of names: the key paths of the
 # result records in `cablab run --json`, in the tables cablab.run returns
-# to Lua, and in the field tables of docs/cli.md are the same set.
+# to Lua, and in the field tables of docs/cli.md are the same set; and the
+# sensor view a Lua controller gets is the table of docs/controllers.md.
 #
 # usage: test_schema.sh CABLAB   (run from the source root)
 CABLAB=$1
@@ -14,7 +15,10 @@ trap 'rm -rf "$TMP"' EXIT INT TERM
 "$CABLAB" run tests/schema/keys_program.lua > "$TMP/lua.txt" 2>/dev/null
 [ -s "$TMP/lua.txt" ] || { echo "FAIL: the Lua program printed nothing"; exit 1; }
 
-python3 - "$TMP/run.json" "$TMP/lua.txt" docs/cli.md <<'PY'
+"$CABLAB" run tests/schema/sensors.lua 2>/dev/null | grep '^sensor ' > "$TMP/sensors.txt"
+[ -s "$TMP/sensors.txt" ] || { echo "FAIL: the sensor plugin printed nothing"; exit 1; }
+
+python3 - "$TMP/run.json" "$TMP/lua.txt" docs/cli.md "$TMP/sensors.txt" docs/controllers.md <<'PY'
 import json, re, sys
 
 def walk(v, prefix, out):
@@ -74,5 +78,26 @@ for name, got in (("run --json", run), ("cablab.run", lua), ("docs/cli.md", docs
                 print("  only in %s: %s" % (other_name, p))
 if ok:
     print("ok: %d key paths, the same in run --json, cablab.run and docs/cli.md" % len(run))
+
+# the sensor view: names and sizes as a plugin sees them, against the table
+# under "## The sensor view" in docs/controllers.md
+seen = {}
+for line in open(sys.argv[4]):
+    _, name, n = line.split()
+    seen[name] = int(n)
+documented, in_view = {}, False
+for line in open(sys.argv[5], encoding="utf-8"):
+    if line.startswith("## "):
+        in_view = line.startswith("## The sensor view")
+        continue
+    m = re.match(r"^\| `(\w+)` \| ([^|]+) \|", line)
+    if in_view and m:
+        shape = m.group(2).strip()
+        documented[m.group(1)] = 1 if shape == "number" else len(re.findall("`", shape)) // 2 or int(shape)
+if seen != documented:
+    ok = False
+    print("FAIL: the sensor view %s, docs/controllers.md %s" % (sorted(seen.items()), sorted(documented.items())))
+else:
+    print("ok: %d sensor fields, the same for a plugin and in docs/controllers.md" % len(seen))
 sys.exit(0 if ok else 1)
 PY

@@ -106,8 +106,8 @@ void report_json_emit(Emit *e, Json *j)
 
 void report_json(FILE *f, Sim *sim, const char *diverged)
 {
-    static const char *const kinds[] = { "iso8608", "bump" };
     const Scenario *s = sim_scenario(sim);
+    const char *const *kinds = field_find(road_fields, "kind")->choices;   /* the names scenarios use */
     char cls[2] = { class_names[s->road.cls], 0 };
     Json j;
     Emit e;
