@@ -9,6 +9,7 @@
 
 #include "afile.h"
 #include "cli.h"
+#include "csv.h"
 #include "report.h"
 #include "run.h"
 #include "watch.h"
@@ -95,27 +96,12 @@ static int parse(int argc, char **argv, RunArgs *a)
     return 0;
 }
 
-/* A header cell "NAME_suffix", quoted as CSV wants when the name needs it. */
-static void csv_name(FILE *f, const char *name, const char *suffix)
-{
-    if (!strpbrk(name, ",\"\r\n")) {
-        fprintf(f, ",%s_%s", name, suffix);
-        return;
-    }
-    fputs(",\"", f);
-    for (const char *p = name; *p; p++) {
-        if (*p == '"') fputc('"', f);
-        fputc(*p, f);
-    }
-    fprintf(f, "_%s\"", suffix);
-}
-
 static void csv_header(FILE *f, Sim *sim)
 {
     static const char *const cols[] = { "heave", "pitch", "roll", "f1", "f2", "f3", "f4" };
     fputs("t,q1,q2,q3,q4", f);
     for (int i = 0; i < sim_nlanes(sim); i++)
-        for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) csv_name(f, sim_lane(sim, i)->ctrl->name, cols[c]);
+        for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) csv_put_name(f, sim_lane(sim, i)->ctrl->name, cols[c]);
     fputc('\n', f);
 }
 

@@ -272,3 +272,17 @@ void csv_free(CsvSeries *s)
     free(s->v);
     memset(s, 0, sizeof *s);
 }
+
+void csv_put_name(FILE *f, const char *name, const char *suffix)
+{
+    if (!strpbrk(name, ",\"\r\n")) {
+        fprintf(f, ",%s_%s", name, suffix);
+        return;
+    }
+    fputs(",\"", f);
+    for (const char *p = name; *p; p++) {
+        if (*p == '"') fputc('"', f);    /* a quote inside is doubled */
+        fputc(*p, f);
+    }
+    fprintf(f, "_%s\"", suffix);
+}

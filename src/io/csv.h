@@ -52,4 +52,8 @@ int csv_read(FILE *f, const char *column, CsvSeries *out, char *err, size_t errl
 /* Frees the arrays and empties *s; safe on an empty or freed series. */
 void csv_free(CsvSeries *s);
 
+/* Writes the header cell ",NAME_SUFFIX" of a CSV this program writes,
+ * quoted (quotes doubled) when a controller's name would break the row. */
+void csv_put_name(FILE *f, const char *name, const char *suffix);
+
 #endif

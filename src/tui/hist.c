@@ -3,6 +3,8 @@
  */
 #include "hist.h"
 
+#include "csv.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -50,26 +52,11 @@ double hist_t(const Hist *h, int k) { return h->t[slot_of(h, k)]; }
 
 double hist_v(const Hist *h, int lane, int axis, int k) { return h->v[lane][axis][slot_of(h, k)]; }
 
-/* A header field, quoted when a controller's name would break the row. */
-static void put_name(FILE *f, const char *name, const char *axis)
-{
-    if (!strpbrk(name, ",\"\r\n")) {
-        fprintf(f, ",%s_%s", name, axis);
-        return;
-    }
-    fputs(",\"", f);
-    for (const char *p = name; *p; p++) {
-        if (*p == '"') fputc('"', f);    /* a quote inside is doubled */
-        fputc(*p, f);
-    }
-    fprintf(f, "_%s\"", axis);
-}
-
 int hist_write_csv(const Hist *h, Sim *sim, FILE *f)
 {
     fprintf(f, "t");
     for (int l = 0; l < h->nlanes; l++)
-        for (int a = 0; a < METRICS_NAXES; a++) put_name(f, sim_lane(sim, l)->ctrl->name, axis_names[a]);
+        for (int a = 0; a < METRICS_NAXES; a++) csv_put_name(f, sim_lane(sim, l)->ctrl->name, axis_names[a]);
     fprintf(f, "\n");
     for (int k = 0; k < h->count; k++) {
         fprintf(f, "%.3f", hist_t(h, k));
