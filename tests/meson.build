@@ -48,6 +48,9 @@ endforeach
 test('test_atomic', find_program('test_atomic.sh'),
   args : [meson.project_source_root(), cablab_exe],
   depends : cablab_exe, timeout : 60, suite : 'cli')
+# Scripts that would spend more than a run may: each ends within 5 s.
+test('test_limits', find_program('test_limits.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 90, suite : 'cli')
 # The key paths of a result in run --json, cablab.run and docs/cli.md.
 test('test_schema', find_program('test_schema.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 60,

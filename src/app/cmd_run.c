@@ -18,7 +18,8 @@
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE] [--set KEY=VALUE]... [--watch]\n"
-    "                  [--trust] [--budget N] [--mem-mb M]\n"
+    "                  [--trust] [--budget N] [--mem-mb M] [--step-ms MS] [--max-cpu S]\n"
+    "                  [--max-sim S]\n"
     "\n"
     "Runs a scenario headless: every controller it lists drives the same truck over\n"
     "the same road.  Prints a table of ride figures (RMS of cab heave, pitch and\n"
@@ -35,6 +36,11 @@ static const char usage[] =
     "                  files you trust (docs/security.md)\n"
     "  --budget N      Lua instructions per controller step (default 2000000)\n"
     "  --mem-mb M      memory cap of the Lua interpreter in MiB (default 64)\n"
+    "  --step-ms MS    a controller averaging more compute time per step than this\n"
+    "                  faults and its lane runs passive (default 100; 0: no limit)\n"
+    "  --max-cpu S     CPU time the whole run may use (default 3600; 0: no limit)\n"
+    "  --max-sim S     simulated time a scenario program's cablab.run calls may ask\n"
+    "                  for together (default: no limit)\n"
     "  -h, --help      this text\n"
     "\n"
     "exit status: 0 ok, 1 the simulation diverged, 2 bad input, 3 a script error or\n"
@@ -83,6 +89,15 @@ static int parse(int argc, char **argv, RunArgs *a)
         } else if (strcmp(s, "--mem-mb") == 0) {
             if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, 65536, &v)) return EXIT_INPUT;
             a->opts.mem_cap = (size_t)v << 20;
+        } else if (strcmp(s, "--step-ms") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 0, 1e6, &v)) return EXIT_INPUT;
+            a->opts.step_limit_s = v * 1e-3;
+        } else if (strcmp(s, "--max-cpu") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 0, 1e9, &v)) return EXIT_INPUT;
+            a->opts.max_cpu_s = v;
+        } else if (strcmp(s, "--max-sim") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 0, 1e12, &v)) return EXIT_INPUT;
+            a->opts.max_sim_s = v;
         } else if (s[0] == '-') {
             return cli_fail("run", "unknown option \"%s\"%s", s,
                             strcmp(s, "--set") == 0 || strcmp(s, "--csv") == 0 ? " without a value" : "");
@@ -148,14 +163,15 @@ static int run_once(const RunArgs *a, Watch *w)
     }
     if (csv) csv_header(csv, sim);
     rc = run_to_end(run, csv ? csv_row : NULL, csv);
-    if (rc == EXIT_SIM) fprintf(stderr, "cablab run: %s\n", sim_error(sim));
+    const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
+    if (stopped) fprintf(stderr, "cablab run: %s\n", stopped);
     if (rc == EXIT_INPUT) fprintf(stderr, "cablab run: %s: write error, the run stopped\n", a->csv);
     if (csv && rc == EXIT_INPUT) afile_abort(&af);
     else if (csv && afile_commit(&af, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
-    if (a->json) report_json(stdout, sim, rc == EXIT_SIM ? sim_error(sim) : NULL);
+    if (a->json) report_json(stdout, sim, stopped);
     else report_table(stdout, sim);
     fflush(stdout);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;

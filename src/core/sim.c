@@ -34,13 +34,28 @@ struct Sim {
     double road_now[NWHEEL];
     int nlanes;
     Lane lanes[SIM_MAX_LANES];
+    SimLimits lim;
+    double cpu0;                 /* process CPU time when the limits were set */
+    long steps;
+    int status;                  /* of the failure in err */
     char err[320];
 };
+
+/* The CPU clock is read every this many steps: often enough to stop within
+ * a fraction of a second, rarely enough to cost nothing. */
+#define SIM_CPU_EVERY 256
 
 static double now_s(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -172,7 +187,9 @@ void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c)
     ctrl_free(l->ctrl);
     l->ctrl = c;
     l->fallback = 0;
-    l->nfaults = 0;          /* the faults were the old controller's */
+    l->nfaults = 0;          /* the faults and the compute time were the old controller's */
+    l->ctrl_time_s = 0;
+    l->ctrl_steps = 0;
 }
 
 void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
@@ -222,6 +239,8 @@ static void ask_controller(Sim *sim, Lane *l)
         double t0 = now_s();
         int rc = l->ctrl->ops->step(l->ctrl, &s, u);
         l->step_time_s = now_s() - t0;
+        l->ctrl_time_s += l->step_time_s;
+        l->ctrl_steps++;
         if (rc) {
             record_fault(sim, l, l->ctrl->err[0] ? l->ctrl->err : "controller failed");
         } else {
@@ -230,6 +249,13 @@ static void ask_controller(Sim *sim, Lane *l)
                     record_fault(sim, l, "returned a non-finite force");
                     break;
                 }
+        }
+        if (!l->fallback && sim->lim.step_s > 0 && l->ctrl_time_s > SIM_CTRL_GRACE_S &&
+            l->ctrl_time_s > sim->lim.step_s * (double)l->ctrl_steps) {
+            char why[160];
+            snprintf(why, sizeof why, "took %.3g ms per step on average, over the limit of %g ms per step",
+                     1e3 * l->ctrl_time_s / (double)l->ctrl_steps, 1e3 * sim->lim.step_s);
+            record_fault(sim, l, why);
         }
         if (l->fallback) memset(u, 0, sizeof u);
     } else {
@@ -249,6 +275,7 @@ static int check_state(Sim *sim, const Lane *l)
                      "the simulation diverged at t = %.4f s: %s%s is %g under controller %s",
                      sim->t, params_coord_name(j % NQ), j < NQ ? "" : " rate",
                      j < NQ ? d : l->x[j], l->ctrl->name);
+            sim->status = EXIT_SIM;
             return -1;
         }
     }
@@ -282,6 +309,12 @@ int sim_step(Sim *sim)
 {
     double next[NWHEEL];
     const double dt = sim->scn.dt;
+    if (sim->lim.cpu_s > 0 && ++sim->steps % SIM_CPU_EVERY == 0 && cpu_s() - sim->cpu0 > sim->lim.cpu_s) {
+        snprintf(sim->err, sizeof sim->err, "the run stopped at t = %.3f s: its CPU time limit of %g s is used up",
+                 sim->t, sim->lim.cpu_s);
+        sim->status = EXIT_SCRIPT;
+        return -1;
+    }
     road_advance(sim->road);
     road_heights(sim->road, next);
     for (int k = 0; k < sim->nlanes; k++) {
@@ -374,6 +407,12 @@ void sim_emit_lane(Sim *sim, int i, Emit *e)
     e->close(e);
 }
 
+void sim_set_limits(Sim *sim, const SimLimits *lim)
+{
+    sim->lim = *lim;
+    sim->cpu0 = cpu_s();
+}
+int sim_status(const Sim *sim) { return sim->status; }
 const char *sim_error(const Sim *sim) { return sim->err; }
 double sim_time(const Sim *sim) { return sim->t; }
 int sim_nlanes(const Sim *sim) { return sim->nlanes; }

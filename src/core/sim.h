@@ -44,7 +44,25 @@ typedef struct Lane {
     Metrics metrics;
     double since;                /* time the metrics count from (before settle) [s] */
     double step_time_s;          /* controller compute time, last step */
+    double ctrl_time_s;          /* and over all its steps */
+    long ctrl_steps;
 } Lane;
+
+/* What a run may spend.  A limit of 0 is no limit. */
+typedef struct SimLimits {
+    /* A controller whose compute time averages more than this per step
+     * (after a grace of SIM_CTRL_GRACE_S) faults and its lane runs
+     * passive: a controller is real-time code, and one that takes a
+     * second a step would make a 30 s run last hours. */
+    double step_s;
+    /* Process CPU time [s] after which the run stops (exit status 3): the
+     * bound on everything, C work done for a script included. */
+    double cpu_s;
+} SimLimits;
+
+/* Controller compute time a lane may use before the mean is held to
+ * SimLimits.step_s [s]: start-up work (a first cold solve) is not a fault. */
+#define SIM_CTRL_GRACE_S 2.0
 
 typedef struct Sim Sim;
 
@@ -72,6 +90,13 @@ typedef int (*SimObserver)(void *ud, Sim *sim);
  * step.  Returns 0, -1 when the simulation diverged (sim_error says why),
  * or 1 when obs stopped it. */
 int sim_run(Sim *sim, SimObserver obs, void *ud);
+
+/* Sets the limits (copied); a new Sim has none. */
+void sim_set_limits(Sim *sim, const SimLimits *lim);
+
+/* The exit status (status.h) of the failure sim_error describes: EXIT_SIM
+ * when the simulation diverged, EXIT_SCRIPT when a limit stopped it. */
+int sim_status(const Sim *sim);
 
 /* Adds a lane; the sim owns the controller from then on.  Returns the lane
  * index or -1 when full. */

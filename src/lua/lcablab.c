@@ -617,9 +617,12 @@ static int l_run(lua_State *L)
     scenario_default(&scn);
     lcablab_to_scenario(L, 1, &scn, where);
     check_sim_time(L, s, scn.duration, "cablab.run", where);
+    if (luactrl_in_step())
+        return luaL_error(L, "cablab.run: not inside a controller's step (a step runs at the simulation "
+                          "rate; run studies from a scenario program)");
     if (run_depth >= RUN_MAX_DEPTH)
-        return luaL_error(L, "%s cablab.run: runs nested %d deep (a controller that runs a scenario listing "
-                          "itself?)", where, run_depth);
+        return luaL_error(L, "cablab.run: runs nested %d deep (a controller whose init runs a scenario "
+                          "listing itself?)", run_depth);
     script_note_run(s);
 
     Sim **box = lua_newuserdatauv(L, sizeof *box, 0);   /* frees the sim on any error */
@@ -631,6 +634,11 @@ static int l_run(lua_State *L)
     RunCtx ctx = { s, L };
     run_depth++;                 /* neither call raises, so the count comes back down */
     *box = sim_build(&scn, run_make, &ctx, &status, err, sizeof err);
+    if (*box) {
+        const ScriptOpts *o = script_opts(s);
+        SimLimits lim = { o->step_limit_s, o->max_cpu_s };
+        sim_set_limits(*box, &lim);
+    }
     int diverged = *box && sim_run(*box, NULL, NULL);
     run_depth--;
     if (!*box) {

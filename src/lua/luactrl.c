@@ -111,6 +111,10 @@ static void fail(Ctrl *c, LuaCtrl *lc, int status)
         sandbox_errmem_message(lc->T, lc->file, c->err, sizeof c->err);
     else if (lua_type(lc->T, -1) == LUA_TSTRING)
         snprintf(c->err, sizeof c->err, "%s", lua_tostring(lc->T, -1));
+    else if (lcablab_input_message(lc->T, -1)) {      /* a bad scenario made inside the step */
+        snprintf(c->err, sizeof c->err, "%s", lua_tostring(lc->T, -1));
+        lua_pop(lc->T, 1);
+    }
     else
         snprintf(c->err, sizeof c->err, "%.160s: raised a %s value", lc->file, luaL_typename(lc->T, -1));
     for (char *p = c->err; *p; p++)
@@ -119,6 +123,10 @@ static void fail(Ctrl *c, LuaCtrl *lc, int status)
     luaL_unref(lc->T, LUA_REGISTRYINDEX, lc->ref);
     lc->T = NULL;
 }
+
+static _Thread_local int stepping;
+
+int luactrl_in_step(void) { return stepping > 0; }
 
 static int luactrl_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
 {
@@ -132,7 +140,9 @@ static int luactrl_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     SandboxBudget saved = sandbox_budget_push(T, lc->budget, "per call; raise it with --budget");
     lua_pushcfunction(T, step_protected);
     lua_pushlightuserdata(T, lc);
+    stepping++;
     int status = lua_pcall(T, 1, 0, 0);
+    stepping--;
     if (status != LUA_OK) fail(c, lc, status);    /* before the pop: the message needs the call's limits */
     sandbox_budget_pop(T, saved);
     if (status != LUA_OK) return -1;

@@ -94,4 +94,7 @@ Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file
  * built-in controllers. */
 void luactrl_retain(Ctrl *c);
 
+/* 1 while a Lua controller's step runs on this thread. */
+int luactrl_in_step(void);
+
 #endif

@@ -57,6 +57,20 @@ static unsigned long long modules_fp(const Run *r, const Script *s)
     return h;
 }
 
+SimLimits run_limits(const ScriptOpts *opts)
+{
+    return (SimLimits){ opts->step_limit_s, opts->max_cpu_s };
+}
+
+/* sim_build, and the run's limits on what it may spend. */
+static Sim *build(const Run *r, const Scenario *scn, Script *s, int *status, char *err, size_t errlen)
+{
+    Sim *sim = sim_build(scn, run_make_ctrl, s, status, err, errlen);
+    SimLimits lim = run_limits(&r->opts);
+    if (sim) sim_set_limits(sim, &lim);
+    return sim;
+}
+
 int run_load(const char *path, const ScriptOpts *opts, char *const *sets, int nsets, Script **out,
              Scenario *scn, char *err, size_t errlen)
 {
@@ -91,7 +105,7 @@ int run_open(Run **out, const char *path, const ScriptOpts *opts, char *const *s
     r->nsets = nsets;
     rc = load(r, &r->script, &r->scn, err, errlen);
     if (!rc && !script_is_program(r->script))
-        r->sim = sim_build(&r->scn, run_make_ctrl, r->script, &rc, err, errlen);
+        r->sim = build(r, &r->scn, r->script, &rc, err, errlen);
     if (rc) {
         run_free(r);
         return rc;
@@ -153,13 +167,13 @@ int run_to_end(Run *r, RunRow row, void *ud)
     Progress p = { row, ud, isatty(STDERR_FILENO), 0, 0, (long)(s->duration / s->dt + 0.5), wall_s(), 0 };
     int rc = sim_run(r->sim, observe, &p);
     if (p.shown) fprintf(stderr, "\r%60s\r", "");
-    return rc < 0 ? EXIT_SIM : rc > 0 ? EXIT_INPUT : EXIT_OK;
+    return rc < 0 ? sim_status(r->sim) : rc > 0 ? EXIT_INPUT : EXIT_OK;
 }
 
 int run_rebuild(Run *r, char *err, size_t errlen)
 {
     int rc;
-    Sim *sim = sim_build(&r->scn, run_make_ctrl, r->script, &rc, err, errlen);
+    Sim *sim = build(r, &r->scn, r->script, &rc, err, errlen);
     if (!sim) return rc;
     sim_free(r->sim);
     r->sim = sim;
@@ -221,7 +235,7 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen)
     }
     if (rc) goto fail;
     if (needs_restart(&r->scn, &scn)) {
-        Sim *sim = sim_build(&scn, run_make_ctrl, ns, &rc, err, errlen);
+        Sim *sim = build(r, &scn, ns, &rc, err, errlen);
         if (!sim) goto fail;
         sim_free(r->sim);
         r->sim = sim;

@@ -53,6 +53,9 @@ typedef enum {
     RUN_RELOAD_RESTARTED     /* the run began again at t = 0 */
 } RunReload;
 
+/* The limits of opts (ScriptOpts.step_limit_s, max_cpu_s) for a Sim. */
+SimLimits run_limits(const ScriptOpts *opts);
+
 /* sim_build's maker for the controllers of a Script (built-ins and its
  * plugins): ud is the Script. */
 Ctrl *run_make_ctrl(void *ud, const Scenario *s, const Model *m, const char *name, int *status, char *err,
@@ -79,8 +82,8 @@ typedef int (*RunRow)(void *ud, Sim *sim);
 
 /* Steps to the scenario's duration; a progress line on stderr when it is a
  * terminal and the run is long.  Returns EXIT_OK, EXIT_SIM when the
- * simulation diverged (sim_error says why), or EXIT_INPUT when row failed
- * (its message in err). */
+ * simulation diverged or EXIT_SCRIPT when a limit stopped it (sim_error
+ * says which), or EXIT_INPUT when row failed. */
 int run_to_end(Run *r, RunRow row, void *ud);
 
 /* Builds the Sim of run_scenario(r) again from t = 0, with the same Script:

@@ -32,6 +32,10 @@
 #define DEFAULT_BUDGET 2000000L
 #define DEFAULT_LOAD_BUDGET 50000000L
 #define DEFAULT_MEM_CAP (64u * MIB)
+/* A controller a hundred times slower than real time at dt = 1 ms is
+ * broken, not slow; an hour of CPU is far beyond any run of a study. */
+#define DEFAULT_STEP_LIMIT_S 0.1
+#define DEFAULT_MAX_CPU_S 3600.0
 
 struct Script {
     Sandbox sb;
@@ -65,6 +69,8 @@ void script_opts_default(ScriptOpts *o)
     o->print = NULL;
     o->print_ud = NULL;
     o->max_sim_s = 0;
+    o->step_limit_s = DEFAULT_STEP_LIMIT_S;
+    o->max_cpu_s = DEFAULT_MAX_CPU_S;
 }
 
 Script *script_of(lua_State *L)

@@ -36,11 +36,16 @@ typedef struct ScriptOpts {
      * instruction budget, so a harness that must finish (the fuzz target)
      * bounds it here. */
     double max_sim_s;
+    /* What a run may spend (SimLimits): a controller's mean compute time
+     * per step (--step-ms), and the CPU time of a whole run (--max-cpu),
+     * C work done for a script included. */
+    double step_limit_s, max_cpu_s;
 } ScriptOpts;
 
 /* trust 0, budget 2e6 (about 10 ms of Lua per 1 ms step), load_budget 50e6
  * (well under a second), mem_cap 64 MiB, the data dir the program was
- * built with, print to stdout, no limit on simulated time. */
+ * built with, print to stdout, no limit on simulated time, 100 ms per
+ * controller step, an hour of CPU time per run. */
 void script_opts_default(ScriptOpts *o);
 
 typedef struct Script Script;

@@ -1,0 +1,90 @@
+#!/bin/sh
+# test_limits.sh -- what a run may spend, against scripts that would spend
+# more: a plugin whose step runs cablab.run on a scenario listing itself
+# (unbounded C recursion before), one whose init does the same, a plugin
+# that takes most of a second per step (a 30 s run would take hours), a
+# program whose failed inner runs hold Lua controllers, a run over its CPU
+# limit.  Each must end within 5 s with status 3 and a message that names
+# the limit; the sanitizer build runs the same script and reports leaks.
+#
+# usage: test_limits.sh CABLAB
+CABLAB=$1
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT INT TERM
+FAILS=0
+
+# expect NAME STATUS PATTERN -- ARGS...: cablab ARGS within 5 s, exit
+# STATUS, stderr matching PATTERN (grep -E)
+expect() {
+    name=$1 want=$2 pattern=$3
+    shift 4
+    start=$(date +%s)
+    timeout -s KILL 10 "$CABLAB" "$@" >"$TMP/out" 2>"$TMP/err"
+    rc=$?
+    took=$(( $(date +%s) - start ))
+    if [ "$rc" -ne "$want" ]; then
+        echo "FAIL: $name: exit $rc, want $want: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
+    elif [ "$took" -gt 5 ]; then
+        echo "FAIL: $name: took $took s"; FAILS=$((FAILS + 1))
+    elif ! grep -Eq -- "$pattern" "$TMP/err"; then
+        echo "FAIL: $name: stderr lacks /$pattern/: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
+    elif grep -q "LeakSanitizer\|AddressSanitizer\|runtime error" "$TMP/err"; then
+        echo "FAIL: $name: sanitizer report: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
+    else
+        echo "ok: $name: exit $rc in $took s: $(grep -E -- "$pattern" "$TMP/err" | head -1 | cut -c1-160)"
+    fi
+}
+
+cat > "$TMP/rec.lua" <<'LUA'
+return cablab.controller { step = function(self, s)
+  cablab.run(cablab.scenario { duration = 2, controllers = { "rec.lua" } })
+  return 0, 0, 0, 0 end }
+LUA
+cat > "$TMP/rec_run.lua" <<'LUA'
+return cablab.scenario { duration = 2, controllers = { "passive", "rec.lua" } }
+LUA
+expect "cablab.run inside a step" 3 "rec: .*cablab.run: not inside a controller's step" -- run "$TMP/rec_run.lua"
+expect "the same under --json: a fault in the JSON" 3 "not inside a controller's step" -- run "$TMP/rec_run.lua" --json
+grep -q '"fallback":true' "$TMP/out" && grep -q '"faults":\[{' "$TMP/out" ||
+    { echo "FAIL: the JSON shows no fault: $(head -c 300 "$TMP/out")"; FAILS=$((FAILS + 1)); }
+
+cat > "$TMP/reci.lua" <<'LUA'
+return cablab.controller {
+  init = function(self) cablab.run(cablab.scenario { duration = 2, controllers = { "reci.lua" } }) end,
+  step = function() return 0, 0, 0, 0 end }
+LUA
+cat > "$TMP/reci_run.lua" <<'LUA'
+return cablab.scenario { duration = 2, controllers = { "passive", "reci.lua" } }
+LUA
+expect "cablab.run recursing through init" 3 "nested 3 deep" -- run "$TMP/reci_run.lua"
+
+cat > "$TMP/slow.lua" <<'LUA'
+return cablab.controller { step = function(self, s)
+  local t = os.clock() while os.clock() - t < 0.8 do end
+  return 0, 0, 0, 0 end }
+LUA
+cat > "$TMP/slow_run.lua" <<'LUA'
+return cablab.scenario { duration = 30, controllers = { "passive", "slow.lua" } }
+LUA
+expect "a plugin at 0.8 s per step" 3 "slow: took .* ms per step on average, over the limit of 100 ms" -- \
+    run "$TMP/slow_run.lua" --budget 1e12
+
+cat > "$TMP/hold.lua" <<'LUA'
+return cablab.controller { init = function(self) self.big = string.rep("x", 1e6) end,
+  step = function() return 0, 0, 0, 0 end }
+LUA
+cat > "$TMP/leak.lua" <<'LUA'
+for i = 1, 20 do
+  pcall(cablab.run, cablab.scenario { duration = 0.5, settle = 0, controllers = { "hold.lua", "nonexistent.lua" } })
+end
+cablab.run(cablab.scenario { duration = 0.5, settle = 0, controllers = { "hold.lua", "nonexistent.lua" } })
+LUA
+expect "failed inner runs holding Lua controllers" 2 "nonexistent.lua not found" -- run "$TMP/leak.lua"
+
+cat > "$TMP/long.lua" <<'LUA'
+return cablab.scenario { duration = 3600, controllers = { "passive", "pid", "fuzzy_pid" } }
+LUA
+expect "a run over its CPU limit" 3 "CPU time limit of 1 s is used up" -- run "$TMP/long.lua" --max-cpu 1
+
+[ "$FAILS" -eq 0 ] && echo "test_limits: passed" || echo "test_limits: $FAILS failed"
+[ "$FAILS" -eq 0 ]
