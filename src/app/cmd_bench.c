@@ -1,5 +1,5 @@
 /*
- * cmd_bench.c -- `cablab bench`: the performance figures of SPEC 10 on this
+ * cmd_bench.c -- `cablab bench`: the performance figures, against their targets, on this
  * machine, measured, not assumed.
  *
  *   model steps per second   one passive truck, RK4 at dt
@@ -36,7 +36,7 @@ static const char usage[] =
     "each controller of the scenario (default scenarios/paper_class_a.lua), the\n"
     "MPC's QP solve time (median and max of the warm-started solves, in thread\n"
     "CPU time) and iterations, a 60 s run of passive, pid, fuzzy_pid and mpc\n"
-    "together, and the peak resident memory, each against the SPEC 10 target.\n"
+    "together, and the peak resident memory, each against its target.\n"
     "\n"
     "  --json          one JSON document: {\"qp\": {\"median_us\", \"max_us\",\n"
     "                  \"iterations_mean\", ...}, \"controllers\": [{\"controller\",\n"

@@ -1,5 +1,5 @@
 /*
- * element.c -- damper and tire force laws (paper Eq. 5-7, SPEC section 1).
+ * element.c -- damper and tire force laws (paper Eq. 5-7, with the extension beyond the fitted range of docs/model.md).
  *
  * A cubic fit can bend over before the end of its measured range and grows
  * cubically past it.  Both make a model stiff and unphysical, so each side

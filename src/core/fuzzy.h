@@ -3,7 +3,7 @@
  *
  * Per axis (heave, pitch, roll) one two-input, three-output Mamdani system
  * maps the error e and its rate ec to the gain increments dKp, dKi, dKd
- * (paper section 3.3, SPEC section 4).  Every variable has seven triangular
+ * (paper section 3.3).  Every variable has seven triangular
  * terms NB NM NS ZE PS PM PB evenly spaced over its range [-R, R]: centres
  * -R, -2R/3, ..., R, each triangle reaching its neighbours' centres, so NB
  * and PB stick out of the range by half.  Inputs are clamped to their
@@ -47,7 +47,7 @@ typedef struct FuzzyCfg {
     int use_lut;                        /* 1: LUT (default), 0: direct inference */
 } FuzzyCfg;
 
-/* SPEC ranges, paper Table 6 for dKp, the classic tables for dKi and dKd,
+/* The study's ranges, paper Table 6 for dKp, the classic tables for dKi and dKd,
  * LUT on at lut_size 121. */
 void fuzzy_cfg_default(FuzzyCfg *c);
 

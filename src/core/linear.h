@@ -2,7 +2,7 @@
  * linear.h -- the truck linearised about static equilibrium.
  *
  * M qdd + C qd + K q = -Jm' u + Jt' Kt w, with dampers at their small-velocity
- * slope and tires at their tangent stiffness (SPEC 1).  In state space,
+ * slope and tires at their tangent stiffness.  In state space,
  * x = [q; qd] (20), u = the four mount forces, w = the four road heights,
  * y = cab heave, pitch and roll acceleration:
  *     xdot = A x + Bu u + Bw w,    y = Cy x + Du u + Dw w.

@@ -16,7 +16,7 @@
 #define MM_PER_M 1e3
 #define US_PER_S 1e6
 
-/* Weighting per axis: vertical Wk, rotational We (SPEC 5). */
+/* Weighting per axis: vertical Wk, rotational We (ISO 2631-1). */
 static const IsoWeighting axis_weighting[METRICS_NAXES] = {ISO_WK, ISO_WE, ISO_WE};
 
 int metrics_init(Metrics *m, double dt, double settle)

@@ -2,7 +2,7 @@
  * model.c -- assembling and integrating the nonlinear truck model.
  *
  * The element Jacobians are the whole geometry: a point at (x, y) on a body
- * with heave z, pitch th and roll ph sits at z + x th + y ph (SPEC 1), so its
+ * with heave z, pitch th and roll ph sits at z + x th + y ph, so its
  * row is [1, x, y] over that body's coordinates.  Everything else, forces,
  * equilibrium and linearisation, is written once in terms of those rows.
  */

@@ -437,7 +437,7 @@ static void road_forecast(Mpc *p, const Sensors *s)
 }
 
 /* Cold solves (the first of a run, or after a fallback) are counted apart:
- * the figures of SPEC 10 are for the steady, warm-started case. */
+ * the performance targets are for the steady, warm-started case. */
 static void record_time(Mpc *p, double t, int iters, int warm)
 {
     if (!warm) {

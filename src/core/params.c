@@ -1,6 +1,6 @@
 /*
  * params.c -- default truck parameters (paper Table 1-3, gaps closed as
- * SPEC section 1 says) and their field table.
+ * docs/model.md says) and their field table.
  */
 #include "params.h"
 

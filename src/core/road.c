@@ -4,11 +4,11 @@
  *
  * The profile is a function of distance, made before the truck drives it, not
  * a function of time: the generator is a small linear system in x,
- * ds/dx = A s + G w(x), with w spatial white noise.  SPEC 2's equation divided
+ * ds/dx = A s + G w(x), with w spatial white noise.  The time-domain road equation divided
  * by u is the first state, dq/dx = -2 pi n_min q + 2 pi n0 sqrt(G_q(n0)) w(x);
  * with w of one-sided PSD 1 per cycle/m its PSD is
  * G_q(n0) n0^2 / (n^2 + n_min^2), the ISO line G_q(n0) (n/n0)^-2 above n_min,
- * and at speed u it is the SPEC's temporal spectrum (G(f) = G_q(f/u)/u, with
+ * and at speed u it is the temporal spectrum (G(f) = G_q(f/u)/u, with
  * the cut-on at n_min u).  The n_max low-pass and the coherence filters are
  * spatial too (their time constants divided by u are lengths), so every
  * filter follows the speed by itself.  The system is stepped by the fixed
