@@ -89,5 +89,14 @@ for c in $commands; do
     fi
 done
 
+# JSON stays valid UTF-8 whatever bytes a script puts in the scenario's
+# name, its file name or a fault message: each invalid sequence becomes
+# U+FFFD (json.tool reads the document as strict UTF-8).
+printf '%s\n' 'return cablab.controller { name = "hostile", step = function() error("bad \xff\xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 \x1b[31m", 0) end }' >"$tmp/hostile.lua"
+printf '%s\n' 'return cablab.scenario { name = "n\xfe\xe2\x82", duration = 2, controllers = { "passive", "hostile.lua" } }' >"$tmp/bytes$(printf '\xff').lua"
+"$cablab" run "$tmp/bytes$(printf '\xff').lua" --json >"$tmp/json" 2>"$tmp/err"
+[ $? -eq 3 ] || fail "run --json with a failing plugin: want exit 3: $(cat "$tmp/err")"
+json_ok "run --json with invalid UTF-8 in the name, the file name and a fault message"
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

@@ -1,9 +1,10 @@
 /*
  * json.h -- a small streaming JSON writer.
  *
- * Output is always valid JSON whatever the data: strings are escaped
- * (quotes, backslashes, control characters) and a non-finite number is
- * written as null, since JSON has no NaN or infinity.
+ * Output is always valid JSON in valid UTF-8 whatever the data: strings
+ * are escaped (quotes, backslashes, control characters as \u00XX), each
+ * invalid UTF-8 sequence in them becomes U+FFFD, and a non-finite number
+ * is written as null, since JSON has no NaN or infinity.
  */
 #ifndef CABLAB_JSON_H
 #define CABLAB_JSON_H
