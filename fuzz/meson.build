@@ -23,6 +23,7 @@ fuzz_io_dep = declare_dependency(link_with : fuzz_io_lib,
 fuzz_core_lib = static_library('fuzz_core', core_src,
   c_args : fuzz_lib_args, dependencies : [gsl_dep, m_dep])
 fuzz_core_dep = declare_dependency(link_with : fuzz_core_lib,
+  sources : core_gsl_errors,
   include_directories : include_directories('../src/core'),
   dependencies : [gsl_dep, m_dep])
 fuzz_lua_lib = static_library('fuzz_lua', lua_src,

@@ -14,6 +14,7 @@ core_tests = [
   'test_fuzzy',
   'test_fuzzylite',
   'test_csv',
+  'test_gsl',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep, io_dep])

@@ -98,5 +98,12 @@ printf '%s\n' 'return cablab.scenario { name = "n\xfe\xe2\x82", duration = 2, co
 [ $? -eq 3 ] || fail "run --json with a failing plugin: want exit 3: $(cat "$tmp/err")"
 json_ok "run --json with invalid UTF-8 in the name, the file name and a fault message"
 
+# In-range weights whose Riccati equation breaks down: an input error
+# naming them, not GSL's abort (exit 134).
+expect 2 "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r)" -- \
+    run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9
+scenario lqr 'return cablab.lqr(nil, { q_acc = { 1e9, 1, 1 }, r = 1e-9 })'
+expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- run "$tmp/lqr.lua"
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

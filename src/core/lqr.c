@@ -15,11 +15,17 @@
 #define LQR_MAX_ITER 100
 #define LQR_TOL 1e-13   /* relative change of P between doublings */
 
+/* max |m_ij|, or infinity when an entry is not finite (fmax would drop a
+ * NaN, and a NaN in P would then pass for convergence). */
 static double max_abs(const gsl_matrix *m)
 {
     double v = 0;
     for (size_t i = 0; i < m->size1; i++)
-        for (size_t j = 0; j < m->size2; j++) v = fmax(v, fabs(gsl_matrix_get(m, i, j)));
+        for (size_t j = 0; j < m->size2; j++) {
+            double a = fabs(gsl_matrix_get(m, i, j));
+            if (!isfinite(a)) return INFINITY;
+            v = fmax(v, a);
+        }
     return v;
 }
 
@@ -106,6 +112,8 @@ int lqr_dare(const gsl_matrix *A, const gsl_matrix *B, const gsl_matrix *Q,
         if (solve_into(T3, G, T2, pn)) goto done;
         /* H += A' H T1 ; G += A T2 A' ; A = A T1 */
         double before = max_abs(H);
+        /* H grows without bound: no stabilising solution */
+        if (!isfinite(before)) goto done;
         gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, H, T1, 0, W);
         gsl_matrix_memcpy(T3, H);
         gsl_blas_dgemm(CblasTrans, CblasNoTrans, 1, Ak, W, 1, H);

@@ -132,7 +132,7 @@ int model_equilibrium(Model *m, const double road[NWHEEL])
     /* Start with every tire a little compressed so the tangent stiffness is not zero. */
     for (int i = 0; i < NWHEEL; i++) gsl_vector_set(x, (size_t)i, road[i] - 0.005);
     for (int i = 0; i < 3; i++) gsl_vector_set(x, (size_t)Q_ZF + (size_t)i, 0);
-    gsl_multiroot_fdfsolver_set(s, &fn, x);
+    if (gsl_multiroot_fdfsolver_set(s, &fn, x)) goto done;
     for (int it = 0; it < EQUILIBRIUM_MAX_ITER && status == GSL_CONTINUE; it++) {
         if (gsl_multiroot_fdfsolver_iterate(s)) break;
         status = gsl_multiroot_test_residual(s->f, EQUILIBRIUM_TOL);

@@ -633,7 +633,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     }
     predict(b, N);
     if (c->terminal && terminal_cost(b, c, NULL)) {
-        snprintf(err, errlen, "mpc: no Riccati terminal cost for these weights (set mpc.terminal = false?)");
+        snprintf(err, errlen, "mpc: the Riccati equation has no stabilising solution for these weights "
+                 "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r); change them or set mpc.terminal = false");
         goto fail;
     }
     if (ALLOC(p->H, n * n) || ALLOC(p->Gx, nu * NX) || ALLOC(p->Gw, nu * nu) || ALLOC(p->Vx, nu * NX) ||
@@ -679,8 +680,13 @@ int mpc_lqr_gain(const MpcCfg *c, const Model *m, double K[NMOUNT][NX], char *er
         snprintf(err, errlen, "lqr: out of memory");
         goto done_alloc;
     }
-    if (discretise(b, m, c->ts, &lin) || terminal_cost(b, c, Kk)) {
-        snprintf(err, errlen, "lqr: no Riccati solution for these weights");
+    if (discretise(b, m, c->ts, &lin)) {
+        snprintf(err, errlen, "lqr: the linear model could not be discretised at ts = %g s", c->ts);
+        goto done;
+    }
+    if (terminal_cost(b, c, Kk)) {
+        snprintf(err, errlen, "lqr: the Riccati equation has no stabilising solution for these weights "
+                 "(q_acc, q_vel, q_travel, r)");
         goto done;
     }
     for (int i = 0; i < NMOUNT; i++)

@@ -34,7 +34,10 @@ int psd_welch(const double *x, size_t n, double fs, size_t nseg,
     for (size_t s = 0; s < nsegs; s++) {
         const double *seg = x + s * hop;
         for (size_t i = 0; i < nseg; i++) buf[i] = seg[i] * w[i];
-        gsl_fft_real_radix2_transform(buf, 1, nseg);
+        if (gsl_fft_real_radix2_transform(buf, 1, nseg)) {
+            free(w);
+            return -1;
+        }
         /* radix-2 half-complex layout: Re k at [k], Im k at [nseg - k]. */
         pxx[0] += buf[0] * buf[0];
         pxx[nseg / 2] += buf[nseg / 2] * buf[nseg / 2];

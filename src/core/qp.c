@@ -159,15 +159,13 @@ int qp_set_hessian(Qp *qp, const double *H)
             qp->H[i * n + j] = qp->H[j * n + i] = 0.5 * (a + b);
         }
     /* Factor in J0's storage: the lower triangle of the row-major L^-1 is,
-     * read column-major, exactly L^-T. GSL's handler would abort on a
-     * matrix that is not positive definite, so it is off meanwhile. */
+     * read column-major, exactly L^-T. A matrix that is not positive
+     * definite comes back as a status (GSL's handler is off: gsl_errors.c). */
     memcpy(qp->J0, qp->H, (size_t)n * n * sizeof(double));
     gsl_matrix_view v = gsl_matrix_view_array(qp->J0, n, n);
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
     if (rc == 0 && (gsl_linalg_cholesky_decomp1(&v.matrix) != GSL_SUCCESS ||
                     gsl_linalg_tri_invert(CblasLower, CblasNonUnit, &v.matrix) != GSL_SUCCESS))
         rc = -1;
-    gsl_set_error_handler(old);
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
             qp->J0[i * n + j] = 0;
