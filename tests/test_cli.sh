@@ -105,5 +105,9 @@ expect 2 "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r)" -- \
 scenario lqr 'return cablab.lqr(nil, { q_acc = { 1e9, 1, 1 }, r = 1e-9 })'
 expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- run "$tmp/lqr.lua"
 
+# Numbers that overflow to infinity are refused as not finite, by name.
+expect 2 "road.speed: must be a finite number" -- run scenarios/paper_class_a.lua --set road.speed=1e999
+expect 2 "mpc.q_acc: must be a finite number" -- run scenarios/paper_class_a.lua --set mpc.q_acc=1,inf,1
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

@@ -6,7 +6,6 @@
  */
 #include "fields.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -136,16 +135,18 @@ int field_set_str(const Field *f, void *base, const char *s, const char *prefix,
     return fail(err, len, prefix, f, msg);
 }
 
-/* strtod that insists on consuming the whole (trimmed) token. */
+/* strtod that insists on consuming the whole (trimmed) token.  An overflow
+ * (1e999) is kept as the infinity strtod gives, so that the range check
+ * refuses it as not finite rather than as not a number; an underflow
+ * (1e-999) is the nearest double, as Lua reads it. */
 static int parse_double(const char *s, double *out)
 {
     char *end;
     while (*s == ' ') s++;
     if (!*s) return -1;
-    errno = 0;
     *out = strtod(s, &end);
     while (*end == ' ') end++;
-    return (*end || errno == ERANGE) ? -1 : 0;
+    return *end ? -1 : 0;
 }
 
 int field_set_text(const Field *f, void *base, const char *text, const char *prefix,
