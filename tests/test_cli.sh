@@ -108,6 +108,7 @@ expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- r
 # Numbers that overflow to infinity are refused as not finite, by name.
 expect 2 "road.speed: must be a finite number" -- run scenarios/paper_class_a.lua --set road.speed=1e999
 expect 2 "mpc.q_acc: must be a finite number" -- run scenarios/paper_class_a.lua --set mpc.q_acc=1,inf,1
+expect 2 "skyhook.c_sky: must be a finite number" -- run scenarios/paper_class_a.lua --set skyhook.c_sky=1e999
 
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

@@ -11,6 +11,7 @@
  */
 #include "script.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -404,6 +405,8 @@ static void merge_params(lua_State *L, const CtrlCtx *c, int self)
             if (t != lua_type(L, -1))
                 lcablab_input_error(L, w, "%s.%s: expects a %s, got %s", c->stem, key, lua_typename(L, t),
                                     luaL_typename(L, -1));
+            if (t == LUA_TNUMBER && !isfinite(lua_tonumber(L, -1)))     /* 1e999 reads as inf */
+                lcablab_input_error(L, w, "%s.%s: must be a finite number", c->stem, key);
             lua_pushvalue(L, -2);
             lua_pushvalue(L, -2);
             lua_rawset(L, params);
