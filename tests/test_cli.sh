@@ -110,5 +110,9 @@ expect 2 "road.speed: must be a finite number" -- run scenarios/paper_class_a.lu
 expect 2 "mpc.q_acc: must be a finite number" -- run scenarios/paper_class_a.lua --set mpc.q_acc=1,inf,1
 expect 2 "skyhook.c_sky: must be a finite number" -- run scenarios/paper_class_a.lua --set skyhook.c_sky=1e999
 
+# The time column is not a measurement to validate against.
+expect 2 "column \"t\" is the time column" -- \
+    validate --measured docs/examples/measured_20kmh.csv --speed 20 --ruler-mm 3 --column t
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

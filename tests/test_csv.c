@@ -71,6 +71,8 @@ static void test_bad(void)
 {
     REFUSED("t,az\n0,1\n0.1,2\n0.2,1.2.3\n", NULL, "4: column 2: \"1.2.3\" is not a number");
     REFUSED("t,ax,ay,az_g\n0,1,2,3\n", "az", "1: no column \"az\"; columns are: t, ax, ay, az_g");
+    REFUSED("t,ax\n0,1\n0.1,2\n", "t", "1: column \"t\" is the time column, not a measurement; columns are: t, ax");
+    REFUSED("Time,ax\n0,1\n0.1,2\n", "Time", "1: column \"Time\" is the time column");
     REFUSED("", NULL, "1: the file is empty");
     REFUSED("\n\n", NULL, "the file is empty");
     REFUSED("t,az\n", NULL, "1: a header but no data rows");

@@ -164,8 +164,12 @@ static int read_header(Reader *r, const char *column, CsvSeries *out, int *tcol,
     if (*tcol >= 0) snprintf(out->time, sizeof out->time, "%s", r->field[*tcol]);
     /* so that choose_column always has a column to choose */
     if (!column && r->nfield == 1 && *tcol == 0) return fail(r, "no data column besides the time column");
-    if (!column || *vcol >= 0) return 0;
-    fail(r, "no column \"%s\"; columns are:", shown(column, a, sizeof a));
+    if (!column || (*vcol >= 0 && *vcol != *tcol)) return 0;
+    /* the time column against itself would "validate" any record */
+    if (*vcol >= 0)
+        fail(r, "column \"%s\" is the time column, not a measurement; columns are:", shown(column, a, sizeof a));
+    else
+        fail(r, "no column \"%s\"; columns are:", shown(column, a, sizeof a));
     for (int i = 0; i < r->nfield; i++) {
         size_t used = strlen(r->err);
         if (used + 1 < r->errlen)

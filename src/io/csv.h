@@ -39,7 +39,7 @@ typedef struct CsvSeries {
 
 /* Reads f to its end.  The first non-blank line names the columns; a column
  * named t, time or time_s (in any case) is the time column.  `column`
- * chooses the data column by name; NULL takes the first column that is not
+ * chooses the data column by name (the time column is refused); NULL takes the first column that is not
  * the time column and holds a number on the first data row.  Every data
  * value of the two columns must be a finite decimal number.
  *
