@@ -114,5 +114,10 @@ expect 2 "skyhook.c_sky: must be a finite number" -- run scenarios/paper_class_a
 expect 2 "column \"t\" is the time column" -- \
     validate --measured docs/examples/measured_20kmh.csv --speed 20 --ruler-mm 3 --column t
 
+# A road record too big to be meant: refused before anything is written.
+expect 2 "about 631 GB of CSV, more than the 2 GB limit: shorten --duration" -- \
+    road --duration 86400 --dt 1e-5 --speed 10 --csv "$tmp/huge.csv"
+[ -e "$tmp/huge.csv" ] && fail "cablab road with a huge record left a file behind"
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

@@ -38,6 +38,46 @@ static const char usage[] =
 
 #define PSD_SEGMENT_M 200.0   /* Welch segment length: resolves 0.005 cycles/m */
 
+/* The largest CSV road writes.  A slip in --duration or --dt (a day at
+ * 10 us is over half a terabyte) would otherwise fill the disk, for hours,
+ * before anyone noticed; 2 GB is seven hours of road at the default 1 ms,
+ * far more than a PSD or a lab needs. */
+#define ROAD_MAX_CSV_BYTES 2e9
+/* A height as %.9g with its comma, e.g. ",-0.00442837234": the row size
+ * of a real class A record to within a few per cent. */
+#define ROAD_HEIGHT_BYTES 15
+/* t as %.6f: the integer digits, the point and six decimals */
+#define ROAD_TIME_DECIMALS 7
+
+/* Bytes of the CSV: the header and one row per sample. */
+static double csv_bytes(double duration, double dt)
+{
+    double rows = floor(duration / dt + 0.5) + 1;
+    double t_bytes = floor(log10(fmax(duration, 1))) + 1 + ROAD_TIME_DECIMALS;
+    return (double)sizeof "t,q1,q2,q3,q4\n" + rows * (t_bytes + 4 * ROAD_HEIGHT_BYTES + 1);
+}
+
+/* x rounded to two significant digits, up or down, for a suggestion that
+ * still holds after rounding. */
+static double two_digits(double x, double (*round_fn)(double))
+{
+    double p = pow(10, floor(log10(x)) - 1);
+    return round_fn(x / p) * p;
+}
+
+/* Refuses a record whose CSV would be larger than ROAD_MAX_CSV_BYTES, with
+ * its size and the duration or dt that would fit. */
+static int check_size(double duration, double dt)
+{
+    double bytes = csv_bytes(duration, dt);
+    if (bytes <= ROAD_MAX_CSV_BYTES) return 0;
+    double scale = ROAD_MAX_CSV_BYTES / bytes;
+    return cli_fail("road", "--duration %g s at --dt %g s is %.0f rows, about %.3g GB of CSV, more than the "
+                    "%.0f GB limit: shorten --duration to %g s or raise --dt to %g s",
+                    duration, dt, floor(duration / dt + 0.5) + 1, bytes / 1e9, ROAD_MAX_CSV_BYTES / 1e9,
+                    two_digits(duration * scale, floor), two_digits(dt / scale, ceil));
+}
+
 /* Prints the Welch estimate in octave bands next to the ISO line, and the
  * level at n0 and slope fitted over 0.05-1 cycles/m. */
 static void print_psd(const double *q, size_t n, double dt, double u, double gq, double n0, double n_max)
@@ -127,6 +167,7 @@ int cmd_road(int argc, char **argv)
     }
     if (!have_speed || !have_duration || !csv)
         return cli_fail("road", "--speed, --duration and --csv are required");
+    if (check_size(scn.duration, scn.dt)) return EXIT_INPUT;
 
     RoadCfg rc = scn.road;
     rc.wheelbase = scn.vehicle.d1 + scn.vehicle.d2;
