@@ -119,5 +119,8 @@ expect 2 "about 631 GB of CSV, more than the 2 GB limit: shorten --duration" -- 
     road --duration 86400 --dt 1e-5 --speed 10 --csv "$tmp/huge.csv"
 [ -e "$tmp/huge.csv" ] && fail "cablab road with a huge record left a file behind"
 
+# An unknown terminal is bad input (2), not a diverged simulation (1).
+TERM=cablab-no-such-terminal expect 2 "TERM=cablab-no-such-terminal: not a terminal type" -- tui
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]

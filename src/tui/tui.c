@@ -25,6 +25,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <termcap.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -314,9 +315,13 @@ static int parse_args(int argc, char **argv, const char **path, int *ascii, Scri
     return -1;
 }
 
-static void screen_start(void)
+/* newterm, not initscr: initscr exits with status 1 ("diverged", SPEC 8)
+ * when the terminal is unknown.  tgetent asks first, because a newterm that
+ * fails leaks its half-made screen.  Returns 0, or -1 when TERM is unusable. */
+static int screen_start(void)
 {
-    initscr();
+    const char *term = getenv("TERM");
+    if (!term || tgetent(NULL, term) != 1 || !newterm(NULL, stdout, stdin)) return -1;
     cbreak();
     noecho();
     nonl();
@@ -325,6 +330,7 @@ static void screen_start(void)
     set_escdelay(25);        /* Escape closes the help without a pause */
     curs_set(0);
     chart_init_colors();
+    return 0;
 }
 
 int tui_main(int argc, char **argv)
@@ -356,7 +362,13 @@ int tui_main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
-    screen_start();
+    if (screen_start()) {
+        const char *term = getenv("TERM");
+        fprintf(stderr, "cablab tui: TERM=%s: not a terminal type this system knows (try TERM=xterm-256color)\n",
+                term && *term ? term : "(unset)");
+        rc = 2;
+        goto out;
+    }
     run(&t);
     endwin();
 out:
