@@ -99,5 +99,38 @@ for c in $commands; do
     fi
 done
 
+# JSON stays valid UTF-8 whatever bytes a script puts in the scenario's
+# name, its file name or a fault message: each invalid sequence becomes
+# U+FFFD (json.tool reads the document as strict UTF-8).
+printf '%s\n' 'return cablab.controller { name = "hostile", step = function() error("bad \xff\xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 \x1b[31m", 0) end }' >"$tmp/hostile.lua"
+printf '%s\n' 'return cablab.scenario { name = "n\xfe\xe2\x82", duration = 2, controllers = { "passive", "hostile.lua" } }' >"$tmp/bytes$(printf '\xff').lua"
+"$cablab" run "$tmp/bytes$(printf '\xff').lua" --json >"$tmp/json" 2>"$tmp/err"
+[ $? -eq 3 ] || fail "run --json with a failing plugin: want exit 3: $(cat "$tmp/err")"
+json_ok "run --json with invalid UTF-8 in the name, the file name and a fault message"
+
+# In-range weights whose Riccati equation breaks down: an input error
+# naming them, not GSL's abort (exit 134).
+expect 2 "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r)" -- \
+    run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9
+scenario lqr 'return cablab.lqr(nil, { q_acc = { 1e9, 1, 1 }, r = 1e-9 })'
+expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- run "$tmp/lqr.lua"
+
+# Numbers that overflow to infinity are refused as not finite, by name.
+expect 2 "road.speed: must be a finite number" -- run scenarios/paper_class_a.lua --set road.speed=1e999
+expect 2 "mpc.q_acc: must be a finite number" -- run scenarios/paper_class_a.lua --set mpc.q_acc=1,inf,1
+expect 2 "skyhook.c_sky: must be a finite number" -- run scenarios/paper_class_a.lua --set skyhook.c_sky=1e999
+
+# The time column is not a measurement to validate against.
+expect 2 "column \"t\" is the time column" -- \
+    validate --measured docs/examples/measured_20kmh.csv --speed 20 --ruler-mm 3 --column t
+
+# A road record too big to be meant: refused before anything is written.
+expect 2 "about 631 GB of CSV, more than the 2 GB limit: shorten --duration" -- \
+    road --duration 86400 --dt 1e-5 --speed 10 --csv "$tmp/huge.csv"
+[ -e "$tmp/huge.csv" ] && fail "cablab road with a huge record left a file behind"
+
+# An unknown terminal is bad input (2), not a diverged simulation (1).
+TERM=cablab-no-such-terminal expect 2 "TERM=cablab-no-such-terminal: not a terminal type" -- tui
+
 [ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
 [ "$failed" -eq 0 ]
