@@ -28,7 +28,8 @@ static const char usage[] =
     "\n"
     "  --json          print one JSON document instead (names in docs/cli.md)\n"
     "  --csv FILE      write the time series (road, cab accelerations, damper forces),\n"
-    "                  atomically: an interrupted run leaves no partial file\n"
+    "                  atomically: an interrupted run leaves no partial file; - is\n"
+    "                  stdout, and the table or JSON then goes to stderr\n"
     "  --set K=V       override a scenario field: road.speed=12, duration=60,\n"
     "                  mpc.horizon=30, vehicle.cab_mass=1100, skyhook.c_sky=4000\n"
     "  --watch         run again whenever the scenario or a file it loaded changes\n"
@@ -54,7 +55,7 @@ typedef struct RunArgs {
     ScriptOpts opts;
 } RunArgs;
 
-/* With --json, stdout holds one document: scripts print to stderr. */
+/* With --json (or --csv -), stdout holds one document: scripts print to stderr. */
 static void print_stderr(void *ud, const char *line)
 {
     (void)ud;
@@ -108,6 +109,7 @@ static int parse(int argc, char **argv, RunArgs *a)
         }
     }
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
+    if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = print_stderr;   /* stdout is the series */
     return 0;
 }
 
@@ -171,9 +173,11 @@ static int run_once(const RunArgs *a, Watch *w)
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
-    if (a->json) report_json(stdout, sim, stopped);
-    else report_table(stdout, sim);
-    fflush(stdout);
+    /* with --csv - the series has stdout, so the report goes to stderr */
+    FILE *out = a->csv && strcmp(a->csv, "-") == 0 ? stderr : stdout;
+    if (a->json) report_json(out, sim, stopped);
+    else report_table(out, sim);
+    fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
 done:
     run_free(run);
