@@ -175,8 +175,9 @@ static int run_once(const RunArgs *a, Watch *w)
     }
     /* with --csv - the series has stdout, so the report goes to stderr */
     FILE *out = a->csv && strcmp(a->csv, "-") == 0 ? stderr : stdout;
-    if (a->json) report_json(out, sim, stopped);
-    else report_table(out, sim);
+    ReportSets sets = { a->sets, a->nsets };
+    if (a->json) report_json(out, sim, stopped, sets);
+    else report_table(out, sim, sets);
     fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
 done:

@@ -11,7 +11,15 @@
 
 static const char *const class_names = "ABCDEFGH";
 
-void report_table(FILE *f, Sim *sim)
+/* The class a random road's G_q(n0) lies in: its own when the class set
+ * it, else the one whose band holds the value given. */
+static char road_class(const RoadCfg *rc)
+{
+    int k = rc->gq > 0 ? road_class_of_gq(rc->gq) : rc->cls;
+    return k >= 0 ? class_names[k] : '?';
+}
+
+void report_table(FILE *f, Sim *sim, ReportSets sets)
 {
     const Scenario *s = sim_scenario(sim);
     int n = sim_nlanes(sim), ref = sim_passive_lane(sim);
@@ -22,9 +30,15 @@ void report_table(FILE *f, Sim *sim)
     if (s->road.kind == ROAD_BUMP)
         fprintf(f, "road: bump %.3f m high, %.2f m long, %.1f m/s", s->road.height, s->road.length, s->road.speed);
     else
-        fprintf(f, "road: ISO 8608 class %c, G_q(n0) %.3g m^3, %.1f m/s, seed %d", class_names[s->road.cls],
-                road_cfg_gq(&s->road), s->road.speed, s->road.seed);
-    fprintf(f, "; %g s at dt %g s, settle %g s\n\n", sim_time(sim), s->dt, s->settle);
+        fprintf(f, "road: ISO 8608 class %c, G_q(n0) %.3g m^3%s, %.1f m/s, seed %d", road_class(&s->road),
+                road_cfg_gq(&s->road), s->road.gq > 0 ? " as given" : "", s->road.speed, s->road.seed);
+    fprintf(f, "; %g s at dt %g s, settle %g s\n", sim_time(sim), s->dt, s->settle);
+    if (sets.n) {
+        fputs("overrides:", f);
+        for (int i = 0; i < sets.n; i++) fprintf(f, " %s", sets.sets[i]);
+        fputc('\n', f);
+    }
+    fputc('\n', f);
     fprintf(f, "%-20s", "");
     for (int i = 0; i < n; i++) {
         const Lane *l = sim_lane(sim, i);
@@ -104,11 +118,11 @@ void report_json_emit(Emit *e, Json *j)
     *e = (Emit){ j, je_open, je_close, je_num, je_str, je_bool };
 }
 
-void report_json(FILE *f, Sim *sim, const char *diverged)
+void report_json(FILE *f, Sim *sim, const char *diverged, ReportSets sets)
 {
     const Scenario *s = sim_scenario(sim);
     const char *const *kinds = field_find(road_fields, "kind")->choices;   /* the names scenarios use */
-    char cls[2] = { class_names[s->road.cls], 0 };
+    char cls[2] = { road_class(&s->road), 0 };
     Json j;
     Emit e;
 
@@ -126,13 +140,27 @@ void report_json(FILE *f, Sim *sim, const char *diverged)
     json_key(&j, "road");
     json_object(&j);
     json_kstr(&j, "kind", kinds[s->road.kind]);
-    /* a class only describes a random road whose G_q it set */
+    /* the class the road's G_q lies in; a bump road has none */
     json_key(&j, "class");
-    if (s->road.kind == ROAD_ISO8608 && s->road.gq == 0) json_str(&j, cls);
+    if (s->road.kind == ROAD_ISO8608 && cls[0] != '?') json_str(&j, cls);
     else json_null(&j);
     json_knum(&j, "gq_n0", road_cfg_gq(&s->road));
     json_knum(&j, "speed", s->road.speed);
     json_kint(&j, "seed", s->road.seed);
+    json_end(&j);
+    json_key(&j, "overrides");
+    json_array(&j);
+    for (int i = 0; i < sets.n; i++) json_str(&j, sets.sets[i]);
+    json_end(&j);
+    json_key(&j, "settings");
+    json_object(&j);
+    const ScenarioSection *sec;
+    for (int i = 0; (sec = scenario_section_at(i)); i++) {
+        if (!*sec->name) continue;          /* the top level is written above */
+        e.open(&e, sec->name, 0);
+        field_emit(&e, sec->fields, (const char *)s + sec->offset);
+        e.close(&e);
+    }
     json_end(&j);
     json_end(&j);
     json_knum(&j, "simulated_s", sim_time(sim));

@@ -15,12 +15,22 @@
 #include "json.h"
 #include "sim.h"
 
-/* The table of RMS and ride figures, one column per controller, reductions
- * against passive, the best value of each row marked with '*'. */
-void report_table(FILE *f, Sim *sim);
+/* The `--set` overrides a run was given, recorded with its results. */
+typedef struct ReportSets {
+    char *const *sets;
+    int n;
+} ReportSets;
 
-/* One JSON document; `diverged` (may be NULL) goes in as "error". */
-void report_json(FILE *f, Sim *sim, const char *diverged);
+/* The table of RMS and ride figures, one column per controller, reductions
+ * against passive, the best value of each row marked with '*', under a
+ * header that says what ran: the road as it was, the overrides. */
+void report_table(FILE *f, Sim *sim, ReportSets sets);
+
+/* One JSON document; `diverged` (may be NULL) goes in as "error".  The
+ * scenario object records the overrides and every setting the run used
+ * ("settings": each section's fields), so a result file says how to
+ * reproduce it. */
+void report_json(FILE *f, Sim *sim, const char *diverged, ReportSets sets);
 
 /* An Emit that writes into the JSON document being written by j. */
 void report_json_emit(Emit *e, Json *j);

@@ -264,3 +264,27 @@ int field_equal(const Field *table, const void *a, const void *b, const char *co
     }
     return 1;
 }
+
+void field_emit(Emit *e, const Field *table, const void *base)
+{
+    for (const Field *f = table; f->name; f++) {
+        const char *p = (const char *)base + f->offset;
+        switch (f->kind) {
+        case FIELD_NUM: e->num(e, f->name, *(const double *)p); break;
+        case FIELD_INT: e->num(e, f->name, *(const int *)p); break;
+        case FIELD_BOOL: e->boolean(e, f->name, *(const int *)p); break;
+        case FIELD_ENUM: e->str(e, f->name, f->choices[*(const int *)p]); break;
+        case FIELD_STR: e->str(e, f->name, p); break;
+        case FIELD_VEC:
+            e->open(e, f->name, 1);
+            for (int i = 0; i < f->n; i++) e->num(e, NULL, ((const double *)p)[i]);
+            e->close(e);
+            break;
+        case FIELD_ENUMS:
+            e->open(e, f->name, 1);
+            for (int i = 0; i < f->n; i++) e->str(e, NULL, f->choices[((const signed char *)p)[i]]);
+            e->close(e);
+            break;
+        }
+    }
+}

@@ -12,6 +12,8 @@
 
 #include <stddef.h>
 
+#include "emit.h"
+
 typedef enum {
     FIELD_NUM,    /* double, checked against [lo, hi] */
     FIELD_INT,    /* int, checked against [lo, hi] */
@@ -65,6 +67,11 @@ unsigned long long field_hash(const Field *table, const void *base, unsigned lon
 /* 1 if the structs at a and b hold the same value in every field of table
  * except those named in skip (NULL-terminated, may be NULL). */
 int field_equal(const Field *table, const void *a, const void *b, const char *const *skip);
+
+/* Writes every field of the struct at base through e, by name: numbers,
+ * lists of numbers, choices and booleans as JSON and Lua would have them
+ * (what a result file records of the settings it ran with). */
+void field_emit(Emit *e, const Field *table, const void *base);
 
 /* "number", "integer", "boolean", "one of A|B|C", "3 numbers", "string". */
 const char *field_kind_name(const Field *f, char *buf, size_t len);

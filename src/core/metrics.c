@@ -150,18 +150,23 @@ double metrics_reduction_pct(double value, double passive)
 void metrics_emit(Emit *e, const MetricsResult *r, const MetricsResult *ref)
 {
     const char *open = NULL;     /* the group being written */
+    /* no sample counted yet (a run that stopped before settle): no figure,
+     * which JSON writes as null, rather than a zero that looks like a ride */
+    int none = r->n == 0;
     for (const MetricsField *f = metrics_fields; f->key; f++) {
         if (open && (!f->group || strcmp(open, f->group) != 0)) {
             e->close(e);
             open = NULL;
         }
         if (f->group && !open) e->open(e, open = f->group, 0);
-        e->num(e, f->key, metrics_value(f, r));
+        e->num(e, f->key, none ? NAN : metrics_value(f, r));
     }
     if (open) e->close(e);
     if (!ref) return;
     e->open(e, "reduction_pct", 0);
     for (const MetricsField *f = metrics_fields; f->key; f++)
-        if (f->reduction) e->num(e, f->key, metrics_reduction_pct(metrics_value(f, r), metrics_value(f, ref)));
+        if (f->reduction)
+            e->num(e, f->key, none || ref->n == 0 ? NAN
+                                                  : metrics_reduction_pct(metrics_value(f, r), metrics_value(f, ref)));
     e->close(e);
 }

@@ -149,6 +149,13 @@ double road_class_gq(int cls)
     return cls >= 0 && cls < ROAD_NCLASS ? 16e-6 * pow(4, cls) : NAN;
 }
 
+int road_class_of_gq(double gq)
+{
+    for (int k = 0; k < ROAD_NCLASS; k++)
+        if (gq >= road_class_gq(k) / 2 && gq < road_class_gq(k) * 2) return k;
+    return -1;
+}
+
 double road_cfg_gq(const RoadCfg *c)
 {
     if (c->kind == ROAD_BUMP) return 0;

@@ -81,6 +81,11 @@ double road_cfg_gq(const RoadCfg *c);
  * 262144e-6 m^3); NAN outside 0..7. */
 double road_class_gq(int cls);
 
+/* The ISO 8608 class whose band holds G_q(n0) = gq: each class spans a
+ * factor of 2 either side of its geometric mean (A: 8e-6 .. 32e-6 m^3).
+ * -1 for gq <= 0 or beyond class H. */
+int road_class_of_gq(double gq);
+
 /* Three-metre straightedge: maximum gap d [mm] to IRI [m/km] (paper Eq. 24),
  * and to G_q(n0) = (IRI/0.6)^2 1e-6 m^3 (Eq. 25; 3 mm gives about 20e-6). */
 double road_iri_from_straightedge(double d_mm);
