@@ -16,12 +16,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <unistd.h>
+
 #include <lauxlib.h>
 
 #include "linear.h"
 #include "lualayer.h"
 #include "metrics.h"
 #include "road.h"
+#include "sandbox.h"
 #include "sim.h"
 
 #ifndef CABLAB_VERSION
@@ -66,12 +69,31 @@ static const char *find_assign(const char *text, const char *key, size_t klen)
     return NULL;
 }
 
+/* The source file of a "file:N:" where, opened to read its lines: only a
+ * file this Script loaded itself (a chunk name is the script's to choose:
+ * "=/dev/zero", "@/etc/passwd"), and then only as a regular file, without
+ * blocking and of bounded size.  NULL when it is none of those. */
+static FILE *open_loaded_source(lua_State *L, const char *file)
+{
+    Script *s = script_of(L);
+    const char *why;
+    for (int i = 0; i < script_nfiles(s); i++) {
+        if (strcmp(script_file(s, i), file) != 0) continue;
+        int fd = sandbox_open_source(file, 0, &why);
+        FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+        if (fd >= 0 && !f) close(fd);
+        return f;
+    }
+    return NULL;
+}
+
 /* A table constructor keeps no line numbers, so an error about field
  * "road.speed" found through "file:12:" (where cablab.scenario was called)
  * is moved to the line that writes it: from line 12 on, the first place
  * assigning "road", then from there the first assigning "speed".  When the
- * file cannot be read or a key is not found as written, where stays. */
-static void refine_where(const char *where, const char *path, char *out, size_t len)
+ * file cannot be read or a key is not found as written, where stays.  At
+ * most SANDBOX_MAX_SOURCE bytes are read (the file may grow meanwhile). */
+static void refine_where(lua_State *L, const char *where, const char *path, char *out, size_t len)
 {
     char file[256], line[KEY_LINE_MAX];
     snprintf(out, len, "%s", where);
@@ -85,7 +107,8 @@ static void refine_where(const char *where, const char *path, char *out, size_t 
     memcpy(file, where, (size_t)(num - 1 - where));
     file[num - 1 - where] = 0;
     long from = strtol(num, NULL, 10), lineno = 0, found = 0;
-    FILE *f = fopen(file, "r");
+    size_t read = 0;
+    FILE *f = open_loaded_source(L, file);
     if (!f) return;
     const char *key = path, *pos = NULL;   /* pos: where in `line` the search goes on */
     while (*key) {
@@ -97,7 +120,8 @@ static void refine_where(const char *where, const char *path, char *out, size_t 
         k[klen] = 0;
         const char *hit = NULL;
         while (!(hit = pos ? find_assign(pos, k, klen) : NULL)) {
-            if (!fgets(line, sizeof line, f)) break;
+            if (read > SANDBOX_MAX_SOURCE || !fgets(line, sizeof line, f)) break;
+            read += strlen(line);
             pos = ++lineno >= from ? line : NULL;
         }
         if (!hit) {
@@ -133,7 +157,7 @@ int lcablab_input_error(lua_State *L, const char *where, const char *fmt, ...)
     vsnprintf(body, sizeof body, fmt, ap);
     va_end(ap);
     if (message_path(body, path, sizeof path)) {
-        refine_where(where, path, at, sizeof at);
+        refine_where(L, where, path, at, sizeof at);
         where = at;
     }
     size_t wl = strlen(where);

@@ -5,6 +5,9 @@ lua_src = files(
   'lcablab.c',
   'luactrl.c',
   'script.c',
+  'sandbox_io.c',
+  'sandbox_lib.c',
+  'sandbox_match.c',
 )
 
 # plugins/ and lua/ are also looked for in the tree cablab was built from

@@ -4,10 +4,14 @@
  *
  * The environment is built by allow-list, never by deleting names from the
  * real globals: a name that a future Lua adds is then absent, not open.
+ * The safe libraries are built once per state (registry) and every
+ * environment gets copies of them.  A few base functions are replaced so
+ * that no script code ever runs with hooks off (Lua calls finalizers and
+ * xpcall's message handler so): setmetatable refuses __gc, xpcall runs its
+ * handler after the error has unwound and never for a limit error.
  */
 #include "sandbox.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,11 +33,22 @@
 /* Allocations this large look at the clock (small ones are too many, and
  * too cheap to hide much work). */
 #define SANDBOX_TIMED_ALLOC 4096
-/* A source file larger than this is not a scenario or a plugin. */
-#define SANDBOX_MAX_SOURCE (16u << 20)
+/* What making or resuming a coroutine costs: a new thread starts with a
+ * fresh hook count, so up to a tick of its work would go uncharged. */
+#define SANDBOX_COROUTINE_COST SANDBOX_TICK
+
+/* registry key of the table of safe libraries */
+static const char sandbox_libs_key = 0;
 
 static double now_s(void);
 static double call_time_s(const Sandbox *sb);
+
+static Sandbox *sandbox_of(lua_State *L)
+{
+    void *ud;
+    lua_getallocf(L, &ud);
+    return ud;
+}
 
 static void *sandbox_alloc(void *ud, void *ptr, size_t osize, size_t nsize)
 {
@@ -72,30 +87,55 @@ static double call_time_s(const Sandbox *sb)
     return t > SANDBOX_MIN_S ? t : SANDBOX_MIN_S;
 }
 
+static void sandbox_hook(lua_State *L, lua_Debug *ar);
+
+/* Pushes "instruction budget exceeded (...)" or "time limit exceeded (...)"
+ * after the where prefix, and makes every further instruction of this
+ * thread fail too, so that a pcall around the runaway code cannot swallow
+ * the error and go on.  The next call with a fresh budget puts the tick
+ * back (the hook does). */
+static int sandbox_limit_error(lua_State *L, const Sandbox *sb, const char *where, const char *by)
+{
+    lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, 1);
+    if (now_s() > sb->deadline)
+        lua_pushfstring(L, "%stime limit exceeded (%f s for a budget of %I instructions %s)", where,
+                        call_time_s(sb), (lua_Integer)sb->budget, sb->per);
+    else
+        lua_pushfstring(L, "%sinstruction budget exceeded (%I %s)%s%s", where, (lua_Integer)sb->budget, sb->per,
+                        by ? " in " : "", by ? by : "");
+    return lua_error(L);
+}
+
+/* The budget or the time of the current call is used up. */
+static int sandbox_spent(const Sandbox *sb) { return sb->remaining <= 0 || now_s() > sb->deadline; }
+
+/* Charges a tick to the shared counter, whatever thread fires: a thread
+ * of its own per coroutine must not mean a budget of its own. */
 static void sandbox_hook(lua_State *L, lua_Debug *ar)
 {
-    Sandbox *sb;
-    lua_getallocf(L, (void **)&sb);
-    /* Once the budget is gone the hook fires on every instruction, so that
-     * a pcall around the runaway code cannot swallow the error and go on:
-     * the first instruction after it fails too.  The next call with a
-     * fresh budget puts the tick back. */
+    Sandbox *sb = sandbox_of(L);
     int exhausted = lua_gethookcount(L) == 1;
     if (!exhausted) sb->remaining -= SANDBOX_TICK;
-    int late = now_s() > sb->deadline;
-    if (sb->remaining > 0 && !late) {
+    if (!sandbox_spent(sb)) {
         if (exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, SANDBOX_TICK);
         return;
     }
-    if (!exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, 1);
     lua_getinfo(L, "Sl", ar);
-    if (late)
-        lua_pushfstring(L, "%s:%d: time limit exceeded (%f s for a budget of %I instructions %s)", ar->short_src,
-                        ar->currentline, call_time_s(sb), (lua_Integer)sb->budget, sb->per);
-    else
-        lua_pushfstring(L, "%s:%d: instruction budget exceeded (%I %s)", ar->short_src, ar->currentline,
-                        (lua_Integer)sb->budget, sb->per);
-    lua_error(L);
+    char where[LUA_IDSIZE + 24];
+    snprintf(where, sizeof where, "%s:%d: ", ar->short_src, ar->currentline);
+    sandbox_limit_error(L, sb, where, NULL);
+}
+
+void sandbox_charge(lua_State *L, lua_Integer n, const char *what)
+{
+    Sandbox *sb = sandbox_of(L);
+    if (n < sb->remaining) {
+        if (n > 0) sb->remaining -= (long)n;
+        return;
+    }
+    sb->remaining = 0;
+    luaL_where(L, 1);
+    sandbox_limit_error(L, sb, lua_tostring(L, -1), what);
 }
 
 /* Runs inside lua_pcall so that running out of memory is an error, not a panic. */
@@ -167,12 +207,14 @@ static const char *const safe_base[] = {
 };
 static const char *const safe_libs[] = { "string", "table", "math", "utf8", "coroutine", NULL };
 static const char *const safe_os[] = { "clock", "time", "date", NULL };
-/* what collectgarbage may do: look and help, never stop or retune the collector */
 /* names that are closed on purpose (the rest of the world is just absent) */
 static const char *const closed_globals[] = { "io", "debug", "package", "dofile", "loadfile", NULL };
 static const char *const closed_os[] = { "execute", "exit", "getenv", "remove", "rename", "tmpname",
                                          "setlocale", NULL };
+/* what collectgarbage may do: look and help, never stop or retune the collector */
 static const char *const safe_gc[] = { "count", "collect", "step", "isrunning", NULL };
+/* the coroutine functions that start a thread's work, charged a tick each */
+static const char *const charged_coroutine[] = { "create", "wrap", "resume", NULL };
 
 /* copies the named fields (all when names is NULL) of the table at src
  * into a new table left on the stack */
@@ -194,6 +236,16 @@ static void copy_fields(lua_State *L, int src, const char *const *names)
     }
 }
 
+void sandbox_push_copy(lua_State *L, int idx) { copy_fields(L, idx, NULL); }
+
+int sandbox_call_real(lua_State *L)
+{
+    /* called in this frame, not through lua_call: its errors then name the
+     * script's line and the function as the script called it */
+    lua_CFunction f = lua_tocfunction(L, lua_upvalueindex(1));
+    return f(L);
+}
+
 /* load(chunk [, name [, mode [, env]]]) with mode forced to text and the
  * calling script's environment as the default env */
 static int safe_load(lua_State *L)
@@ -208,19 +260,94 @@ static int safe_load(lua_State *L)
     }
     lua_pushliteral(L, "t");
     lua_replace(L, 3);
-    lua_pushvalue(L, lua_upvalueindex(1));
-    lua_insert(L, 1);
-    lua_call(L, 4, LUA_MULTRET);
-    return lua_gettop(L);
+    return sandbox_call_real(L);
 }
 
+/* A full collection walks every byte the state holds: charged for them. */
 static int safe_collectgarbage(lua_State *L)
 {
-    luaL_checkoption(L, 1, "collect", safe_gc);
-    lua_pushvalue(L, lua_upvalueindex(1));
-    lua_insert(L, 1);
-    lua_call(L, lua_gettop(L) - 1, LUA_MULTRET);
-    return lua_gettop(L);
+    if (luaL_checkoption(L, 1, "collect", safe_gc) == 1)
+        sandbox_charge(L, (lua_Integer)(sandbox_of(L)->used / SANDBOX_BYTES_PER_INSTRUCTION), "collectgarbage");
+    return sandbox_call_real(L);
+}
+
+/* Lua runs finalizers with hooks off (also at lua_close), where no limit
+ * can stop them; an object is marked for finalization when it gets a
+ * metatable with a __gc field (even false: the field is looked up again
+ * when the object dies), so refusing that here closes the door. */
+static int safe_setmetatable(lua_State *L)
+{
+    if (lua_type(L, 2) == LUA_TTABLE) {
+        lua_pushliteral(L, "__gc");
+        int gc = lua_rawget(L, 2) != LUA_TNIL;
+        lua_pop(L, 1);
+        if (gc)
+            return luaL_error(L, "setmetatable: __gc finalizers are refused in the sandbox (they run outside "
+                                 "every limit; run with --trust)");
+    }
+    return sandbox_call_real(L);
+}
+
+/* The metatables the host made with luaL_newmetatable (input errors,
+ * simulation handles) are not handed out: with one, a script could forge
+ * the host's objects. */
+static int safe_getmetatable(lua_State *L)
+{
+    luaL_checkany(L, 1);
+    if (!lua_getmetatable(L, 1)) {
+        lua_pushnil(L);
+        return 1;
+    }
+    lua_pushliteral(L, "__metatable");
+    if (lua_rawget(L, -2) != LUA_TNIL) return 1;
+    lua_pop(L, 1);
+    lua_pushliteral(L, "__name");
+    int host = lua_rawget(L, -2) == LUA_TSTRING &&
+               lua_rawget(L, LUA_REGISTRYINDEX) != LUA_TNIL && lua_rawequal(L, -1, -2);
+    if (host) lua_pushliteral(L, "locked");
+    else lua_settop(L, 2);
+    return 1;
+}
+
+/* xpcall's continuation: stack is h, true, results or the error.  Lua
+ * would run the handler h inside the failing call, and for a limit error
+ * that is inside the count hook, with hooks off; here it runs after the
+ * unwinding, under the call's budget, and not at all for a limit error
+ * (nor for a memory error, as in Lua). */
+static int safe_xpcall_done(lua_State *L, int status, lua_KContext ctx)
+{
+    (void)ctx;
+    if (status == LUA_OK || status == LUA_YIELD) return lua_gettop(L) - 1;
+    lua_pushboolean(L, 0);
+    lua_replace(L, 2);
+    if (status != LUA_ERRMEM && !sandbox_spent(sandbox_of(L))) {
+        lua_pushvalue(L, 1);
+        lua_insert(L, 3);
+        lua_pcall(L, 1, 1, 0);
+    }
+    return 2;
+}
+
+static int safe_xpcall(lua_State *L)
+{
+    int n = lua_gettop(L);
+    luaL_checktype(L, 2, LUA_TFUNCTION);
+    lua_pushvalue(L, 2);
+    lua_pushboolean(L, 1);
+    lua_pushvalue(L, 1);
+    lua_rotate(L, 3, 3);     /* f h h true f args... */
+    lua_remove(L, 1);
+    lua_remove(L, 1);        /* h true f args... */
+    int status = lua_pcallk(L, n - 2, LUA_MULTRET, 0, 0, safe_xpcall_done);
+    return safe_xpcall_done(L, status, 0);
+}
+
+/* coroutine.create/wrap/resume: refused once the budget is spent (a tree
+ * of fresh coroutines would otherwise outrun the hook) and charged a tick. */
+static int charged_coroutine_call(lua_State *L)
+{
+    sandbox_charge(L, SANDBOX_COROUTINE_COST, lua_tostring(L, lua_upvalueindex(2)));
+    return sandbox_call_real(L);
 }
 
 /* __index of a sandboxed environment and of its os table: a closed name
@@ -246,6 +373,63 @@ static void set_refusals(lua_State *L, const char *const *closed, const char *pr
     lua_setmetatable(L, -2);
 }
 
+void sandbox_wrap_field(lua_State *L, int idx, const char *name, lua_CFunction f)
+{
+    idx = lua_absindex(L, idx);
+    lua_getfield(L, idx, name);
+    lua_pushcclosure(L, f, 1);
+    lua_setfield(L, idx, name);
+}
+
+/* Builds the safe libraries once per state: {string=..., table=...,
+ * base = {the safe base functions}}, and gives strings' methods the safe
+ * string library. */
+static void push_safe_libs(lua_State *L, int g)
+{
+    if (lua_rawgetp(L, LUA_REGISTRYINDEX, &sandbox_libs_key) == LUA_TTABLE) return;
+    lua_pop(L, 1);
+    lua_newtable(L);
+    int libs = lua_gettop(L);
+    for (int i = 0; safe_libs[i]; i++) {
+        lua_getfield(L, g, safe_libs[i]);
+        copy_fields(L, -1, NULL);
+        lua_setfield(L, libs, safe_libs[i]);
+        lua_pop(L, 1);
+    }
+    lua_getfield(L, libs, "string");
+    /* bytecode is refused by load anyway; dump would only invite attempts */
+    lua_pushnil(L);
+    lua_setfield(L, -2, "dump");
+    sandbox_open_strlib(L, -1);
+    sandbox_open_match(L, -1);
+    /* ("").rep must be the charged one too: the string metatable is the
+     * state's, and a Script's chunks are all sandboxed or all trusted */
+    lua_pushliteral(L, "");
+    lua_getmetatable(L, -1);
+    lua_pushvalue(L, -3);
+    lua_setfield(L, -2, "__index");
+    lua_pop(L, 3);
+    lua_getfield(L, libs, "table");
+    sandbox_open_tablib(L, -1);
+    lua_pop(L, 1);
+    lua_getfield(L, libs, "coroutine");
+    for (int i = 0; charged_coroutine[i]; i++) {
+        lua_getfield(L, -1, charged_coroutine[i]);
+        lua_pushfstring(L, "coroutine.%s", charged_coroutine[i]);
+        lua_pushcclosure(L, charged_coroutine_call, 2);
+        lua_setfield(L, -2, charged_coroutine[i]);
+    }
+    lua_pop(L, 1);
+    copy_fields(L, g, safe_base);
+    sandbox_wrap_field(L, -1, "setmetatable", safe_setmetatable);
+    sandbox_wrap_field(L, -1, "getmetatable", safe_getmetatable);
+    lua_pushcfunction(L, safe_xpcall);
+    lua_setfield(L, -2, "xpcall");
+    lua_setfield(L, libs, "base");
+    lua_pushvalue(L, libs);
+    lua_rawsetp(L, LUA_REGISTRYINDEX, &sandbox_libs_key);
+}
+
 void sandbox_push_env(lua_State *L, int trust)
 {
     lua_pushglobaltable(L);
@@ -259,19 +443,18 @@ void sandbox_push_env(lua_State *L, int trust)
         lua_remove(L, g);
         return;
     }
-    copy_fields(L, g, safe_base);
+    push_safe_libs(L, g);
+    int libs = lua_gettop(L);
+    lua_getfield(L, libs, "base");
+    copy_fields(L, -1, NULL);
+    lua_remove(L, -2);
     int env = lua_gettop(L);
     for (int i = 0; safe_libs[i]; i++) {
-        lua_getfield(L, g, safe_libs[i]);
+        lua_getfield(L, libs, safe_libs[i]);
         copy_fields(L, -1, NULL);
         lua_remove(L, -2);
         lua_setfield(L, env, safe_libs[i]);
     }
-    /* bytecode is refused by load anyway; dump would only invite attempts */
-    lua_getfield(L, env, "string");
-    lua_pushnil(L);
-    lua_setfield(L, -2, "dump");
-    lua_pop(L, 1);
     lua_getfield(L, g, "os");
     copy_fields(L, -1, safe_os);
     set_refusals(L, closed_os, "os.");
@@ -289,41 +472,6 @@ void sandbox_push_env(lua_State *L, int trust)
     lua_pushvalue(L, env);
     set_refusals(L, closed_globals, "");
     lua_pop(L, 1);
-    lua_remove(L, g);
-}
-
-int sandbox_load_file(lua_State *L, const char *path, int env_idx)
-{
-    env_idx = lua_absindex(L, env_idx);
-    FILE *f = fopen(path, "rb");
-    char *text = NULL;
-    long size = -1;
-    int status = LUA_ERRFILE;
-    if (!f) {
-        lua_pushfstring(L, "%s: cannot open (%s)", path, strerror(errno));
-        return status;
-    }
-    if (fseek(f, 0, SEEK_END) == 0) size = ftell(f);
-    if (size < 0 || (unsigned long)size > SANDBOX_MAX_SOURCE || fseek(f, 0, SEEK_SET) != 0 ||
-        !(text = malloc((size_t)size + 1)) || fread(text, 1, (size_t)size, f) != (size_t)size) {
-        lua_pushfstring(L, "%s: cannot read (not a regular file, or larger than %d MiB)", path,
-                        (int)(SANDBOX_MAX_SOURCE >> 20));
-        goto done;
-    }
-    /* a "#!" first line is skipped as lua does, keeping its newline so that
-     * line numbers stay right */
-    size_t skip = 0;
-    if (size > 0 && text[0] == '#')
-        while (skip < (size_t)size && text[skip] != '\n') skip++;
-    lua_pushfstring(L, "@%s", path);
-    status = luaL_loadbufferx(L, text + skip, (size_t)size - skip, lua_tostring(L, -1), "t");
-    lua_remove(L, -2);
-    if (status == LUA_OK) {
-        lua_pushvalue(L, env_idx);
-        lua_setupvalue(L, -2, 1);
-    }
-done:
-    free(text);
-    fclose(f);
-    return status;
+    lua_insert(L, g);
+    lua_settop(L, g);
 }

@@ -11,6 +11,7 @@
  */
 #include "script.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -178,13 +179,49 @@ static void push_env(Script *s, lua_State *L)
     lua_setfield(L, -2, "require");
 }
 
+/* The directories a sandboxed script may load files from: the scenario's
+ * folder and the data dir's plugins/, lua/ and scenarios/ (each with
+ * everything below it). */
+static int confined_path(const Script *s, const char *path, char *real, size_t len)
+{
+    const char *data = s->opts.data_dir;
+    char sub[3][SCRIPT_PATH];
+    static const char *const subs[] = { "plugins", "lua", "scenarios" };
+    const char *roots[4] = { s->dir };
+    for (int i = 0; i < 3 && data; i++) {
+        snprintf(sub[i], sizeof sub[i], "%s/%s", data, subs[i]);
+        roots[i + 1] = sub[i];
+    }
+    return sandbox_path_inside(path, roots, 4, real, len);
+}
+
 /* Loads path into a new environment and pushes the function; a file that
- * cannot be read is the user's input (2), a syntax error a script error. */
+ * cannot be read, or (sandboxed) lies outside the allowed folders, is the
+ * user's input (2), a syntax error a script error.  The first file of a
+ * load is the scenario the user named, which defines the folder. */
 static void load_file(Script *s, lua_State *L, const char *path)
 {
+    char real[SCRIPT_PATH];
+    const char *open_path = path;
+    int confined = !s->opts.trust && s->nfiles > 0;
+    if (confined) {
+        int rc = confined_path(s, path, real, sizeof real);
+        if (rc < 0) lcablab_input_error(L, "", "%s: cannot open (%s)", path, strerror(errno));
+        if (rc > 0)
+            lcablab_input_error(L, "", "%s: outside the folders a sandboxed script may load files from "
+                                "(the scenario's folder, and plugins/, lua/ and scenarios/ of %s); "
+                                "run with --trust to allow it", path, s->opts.data_dir ? s->opts.data_dir : "the data dir");
+        open_path = real;
+    }
     push_env(s, L);
+    /* each file its own cablab table: a scenario that replaces
+     * cablab.controller must not rewire the plugins loaded after it */
+    lua_getfield(L, -1, "cablab");
+    sandbox_push_copy(L, -1);
+    lua_setfield(L, -3, "cablab");
+    lua_pop(L, 1);
     add_file(s, path);
-    int rc = sandbox_load_file(L, path, -1);
+    int rc = sandbox_load_file(L, open_path, path, confined, -1);
     lua_remove(L, -2);
     if (rc == LUA_ERRFILE) lcablab_input_error(L, "", "%s", lua_tostring(L, -1));
     if (rc != LUA_OK) lua_error(L);
