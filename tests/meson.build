@@ -51,3 +51,8 @@ test('test_atomic', find_program('test_atomic.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root())
+# Hostile scenarios and plugins through the real program: every attack ends
+# within 5 s with exit status 2 or 3 and a message naming the limit.
+test('test_hostile', find_program('test_hostile.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 240,
+  workdir : meson.project_source_root())

@@ -129,11 +129,12 @@ static void sandbox_hook(lua_State *L, lua_Debug *ar)
 void sandbox_charge(lua_State *L, lua_Integer n, const char *what)
 {
     Sandbox *sb = sandbox_of(L);
-    if (n < sb->remaining) {
+    /* past the call's time too: a coroutine tree must stop growing then */
+    if (n < sb->remaining && now_s() <= sb->deadline) {
         if (n > 0) sb->remaining -= (long)n;
         return;
     }
-    sb->remaining = 0;
+    if (n >= sb->remaining) sb->remaining = 0;
     luaL_where(L, 1);
     sandbox_limit_error(L, sb, lua_tostring(L, -1), what);
 }

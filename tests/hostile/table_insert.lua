@@ -1,0 +1,2 @@
+-- expect: 3 instruction budget exceeded (50000000 to load a file) in table.insert
+table.insert(setmetatable({}, {__len = function() return math.maxinteger - 1 end}), 1, 1)
