@@ -27,6 +27,7 @@ lua_tests = [
   'test_lua_sandbox',
   'test_lua_ctrl',
   'test_controllers',
+  'test_hostile',
 ]
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
@@ -53,6 +54,6 @@ test('test_cli', find_program('test_cli.sh'),
   workdir : meson.project_source_root())
 # Hostile scenarios and plugins through the real program: every attack ends
 # within 5 s with exit status 2 or 3 and a message naming the limit.
-test('test_hostile', find_program('test_hostile.sh'),
+test('test_hostile_run', find_program('test_hostile.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 240,
   workdir : meson.project_source_root())

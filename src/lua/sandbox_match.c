@@ -94,6 +94,7 @@ static int class_has(int c, int cl)
     case 'u': yes = isupper(c); break;
     case 'w': yes = isalnum(c); break;
     case 'x': yes = isxdigit(c); break;
+    case 'z': yes = c == 0; break;   /* deprecated in Lua, still there */
     default: return cl == c;
     }
     /* an upper-case class letter is the complement */
