@@ -30,6 +30,7 @@ lua_tests = [
   'test_lua_ctrl',
   'test_controllers',
   'test_run',
+  'test_hostile',
 ]
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
@@ -60,4 +61,9 @@ test('test_schema', find_program('test_schema.sh'),
 # line on stderr, nothing on stdout; JSON that parses; --help everywhere.
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
+  workdir : meson.project_source_root(), suite : 'cli')
+# Hostile scenarios and plugins through the real program: every attack ends
+# within 5 s with exit status 2 or 3 and a message naming the limit.
+test('test_hostile_run', find_program('test_hostile.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 240,
   workdir : meson.project_source_root(), suite : 'cli')

@@ -6,6 +6,9 @@ lua_src = files(
   'luactrl.c',
   'script.c',
   'run.c',
+  'sandbox_io.c',
+  'sandbox_lib.c',
+  'sandbox_match.c',
 )
 
 # plugins/ and lua/ are also looked for in the tree cablab was built from
