@@ -86,5 +86,19 @@ return cablab.scenario { duration = 3600, controllers = { "passive", "pid", "fuz
 LUA
 expect "a run over its CPU limit" 3 "CPU time limit of 1 s is used up" -- run "$TMP/long.lua" --max-cpu 1
 
+# On a terminal, neither a script's print nor its error message may pass an
+# escape sequence through (script(1) gives the run a pseudo-terminal).
+printf 'print("a\\27[31mred")\nerror("x\\27[2Jy")\n' > "$TMP/esc.lua"
+if command -v script >/dev/null; then
+    script -qc "$CABLAB run $TMP/esc.lua" /dev/null > "$TMP/tty" 2>&1
+    if grep -q "$(printf '\033')" "$TMP/tty"; then
+        echo "FAIL: an escape sequence reached the terminal: $(cat -v "$TMP/tty")"; FAILS=$((FAILS + 1))
+    elif grep -q 'a\\27\[31mred' "$TMP/tty" && grep -q 'x\\27\[2Jy' "$TMP/tty"; then
+        echo "ok: print and error text reach a terminal escaped: $(tr -d '\r' < "$TMP/tty" | tr '\n' ' ')"
+    else
+        echo "FAIL: unexpected terminal output: $(cat -v "$TMP/tty")"; FAILS=$((FAILS + 1))
+    fi
+fi
+
 [ "$FAILS" -eq 0 ] && echo "test_limits: passed" || echo "test_limits: $FAILS failed"
 [ "$FAILS" -eq 0 ]

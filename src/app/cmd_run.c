@@ -59,7 +59,7 @@ typedef struct RunArgs {
 static void print_stderr(void *ud, const char *line)
 {
     (void)ud;
-    fprintf(stderr, "%s\n", line);
+    script_put_line(stderr, line);
 }
 
 static int parse(int argc, char **argv, RunArgs *a)

@@ -117,6 +117,9 @@ static void fail(Ctrl *c, LuaCtrl *lc, int status)
     }
     else
         snprintf(c->err, sizeof c->err, "%.160s: raised a %s value", lc->file, luaL_typename(lc->T, -1));
+    char raw[sizeof c->err];
+    memcpy(raw, c->err, sizeof raw);
+    sandbox_escape_text(c->err, sizeof c->err, raw);   /* shown on terminals and in tables */
     for (char *p = c->err; *p; p++)
         if (*p == '\n' || *p == '\r') *p = ' ';
     lua_pop(lc->T, 1);

@@ -104,11 +104,23 @@ static void add_file(Script *s, const char *path)
 }
 
 /* copies src into dst as one line: error messages end up in a status line */
+/* A message for a human: one line, and no byte a terminal would obey (a
+ * script's error text can hold escape sequences). */
 static void copy_line(char *dst, size_t len, const char *src)
 {
-    snprintf(dst, len, "%s", src);
+    sandbox_escape_text(dst, len, src);
     for (char *p = dst; *p; p++)
         if (*p == '\n' || *p == '\r' || *p == '\t') *p = ' ';
+}
+
+void script_put_line(FILE *f, const char *line)
+{
+    size_t n = strlen(line);
+    char *esc = isatty(fileno(f)) ? malloc(4 * n + 1) : NULL;   /* an escape is at most 4 bytes a byte */
+    if (esc) sandbox_escape_text(esc, 4 * n + 1, line);
+    fputs(esc ? esc : line, f);
+    fputc('\n', f);
+    free(esc);
 }
 
 /* Runs f(ud, arg) protected on L with the load budget, arg being the
@@ -163,12 +175,8 @@ static int script_print(lua_State *L)
     }
     luaL_pushresult(&b);
     const char *line = lua_tostring(L, -1);
-    if (s->opts.print) {
-        s->opts.print(s->opts.print_ud, line);
-    } else {
-        fputs(line, stdout);
-        fputc('\n', stdout);
-    }
+    if (s->opts.print) s->opts.print(s->opts.print_ud, line);
+    else script_put_line(stdout, line);
     return 0;
 }
 

@@ -15,6 +15,7 @@
 #define CABLAB_SCRIPT_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "ctrl.h"
 #include "model.h"
@@ -81,6 +82,11 @@ int script_status(const Script *s);
 /* The files the last load read (scenario, plugins, modules), for watching. */
 int script_nfiles(const Script *s);
 const char *script_file(const Script *s, int i);
+
+/* Writes a line a script printed to f, its control bytes escaped when f is
+ * a terminal (an escape sequence in a script's output must not drive the
+ * user's terminal); a file or pipe gets the bytes as they are. */
+void script_put_line(FILE *f, const char *line);
 
 /* 1 if the last scenario file was a program (it ran cablab.run itself). */
 int script_is_program(const Script *s);
