@@ -49,6 +49,9 @@ expect 2 "road.class: \"Z\"" -- run "$tmp/class.lua"
 expect 2 "dt: 0.5 is out of range" -- run "$tmp/dt.lua"
 expect 2 "cannot resolve" -- run "$tmp/coarse.lua"
 expect 2 "road.nope: unknown setting" -- run scenarios/paper_class_a.lua --set road.nope=1
+expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set road.speeed=1
+expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set rood.speed=1
+expect 2 "no section \"rod\"" -- fields rod
 expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3
 expect 2 "unknown option" -- run scenarios/paper_class_a.lua --jsn
 expect 2 "--class: \"Z\"" -- road --class Z --speed 10 --duration 1 --csv "$tmp/road.csv"

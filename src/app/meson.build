@@ -9,6 +9,7 @@ app_src = files(
   'cmd_fuzzy.c',
   'cmd_bench.c',
   'cmd_validate.c',
+  'cmd_fields.c',
   'report.c',
 )
 cablab_exe = executable('cablab', app_src,

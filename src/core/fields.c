@@ -288,3 +288,35 @@ void field_emit(Emit *e, const Field *table, const void *base)
         }
     }
 }
+
+static int edit_distance(const char *a, const char *b)
+{
+    enum { MAXN = 48 };
+    size_t n = strlen(a), m = strlen(b);
+    int row[MAXN + 1];
+    if (n > MAXN || m > MAXN) return MAXN;
+    for (size_t j = 0; j <= m; j++) row[j] = (int)j;
+    for (size_t i = 1; i <= n; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= m; j++) {
+            int up = row[j], best = diag + (a[i - 1] != b[j - 1]);
+            if (up + 1 < best) best = up + 1;
+            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+            diag = up;
+            row[j] = best;
+        }
+    }
+    return row[m];
+}
+
+void field_suggest(FieldSuggest *sg, const char *candidate)
+{
+    int d = edit_distance(sg->name, candidate);
+    /* a typo is a slip of a few letters, not a different word */
+    int limit = strlen(sg->name) < 5 ? 1 : 2;
+    if (d <= limit && (!sg->best || d < sg->dist)) {
+        sg->best = candidate;
+        sg->dist = d;
+    }
+}

@@ -73,6 +73,15 @@ int field_equal(const Field *table, const void *a, const void *b, const char *co
  * (what a result file records of the settings it ran with). */
 void field_emit(Emit *e, const Field *table, const void *base);
 
+/* The closest of a set of names to a misspelt one, for "did you mean":
+ * feed every candidate to field_suggest; best stays NULL when none is
+ * close enough to be a plausible typo. */
+typedef struct FieldSuggest {
+    const char *name, *best;
+    int dist;
+} FieldSuggest;
+void field_suggest(FieldSuggest *sg, const char *candidate);
+
 /* "number", "integer", "boolean", "one of A|B|C", "3 numbers", "string". */
 const char *field_kind_name(const Field *f, char *buf, size_t len);
 

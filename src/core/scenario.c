@@ -81,6 +81,28 @@ const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name)
 
 void *scenario_ctrl_cfg(Scenario *s, const char *name) { return (void *)scenario_ctrl_cfg_const(s, name); }
 
+/* "--set road.speeed: unknown setting (did you mean road.speed?)": the
+ * field of a known section, or the section, closest to what was typed. */
+static void unknown_setting(const char *path, const char *section, const ScenarioSection *sec, const char *key,
+                            char *err, size_t errlen)
+{
+    FieldSuggest sg = { sec ? key : section, NULL, 0 };
+    const ScenarioSection *c;
+    if (sec)
+        for (const Field *f = sec->fields; f->name; f++) field_suggest(&sg, f->name);
+    else
+        for (int i = 0; (c = scenario_section_at(i)); i++) field_suggest(&sg, c->name);
+    if (sg.best && sec)
+        snprintf(err, errlen, "--set %s: unknown setting (did you mean %s%s%s?); `cablab fields` lists them all",
+                 path, section, *section ? "." : "", sg.best);
+    else if (sg.best)
+        snprintf(err, errlen, "--set %s: unknown section (did you mean %s.%s?); `cablab fields` lists them all",
+                 path, sg.best, key);
+    else
+        snprintf(err, errlen, "--set %s: unknown setting; `cablab fields` lists them all (a plugin's parameters "
+                 "are STEM.NAME, e.g. skyhook.c_sky)", path);
+}
+
 /* "controllers=passive,mpc,plugins/skyhook.lua": the list replaced whole,
  * and only if every name fits. */
 static int set_controllers(Scenario *s, const char *list, char *err, size_t errlen)
@@ -106,7 +128,8 @@ static int set_controllers(Scenario *s, const char *list, char *err, size_t errl
 
 int scenario_set_text(Scenario *s, const char *assignment, char *err, size_t errlen)
 {
-    char path[128], section[64], prefix[80];
+    char path[128], section[64] = "", prefix[80];
+    const ScenarioSection *sec = NULL;
     const char *eq = strchr(assignment, '=');
     if (!eq || eq == assignment || (size_t)(eq - assignment) >= sizeof path) {
         snprintf(err, errlen, "--set %.60s: expected key=value, e.g. road.speed=12", assignment);
@@ -123,13 +146,13 @@ int scenario_set_text(Scenario *s, const char *assignment, char *err, size_t err
         section[dot - path] = 0;
         key = dot + 1;
     }
-    const ScenarioSection *sec = scenario_section(section);
+    sec = scenario_section(section);
     const Field *f = sec ? field_find(sec->fields, key) : NULL;
     if (!f) goto unknown;
     snprintf(prefix, sizeof prefix, "%s%s", section, *section ? "." : "");
     return field_set_text(f, (char *)s + sec->offset, eq + 1, prefix, err, errlen);
 unknown:
-    snprintf(err, errlen, "--set %s: unknown setting (see `cablab run --help` for the names)", path);
+    unknown_setting(path, section, sec, key, err, errlen);
     return -1;
 }
 

@@ -185,37 +185,6 @@ int lcablab_input_message(lua_State *L, int idx)
 /* ---- suggestions ------------------------------------------------------ */
 
 /* Edit distance, capped: names are short, so the O(nm) table is fine. */
-static int edit_distance(const char *a, const char *b)
-{
-    enum { MAXN = 48 };
-    size_t n = strlen(a), m = strlen(b);
-    int row[MAXN + 1];
-    if (n > MAXN || m > MAXN) return MAXN;
-    for (size_t j = 0; j <= m; j++) row[j] = (int)j;
-    for (size_t i = 1; i <= n; i++) {
-        int diag = row[0];
-        row[0] = (int)i;
-        for (size_t j = 1; j <= m; j++) {
-            int up = row[j], best = diag + (a[i - 1] != b[j - 1]);
-            if (up + 1 < best) best = up + 1;
-            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-            diag = up;
-            row[j] = best;
-        }
-    }
-    return row[m];
-}
-
-void lcablab_suggest(Suggest *sg, const char *candidate)
-{
-    int d = edit_distance(sg->name, candidate);
-    /* a typo is a slip of a few letters, not a different word */
-    int limit = strlen(sg->name) < 5 ? 1 : 2;
-    if (d <= limit && (!sg->best || d < sg->dist)) {
-        sg->best = candidate;
-        sg->dist = d;
-    }
-}
 
 /* ---- tables to structs ------------------------------------------------ */
 
@@ -370,8 +339,8 @@ static void fill_fields(lua_State *L, int idx, const Field *fields, void *base, 
         if (skipped) continue;
         const Field *f = field_find(fields, key);
         if (!f) {
-            Suggest sg = { key, NULL, 0 };
-            for (const Field *c = fields; c->name; c++) lcablab_suggest(&sg, c->name);
+            FieldSuggest sg = { key, NULL, 0 };
+            for (const Field *c = fields; c->name; c++) field_suggest(&sg, c->name);
             lcablab_input_error(L, where, "unknown field %s%s%s%s%s%s", prefix, key,
                                 sg.best ? " (did you mean " : "", sg.best ? prefix : "", sg.best ? sg.best : "",
                                 sg.best ? "?)" : "");
@@ -415,15 +384,15 @@ static int is_plugin_key(const Scenario *scn, const char *key)
 static void unknown_top_key(lua_State *L, const Scenario *scn, const char *key, const char *where)
 {
     char stem[SCENARIO_CTRL_NAME];
-    Suggest sg = { key, NULL, 0 };
+    FieldSuggest sg = { key, NULL, 0 };
     const ScenarioSection *sec;
     for (int i = 0; (sec = scenario_section_at(i)); i++) {
-        if (*sec->name) lcablab_suggest(&sg, sec->name);
-        else for (const Field *f = sec->fields; f->name; f++) lcablab_suggest(&sg, f->name);
+        if (*sec->name) field_suggest(&sg, sec->name);
+        else for (const Field *f = sec->fields; f->name; f++) field_suggest(&sg, f->name);
     }
-    lcablab_suggest(&sg, "controllers");
+    field_suggest(&sg, "controllers");
     for (int i = 0; i < scn->ncontrollers; i++)
-        if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0) lcablab_suggest(&sg, stem);
+        if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0) field_suggest(&sg, stem);
     /* the suggestion may point into stem, so the message is made here */
     lcablab_input_error(L, where, "unknown field %s%s%s%s", key, sg.best ? " (did you mean " : "",
                         sg.best ? sg.best : "", sg.best ? "?)" : "");

@@ -71,14 +71,6 @@ int lcablab_ctrl_stem(const char *name, char *stem, size_t len);
 /* Pushes a table of the fields of the struct at base ({name = value}). */
 void lcablab_push_fields(lua_State *L, const Field *fields, const void *base);
 
-/* The closest of a set of names to a misspelt one, for "did you mean":
- * feed every candidate to lcablab_suggest; best stays NULL when none is
- * close enough to be a plausible typo. */
-typedef struct Suggest {
-    const char *name, *best;
-    int dist;
-} Suggest;
-void lcablab_suggest(Suggest *sg, const char *candidate);
 
 int luaopen_cablab(lua_State *L);
 

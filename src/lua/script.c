@@ -447,9 +447,9 @@ static void merge_params(lua_State *L, const CtrlCtx *c, int self)
             int t = lua_rawget(L, params);
             lua_pop(L, 1);
             if (t == LUA_TNIL) {
-                Suggest sg = { key, NULL, 0 };
+                FieldSuggest sg = { key, NULL, 0 };
                 for (lua_pushnil(L); lua_next(L, params); lua_pop(L, 1))
-                    if (lua_type(L, -2) == LUA_TSTRING) lcablab_suggest(&sg, lua_tostring(L, -2));
+                    if (lua_type(L, -2) == LUA_TSTRING) field_suggest(&sg, lua_tostring(L, -2));
                 lcablab_input_error(L, w, "%s.%s: unknown parameter of %s%s%s%s", c->stem, key, c->path,
                                     sg.best ? " (did you mean " : "", sg.best ? sg.best : "", sg.best ? "?)" : "");
             }
