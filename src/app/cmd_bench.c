@@ -86,7 +86,7 @@ static int qp_lane(Sim *sim)
 
 int cmd_bench(int argc, char **argv)
 {
-    const char *scenario = "scenarios/paper_class_a.lua";
+    const char *scenario = run_default_scenario();
     int json = 0, rc, nres = 0;
     char err[512];
     Run *run = NULL;

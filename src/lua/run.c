@@ -57,6 +57,16 @@ static unsigned long long modules_fp(const Run *r, const Script *s)
     return h;
 }
 
+const char *run_default_scenario(void)
+{
+    static char path[1100];
+    ScriptOpts o;
+    script_opts_default(&o);
+    if (access(RUN_DEFAULT_SCENARIO, R_OK) == 0 || !o.data_dir) return RUN_DEFAULT_SCENARIO;
+    snprintf(path, sizeof path, "%s/%s", o.data_dir, RUN_DEFAULT_SCENARIO);
+    return path;
+}
+
 SimLimits run_limits(const ScriptOpts *opts)
 {
     return (SimLimits){ opts->step_limit_s, opts->max_cpu_s };

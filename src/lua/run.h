@@ -53,6 +53,13 @@ typedef enum {
     RUN_RELOAD_RESTARTED     /* the run began again at t = 0 */
 } RunReload;
 
+/* The scenario the TUI and bench use when given none. */
+#define RUN_DEFAULT_SCENARIO "scenarios/paper_class_a.lua"
+
+/* RUN_DEFAULT_SCENARIO here, else in the data dir the program was built
+ * with: so `cablab` and `cablab bench` work from any directory. */
+const char *run_default_scenario(void);
+
 /* The limits of opts (ScriptOpts.step_limit_s, max_cpu_s) for a Sim. */
 SimLimits run_limits(const ScriptOpts *opts);
 
