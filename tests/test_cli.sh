@@ -81,6 +81,16 @@ json_ok "run --json with quotes, backslashes and a control byte in the name"
     fail "validate --json: exit $?: $(cat "$tmp/err")"
 json_ok "validate --json"
 
+# A shipped scenario copied elsewhere still finds its gains and plugins,
+# run from another directory too.
+cp scenarios/paper_class_a.lua "$tmp/mine.lua"
+cablab_abs=$(cd "$(dirname "$cablab")" && pwd)/$(basename "$cablab")
+if (cd "$tmp" && "$cablab_abs" run mine.lua --set duration=1.5 >"$tmp/out" 2>"$tmp/err"); then
+    echo "ok  0  a copied scenario runs from its own directory"
+else
+    fail "a copied scenario: $(head -c 300 "$tmp/err")"
+fi
+
 # A result that cannot be written is a failure, named on stderr.
 if [ -w /dev/full ]; then
     "$cablab" run scenarios/paper_class_a.lua --set duration=2 --json >/dev/full 2>"$tmp/err"

@@ -244,6 +244,30 @@ static void load_file(Script *s, lua_State *L, const char *path)
 
 static int readable(const char *path) { return access(path, R_OK) == 0; }
 
+/* Where plugins and modules are looked for, in this order: one list for
+ * both, so a scenario copied out of the tree still finds what it used
+ * (its gains modules in scenarios/, its plugins in plugins/). */
+enum { AT_SCENARIO, AT_CWD, AT_DATA };
+static const struct { int base; const char *sub; } search_path[] = {
+    { AT_SCENARIO, "" }, { AT_CWD, "" }, { AT_CWD, "plugins/" }, { AT_CWD, "lua/" },
+    { AT_DATA, "" }, { AT_DATA, "plugins/" }, { AT_DATA, "lua/" }, { AT_DATA, "scenarios/" },
+};
+#define SEARCH_WHERE "beside the scenario, in the current dir or the data dir, or in their plugins/, lua/ " \
+                     "or scenarios/"
+
+/* The first readable rel on the search path into path; 0, or -1 if none. */
+static int search_file(const Script *s, const char *rel, char *path, size_t len)
+{
+    for (size_t i = 0; i < sizeof search_path / sizeof search_path[0]; i++) {
+        const char *base = search_path[i].base == AT_SCENARIO ? s->dir
+                         : search_path[i].base == AT_DATA ? s->opts.data_dir : "";
+        if (!base || (search_path[i].base != AT_CWD && !*base)) continue;
+        int n = snprintf(path, len, "%s%s%s%s", base, *base ? "/" : "", search_path[i].sub, rel);
+        if (n >= 0 && (size_t)n < len && readable(path)) return 0;
+    }
+    return -1;
+}
+
 /* require(name): modules come only from the scenario's folder, lua/ and
  * plugins/ (and the data dir's), loaded as text into their own sandbox. */
 static int script_require(lua_State *L)
@@ -273,13 +297,8 @@ static int script_require(lua_State *L)
     }
     if (!ok) return luaL_error(L, "require \"%s\": a module name is letters, digits, _ - and dots", name);
     rel[n] = 0;
-    const char *data = s->opts.data_dir;
-    const char *dirs[] = { s->dir, "lua", "plugins", data ? data : "", data ? data : "" };
-    const char *subs[] = { "", "", "", "/lua", "/plugins" };
-    for (size_t d = 0; d < sizeof dirs / sizeof dirs[0]; d++) {
-        if (d >= 3 && !data) break;
-        int w = snprintf(path, sizeof path, "%s%s%s%s.lua", dirs[d], subs[d], *dirs[d] ? "/" : "", rel);
-        if (w < 0 || (size_t)w >= sizeof path || !readable(path)) continue;
+    strcat(rel, ".lua");
+    if (search_file(s, rel, path, sizeof path) == 0) {
         load_file(s, L, path);
         lua_pushvalue(L, 1);
         lua_call(L, 1, 1);
@@ -299,7 +318,7 @@ static int script_require(lua_State *L)
         lua_call(L, 1, 1);
         return 1;
     }
-    return luaL_error(L, "require \"%s\": no %s.lua beside the scenario, in lua/ or in plugins/", name, rel);
+    return luaL_error(L, "require \"%s\": no %s " SEARCH_WHERE, name, rel);
 }
 
 static int init_protected(lua_State *L)
@@ -398,19 +417,11 @@ int script_load_scenario(Script *s, const char *path, Scenario *scn, char *err, 
 /* Where a .lua controller name is looked for, in order. */
 static int find_plugin(const Script *s, const char *name, char *path, size_t len)
 {
-    const char *data = s->opts.data_dir;
     if (name[0] == '/') {
         snprintf(path, len, "%s", name);
         return readable(path) ? 0 : -1;
     }
-    const char *pre[] = { s->dir, "", "plugins", data, data, "lua", data };
-    const char *sub[] = { "", "", "", "/plugins", "", "", "/lua" };
-    for (size_t i = 0; i < sizeof pre / sizeof pre[0]; i++) {
-        if (!pre[i] || (i == 0 && !*pre[i])) continue;
-        int n = snprintf(path, len, "%s%s%s%s", pre[i], sub[i], *pre[i] ? "/" : "", name);
-        if (n >= 0 && (size_t)n < len && readable(path)) return 0;
-    }
-    return -1;
+    return search_file(s, name, path, len);
 }
 
 typedef struct CtrlCtx {
@@ -494,8 +505,7 @@ Ctrl *script_ctrl_new(Script *s, lua_State *L, int tbl, const Scenario *scn, con
         return c;
     }
     if (find_plugin(s, name, path, sizeof path)) {
-        snprintf(err, errlen, "controllers: %s not found beside the scenario, in the current dir, "
-                 "plugins/ or lua/", name);
+        snprintf(err, errlen, "controllers: %s not found " SEARCH_WHERE, name);
         s->status = *status;
         return NULL;
     }
