@@ -26,6 +26,7 @@ m_dep = cc.find_library('m', required : false)
 gsl_dep = dependency('gsl')
 lua_dep = dependency('lua5.4')
 curses_dep = dependency('ncursesw')
+threads_dep = dependency('threads')
 
 subdir('src/core')
 subdir('src/lua')

@@ -7,11 +7,12 @@ tui_src = files(
   'tui.c',
   'view.c',
   'watch.c',
+  'worker.c',
 )
 
 tui_lib = static_library('cablab_tui', tui_src,
-  dependencies : [core_dep, lua_layer_dep, curses_dep])
+  dependencies : [core_dep, lua_layer_dep, curses_dep, threads_dep])
 tui_dep = declare_dependency(link_with : tui_lib,
   include_directories : include_directories('.'),
-  dependencies : [core_dep, lua_layer_dep, curses_dep])
+  dependencies : [core_dep, lua_layer_dep, curses_dep, threads_dep])
 

@@ -1,22 +1,28 @@
 /*
- * tui.c -- options, the terminal, and the loop that steps, draws and reads keys.
+ * tui.c -- options, the terminal, and the main thread: keys, signals and
+ * frames.
  *
- * One thread does everything, in this order each time round:
- *   1. step the simulation for the wall time since the last round times
- *      the speed factor (at most WORK_CAP_S of work, so keys stay
- *      responsive when the machine cannot keep up: the backlog is dropped
- *      and the status line shows the speed reached);
- *   2. reload the scenario once its files have been quiet for DEBOUNCE_S;
- *   3. draw a frame when one is due (at most FPS_MAX a second, and only
- *      when something changed);
- *   4. sleep in poll(2) on the keyboard and the file watch until the next
- *      frame is due.
- * So stepping is decoupled from drawing: at x10 one round steps about
- * 333 ms of simulated time and draws once.
+ * The simulation runs on its own thread (worker.h), so whatever a script
+ * does, this thread goes on reading keys, handling signals and drawing.
+ * Each time round it
+ *   1. draws a frame when one is due (at most FPS_MAX a second, and only
+ *      when something changed): it takes the session's mutex for at most
+ *      LOCK_WAIT_S, composes the frame, releases it and only then sends
+ *      the frame to the terminal; when the worker keeps the mutex because
+ *      a script has not returned for STUCK_S, it rewrites the status line
+ *      to say so instead;
+ *   2. sleeps in poll(2) on the keyboard and the signal pipe until the
+ *      next frame is due.
+ * Keys that change the simulation are sent to the worker; pause and the
+ * speed factor are kept here (the screen shows them at once) and passed
+ * on.  q, SIGINT, SIGTERM and SIGHUP, and the terminal going away (hang-up
+ * or end of input), end the loop; see tui_main for leaving a stuck worker.
  */
 #include "tui.h"
 
 #include <curses.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <langinfo.h>
 #include <locale.h>
 #include <math.h>
@@ -25,25 +31,28 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include "script.h"
 #include "session.h"
 #include "view.h"
 #include "watch.h"
+#include "worker.h"
 
 /* Frames a second: smooth to the eye, a small share of the CPU. */
 #define FPS_MAX 30.0
-/* The longest one round may step before it reads keys and draws again. */
-#define WORK_CAP_S 0.05
-/* Editors save in several writes; a save is over when the files have been
- * quiet this long (well inside the half second a reload may take). */
-#define DEBOUNCE_S 0.1
+/* The longest a frame waits for the worker to let go of the session: a
+ * frame's time, so keys are read at least that often. */
+#define LOCK_WAIT_S (1 / FPS_MAX)
+/* A worker busy this long with one batch, reload or command is stuck in a
+ * script, and the status line says so. */
+#define STUCK_S 0.5
+/* After q or a signal, how long the worker gets to close the session
+ * (finalizers run then) before the process leaves without it. */
+#define QUIT_WAIT_S 0.3
 /* A note on the bottom line stays this long. */
 #define NOTE_S 5.0
-/* Steps between looks at the clock while stepping. */
-#define CLOCK_EVERY 64
 /* The measured fps and speed are averaged over this long. */
 #define RATE_WINDOW_S 1.0
 /* The status line clock and the measured rates change once a second even
@@ -56,33 +65,44 @@ static const double factors[] = { 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 0 };
 #define FACTOR_DEFAULT 3     /* real time */
 
 typedef struct Tui {
-    Session session;
+    Session session;         /* the worker's; read here only under its mutex */
     View view;
-    Watch *watch;
+    Worker worker;
     int factor_idx;
-    double debt;             /* simulated seconds owed to the wall clock */
-    double reload_due;       /* when to reload, 0 for no change pending */
-    int diverged;
     int dirty;               /* redraw at the next frame */
+    int stuck;               /* the last frame said "not responding" */
     int quit;
+    double last_frame;       /* when the last whole frame was drawn */
+    /* lane names as of the last whole frame, for the "not responding" line */
+    char names[SIM_MAX_LANES][64];
+    int nnames;
     /* rate measurement */
     double rate_since, rate_sim0;
     int rate_frames;
 } Tui;
 
+/* A signal handler may only write to a pipe: poll() here wakes on it. */
 static volatile sig_atomic_t got_signal;
+static int signal_pipe[2] = { -1, -1 };
 
 static void on_signal(int sig)
 {
-    (void)sig;
-    got_signal = 1;
+    int saved = errno;
+    got_signal = sig;
+    ssize_t n = write(signal_pipe[1], "", 1);
+    (void)n;
+    errno = saved;
 }
 
-static double now_s(void)
+static int catch_signals(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    if (pipe(signal_pipe)) return -1;
+    for (int i = 0; i < 2; i++) fcntl(signal_pipe[i], F_SETFL, O_NONBLOCK);
+    struct sigaction sa = { .sa_handler = on_signal };
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    return 0;
 }
 
 static void usage(FILE *f)
@@ -99,81 +119,32 @@ static void usage(FILE *f)
     for (int i = 0; view_keys[i][0]; i++) fprintf(f, "  %-7s %s\n", view_keys[i][0], view_keys[i][1]);
 }
 
-static void note(Tui *t, const char *msg)
-{
-    snprintf(t->view.note, sizeof t->view.note, "%s", msg);
-    t->view.note_until = now_s() + NOTE_S;
-}
-
-/* Steps for wall_dt of wall time at the current factor. */
-static void advance(Tui *t, double wall_dt)
-{
-    Session *s = &t->session;
-    double dt = s->scn.dt, factor = factors[t->factor_idx];
-    double start = now_s();
-    if (factor > 0) t->debt += wall_dt * factor;
-    for (long k = 0;; k++) {
-        if (factor > 0 && t->debt < dt) break;
-        if (k % CLOCK_EVERY == 0 && k && now_s() - start > (factor > 0 ? WORK_CAP_S : 1 / FPS_MAX)) {
-            t->debt = 0;     /* cannot keep up: drop the backlog, stay responsive */
-            break;
-        }
-        if (session_step(s)) {
-            t->diverged = 1;
-            note(t, sim_error(s->sim));
-            break;
-        }
-        t->debt -= dt;
-        t->dirty = 1;
-    }
-}
-
-static void restart(Tui *t)
-{
-    if (session_restart(&t->session)) {
-        note(t, sim_error(t->session.sim));
-        return;
-    }
-    t->diverged = 0;
-    t->debt = 0;
-    t->rate_sim0 = 0;
-}
-
-/* The class next to the road's roughness, for c and C on a road that was
- * given by G_q or is a bump road. */
-static int class_step(const Session *s, int dir)
-{
-    if (s->cls >= 0) return s->cls + dir;
-    double gq = road_gq(sim_road(s->sim));
-    if (gq <= 0) return dir > 0 ? 0 : -1;
-    /* classes are a factor 4 apart, A at 16e-6 */
-    int near = (int)lround(log(gq / road_class_gq(0)) / log(4));
-    return near + dir;
-}
+static void set_run(Tui *t) { worker_set_run(&t->worker, t->view.paused, factors[t->factor_idx]); }
 
 static void key(Tui *t, int ch)
 {
-    Session *s = &t->session;
-    char msg[256];
+    Worker *w = &t->worker;
     switch (ch) {
-    case ' ': t->view.paused = !t->view.paused; break;
+    case ' ':
+        t->view.paused = !t->view.paused;
+        set_run(t);
+        break;
     case '+': case '=':
         if (t->factor_idx < NFACTORS - 1) t->factor_idx++;
+        set_run(t);
         break;
     case '-': case '_':
         if (t->factor_idx > 0) t->factor_idx--;
+        set_run(t);
         break;
-    case 'c': session_set_class(s, class_step(s, 1)); break;
-    case 'C': session_set_class(s, class_step(s, -1)); break;
-    case ']': session_set_speed(s, floor(s->speed) + 1); break;
-    case '[': session_set_speed(s, ceil(s->speed) - 1); break;
-    case 'b': session_bump(s, ROAD_SIDE_BOTH); break;
-    case 'B': session_bump(s, ROAD_SIDE_LEFT); break;
-    case 'r': restart(t); break;
-    case 'e':
-        session_export(s, msg, sizeof msg);
-        note(t, msg);
-        break;
+    case 'c': worker_send(w, WORKER_CLASS_UP, 0); break;
+    case 'C': worker_send(w, WORKER_CLASS_DOWN, 0); break;
+    case ']': worker_send(w, WORKER_SPEED_UP, 0); break;
+    case '[': worker_send(w, WORKER_SPEED_DOWN, 0); break;
+    case 'b': worker_send(w, WORKER_BUMP_BOTH, 0); break;
+    case 'B': worker_send(w, WORKER_BUMP_LEFT, 0); break;
+    case 'r': worker_send(w, WORKER_RESTART, 0); break;
+    case 'e': worker_send(w, WORKER_EXPORT, 0); break;
     case 'y': {
         int lock = !t->view.scale[0].locked;
         for (int a = 0; a < METRICS_NAXES; a++) t->view.scale[a].locked = lock;
@@ -183,82 +154,120 @@ static void key(Tui *t, int ch)
     case 27: t->view.help = 0; break;        /* Escape */
     case 'q': case 'Q': t->quit = 1; break;
     default:
-        if (ch >= '1' && ch <= '9' && ch - '1' < sim_nlanes(s->sim)) {
-            Lane *lane = sim_lane(s->sim, ch - '1');
-            lane->enabled = !lane->enabled;
-        }
+        if (ch >= '1' && ch <= '9') worker_send(w, WORKER_TOGGLE_LANE, ch - '1');
         break;                               /* KEY_RESIZE and the rest: just redraw */
     }
     t->dirty = 1;
 }
 
-static void reload(Tui *t)
+static void note(Tui *t, const char *msg, double now)
 {
-    Session *s = &t->session;
-    t->reload_due = 0;
-    session_reload(s);
-    /* watch what this load read, whether or not it succeeded: a file that
-     * an error came from must be watched so that fixing it recovers */
-    session_watch(s, t->watch);
-    t->dirty = 1;
+    snprintf(t->view.note, sizeof t->view.note, "%s", msg);
+    t->view.note_until = now + NOTE_S;
 }
 
+/* What the worker and the scripts had to say since the last frame (mu held). */
+static void take_notes(Tui *t, double now)
+{
+    Worker *w = &t->worker;
+    Session *s = &t->session;
+    if (w->note_new) note(t, w->note, now);
+    w->note_new = 0;
+    if (s->printed_new) {
+        char msg[sizeof t->view.note];
+        snprintf(msg, sizeof msg, "print: %.240s", s->printed);
+        note(t, msg, now);
+        s->printed_new = 0;
+    }
+    t->nnames = sim_nlanes(s->sim);
+    for (int l = 0; l < t->nnames; l++) snprintf(t->names[l], sizeof t->names[l], "%s", sim_lane(s->sim, l)->ctrl->name);
+}
+
+/* The fps and the simulated speed reached (mu held). */
 static void measure(Tui *t, double now)
 {
     t->rate_frames++;
     double span = now - t->rate_since;
     if (span < RATE_WINDOW_S) return;
-    double sim_t = sim_time(t->session.sim);
+    double sim_t = t->worker.sim_stepped;
     t->view.fps = t->rate_frames / span;
-    t->view.achieved = sim_t >= t->rate_sim0 ? (sim_t - t->rate_sim0) / span : 0;
+    t->view.achieved = (sim_t - t->rate_sim0) / span;
     t->rate_frames = 0;
     t->rate_since = now;
     t->rate_sim0 = sim_t;
 }
 
-/* Waits for a key, a file change or the next frame. */
-static void wait_events(Tui *t, double next_frame)
+/* "simulation not responding: lane 2 hang, step, for 3.1 s" */
+static void describe_stuck(const Tui *t, WorkerTask task, int lane, double for_s, char *buf, size_t len)
 {
-    struct pollfd fds[2] = { { .fd = 0, .events = POLLIN }, { .fd = watch_fd(t->watch), .events = POLLIN } };
-    int nfds = fds[1].fd >= 0 ? 2 : 1;
-    double until = next_frame;
-    if (t->reload_due > 0 && t->reload_due < until) until = t->reload_due;
-    int timeout = (int)ceil(fmax(0, until - now_s()) * 1e3);
-    int wt = watch_timeout_ms(t->watch);
-    if (wt >= 0 && wt < timeout) timeout = wt;
-    poll(fds, (nfds_t)nfds, timeout);     /* EINTR (a resize, a signal) is just a wake-up */
+    static const char *const what[] = {
+        [WORKER_IDLE] = "", [WORKER_STEP] = "step", [WORKER_RELOAD] = "reload",
+        [WORKER_RESTARTING] = "restart", [WORKER_EXPORTING] = "export", [WORKER_CLOSING] = "closing",
+    };
+    char who[96] = "";
+    if (lane >= 0 && lane < t->nnames) snprintf(who, sizeof who, "lane %d %s, ", lane + 1, t->names[lane]);
+    else if (lane >= 0) snprintf(who, sizeof who, "lane %d, ", lane + 1);
+    snprintf(buf, len, "simulation not responding: %s%s, for %.1f s", who, what[task], for_s);
+}
+
+static void frame(Tui *t, double now)
+{
+    Worker *w = &t->worker;
+    t->view.factor = factors[t->factor_idx];
+    if (worker_lock(w, LOCK_WAIT_S) == 0) {
+        take_notes(t, now);
+        view_draw(&t->view, &t->session, now - t->last_frame, now);
+        measure(t, now);
+        worker_unlock(w);
+        refresh();           /* a slow terminal holds up this thread only */
+        t->last_frame = now;
+        t->dirty = t->stuck = 0;
+        return;
+    }
+    int lane;
+    double since;
+    WorkerTask task = worker_busy(w, &lane, &since);
+    if (task == WORKER_IDLE || now - since < STUCK_S) return;   /* a short wait: the last frame stays */
+    char msg[sizeof t->view.note];
+    describe_stuck(t, task, lane, now - since, msg, sizeof msg);
+    view_draw_stuck(&t->view, msg);
+    refresh();
+    t->stuck = 1;
+}
+
+/* Waits for a key, a signal or the next frame; notices the terminal going
+ * away, which would otherwise make poll return at once for ever. */
+static void wait_input(Tui *t, double until)
+{
+    struct pollfd fds[2] = { { .fd = 0, .events = POLLIN }, { .fd = signal_pipe[0], .events = POLLIN } };
+    int timeout = (int)ceil(fmax(0, until - worker_now()) * 1e3);
+    if (poll(fds, 2, timeout) > 0) {   /* EINTR (a resize) is just a wake-up */
+        char buf[16];
+        while (read(signal_pipe[0], buf, sizeof buf) > 0) continue;
+        int avail = 0;
+        if ((fds[0].revents & (POLLHUP | POLLERR | POLLNVAL)) ||
+            ((fds[0].revents & POLLIN) && ioctl(0, FIONREAD, &avail) == 0 && avail == 0)) {
+            t->quit = 1;     /* hang-up or end of input: nobody is there to see it */
+            return;
+        }
+    }
     int ch;
     while ((ch = getch()) != ERR) key(t, ch);
-    if (watch_check(t->watch)) t->reload_due = now_s() + DEBOUNCE_S;
 }
 
 static void run(Tui *t)
 {
-    double last = now_s(), last_frame = last, next_frame = last;
-    t->rate_since = last;
+    double next_frame = worker_now();
+    t->rate_since = t->last_frame = next_frame;
     t->dirty = 1;
     while (!t->quit && !got_signal) {
-        double now = now_s();
-        if (!t->view.paused && !t->diverged) advance(t, now - last);
-        last = now;
-        if (t->reload_due > 0 && now >= t->reload_due) reload(t);
-        if (t->session.printed_new) {
-            char msg[sizeof t->view.note];
-            snprintf(msg, sizeof msg, "print: %.240s", t->session.printed);
-            note(t, msg);
-            t->session.printed_new = 0;
-            t->dirty = 1;
-        }
-        if (now >= next_frame && (t->dirty || now - last_frame >= IDLE_REDRAW_S)) {
-            t->view.factor = factors[t->factor_idx];
-            view_draw(&t->view, &t->session, now - last_frame, now);
-            measure(t, now);
-            last_frame = now;
+        double now = worker_now();
+        if (now >= next_frame) {
+            if (worker_changed(&t->worker)) t->dirty = 1;
+            if (t->dirty || t->stuck || now - t->last_frame >= IDLE_REDRAW_S) frame(t, now);
             next_frame = now + 1 / FPS_MAX;
-            t->dirty = 0;
         }
-        int busy = t->dirty || (!t->view.paused && !t->diverged);
-        wait_events(t, busy ? next_frame : last_frame + IDLE_REDRAW_S);
+        wait_input(t, next_frame);
     }
 }
 
@@ -339,29 +348,40 @@ int tui_main(int argc, char **argv)
     setlocale(LC_ALL, "");
     if (strcmp(nl_langinfo(CODESET), "UTF-8") != 0) ascii = 1;
     char err[512];
+    /* the scenario loads here, before the worker exists: until the screen
+     * starts, the signals' default actions end a load that hangs */
     rc = session_open(&t.session, path, &opts, err, sizeof err);
     if (rc) {
         fprintf(stderr, "cablab tui: %s\n", err);
         return rc;
     }
-    t.watch = watch_new();
-    if (!t.watch || session_watch(&t.session, t.watch)) {
-        fprintf(stderr, "cablab tui: out of memory\n");
-        rc = 2;
-        goto out;
+    Watch *watch = watch_new();
+    const char *why = !watch || session_watch(&t.session, watch) ? "out of memory"
+                      : catch_signals() ? strerror(errno) : NULL;
+    if (why) {
+        fprintf(stderr, "cablab tui: %s\n", why);
+        session_close(&t.session);
+        watch_free(watch);
+        return 2;
     }
     t.factor_idx = FACTOR_DEFAULT;
     t.view.ascii = ascii;
-    struct sigaction sa = { .sa_handler = on_signal };
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
     screen_start();
-    run(&t);
+    if (worker_start(&t.worker, &t.session, watch, 0, factors[t.factor_idx]) == 0) run(&t);
+    else rc = 2;
     endwin();
-out:
+    if (rc) fprintf(stderr, "cablab tui: cannot start the simulation thread\n");
+    if (worker_stop(&t.worker, QUIT_WAIT_S)) {
+        /* The worker is inside a script that does not return: joining it
+         * would hang, and freeing the session would pull its memory from
+         * under it.  Leaving it running is safe: the terminal is restored,
+         * and the worker writes no file at this point (an export in
+         * progress goes to a temporary file that is renamed only when
+         * complete).  _exit, not exit: stdio's exit-time flush could wait
+         * for a lock the worker holds. */
+        _exit(rc);
+    }
     view_free(&t.view);
-    watch_free(t.watch);
-    session_close(&t.session);
+    watch_free(watch);
     return rc;
 }

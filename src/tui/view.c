@@ -145,9 +145,11 @@ void view_draw(View *v, Session *s, double wall_dt, double now)
 {
     int rows = LINES, cols = COLS;
     erase();
+    v->rows = rows;
+    v->cols = cols;
+    v->stuck_help = 0;
     if (rows < VIEW_MIN_ROWS || cols < VIEW_MIN_COLS) {
         draw_too_small(rows, cols);
-        refresh();
         return;
     }
     draw_status(v, s, cols);
@@ -164,7 +166,29 @@ void view_draw(View *v, Session *s, double wall_dt, double now)
     table_draw(s->sim, top + 2, cols);
     draw_bottom(v, s, rows - 1, cols, now);
     if (v->help) draw_help(rows, cols);
-    refresh();
+}
+
+void view_draw_stuck(View *v, const char *msg)
+{
+    int rows = LINES, cols = COLS;
+    /* the last frame is left as it was, unless it no longer fits the
+     * terminal or the help it showed was closed */
+    if (rows != v->rows || cols != v->cols || (v->stuck_help && !v->help)) erase();
+    v->rows = rows;
+    v->cols = cols;
+    v->stuck_help = v->help;
+    move(0, 0);
+    clrtoeol();
+    attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
+    mvprintw(0, 1, "%.*s", cols - 2, msg);
+    if (rows > 1) {
+        move(rows - 1, 0);
+        clrtoeol();
+        attr_set(A_DIM, 0, NULL);
+        mvprintw(rows - 1, 1, "%.*s", cols - 2, "q quit  (the other keys wait for the simulation)");
+    }
+    attr_set(A_NORMAL, 0, NULL);
+    if (v->help && rows >= VIEW_MIN_ROWS && cols >= VIEW_MIN_COLS) draw_help(rows, cols);
 }
 
 void view_free(View *v)
