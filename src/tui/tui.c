@@ -282,12 +282,13 @@ static const char *default_scenario(void)
     return path;
 }
 
-/* A whole number within [lo, hi] from text, or -1. */
+/* A whole number within [lo, hi] from text, or -1.  Read as a double so
+ * that 1e12 is accepted, as `cablab run` does. */
 static long parse_count(const char *text, long lo, long hi)
 {
     char *end;
-    long v = text ? strtol(text, &end, 10) : -1;
-    return text && *text && !*end && v >= lo && v <= hi ? v : -1;
+    double v = text ? strtod(text, &end) : -1;
+    return text && *text && !*end && v == floor(v) && v >= (double)lo && v <= (double)hi ? (long)v : -1;
 }
 
 static int parse_args(int argc, char **argv, const char **path, int *ascii, ScriptOpts *opts)
@@ -307,7 +308,7 @@ static int parse_args(int argc, char **argv, const char **path, int *ascii, Scri
             long v = parse_count(i + 1 < argc ? argv[++i] : NULL, mem ? 1 : 1000, mem ? 65536 : 1000000000000L);
             if (v < 0) {
                 fprintf(stderr, "cablab tui: %s needs a whole number (%s) (try `cablab tui --help`)\n", a,
-                        mem ? "1 to 65536 MiB" : "at least 1000 instructions");
+                        mem ? "1 to 65536 MiB" : "1000 to 1e12 instructions");
                 return 2;
             }
             if (mem) opts->mem_cap = (size_t)v << 20;
