@@ -1,0 +1,132 @@
+#!/bin/sh
+# test_tui_hang.sh -- the TUI under a plugin whose step never returns
+# (issue 14): the screen still redraws and says what does not respond,
+# and q, SIGTERM, SIGHUP and closing the terminal each end the process
+# within a second, the terminal restored.  Then a reload that blocks for
+# a while (a trusted scenario that sleeps): the screen says so, and comes
+# back when the reload returns.
+#
+# --budget 1e12 lifts the per-call limits (the wall-clock one is budget x
+# 40 ns, hours), so only the TUI's own design can get out of the loop.
+#
+# usage: test_tui_hang.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
+
+. "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
+
+mkdir -p "$TMP/plugins"
+cat > "$TMP/plugins/hang.lua" <<'LUA'
+return cablab.controller {
+  name = "hang",
+  step = function(self, s, dt)
+    while true do end
+  end,
+}
+LUA
+cat > "$TMP/hang.lua" <<'LUA'
+return cablab.scenario {
+  name = "TUI test: a plugin that hangs",
+  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
+  controllers = { "passive", "plugins/hang.lua" },
+}
+LUA
+ARGS="--budget 1e12 hang.lua"
+
+now() { date +%s.%N; }
+# within START SECONDS: 0 if less than SECONDS have passed since START.
+within() { awk -v a="$1" -v b="$(now)" -v s="$2" 'BEGIN { exit !(b - a < s) }'; }
+# The TUI's pid: the child of the shell tmux started in the pane (env
+# execs the TUI).
+tui_pid() { pgrep -P "$($T display -p -t tui '#{pane_pid}')" | head -1; }
+# alive PID: 0 while PID runs.  A zombie has ended: when the shell that
+# waits for it dies with the pane, reaping it is up to init, in its time.
+alive() {
+    st=$(sed 's/.*) //' "/proc/$1/stat" 2>/dev/null | cut -d' ' -f1)
+    [ -n "$st" ] && [ "$st" != Z ]
+}
+# gone PID SECONDS: 0 once PID has ended, 1 if it is still there after SECONDS.
+gone() {
+    n=$(( $2 * 50 ))
+    while alive "$1"; do
+        [ "$n" -gt 0 ] || return 1
+        sleep 0.02
+        n=$((n - 1))
+    done
+}
+alternate() { [ "$($T display -p -t tui '#{alternate_on}')" = 1 ]; }
+stuck_for() { screen | head -1 | sed -n 's/.*not responding: .*, for \([0-9.]*\) s.*/\1/p'; }
+
+# start_hung LABEL: the TUI in the hang, not responding for 2 s
+start_hung() {
+    start_tui 100 40 "$ARGS"
+    need "$1: starts" wait_for "cab roll acceleration|not responding" 10
+    sleep 2
+    pid=$(tui_pid)
+    need "$1: the TUI's pid ($pid)" [ -n "$pid" ]
+}
+
+start_hung q
+check "q: the status line names the lane and says since when" wait_for "simulation not responding: lane 2 hang, step, for [0-9.]+ s" 1
+a=$(stuck_for); sleep 1; b=$(stuck_for)
+check "q: the screen still redraws ($a s -> $b s)" less "$a" "$b"
+check "q: the charts of the last frame stay" wait_for "cab roll acceleration" 1
+keys ?
+check "q: the help opens while it hangs" wait_for "cablab keys" 1
+keys Escape
+check "q: and closes" wait_gone "cablab keys" 1
+t0=$(now)
+keys q
+check "q: ends the process within 1 s" gone "$pid" 1
+check "q: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
+check "q: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
+
+for sig in TERM HUP INT; do
+    start_hung "SIG$sig"
+    check "SIG$sig: the TUI has the alternate screen" alternate
+    t0=$(now)
+    kill -"$sig" "$pid"
+    check "SIG$sig: ends the process within 1 s" gone "$pid" 1
+    check "SIG$sig: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
+    check "SIG$sig: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
+    check "SIG$sig: the terminal is restored" sh -c "! $T display -p -t tui '#{alternate_on}' | grep -q 1"
+done
+
+# A reload that blocks: a trusted scenario waiting in os.execute, which no
+# instruction budget sees.
+slow() { # slow SECONDS: the scenario, made to sleep that long when it loads
+    { [ "$1" -gt 0 ] && echo "os.execute('sleep $1')"
+      echo 'return cablab.scenario { road = { class = "A", speed = 10 }, controllers = { "passive" } }'
+    } > "$TMP/.slow.new"
+    mv "$TMP/.slow.new" "$TMP/slow.lua"
+}
+slow 0
+start_tui 100 40 --trust slow.lua
+need "slow reload: starts" wait_for "cab roll acceleration" 10
+slow 3
+check "slow reload: the status line says the reload does not respond" wait_for "simulation not responding: reload, for" 3
+check "slow reload: the screen comes back when it returns" wait_gone "not responding" 5
+check "slow reload: and says it reloaded" wait_for "reloaded [0-9:]+" 1
+slow 30
+need "slow reload: stuck again" wait_for "simulation not responding: reload, for" 3
+pid=$(tui_pid)
+kids=$(pgrep -P "$pid"); kids="$kids $(for k in $kids; do pgrep -P "$k"; done)"
+t0=$(now)
+keys q
+check "slow reload: q ends the process within 1 s" gone "$pid" 1
+check "slow reload: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
+kill $kids 2>/dev/null       # the sleep the scenario started outlives the TUI
+
+# Closing the terminal: the pane goes, with no process left spinning.
+$T new-session -d -s keep      # the server outlives the pane
+start_hung "closed pane"
+t0=$(now)
+$T kill-pane -t tui
+check "closed pane: ends the process within 1 s" gone "$pid" 1
+check "closed pane: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
+sleep 2
+check "closed pane: no process left after 2 s" gone "$pid" 0
+if alive "$pid"; then
+    ps -o pid,pcpu,stat,args -p "$pid"
+    kill -9 "$pid"
+fi
+
+finish
