@@ -30,6 +30,8 @@ return cablab.scenario {
 }
 LUA
 ARGS="--budget 1e12 hang.lua"
+# A ThreadSanitizer build otherwise sleeps a second in exit, on purpose.
+export TSAN_OPTIONS="${TSAN_OPTIONS:+$TSAN_OPTIONS:}atexit_sleep_ms=0"
 
 now() { date +%s.%N; }
 # within START SECONDS: 0 if less than SECONDS have passed since START.
@@ -43,14 +45,16 @@ alive() {
     st=$(sed 's/.*) //' "/proc/$1/stat" 2>/dev/null | cut -d' ' -f1)
     [ -n "$st" ] && [ "$st" != Z ]
 }
-# gone PID SECONDS: 0 once PID has ended, 1 if it is still there after SECONDS.
+dead() { ! alive "$1"; }
+# gone PID SECONDS: 0 once PID has ended (saying after how long), 1 if it
+# is still there after SECONDS.
 gone() {
-    n=$(( $2 * 50 ))
+    g0=$(now)
     while alive "$1"; do
-        [ "$n" -gt 0 ] || return 1
+        within "$g0" "$2" || return 1
         sleep 0.02
-        n=$((n - 1))
     done
+    echo "  ended after $(awk -v a="$g0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s"
 }
 alternate() { [ "$($T display -p -t tui '#{alternate_on}')" = 1 ]; }
 stuck_for() { screen | head -1 | sed -n 's/.*not responding: .*, for \([0-9.]*\) s.*/\1/p'; }
@@ -73,19 +77,15 @@ keys ?
 check "q: the help opens while it hangs" wait_for "cablab keys" 1
 keys Escape
 check "q: and closes" wait_gone "cablab keys" 1
-t0=$(now)
 keys q
 check "q: ends the process within 1 s" gone "$pid" 1
-check "q: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
 check "q: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
 
 for sig in TERM HUP INT; do
     start_hung "SIG$sig"
     check "SIG$sig: the TUI has the alternate screen" alternate
-    t0=$(now)
     kill -"$sig" "$pid"
     check "SIG$sig: ends the process within 1 s" gone "$pid" 1
-    check "SIG$sig: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
     check "SIG$sig: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
     check "SIG$sig: the terminal is restored" sh -c "! $T display -p -t tui '#{alternate_on}' | grep -q 1"
 done
@@ -109,21 +109,17 @@ slow 30
 need "slow reload: stuck again" wait_for "simulation not responding: reload, for" 3
 pid=$(tui_pid)
 kids=$(pgrep -P "$pid"); kids="$kids $(for k in $kids; do pgrep -P "$k"; done)"
-t0=$(now)
 keys q
 check "slow reload: q ends the process within 1 s" gone "$pid" 1
-check "slow reload: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
 kill $kids 2>/dev/null       # the sleep the scenario started outlives the TUI
 
 # Closing the terminal: the pane goes, with no process left spinning.
 $T new-session -d -s keep      # the server outlives the pane
 start_hung "closed pane"
-t0=$(now)
 $T kill-pane -t tui
 check "closed pane: ends the process within 1 s" gone "$pid" 1
-check "closed pane: ... in $(awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }') s" within "$t0" 1
 sleep 2
-check "closed pane: no process left after 2 s" gone "$pid" 0
+check "closed pane: no process left after 2 s" dead "$pid"
 if alive "$pid"; then
     ps -o pid,pcpu,stat,args -p "$pid"
     kill -9 "$pid"
