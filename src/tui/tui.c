@@ -31,7 +31,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include "script.h"
@@ -51,6 +50,9 @@
 /* After q or a signal, how long the worker gets to close the session
  * (finalizers run then) before the process leaves without it. */
 #define QUIT_WAIT_S 0.3
+/* Rounds in a row with readable input and no key that mean the input has
+ * ended (one such round can be the tail of an escape sequence). */
+#define EMPTY_READS_MAX 3
 /* A note on the bottom line stays this long. */
 #define NOTE_S 5.0
 /* The measured fps and speed are averaged over this long. */
@@ -72,6 +74,7 @@ typedef struct Tui {
     int dirty;               /* redraw at the next frame */
     int stuck;               /* the last frame said "not responding" */
     int quit;
+    int empty_reads;         /* rounds in a row the keyboard was readable but gave no key */
     double last_frame;       /* when the last whole frame was drawn */
     /* lane names as of the last whole frame, for the "not responding" line */
     char names[SIM_MAX_LANES][64];
@@ -235,24 +238,25 @@ static void frame(Tui *t, double now)
     t->stuck = 1;
 }
 
-/* Waits for a key, a signal or the next frame; notices the terminal going
- * away, which would otherwise make poll return at once for ever. */
+/* Waits for a key, a signal or the next frame.  Notices the terminal
+ * going away, which would otherwise make poll return at once for ever: a
+ * hang-up, or input that is readable yet gives no key (end of file or a
+ * read error, which getch reports as no key) several rounds in a row. */
 static void wait_input(Tui *t, double until)
 {
     struct pollfd fds[2] = { { .fd = 0, .events = POLLIN }, { .fd = signal_pipe[0], .events = POLLIN } };
     int timeout = (int)ceil(fmax(0, until - worker_now()) * 1e3);
-    if (poll(fds, 2, timeout) > 0) {   /* EINTR (a resize) is just a wake-up */
-        char buf[16];
-        while (read(signal_pipe[0], buf, sizeof buf) > 0) continue;
-        int avail = 0;
-        if ((fds[0].revents & (POLLHUP | POLLERR | POLLNVAL)) ||
-            ((fds[0].revents & POLLIN) && ioctl(0, FIONREAD, &avail) == 0 && avail == 0)) {
-            t->quit = 1;     /* hang-up or end of input: nobody is there to see it */
-            return;
-        }
+    int n = poll(fds, 2, timeout);     /* EINTR (a resize) is just a wake-up */
+    char buf[16];
+    while (read(signal_pipe[0], buf, sizeof buf) > 0) continue;
+    if (n > 0 && (fds[0].revents & (POLLHUP | POLLERR | POLLNVAL))) {
+        t->quit = 1;
+        return;
     }
-    int ch;
-    while ((ch = getch()) != ERR) key(t, ch);
+    int ch, keys = 0;
+    for (; (ch = getch()) != ERR; keys++) key(t, ch);
+    t->empty_reads = n > 0 && (fds[0].revents & POLLIN) && !keys ? t->empty_reads + 1 : 0;
+    if (t->empty_reads >= EMPTY_READS_MAX) t->quit = 1;
 }
 
 static void run(Tui *t)
