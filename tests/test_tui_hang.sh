@@ -1,10 +1,10 @@
 #!/bin/sh
 # test_tui_hang.sh -- the TUI under a plugin whose step never returns
 # (issue 14): the screen still redraws and says what does not respond,
-# and q, SIGTERM, SIGHUP and closing the terminal each end the process
-# within a second, the terminal restored.  Then a reload that blocks for
-# a while (a trusted scenario that sleeps): the screen says so, and comes
-# back when the reload returns.
+# and q, SIGTERM, SIGHUP, SIGINT, Ctrl-C and closing the terminal each end
+# the process within a second, the terminal restored; so does input that
+# ends.  Then a reload that blocks for a while (a trusted scenario that
+# sleeps): the screen says so, and comes back when the reload returns.
 #
 # --budget 1e12 lifts the per-call limits (the wall-clock one is budget x
 # 40 ns, hours), so only the TUI's own design can get out of the loop.
@@ -81,14 +81,19 @@ keys q
 check "q: ends the process within 1 s" gone "$pid" 1
 check "q: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
 
-for sig in TERM HUP INT; do
-    start_hung "SIG$sig"
-    check "SIG$sig: the TUI has the alternate screen" alternate
-    kill -"$sig" "$pid"
-    check "SIG$sig: ends the process within 1 s" gone "$pid" 1
-    check "SIG$sig: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
-    check "SIG$sig: the terminal is restored" sh -c "! $T display -p -t tui '#{alternate_on}' | grep -q 1"
+for how in TERM HUP INT C-c; do
+    case $how in C-c) sig=Ctrl-C ;; *) sig=SIG$how ;; esac
+    start_hung "$sig"
+    check "$sig: the TUI has the alternate screen" alternate
+    case $how in C-c) keys C-c ;; *) kill -"$how" "$pid" ;; esac
+    check "$sig: ends the process within 1 s" gone "$pid" 1
+    check "$sig: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
+    check "$sig: the terminal is restored" sh -c "! $T display -p -t tui '#{alternate_on}' | grep -q 1"
 done
+
+# Input that ends (here at once) rather than spinning on it.
+start_tui 100 40 "$ARGS < /dev/null"
+check "end of input: ends the process" [ "$(wait_exit 3)" = "EXIT=0" ]
 
 # A reload that blocks: a trusted scenario waiting in os.execute, which no
 # instruction budget sees.
@@ -114,7 +119,6 @@ check "slow reload: q ends the process within 1 s" gone "$pid" 1
 kill $kids 2>/dev/null       # the sleep the scenario started outlives the TUI
 
 # Closing the terminal: the pane goes, with no process left spinning.
-$T new-session -d -s keep      # the server outlives the pane
 start_hung "closed pane"
 $T kill-pane -t tui
 check "closed pane: ends the process within 1 s" gone "$pid" 1

@@ -23,6 +23,10 @@ export LANG=C.UTF-8 LC_ALL=C.UTF-8
 
 cleanup() { $T kill-server 2>/dev/null; rm -rf "$TMP"; }
 trap cleanup EXIT INT TERM
+# A session that idles for the whole test keeps the server up: when the
+# TUI's session was the last one, killing it ends the server, and a new
+# session started at that moment fails ("server exited unexpectedly").
+$T new-session -d -s idle "sleep 600"
 
 ok() { echo "ok: $*"; }
 fail() { echo "FAIL: $*"; FAILS=$((FAILS + 1)); }
