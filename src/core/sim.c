@@ -34,6 +34,7 @@ struct Sim {
     double road_now[NWHEEL];
     int nlanes;
     Lane lanes[SIM_MAX_LANES];
+    atomic_int *lane_out;        /* sim_publish_lane, may be NULL */
     SimLimits lim;
     double cpu0;                 /* process CPU time when the limits were set */
     long steps;
@@ -228,6 +229,11 @@ static void record_fault(Sim *sim, Lane *l, const char *why)
     snprintf(f->msg, sizeof f->msg, "%s: %.250s; passive from t = %.3f s", l->ctrl->name, why, sim->t);
 }
 
+static void publish(Sim *sim, int lane)
+{
+    if (sim->lane_out) atomic_store_explicit(sim->lane_out, lane, memory_order_relaxed);
+}
+
 /* Asks the lane's controller for its forces, guarding against faults. */
 static void ask_controller(Sim *sim, Lane *l)
 {
@@ -237,7 +243,9 @@ static void ask_controller(Sim *sim, Lane *l)
         sim_sensors(sim, l, &s);
         l->ctrl->err[0] = 0;
         double t0 = now_s();
+        publish(sim, (int)(l - sim->lanes));
         int rc = l->ctrl->ops->step(l->ctrl, &s, u);
+        publish(sim, -1);
         l->step_time_s = now_s() - t0;
         l->ctrl_time_s += l->step_time_s;
         l->ctrl_steps++;
@@ -342,7 +350,9 @@ int sim_restart(Sim *sim)
     }
     for (int k = 0; k < sim->nlanes; k++) {
         lane_to_equilibrium(sim, &sim->lanes[k]);
+        publish(sim, k);
         ctrl_reset(sim->lanes[k].ctrl);
+        publish(sim, -1);
     }
     return 0;
 }
@@ -406,6 +416,8 @@ void sim_emit_lane(Sim *sim, int i, Emit *e)
     e->close(e);
     e->close(e);
 }
+
+void sim_publish_lane(Sim *sim, atomic_int *where) { sim->lane_out = where; }
 
 void sim_set_limits(Sim *sim, const SimLimits *lim)
 {

@@ -15,6 +15,8 @@
 #ifndef CABLAB_SIM_H
 #define CABLAB_SIM_H
 
+#include <stdatomic.h>
+
 #include "ctrl.h"
 #include "emit.h"
 #include "metrics.h"
@@ -90,6 +92,11 @@ typedef int (*SimObserver)(void *ud, Sim *sim);
  * step.  Returns 0, -1 when the simulation diverged (sim_error says why),
  * or 1 when obs stopped it. */
 int sim_run(Sim *sim, SimObserver obs, void *ud);
+
+/* Publishes into *where the index of the lane whose controller is running
+ * (its step, or its reset), -1 in between: for a watchdog on another
+ * thread that names a controller that does not return.  NULL stops. */
+void sim_publish_lane(Sim *sim, atomic_int *where);
 
 /* Sets the limits (copied); a new Sim has none. */
 void sim_set_limits(Sim *sim, const SimLimits *lim);

@@ -6,7 +6,7 @@
  * and the table-to-Scenario walker; luactrl.c turns a cablab.controller
  * table into a Ctrl.  Errors that are the user's input (an unknown field, a
  * value out of range) are raised as "input errors" so that the front end
- * can exit with 2 instead of 3 (SPEC 8), even when they pass through the
+ * can exit with 2 instead of 3 (status.h), even when they pass through the
  * script's own pcall.
  */
 #ifndef CABLAB_LUALAYER_H

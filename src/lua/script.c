@@ -4,8 +4,8 @@
  *
  * Every entry point runs its Lua work inside lua_pcall with a fresh
  * instruction budget, so that no error, limit or out-of-memory condition
- * can reach Lua's panic handler, and turns the outcome into a status of
- * SPEC 8 and one line of text.  Each file (scenario, plugin, module) runs
+ * can reach Lua's panic handler, and turns the outcome into an exit status
+ * (status.h) and one line of text.  Each file (scenario, plugin, module) runs
  * in its own environment table; a reload makes new ones, and the module
  * cache is emptied so that edited modules are read again.
  */
