@@ -320,7 +320,7 @@ static int parse_args(int argc, char **argv, const char **path, int *ascii, Scri
     return -1;
 }
 
-/* newterm, not initscr: initscr exits with status 1 ("diverged", SPEC 8)
+/* newterm, not initscr: initscr exits with status 1 ("diverged", status.h)
  * when the terminal is unknown.  tgetent asks first, because a newterm that
  * fails leaks its half-made screen.  Returns 0, or -1 when TERM is unusable. */
 static int screen_start(void)
