@@ -18,5 +18,6 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 [ -f build/build.ninja ] || meson setup build >/dev/null
+echo "setup.sh: building into build/ (under a minute the first time)"
 ninja -C build >/dev/null
 echo "setup.sh: built build/src/app/cablab"

@@ -2,6 +2,7 @@
  * cmd_fuzzy.c -- `cablab fuzzy`: the fuzzy PID's inference system, exported
  * to fuzzylite's FLL format or evaluated at a point.
  */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -32,6 +33,16 @@ static int axis_index(const char *s)
     for (int a = 0; a < 3; a++)
         if (strcmp(s, fuzzy_axis_name(a)) == 0) return a;
     return -1;
+}
+
+/* A centroid of a symmetric output is 0 up to round-off (8e-15): printed as
+ * 0, not as a number that looks like a result.  Below this part of the
+ * output's range it is round-off. */
+#define ROUND_OFF 1e-12
+static void snap_zero(const FuzzyCfg *c, int axis, double out[3])
+{
+    for (int o = 0; o < 3; o++)
+        if (fabs(out[o]) < ROUND_OFF * c->axis[axis].out_range[o]) out[o] = 0;
 }
 
 int cmd_fuzzy(int argc, char **argv)
@@ -91,10 +102,12 @@ int cmd_fuzzy(int argc, char **argv)
         double direct[3], table[3];
         FuzzyLut *lut = fuzzy_lut_new(fz);
         fuzzy_infer(fz, axis_index(eval_axis), e, ec, direct);
+        snap_zero(fz, axis_index(eval_axis), direct);
         printf("%s e=%g ec=%g\n  direct inference  dKp %.6g  dKi %.6g  dKd %.6g\n", eval_axis, e, ec, direct[0],
                direct[1], direct[2]);
         if (lut) {
             fuzzy_lut_eval(lut, axis_index(eval_axis), e, ec, table);
+            snap_zero(fz, axis_index(eval_axis), table);
             printf("  lookup table      dKp %.6g  dKi %.6g  dKd %.6g\n", table[0], table[1], table[2]);
         }
         fuzzy_lut_free(lut);

@@ -50,20 +50,26 @@ void report_table(FILE *f, Sim *sim, ReportSets sets)
     fputc('\n', f);
     for (const MetricsField *row = metrics_fields; row->key; row++) {
         if (!row->label) continue;
-        int best = -1;
-        for (int i = 0; i < n && row->lower_is_better; i++)
-            if (best < 0 || metrics_value(row, &res[i]) < metrics_value(row, &res[best])) best = i;
+        /* the best is marked only where the lanes differ: every lane at 0
+         * bump-stop hits is not a result; lanes that tie for it share it */
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < n; i++) {
+            lo = fmin(lo, metrics_value(row, &res[i]));
+            hi = fmax(hi, metrics_value(row, &res[i]));
+        }
+        int mark = row->lower_is_better && n > 1 && lo < hi && hi > METRICS_ROUND_OFF;
         fprintf(f, "%-20s", row->label);
         for (int i = 0; i < n; i++) {
-            char cell[40], num[24];
+            char cell[48], num[24], change[16];
             double v = metrics_value(row, &res[i]);
             snprintf(num, sizeof num, row->fmt, v);
             double red = ref >= 0 ? metrics_reduction_pct(v, metrics_value(row, &res[ref])) : NAN;
+            metrics_change_text(change, sizeof change, red);
             if (row->reduction && i != ref && isfinite(red))
-                snprintf(cell, sizeof cell, "%s %+.0f%%", num, -red);
+                snprintf(cell, sizeof cell, "%s %s", num, change);
             else
                 snprintf(cell, sizeof cell, "%s", num);
-            fprintf(f, "  %-15.15s%c", cell, i == best && n > 1 ? '*' : ' ');
+            fprintf(f, "  %-15.15s%c", cell, mark && v == lo ? '*' : ' ');
         }
         fputc('\n', f);
     }

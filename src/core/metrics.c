@@ -11,6 +11,7 @@
 #include "iso2631.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define MM_PER_M 1e3
@@ -102,8 +103,6 @@ void metrics_result(const Metrics *m, MetricsResult *r)
     r->step_us_max = m->step_max * US_PER_S;
 }
 
-/* Below this a passive figure is round-off, not motion. */
-#define METRICS_REF_EPS 1e-9
 
 #define MF(group, key, label, unit, fmt, member, best, red, live) \
     { group, key, label, unit, fmt, offsetof(MetricsResult, member), 0, best, red, live }
@@ -144,7 +143,14 @@ double metrics_value(const MetricsField *f, const MetricsResult *r)
 
 double metrics_reduction_pct(double value, double passive)
 {
-    return fabs(passive) > METRICS_REF_EPS ? (passive - value) / passive * 100.0 : NAN;
+    return fabs(passive) > METRICS_ROUND_OFF ? (passive - value) / passive * 100.0 : NAN;
+}
+
+void metrics_change_text(char *buf, size_t len, double reduction_pct)
+{
+    long r = lround(-reduction_pct);
+    if (r == 0) snprintf(buf, len, "0%%");
+    else snprintf(buf, len, "%+ld%%", r);
 }
 
 void metrics_emit(Emit *e, const MetricsResult *r, const MetricsResult *ref)

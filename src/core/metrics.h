@@ -99,6 +99,10 @@ void metrics_add(Metrics *m, double t, const MetricsSample *s);
 /* The metrics of the samples counted so far; all zero while none are. */
 void metrics_result(const Metrics *m, MetricsResult *r);
 
+/* Below this a figure is round-off, not motion (a flat road's roll): no
+ * reduction against it, no best among such. */
+#define METRICS_ROUND_OFF 1e-9
+
 /* The value of field f in r. */
 double metrics_value(const MetricsField *f, const MetricsResult *r);
 
@@ -106,6 +110,10 @@ double metrics_value(const MetricsField *f, const MetricsResult *r);
  * round-off rather than motion (a flat road's roll, a bump's roll), since a
  * percentage of nothing means nothing. */
 double metrics_reduction_pct(double value, double passive);
+
+/* The change against passive as tables print it: "+12%", "-37%" (minus is
+ * better), and "0%" for what rounds to nothing, never "-0%". */
+void metrics_change_text(char *buf, size_t len, double reduction_pct);
 
 /* Writes r through e, grouped as the schema says, and, when ref (the
  * passive result; may be NULL) is given, "reduction_pct" with one entry per

@@ -11,8 +11,13 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <unistd.h>
+
 #include "afile.h"
 #include "status.h"
+
+/* More exports than this in one second overwrite the last name. */
+#define EXPORTS_PER_SECOND 100
 
 /* Lua's print goes to the bottom line: stdout is the screen. */
 static void catch_print(void *ud, const char *line)
@@ -145,9 +150,13 @@ const char *session_road_label(const Session *s, char *buf, size_t len)
 
 int session_export(Session *s, char *msg, size_t len)
 {
-    char name[64], err[256];
+    char stamp[48], name[64], err[256];
     time_t now = time(NULL);
-    strftime(name, sizeof name, "cablab-export-%Y%m%d-%H%M%S.csv", localtime(&now));
+    strftime(stamp, sizeof stamp, "cablab-export-%Y%m%d-%H%M%S", localtime(&now));
+    /* two exports in one second get -2, -3, ...: an export never replaces one */
+    snprintf(name, sizeof name, "%s.csv", stamp);
+    for (int k = 2; access(name, F_OK) == 0 && k < EXPORTS_PER_SECOND; k++)
+        snprintf(name, sizeof name, "%s-%d.csv", stamp, k);
     AFile af;
     FILE *f = afile_open(&af, name, err, sizeof err);
     if (!f) {

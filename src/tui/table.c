@@ -15,15 +15,19 @@
 #define CELL_MIN 12
 #define CELL_MAX 20
 
-/* The lane with the lowest value of f among enabled lanes with samples. */
+/* The lane with the lowest value of f among enabled lanes with samples;
+ * -1 where nothing moves (every value round-off), since a best of nothing
+ * is no result. */
 static int best_lane(Sim *sim, const MetricsResult *r, const MetricsField *f)
 {
     int best = -1;
+    double hi = 0;
     for (int l = 0; l < sim_nlanes(sim); l++) {
         if (!sim_lane(sim, l)->enabled || r[l].n == 0) continue;
+        hi = fmax(hi, metrics_value(f, &r[l]));
         if (best < 0 || metrics_value(f, &r[l]) < metrics_value(f, &r[best])) best = l;
     }
-    return best;
+    return hi > METRICS_ROUND_OFF ? best : -1;
 }
 
 /* Three significant digits in fixed notation, so a column's values line
@@ -74,7 +78,11 @@ void table_draw(Sim *sim, int top, int cols)
                 double v = metrics_value(f, &r[l]);
                 int len = format_rms(cell, sizeof cell, v);
                 double red = ref >= 0 && l != ref && r[ref].n ? metrics_reduction_pct(v, metrics_value(f, &r[ref])) : NAN;
-                if (isfinite(red)) len += snprintf(cell + len, sizeof cell - (size_t)len, " %+.0f%%", -red);
+                if (isfinite(red)) {
+                    char change[16];
+                    metrics_change_text(change, sizeof change, red);
+                    len += snprintf(cell + len, sizeof cell - (size_t)len, " %s", change);
+                }
                 if (l == best) snprintf(cell + len, sizeof cell - (size_t)len, "*");
             }
             attr_set(!sim_lane(sim, l)->enabled ? A_DIM : l == best ? A_BOLD : A_NORMAL, 0, NULL);
