@@ -52,6 +52,8 @@ expect 2 "road.nope: unknown setting" -- run scenarios/paper_class_a.lua --set r
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set road.speeed=1
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set rood.speed=1
 expect 2 "no section \"rod\"" -- fields rod
+expect 2 "--set skyhook.c_skyy: unknown parameter of plugins/skyhook.lua (did you mean c_sky?)" -- \
+    run scenarios/paper_class_a.lua --set skyhook.c_skyy=1
 expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3
 expect 2 "unknown option" -- run scenarios/paper_class_a.lua --jsn
 expect 2 "--class: \"Z\"" -- road --class Z --speed 10 --duration 1 --csv "$tmp/road.csv"

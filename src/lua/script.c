@@ -56,6 +56,9 @@ struct Script {
 
 /* registry keys */
 static const char script_key = 0, module_key = 0, cache_key = 0;
+/* the plugin parameters --set gave ("skyhook.c_sky" = true), so that an
+ * error in one is blamed on the command line, not on a scenario line */
+static const char set_keys = 0;
 
 /* the library names require hands out from a sandboxed environment */
 static const char *const safe_modules[] = { "string", "table", "math", "utf8", "coroutine", NULL };
@@ -432,6 +435,20 @@ typedef struct CtrlCtx {
     Ctrl *ctrl;
 } CtrlCtx;
 
+/* The place to blame for parameter key of stem: "--set" when the command
+ * line gave it, else w (the scenario's line). */
+static const char *param_where(lua_State *L, const char *stem, const char *key, const char *w)
+{
+    int from_set = 0;
+    if (lua_rawgetp(L, LUA_REGISTRYINDEX, &set_keys) == LUA_TTABLE) {
+        lua_pushfstring(L, "%s.%s", stem, key);
+        from_set = lua_rawget(L, -2) != LUA_TNIL;
+        lua_pop(L, 1);
+    }
+    lua_pop(L, 1);
+    return from_set ? "--set" : w;
+}
+
 /* self.params: the plugin's defaults, overridden by the scenario's
  * `stem = {...}` table; names and types must match the defaults. */
 static void merge_params(lua_State *L, const CtrlCtx *c, int self)
@@ -461,11 +478,13 @@ static void merge_params(lua_State *L, const CtrlCtx *c, int self)
                 FieldSuggest sg = { key, NULL, 0 };
                 for (lua_pushnil(L); lua_next(L, params); lua_pop(L, 1))
                     if (lua_type(L, -2) == LUA_TSTRING) field_suggest(&sg, lua_tostring(L, -2));
-                lcablab_input_error(L, w, "%s.%s: unknown parameter of %s%s%s%s", c->stem, key, c->path,
+                lcablab_input_error(L, param_where(L, c->stem, key, w), "%s.%s: unknown parameter of %s%s%s%s",
+                                    c->stem, key, c->path,
                                     sg.best ? " (did you mean " : "", sg.best ? sg.best : "", sg.best ? "?)" : "");
             }
             if (t != lua_type(L, -1))
-                lcablab_input_error(L, w, "%s.%s: expects a %s, got %s", c->stem, key, lua_typename(L, t),
+                lcablab_input_error(L, param_where(L, c->stem, key, w), "%s.%s: expects a %s, got %s", c->stem,
+                                    key, lua_typename(L, t),
                                     luaL_typename(L, -1));
             if (t == LUA_TNUMBER && !isfinite(lua_tonumber(L, -1)))     /* 1e999 reads as inf */
                 lcablab_input_error(L, w, "%s.%s: must be a finite number", c->stem, key);
@@ -547,6 +566,15 @@ static int set_protected(lua_State *L)
     else if (!lua_stringtonumber(L, c->value))
         lua_pushstring(L, c->value);
     lua_setfield(L, -2, c->key);
+    if (lua_rawgetp(L, LUA_REGISTRYINDEX, &set_keys) != LUA_TTABLE) {
+        lua_pop(L, 1);
+        lua_newtable(L);
+        lua_pushvalue(L, -1);
+        lua_rawsetp(L, LUA_REGISTRYINDEX, &set_keys);
+    }
+    lua_pushfstring(L, "%s.%s", c->stem, c->key);
+    lua_pushboolean(L, 1);
+    lua_rawset(L, -3);
     return 0;
 }
 
