@@ -52,6 +52,9 @@ expect 2 "road.nope: unknown setting" -- run scenarios/paper_class_a.lua --set r
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set road.speeed=1
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set rood.speed=1
 expect 2 "no section \"rod\"" -- fields rod
+scenario prog 'cablab.run(cablab.scenario { duration = 1.5 })'
+expect 2 "is a program (it runs cablab.run itself): --json and --csv apply to a scenario table" -- \
+    run "$tmp/prog.lua" --json
 expect 2 "--set skyhook.c_skyy: unknown parameter of plugins/skyhook.lua (did you mean c_sky?)" -- \
     run scenarios/paper_class_a.lua --set skyhook.c_skyy=1
 expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3

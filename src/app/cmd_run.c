@@ -157,6 +157,14 @@ static int run_once(const RunArgs *a, Watch *w)
         goto done;
     }
     Sim *sim = run_sim(run);
+    if (!sim && (a->json || a->csv)) {
+        /* a program has done its own work by now; what it printed went to
+         * stderr under --json, so stdout holds no half document */
+        fprintf(stderr, "cablab run: %s is a program (it runs cablab.run itself): --json and --csv apply to a "
+                "scenario table; a program prints its own results\n", a->scenario);
+        rc = EXIT_INPUT;
+        goto done;
+    }
     if (!sim) goto done;     /* a program: it did its own work */
     if (a->csv && !(csv = afile_open(&af, a->csv, err, sizeof err))) {
         fprintf(stderr, "cablab run: %s\n", err);
