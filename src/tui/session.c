@@ -67,7 +67,10 @@ void session_close(Session *s)
 
 int session_step(Session *s)
 {
-    if (sim_step(s->sim)) return -1;
+    if (sim_step(s->sim)) {
+        s->diverged = 1;
+        return -1;
+    }
     hist_add(&s->hist, s->sim, sim_time(s->sim));
     return 0;
 }
@@ -88,6 +91,7 @@ int session_reload(Session *s)
     s->scn = *now;
     if (what == RUN_RELOAD_RESTARTED) {
         s->sim = run_sim(s->run);
+        s->diverged = 0;
         hist_reset(&s->hist, 0);
     }
     road_from_scenario(s);
@@ -110,6 +114,7 @@ int session_watch(Session *s, Watch *w)
 int session_restart(Session *s)
 {
     if (sim_restart(s->sim)) return -1;
+    s->diverged = 0;
     hist_reset(&s->hist, 0);
     /* the restarted road is the scenario's: put the live settings back */
     if (s->speed != s->scn.road.speed) road_set_speed(sim_road(s->sim), s->speed);

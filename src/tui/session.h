@@ -31,6 +31,7 @@ typedef struct Session {
     int cls;                 /* ISO class shown and moved by the keys, -1: the scenario's own G_q */
     double speed;            /* vehicle speed now [m/s] */
     int reload_failed;       /* 1 while the file on disk does not load */
+    int diverged;            /* 1 from a divergence until a restart: the run stands still */
     time_t reload_at;        /* last successful reload, 0 for none yet */
     RunReload reloaded;      /* what it changed */
     char message[512];       /* the reload error ("file:line: ...") */

@@ -42,14 +42,19 @@ static void draw_status(const View *v, Session *s, int cols)
 {
     char road[32], factor[32];
     if (v->factor <= 0) snprintf(factor, sizeof factor, "max x%.0f", v->achieved);
-    else if (!v->paused && v->achieved < 0.9 * v->factor) snprintf(factor, sizeof factor, "x%g (x%.2g)", v->factor, v->achieved);
+    else if (!v->paused && !s->diverged && v->achieved < 0.9 * v->factor) snprintf(factor, sizeof factor, "x%g (x%.2g)", v->factor, v->achieved);
     else snprintf(factor, sizeof factor, "x%g", v->factor);
     attr_set(A_BOLD, 0, NULL);
     mvprintw(0, 1, "cablab");
     attr_set(A_NORMAL, 0, NULL);
     printw("  %s  road %s  %.1f m/s  t %.2f s  %s  %.0f fps", basename_of(s->path),
            session_road_label(s, road, sizeof road), s->speed, sim_time(s->sim), factor, v->fps);
-    if (v->paused) {
+    if (s->diverged) {
+        /* stays until r: a stopped run must not look like a slow one */
+        attr_set(chart_lane_attr(1) | A_REVERSE | A_BOLD, 0, NULL);
+        printw("  DIVERGED (r restarts) ");
+        attr_set(A_NORMAL, 0, NULL);
+    } else if (v->paused) {
         attr_set(A_REVERSE, 0, NULL);
         printw("  PAUSED ");
         attr_set(A_NORMAL, 0, NULL);

@@ -13,10 +13,9 @@
  *      pipe and the file watch for TICK_S (or until a command when
  *      paused).
  *
- * To say which lane a hanging controller is in, every lane's controller
- * gets its operations interposed (Tracked): its step and reset note the
- * lane in an atomic before they call the real ones.  That costs two
- * stores a call and keeps the core and the Lua layer unaware of threads.
+ * To say which lane a hanging controller is in, the Sim publishes the lane
+ * whose controller runs into an atomic of the worker (sim_publish_lane):
+ * two relaxed stores a call, and the core stays unaware of the threads.
  */
 #include "worker.h"
 
@@ -107,18 +106,17 @@ static int class_step(const Session *s, int dir)
 }
 
 /* The state of the stepping loop, the worker's alone. */
-typedef struct Run {
+typedef struct Loop {
     double last;             /* when the last round began */
     double debt;             /* simulated seconds owed to the wall clock */
     double behind_since;     /* since when the worker has owed steps, -1: it does not */
     double reload_due;       /* when to reload, 0 for no change pending */
-    int diverged;
     int was_running;
     int paused;
     double factor;
-} Run;
+} Loop;
 
-static void command(Worker *w, Run *r, WorkerCmd cmd, int arg)
+static void command(Worker *w, Loop *r, WorkerCmd cmd, int arg)
 {
     Session *s = w->session;
     char msg[256];
@@ -137,7 +135,6 @@ static void command(Worker *w, Run *r, WorkerCmd cmd, int arg)
         if (session_restart(s)) {
             note(w, sim_error(s->sim));
         } else {
-            r->diverged = 0;
             r->debt = 0;
         }
         break;
@@ -150,7 +147,7 @@ static void command(Worker *w, Run *r, WorkerCmd cmd, int arg)
 }
 
 /* Applies what the keys sent since the last round (mu held). */
-static void take_commands(Worker *w, Run *r)
+static void take_commands(Worker *w, Loop *r)
 {
     struct { WorkerCmd cmd; int arg; } q[WORKER_QUEUE];
     pthread_mutex_lock(&w->qmu);
@@ -170,7 +167,7 @@ static void take_commands(Worker *w, Run *r)
     set_task(w, WORKER_IDLE);
 }
 
-static void reload(Worker *w, Run *r)
+static void reload(Worker *w, Loop *r)
 {
     Session *s = w->session;
     set_task(w, WORKER_RELOAD);
@@ -187,11 +184,11 @@ static void reload(Worker *w, Run *r)
 /* Steps what the wall clock asks, for at most WORKER_BATCH_S.  1 when
  * steps are still owed (or the factor is "max"): the next round comes at
  * once. */
-static int step_batch(Worker *w, Run *r)
+static int step_batch(Worker *w, Loop *r)
 {
     Session *s = w->session;
     double now = worker_now(), dt = s->scn.dt;
-    int running = !r->paused && !r->diverged;
+    int running = !r->paused && !s->diverged;
     /* no debt across a pause: only time spent running is owed */
     if (running && r->was_running && r->factor > 0) r->debt += (now - r->last) * r->factor;
     r->last = now;
@@ -208,8 +205,7 @@ static int step_batch(Worker *w, Run *r)
             owed = 1;
             break;
         }
-        if (session_step(s)) {
-            r->diverged = 1;
+        if (session_step(s)) {          /* the session stays diverged until a restart */
             note(w, sim_error(s->sim));
             break;
         }
@@ -242,7 +238,7 @@ static void hand_over(Worker *w)
 }
 
 /* Sleeps without mu until a command, a file change or the next tick. */
-static void sleep_round(Worker *w, Run *r, int running)
+static void sleep_round(Worker *w, Loop *r, int running)
 {
     struct pollfd fds[2] = { { .fd = w->wake[0], .events = POLLIN }, { .fd = watch_fd(w->watch), .events = POLLIN } };
     nfds_t nfds = fds[1].fd >= 0 ? 2 : 1;
@@ -263,7 +259,7 @@ static void sleep_round(Worker *w, Run *r, int running)
 static void *worker_main(void *arg)
 {
     Worker *w = arg;
-    Run r = { .last = worker_now(), .behind_since = -1 };
+    Loop r = { .last = worker_now(), .behind_since = -1 };
     pthread_mutex_lock(&w->mu);
     while (!atomic_load(&w->stop)) {
         take_commands(w, &r);
@@ -271,7 +267,7 @@ static void *worker_main(void *arg)
         int owed = step_batch(w, &r);
         if (watch_check(w->watch)) r.reload_due = worker_now() + DEBOUNCE_S;
         hand_over(w);
-        if (!owed && !atomic_load(&w->stop)) sleep_round(w, &r, !r.paused && !r.diverged);
+        if (!owed && !atomic_load(&w->stop)) sleep_round(w, &r, !r.paused && !w->session->diverged);
     }
     /* closing runs the scripts' finalizers, which may hang as well */
     set_task(w, WORKER_CLOSING);
