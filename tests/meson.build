@@ -62,6 +62,11 @@ test('test_schema', find_program('test_schema.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root(), suite : 'cli')
+# docs/cli.md holds every command's current --help (tools/cli_help.py
+# --write brings it up to date).
+test('test_help_docs', find_program('python3'),
+  args : [files('../tools/cli_help.py'), cablab_exe, '--check'], depends : cablab_exe,
+  workdir : meson.project_source_root(), suite : 'cli')
 # Hostile scenarios and plugins through the real program: every attack ends
 # within 5 s with exit status 2 or 3 and a message naming the limit.
 test('test_hostile_run', find_program('test_hostile.sh'),
