@@ -82,7 +82,15 @@ static void draw_legend(const View *v, Sim *sim, int y, int from, int cols)
                         lane->ctrl->name, lane->enabled ? "" : "(off)");
     }
     int x = cols - len - 1;
-    if (x < from) return;     /* no room: the table's header names them too */
+    if (x < from) {
+        /* an 80-column screen: the names alone (the table's header numbers them) */
+        len = 0;
+        for (int l = 0; l < n; l++)
+            len += snprintf(item[l], sizeof item[l], " %s%s ", sim_lane(sim, l)->ctrl->name,
+                            sim_lane(sim, l)->enabled ? "" : "(off)");
+        x = cols - len - 1;
+    }
+    if (x < from) return;     /* no room at all: the table's header names them too */
     for (int l = 0; l < n; l++) {
         attr_set(sim_lane(sim, l)->enabled ? chart_lane_attr(l) | A_BOLD : A_DIM, 0, NULL);
         mvprintw(y, x, "%s", item[l]);
@@ -116,9 +124,12 @@ static void draw_bottom(const View *v, Session *s, int y, int cols, double now)
         attr_set(A_BOLD, 0, NULL);
         mvprintw(y, 1, "%.*s", cols - 2, v->note);
     } else {
+        /* the short form fits the 78 columns of an 80-column terminal */
+        static const char hints[] =
+            "? help  q quit  space pause  +/- speed  c/C road  [ ] m/s  b bump  1-9 on/off  r restart  e export  y lock";
+        static const char hints_short[] = "?:help q:quit spc:pause +/-:speed c/C:road b:bump 1-9:lanes r:restart e:export";
         attr_set(A_DIM, 0, NULL);
-        mvprintw(y, 1, "%.*s", cols - 2,
-                 "? help  q quit  space pause  +/- speed  c/C road  [ ] m/s  b bump  1-9 on/off  r restart  e export  y lock");
+        mvprintw(y, 1, "%.*s", cols - 2, cols - 2 >= (int)strlen(hints) ? hints : hints_short);
     }
     attr_set(A_NORMAL, 0, NULL);
 }
@@ -129,6 +140,15 @@ static void draw_help(int rows, int cols)
     while (view_keys[n][0]) n++;
     int h = n + 4, w = 56, top = (rows - h) / 2, left = (cols - w) / 2;
     for (int y = 0; y < h; y++) mvhline(top + y, left, ' ', w);
+    /* a frame, so the keys do not read as part of the charts behind */
+    mvhline(top - 1, left - 1, ACS_HLINE, w + 2);
+    mvhline(top + h, left - 1, ACS_HLINE, w + 2);
+    mvvline(top - 1, left - 1, ACS_VLINE, h + 2);
+    mvvline(top - 1, left + w, ACS_VLINE, h + 2);
+    mvaddch(top - 1, left - 1, ACS_ULCORNER);
+    mvaddch(top - 1, left + w, ACS_URCORNER);
+    mvaddch(top + h, left - 1, ACS_LLCORNER);
+    mvaddch(top + h, left + w, ACS_LRCORNER);
     attr_set(A_REVERSE, 0, NULL);
     mvprintw(top, left, "%-*s", w, " cablab keys");
     attr_set(A_NORMAL, 0, NULL);
