@@ -41,6 +41,12 @@ static void test_good(void)
     CHECK(strcmp(s.column, "ax") == 0 && strcmp(s.time, "t") == 0, "plain names %s %s", s.column, s.time);
     csv_free(&s);
 
+    /* as European and Chinese loggers write: ';' between fields, decimal commas */
+    CHECK(READ("t;az\n0;0,5\n0,001;-1,25e1\n", "az", &s, err) == 0, "semicolons and decimal commas: %s", err);
+    CHECK(s.n == 2 && s.t[1] == 0.001 && s.v[0] == 0.5 && s.v[1] == -12.5, "decimal commas read as points");
+    csv_free(&s);
+    refused("t;az\n0;1,000.5\n", strlen("t;az\n0;1,000.5\n"), "az", "2: column 2");
+
     CHECK(READ("time,ax,az\n0,1,-2.5\n1,1,+3\n", "az", &s, err) == 0, "by name: %s", err);
     CHECK(s.n == 2 && s.v[0] == -2.5 && s.v[1] == 3, "by name values");
     csv_free(&s);

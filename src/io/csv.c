@@ -30,6 +30,7 @@ typedef struct Reader {
     char head[CSV_MAX_LINE + 1];     /* the header line, split */
     char *name[CSV_MAX_COLUMNS];     /* into head */
     int nname;
+    char sep;                        /* ',' or, as European loggers write, ';' */
     char *err;
     size_t errlen;
 } Reader;
@@ -90,7 +91,19 @@ static int is_blank(const char *s)
     return *s == 0;
 }
 
-/* Splits r->buf in place into r->field[]: fields are separated by commas,
+/* The separator, from the header line: ';' when it has one outside quotes
+ * (files that write 9,81 for 9.81 separate fields by ';'), else ','. */
+static char separator_of(const char *line)
+{
+    int quoted = 0;
+    for (const char *p = line; *p; p++) {
+        if (*p == '"') quoted = !quoted;
+        else if (*p == ';' && !quoted) return ';';
+    }
+    return ',';
+}
+
+/* Splits r->buf in place into r->field[]: fields are separated by r->sep,
  * trimmed of spaces, and may be quoted ("a, b" and "say ""hi""").  The
  * write position never passes the read position, so unquoting in place
  * is safe.  Returns 0, or -1 (message) for too many columns or a bad
@@ -113,16 +126,16 @@ static int split(Reader *r)
             }
             p++;
             while (is_space(*p)) p++;
-            if (*p && *p != ',') return fail(r, "column %d: text after the closing quote", col);
+            if (*p && *p != r->sep) return fail(r, "column %d: text after the closing quote", col);
         } else {
             char *end = w;
-            for (; *p && *p != ','; p++) {
+            for (; *p && *p != r->sep; p++) {
                 *w++ = *p;
                 if (!is_space(*p)) end = w;
             }
             w = end;
         }
-        int more = *p == ',';
+        int more = *p == r->sep;
         *w++ = 0;
         if (!more) return 0;
         p++;
@@ -130,12 +143,20 @@ static int split(Reader *r)
 }
 
 /* A finite decimal number and nothing else: strtod alone would also take
- * "nan", "inf", hex floats and leading spaces. */
-static int parse_number(const char *s, double *v)
+ * "nan", "inf", hex floats and leading spaces.  In a ';'-separated file
+ * a decimal comma is a decimal point. */
+static int parse_number(const Reader *r, const char *s, double *v)
 {
-    char *end;
-    if (!*s || s[strspn(s, "0123456789+-.eE")]) return -1;
-    *v = strtod(s, &end);
+    char buf[64], *end;
+    size_t n = strlen(s);
+    if (!n || n >= sizeof buf || s[strspn(s, r->sep == ';' ? "0123456789+-.,eE" : "0123456789+-.eE")]) return -1;
+    memcpy(buf, s, n + 1);
+    char *comma = strchr(buf, ',');
+    if (comma) {
+        if (strchr(comma + 1, ',') || strchr(buf, '.')) return -1;    /* 1,000.5 or 1,2,3 */
+        *comma = '.';
+    }
+    *v = strtod(buf, &end);
     return *end || !isfinite(*v) ? -1 : 0;
 }
 
@@ -187,7 +208,7 @@ static int choose_column(const Reader *r, int tcol)
     int first = -1;
     for (int i = 0; i < r->nfield; i++) {
         if (i == tcol) continue;
-        if (parse_number(r->field[i], &v) == 0) return i;
+        if (parse_number(r, r->field[i], &v) == 0) return i;
         if (first < 0) first = i;
     }
     return first;
@@ -200,9 +221,9 @@ static int read_row(Reader *r, int tcol, int *vcol, CsvSeries *out, size_t *cap)
     double t = 0, v;
     if (r->nfield != r->nname) return fail(r, "%d fields where the header has %d", r->nfield, r->nname);
     if (*vcol < 0) *vcol = choose_column(r, tcol);
-    if (tcol >= 0 && parse_number(r->field[tcol], &t))
+    if (tcol >= 0 && parse_number(r, r->field[tcol], &t))
         return fail(r, "column %d: \"%s\" is not a number", tcol + 1, shown(r->field[tcol], a, sizeof a));
-    if (parse_number(r->field[*vcol], &v))
+    if (parse_number(r, r->field[*vcol], &v))
         return fail(r, "column %d: \"%s\" is not a number", *vcol + 1, shown(r->field[*vcol], a, sizeof a));
     if (tcol >= 0 && out->n > 0 && !(t > out->t[out->n - 1]))
         return fail(r, "column %d: time %g does not come after %g", tcol + 1, t, out->t[out->n - 1]);
@@ -244,6 +265,7 @@ int csv_read(FILE *f, const char *column, CsvSeries *out, char *err, size_t errl
         fail(r, "the file is empty: expected a header row such as t,az");
         goto done;
     }
+    r->sep = separator_of(r->buf);
     if (split(r) || read_header(r, column, out, &tcol, &vcol)) goto done;
     while ((got = read_line(r)) == 1) {
         if (is_blank(r->buf)) {

@@ -4,7 +4,8 @@
  * `cablab validate` reads a recorded acceleration from whatever a data
  * logger or a spreadsheet wrote, so the reader accepts the usual variants
  * (CRLF line ends, a UTF-8 byte order mark, quoted names and values, spaces
- * around fields, blank lines at the end) and refuses everything else with a
+ * around fields, blank lines at the end, and the ';' separator with decimal
+ * commas of European and Chinese loggers) and refuses everything else with a
  * message that names the line and the column.  It reads one column and,
  * when the file has one, the time column; other columns must be present
  * on every row but may hold anything.  Lines, columns and rows are bounded
