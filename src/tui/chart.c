@@ -19,8 +19,11 @@ static const unsigned char braille_bit[4][2] = {
 #define SCALE_DECAY_S 3.0
 /* Head room above the peak, so the highest dot is not on the frame. */
 #define SCALE_MARGIN 1.1
-/* The smallest scale, so a resting truck does not zoom into round-off. */
-#define SCALE_MIN 1e-4
+/* The smallest half-range [m/s^2 or rad/s^2], so that an axis that does
+ * not move (roll on a bump across both tracks) shows a flat line, not its
+ * round-off blown up: a driver does not feel a hundredth of that (the
+ * perception threshold of ISO 2631-1 is about 0.015 m/s^2). */
+#define SCALE_MIN 0.01
 /* Time labels every so many seconds: five or six in the 10 s window. */
 #define TIME_TICK_S 2.0
 
