@@ -10,7 +10,10 @@
  *   - a new cab mass rebuilds the truck without a jolt: the trucks keep
  *     their deviation from equilibrium;
  *   - a new wheelbase restarts the run, so the rear wheels read the road
- *     at the new wheelbase.
+ *     at the new wheelbase;
+ *   - 100 reloads of a scenario whose load leaves failed inner runs holding
+ *     Lua controllers keep the resident memory bounded (each state is
+ *     closed when its last controller goes).
  */
 #include <math.h>
 #include <stdio.h>
@@ -187,6 +190,55 @@ static void changed_reloads(void)
     run_free(r);
 }
 
+/* Resident memory of this process [MB], from /proc. */
+static double rss_mb(void)
+{
+    char line[256];
+    double kb = 0;
+    FILE *f = fopen("/proc/self/status", "r");
+    while (f && fgets(line, sizeof line, f))
+        if (sscanf(line, "VmRSS: %lf", &kb) == 1) break;
+    if (f) fclose(f);
+    return kb / 1024;
+}
+
+/* The reload figure of the TUI: 100 MB after 100 reloads. */
+#define RELOADS 100
+#define RSS_LIMIT_MB 100.0
+
+static void reloads_do_not_leak(void)
+{
+    char path[96], err[512];
+    RunReload what;
+    snprintf(path, sizeof path, "%s/hold.lua", dir);
+    FILE *f = fopen(path, "w");
+    fprintf(f, "return cablab.controller { init = function(self) self.big = string.rep('x', 1e6) end,\n"
+               "  step = function() return 0, 0, 0, 0 end }\n");
+    fclose(f);
+    f = fopen(new_path, "w");
+    fprintf(f, "for i = 1, 3 do\n"
+               "  pcall(cablab.run, cablab.scenario { duration = 0.5, settle = 0,\n"
+               "    controllers = { 'hold.lua', 'nonexistent.lua' } })\n"
+               "end\n"
+               "return cablab.scenario { duration = 600, controllers = { 'passive', 'hold.lua' } }\n");
+    fclose(f);
+    rename(new_path, SCN);
+    Run *r = open_run();
+    if (!r) return;
+    double before = rss_mb();
+    int ok = 1;
+    for (int i = 0; i < RELOADS && ok; i++) ok = run_reload(r, &what, err, sizeof err) == EXIT_OK;
+    double after = rss_mb();
+    CHECK(ok, "%d reloads of the leaking scenario: %s", RELOADS, ok ? "ok" : err);
+    printf("  %d reloads: resident memory %.1f MB before, %.1f MB after\n", RELOADS, before, after);
+#ifndef __SANITIZE_ADDRESS__    /* ASan keeps freed memory in quarantine; its leak check is the test there */
+    CHECK(after < RSS_LIMIT_MB, "resident memory after %d reloads %.1f MB, under %.0f MB", RELOADS, after,
+          RSS_LIMIT_MB);
+#endif
+    run_free(r);
+    unlink(path);
+}
+
 int main(void)
 {
     if (!mkdtemp(dir)) return 1;
@@ -195,6 +247,7 @@ int main(void)
     unchanged_reloads();
     failed_reload();
     changed_reloads();
+    reloads_do_not_leak();
     unlink(SCN);
     rmdir(dir);
     return tu_done("test_run");
