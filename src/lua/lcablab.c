@@ -405,6 +405,20 @@ static void unknown_top_key(lua_State *L, const Scenario *scn, const char *key, 
                         sg.best ? sg.best : "", sg.best ? "?)" : "");
 }
 
+void lcablab_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, void *meta_base, const char *where)
+{
+    static const char *const not_params[] = { VEHICLE_SET_META, NULL };
+    idx = lua_absindex(L, idx);
+    fill_fields(L, idx, params_fields, p, "vehicle.", where, not_params);
+    if (lua_getfield(L, idx, VEHICLE_SET_META) != LUA_TNIL && meta) {
+        if (!lua_istable(L, -1))
+            lcablab_input_error(L, where, "vehicle.%s: expects a table of fields, got %s", VEHICLE_SET_META,
+                                luaL_typename(L, -1));
+        fill_fields(L, -1, meta, meta_base, "vehicle." VEHICLE_SET_META ".", where, NULL);
+    }
+    lua_pop(L, 1);
+}
+
 void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where)
 {
     char prefix[80], err[MSG_LEN];
@@ -417,11 +431,17 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
             lcablab_input_error(L, where, "scenario: unexpected list entry (fields are name = value)");
         const char *key = lua_tostring(L, -2);
         const ScenarioSection *sec = scenario_section(key);
+        int vehicle = sec && sec->fields == params_fields;
+        if (vehicle && lua_type(L, -1) == LUA_TSTRING) {   /* vehicle = "NAME": a named set */
+            script_push_vehicle_set(L, lua_tostring(L, -1), where);
+            lua_replace(L, -2);
+        }
         if (sec && *sec->name) {
             if (!lua_istable(L, -1))
                 lcablab_input_error(L, where, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
             snprintf(prefix, sizeof prefix, "%s.", key);
-            fill_fields(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);
+            if (vehicle) lcablab_to_vehicle(L, -1, &scn->vehicle, NULL, NULL, where);
+            else fill_fields(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);
         } else if (is_plugin_key(scn, key)) {
             if (!lua_istable(L, -1))
                 lcablab_input_error(L, where, "%s: expects a table of plugin parameters, got %s", key,

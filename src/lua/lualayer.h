@@ -56,6 +56,16 @@ int lcablab_input_message(lua_State *L, int idx);
  * input error naming the field path, prefixed by where. */
 void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where);
 
+/* Sets p from the vehicle table at idx (a scenario's `vehicle = {...}` or
+ * a vehicle set's file).  Its key VEHICLE_SET_META is not a parameter: a
+ * calibrated set records there how it was fitted, and when meta is not
+ * NULL that table is read into meta_base by the fields meta. */
+void lcablab_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, void *meta_base, const char *where);
+
+/* Pushes the table of the vehicle set `name` (see script_load_vehicle);
+ * raises an input error naming it when there is none. */
+void script_push_vehicle_set(lua_State *L, const char *name, const char *where);
+
 /* The "file:line:" of the cablab.scenario call that made the table at idx,
  * or NULL if it was not made by cablab.scenario. */
 const char *lcablab_scenario_where(lua_State *L, int idx);

@@ -514,3 +514,77 @@ int script_set_text(Script *s, Scenario *scn, const char *assignment, char *err,
     s->status = EXIT_INPUT;
     return EXIT_INPUT;
 }
+
+/* ---- vehicle sets ------------------------------------------------------ */
+
+#define VEHICLE_SET_DIR "vehicles"
+#define LUA_SUFFIX ".lua"
+
+static int is_lua_path(const char *name)
+{
+    size_t n = strlen(name), k = strlen(LUA_SUFFIX);
+    return n > k && strcmp(name + n - k, LUA_SUFFIX) == 0;
+}
+
+/* The set's table: a file is run like a module; a name goes through the
+ * sandboxed require, so it is found wherever a scenario's modules are. */
+static int push_set(lua_State *L)
+{
+    Script *s = script_of(L);
+    const char *name = lua_tostring(L, 1);
+    char module[SCRIPT_PATH];
+    if (is_lua_path(name)) {
+        if (!readable(name)) lcablab_input_error(L, "", "vehicle \"%s\": cannot read the file", name);
+        load_file(s, L, name);
+        lua_call(L, 0, 1);
+        return 1;
+    }
+    snprintf(module, sizeof module, "%s.%s", VEHICLE_SET_DIR, name);
+    push_env(s, L);
+    lua_getfield(L, -1, "require");
+    lua_pushstring(L, module);
+    lua_call(L, 1, 1);
+    return 1;
+}
+
+void script_push_vehicle_set(lua_State *L, const char *name, const char *where)
+{
+    lua_pushcfunction(L, push_set);
+    lua_pushstring(L, name);
+    if (lua_pcall(L, 1, 1, 0) != LUA_OK) {
+        if (lcablab_input_message(L, -1)) lua_error(L);
+        lcablab_input_error(L, where, "vehicle \"%s\": %s", name, lua_tostring(L, -1));
+    }
+    if (!lua_istable(L, -1))
+        lcablab_input_error(L, where, "vehicle \"%s\": a vehicle set returns a table of vehicle fields, this one "
+                            "returned %s", name, luaL_typename(L, -1));
+}
+
+typedef struct VehicleCtx {
+    const char *name;
+    Params *p;
+    const Field *meta;
+    void *meta_base;
+} VehicleCtx;
+
+static int vehicle_protected(lua_State *L)
+{
+    VehicleCtx *c = lua_touserdata(L, 1);
+    char where[SCRIPT_PATH + 2];
+    snprintf(where, sizeof where, "vehicle %s:", c->name);
+    script_push_vehicle_set(L, c->name, where);
+    lcablab_to_vehicle(L, -1, c->p, c->meta, c->meta_base, where);
+    const char *msg = params_check(c->p);
+    if (msg) lcablab_input_error(L, where, "%s", msg);
+    return 0;
+}
+
+int script_load_vehicle(Script *s, const char *name, Params *p, const Field *meta, void *meta_base, char *err,
+                        size_t errlen)
+{
+    Params tmp = *p;
+    VehicleCtx c = { name, &tmp, meta, meta_base };
+    int rc = protect(s, s->L, vehicle_protected, &c, 0, "to load a file", name, err, errlen);
+    if (rc == 0) *p = tmp;
+    return rc;
+}

@@ -75,6 +75,21 @@ Ctrl *script_make_ctrl(Script *s, const Scenario *scn, const Model *m, const cha
  * Returns 0, or 2 with a message. */
 int script_set_text(Script *s, Scenario *scn, const char *assignment, char *err, size_t errlen);
 
+/* A vehicle set is a Lua file that returns a table of vehicle fields
+ * (params_fields), as `vehicle = require "vehicles.NAME"` or the shorthand
+ * `vehicle = "NAME"` in a scenario uses it.  A set made by `cablab
+ * calibrate` also holds VEHICLE_SET_META = {...}: how it was fitted. */
+#define VEHICLE_SET_META "calibration"
+
+/* Loads the vehicle set `name` into p (which holds defaults or earlier
+ * values): a name is the module vehicles.NAME, looked for where require
+ * looks (lua/vehicles/NAME.lua here or in the data dir, among others); a
+ * name ending in ".lua" is a file path.  When meta is not NULL, the set's
+ * VEHICLE_SET_META table is read into meta_base by those fields.  Returns 0,
+ * or 2/3 with a message (script_status). */
+int script_load_vehicle(Script *s, const char *name, Params *p, const Field *meta, void *meta_base, char *err,
+                        size_t errlen);
+
 /* The status (2 or 3) of the last failure. */
 int script_status(const Script *s);
 
