@@ -29,6 +29,7 @@ static const Command commands[] = {
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
     { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
     { "validate", cmd_validate, "the passive model against a measured cab acceleration" },
+    { "calibrate", cmd_calibrate, "fit vehicle parameters to measured RMS at several speeds" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

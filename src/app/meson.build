@@ -9,8 +9,10 @@ app_src = files(
   'cmd_fuzzy.c',
   'cmd_bench.c',
   'cmd_validate.c',
+  'cmd_calibrate.c',
+  'validation.c',
   'report.c',
 )
 cablab_exe = executable('cablab', app_src,
-  dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],
+  dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep, dependency('threads')],
   install : true)
