@@ -61,3 +61,12 @@ test('test_schema', find_program('test_schema.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root(), suite : 'cli')
+# validate and calibrate against the physics (coherence, sensor) and the
+# shipped calibrated set; test_calibrate redoes that set's fit from the
+# spec's defaults (a minute or two).
+test('test_validate', find_program('test_validate.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 300,
+  workdir : meson.project_source_root(), suite : 'validate')
+test('test_calibrate', find_program('test_calibrate.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 900,
+  workdir : meson.project_source_root(), suite : 'validate')

@@ -57,7 +57,7 @@ static const char usage[] =
     "                   (the sensor and coherence stay fixed unless fitted;\n"
     "                   --vehicle is the starting point, default the spec's)\n"
     "  --duration T     simulated time per road [s] (default 30; 4 roads)\n"
-    "  --tol PCT        stop when every point is within PCT % (default 0.5), or\n"
+    "  --tol PCT        stop when every point is within PCT % (default 1), or\n"
     "                   when 30 evaluations gained less than 1 % in J\n"
     "  --evaluations N  objective evaluations per coherence option (default 150)\n"
     "  --out FILE.lua   the vehicle set to write (atomically); as\n"
@@ -76,7 +76,9 @@ static const char usage[] =
 #define MAX_PARAMS 16
 #define INITIAL_STEP 0.5        /* in t: the first simplex spans about a quarter of each range */
 #define FAILED_J 1e3            /* a parameter set that does not run scores worse than any that does */
-#define DEFAULT_TOL_PCT 0.5     /* far inside the scatter of a 30 s road test */
+/* Closer than this would fit the scatter of the simulated mean (about 2 %
+ * from one set of roads to another), not the truck. */
+#define DEFAULT_TOL_PCT 1.0
 #define DEFAULT_EVALS 150
 /* Four roads of 30 s (the paper's record length) per point: their mean
  * scatters by about 2 % from road to road set, and an evaluation of two
@@ -490,7 +492,8 @@ static void write_set(FILE *f, const Cal *c, int argc, char **argv, double wall_
     fprintf(f, "-- A vehicle set written by `cablab calibrate` (docs/validate.md); the fields\n"
                "-- not listed keep the spec's defaults.  Load it with `vehicle = require \"...\"`,\n"
                "-- `vehicle = \"NAME\"` (for lua/vehicles/NAME.lua) or `cablab validate --vehicle`.\n--\n-- ");
-    for (int i = 0; i < argc; i++) fprintf(f, "%s%s", i ? " " : "", argv[i]);
+    fputs("cablab", f);
+    for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
     fprintf(f, "\n--\n-- G_q(n0) %.6g m^3, %s coherence, sensor at x %g m, y %g m, %d road%s of %g s from seed %d\n",
             c->scn.road.gq, coherence_name(c->setup.coherence), c->setup.sensor[0], c->setup.sensor[1],
             c->setup.seeds, c->setup.seeds > 1 ? "s" : "", c->setup.duration, c->setup.seed);
@@ -509,7 +512,7 @@ static void write_set(FILE *f, const Cal *c, int argc, char **argv, double wall_
             for (int i = 0; i < fl->n; i++) fprintf(f, "%s%.10g", i ? ", " : "", v[i]);
             fputc('}', f);
         } else {
-            fprintf(f, "%.6g", *v);
+            fprintf(f, "%.10g", *v);
         }
         fprintf(f, ",  -- %s, default %.6g", fl->unit, *d);
         if (p) fprintf(f, ", fitted within %.6g-%.6g", p->lo, p->hi);
