@@ -10,6 +10,7 @@
 #include "afile.h"
 #include "cli.h"
 #include "csv.h"
+#include "plot.h"
 #include "report.h"
 #include "run.h"
 #include "watch.h"
@@ -17,8 +18,8 @@
 #define MAX_SETS 64
 
 static const char usage[] =
-    "usage: cablab run SCENARIO [--json] [--csv FILE] [--set KEY=VALUE]... [--watch]\n"
-    "                  [--trust] [--budget N] [--mem-mb M] [--step-ms MS] [--max-cpu S]\n"
+    "usage: cablab run SCENARIO [--json] [--csv FILE [--every N]] [--plot FILE]\n"
+    "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M] [--step-ms MS] [--max-cpu S]\n"
     "                  [--max-sim S]\n"
     "\n"
     "Runs a scenario headless: every controller it lists drives the same truck over\n"
@@ -30,6 +31,9 @@ static const char usage[] =
     "  --csv FILE      write the time series (road, cab accelerations, damper forces),\n"
     "                  atomically: an interrupted run leaves no partial file; - is\n"
     "                  stdout, and the table or JSON then goes to stderr\n"
+    "  --every N       a CSV row every N steps only (default 1)\n"
+    "  --plot FILE     draw cab heave, pitch and roll acceleration over time and\n"
+    "                  the RMS bars of every controller (.png, .svg or .pdf; gnuplot)\n"
     "  --set K=V       override a scenario field: road.speed=12, duration=60,\n"
     "                  mpc.horizon=30, vehicle.cab_mass=1100, skyhook.c_sky=4000\n"
     "  --watch         run again whenever the scenario or a file it loaded changes\n"
@@ -48,8 +52,8 @@ static const char usage[] =
     "limit, or a controller that faulted and fell back to passive.\n";
 
 typedef struct RunArgs {
-    const char *scenario, *csv;
-    int json, watch;
+    const char *scenario, *csv, *plot;
+    int json, watch, every;
     char *sets[MAX_SETS];
     int nsets;
     ScriptOpts opts;
@@ -81,6 +85,11 @@ static int parse(int argc, char **argv, RunArgs *a)
             a->opts.trust = 1;
         } else if (strcmp(s, "--csv") == 0 && i + 1 < argc) {
             a->csv = argv[++i];
+        } else if (strcmp(s, "--plot") == 0 && i + 1 < argc) {
+            a->plot = argv[++i];
+        } else if (strcmp(s, "--every") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, 1e9, &v)) return EXIT_INPUT;
+            a->every = (int)v;
         } else if (strcmp(s, "--set") == 0 && i + 1 < argc) {
             if (a->nsets == MAX_SETS) return cli_fail("run", "at most %d --set options", MAX_SETS);
             a->sets[a->nsets++] = argv[++i];
@@ -101,7 +110,8 @@ static int parse(int argc, char **argv, RunArgs *a)
             a->opts.max_sim_s = v;
         } else if (s[0] == '-') {
             return cli_fail("run", "unknown option \"%s\"%s", s,
-                            strcmp(s, "--set") == 0 || strcmp(s, "--csv") == 0 ? " without a value" : "");
+                            strcmp(s, "--set") == 0 || strcmp(s, "--csv") == 0 || strcmp(s, "--plot") == 0
+                                ? " without a value" : "");
         } else if (!a->scenario) {
             a->scenario = s;
         } else {
@@ -109,6 +119,9 @@ static int parse(int argc, char **argv, RunArgs *a)
         }
     }
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
+    char err[256];
+    if (a->plot && plot_check_path(a->plot, err, sizeof err)) return cli_fail("run", "%s", err);
+    if (a->every && !a->csv) return cli_fail("run", "--every thins the --csv rows: give --csv too");
     if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = print_stderr;   /* stdout is the series */
     return 0;
 }
@@ -122,10 +135,20 @@ static void csv_header(FILE *f, Sim *sim)
     fputc('\n', f);
 }
 
+/* Where each step goes: the CSV (every `every` steps) and the plot's trace. */
+typedef struct Rows {
+    FILE *csv;
+    long every, step;
+    PlotTrace *trace;
+} Rows;
+
+/* The points of a time trace in the figure: more than its width in pixels
+ * shows no more, fewer loses the shape of a 3 Hz oscillation over 30 s. */
+#define PLOT_TRACE_POINTS 6000
+
 /* One CSV row per step; a write error stops the run. */
-static int csv_row(void *ud, Sim *sim)
+static int csv_row(FILE *f, Sim *sim)
 {
-    FILE *f = ud;
     Sensors s;
     sim_sensors(sim, sim_lane(sim, 0), &s);
     fprintf(f, "%.6f,%.6g,%.6g,%.6g,%.6g", sim_time(sim), s.road[0], s.road[1], s.road[2], s.road[3]);
@@ -136,6 +159,13 @@ static int csv_row(void *ud, Sim *sim)
     }
     fputc('\n', f);
     return ferror(f) ? -1 : 0;
+}
+
+static int rows(void *ud, Sim *sim)
+{
+    Rows *r = ud;
+    if (r->csv && r->step++ % r->every == 0 && csv_row(r->csv, sim)) return -1;
+    return r->trace ? plot_trace_row(r->trace, sim) : 0;
 }
 
 /* One run: load, simulate, report; w (may be NULL) is given every file the
@@ -164,10 +194,15 @@ static int run_once(const RunArgs *a, Watch *w)
         goto done;
     }
     if (csv) csv_header(csv, sim);
-    rc = run_to_end(run, csv ? csv_row : NULL, csv);
+    const Scenario *scn = sim_scenario(sim);
+    PlotTrace trace;
+    plot_trace_init(&trace, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, 0);
+    Rows sink = { csv, a->every ? a->every : 1, 0, a->plot ? &trace : NULL };
+    rc = run_to_end(run, csv || a->plot ? rows : NULL, &sink);
     const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
     if (stopped) fprintf(stderr, "cablab run: %s\n", stopped);
-    if (rc == EXIT_INPUT) fprintf(stderr, "cablab run: %s: write error, the run stopped\n", a->csv);
+    if (rc == EXIT_INPUT && a->csv) fprintf(stderr, "cablab run: %s: write error, the run stopped\n", a->csv);
+    else if (rc == EXIT_INPUT) fprintf(stderr, "cablab run: out of memory recording the plot\n");
     if (csv && rc == EXIT_INPUT) afile_abort(&af);
     else if (csv && afile_commit(&af, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
@@ -179,6 +214,11 @@ static int run_once(const RunArgs *a, Watch *w)
     else report_table(out, sim);
     fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
+    if (a->plot && rc != EXIT_INPUT && plot_run(a->plot, sim, &trace, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    plot_trace_free(&trace);
 done:
     run_free(run);
     return rc;
