@@ -28,5 +28,8 @@ int cmd_bench(int argc, char **argv);
 int cmd_tune(int argc, char **argv);
 int cmd_fuzzy(int argc, char **argv);
 int cmd_validate(int argc, char **argv);
+int cmd_frf(int argc, char **argv);
+int cmd_psd(int argc, char **argv);
+int cmd_lab(int argc, char **argv);
 
 #endif

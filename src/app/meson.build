@@ -11,6 +11,7 @@ app_src = files(
   'cmd_validate.c',
   'report.c',
   'plot.c',
+  'cmd_frf.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],

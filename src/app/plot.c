@@ -104,7 +104,15 @@ Plot *plot_open(const char *path, int width, int height, char *err, size_t errle
         goto fail;
     }
     close(fds[0]);
-    p->in = fdopen(fds[1], "w");
+    if (!(p->in = fdopen(fds[1], "w"))) {
+        snprintf(err, errlen, "--plot: %s", strerror(errno));
+        kill(p->pid, SIGTERM);
+        waitpid(p->pid, NULL, 0);
+        afile_abort(&p->af);
+        close(fds[1]);
+        free(p);
+        return NULL;
+    }
     /* gnuplot dying mid-figure must be an error message, not SIGPIPE */
     struct sigaction ign = { .sa_handler = SIG_IGN };
     sigaction(SIGPIPE, &ign, &p->old_pipe);
@@ -117,6 +125,14 @@ fail:
     close(fds[1]);
     free(p);
     return NULL;
+}
+
+void plot_text(Plot *p, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vfprintf(p->in, fmt, ap);
+    va_end(ap);
 }
 
 void plot_cmd(Plot *p, const char *fmt, ...)
@@ -272,9 +288,9 @@ int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t 
     plot_block_begin(p, "bars");
     for (const MetricsField *f = metrics_fields; f->key; f++) {
         if (!is_bar(f)) continue;
-        fprintf(p->in, "\"%s %s\"", strcmp(f->group, "rms") == 0 ? "rms" : "weighted", f->key);
-        for (int i = 0; i < nl; i++) fprintf(p->in, " %.7g", metrics_value(f, &r[i]));
-        fputc('\n', p->in);
+        plot_text(p, "\"%s %s\"", strcmp(f->group, "rms") == 0 ? "rms" : "weighted", f->key);
+        for (int i = 0; i < nl; i++) plot_text(p, " %.7g", metrics_value(f, &r[i]));
+        plot_cmd(p, "%s", "");
     }
     plot_block_end(p);
 
@@ -288,12 +304,12 @@ int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t 
         plot_cmd(p, "set xlabel 'time [s]'");
         plot_cmd(p, "set arrow 1 from first %g, graph 0 to first %g, graph 1 nohead dt 2 lc rgb '#808080'",
                  s->settle, s->settle);
-        fputs("plot ", p->in);
+        plot_text(p, "plot ");
         for (int i = 0; i < tr->nlanes; i++)
-            fprintf(p->in, "%s$trace using 1:%d with lines lw 1 lc rgb '%s' title %s", i ? ", " : "",
+            plot_text(p, "%s$trace using 1:%d with lines lw 1 lc rgb '%s' title %s", i ? ", " : "",
                     2 + 3 * i + a, plot_colour(i),
                     a ? "''" : plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
-        fputc('\n', p->in);
+        plot_cmd(p, "%s", "");
     }
     plot_cmd(p, "unset arrow 1");
     plot_cmd(p, "set origin 0,0; set size 1,%g", bars_h);
@@ -303,11 +319,11 @@ int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t 
     plot_cmd(p, "set style data histograms; set style histogram clustered gap 1");
     plot_cmd(p, "set style fill solid 0.85 border -1; set boxwidth 0.9; set yrange [0:*]");
     plot_cmd(p, "set xtics scale 0");
-    fputs("plot ", p->in);
+    plot_text(p, "plot ");
     for (int i = 0; i < nl; i++)
-        fprintf(p->in, "%s$bars using %d%s lc rgb '%s' title %s", i ? ", " : "", 2 + i, i ? "" : ":xtic(1)",
+        plot_text(p, "%s$bars using %d%s lc rgb '%s' title %s", i ? ", " : "", 2 + i, i ? "" : ":xtic(1)",
                 plot_colour(i), plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
-    fputc('\n', p->in);
+    plot_cmd(p, "%s", "");
     plot_cmd(p, "unset multiplot");
     return plot_close(p, err, errlen);
 }

@@ -26,8 +26,10 @@ int plot_check_path(const char *path, char *err, size_t errlen);
  * started or the file cannot be opened. */
 Plot *plot_open(const char *path, int width, int height, char *err, size_t errlen);
 
-/* One gnuplot command (a line end is added). */
+/* One gnuplot command (a line end is added), or a part of one (plot_text;
+ * the command ends with the next plot_cmd). */
 void plot_cmd(Plot *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void plot_text(Plot *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* s as a gnuplot string literal: single-quoted, quotes doubled, so any
  * controller name is only text.  Returns buf. */

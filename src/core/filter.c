@@ -9,6 +9,7 @@
  */
 #include "filter.h"
 
+#include <complex.h>
 #include <gsl/gsl_complex.h>
 #include <gsl/gsl_complex_math.h>
 #include <math.h>
@@ -22,12 +23,12 @@ double filter_prewarp(double f_hz, double fs)
     return 2.0 * fs * tan(M_PI * f_hz / fs);
 }
 
-double filter_analog_gain(const FilterAnalog *sec, double f_hz)
+double complex filter_analog_response(const FilterAnalog *sec, double f_hz)
 {
     double w = 2.0 * M_PI * f_hz;
     /* p(jw) = (p2 - p0 w^2) + j p1 w for p(s) = p0 s^2 + p1 s + p2 */
-    double num = hypot(sec->b[2] - sec->b[0] * w * w, sec->b[1] * w);
-    double den = hypot(sec->a[2] - sec->a[0] * w * w, sec->a[1] * w);
+    double complex num = (sec->b[2] - sec->b[0] * w * w) + I * sec->b[1] * w;
+    double complex den = (sec->a[2] - sec->a[0] * w * w) + I * sec->a[1] * w;
     return num / den;
 }
 

@@ -13,6 +13,8 @@
 #ifndef CABLAB_FILTER_H
 #define CABLAB_FILTER_H
 
+#include <complex.h>
+
 /* Enough for the largest cascade in use: ISO Wk (band high-pass, band
  * low-pass, transition, upward step). */
 #define FILTER_MAX_SECTIONS 4
@@ -41,8 +43,8 @@ typedef struct FilterAnalog {
  * Designing with it puts a corner exactly at f_hz.  Needs 0 <= f_hz < fs/2. */
 double filter_prewarp(double f_hz, double fs);
 
-/* |H(j 2 pi f_hz)| of one analog section. */
-double filter_analog_gain(const FilterAnalog *sec, double f_hz);
+/* H(j 2 pi f_hz) of one analog section. */
+double complex filter_analog_response(const FilterAnalog *sec, double f_hz);
 
 /* Appends the bilinear transform of sec (at sample rate fs, no further
  * warping: put prewarped frequencies in sec) as a new section with zero

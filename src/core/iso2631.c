@@ -89,11 +89,16 @@ int iso_weighting_design(Filter *f, IsoWeighting w, double fs)
     return 0;
 }
 
-double iso_weighting_analog_gain(IsoWeighting w, double f_hz)
+double complex iso_weighting_analog_response(IsoWeighting w, double f_hz)
 {
     FilterAnalog sec[FILTER_MAX_SECTIONS];
     int n = iso_sections(w, 0.0, sec);
-    double g = 1.0;
-    for (int i = 0; i < n; i++) g *= filter_analog_gain(&sec[i], f_hz);
-    return g;
+    double complex h = 1.0;
+    for (int i = 0; i < n; i++) h *= filter_analog_response(&sec[i], f_hz);
+    return h;
+}
+
+double iso_weighting_analog_gain(IsoWeighting w, double f_hz)
+{
+    return cabs(iso_weighting_analog_response(w, f_hz));
 }

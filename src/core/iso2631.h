@@ -23,8 +23,9 @@ typedef enum { ISO_WK, ISO_WE } IsoWeighting;
  * fs/2). */
 int iso_weighting_design(Filter *f, IsoWeighting w, double fs);
 
-/* |H(j 2 pi f_hz)| straight from the analog definition, every factor
- * included. */
+/* H(j 2 pi f_hz) straight from the analog definition, every factor
+ * included (frequency responses through the weighting), and its modulus. */
+double complex iso_weighting_analog_response(IsoWeighting w, double f_hz);
 double iso_weighting_analog_gain(IsoWeighting w, double f_hz);
 
 #endif

@@ -8,6 +8,7 @@ core_src = files(
   'actuator.c',
   'model.c',
   'linear.c',
+  'frf.c',
   'ctrl.c',
   'filter.c',
   'iso2631.c',
