@@ -29,6 +29,7 @@ static const Command commands[] = {
     { "modes", cmd_modes, "natural frequencies and damping of the linearised truck" },
     { "road", cmd_road, "an ISO 8608 road profile as CSV, and its PSD" },
     { "validate", cmd_validate, "the passive model against a measured cab acceleration" },
+    { "psd", cmd_psd, "Welch PSD of every controller's cab accelerations on one road" },
     { "frf", cmd_frf, "frequency responses of the linearised truck, road to cab" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

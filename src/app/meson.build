@@ -12,6 +12,7 @@ app_src = files(
   'report.c',
   'plot.c',
   'cmd_frf.c',
+  'cmd_psd.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],

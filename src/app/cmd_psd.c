@@ -1,0 +1,251 @@
+/*
+ * cmd_psd.c -- `cablab psd`: the Welch PSD of every controller's cab
+ * accelerations on the scenario's road, with the RMS per octave band.
+ *
+ * The time series are the run's own (PlotTrace records them from the
+ * settle time on, as the metrics count them), so the spectrum integrates
+ * to the RMS that `cablab run` reports.  The band table and the figure
+ * show where in frequency a controller gains on passive and where it
+ * loses.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "json.h"
+#include "plot.h"
+#include "psd.h"
+#include "run.h"
+
+#define MAX_SETS 64
+/* Longest Welch segment [s] (a power of two of steps: 8.192 s at 1 ms): a
+ * 0.12 Hz resolution resolves the 0.7 Hz roll mode, and a 30 s run still
+ * averages about six half-overlapping segments. */
+#define PSD_SEGMENT_S 10.0
+#define PSD_FMAX 30.0        /* Hz: the cab's band, well under the wheel hop */
+#define PSD_MIN_SAMPLES 64   /* fewer after settling make no spectrum */
+
+static const char usage[] =
+    "usage: cablab psd SCENARIO [--json] [--plot FILE] [--fmax F] [--set KEY=VALUE]... [--trust]\n"
+    "\n"
+    "Runs the scenario and estimates the power spectral density (Welch, Hann,\n"
+    "half-overlapping segments of about 8 s) of every controller's cab heave,\n"
+    "pitch and roll acceleration after the settle time.  Prints the RMS in\n"
+    "octave bands, so that one sees where a controller gains on passive and\n"
+    "where it loses.\n"
+    "\n"
+    "  --json          {\"freq_hz\": [...], \"units\": {...}, \"results\": [{\"controller\",\n"
+    "                  \"heave\": [...], \"pitch\": [...], \"roll\": [...]}]}\n"
+    "  --plot FILE     the three spectra, one colour per controller (.png, .svg, .pdf)\n"
+    "  --fmax F        highest frequency reported [Hz] (default 30)\n"
+    "  --set K=V       override a scenario field, e.g. road.speed=15\n"
+    "  --trust         full Lua libraries for the scenario (docs/security.md)\n"
+    "  -h, --help      this text\n";
+
+static const char *const axis_key[3] = { "heave", "pitch", "roll" };
+static const char *const axis_unit[3] = { "(m/s^2)^2/Hz", "(rad/s^2)^2/Hz", "(rad/s^2)^2/Hz" };
+
+typedef struct Spectra {
+    int nlanes;
+    size_t nbins;     /* reported: up to fmax */
+    double *f, *p[SIM_MAX_LANES][3];
+} Spectra;
+
+static void spectra_free(Spectra *s)
+{
+    free(s->f);
+    for (int i = 0; i < SIM_MAX_LANES; i++)
+        for (int a = 0; a < 3; a++) free(s->p[i][a]);
+}
+
+static int spectra_compute(Spectra *s, const PlotTrace *tr, double dt, double fmax)
+{
+    size_t nseg = 4;
+    while (nseg * 2 <= tr->n && (double)(nseg * 2) * dt <= PSD_SEGMENT_S) nseg *= 2;
+    size_t nb = nseg / 2 + 1;
+    s->nlanes = tr->nlanes;
+    if (!(s->f = malloc(nb * sizeof *s->f))) return -1;
+    for (int i = 0; i < tr->nlanes; i++)
+        for (int a = 0; a < 3; a++)
+            if (!(s->p[i][a] = malloc(nb * sizeof(double))) ||
+                psd_welch(tr->acc[i][a], tr->n, 1 / dt, nseg, s->f, s->p[i][a]))
+                return -1;
+    s->nbins = nb;
+    while (s->nbins > 2 && s->f[s->nbins - 1] > fmax) s->nbins--;
+    return 0;
+}
+
+/* RMS of lane i, axis a over [lo, hi) Hz: the square root of the PSD's
+ * integral there. */
+static double band_rms(const Spectra *s, int i, int a, double lo, double hi)
+{
+    double df = s->f[1] - s->f[0], sum = 0;
+    for (size_t k = 0; k < s->nbins; k++)
+        if (s->f[k] >= lo && s->f[k] < hi) sum += s->p[i][a][k] * df;
+    return sqrt(sum);
+}
+
+static void write_table(const Spectra *s, Sim *sim)
+{
+    static const char *const unit[3] = { "m/s^2", "rad/s^2", "rad/s^2" };
+    for (int a = 0; a < 3; a++) {
+        printf("%s acceleration RMS [%s] by octave band\n  band [Hz]   ", axis_key[a], unit[a]);
+        for (int i = 0; i < s->nlanes; i++) printf(" %12.12s", sim_lane(sim, i)->ctrl->name);
+        printf("\n");
+        for (double lo = 0.25; lo < s->f[s->nbins - 1]; lo *= 2) {
+            double hi = fmin(2 * lo, s->f[s->nbins - 1]);
+            printf("  %5.2f-%-5.2f", lo, hi);
+            for (int i = 0; i < s->nlanes; i++) printf(" %12.4g", band_rms(s, i, a, lo, hi));
+            printf("\n");
+        }
+        printf("\n");
+    }
+}
+
+static void write_json(const Spectra *s, Sim *sim)
+{
+    Json j;
+    json_init(&j, stdout);
+    json_object(&j);
+    json_kstr(&j, "scenario", sim_scenario(sim)->name);
+    json_key(&j, "units");
+    json_object(&j);
+    for (int a = 0; a < 3; a++) json_kstr(&j, axis_key[a], axis_unit[a]);
+    json_end(&j);
+    json_key(&j, "freq_hz");
+    json_array(&j);
+    for (size_t k = 0; k < s->nbins; k++) json_num(&j, s->f[k]);
+    json_end(&j);
+    json_key(&j, "results");
+    json_array(&j);
+    for (int i = 0; i < s->nlanes; i++) {
+        json_object(&j);
+        json_kstr(&j, "controller", sim_lane(sim, i)->ctrl->name);
+        for (int a = 0; a < 3; a++) {
+            json_key(&j, axis_key[a]);
+            json_array(&j);
+            for (size_t k = 0; k < s->nbins; k++) json_num(&j, s->p[i][a][k]);
+            json_end(&j);
+        }
+        json_end(&j);
+    }
+    json_end(&j);
+    json_end(&j);
+    fputc('\n', stdout);
+}
+
+static int write_plot(const Spectra *s, Sim *sim, const char *path, char *err, size_t errlen)
+{
+    static const char *const title[3] = {
+        "cab heave acceleration PSD [(m/s²)²/Hz]", "cab pitch acceleration PSD [(rad/s²)²/Hz]",
+        "cab roll acceleration PSD [(rad/s²)²/Hz]",
+    };
+    enum { WIDTH = 1000, HEIGHT = 1300 };
+    char q[320], text[300];
+    Plot *p = plot_open(path, WIDTH, HEIGHT, err, errlen);
+    if (!p) return -1;
+    plot_block_begin(p, "psd");
+    for (size_t k = 1; k < s->nbins; k++) {   /* bin 0 (DC) has no place on a log axis */
+        double row[1 + 3 * SIM_MAX_LANES];
+        row[0] = s->f[k];
+        for (int i = 0; i < s->nlanes; i++)
+            for (int a = 0; a < 3; a++) row[1 + 3 * i + a] = s->p[i][a][k];
+        plot_block_row(p, row, 1 + 3 * s->nlanes);
+    }
+    plot_block_end(p);
+    snprintf(text, sizeof text, "Welch PSD of the cab accelerations: %s", sim_scenario(sim)->name);
+    plot_cmd(p, "set multiplot layout 3,1 title %s", plot_quote(text, q, sizeof q));
+    plot_cmd(p, "set logscale xy; set format y '%%g'; set xlabel 'frequency [Hz]'; set key top right");
+    plot_cmd(p, "set autoscale xfix");
+    for (int a = 0; a < 3; a++) {
+        plot_cmd(p, "set ylabel %s", plot_quote(title[a], q, sizeof q));
+        plot_text(p, "plot ");
+        for (int i = 0; i < s->nlanes; i++)
+            plot_text(p, "%s$psd using 1:%d with lines lw 1.5 lc rgb '%s' title %s", i ? ", " : "", 2 + 3 * i + a,
+                      plot_colour(i), plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
+        plot_cmd(p, "%s", "");
+    }
+    plot_cmd(p, "unset multiplot");
+    return plot_close(p, err, errlen);
+}
+
+int cmd_psd(int argc, char **argv)
+{
+    const char *scenario = NULL, *plot = NULL;
+    char *sets[MAX_SETS];
+    int nsets = 0, json = 0;
+    double fmax = PSD_FMAX;
+    ScriptOpts opts;
+    char err[512];
+
+    script_opts_default(&opts);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "--trust") == 0) {
+            opts.trust = 1;
+        } else if (strcmp(a, "--fmax") == 0) {
+            if (cli_number("psd", a, i + 1 < argc ? argv[++i] : NULL, 0.1, 1e5, &fmax)) return EXIT_INPUT;
+        } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
+            plot = argv[++i];
+        } else if (strcmp(a, "--set") == 0 && i + 1 < argc) {
+            if (nsets == MAX_SETS) return cli_fail("psd", "at most %d --set options", MAX_SETS);
+            sets[nsets++] = argv[++i];
+        } else if (a[0] == '-') {
+            return cli_fail("psd", "unknown option \"%s\"", a);
+        } else if (!scenario) {
+            scenario = a;
+        } else {
+            return cli_fail("psd", "one scenario at a time (got \"%s\" and \"%s\")", scenario, a);
+        }
+    }
+    if (!scenario) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
+    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("psd", "%s", err);
+
+    Run *run = NULL;
+    PlotTrace tr;
+    Spectra s = { 0 };
+    int rc = run_open(&run, scenario, &opts, sets, nsets, err, sizeof err);
+    Sim *sim = rc ? NULL : run_sim(run);
+    if (!rc && !sim) {
+        snprintf(err, sizeof err, "%s is a program, not a scenario table", scenario);
+        rc = EXIT_INPUT;
+    }
+    if (rc) {
+        fprintf(stderr, "cablab psd: %s\n", err);
+        run_free(run);
+        return rc;
+    }
+    const Scenario *scn = sim_scenario(sim);
+    plot_trace_init(&tr, 1, scn->settle);
+    rc = run_to_end(run, plot_trace_row, &tr);
+    if (rc == EXIT_SIM || rc == EXIT_SCRIPT) fprintf(stderr, "cablab psd: %s\n", sim_error(sim));
+    else if (rc) fprintf(stderr, "cablab psd: out of memory recording the run\n");
+    else if (tr.n < PSD_MIN_SAMPLES) {
+        fprintf(stderr, "cablab psd: %zu samples after the settle time: too few for a spectrum "
+                        "(a longer duration, or a shorter settle)\n", tr.n);
+        rc = EXIT_INPUT;
+    } else if (spectra_compute(&s, &tr, scn->dt, fmax)) {
+        fprintf(stderr, "cablab psd: out of memory\n");
+        rc = EXIT_SIM;
+    } else {
+        if (plot && write_plot(&s, sim, plot, err, sizeof err)) {
+            fprintf(stderr, "cablab psd: %s\n", err);
+            rc = EXIT_INPUT;
+        } else if (json) {
+            write_json(&s, sim);
+        } else {
+            write_table(&s, sim);
+        }
+    }
+    spectra_free(&s);
+    plot_trace_free(&tr);
+    run_free(run);
+    return rc;
+}
