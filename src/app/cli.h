@@ -20,6 +20,20 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 /* 1 if argv[i] is "--help" or "-h". */
 int cli_is_help(const char *arg);
 
+/* What the commands that read one scenario file share: the SCENARIO
+ * argument, --set KEY=VALUE and --trust. */
+#define CLI_MAX_SETS 64
+typedef struct CliScenario {
+    const char *path;            /* NULL until given */
+    char *sets[CLI_MAX_SETS];
+    int nsets, trust;
+} CliScenario;
+
+/* Takes argv[*i] when it is one of those (advancing *i past its value):
+ * returns 1, 0 when argv[*i] is something else, or -1 after reporting a
+ * bad one with cli_fail. */
+int cli_scenario_arg(const char *cmd, CliScenario *s, int argc, char **argv, int *i);
+
 /* The commands. */
 int cmd_run(int argc, char **argv);
 int cmd_modes(int argc, char **argv);

@@ -21,7 +21,6 @@
 #include "plot.h"
 #include "run.h"
 
-#define MAX_SETS 64
 #define FRF_FMIN 0.1        /* Hz: below the lowest cab mode (0.7 Hz) by a decade */
 #define FRF_FMAX 60.0       /* Hz: above the front wheel hop (52 Hz) */
 #define FRF_POINTS 400      /* 145 per decade: a 1.6 % step, refined at peaks */
@@ -258,40 +257,33 @@ static void write_table(const Frf *r)
 
 int cmd_frf(int argc, char **argv)
 {
-    const char *scenario = NULL, *csv = NULL, *plot = NULL;
-    char *sets[MAX_SETS];
-    int nsets = 0, jsonf = 0;
+    const char *csv = NULL, *plot = NULL;
+    CliScenario sa = { 0 };
+    int json = 0;
     double fmin = FRF_FMIN, fmax = FRF_FMAX, points = FRF_POINTS;
-    ScriptOpts opts;
     char err[512];
 
-    script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (cli_is_help(a)) {
+        int took = cli_scenario_arg("frf", &sa, argc, argv, &i);
+        if (took) {
+            if (took < 0) return EXIT_INPUT;
+        } else if (cli_is_help(a)) {
             fputs(usage, stdout);
             return EXIT_OK;
         } else if (strcmp(a, "--json") == 0) {
-            jsonf = 1;
-        } else if (strcmp(a, "--trust") == 0) {
-            opts.trust = 1;
+            json = 1;
         } else if (strcmp(a, "--fmin") == 0 || strcmp(a, "--fmax") == 0) {
             if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 1e-4, 1e4, a[3] == 'i' ? &fmin : &fmax))
                 return EXIT_INPUT;
         } else if (strcmp(a, "--points") == 0) {
             if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 2, FRF_MAX_POINTS, &points)) return EXIT_INPUT;
-        } else if ((strcmp(a, "--csv") == 0 || strcmp(a, "--plot") == 0 || strcmp(a, "--set") == 0) &&
-                   i + 1 < argc) {
-            if (a[2] == 'c') csv = argv[++i];
-            else if (a[2] == 'p') plot = argv[++i];
-            else if (nsets == MAX_SETS) return cli_fail("frf", "at most %d --set options", MAX_SETS);
-            else sets[nsets++] = argv[++i];
-        } else if (a[0] == '-') {
-            return cli_fail("frf", "unknown option \"%s\"", a);
-        } else if (!scenario) {
-            scenario = a;
+        } else if (strcmp(a, "--csv") == 0 && i + 1 < argc) {
+            csv = argv[++i];
+        } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
+            plot = argv[++i];
         } else {
-            return cli_fail("frf", "one scenario at a time (got \"%s\" and \"%s\")", scenario, a);
+            return cli_fail("frf", "unknown option \"%s\"", a);
         }
     }
     if (fmin >= fmax) return cli_fail("frf", "--fmin %g must be below --fmax %g", fmin, fmax);
@@ -299,17 +291,21 @@ int cmd_frf(int argc, char **argv)
 
     Scenario scn;
     int rc = EXIT_OK;
-    if (scenario) {
+    if (sa.path) {
         Script *script = NULL;
-        rc = run_load(scenario, &opts, sets, nsets, &script, &scn, err, sizeof err);
+        ScriptOpts opts;
+        script_opts_default(&opts);
+        opts.trust = sa.trust;
+        rc = run_load(sa.path, &opts, sa.sets, sa.nsets, &script, &scn, err, sizeof err);
         if (!rc && script_is_program(script)) {
-            snprintf(err, sizeof err, "%s is a program, not a scenario table", scenario);
+            snprintf(err, sizeof err, "%s is a program, not a scenario table", sa.path);
             rc = EXIT_INPUT;
         }
         script_free(script);
     } else {
         scenario_default(&scn);
-        for (int i = 0; i < nsets && !rc; i++) rc = scenario_set_text(&scn, sets[i], err, sizeof err) ? EXIT_INPUT : 0;
+        for (int i = 0; i < sa.nsets && !rc; i++)
+            rc = scenario_set_text(&scn, sa.sets[i], err, sizeof err) ? EXIT_INPUT : EXIT_OK;
     }
     if (rc) {
         fprintf(stderr, "cablab frf: %s\n", err);
@@ -317,12 +313,12 @@ int cmd_frf(int argc, char **argv)
     }
 
     Frf r = { .n = (size_t)points };
-    rc = frf_compute(&r, &scn, scenario != NULL, fmin, fmax, err, sizeof err);
+    rc = frf_compute(&r, &scn, sa.path != NULL, fmin, fmax, err, sizeof err);
     if (rc) fprintf(stderr, "cablab frf: %s\n", err);
     if (!rc && csv) rc = write_csv(&r, csv);
-    if (!rc && plot) rc = write_plot(&r, plot, scenario ? scn.name : "default truck");
+    if (!rc && plot) rc = write_plot(&r, plot, sa.path ? scn.name : "default truck");
     if (!rc) {
-        if (jsonf) write_json(&r);
+        if (json) write_json(&r);
         else write_table(&r);
     }
     frf_free(&r);

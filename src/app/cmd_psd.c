@@ -19,7 +19,6 @@
 #include "psd.h"
 #include "run.h"
 
-#define MAX_SETS 64
 /* Longest Welch segment [s] (a power of two of steps: 8.192 s at 1 ms): a
  * 0.12 Hz resolution resolves the 0.7 Hz roll mode, and a 30 s run still
  * averages about six half-overlapping segments. */
@@ -173,48 +172,43 @@ static int write_plot(const Spectra *s, Sim *sim, const char *path, char *err, s
 
 int cmd_psd(int argc, char **argv)
 {
-    const char *scenario = NULL, *plot = NULL;
-    char *sets[MAX_SETS];
-    int nsets = 0, json = 0;
+    const char *plot = NULL;
+    CliScenario sa = { 0 };
+    int json = 0;
     double fmax = PSD_FMAX;
     ScriptOpts opts;
     char err[512];
 
-    script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        if (cli_is_help(a)) {
+        int took = cli_scenario_arg("psd", &sa, argc, argv, &i);
+        if (took) {
+            if (took < 0) return EXIT_INPUT;
+        } else if (cli_is_help(a)) {
             fputs(usage, stdout);
             return EXIT_OK;
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
-        } else if (strcmp(a, "--trust") == 0) {
-            opts.trust = 1;
         } else if (strcmp(a, "--fmax") == 0) {
             if (cli_number("psd", a, i + 1 < argc ? argv[++i] : NULL, 0.1, 1e5, &fmax)) return EXIT_INPUT;
         } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
             plot = argv[++i];
-        } else if (strcmp(a, "--set") == 0 && i + 1 < argc) {
-            if (nsets == MAX_SETS) return cli_fail("psd", "at most %d --set options", MAX_SETS);
-            sets[nsets++] = argv[++i];
-        } else if (a[0] == '-') {
-            return cli_fail("psd", "unknown option \"%s\"", a);
-        } else if (!scenario) {
-            scenario = a;
         } else {
-            return cli_fail("psd", "one scenario at a time (got \"%s\" and \"%s\")", scenario, a);
+            return cli_fail("psd", "unknown option \"%s\"", a);
         }
     }
-    if (!scenario) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
+    if (!sa.path) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
     if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("psd", "%s", err);
+    script_opts_default(&opts);
+    opts.trust = sa.trust;
 
     Run *run = NULL;
     PlotTrace tr;
     Spectra s = { 0 };
-    int rc = run_open(&run, scenario, &opts, sets, nsets, err, sizeof err);
+    int rc = run_open(&run, sa.path, &opts, sa.sets, sa.nsets, err, sizeof err);
     Sim *sim = rc ? NULL : run_sim(run);
     if (!rc && !sim) {
-        snprintf(err, sizeof err, "%s is a program, not a scenario table", scenario);
+        snprintf(err, sizeof err, "%s is a program, not a scenario table", sa.path);
         rc = EXIT_INPUT;
     }
     if (rc) {
