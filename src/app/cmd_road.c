@@ -1,6 +1,7 @@
 /*
  * cmd_road.c -- `cablab road`: the road profile under the four wheels as
- * CSV, and optionally its spatial PSD against the ISO 8608 line.
+ * CSV, and optionally its spatial PSD against the ISO 8608 line, printed
+ * or drawn against the class lines (one estimate serves both).
  *
  * Options are turned into scenario assignments ("road.speed=10"), so the
  * same field tables validate them as a scenario file would.
@@ -13,13 +14,14 @@
 
 #include "afile.h"
 #include "cli.h"
+#include "plot.h"
 #include "psd.h"
 #include "road.h"
 
 static const char usage[] =
     "usage: cablab road (--class A..H | --gq G | --ruler-mm D) --speed U --duration T\n"
     "                   [--seed S] [--dt DT] [--coherence pade|independent|wavelength]\n"
-    "                   --csv FILE [--psd]\n"
+    "                   [--csv FILE] [--psd] [--plot FILE]\n"
     "\n"
     "Generates the ISO 8608 road under the four wheels (1 FL, 2 FR, 3 RR, 4 RL) and\n"
     "writes it as CSV with the header t,q1,q2,q3,q4 (seconds, metres).\n"
@@ -34,6 +36,9 @@ static const char usage[] =
     "  --coherence K    right track from the left (default pade)\n"
     "  --csv FILE       output file, written atomically\n"
     "  --psd            also print the spatial PSD of track 1 (Welch) against G_q(n)\n"
+    "  --plot FILE      draw that PSD against the ISO 8608 class lines, log-log, the\n"
+    "                   road's class band shaded (.png, .svg or .pdf; gnuplot)\n"
+    "  (one of --csv, --psd and --plot is needed)\n"
     "  -h, --help       this text\n";
 
 #define PSD_SEGMENT_M 200.0   /* Welch segment length: resolves 0.005 cycles/m */
@@ -78,36 +83,45 @@ static int check_size(double duration, double dt)
                     two_digits(duration * scale, floor), two_digits(dt / scale, ceil));
 }
 
-/* Prints the Welch estimate in octave bands next to the ISO line, and the
- * level at n0 and slope fitted over 0.05-1 cycles/m. */
-static void print_psd(const double *q, size_t n, double dt, double u, double gq, double n0, double n_max)
+/* The Welch estimate of a profile's spatial PSD: n [cycles/m] and G_q(n)
+ * [m^3], bins 1..nb-1 (bin 0 is the mean). */
+typedef struct Spatial {
+    size_t nb;
+    double *n, *g;
+} Spatial;
+
+static int spatial_psd(Spatial *s, const double *q, size_t n, double dt, double u)
 {
     size_t nseg = 1;
     while ((double)nseg * 2 * u * dt <= PSD_SEGMENT_M && nseg * 2 <= n) nseg *= 2;
-    size_t nb = nseg / 2 + 1;
-    double *f = malloc(nb * sizeof *f), *p = malloc(nb * sizeof *p);
-    if (!f || !p || psd_welch(q, n, 1 / dt, nseg, f, p)) {
-        fprintf(stderr, "cablab road: the record is too short for a PSD estimate\n");
-        goto done;
-    }
+    s->nb = nseg / 2 + 1;
+    s->n = malloc(s->nb * sizeof *s->n);
+    s->g = malloc(s->nb * sizeof *s->g);
+    if (!s->n || !s->g || psd_welch(q, n, 1 / dt, nseg, s->n, s->g)) return -1;
+    /* from time (Hz, m^2/Hz) to distance: n = f/u, G(n) = u G(f) */
+    for (size_t i = 0; i < s->nb; i++) s->n[i] /= u, s->g[i] *= u;
+    return 0;
+}
+
+/* Prints the estimate in octave bands next to the ISO line, and the level
+ * at n0 and slope fitted over 0.05-1 cycles/m. */
+static void print_psd(const Spatial *s, double gq, double n0, double n_max)
+{
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int m = 0;
     printf("   n [cycles/m]   G_q estimate [m^3]   ISO line [m^3]   ratio\n");
     for (double lo = 0.0125; lo < n_max; lo *= 2) {
         double sum = 0;
         int k = 0;
-        for (size_t i = 1; i < nb; i++) {
-            double ns = f[i] / u;
-            if (ns >= lo && ns < 2 * lo) sum += p[i] * u, k++;
-        }
+        for (size_t i = 1; i < s->nb; i++)
+            if (s->n[i] >= lo && s->n[i] < 2 * lo) sum += s->g[i], k++;
         if (!k) continue;
         double nc = lo * sqrt(2), iso = gq * pow(nc / n0, -2), est = sum / k;
         printf("   %12.4f   %18.4g   %14.4g   %5.2f\n", nc, est, iso, est / iso);
     }
-    for (size_t i = 1; i < nb; i++) {
-        double ns = f[i] / u;
-        if (ns < 0.05 || ns > 1 || p[i] <= 0) continue;
-        double x = log10(ns / n0), y = log10(p[i] * u);
+    for (size_t i = 1; i < s->nb; i++) {
+        if (s->n[i] < 0.05 || s->n[i] > 1 || s->g[i] <= 0) continue;
+        double x = log10(s->n[i] / n0), y = log10(s->g[i]);
         sx += x, sy += y, sxx += x * x, sxy += x * y, m++;
     }
     if (m > 2) {
@@ -115,16 +129,58 @@ static void print_psd(const double *q, size_t n, double dt, double u, double gq,
         printf("fit over 0.05-1 cycles/m: slope %.3f (ISO -2), G_q(n0) %.4g m^3 (set %.4g m^3)\n",
                slope, pow(10, icpt), gq);
     }
-done:
-    free(f);
-    free(p);
+}
+
+/* ISO 8608 classes A..H; each spans a factor 2 either side of its
+ * geometric mean G_q(n0). */
+#define ROAD_NCLASSES 8
+#define ROAD_CLASS_HALF_WIDTH 2.0
+
+/* The estimate against the eight class lines G_q(n0) (n/n0)^-2, the band of
+ * the class holding gq shaded and the road's own line dashed. */
+static int plot_psd(const Spatial *s, const char *path, double gq, double n0, double n_min, double n_max,
+                    double speed)
+{
+    enum { WIDTH = 1000, HEIGHT = 700 };
+    char err[512];
+    Plot *p = plot_open(path, WIDTH, HEIGHT, err, sizeof err);
+    if (!p) goto fail;
+    int cls = (int)lround(log(gq / road_class_gq(0)) / log(4));
+    cls = cls < 0 ? 0 : cls >= ROAD_NCLASSES ? ROAD_NCLASSES - 1 : cls;
+    plot_block_begin(p, "est");
+    for (size_t i = 1; i < s->nb; i++) plot_block_row(p, (double[]){ s->n[i], s->g[i] }, 2);
+    plot_block_end(p);
+    plot_cmd(p, "set logscale xy; set format y '%%g'; set xrange [%g:%g]", n_min, n_max * 2);
+    plot_cmd(p, "set yrange [%g:%g]", road_class_gq(0) * pow(n_max * 2 / n0, -2) / ROAD_CLASS_HALF_WIDTH,
+             road_class_gq(ROAD_NCLASSES - 1) * pow(n_min / n0, -2));
+    plot_cmd(p, "set xlabel 'spatial frequency n [cycles/m]'; set ylabel 'G_q(n) [m³]'");
+    plot_cmd(p, "set title 'Road profile spatial PSD (track 1, Welch, %g m/s) against the ISO 8608 classes'", speed);
+    plot_cmd(p, "set key bottom left");
+    plot_cmd(p, "iso(g, n) = g * (n / %g)**-2", n0);
+    for (int c = 0; c < ROAD_NCLASSES; c++)
+        plot_cmd(p, "set label %d '%c' at %g, %g center font ',9' tc rgb '#606060'", c + 1, 'A' + c, n_min * 1.3,
+                 road_class_gq(c) * pow(n_min * 1.3 / n0, -2) * 1.3);
+    plot_text(p, "plot '+' using 1:(iso(%g, $1)):(iso(%g, $1)) with filledcurves fs transparent solid 0.25 "
+                 "noborder lc rgb '%s' title 'class %c band',",
+              road_class_gq(cls) / ROAD_CLASS_HALF_WIDTH, road_class_gq(cls) * ROAD_CLASS_HALF_WIDTH,
+              plot_colour(1), 'A' + cls);
+    plot_text(p, " for [c=0:%d] iso(%g * 4**c, x) with lines lc rgb '#a0a0a0' notitle,", ROAD_NCLASSES - 1,
+              road_class_gq(0));
+    plot_text(p, " iso(%g, x) with lines dt 2 lw 2 lc rgb '%s' title 'G_q(n_0) = %.3g m³ (set)',", gq,
+              plot_colour(1), gq);
+    plot_cmd(p, " $est using 1:2 with lines lw 1.5 lc rgb '%s' title 'estimate'", plot_colour(0));
+    if (plot_close(p, err, sizeof err)) goto fail;
+    return EXIT_OK;
+fail:
+    fprintf(stderr, "cablab road: %s\n", err);
+    return EXIT_INPUT;
 }
 
 int cmd_road(int argc, char **argv)
 {
     Scenario scn;
     char err[320], set[300];
-    const char *csv = NULL;
+    const char *csv = NULL, *plot = NULL;
     int psd = 0, have_speed = 0, have_duration = 0;
     static const struct { const char *flag, *path; } map[] = {
         { "--class", "road.class" }, { "--gq", "road.gq_n0" }, { "--speed", "road.speed" },
@@ -146,8 +202,8 @@ int cmd_road(int argc, char **argv)
             continue;
         }
         if (i + 1 >= argc) return cli_fail("road", "%s needs a value", a);
-        if (strcmp(a, "--csv") == 0) {
-            csv = argv[++i];
+        if (strcmp(a, "--csv") == 0 || strcmp(a, "--plot") == 0) {
+            *(a[2] == 'c' ? &csv : &plot) = argv[++i];
             continue;
         }
         if (strcmp(a, "--ruler-mm") == 0) {
@@ -165,9 +221,12 @@ int cmd_road(int argc, char **argv)
         have_speed |= strcmp(a, "--speed") == 0;
         have_duration |= strcmp(a, "--duration") == 0;
     }
-    if (!have_speed || !have_duration || !csv)
-        return cli_fail("road", "--speed, --duration and --csv are required");
-    if (check_size(scn.duration, scn.dt)) return EXIT_INPUT;
+    if (!have_speed || !have_duration || !(csv || psd || plot))
+        return cli_fail("road", "--speed, --duration and one of --csv, --psd or --plot are required");
+    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("road", "%s", err);
+    int psd_asked = psd;   /* --plot alone draws the estimate without printing it */
+    psd |= plot != NULL;
+    if (csv && check_size(scn.duration, scn.dt)) return EXIT_INPUT;
 
     RoadCfg rc = scn.road;
     rc.wheelbase = scn.vehicle.d1 + scn.vehicle.d2;
@@ -178,32 +237,47 @@ int cmd_road(int argc, char **argv)
     size_t n = (size_t)llround(scn.duration / scn.dt) + 1;
     double *q1 = psd ? malloc(n * sizeof *q1) : NULL;
     AFile af;
-    FILE *f = (psd && !q1) ? NULL : afile_open(&af, csv, err, sizeof err);
+    FILE *f = NULL;
+    Spatial sp = { 0 };
     int rc_exit = EXIT_OK, tty = isatty(STDERR_FILENO);
-    if (!f) {
-        fprintf(stderr, "cablab road: %s\n", psd && !q1 ? "out of memory" : err);
+    if (psd && !q1) {
+        fprintf(stderr, "cablab road: out of memory\n");
+        rc_exit = EXIT_INPUT;
+        goto done;
+    }
+    if (csv && !(f = afile_open(&af, csv, err, sizeof err))) {
+        fprintf(stderr, "cablab road: %s\n", err);
         rc_exit = EXIT_INPUT;
         goto done;
     }
     afile_install_signal_cleanup();
-    fputs("t,q1,q2,q3,q4\n", f);
+    if (f) fputs("t,q1,q2,q3,q4\n", f);
     for (size_t i = 0; i < n; i++) {
         double q[4];
         road_heights(road, q);
-        fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", (double)i * scn.dt, q[0], q[1], q[2], q[3]);
+        if (f) fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", (double)i * scn.dt, q[0], q[1], q[2], q[3]);
         if (q1) q1[i] = q[0];
         road_advance(road);
         if (tty && i % 200000 == 0 && n > 1000000)
             fprintf(stderr, "\rcablab road: %3.0f%%", 100.0 * (double)i / (double)n);
     }
     if (tty && n > 1000000) fprintf(stderr, "\r                  \r");
-    if (afile_commit(&af, err, sizeof err)) {
+    if (f && afile_commit(&af, err, sizeof err)) {
         fprintf(stderr, "cablab road: %s\n", err);
         rc_exit = EXIT_INPUT;
         goto done;
     }
-    if (psd) print_psd(q1, n, scn.dt, rc.speed, road_cfg_gq(&rc), rc.n0, rc.n_max);
+    if (!psd) goto done;
+    if (spatial_psd(&sp, q1, n, scn.dt, rc.speed)) {
+        fprintf(stderr, "cablab road: the record is too short for a PSD estimate\n");
+        rc_exit = EXIT_INPUT;
+        goto done;
+    }
+    if (psd_asked) print_psd(&sp, road_cfg_gq(&rc), rc.n0, rc.n_max);
+    if (plot) rc_exit = plot_psd(&sp, plot, road_cfg_gq(&rc), rc.n0, rc.n_min, rc.n_max, rc.speed);
 done:
+    free(sp.n);
+    free(sp.g);
     free(q1);
     road_free(road);
     return rc_exit;
