@@ -61,3 +61,14 @@ test('test_schema', find_program('test_schema.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root(), suite : 'cli')
+
+# Figures (gnuplot), frequency responses and labs, through the real program.
+python3 = find_program('python3')
+# --plot on run, road, frf and psd: PNG and SVG of the right size, not
+# blank, one trace colour per controller.
+test('test_plots', python3, args : [files('test_plots.py'), cablab_exe],
+  depends : cablab_exe, timeout : 240, workdir : meson.project_source_root(), suite : 'plots')
+# frf --json: the cab heave peak at the cab heave mode, unit transmissibility
+# at low frequency.
+test('test_frf', python3, args : [files('test_frf.py'), cablab_exe],
+  depends : cablab_exe, timeout : 120, workdir : meson.project_source_root(), suite : 'plots')

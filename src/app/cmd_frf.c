@@ -274,7 +274,7 @@ int cmd_frf(int argc, char **argv)
         } else if (strcmp(a, "--json") == 0) {
             json = 1;
         } else if (strcmp(a, "--fmin") == 0 || strcmp(a, "--fmax") == 0) {
-            if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 1e-4, 1e4, a[3] == 'i' ? &fmin : &fmax))
+            if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 1e-4, 1e4, strcmp(a, "--fmin") == 0 ? &fmin : &fmax))
                 return EXIT_INPUT;
         } else if (strcmp(a, "--points") == 0) {
             if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 2, FRF_MAX_POINTS, &points)) return EXIT_INPUT;
