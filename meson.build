@@ -34,6 +34,14 @@ subdir('src/core')
 subdir('src/lua')
 subdir('src/tui')
 subdir('src/app')
+# What an installed cablab finds beside it (the data dir of src/lua), and
+# its man page.
+foreach d : ['scenarios', 'plugins', 'lua']
+  install_subdir(d, install_dir : cablab_datadir)
+endforeach
+# the lab handouts, where `cablab lab N` says they are
+install_subdir('docs/labs', install_dir : cablab_datadir / 'docs')
+install_man('docs/cablab.1')
 subdir('tests')
 if get_option('fuzz')
   subdir('fuzz')

@@ -67,14 +67,15 @@ function lab.print_results(results)
 end
 
 -- prints one metric of one controller over a sweep (axis: heave|pitch|roll)
+-- and the fraction of its force requests the damper's band clipped
 function lab.print_sweep(rows, controller, axis)
-  print(string.format("%-12s %-14s %-14s %s", "value", controller, "passive", "change"))
+  print(string.format("%-12s %-14s %-14s %-8s %s", "value", controller, "passive", "change", "clipped"))
   for _, row in ipairs(rows) do
     local r, p = row.results[controller], row.results.passive
     local v = r.rms[axis]
     local pv = p and p.rms[axis]
-    print(string.format("%-12s %-14.5f %-14s %s", tostring(row.value), v, pv and string.format("%.5f", pv) or "-",
-                        reduction(v, pv)))
+    print(string.format("%-12s %-14.5f %-14s %-8s %.3f", tostring(row.value), v,
+                        pv and string.format("%.5f", pv) or "-", reduction(v, pv), r.clip_fraction))
   end
 end
 

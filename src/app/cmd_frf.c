@@ -25,6 +25,9 @@
 #define FRF_FMAX 60.0       /* Hz: above the front wheel hop (52 Hz) */
 #define FRF_POINTS 400      /* 145 per decade: a 1.6 % step, refined at peaks */
 #define FRF_MAX_POINTS 100000
+/* A largest response below this (in any output's unit per metre) is the
+ * round-off of one the input cannot excite: roll from an in-phase shake. */
+#define FRF_NO_RESPONSE 1e-9
 #define FRF_PLOT_DECADES 5  /* of magnitude a figure shows below its largest response */
 
 static const char usage[] =
@@ -250,8 +253,12 @@ static void write_table(const Frf *r)
         double fp = peak(r, o, FRF_ALL);
         size_t k = 0;
         while (k + 1 < r->n && r->f[k + 1] <= fp) k++;
-        printf("  %-18s %-12s  %12.4g  %9.3f  %11.4g\n", frf_outputs[o].name, frf_outputs[o].unit,
-               r->mag[o][FRF_ALL][0], fp, r->mag[o][FRF_ALL][k]);
+        if (r->mag[o][FRF_ALL][k] < FRF_NO_RESPONSE)
+            printf("  %-18s %-12s  no response: the input is symmetric to it\n", frf_outputs[o].name,
+                   frf_outputs[o].unit);
+        else
+            printf("  %-18s %-12s  %12.4g  %9.3f  %11.4g\n", frf_outputs[o].name, frf_outputs[o].unit,
+                   r->mag[o][FRF_ALL][0], fp, r->mag[o][FRF_ALL][k]);
     }
 }
 

@@ -31,6 +31,7 @@ static const Command commands[] = {
     { "validate", cmd_validate, "the passive model against a measured cab acceleration" },
     { "psd", cmd_psd, "Welch PSD of every controller's cab accelerations on one road" },
     { "frf", cmd_frf, "frequency responses of the linearised truck, road to cab" },
+    { "lab", cmd_lab, "where a lab starts, and its answer key computed now" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

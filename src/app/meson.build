@@ -13,6 +13,7 @@ app_src = files(
   'plot.c',
   'cmd_frf.c',
   'cmd_psd.c',
+  'cmd_lab.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],

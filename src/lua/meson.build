@@ -8,8 +8,20 @@ lua_src = files(
   'run.c',
 )
 
-# plugins/ and lua/ are also looked for in the tree cablab was built from
-lua_args = ['-DCABLAB_DATADIR="' + meson.project_source_root() + '"']
+# The data (scenarios/, plugins/, lua/): where `meson install` puts them,
+# found beside the installed binary (so a --destdir or moved prefix works);
+# a binary still in this build tree uses the source tree it was built from.
+cablab_datadir = get_option('datadir') / 'cablab'
+bin_to_prefix = ''
+foreach part : get_option('bindir').split('/')
+  bin_to_prefix += '../'
+endforeach
+lua_args = [
+  '-DCABLAB_DATADIR="' + get_option('prefix') / cablab_datadir + '"',
+  '-DCABLAB_DATADIR_FROM_BIN="' + bin_to_prefix + cablab_datadir + '"',
+  '-DCABLAB_SRCDIR="' + meson.project_source_root() + '"',
+  '-DCABLAB_BUILDDIR="' + meson.project_build_root() + '"',
+]
 
 lua_lib = static_library('cablab_lua', lua_src,
   c_args : lua_args,

@@ -60,13 +60,34 @@ static const char script_key = 0, module_key = 0, cache_key = 0;
 static const char *const safe_modules[] = { "string", "table", "math", "utf8", "coroutine", NULL };
 static const char *const closed_modules[] = { "io", "os", "package", "debug", NULL };
 
+/* The data dir: $CABLAB_DATADIR when set; the source tree for a binary
+ * that is still in the build tree it was built in (a clone's
+ * ./build/src/app/cablab and the tests); else the installed data beside the
+ * binary (BINDIR/../share/cablab, which holds under --destdir and a moved
+ * prefix too), and last the prefix it was configured with. */
+static const char *data_dir(void)
+{
+    static char dir[SCRIPT_PATH];
+    const char *env = getenv("CABLAB_DATADIR");
+    if (env && *env) return env;
+    char exe[SCRIPT_PATH];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) return CABLAB_DATADIR;
+    exe[n] = 0;
+    if (strncmp(exe, CABLAB_BUILDDIR "/", sizeof CABLAB_BUILDDIR) == 0) return CABLAB_SRCDIR;
+    char *slash = strrchr(exe, '/');
+    *slash = 0;
+    int w = snprintf(dir, sizeof dir, "%s/%s", exe, CABLAB_DATADIR_FROM_BIN);
+    return w > 0 && (size_t)w < sizeof dir && access(dir, R_OK) == 0 ? dir : CABLAB_DATADIR;
+}
+
 void script_opts_default(ScriptOpts *o)
 {
     o->trust = 0;
     o->budget = DEFAULT_BUDGET;
     o->load_budget = DEFAULT_LOAD_BUDGET;
     o->mem_cap = DEFAULT_MEM_CAP;
-    o->data_dir = CABLAB_DATADIR;
+    o->data_dir = data_dir();
     o->print = NULL;
     o->print_ud = NULL;
     o->max_sim_s = 0;

@@ -1,0 +1,10 @@
+-- lab2_roads.lua -- lab 2: ISO 8608 roads, speed and the left/right
+-- coherence, seen by the passive truck.
+--   cablab run scenarios/labs/lab2_roads.lua --set road.speed=20
+--   cablab psd scenarios/labs/lab2_roads.lua --set road.coherence=independent
+return cablab.scenario {
+  name = "Lab 2: class B road at 10 m/s",
+  duration = 30, dt = 0.001, settle = 1,
+  road = { kind = "iso8608", class = "B", speed = 10, seed = 1, coherence = "pade" },
+  controllers = { "passive" },
+}

@@ -1,0 +1,340 @@
+/*
+ * cmd_lab.c -- `cablab lab N`: where a lab starts, and its answer key.
+ *
+ * A lab is a list of steps, each a question of the handout and the cablab
+ * command that answers it.  `cablab lab N` prints the handout, the scenario
+ * and the first commands; `--answers` runs every step in this process,
+ * through the same command functions a user calls, and prints what they
+ * print.  So the key is computed, never stored: after a teacher changes the
+ * lab's scenario, or passes --set (given to every step that runs the lab's
+ * scenario, and its vehicle settings to `modes`), the key follows.  The
+ * closing figure of each lab is its last step, drawn when --plot names a
+ * file.  Lab 5's rule surface is drawn here, from the fuzzy system of the
+ * lab's scenario.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "fuzzy.h"
+#include "pid.h"
+#include "plot.h"
+#include "run.h"
+
+/* Which of the teacher's --set a step takes. */
+typedef enum { SETS_NONE, SETS_ALL, SETS_VEHICLE } SetsUse;
+
+#define STEP_MAX_ARGS 14
+#define LAB_MAX_STEPS 8
+
+/* In args: "@S" is the lab's scenario, "@D/..." a path in the data dir,
+ * "@P" the --plot file. */
+typedef struct Step {
+    const char *question;
+    const char *args[STEP_MAX_ARGS];   /* the command and its arguments, NULL-ended */
+    SetsUse sets;
+} Step;
+
+typedef struct Lab {
+    const char *title, *handout, *scenario;
+    Step steps[LAB_MAX_STEPS];         /* the last one with "@P" is the figure */
+} Lab;
+
+static int cmd_surface(int argc, char **argv);
+
+static const Lab lab_table[] = {
+    { "the passive truck, its modes and frequency response", "docs/labs/lab1.md",
+      "scenarios/labs/lab1_passive.lua", {
+        { "1.1 the ten modes", { "modes" }, SETS_VEHICLE },
+        { "1.2 a heavier cab", { "modes", "--set", "vehicle.cab_mass=1200" }, SETS_VEHICLE },
+        { "1.3 responses to all four wheels in phase", { "frf" }, SETS_VEHICLE },
+        { "1.4 the same at the scenario's speed, rear wheels delayed", { "frf", "@S" }, SETS_ALL },
+        { "1.5 the passive ride on class A", { "run", "@S" }, SETS_ALL },
+        { "figure: frequency responses", { "frf", "@S", "--plot", "@P" }, SETS_ALL },
+    } },
+    { "ISO 8608 roads, PSD, speed and the left/right coherence", "docs/labs/lab2.md",
+      "scenarios/labs/lab2_roads.lua", {
+        { "2.1 the spatial PSD of a class B road against its line",
+          { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "1", "--psd" }, SETS_NONE },
+        { "2.2 the passive ride at 10 m/s", { "run", "@S" }, SETS_ALL },
+        { "2.3 at 20 m/s", { "run", "@S", "--set", "road.speed=20" }, SETS_ALL },
+        { "2.4 right track independent of the left", { "run", "@S", "--set", "road.coherence=independent" },
+          SETS_ALL },
+        { "2.5 where in frequency the cab moves", { "psd", "@S" }, SETS_ALL },
+        { "figure: the road against the ISO classes",
+          { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "1", "--plot", "@P" },
+          SETS_NONE },
+    } },
+    { "skyhook and the semi-active band", "docs/labs/lab3.md", "scenarios/labs/lab3_skyhook.lua", {
+        { "3.1 passive against the clipped skyhook", { "run", "@S" }, SETS_ALL },
+        { "3.2 the skyhook gain swept, with the clipped fraction", { "run", "@D/lua/lab_skyhook_sweep.lua" },
+          SETS_NONE },
+        { "3.3 an ideal active force instead of the damper",
+          { "run", "@S", "--set", "actuator.mode=active", "--set", "actuator.f_max=2000" }, SETS_ALL },
+        { "3.4 a damper with a wider band",
+          { "run", "@S", "--set", "actuator.soft=0.05", "--set", "actuator.hard=5" }, SETS_ALL },
+        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
+    } },
+    { "PID tuning by hand and by cablab tune", "docs/labs/lab4.md", "scenarios/labs/lab4_pid.lua", {
+        { "4.1 the gains of the scenario", { "run", "@S" }, SETS_ALL },
+        { "4.2 by hand: the built-in starting gains", { "run", "@S", "--set", "pid.kp=6000,1500,3000", "--set",
+                                                        "pid.kd=50,10,20" }, SETS_ALL },
+        { "4.3 by the optimiser (worst axis, 20 short runs)",
+          { "tune", "@S", "--controller", "pid", "--objective", "max", "--set", "duration=5", "--evaluations",
+            "20" }, SETS_ALL },
+        { "4.4 the same gains on a rougher road, slower",
+          { "run", "@S", "--set", "road.class=B", "--set", "road.speed=5" }, SETS_ALL },
+        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
+    } },
+    { "fuzzy PID and its rule surface", "docs/labs/lab5.md", "scenarios/labs/lab5_fuzzy.lua", {
+        { "5.1 the gain changes at the term centres (heave)", { "surface", "@S" }, SETS_ALL },
+        { "5.2 fuzzy PID against PID from the same K0", { "run", "@S" }, SETS_ALL },
+        { "5.3 the heave input ranges doubled",
+          { "run", "@S", "--set", "fuzzy_pid.ranges_heave=2,0.2,400,20,4" }, SETS_ALL },
+        { "5.4 where in frequency the scheduling acts", { "psd", "@S" }, SETS_ALL },
+        { "figure: the rule surfaces dKp, dKi, dKd of heave", { "surface", "@S", "--plot", "@P" }, SETS_ALL },
+    } },
+    { "MPC weights, horizon and constraints", "docs/labs/lab6.md", "scenarios/labs/lab6_mpc.lua", {
+        { "6.1 MPC against skyhook", { "run", "@S" }, SETS_ALL },
+        { "6.2 a shorter horizon", { "run", "@S", "--set", "mpc.horizon=10" }, SETS_ALL },
+        { "6.3 the band known at the first step only", { "run", "@S", "--set", "mpc.band_horizon=false" },
+          SETS_ALL },
+        { "6.4 no weight on cab velocity", { "run", "@S", "--set", "mpc.q_vel=0,0,0" }, SETS_ALL },
+        { "6.5 a tight travel limit, softened", { "run", "@S", "--set", "vehicle.mount_travel_max=0.004" },
+          SETS_ALL },
+        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
+    } },
+    { "your own controller in Lua", "docs/labs/lab7.md", "scenarios/labs/lab7_own.lua", {
+        { "7.1 mine.lua against skyhook", { "run", "@S" }, SETS_ALL },
+        { "7.2 twice the gain", { "run", "@S", "--set", "mine.gain=8000" }, SETS_ALL },
+        { "7.3 its gain by the optimiser",
+          { "tune", "@S", "--controller", "mine.lua", "--param", "mine.gain=4000", "--set", "duration=5",
+            "--evaluations", "12" }, SETS_ALL },
+        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
+    } },
+};
+#define NLABS (int)(sizeof lab_table / sizeof lab_table[0])
+
+static const struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+} step_commands[] = {
+    { "run", cmd_run }, { "modes", cmd_modes }, { "road", cmd_road }, { "frf", cmd_frf },
+    { "psd", cmd_psd }, { "tune", cmd_tune }, { "surface", cmd_surface },
+};
+
+static const char usage[] =
+    "usage: cablab lab N [--answers [--plot FILE]] [--set KEY=VALUE]...\n"
+    "\n"
+    "Lab N of the course (1-7): prints its handout, its scenario and the\n"
+    "commands to start with.  --answers runs every question's command and\n"
+    "prints the answer key, computed by the program now: change the lab's\n"
+    "scenario, or pass --set (to every question that runs the scenario; its\n"
+    "vehicle.* settings also to `modes`), and the key follows.  --plot FILE\n"
+    "also draws the lab's closing figure (.png, .svg or .pdf).\n"
+    "\n"
+    "  --answers       compute and print the answer key\n"
+    "  --plot FILE     with --answers: the figure the student should have made\n"
+    "  --set K=V       a scenario override for the key, e.g. vehicle.cab_mass=1100\n"
+    "  -h, --help      this text\n";
+
+/* Expands one argument of a step; buf holds the result when it is a path. */
+static const char *expand(const char *arg, const Lab *lab, const char *data, const char *plot, char *buf,
+                          size_t len)
+{
+    if (strcmp(arg, "@S") == 0) snprintf(buf, len, "%s/%s", data, lab->scenario);
+    else if (strncmp(arg, "@D/", 3) == 0) snprintf(buf, len, "%s/%s", data, arg + 3);
+    else if (strcmp(arg, "@P") == 0) return plot;
+    else return arg;
+    return buf;
+}
+
+static int is_figure(const Step *st)
+{
+    for (int k = 0; st->args[k]; k++)
+        if (strcmp(st->args[k], "@P") == 0) return 1;
+    return 0;
+}
+
+/* Runs one step with the teacher's sets; prints the command first. */
+static int lab_step(const Lab *lab, const Step *st, const char *data, const char *plot, char *const *sets,
+                    int nsets)
+{
+    enum { MAX_ARGV = STEP_MAX_ARGS + 2 * CLI_MAX_SETS + 1 };
+    char paths[STEP_MAX_ARGS][1200];
+    char *argv[MAX_ARGV];
+    int argc = 0;
+    for (int k = 0; st->args[k]; k++)
+        argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
+    for (int k = 0; k < nsets && st->sets != SETS_NONE; k++) {
+        if (st->sets == SETS_VEHICLE && strncmp(sets[k], "vehicle.", 8) != 0) continue;
+        argv[argc++] = "--set";
+        argv[argc++] = sets[k];
+    }
+    argv[argc] = NULL;
+    printf("\n== %s\n", st->question);
+    if (strcmp(argv[0], "surface") == 0) {
+        /* not a command of its own: say what is computed */
+        printf("# fuzzy inference of the scenario's fuzzy_pid over (e, ec): %s\n", argv[1]);
+    } else {
+        printf("$ cablab");
+        for (int k = 0; k < argc; k++) printf(" %s", argv[k]);
+        printf("\n");
+    }
+    fflush(stdout);
+    for (size_t c = 0; c < sizeof step_commands / sizeof step_commands[0]; c++)
+        if (strcmp(argv[0], step_commands[c].name) == 0) {
+            int rc = step_commands[c].run(argc, argv);
+            fflush(stdout);
+            return rc;
+        }
+    return EXIT_INPUT;
+}
+
+int cmd_lab(int argc, char **argv)
+{
+    int n = 0, answers = 0;
+    const char *plot = NULL;
+    CliScenario sa = { 0 };
+    char err[256];
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return EXIT_OK;
+        } else if (strcmp(a, "--answers") == 0) {
+            answers = 1;
+        } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
+            plot = argv[++i];
+        } else if (strcmp(a, "--set") == 0) {
+            if (cli_scenario_arg("lab", &sa, argc, argv, &i) < 0) return EXIT_INPUT;
+        } else if (!n && a[0] != '-') {
+            double v;
+            if (cli_number("lab", "N", a, 1, NLABS, &v) || v != (int)v) {
+                if (v == v && v != (int)v) cli_fail("lab", "N is a whole number 1-%d", NLABS);
+                return EXIT_INPUT;
+            }
+            n = (int)v;
+        } else {
+            return cli_fail("lab", "unknown argument \"%s\"", a);
+        }
+    }
+    if (!n) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", NLABS);
+    if (plot && !answers) return cli_fail("lab", "--plot draws the answer key's figure: give --answers too");
+    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("lab", "%s", err);
+
+    const Lab *lab = &lab_table[n - 1];
+    ScriptOpts o;
+    script_opts_default(&o);
+    const char *data = o.data_dir ? o.data_dir : ".";
+    char buf[1200];
+    printf("Lab %d: %s\n", n, lab->title);
+    printf("handout:   %s/%s\n", data, lab->handout);
+    printf("scenario:  %s/%s\n", data, lab->scenario);
+    if (!answers) {
+        printf("\nstart with:\n");
+        for (int k = 0; k < 2 && lab->steps[k].question; k++) {
+            printf("  cablab");
+            for (int j = 0; lab->steps[k].args[j]; j++)
+                printf(" %s", expand(lab->steps[k].args[j], lab, data, "FILE.png", buf, sizeof buf));
+            printf("    # %s\n", lab->steps[k].question);
+        }
+        printf("\nthe answer key, computed now: cablab lab %d --answers [--plot FILE.png]\n", n);
+        return EXIT_OK;
+    }
+    for (int k = 0; k < LAB_MAX_STEPS && lab->steps[k].question; k++) {
+        const Step *st = &lab->steps[k];
+        if (is_figure(st) && !plot) {
+            printf("\n== %s: cablab lab %d --answers --plot FILE.png draws it\n", st->question, n);
+            continue;
+        }
+        int rc = lab_step(lab, st, data, plot, sa.sets, sa.nsets);
+        if (rc) {
+            fprintf(stderr, "cablab lab: question \"%s\" failed with exit status %d\n", st->question, rc);
+            return rc;
+        }
+    }
+    return EXIT_OK;
+}
+
+/* Grid points per input of the drawn surface: 12 k + 1 lands on every
+ * term centre of the seven-term partition. */
+#define SURFACE_POINTS 49
+
+/* `surface SCENARIO [--plot FILE] [--set K=V]...`: the fuzzy PID's gain
+ * changes over (e, ec) for cab heave, from the scenario's fuzzy system
+ * (direct inference, as the LUT is tested against it). */
+static int cmd_surface(int argc, char **argv)
+{
+    CliScenario sa = { 0 };
+    const char *plot = NULL;
+    char err[512];
+    for (int i = 1; i < argc; i++) {
+        int took = cli_scenario_arg("lab", &sa, argc, argv, &i);
+        if (took < 0) return EXIT_INPUT;
+        if (!took && strcmp(argv[i], "--plot") == 0 && i + 1 < argc) plot = argv[++i];
+        else if (!took) return cli_fail("lab", "unknown argument \"%s\"", argv[i]);
+    }
+    Scenario scn;
+    Script *script = NULL;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    int rc = run_load(sa.path, &opts, sa.sets, sa.nsets, &script, &scn, err, sizeof err);
+    script_free(script);
+    if (rc) {
+        fprintf(stderr, "cablab lab: %s\n", err);
+        return rc;
+    }
+    const FuzzyPidCfg *fp = scenario_ctrl_cfg_const(&scn, "fuzzy_pid");
+    const FuzzyCfg *c = &fp->fuzzy;
+    const FuzzyAxisCfg *ax = &c->axis[FUZZY_HEAVE];
+    double d[FUZZY_NOUT];
+    if (!plot) {
+        printf("dKp of heave at the term centres (rows e, columns ec)\n%10s", "e \\ ec");
+        for (int j = 0; j < FUZZY_NTERMS; j++) printf(" %8.3g", ax->ec_range * (j - 3) / 3.0);
+        printf("\n");
+        for (int i = 0; i < FUZZY_NTERMS; i++) {
+            double e = ax->e_range * (i - 3) / 3.0;
+            printf("%10.3g", e);
+            for (int j = 0; j < FUZZY_NTERMS; j++) {
+                fuzzy_infer(c, FUZZY_HEAVE, e, ax->ec_range * (j - 3) / 3.0, d);
+                /* a centroid of a symmetric set is 0 up to round-off (-7e-15) */
+                printf(" %8.1f", fabs(d[FUZZY_DKP]) < 1e-9 * ax->out_range[FUZZY_DKP] ? 0.0 : d[FUZZY_DKP]);
+            }
+            printf("\n");
+        }
+        return EXIT_OK;
+    }
+    Plot *p = plot_open(plot, 1500, 520, err, sizeof err);
+    if (!p) {
+        fprintf(stderr, "cablab lab: %s\n", err);
+        return EXIT_INPUT;
+    }
+    plot_block_begin(p, "surface");
+    for (int i = 0; i < SURFACE_POINTS; i++) {
+        double e = ax->e_range * (2.0 * i / (SURFACE_POINTS - 1) - 1);
+        for (int j = 0; j < SURFACE_POINTS; j++) {
+            double ec = ax->ec_range * (2.0 * j / (SURFACE_POINTS - 1) - 1);
+            fuzzy_infer(c, FUZZY_HEAVE, e, ec, d);
+            plot_block_row(p, (double[]){ e, ec, d[0], d[1], d[2] }, 2 + FUZZY_NOUT);
+        }
+        plot_cmd(p, "%s", "");   /* a blank line ends a grid row for splot */
+    }
+    plot_block_end(p);
+    plot_cmd(p, "set multiplot layout 1,%d title 'Fuzzy PID rule surfaces, cab heave (Mamdani, centroid)'",
+             FUZZY_NOUT);
+    plot_cmd(p, "set pm3d; set palette defined (0 '%s', 1 '#ffffff', 2 '%s'); set view 60,35", plot_colour(0),
+             plot_colour(1));
+    plot_cmd(p, "set xlabel 'e = -heave velocity [m/s]'; set ylabel 'ec = -heave acc. [m/s²]'");
+    static const char *const out_title[FUZZY_NOUT] = { "dKp", "dKi", "dKd" };
+    for (int k = 0; k < FUZZY_NOUT; k++)
+        plot_cmd(p, "set title '%s'; splot $surface using 1:2:%d with pm3d notitle", out_title[k], 3 + k);
+    plot_cmd(p, "unset multiplot");
+    if (plot_close(p, err, sizeof err)) {
+        fprintf(stderr, "cablab lab: %s\n", err);
+        return EXIT_INPUT;
+    }
+    return EXIT_OK;
+}
