@@ -72,3 +72,12 @@ test('test_plots', python3, args : [files('test_plots.py'), cablab_exe],
 # at low frequency.
 test('test_frf', python3, args : [files('test_frf.py'), cablab_exe],
   depends : cablab_exe, timeout : 120, workdir : meson.project_source_root(), suite : 'plots')
+# Every lab: its scenario runs, its answer key is computed (a changed
+# parameter changes it), its handout asks every question of the key.
+test('test_labs', python3, args : [files('test_labs.py'), cablab_exe],
+  depends : cablab_exe, timeout : 300, workdir : meson.project_source_root(), suite : 'plots')
+# meson install --destdir: binary, man page, data; the installed binary runs
+# from elsewhere.
+test('test_install', find_program('test_install.sh'),
+  args : [meson.project_source_root(), meson.project_build_root()],
+  depends : cablab_exe, timeout : 120, suite : 'cli')

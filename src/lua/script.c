@@ -11,6 +11,7 @@
  */
 #include "script.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -67,7 +68,7 @@ static const char *const closed_modules[] = { "io", "os", "package", "debug", NU
  * prefix too), and last the prefix it was configured with. */
 static const char *data_dir(void)
 {
-    static char dir[SCRIPT_PATH];
+    static char dir[PATH_MAX];
     const char *env = getenv("CABLAB_DATADIR");
     if (env && *env) return env;
     char exe[SCRIPT_PATH];
@@ -77,8 +78,10 @@ static const char *data_dir(void)
     if (strncmp(exe, CABLAB_BUILDDIR "/", sizeof CABLAB_BUILDDIR) == 0) return CABLAB_SRCDIR;
     char *slash = strrchr(exe, '/');
     *slash = 0;
-    int w = snprintf(dir, sizeof dir, "%s/%s", exe, CABLAB_DATADIR_FROM_BIN);
-    return w > 0 && (size_t)w < sizeof dir && access(dir, R_OK) == 0 ? dir : CABLAB_DATADIR;
+    char near[SCRIPT_PATH];
+    int w = snprintf(near, sizeof near, "%s/%s", exe, CABLAB_DATADIR_FROM_BIN);
+    /* canonical, so messages name share/cablab rather than bin/../share */
+    return w > 0 && (size_t)w < sizeof near && realpath(near, dir) ? dir : CABLAB_DATADIR;
 }
 
 void script_opts_default(ScriptOpts *o)

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""test_labs.py -- the labs: scenarios, handouts and computed answer keys.
+
+Every lab scenario runs headless; `cablab lab N` names a handout and a
+scenario that exist; `cablab lab N --answers` runs every question, each of
+whose numbers the handout asks, and draws the closing figure with --plot;
+the key is computed, so a changed parameter changes it; and the copies
+that labs 3 and 4 ask the student to make run from another directory.
+Usage: test_labs.py CABLAB (run from the source root).
+"""
+import glob
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+CABLAB = os.path.abspath(sys.argv[1])
+failed = 0
+
+
+def check(ok, what):
+    global failed
+    print(("ok   " if ok else "FAIL ") + what)
+    failed += not ok
+
+
+def cablab(*args, cwd=None):
+    return subprocess.run([CABLAB] + list(args), capture_output=True, text=True, cwd=cwd)
+
+
+scenarios = sorted(glob.glob("scenarios/labs/lab*.lua"))
+check(len(scenarios) >= 6, "%d lab scenarios (at least six)" % len(scenarios))
+for s in scenarios:
+    r = cablab("run", s, "--set", "duration=3")
+    check(r.returncode == 0 and "heave rms" in r.stdout, "cablab run %s: exit %d" % (s, r.returncode))
+
+with tempfile.TemporaryDirectory() as tmp:
+    n = 1
+    while True:
+        start = cablab("lab", str(n))
+        if start.returncode:
+            break
+        handout = re.search(r"handout:\s+(\S+)", start.stdout).group(1)
+        scenario = re.search(r"scenario:\s+(\S+)", start.stdout).group(1)
+        check(os.path.isfile(handout) and os.path.isfile(scenario), "lab %d: %s and %s exist" % (n, handout, scenario))
+        fig = os.path.join(tmp, "lab%d.png" % n)
+        key = cablab("lab", str(n), "--answers", "--plot", fig, cwd=tmp)
+        check(key.returncode == 0, "lab %d --answers exits 0 %s" % (n, key.stderr[-300:]))
+        check(os.path.getsize(fig) > 10000 if os.path.exists(fig) else False, "lab %d: its figure is drawn" % n)
+        text = open(handout).read()
+        qs = re.findall(r"^== (\d+\.\d+) ", key.stdout, re.M)
+        check(len(qs) >= 3, "lab %d: %d questions answered" % (n, len(qs)))
+        missing = [q for q in qs if "**%s**" % q not in text]
+        check(not missing, "lab %d: the handout asks every question the key answers (missing %s)" % (n, missing))
+        check("--plot" in text.split("**Figure.**")[-1], "lab %d: the handout ends with its --plot figure" % n)
+        n += 1
+    check(n - 1 >= 6, "%d labs (at least six)" % (n - 1))
+    check(start.returncode == 2, "lab %d does not exist: exit 2" % n)
+
+    # the key is computed: a parameter changed, the figures change
+    plain = cablab("lab", "1", "--answers").stdout
+    heavy = cablab("lab", "1", "--answers", "--set", "vehicle.cab_mass=1300").stdout
+
+    def heave_mode(text):
+        return float(re.search(r"^\s*\d+\s+([\d.]+)\s+[\d.]+\s+cab heave$", text, re.M).group(1))
+
+    check(heave_mode(heavy) < heave_mode(plain), "lab 1 key: a heavier cab lowers the heave mode (%.3f -> %.3f Hz)"
+          % (heave_mode(plain), heave_mode(heavy)))
+    check(plain.count("\n") == heavy.count("\n") and plain != heavy, "lab 1 key: same questions, other figures")
+    clip = cablab("lab", "3", "--answers").stdout
+    check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
+    shutil.copy("scenarios/labs/lab4_pid.lua", os.path.join(tmp, "mine4.lua"))
+    r = cablab("run", "mine4.lua", "--set", "duration=3", "--set", "road.class=B", "--set", "road.speed=5", cwd=tmp)
+    check(r.returncode == 0, "lab 4.4: a copy of the scenario runs from another directory %s" % r.stderr[-200:])
+    text = open("scenarios/labs/lab3_skyhook.lua").read().replace("soft = 0.2, hard = 3.0", "soft = 0.05, hard = 5")
+    open(os.path.join(tmp, "mine3.lua"), "w").write(text)
+    r = cablab("run", "mine3.lua", "--set", "duration=3", cwd=tmp)
+    check(r.returncode == 0 and "skyhook" in r.stdout, "lab 3.4: the copied scenario with a wider band runs %s"
+          % r.stderr[-200:])
+
+print("test_labs: %s (%d failed checks)" % ("passed" if not failed else "FAILED", failed))
+sys.exit(1 if failed else 0)
