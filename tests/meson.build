@@ -81,3 +81,9 @@ test('test_labs', python3, args : [files('test_labs.py'), cablab_exe],
 test('test_install', find_program('test_install.sh'),
   args : [meson.project_source_root(), meson.project_build_root()],
   depends : cablab_exe, timeout : 120, suite : 'cli')
+# docs/lua-api.md: every example runs, every schema field is documented.
+test('test_lua_api', python3, args : [files('test_lua_api.py'), cablab_exe],
+  depends : cablab_exe, timeout : 180, workdir : meson.project_source_root(), suite : 'plots')
+test('test_lua_api_fields', executable('test_lua_api_fields', 'test_lua_api_fields.c', 'testutil.c',
+    dependencies : [core_dep]),
+  workdir : meson.project_source_root(), suite : 'plots')
