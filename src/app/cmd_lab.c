@@ -211,11 +211,9 @@ int cmd_lab(int argc, char **argv)
         } else if (strcmp(a, "--set") == 0) {
             if (cli_scenario_arg("lab", &sa, argc, argv, &i) < 0) return EXIT_INPUT;
         } else if (!n && a[0] != '-') {
-            double v;
-            if (cli_number("lab", "N", a, 1, NLABS, &v) || v != (int)v) {
-                if (v == v && v != (int)v) cli_fail("lab", "N is a whole number 1-%d", NLABS);
-                return EXIT_INPUT;
-            }
+            double v = 0;
+            if (cli_number("lab", "N", a, 1, NLABS, &v)) return EXIT_INPUT;
+            if (v != (int)v) return cli_fail("lab", "N is a whole number 1-%d", NLABS);
             n = (int)v;
         } else {
             return cli_fail("lab", "unknown argument \"%s\"", a);
@@ -288,6 +286,10 @@ static int cmd_surface(int argc, char **argv)
         return rc;
     }
     const FuzzyPidCfg *fp = scenario_ctrl_cfg_const(&scn, "fuzzy_pid");
+    if (!fp) {
+        fprintf(stderr, "cablab lab: %s has no fuzzy_pid settings\n", sa.path);
+        return EXIT_INPUT;
+    }
     const FuzzyCfg *c = &fp->fuzzy;
     const FuzzyAxisCfg *ax = &c->axis[FUZZY_HEAVE];
     double d[FUZZY_NOUT];
