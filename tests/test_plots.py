@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""test_plots.py -- the figures of run, road, frf and psd, as files.
+"""test_plots.py -- the figures of run, road, frf and psd, as files (and
+run --csv --every, the other way the run's series leave the program).
 
 Each --plot writes PNG and SVG (and one PDF).  A figure must have the
 size asked, not be blank, and hold one trace colour per controller (per
@@ -121,6 +122,13 @@ with tempfile.TemporaryDirectory() as tmp:
                        capture_output=True, text=True, env=dict(os.environ, PATH="/nonexistent"))
     check(r.returncode == 2 and "gnuplot" in r.stderr and not os.path.exists(os.path.join(tmp, "none.png")),
           "without gnuplot: exit 2 and a message naming it " + r.stderr.strip()[:120])
+
+    # run --csv --every N: one row every N steps (2000 steps, every 100)
+    csv = os.path.join(tmp, "every.csv")
+    r = subprocess.run([CABLAB, "run", "scenarios/paper_class_a.lua", "--set", "duration=2", "--set",
+                        "controllers=passive", "--csv", csv, "--every", "100"], capture_output=True, text=True)
+    rows = open(csv).read().splitlines() if r.returncode == 0 else []
+    check(len(rows) == 21 and rows[0].startswith("t,q1"), "run --csv --every 100: header and 20 rows (%d)" % len(rows))
 
 print("test_plots: %s (%d failed checks)" % ("passed" if not failed else "FAILED", failed))
 sys.exit(1 if failed else 0)
