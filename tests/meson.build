@@ -67,7 +67,8 @@ python3 = find_program('python3')
 # --plot on run, road, frf and psd: PNG and SVG of the right size, not
 # blank, one trace colour per controller.
 test('test_plots', python3, args : [files('test_plots.py'), cablab_exe],
-  depends : cablab_exe, timeout : 240, workdir : meson.project_source_root(), suite : 'plots')
+  depends : cablab_exe, timeout : 240, workdir : meson.project_source_root(), suite : 'plots',
+  is_parallel : false)
 # frf --json: the cab heave peak at the cab heave mode, unit transmissibility
 # at low frequency.
 test('test_frf', python3, args : [files('test_frf.py'), cablab_exe],
@@ -75,7 +76,8 @@ test('test_frf', python3, args : [files('test_frf.py'), cablab_exe],
 # Every lab: its scenario runs, its answer key is computed (a changed
 # parameter changes it), its handout asks every question of the key.
 test('test_labs', python3, args : [files('test_labs.py'), cablab_exe],
-  depends : cablab_exe, timeout : 300, workdir : meson.project_source_root(), suite : 'plots')
+  depends : cablab_exe, timeout : 300, workdir : meson.project_source_root(), suite : 'plots',
+  is_parallel : false)
 # meson install --destdir: binary, man page, data; the installed binary runs
 # from elsewhere.
 test('test_install', find_program('test_install.sh'),
@@ -83,7 +85,8 @@ test('test_install', find_program('test_install.sh'),
   depends : cablab_exe, timeout : 120, suite : 'cli')
 # docs/lua-api.md: every example runs, every schema field is documented.
 test('test_lua_api', python3, args : [files('test_lua_api.py'), cablab_exe],
-  depends : cablab_exe, timeout : 180, workdir : meson.project_source_root(), suite : 'plots')
+  depends : cablab_exe, timeout : 180, workdir : meson.project_source_root(), suite : 'plots',
+  is_parallel : false)
 test('test_lua_api_fields', executable('test_lua_api_fields', 'test_lua_api_fields.c', 'testutil.c',
     dependencies : [core_dep]),
   workdir : meson.project_source_root(), suite : 'plots')
