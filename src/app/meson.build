@@ -13,6 +13,10 @@ app_src = files(
   'cmd_calibrate.c',
   'validation.c',
   'report.c',
+  'plot.c',
+  'cmd_frf.c',
+  'cmd_psd.c',
+  'cmd_lab.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep, dependency('threads')],
