@@ -1,6 +1,13 @@
 /*
  * cmd_run.c -- `cablab run`: a scenario headless, every controller on the
- * same road, results as a table or one JSON document.
+ * same road, results as a table or one JSON document; or, with --jsonl, a
+ * grid of variants of it (--sweep, --seeds), one JSON line each.
+ *
+ * A sweep checks every swept value once before it starts, so a typing
+ * mistake costs no runs; then each variant is a run of its own in a child
+ * process (sweep.h), loaded by the same run_open with the variant's
+ * assignments after the fixed --sets, and its line is the run --json
+ * document (report_json_doc) inside the grid and the variant's settings.
  */
 #include <poll.h>
 #include <stdio.h>
@@ -12,9 +19,12 @@
 #include "csv.h"
 #include "report.h"
 #include "run.h"
+#include "sweep.h"
 #include "watch.h"
 
 #define MAX_SETS 64
+/* More processes than this is a typo: each holds a Lua state and a Sim. */
+#define MAX_JOBS 1024
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE] [--set KEY=VALUE]... [--watch]\n"
@@ -44,15 +54,28 @@ static const char usage[] =
     "                  for together (default: no limit)\n"
     "  -h, --help      this text\n"
     "\n"
+    "Grids of variants (docs/batch.md), one JSON line per run on stdout:\n"
+    "  --jsonl         write JSON lines: the variant's settings and the --json result\n"
+    "  --sweep K=LIST  run every value of the --set path K: a,b,c (a;b;c when the\n"
+    "                  values hold commas), start:stop:step or log:start:stop:n;\n"
+    "                  several --sweep make the cartesian grid\n"
+    "  --seeds N       repeat every point on road seeds 1..N (as road.seed=1:1:N)\n"
+    "  --shard K/N     run only the K-th of N slices of the grid (cablab merge)\n"
+    "  -j N            runs at a time, one process each (default: every core)\n"
+    "\n"
     "exit status: 0 ok, 1 the simulation diverged, 2 bad input, 3 a script error or\n"
-    "limit, or a controller that faulted and fell back to passive.\n";
+    "limit, or a controller that faulted and fell back to passive; of a sweep, the\n"
+    "highest of its runs'.\n";
 
 typedef struct RunArgs {
     const char *scenario, *csv;
-    int json, watch;
+    int json, watch, jsonl;
     char *sets[MAX_SETS];
     int nsets;
     ScriptOpts opts;
+    Sweep sweep;
+    long seeds, shard_k, shard_n;   /* 0: none; shard 1/1 without --shard */
+    int jobs;
 } RunArgs;
 
 /* With --json (or --csv -), stdout holds one document: scripts print to stderr. */
@@ -64,8 +87,12 @@ static void print_stderr(void *ud, const char *line)
 
 static int parse(int argc, char **argv, RunArgs *a)
 {
+    char err[512];
     memset(a, 0, sizeof *a);
     script_opts_default(&a->opts);
+    sweep_init(&a->sweep);
+    a->shard_k = a->shard_n = 1;
+    a->jobs = sweep_cores();
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i];
         double v;
@@ -75,6 +102,19 @@ static int parse(int argc, char **argv, RunArgs *a)
         } else if (strcmp(s, "--json") == 0) {
             a->json = 1;
             a->opts.print = print_stderr;
+        } else if (strcmp(s, "--jsonl") == 0) {
+            a->jsonl = 1;
+            a->opts.print = print_stderr;
+        } else if (strcmp(s, "--sweep") == 0 && i + 1 < argc) {
+            if (sweep_add(&a->sweep, argv[++i], err, sizeof err)) return cli_fail("run", "--sweep %s", err);
+        } else if (strcmp(s, "--seeds") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, SWEEP_MAX_VARIANTS, &v)) return EXIT_INPUT;
+            a->seeds = (long)v;
+        } else if (strcmp(s, "--shard") == 0 && i + 1 < argc) {
+            if (sweep_shard(argv[++i], &a->shard_k, &a->shard_n, err, sizeof err)) return cli_fail("run", "%s", err);
+        } else if (strcmp(s, "-j") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, MAX_JOBS, &v)) return EXIT_INPUT;
+            a->jobs = (int)v;
         } else if (strcmp(s, "--watch") == 0) {
             a->watch = 1;
         } else if (strcmp(s, "--trust") == 0) {
@@ -101,7 +141,10 @@ static int parse(int argc, char **argv, RunArgs *a)
             a->opts.max_sim_s = v;
         } else if (s[0] == '-') {
             return cli_fail("run", "unknown option \"%s\"%s", s,
-                            strcmp(s, "--set") == 0 || strcmp(s, "--csv") == 0 ? " without a value" : "");
+                            strcmp(s, "--set") == 0 || strcmp(s, "--csv") == 0 || strcmp(s, "--sweep") == 0 ||
+                                    strcmp(s, "--shard") == 0
+                                ? " without a value"
+                                : "");
         } else if (!a->scenario) {
             a->scenario = s;
         } else {
@@ -109,6 +152,16 @@ static int parse(int argc, char **argv, RunArgs *a)
         }
     }
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
+    if (!a->jsonl && (a->sweep.naxes || a->seeds || a->shard_n > 1))
+        return cli_fail("run", "--sweep, --seeds and --shard write JSON lines: add --jsonl");
+    if (a->jsonl && (a->json || a->csv || a->watch))
+        return cli_fail("run", "--jsonl writes the results itself: not with --json, --csv or --watch");
+    if (a->seeds) {
+        if (a->sweep.seed_axis >= 0) return cli_fail("run", "--seeds and --sweep %s: one of them", SWEEP_SEED_KEY);
+        char spec[64];
+        snprintf(spec, sizeof spec, "%s=1:%ld:1", SWEEP_SEED_KEY, a->seeds);
+        if (sweep_add(&a->sweep, spec, err, sizeof err)) return cli_fail("run", "--seeds: %s", err);
+    }
     if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = print_stderr;   /* stdout is the series */
     return 0;
 }
@@ -200,11 +253,133 @@ static int run_watch(const RunArgs *a)
     }
 }
 
+/* ---- --jsonl: a grid of variants --------------------------------------- */
+
+/* Room for a variant's assignments: every axis' key and value. */
+#define VARIANT_SETS_MAX 16384
+
+typedef struct SweepRun {
+    const RunArgs *a;
+    char id[17];
+    long *variants;     /* those of this shard, in grid order */
+    int worst;          /* the highest exit status of the runs so far */
+} SweepRun;
+
+/* Every swept value assigned once, axis by axis, to the scenario as loaded:
+ * an unknown key or a value out of range is refused before any run. */
+static int sweep_check(const RunArgs *a)
+{
+    Script *sc = NULL;
+    Scenario *scn = malloc(sizeof *scn);
+    char err[512];
+    int rc = scn ? run_load(a->scenario, &a->opts, a->sets, a->nsets, &sc, scn, err, sizeof err) : EXIT_SCRIPT;
+    if (!scn) snprintf(err, sizeof err, "out of memory");
+    if (rc) fprintf(stderr, "cablab run: %s\n", err);
+    else if (script_is_program(sc))
+        rc = cli_fail("run", "%s is a program, not a scenario: there is nothing to sweep", a->scenario);
+    for (int ax = 0; !rc && ax < a->sweep.naxes; ax++)
+        for (long i = 0; !rc && i < a->sweep.axes[ax].n; i++) {
+            char set[VARIANT_SETS_MAX];
+            snprintf(set, sizeof set, "%s=%s", a->sweep.axes[ax].key, a->sweep.axes[ax].values[i]);
+            /* the message is worded for --set; here the value came from --sweep */
+            if ((rc = script_set_text(sc, scn, set, err, sizeof err)))
+                fprintf(stderr, "cablab run: --sweep %s\n", strncmp(err, "--set ", 6) ? err : err + 6);
+        }
+    script_free(sc);
+    free(scn);
+    return rc;
+}
+
+/* One variant, in its own process: its line goes to out. */
+static int sweep_job(void *ud, long i, FILE *out)
+{
+    const SweepRun *sr = ud;
+    const RunArgs *a = sr->a;
+    long v = sr->variants[i];
+    char *sets[MAX_SETS + SWEEP_MAX_AXES], buf[VARIANT_SETS_MAX], name[VARIANT_SETS_MAX], err[512];
+    const char *msg = NULL;
+    Run *run = NULL;
+    Sim *sim = NULL;
+    int rc = EXIT_INPUT;
+    memcpy(sets, a->sets, (size_t)a->nsets * sizeof *sets);
+    sweep_name(&a->sweep, v, 1, name, sizeof name);
+    if (sweep_sets(&a->sweep, v, buf, sizeof buf, sets + a->nsets))
+        snprintf(err, sizeof err, "the assignments are longer than %d bytes", VARIANT_SETS_MAX), msg = err;
+    else if ((rc = run_open(&run, a->scenario, &a->opts, sets, a->nsets + a->sweep.naxes, err, sizeof err)))
+        msg = err;
+    else if ((sim = run_sim(run)) && (rc = run_to_end(run, NULL, NULL)))
+        msg = sim_error(sim);
+    if (msg) fprintf(stderr, "cablab run: %s: %s\n", name, msg);
+    if (sim && report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
+
+    Json j;
+    json_init(&j, out);
+    json_object(&j);
+    json_key(&j, "grid");
+    sweep_json(&j, &a->sweep, sr->id, a->scenario, a->sets, a->nsets);
+    json_key(&j, "variant");
+    json_object(&j);
+    json_kint(&j, "index", v);
+    json_kint(&j, "point", sweep_point(&a->sweep, v));
+    json_key(&j, "settings");
+    json_object(&j);
+    for (int ax = 0; ax < a->sweep.naxes; ax++)
+        json_kstr(&j, a->sweep.axes[ax].key, a->sweep.axes[ax].values[sweep_coord(&a->sweep, v, ax)]);
+    json_end(&j);
+    json_end(&j);
+    json_kint(&j, "status", rc);
+    if (msg) json_kstr(&j, "error", msg);
+    if (sim) {
+        json_key(&j, "run");
+        report_json_doc(&j, sim, rc == EXIT_SIM || rc == EXIT_SCRIPT ? msg : NULL);
+    }
+    json_end(&j);
+    fputc('\n', out);
+    run_free(run);
+    return rc;
+}
+
+/* A variant's line, in grid order, onto stdout. */
+static int sweep_done(void *ud, long i, int status, const char *out, size_t len)
+{
+    SweepRun *sr = ud;
+    if (!len) {
+        char name[VARIANT_SETS_MAX];
+        sweep_name(&sr->a->sweep, sr->variants[i], 1, name, sizeof name);
+        fprintf(stderr, "cablab run: %s: the run's process ended without a result\n", name);
+        if (!status) status = EXIT_SIM;
+    }
+    fwrite(out, 1, len, stdout);
+    if (status > sr->worst) sr->worst = status;
+    return ferror(stdout) ? -1 : 0;
+}
+
+static int run_sweep(const RunArgs *a)
+{
+    int rc = sweep_check(a);
+    if (rc) return rc;
+    SweepRun sr = { a, "", calloc((size_t)(a->sweep.size / a->shard_n + 1), sizeof(long)), 0 };
+    if (!sr.variants) return fprintf(stderr, "cablab run: out of memory\n"), EXIT_SCRIPT;
+    sweep_id(&a->sweep, a->scenario, a->sets, a->nsets, sr.id);
+    long n = 0;
+    for (long v = 0; v < a->sweep.size; v++)
+        if (sweep_in_shard(v, a->shard_k, a->shard_n)) sr.variants[n++] = v;
+    if (sweep_pool(a->jobs, n, sweep_job, sweep_done, &sr) && !ferror(stdout)) {
+        perror("cablab run: starting a run");
+        sr.worst = EXIT_SIM;
+    }
+    free(sr.variants);
+    return sr.worst;
+}
+
 int cmd_run(int argc, char **argv)
 {
     RunArgs a;
     int rc = parse(argc, argv, &a);
-    if (rc) return rc < 0 ? EXIT_OK : rc;
-    afile_install_signal_cleanup();
-    return a.watch ? run_watch(&a) : run_once(&a, NULL);
+    if (!rc) {
+        afile_install_signal_cleanup();
+        rc = a.jsonl ? run_sweep(&a) : a.watch ? run_watch(&a) : run_once(&a, NULL);
+    }
+    sweep_free(&a.sweep);
+    return rc < 0 ? EXIT_OK : rc;
 }

@@ -10,6 +10,7 @@ app_src = files(
   'cmd_bench.c',
   'cmd_validate.c',
   'report.c',
+  'sweep.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep],

@@ -104,43 +104,48 @@ void report_json_emit(Emit *e, Json *j)
     *e = (Emit){ j, je_open, je_close, je_num, je_str, je_bool };
 }
 
-void report_json(FILE *f, Sim *sim, const char *diverged)
+void report_json_doc(Json *j, Sim *sim, const char *diverged)
 {
     const Scenario *s = sim_scenario(sim);
     const char *const *kinds = field_find(road_fields, "kind")->choices;   /* the names scenarios use */
     char cls[2] = { class_names[s->road.cls], 0 };
-    Json j;
     Emit e;
 
-    json_init(&j, f);
-    report_json_emit(&e, &j);
-    json_object(&j);
-    json_kstr(&j, "cablab", CABLAB_VERSION);
-    json_key(&j, "scenario");
-    json_object(&j);
-    json_kstr(&j, "name", s->name);
-    json_kstr(&j, "file", s->file);
-    json_knum(&j, "duration", s->duration);
-    json_knum(&j, "dt", s->dt);
-    json_knum(&j, "settle", s->settle);
-    json_key(&j, "road");
-    json_object(&j);
-    json_kstr(&j, "kind", kinds[s->road.kind]);
+    report_json_emit(&e, j);
+    json_object(j);
+    json_kstr(j, "cablab", CABLAB_VERSION);
+    json_key(j, "scenario");
+    json_object(j);
+    json_kstr(j, "name", s->name);
+    json_kstr(j, "file", s->file);
+    json_knum(j, "duration", s->duration);
+    json_knum(j, "dt", s->dt);
+    json_knum(j, "settle", s->settle);
+    json_key(j, "road");
+    json_object(j);
+    json_kstr(j, "kind", kinds[s->road.kind]);
     /* a class only describes a random road whose G_q it set */
-    json_key(&j, "class");
-    if (s->road.kind == ROAD_ISO8608 && s->road.gq == 0) json_str(&j, cls);
-    else json_null(&j);
-    json_knum(&j, "gq_n0", road_cfg_gq(&s->road));
-    json_knum(&j, "speed", s->road.speed);
-    json_kint(&j, "seed", s->road.seed);
-    json_end(&j);
-    json_end(&j);
-    json_knum(&j, "simulated_s", sim_time(sim));
-    if (diverged) json_kstr(&j, "error", diverged);
-    json_key(&j, "results");
-    json_array(&j);
+    json_key(j, "class");
+    if (s->road.kind == ROAD_ISO8608 && s->road.gq == 0) json_str(j, cls);
+    else json_null(j);
+    json_knum(j, "gq_n0", road_cfg_gq(&s->road));
+    json_knum(j, "speed", s->road.speed);
+    json_kint(j, "seed", s->road.seed);
+    json_end(j);
+    json_end(j);
+    json_knum(j, "simulated_s", sim_time(sim));
+    if (diverged) json_kstr(j, "error", diverged);
+    json_key(j, "results");
+    json_array(j);
     for (int i = 0; i < sim_nlanes(sim); i++) sim_emit_lane(sim, i, &e);
-    json_end(&j);
-    json_end(&j);
+    json_end(j);
+    json_end(j);
+}
+
+void report_json(FILE *f, Sim *sim, const char *diverged)
+{
+    Json j;
+    json_init(&j, f);
+    report_json_doc(&j, sim, diverged);
     fputc('\n', f);
 }

@@ -22,6 +22,9 @@ void report_table(FILE *f, Sim *sim);
 /* One JSON document; `diverged` (may be NULL) goes in as "error". */
 void report_json(FILE *f, Sim *sim, const char *diverged);
 
+/* The same document as the next value of j (a sweep's line embeds it). */
+void report_json_doc(Json *j, Sim *sim, const char *diverged);
+
 /* An Emit that writes into the JSON document being written by j. */
 void report_json_emit(Emit *e, Json *j);
 
