@@ -22,6 +22,7 @@ int cli_is_help(const char *arg);
 
 /* The commands. */
 int cmd_run(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_road(int argc, char **argv);
 int cmd_bench(int argc, char **argv);

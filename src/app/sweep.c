@@ -185,6 +185,18 @@ long sweep_npoints(const Sweep *s)
     return s->seed_axis < 0 ? s->size : s->size / s->axes[s->seed_axis].n;
 }
 
+long sweep_variant(const Sweep *s, long p, long k)
+{
+    long v = 0, stride = 1;
+    for (int a = s->naxes - 1; a >= 0; a--) {
+        long c = k;
+        if (a != s->seed_axis) c = p % s->axes[a].n, p /= s->axes[a].n;
+        v += c * stride;
+        stride *= s->axes[a].n;
+    }
+    return v;
+}
+
 int sweep_sets(const Sweep *s, long v, char *buf, size_t len, char **sets)
 {
     size_t used = 0;

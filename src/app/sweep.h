@@ -60,6 +60,8 @@ long sweep_coord(const Sweep *s, long v, int a);
 /* The grid point of variant v (v with its seed dropped), and their count. */
 long sweep_point(const Sweep *s, long v);
 long sweep_npoints(const Sweep *s);
+/* The variant of point p on the seed axis' k-th value (k = 0 without one). */
+long sweep_variant(const Sweep *s, long p, long k);
 
 /* Writes the assignments KEY=VALUE of variant v, one per axis, into buf and
  * points sets[0 .. naxes-1] at them.  -1 if buf is too small. */
