@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-packages=(meson ninja-build pkg-config gcc liblua5.4-dev libncurses-dev libgsl-dev tmux python3)
+packages=(meson ninja-build pkg-config gcc liblua5.4-dev libncurses-dev libgsl-dev tmux python3 parallel)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -61,3 +61,15 @@ test('test_schema', find_program('test_schema.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root(), suite : 'cli')
+# Grids of variants: sweeps, shards and merge (docs/batch.md); the GNU
+# parallel path (skipped without parallel); the speed-up of -j 2, alone on
+# the machine since it times itself.
+test('test_sweep', find_program('test_sweep.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 180,
+  workdir : meson.project_source_root(), suite : 'cli')
+test('test_sweep_parallel', find_program('test_sweep.sh'),
+  args : [cablab_exe, 'parallel'], depends : cablab_exe, timeout : 180,
+  workdir : meson.project_source_root(), suite : 'cli')
+test('test_sweep_speed', find_program('test_sweep.sh'),
+  args : [cablab_exe, 'speed'], depends : cablab_exe, timeout : 300,
+  workdir : meson.project_source_root(), is_parallel : false, suite : 'cli')

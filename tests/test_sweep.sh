@@ -1,0 +1,184 @@
+#!/usr/bin/env bash
+# test_sweep.sh -- grids of variants (docs/batch.md): a 2x2x2 sweep gives
+# the same merged table, byte for byte, serially, with -j 2 and as three
+# shards merged; merge refuses a missing or a doubled shard and names the
+# variants; bad input exits 2 with one line on stderr and nothing on
+# stdout; --jsonl alone is one line holding the run --json document.
+#
+#   test_sweep.sh CABLAB             the above
+#   test_sweep.sh CABLAB parallel    the GNU parallel command of
+#                                    docs/batch.md matches -j (77: no parallel)
+#   test_sweep.sh CABLAB speed       -j 2 takes at most 0.6x the serial time
+#                                    of a 16-run sweep (77: fewer than 2 cores)
+# Run from the source root, where scenarios/ is.
+set -u
+cablab=${1:?usage: test_sweep.sh CABLAB [parallel|speed]}
+mode=${2:-}
+tmp=$(mktemp -d /tmp/cablab-sweep-XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+failed=0
+fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+# The study: 2 speeds x 2 horizons x 2 seeds of a short class A road.
+study=(scenarios/paper_class_a.lua --set duration=2 --set controllers=passive,mpc,plugins/skyhook.lua
+       --sweep road.speed=5,10 --sweep mpc.horizon=10:20:10 --seeds 2)
+
+# same A B WHAT: files A and B are equal
+same() { cmp -s "$1" "$2" && echo "ok  $3" || fail "$3: $(diff "$1" "$2" | head -5)"; }
+
+# merged NAME FILES...: the table, JSON and CSV of merge, in NAME.{txt,json,csv}
+merged() {
+    local name=$1
+    shift
+    "$cablab" merge "$@" >"$tmp/$name.txt" || fail "merge $*: exit $?"
+    "$cablab" merge "$@" --json >"$tmp/$name.json" || fail "merge --json $*: exit $?"
+    "$cablab" merge "$@" --csv >"$tmp/$name.csv" || fail "merge --csv $*: exit $?"
+}
+
+finish() {
+    [ "$failed" -eq 0 ] && echo "all passed" && exit 0
+    echo "$failed failed"
+    exit 1
+}
+
+if [ "$mode" = parallel ]; then
+    command -v parallel >/dev/null || { echo "skip: GNU parallel is not installed"; exit 77; }
+    "$cablab" run "${study[@]}" -j 2 --jsonl >"$tmp/all.jsonl" || fail "run -j 2: exit $?"
+    # docs/batch.md, "GNU parallel on one machine", with 3 shards
+    parallel --will-cite --halt now,fail=1 "$cablab" run scenarios/paper_class_a.lua --set duration=2 \
+        --set controllers=passive,mpc,plugins/skyhook.lua --sweep road.speed=5,10 --sweep mpc.horizon=10:20:10 \
+        --seeds 2 --shard {}/3 -j 1 --jsonl '>' "$tmp"/shard-{}.jsonl ::: 1 2 3 || fail "parallel: exit $?"
+    merged j2 "$tmp/all.jsonl"
+    merged par "$tmp"/shard-3.jsonl "$tmp"/shard-1.jsonl "$tmp"/shard-2.jsonl
+    for ext in txt json csv; do same "$tmp/j2.$ext" "$tmp/par.$ext" "GNU parallel, 3 shards = -j 2 ($ext)"; done
+    finish
+fi
+
+if [ "$mode" = speed ]; then
+    [ "$(nproc)" -ge 2 ] || { echo "skip: fewer than 2 cores"; exit 77; }
+    sixteen=(scenarios/paper_class_a.lua --set duration=4 --sweep road.speed=5,10,15,20 --seeds 4 --jsonl)
+    # the fastest of three runs each, alternating, so that a burst of other
+    # load on a shared machine does not decide it; when even the serial run
+    # never had a whole core, others are using the machine and a speed-up
+    # cannot be measured (77)
+    python3 - "$cablab" "${sixteen[@]}" <<'EOF'
+import resource, subprocess, sys, time
+FULL_CORE = 0.85    # of a core: less, and another process had the rest
+best, cores = {1: 1e9, 2: 1e9}, {1: 0.0, 2: 0.0}
+for _ in range(3):
+    for j in (1, 2):
+        r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.monotonic()
+        subprocess.run([sys.argv[1], "run"] + sys.argv[2:] + ["-j", str(j)], check=True, stdout=subprocess.DEVNULL)
+        wall, r1 = time.monotonic() - t0, resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+        best[j], cores[j] = min(best[j], wall), max(cores[j], cpu / wall)
+ratio = best[2] / best[1]
+print(f"16 runs: serial {best[1]:.2f} s ({cores[1]:.2f} cores), -j 2 {best[2]:.2f} s ({cores[2]:.2f} cores), "
+      f"ratio {ratio:.3f}")
+if cores[1] < FULL_CORE:
+    print("skip: the machine is busy, the serial run never had a whole core")
+    sys.exit(77)
+print("ok  -j 2 at most 0.6x serial" if ratio <= 0.6 else "FAIL: -j 2 took more than 0.6x serial")
+sys.exit(0 if ratio <= 0.6 else 1)
+EOF
+    exit $?
+fi
+
+# ---- the same table serially, with -j 2 and as 3 shards --------------------
+"$cablab" run "${study[@]}" -j 1 --jsonl >"$tmp/serial.jsonl" || fail "run -j 1: exit $?"
+"$cablab" run "${study[@]}" -j 2 --jsonl >"$tmp/j2.jsonl" || fail "run -j 2: exit $?"
+for k in 1 2 3; do
+    "$cablab" run "${study[@]}" --shard $k/3 --jsonl >"$tmp/shard-$k.jsonl" || fail "run --shard $k/3: exit $?"
+done
+[ "$(wc -l <"$tmp/serial.jsonl")" -eq 8 ] && echo "ok  8 lines" || fail "serial: $(wc -l <"$tmp/serial.jsonl") lines, want 8"
+[ "$(cat "$tmp"/shard-*.jsonl | wc -l)" -eq 8 ] && echo "ok  3 shards hold 8 lines" || fail "shards: not 8 lines"
+merged serial "$tmp/serial.jsonl"
+merged j2 "$tmp/j2.jsonl"
+merged shards "$tmp/shard-2.jsonl" "$tmp/shard-3.jsonl" "$tmp/shard-1.jsonl"
+for ext in txt json csv; do
+    same "$tmp/serial.$ext" "$tmp/j2.$ext" "-j 2 = serial ($ext)"
+    same "$tmp/serial.$ext" "$tmp/shards.$ext" "3 shards merged = serial ($ext)"
+done
+# the lines themselves, but for the wall-clock timings
+strip() { sed -E 's/"(step_time_us|qp)":\{[^}]*\}//g' "$1"; }
+strip "$tmp/serial.jsonl" >"$tmp/a"
+strip "$tmp/j2.jsonl" >"$tmp/b"
+same "$tmp/a" "$tmp/b" "-j 2 lines = serial lines but for timings"
+python3 - "$tmp/serial.json" <<'EOF' && echo "ok  merge --json: 4 points of 2 seeds, intervals" || fail "merge --json"
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert len(d["points"]) == 4, d["points"]
+p = d["points"][0]
+assert p["seeds"] == 2 and p["settings"] == {"road.speed": "5", "mpc.horizon": "10"}, p
+c = {x["controller"]: x for x in p["controllers"]}
+assert c["mpc"]["rms"]["heave"]["n"] == 2 and c["mpc"]["rms"]["heave"]["ci95"] > 0
+assert c["mpc"]["reduction_pct"]["heave"]["mean"] > 0
+assert [(q["a"], q["b"]) for q in p["paired"]] == [("mpc", "skyhook")]
+EOF
+
+# ---- merge refuses what is not the whole grid ------------------------------
+# expect STATUS WANT -- ARGS...: exit STATUS, nothing on stdout, one line on
+# stderr holding WANT
+expect() {
+    local status=$1 want=$2
+    shift 3
+    "$cablab" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+    local rc=$? lines
+    lines=$(wc -l <"$tmp/err")
+    if [ "$rc" -ne "$status" ]; then fail "cablab $*: exit $rc, want $status: $(cat "$tmp/err")"
+    elif [ -s "$tmp/out" ]; then fail "cablab $*: wrote on stdout: $(head -c 200 "$tmp/out")"
+    elif [ "$lines" -ne 1 ]; then fail "cablab $*: $lines lines on stderr, want 1: $(cat "$tmp/err")"
+    elif ! grep -qF -- "$want" "$tmp/err"; then fail "cablab $*: message lacks \"$want\": $(cat "$tmp/err")"
+    else echo "ok  $status  $(cut -c 1-150 "$tmp/err")"
+    fi
+}
+# shard 2 of 3 holds variants 1, 4 and 7: v = ((speed * 2) + horizon) * 2 + seed
+expect 2 "3 of 8 variants are missing: road.speed=5 mpc.horizon=10 road.seed=2; road.speed=10 mpc.horizon=10 road.seed=1; road.speed=10 mpc.horizon=20 road.seed=2" -- \
+    merge "$tmp/shard-1.jsonl" "$tmp/shard-3.jsonl"
+expect 2 "3 of 8 variants appear more than once: road.speed=5 mpc.horizon=10 road.seed=2 (" -- \
+    merge "$tmp/shard-1.jsonl" "$tmp/shard-2.jsonl" "$tmp/shard-3.jsonl" "$tmp/shard-2.jsonl"
+"$cablab" run scenarios/paper_class_a.lua --set duration=2 --sweep road.speed=5,10 --jsonl >"$tmp/other.jsonl"
+expect 2 "is from another grid" -- merge "$tmp/serial.jsonl" "$tmp/other.jsonl"
+echo 'not json' >"$tmp/junk.jsonl"
+expect 2 "junk.jsonl:1: not a JSON line" -- merge "$tmp/junk.jsonl"
+expect 2 "nope.jsonl: cannot open" -- merge "$tmp/nope.jsonl"
+
+# ---- bad input to run ------------------------------------------------------
+s=scenarios/paper_class_a.lua
+expect 2 "--sweep road.nope: unknown setting" -- run $s --sweep road.nope=1,2 --jsonl
+expect 2 "--sweep road.speed: -3 is out of range" -- run $s --sweep road.speed=10,-3 --jsonl
+expect 2 "road.speed: empty list" -- run $s --sweep road.speed= --jsonl
+expect 2 "road.speed: empty value in the list" -- run $s --sweep road.speed=5,,10 --jsonl
+expect 2 "road.speed: the step" -- run $s --sweep road.speed=10:5:1 --jsonl
+expect 2 "road.speed: \"x\" is not a number" -- run $s --sweep road.speed=1:x:1 --jsonl
+expect 2 "road.speed: swept twice" -- run $s --sweep road.speed=5 --sweep road.speed=6 --jsonl
+expect 2 "--shard 0/3: K must be 1 to N" -- run $s --shard 0/3 --jsonl
+expect 2 "--shard 4/3: K must be 1 to N" -- run $s --shard 4/3 --jsonl
+expect 2 "--shard \"2\": want K/N" -- run $s --shard 2 --jsonl
+expect 2 "add --jsonl" -- run $s --sweep road.speed=5,10
+expect 2 "--seeds and --sweep road.seed" -- run $s --seeds 3 --sweep road.seed=1,2 --jsonl
+expect 2 "-j: 0 is out of range" -- run $s -j 0 --jsonl
+
+# ---- --jsonl alone: one line, the run --json document inside ---------------
+"$cablab" run $s --set duration=2 --jsonl >"$tmp/one.jsonl" || fail "run --jsonl: exit $?"
+"$cablab" run $s --set duration=2 --json >"$tmp/one.json" || fail "run --json: exit $?"
+python3 - "$tmp/one.jsonl" "$tmp/one.json" <<'EOF' && echo "ok  --jsonl alone: one line, the --json document" || fail "--jsonl alone"
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+assert len(lines) == 1
+line, doc = json.loads(lines[0]), json.load(open(sys.argv[2]))
+assert line["status"] == 0 and line["variant"] == {"index": 0, "point": 0, "settings": {}}
+def drop(d):   # the wall-clock timings differ between any two runs
+    for r in d["results"]:
+        r.pop("step_time_us"); r.pop("qp", None)
+    return d
+assert drop(line["run"]) == drop(doc)
+EOF
+# a log range: 3 values from 5 to 20
+"$cablab" run $s --set duration=2 --set controllers=passive --sweep road.speed=log:5:20:3 --jsonl -j 2 >"$tmp/log.jsonl"
+python3 - "$tmp/log.jsonl" <<'EOF' && echo "ok  log:5:20:3 is 5, 10, 20" || fail "log range"
+import json, sys
+speeds = [json.loads(l)["run"]["scenario"]["road"]["speed"] for l in open(sys.argv[1])]
+assert speeds == [5, 10, 20], speeds
+EOF
+finish
