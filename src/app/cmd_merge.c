@@ -31,7 +31,7 @@ static const char usage[] =
     "Merges the JSON lines of `cablab run SCENARIO --sweep ... --jsonl` (one file, or\n"
     "the files of its shards in any order; - is stdin) into the grid's table: each\n"
     "point, each controller's RMS per axis and weighted figures with the change\n"
-    "against passive.  Over seeds: the mean and its 95 %% interval, and every pair\n"
+    "against passive.  Over seeds: the mean and its 95 % interval, and every pair\n"
     "of controllers compared on the same seeds (A - B: the mean difference and its\n"
     "interval, * where the interval excludes 0).\n"
     "\n"

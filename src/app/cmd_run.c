@@ -30,6 +30,8 @@ static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE] [--set KEY=VALUE]... [--watch]\n"
     "                  [--trust] [--budget N] [--mem-mb M] [--step-ms MS] [--max-cpu S]\n"
     "                  [--max-sim S]\n"
+    "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
+    "                  [-j N] [--set KEY=VALUE]... [--trust] [--budget N] ...\n"
     "\n"
     "Runs a scenario headless: every controller it lists drives the same truck over\n"
     "the same road.  Prints a table of ride figures (RMS of cab heave, pitch and\n"
