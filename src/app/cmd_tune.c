@@ -9,7 +9,16 @@
  * lower is better.
  * GSL's Nelder-Mead simplex (nmsimplex2) searches in log space, so every
  * gain stays positive and the steps are relative.
+ *
+ * Nelder-Mead is sequential: each step depends on the last.  What it does
+ * not need in order is known before it starts: the reference run and the
+ * first simplex (the start point and one vertex per parameter), so these
+ * are simulated at once on the machine's cores (sweep_pool, -j) and kept;
+ * the search then reads them in its own order, counting each as one
+ * evaluation as if it had run there, so -j changes the time and nothing
+ * else.
  */
+#include <errno.h>
 #include <gsl/gsl_multimin.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,12 +30,14 @@
 #include "builtin.h"
 #include "cli.h"
 #include "run.h"
+#include "sweep.h"
 
 #define MAX_PARAMS 12
 #define MAX_SETS 64
 #define INITIAL_STEP 0.5     /* in log space: the first simplex spans x0.6 .. x1.65 */
 #define FAILED_J 1e3         /* objective of a point whose simulation failed */
 #define REF_EPS 1e-9         /* a reference RMS below this is round-off, not motion */
+#define MAX_JOBS 1024        /* as run's -j */
 
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
@@ -50,6 +61,8 @@ static const char usage[] =
     "  --evaluations N  simulations to spend (default 80)\n"
     "  --set K=V        scenario overrides, e.g. duration=20 to tune faster\n"
     "  --out FILE       write the Lua table there (atomically) instead of stdout\n"
+    "  -j N             simulations at a time for the reference and the first\n"
+    "                   simplex, one process each (default: every core)\n"
     "  -h, --help       this text\n";
 
 /* One tuned scalar: entry `index` of the field at `path`. */
@@ -58,6 +71,14 @@ typedef struct Param {
     int index, n;             /* entry and length of the field (1 for a number) */
     double value;
 } Param;
+
+/* A point simulated ahead, in log space, and what became of it. */
+typedef struct Ahead {
+    double x[MAX_PARAMS];
+    double rms[3];
+    int ok;
+    char err[512];
+} Ahead;
 
 typedef struct Tune {
     Run *run;
@@ -71,6 +92,8 @@ typedef struct Tune {
     double best_x[MAX_PARAMS];   /* the parameters of the best J seen */
     char err[512];
     int failed;                  /* simulations that failed */
+    Ahead ahead[MAX_PARAMS + 1];  /* the first simplex, simulated in parallel */
+    int nahead;
 } Tune;
 
 /* The current values of the field at path (built-in sections only). */
@@ -148,6 +171,28 @@ static int simulate(Tune *t, const char *name, int tuned, double rms[3])
     return 0;
 }
 
+/* The point x if it was simulated ahead, else NULL. */
+static const Ahead *ahead_of(const Tune *t, const gsl_vector *x)
+{
+    for (int k = 0; k < t->nahead; k++) {
+        int same = 1;
+        for (int i = 0; i < t->np && same; i++) same = t->ahead[k].x[i] == gsl_vector_get(x, (size_t)i);
+        if (same) return &t->ahead[k];
+    }
+    return NULL;
+}
+
+/* The tuned controller's RMS at the current parameters, simulated or as
+ * simulated ahead. */
+static int evaluate(Tune *t, const gsl_vector *x, double rms[3])
+{
+    const Ahead *a = ahead_of(t, x);
+    if (!a) return simulate(t, t->name, 1, rms);
+    if (!a->ok) return snprintf(t->err, sizeof t->err, "%s", a->err), -1;
+    memcpy(rms, a->rms, sizeof a->rms);
+    return 0;
+}
+
 static double objective(const gsl_vector *x, void *ctx)
 {
     Tune *t = ctx;
@@ -155,7 +200,7 @@ static double objective(const gsl_vector *x, void *ctx)
     for (int i = 0; i < t->np; i++) t->p[i].value = exp(gsl_vector_get(x, (size_t)i));
     if (t->evals >= t->max_evals) return t->best + 1;   /* spent: no more simulations */
     t->evals++;
-    if (simulate(t, t->name, 1, rms)) {
+    if (evaluate(t, x, rms)) {
         t->failed++;
         return FAILED_J;     /* a diverged or refused point is simply bad */
     }
@@ -175,6 +220,52 @@ static double objective(const gsl_vector *x, void *ctx)
                 t->max_evals, j, rms[0], rms[1], rms[2]);
     }
     return j;
+}
+
+/* Job 0 of the batch is the reference, job k the point ahead[k - 1]; the
+ * three RMS go back as hex floats, exactly. */
+static int batch_job(void *ud, long job, FILE *out)
+{
+    Tune *t = ud;
+    double rms[3];
+    if (job > 0)
+        for (int i = 0; i < t->np; i++) t->p[i].value = exp(t->ahead[job - 1].x[i]);
+    if (simulate(t, job ? t->name : t->reference, job > 0, rms)) {
+        fputs(t->err, out);
+        return EXIT_SIM;
+    }
+    fprintf(out, "%a %a %a", rms[0], rms[1], rms[2]);
+    return EXIT_OK;
+}
+
+static int batch_done(void *ud, long job, int status, const char *out, size_t len)
+{
+    Tune *t = ud;
+    Ahead *a = job ? &t->ahead[job - 1] : NULL;
+    double *rms = a ? a->rms : t->passive;
+    int ok = status == EXIT_OK && sscanf(out, "%la %la %la", &rms[0], &rms[1], &rms[2]) == 3;
+    char *err = a ? a->err : t->err;
+    size_t errlen = a ? sizeof a->err : sizeof t->err;
+    snprintf(err, errlen, "%.*s", (int)len, ok ? "" : len ? out : "the simulation's process ended without a result");
+    if (a) a->ok = ok;
+    return job == 0 && !ok ? -1 : 0;    /* without the reference there is nothing to compare */
+}
+
+/* The reference and the points the search starts with, as nmsimplex2
+ * makes them: x0 (evaluated twice, for J at the start and by the
+ * minimiser's set), then x0 with step_i added to entry i, as many as the
+ * evaluation cap will ask for.  Returns -1 when the reference failed. */
+static int simulate_ahead(Tune *t, const gsl_vector *x, const gsl_vector *step, int jobs)
+{
+    int nvertices = t->max_evals - 2 < t->np ? t->max_evals - 2 : t->np;
+    t->nahead = 1 + (nvertices > 0 ? nvertices : 0);
+    for (int k = 0; k < t->nahead; k++)
+        for (int i = 0; i < t->np; i++)
+            t->ahead[k].x[i] = gsl_vector_get(x, (size_t)i) + (k == i + 1 ? gsl_vector_get(step, (size_t)i) : 0);
+    t->err[0] = '\0';
+    if (sweep_pool(jobs, 1 + t->nahead, batch_job, batch_done, t) && !t->err[0])
+        snprintf(t->err, sizeof t->err, "starting the simulations: %s", strerror(errno));
+    return t->err[0] ? -1 : 0;
 }
 
 /* The Lua table of the tuned fields (each field once, whole), headed by
@@ -214,7 +305,7 @@ int cmd_tune(int argc, char **argv)
     static Tune t;
     const char *scenario = NULL, *out = NULL, *reference = "passive", *params[MAX_PARAMS];
     char *sets[MAX_SETS];
-    int nparams = 0, nsets = 0, rc;
+    int nparams = 0, nsets = 0, rc, jobs = sweep_cores();
     ScriptOpts opts;
     double v;
 
@@ -251,6 +342,9 @@ int cmd_tune(int argc, char **argv)
         else if (strcmp(a, "--evaluations") == 0) {
             if (cli_number("tune", a, val, 2, 1e6, &v)) return EXIT_INPUT;
             t.max_evals = (int)v;
+        } else if (strcmp(a, "-j") == 0) {
+            if (cli_number("tune", a, val, 1, MAX_JOBS, &v)) return EXIT_INPUT;
+            jobs = (int)v;
         } else return cli_fail("tune", "unknown option \"%s\"", a);
     }
     if (!scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
@@ -279,19 +373,19 @@ int cmd_tune(int argc, char **argv)
         rc = cli_fail("tune", "no positive parameter to tune");
         goto done;
     }
-    if (simulate(&t, reference, 0, t.passive)) {
-        fprintf(stderr, "cablab tune: %s\n", t.err);
-        rc = EXIT_SIM;
-        goto done;
-    }
-
     gsl_multimin_fminimizer *mm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)t.np);
     gsl_vector *x = gsl_vector_alloc((size_t)t.np), *step = gsl_vector_alloc((size_t)t.np);
     gsl_multimin_function fn = { objective, (size_t)t.np, &t };
+    double j0 = 0;
     for (int i = 0; i < t.np; i++) gsl_vector_set(x, (size_t)i, log(t.p[i].value));
     gsl_vector_set_all(step, INITIAL_STEP);
     t.best = INFINITY;
-    double j0 = objective(x, &t);
+    if (simulate_ahead(&t, x, step, jobs)) {
+        fprintf(stderr, "cablab tune: %s\n", t.err);
+        rc = EXIT_SIM;
+        goto done_min;
+    }
+    j0 = objective(x, &t);
     if (j0 >= FAILED_J) {
         fprintf(stderr, "cablab tune: the starting point does not run: %s\n", t.err);
         rc = EXIT_INPUT;
