@@ -278,12 +278,16 @@ static int take_grid(Merge *m, const Jv *g, const char *where)
     for (int a = 0; a < axes->n; a++) {
         const Jv *vals = jv_get(&axes->items[a], "values");
         const char *key = jv_str(&axes->items[a], "key");
-        char *texts[vals && vals->t == JV_ARR ? vals->n + 1 : 1];
         int ok = key && vals && vals->t == JV_ARR;
-        for (int i = 0; ok && i < vals->n; i++) ok = (texts[i] = vals->items[i].str) != NULL;
-        if (!ok) return fprintf(stderr, "cablab merge: %s: axis %d of the grid is not a key and values\n", where, a + 1), -1;
-        if (sweep_add_values(&m->grid, key, texts, vals->n, err, sizeof err))
-            return fprintf(stderr, "cablab merge: %s: %s\n", where, err), -1;
+        char **texts = ok ? calloc((size_t)vals->n + 1, sizeof *texts) : NULL;
+        for (int i = 0; texts && i < vals->n; i++) ok &= (texts[i] = vals->items[i].str) != NULL;
+        if (!texts || !ok) {
+            free(texts);
+            return fprintf(stderr, "cablab merge: %s: axis %d of the grid is not a key and values\n", where, a + 1), -1;
+        }
+        ok = sweep_add_values(&m->grid, key, texts, vals->n, err, sizeof err) == 0;
+        free(texts);
+        if (!ok) return fprintf(stderr, "cablab merge: %s: %s\n", where, err), -1;
     }
     snprintf(m->id, sizeof m->id, "%s", id);
     m->scenario = strdup(scn);
@@ -558,7 +562,7 @@ static void write_json(const Merge *m, FILE *out)
         json_object(&j);
         json_kint(&j, "point", p);
         json_key(&j, "settings");
-        settings_of(m, ps->first >= 0 ? ps->first : 0, &j);
+        settings_of(m, sweep_variant(&m->grid, p, 0), &j);
         json_kint(&j, "seeds", ps->seeds);
         json_kint(&j, "used", ps->used);
         json_key(&j, "controllers");
