@@ -158,6 +158,8 @@ expect 2 "--shard \"2\": want K/N" -- run $s --shard 2 --jsonl
 expect 2 "add --jsonl" -- run $s --sweep road.speed=5,10
 expect 2 "--seeds and --sweep road.seed" -- run $s --seeds 3 --sweep road.seed=1,2 --jsonl
 expect 2 "-j: 0 is out of range" -- run $s -j 0 --jsonl
+printf 'cablab.run(cablab.scenario { duration = 1.5, controllers = { "passive" } })\n' >"$tmp/prog.lua"
+expect 2 "is a program, not a scenario table" -- run "$tmp/prog.lua" --jsonl
 
 # ---- --jsonl alone: one line, the run --json document inside ---------------
 "$cablab" run $s --set duration=2 --jsonl >"$tmp/one.jsonl" || fail "run --jsonl: exit $?"

@@ -278,7 +278,7 @@ static int sweep_check(const RunArgs *a)
     if (!scn) snprintf(err, sizeof err, "out of memory");
     if (rc) fprintf(stderr, "cablab run: %s\n", err);
     else if (script_is_program(sc))
-        rc = cli_fail("run", "%s is a program, not a scenario: there is nothing to sweep", a->scenario);
+        rc = cli_fail("run", "%s is a program, not a scenario table: --jsonl runs scenarios", a->scenario);
     for (int ax = 0; !rc && ax < a->sweep.naxes; ax++)
         for (long i = 0; !rc && i < a->sweep.axes[ax].n; i++) {
             char set[VARIANT_SETS_MAX];
