@@ -346,7 +346,10 @@ static int drain(Slot *sl)
     int ws;
     while (waitpid(sl->pid, &ws, 0) < 0 && errno == EINTR) {}
     sl->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : EXIT_SIM;
-    if (WIFSIGNALED(ws)) fprintf(stderr, "cablab: job %ld died of signal %d\n", sl->job, WTERMSIG(ws));
+    if (WIFSIGNALED(ws)) {
+        fprintf(stderr, "cablab: a process of the pool died of signal %d\n", WTERMSIG(ws));
+        sl->len = 0;        /* what it wrote may stop anywhere */
+    }
     sl->done = 1;
     sl->buf[sl->len] = '\0';
     return 0;

@@ -94,7 +94,7 @@ int sweep_cores(void);
  * in a child process, which ends when it returns. */
 typedef int (*PoolJob)(void *ud, long job, FILE *out);
 /* What became of job i (status: the job's return value, or EXIT_SIM if the
- * process died); out holds what it wrote.  Called in job order; nonzero
+ * process died, and then len is 0); out holds what it wrote.  Called in job order; nonzero
  * stops the pool (jobs running are waited for). */
 typedef int (*PoolDone)(void *ud, long job, int status, const char *out, size_t len);
 
