@@ -151,6 +151,8 @@ expect 2 "road.speed: empty list" -- run $s --sweep road.speed= --jsonl
 expect 2 "road.speed: empty value in the list" -- run $s --sweep road.speed=5,,10 --jsonl
 expect 2 "road.speed: the step" -- run $s --sweep road.speed=10:5:1 --jsonl
 expect 2 "road.speed: \"x\" is not a number" -- run $s --sweep road.speed=1:x:1 --jsonl
+expect 2 "road.speed: a range is start:stop[:step]" -- run $s --sweep road.speed=5::10 --jsonl
+expect 2 "road.speed: a log range needs a whole n" -- run $s --sweep road.speed=log:5:10:2.5 --jsonl
 expect 2 "road.speed: swept twice" -- run $s --sweep road.speed=5 --sweep road.speed=6 --jsonl
 expect 2 "--shard 0/3: K must be 1 to N" -- run $s --shard 0/3 --jsonl
 expect 2 "--shard 4/3: K must be 1 to N" -- run $s --shard 4/3 --jsonl
@@ -176,6 +178,12 @@ def drop(d):   # the wall-clock timings differ between any two runs
     return d
 assert drop(line["run"]) == drop(doc)
 EOF
+# road.seed=1:3 steps by 1, as --seeds 3 does
+"$cablab" run $s --set duration=2 --set controllers=passive --sweep road.seed=1:3 --jsonl -j 2 >"$tmp/seeds.jsonl"
+"$cablab" run $s --set duration=2 --set controllers=passive --seeds 3 --jsonl -j 2 >"$tmp/seeds3.jsonl"
+"$cablab" merge "$tmp/seeds.jsonl" >"$tmp/a"
+"$cablab" merge "$tmp/seeds3.jsonl" >"$tmp/b"
+same "$tmp/a" "$tmp/b" "road.seed=1:3 = --seeds 3"
 # a log range: 3 values from 5 to 20
 "$cablab" run $s --set duration=2 --set controllers=passive --sweep road.speed=log:5:20:3 --jsonl -j 2 >"$tmp/log.jsonl"
 python3 - "$tmp/log.jsonl" <<'EOF' && echo "ok  log:5:20:3 is 5, 10, 20" || fail "log range"

@@ -59,9 +59,9 @@ static const char usage[] =
     "Grids of variants (docs/batch.md), one JSON line per run on stdout:\n"
     "  --jsonl         write JSON lines: the variant's settings and the --json result\n"
     "  --sweep K=LIST  run every value of the --set path K: a,b,c (a;b;c when the\n"
-    "                  values hold commas), start:stop:step or log:start:stop:n;\n"
+    "                  values hold commas), start:stop[:step] or log:start:stop:n;\n"
     "                  several --sweep make the cartesian grid\n"
-    "  --seeds N       repeat every point on road seeds 1..N (as road.seed=1:1:N)\n"
+    "  --seeds N       repeat every point on road seeds 1..N (as road.seed=1:N)\n"
     "  --shard K/N     run only the K-th of N slices of the grid (cablab merge)\n"
     "  -j N            runs at a time, one process each (default: every core)\n"
     "\n"
@@ -161,7 +161,7 @@ static int parse(int argc, char **argv, RunArgs *a)
     if (a->seeds) {
         if (a->sweep.seed_axis >= 0) return cli_fail("run", "--seeds and --sweep %s: one of them", SWEEP_SEED_KEY);
         char spec[64];
-        snprintf(spec, sizeof spec, "%s=1:%ld:1", SWEEP_SEED_KEY, a->seeds);
+        snprintf(spec, sizeof spec, "%s=1:%ld", SWEEP_SEED_KEY, a->seeds);
         if (sweep_add(&a->sweep, spec, err, sizeof err)) return cli_fail("run", "--seeds: %s", err);
     }
     if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = print_stderr;   /* stdout is the series */

@@ -90,19 +90,21 @@ static int number(const char *key, const char *text, double *v, char *err, size_
     return 0;
 }
 
-/* The values of a range, "start:stop:step" or "log:start:stop:n", as texts
- * in *out (n of them).  -1 with a message. */
+/* The values of a range, "start:stop[:step]" (step 1 by default, so that
+ * road.seed=1:20 reads as it says) or "log:start:stop:n", as texts in *out
+ * (n of them).  -1 with a message. */
 static int range(const char *key, char *list, char ***out, long *n, char *err, size_t errlen)
 {
     char *part[4];
     int nparts = 0, lg = strncmp(list, "log:", 4) == 0;
+    int empty_part = list[0] == ':' || strstr(list, "::") || strchr(list, '\0')[-1] == ':';  /* strtok would skip it */
     for (char *p = list + (lg ? 4 : 0), *save = NULL; nparts < 4 && (p = strtok_r(p, ":", &save)); p = NULL)
         part[nparts++] = p;
-    double a, b, c;
-    if (nparts != 3 || strchr(list, '\0')[-1] == ':')
-        return snprintf(err, errlen, "%s: a range is start:stop:step or log:start:stop:n", key), -1;
+    double a, b, c = 1;
+    if (nparts < 2 + lg || nparts > 3 || empty_part)
+        return snprintf(err, errlen, "%s: a range is start:stop[:step] or log:start:stop:n", key), -1;
     if (number(key, part[0], &a, err, errlen) || number(key, part[1], &b, err, errlen) ||
-        number(key, part[2], &c, err, errlen))
+        (nparts == 3 && number(key, part[2], &c, err, errlen)))
         return -1;
     double count;
     if (lg) {

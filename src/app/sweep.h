@@ -47,7 +47,7 @@ void sweep_init(Sweep *s);
 void sweep_free(Sweep *s);
 
 /* Adds the axis of `KEY=LIST` (LIST: a,b,c or a;b;c when the values hold
- * commas, start:stop:step, log:start:stop:n).  -1 with a message naming
+ * commas, start:stop[:step], log:start:stop:n).  -1 with a message naming
  * the key on a bad list, a repeated key or too many variants. */
 int sweep_add(Sweep *s, const char *spec, char *err, size_t errlen);
 
