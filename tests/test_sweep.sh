@@ -178,6 +178,18 @@ def drop(d):   # the wall-clock timings differ between any two runs
     return d
 assert drop(line["run"]) == drop(doc)
 EOF
+# a variant that fails when it runs (settle is not below duration) is a line
+# with its status and error; merge leaves it out, names it, and exits 1
+"$cablab" run $s --set controllers=passive --sweep duration=0.5,2 --jsonl -j 2 >"$tmp/failed.jsonl" 2>/dev/null
+rc=$?
+[ $rc -eq 2 ] && echo "ok  a sweep with a failed run exits 2" || fail "a sweep with a failed run: exit $rc, want 2"
+grep -q '"status":2,"error":"settle: 1 s leaves nothing to measure' "$tmp/failed.jsonl" &&
+    echo "ok  the failed variant's line says why" || fail "failed line: $(head -c 300 "$tmp/failed.jsonl")"
+"$cablab" merge "$tmp/failed.jsonl" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "left out duration=0.5" "$tmp/err" && grep -q "^duration=2" "$tmp/out" &&
+    echo "ok  merge leaves the failed run out, names it, exits 1" || fail "merge of a failed run: exit $rc, $(cat "$tmp/err")"
+
 # road.seed=1:3 steps by 1, as --seeds 3 does
 "$cablab" run $s --set duration=2 --set controllers=passive --sweep road.seed=1:3 --jsonl -j 2 >"$tmp/seeds.jsonl"
 "$cablab" run $s --set duration=2 --set controllers=passive --seeds 3 --jsonl -j 2 >"$tmp/seeds3.jsonl"
