@@ -190,6 +190,12 @@ rc=$?
 [ $rc -eq 1 ] && grep -q "left out duration=0.5" "$tmp/err" && grep -q "^duration=2" "$tmp/out" &&
     echo "ok  merge leaves the failed run out, names it, exits 1" || fail "merge of a failed run: exit $rc, $(cat "$tmp/err")"
 
+# what a trusted scenario writes on stdout goes to stderr: stdout is the lines
+printf 'io.write("noise\\n")\nreturn cablab.scenario { duration = 2, controllers = { "passive" } }\n' >"$tmp/noisy.lua"
+"$cablab" run "$tmp/noisy.lua" --trust --sweep road.speed=5,10 --jsonl -j 2 >"$tmp/out" 2>"$tmp/err"
+[ "$(grep -c '^{"grid"' "$tmp/out")" = 2 ] && [ "$(wc -l <"$tmp/out")" = 2 ] && grep -q noise "$tmp/err" &&
+    echo "ok  a script's io.write goes to stderr, stdout holds the 2 lines" || fail "noisy script: $(head -c 200 "$tmp/out")"
+
 # road.seed=1:3 steps by 1, as --seeds 3 does
 "$cablab" run $s --set duration=2 --set controllers=passive --sweep road.seed=1:3 --jsonl -j 2 >"$tmp/seeds.jsonl"
 "$cablab" run $s --set duration=2 --set controllers=passive --seeds 3 --jsonl -j 2 >"$tmp/seeds3.jsonl"

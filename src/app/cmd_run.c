@@ -268,10 +268,14 @@ typedef struct SweepRun {
 } SweepRun;
 
 /* Every swept value assigned once, axis by axis, to the scenario as loaded:
- * an unknown key or a value out of range is refused before any run. */
-static int sweep_check(const RunArgs *a)
+ * an unknown key or a value out of range is refused before any run.  A
+ * pool job like the runs, so that whatever the scenario prints while it
+ * loads stays off the lines. */
+static int sweep_check(void *ud, long job, FILE *out)
 {
+    const RunArgs *a = ((const SweepRun *)ud)->a;
     Script *sc = NULL;
+    (void)job, (void)out;
     Scenario *scn = malloc(sizeof *scn);
     char err[512];
     int rc = scn ? run_load(a->scenario, &a->opts, a->sets, a->nsets, &sc, scn, err, sizeof err) : EXIT_SCRIPT;
@@ -356,12 +360,24 @@ static int sweep_done(void *ud, long i, int status, const char *out, size_t len)
     return ferror(stdout) ? -1 : 0;
 }
 
+/* The check's status, as the worst so far. */
+static int sweep_checked(void *ud, long job, int status, const char *out, size_t len)
+{
+    (void)job, (void)out, (void)len;
+    ((SweepRun *)ud)->worst = status;
+    return 0;
+}
+
 static int run_sweep(const RunArgs *a)
 {
-    int rc = sweep_check(a);
-    if (rc) return rc;
-    SweepRun sr = { a, "", calloc((size_t)(a->sweep.size / a->shard_n + 1), sizeof(long)), 0 };
-    if (!sr.variants) return fprintf(stderr, "cablab run: out of memory\n"), EXIT_SCRIPT;
+    SweepRun sr = { a, "", NULL, 0 };
+    if (sweep_pool(1, 1, sweep_check, sweep_checked, &sr)) {
+        perror("cablab run: checking the sweep");
+        return EXIT_SIM;
+    }
+    if (sr.worst) return sr.worst;
+    if (!(sr.variants = calloc((size_t)(a->sweep.size / a->shard_n + 1), sizeof(long))))
+        return fprintf(stderr, "cablab run: out of memory\n"), EXIT_SCRIPT;
     sweep_id(&a->sweep, a->scenario, a->sets, a->nsets, sr.id);
     long n = 0;
     for (long v = 0; v < a->sweep.size; v++)

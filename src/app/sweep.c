@@ -317,10 +317,13 @@ static int start(Slot *sl, long i, PoolJob job, void *ud)
     }
     if (pid == 0) {
         close(p[0]);
+        /* the parent's stdout is its result stream: what a job prints (a
+         * trusted script's io.write) goes to stderr instead */
+        dup2(STDERR_FILENO, STDOUT_FILENO);
         FILE *out = fdopen(p[1], "w");
         int rc = out ? job(ud, i, out) : EXIT_SIM;
         if (out && fclose(out) && !rc) rc = EXIT_INPUT;
-        fflush(stderr);
+        fflush(NULL);
         _exit(rc);          /* not exit: the parent's atexit handlers and buffers are its own */
     }
     close(p[1]);

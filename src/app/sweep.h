@@ -91,7 +91,7 @@ int sweep_in_shard(long v, long k, long n);
 int sweep_cores(void);
 
 /* A job: writes its result into out and returns an exit status.  It runs
- * in a child process, which ends when it returns. */
+ * in a child process, which ends when it returns; its stdout is stderr. */
 typedef int (*PoolJob)(void *ud, long job, FILE *out);
 /* What became of job i (status: the job's return value, or EXIT_SIM if the
  * process died, and then len is 0); out holds what it wrote.  Called in job order; nonzero
