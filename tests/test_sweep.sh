@@ -57,15 +57,19 @@ fi
 if [ "$mode" = speed ]; then
     [ "$(nproc)" -ge 2 ] || { echo "skip: fewer than 2 cores"; exit 77; }
     sixteen=(scenarios/paper_class_a.lua --set duration=4 --sweep road.speed=5,10,15,20 --seeds 4 --jsonl)
-    # the fastest of three runs each, alternating, so that a burst of other
-    # load on a shared machine does not decide it; when even the serial run
-    # never had a whole core, others are using the machine and a speed-up
-    # cannot be measured (77)
+    # the fastest of five runs each, alternating, so that a burst of other
+    # load on a shared machine does not decide it.  Two free cores are what
+    # is measured: when even the serial run never had a whole core, or -j 2
+    # ran two processes at once but never got two cores, other jobs held
+    # them and the speed-up cannot be told (77); -j 2 that never ran two at
+    # once is a failure.
     python3 - "$cablab" "${sixteen[@]}" <<'EOF'
 import resource, subprocess, sys, time
 FULL_CORE = 0.85    # of a core: less, and another process had the rest
+TWO_AT_ONCE = 1.2   # cores: more, and -j 2 did run two processes at once
+TWO_FREE = 1.7      # cores: what two runs get on two free cores
 best, cores = {1: 1e9, 2: 1e9}, {1: 0.0, 2: 0.0}
-for _ in range(3):
+for _ in range(5):
     for j in (1, 2):
         r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.monotonic()
         subprocess.run([sys.argv[1], "run"] + sys.argv[2:] + ["-j", str(j)], check=True, stdout=subprocess.DEVNULL)
@@ -75,11 +79,20 @@ for _ in range(3):
 ratio = best[2] / best[1]
 print(f"16 runs: serial {best[1]:.2f} s ({cores[1]:.2f} cores), -j 2 {best[2]:.2f} s ({cores[2]:.2f} cores), "
       f"ratio {ratio:.3f}")
+if ratio <= 0.6:
+    print("ok  -j 2 at most 0.6x serial")
+    sys.exit(0)
 if cores[1] < FULL_CORE:
     print("skip: the machine is busy, the serial run never had a whole core")
     sys.exit(77)
-print("ok  -j 2 at most 0.6x serial" if ratio <= 0.6 else "FAIL: -j 2 took more than 0.6x serial")
-sys.exit(0 if ratio <= 0.6 else 1)
+if cores[2] < TWO_AT_ONCE:
+    print("FAIL: -j 2 never ran two processes at once")
+    sys.exit(1)
+if cores[2] < TWO_FREE:
+    print("skip: the machine is busy, -j 2 never had two whole cores")
+    sys.exit(77)
+print("FAIL: -j 2 had two cores and still took more than 0.6x serial")
+sys.exit(1)
 EOF
     exit $?
 fi
