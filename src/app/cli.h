@@ -36,6 +36,7 @@ int cli_scenario_arg(const char *cmd, CliScenario *s, int argc, char **argv, int
 
 /* The commands. */
 int cmd_run(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_road(int argc, char **argv);
 int cmd_bench(int argc, char **argv);

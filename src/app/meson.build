@@ -5,6 +5,7 @@ app_src = files(
   'cmd_modes.c',
   'cmd_road.c',
   'cmd_run.c',
+  'cmd_merge.c',
   'cmd_tune.c',
   'cmd_fuzzy.c',
   'cmd_bench.c',
@@ -17,6 +18,7 @@ app_src = files(
   'cmd_frf.c',
   'cmd_psd.c',
   'cmd_lab.c',
+  'sweep.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep, dependency('threads')],
