@@ -12,9 +12,10 @@ add_project_arguments('-DCABLAB_VERSION="' + meson.project_version() + '"', lang
 # on the CPU or on -march (a Lua controller and its C twin agree to the bit).
 add_project_arguments(cc.get_supported_arguments('-ffp-contract=off'), language : 'c')
 # x86-64-v3 (AVX2) where the building CPU has it: the QP's kernels run a
-# quarter faster.  Not -march=native: with AVX-512 code generation the QP
-# tests' infeasible-without-slack case turns out infeasible (a sign test in
-# qp.c that rounding decides), which no other target shows.
+# quarter faster.  -march=native also builds and passes, but GCC 12.2 with
+# AVX-512 code generation miscompiles an automatic double[4] = {1, 1, 1, 0}
+# copied by memcpy into a broadcast of 1.0 (tests/test_qp.c works around it
+# with a static table); x86-64-v3 keeps results off that code generator.
 v3_check = '''
 #if !(defined(__AVX2__) && defined(__FMA__) && defined(__BMI2__) && defined(__F16C__) && defined(__LZCNT__) && defined(__MOVBE__))
 #error no x86-64-v3

@@ -467,7 +467,12 @@ static void test_soft(void)
     p->H[15] = 10;  /* rho_quad */
     p->g[3] = 5;    /* rho_lin */
     p->lb[3] = 0;
-    double row0[4] = {1, 1, 1, 0}, row1[4] = {1, -1, 0, 0};
+    /* static const, not automatic: GCC 12.2 with AVX-512 code generation
+     * (-mavx512f, -march=native here) stores an automatic {1, 1, 1, 0}
+     * copied by memcpy as a broadcast of 1.0 (a miscompilation: the same
+     * three lines alone reproduce it, no undefined behaviour involved);
+     * a table in memory is copied as it is. */
+    static const double row0[4] = {1, 1, 1, 0}, row1[4] = {1, -1, 0, 0};
     memcpy(p->A, row0, sizeof row0);
     memcpy(p->A + 4, row1, sizeof row1);
     p->lo[0] = -INFINITY; p->hi[0] = 2;
