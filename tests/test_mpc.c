@@ -10,6 +10,7 @@
 #include "linear.h"
 #include "lqr.h"
 #include "mpc.h"
+#include "mpc_ltv.h"
 #include "testutil.h"
 
 /* Sensors for a truck at deviation x from equilibrium, flat road. */
@@ -74,6 +75,7 @@ static void test_lqr_equivalence(const Model *m)
     char err[256];
     mpc_cfg_default(&c);
     c.q_vel[0] = 50, c.q_vel[1] = 20, c.q_vel[2] = 30;
+    c.model = MPC_MODEL_LTI;   /* the LQR is of the linearisation */
     actuator_cfg_default(&act);
     act.mode = ACT_ACTIVE;
     act.f_max = 1e7;
@@ -151,6 +153,96 @@ static void test_semi_active_band(const Model *m)
     ctrl_free(ctl);
 }
 
+/* The nonlinear truck from x0 with the mount dampers held linear (total
+ * mount force c v, as the MPC's model sees it with u = 0), integrated finely;
+ * its cab accelerations at the n samples ts apart into acc. */
+static void nonlinear_reference(const Model *m, const double x0[NX], double ts, int n, double acc[][3])
+{
+    const int sub = 50;   /* steps of ts / 50: integration error far below the models' */
+    ActuatorCfg act;
+    actuator_cfg_default(&act);
+    act.mode = ACT_ACTIVE;
+    act.f_max = 1e5;
+    double x[NX], road[NWHEEL], xq[NX], xdot[NX];
+    memcpy(road, m->road0, sizeof road);
+    for (int j = 0; j < NX; j++) x[j] = (j < NQ ? m->q0[j] : 0) + x0[j];
+    for (int k = 1; k <= n; k++) {
+        for (int t = 0; t < sub; t++) {
+            double u[NMOUNT];
+            for (int i = 0; i < NMOUNT; i++) {
+                double v = 0;
+                for (int j = 0; j < NQ; j++) v += m->jac[E_MOUNT + i][j] * x[NQ + j];
+                u[i] = damper_slope0(&m->damper[E_MOUNT + i]) * v - damper_force(&m->damper[E_MOUNT + i], v);
+            }
+            model_step(m, x, road, road, &act, u, ts / sub);
+        }
+        memcpy(xq, x, sizeof xq);
+        double u[NMOUNT];
+        for (int i = 0; i < NMOUNT; i++) {
+            double v = 0;
+            for (int j = 0; j < NQ; j++) v += m->jac[E_MOUNT + i][j] * x[NQ + j];
+            u[i] = damper_slope0(&m->damper[E_MOUNT + i]) * v - damper_force(&m->damper[E_MOUNT + i], v);
+        }
+        model_deriv(m, xq, road, &act, u, xdot, NULL);
+        for (int r = 0; r < 3; r++) acc[k - 1][r] = xdot[NQ + Q_ZC + r];
+    }
+}
+
+/* From states with the frame dampers moving fast in both directions, 20
+ * stages of 2 ms: the time-varying model (side table plus the held
+ * nonlinear forces) against the linearisation, both against the nonlinear
+ * truck.  The frame dampers are 3-4 times stiffer in rebound, so the
+ * linearisation's error is of the size of the signal. */
+static void test_ltv_prediction(const Model *m)
+{
+    enum { STAGES = 20 };
+    const double ts = 0.002;
+    static MpcLtv ltv;
+    CHECK(mpc_ltv_init(&ltv, m, ts) == 0, "side table built");
+    Linear lin;
+    linear_new(&lin, m);
+    gsl_matrix *A = gsl_matrix_alloc(NX, NX), *B = gsl_matrix_alloc(NX, 4), *E = gsl_matrix_alloc(NX, 4);
+    linear_discretize(&lin, ts, A, B, E);
+    double err[2] = { 0 }, sig = 0;
+    unsigned seed = 777;
+    for (int trial = 0; trial < 20; trial++) {
+        double x0[NX] = { 0 }, acc[STAGES][3], xl[NX], xn[NX], next[NX];
+        for (int j = 0; j < NX; j++) {
+            seed = seed * 1103515245u + 12345u;
+            double r = ((seed >> 8) & 0xffff) / 32768.0 - 1;
+            x0[j] = j < NQ ? 0.003 * r : 0.2 * r;
+        }
+        nonlinear_reference(m, x0, ts, STAGES, acc);
+        memcpy(xl, x0, sizeof xl);
+        memcpy(xn, x0, sizeof xn);
+        const double zero[4] = { 0 };
+        for (int k = 0; k < STAGES; k++) {
+            for (int i = 0; i < NX; i++) {
+                next[i] = 0;
+                for (int j = 0; j < NX; j++) next[i] += gsl_matrix_get(A, (size_t)i, (size_t)j) * xl[j];
+            }
+            memcpy(xl, next, sizeof xl);
+            mpc_ltv_step(&ltv, xn, zero, zero, next, NULL);
+            memcpy(xn, next, sizeof xn);
+            for (int r = 0; r < 3; r++) {
+                double yl = 0, yn = 0;
+                for (int j = 0; j < NX; j++) {
+                    yl += gsl_matrix_get(lin.Cy, (size_t)r, (size_t)j) * xl[j];
+                    yn += gsl_matrix_get(lin.Cy, (size_t)r, (size_t)j) * xn[j];
+                }
+                err[0] += (yl - acc[k][r]) * (yl - acc[k][r]);
+                err[1] += (yn - acc[k][r]) * (yn - acc[k][r]);
+                sig += acc[k][r] * acc[k][r];
+            }
+        }
+    }
+    double rel_lti = sqrt(err[0] / sig), rel_ltv = sqrt(err[1] / sig);
+    printf("  prediction error over 40 ms, relative RMS: linearisation %.3f, time-varying %.4f\n", rel_lti, rel_ltv);
+    CHECK(rel_ltv < 0.5 * rel_lti, "time-varying model %.4f, under half the linearisation's %.3f", rel_ltv, rel_lti);
+    gsl_matrix_free(A), gsl_matrix_free(B), gsl_matrix_free(E);
+    linear_free(&lin);
+}
+
 int main(void)
 {
     Params p;
@@ -160,5 +252,6 @@ int main(void)
     CHECK(model_init(&m, &p, err, sizeof err) == 0, "model");
     test_lqr_equivalence(&m);
     test_semi_active_band(&m);
+    test_ltv_prediction(&m);
     return tu_done("test_mpc");
 }

@@ -18,6 +18,7 @@ core_src = files(
   'alloc.c',
   'pid.c',
   'mpc.c',
+  'mpc_ltv.c',
   'lqr.c',
   'psd.c',
   'road.c',

@@ -21,6 +21,7 @@
 
 #include "linear.h"
 #include "lqr.h"
+#include "mpc_ltv.h"
 #include "qp.h"
 #include "vec.h"
 
@@ -29,6 +30,31 @@
 #define NSLACK 8            /* travel and tire-load slack per corner */
 #define MAX_TIMES 131072    /* solve times kept for the median (11 min at 5 ms) */
 #define HIST 16384          /* front road samples kept for preview (>= L/(u dt)) */
+
+/* The linear model and its output rows; the stacked predictions Sx, Su, Sw
+ * are kept only while building. */
+typedef struct Build {
+    double Ad[NX][NX], Bd[NX][NMOUNT], Ed[NX][NWHEEL];   /* Bd in kN */
+    double Cy[NY][NX], Du[NY][NMOUNT], Dw[NY][NWHEEL];   /* Du in kN */
+    double Cv[NMOUNT][NX], Ct[NMOUNT][NX], Cf[NMOUNT][NX], Df[NMOUNT];
+    double *Sx, *Su, *Sw;    /* (N+1) blocks of NX rows: x_k = Sx x0 + Su U + Sw W */
+    double P[NX][NX];
+    double Xss[NX][NWHEEL];  /* static state under a held road: (I - Ad)^-1 Ed */
+} Build;
+
+/* How well each model predicts the cab accelerations over the horizon, on
+ * the run's own trajectory: every solve replays the horizon that began N
+ * solves ago, from the state then, under the road forecast then and the
+ * forces the dampers really gave since (band clipping included), with both
+ * models, against the accelerations the sensors showed.  Only when one
+ * solve is one model step, so that samples line up. */
+typedef struct PredErr {
+    double *x, *w, *u, *acc;  /* rings of N + 1 solves: state, road forecast (N x 4), force [kN], cab acc */
+    long made;                /* solves stored since the last gap */
+    double err2[2][NY], sig2[NY];
+    long count;               /* predicted samples */
+    double *xl, *xn;          /* NX scratch each */
+} PredErr;
 
 typedef struct Mpc {
     MpcCfg cfg;
@@ -54,10 +80,16 @@ typedef struct Mpc {
     long count;
     double hist_x[HIST], hist_q[HIST][2], pos;
     long nhist;
-    float *times;
+    float *times, *step_times;
     long ntimes, solves, colds, fallbacks, capped;
     double it_sum, t_sum, t_max, t_cold;
     Qp *qp;
+    Build *b;                        /* the linear model, for the plan's defects */
+    MpcLtv *ltv;                     /* the side table (also measures the LTI prediction's error) */
+    int use_ltv;                     /* mpc.model = "ltv" */
+    double *Ge;                      /* nu x N NX: gradient per unit defect of x_1..x_N */
+    double *W, *Xl, *Xn, *E;         /* road w_0..w_N-1; LTI and LTV plan x_0..x_N; defects x_1..x_N */
+    PredErr pe;
 } Mpc;
 
 void mpc_cfg_default(MpcCfg *c)
@@ -67,7 +99,7 @@ void mpc_cfg_default(MpcCfg *c)
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
-        .max_iter = 200,
+        .max_iter = 200, .model = MPC_MODEL_LTV,
     };
 }
 
@@ -77,6 +109,8 @@ void mpc_cfg_default(MpcCfg *c)
     { name, FIELD_VEC, offsetof(MpcCfg, member), 3, 0, 1e9, NULL, "", help }
 #define FLAG(name, member, help) \
     { name, FIELD_BOOL, offsetof(MpcCfg, member), 1, 0, 1, NULL, "", help }
+
+static const char *const model_names[] = { "lti", "ltv", NULL };
 
 const Field mpc_fields[] = {
     { "horizon", FIELD_INT, offsetof(MpcCfg, horizon), 1, 1, 100, NULL, "steps", "prediction horizon N" },
@@ -93,10 +127,11 @@ const Field mpc_fields[] = {
     NUM("rho_travel", rho_travel, 1e-6, 1e9, "1/mm", "penalty on travel beyond the limit"),
     NUM("rho_tire", rho_tire, 1e-6, 1e9, "1/kN", "penalty on tire load beyond static"),
     { "max_iter", FIELD_INT, offsetof(MpcCfg, max_iter), 1, 1, 100000, NULL, "", "QP active-set changes per solve" },
+    { "model", FIELD_ENUM, offsetof(MpcCfg, model), 1, 0, 0, model_names, "",
+      "prediction: lti (one linearisation) or ltv (along the last plan, real dampers and tires)" },
     { 0 }
 };
 
-/* y[r] (+)= sum_c M[r][c] x[c], M row-major rows x cols. */
 /* y[r] (+)= M[r] . x for each row; M row-major with `stride` columns, of
  * which the first `cols` are used. */
 static void matvec(const double *M, int rows, int cols, int stride, const double *x, double *y, int add)
@@ -104,26 +139,18 @@ static void matvec(const double *M, int rows, int cols, int stride, const double
     for (int r = 0; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
 }
 
-/* Solve times are this thread's CPU time: what the solver costs, without
- * the pauses of a busy machine. */
-static double cpu_s(void)
+/* Wall time from the vDSO's CLOCK_MONOTONIC (tens of ns): thread CPU time
+ * is a system call of about 2 us here, twice a solve, which inflated every
+ * figure it measured.  A busy machine's pauses then show in the tail, so
+ * the bench reports medians and percentiles. */
+static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* ---------- building ---------------------------------------------------- */
-
-/* Everything the build needs: the discrete model and the output rows. */
-typedef struct Build {
-    double Ad[NX][NX], Bd[NX][NMOUNT], Ed[NX][NWHEEL];   /* Bd in kN */
-    double Cy[NY][NX], Du[NY][NMOUNT], Dw[NY][NWHEEL];   /* Du in kN */
-    double Cv[NMOUNT][NX], Ct[NMOUNT][NX], Cf[NMOUNT][NX], Df[NMOUNT];
-    double *Sx, *Su, *Sw;    /* (N+1) blocks of NX rows: x_k = Sx x0 + Su U + Sw W */
-    double P[NX][NX];
-    double Xss[NX][NWHEEL];  /* static state under a held road: (I - Ad)^-1 Ed */
-} Build;
 
 static void copy_gsl(const gsl_matrix *m, double *out, size_t cols, double scale)
 {
@@ -303,6 +330,8 @@ static void cost(Mpc *p, const Build *b)
                 if (lu[i] == 0) continue;
                 for (int j = 0; j < nu; j++) p->H[i * n + j] += lu[i] * lu[j], p->Gw[i * nu + j] += lu[i] * lw[j];
                 for (int j = 0; j < NX; j++) p->Gx[i * NX + j] += lu[i] * lx[j];
+                /* a defect of x_k moves this output by crow */
+                for (int j = 0; j < NX && k > 0; j++) p->Ge[(size_t)i * NX * N + (k - 1) * NX + j] += lu[i] * wgt * crow[j];
             }
         }
     }
@@ -321,6 +350,7 @@ static void cost(Mpc *p, const Build *b)
                 double a = su[l * nu + i];
                 if (a == 0) continue;
                 for (int j = 0; j < nu; j++) p->H[i * n + j] += a * psu[l * nu + j];
+                for (int q = 0; q < NX; q++) p->Ge[(size_t)i * NX * N + (N - 1) * NX + q] += a * b->P[l][q];
                 for (int j = 0; j < NX; j++) {
                     double s = 0;
                     for (int q = 0; q < NX; q++) s += b->P[l][q] * sx[q * NX + j];
@@ -438,7 +468,7 @@ static void road_forecast(Mpc *p, const Sensors *s)
 
 /* Cold solves (the first of a run, or after a fallback) are counted apart:
  * the performance targets are for the steady, warm-started case. */
-static void record_time(Mpc *p, double t, int iters, int warm)
+static void record_time(Mpc *p, double t, double t_step, int iters, int warm)
 {
     if (!warm) {
         p->colds++;
@@ -449,32 +479,127 @@ static void record_time(Mpc *p, double t, int iters, int warm)
     p->it_sum += iters;
     p->t_sum += t;
     if (t > p->t_max) p->t_max = t;
-    if (p->ntimes < MAX_TIMES) p->times[p->ntimes++] = (float)t;
+    if (p->ntimes < MAX_TIMES) p->step_times[p->ntimes] = (float)t_step, p->times[p->ntimes++] = (float)t;
+}
+
+/* The road over the horizon, w_0..w_N-1: the present heights held, the
+ * rear wheels previewed. */
+static void road_horizon(Mpc *p)
+{
+    const double *w0 = p->z + NX, *rear = w0 + NWHEEL;
+    for (int k = 0; k < p->N; k++) {
+        double *w = p->W + NWHEEL * k;
+        memcpy(w, w0, NWHEEL * sizeof *w);
+        if (p->cfg.preview) w[2] += rear[2 * k], w[3] += rear[2 * k + 1];
+    }
+}
+
+/* The linear model's plan from X[0]: x_k+1 = Ad x_k + Bd u_k + Ed w_k. */
+static void lti_plan(const Mpc *p, const double *U, double *X)
+{
+    const Build *b = p->b;
+    for (int k = 0; k < p->N; k++) {
+        const double *x = X + NX * k, *u = U + NMOUNT * k, *w = p->W + NWHEEL * k;
+        double *xn = X + NX * (k + 1);
+        for (int r = 0; r < NX; r++)
+            xn[r] = vec_dot(b->Ad[r], x, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w, NWHEEL);
+    }
+}
+
+/* The real-time iteration's linearisation point: the last plan predicted
+ * with the real dampers and tires (Xn), and its defects E against the
+ * linear model's prediction of the same plan.  E moves the gradient, the
+ * travel and tire-load offsets, and the band follows Xn's mount velocities. */
+static void plan_defects(Mpc *p, double *tof, double *fof)
+{
+    const int N = p->N;
+    const Build *b = p->b;
+    memcpy(p->Xl, p->z, NX * sizeof *p->Xl);
+    memcpy(p->Xn, p->z, NX * sizeof *p->Xn);
+    lti_plan(p, p->U, p->Xl);
+    for (int k = 0; k < N; k++)
+        mpc_ltv_step(p->ltv, p->Xn + NX * k, p->U + NMOUNT * k, p->W + NWHEEL * k, p->Xn + NX * (k + 1), NULL);
+    for (int j = 0; j < N * NX; j++) p->E[j] = p->Xn[NX + j] - p->Xl[NX + j];
+    matvec(p->Ge, p->nu, N * NX, N * NX, p->E, p->g, 1);
+    for (int k = 1; k <= N; k++)
+        for (int i = 0; i < NMOUNT; i++) {
+            const double *e = p->E + NX * (k - 1);
+            tof[NMOUNT * (k - 1) + i] += vec_dot(b->Ct[i], e, NX);
+            if (p->cfg.tire_rows) fof[NMOUNT * (k - 1) + i] += vec_dot(b->Cf[i], e, NX);
+        }
+    for (int k = 0; k < N; k++)
+        for (int i = 0; i < NMOUNT; i++) p->vpred[NMOUNT * k + i] = vec_dot(b->Cv[i], p->Xn + NX * k, NX);
+}
+
+/* Stores this solve's state, forecast, applied force and measured
+ * accelerations, then replays the horizon that began N solves ago. */
+static void pred_record(Mpc *p, const Sensors *s)
+{
+    PredErr *pe = &p->pe;
+    const int N = p->N, R = N + 1;
+    const Build *b = p->b;
+    long c = pe->made++;
+    memcpy(pe->x + (c % R) * NX, p->z, NX * sizeof *pe->x);
+    memcpy(pe->w + (c % R) * N * NWHEEL, p->W, (size_t)(N * NWHEEL) * sizeof *pe->w);
+    for (int i = 0; i < NMOUNT; i++) {
+        double lin = p->c_lin[i] * s->mount_vel[i], f = lin + p->u_model[i];
+        if (p->act.mode == ACT_SEMI_ACTIVE) f = fmin(fmax(f, s->band_lo[i]), s->band_hi[i]);
+        pe->u[(c % R) * NMOUNT + i] = (f - lin) * U_SCALE;
+    }
+    memcpy(pe->acc + (c % R) * NY, s->cab_acc, NY * sizeof *pe->acc);
+    if (c < N) return;
+    long c0 = c - N;
+    const double *w = pe->w + (c0 % R) * N * NWHEEL;
+    memcpy(pe->xl, pe->x + (c0 % R) * NX, NX * sizeof *pe->xl);
+    memcpy(pe->xn, pe->xl, NX * sizeof *pe->xn);
+    for (int k = 0; k < N; k++) {
+        const double *u = pe->u + ((c0 + k) % R) * NMOUNT, *acc = pe->acc + ((c0 + k + 1) % R) * NY;
+        double next[NX];
+        for (int r = 0; r < NX; r++)
+            next[r] = vec_dot(b->Ad[r], pe->xl, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w + NWHEEL * k, NWHEEL);
+        memcpy(pe->xl, next, sizeof next);
+        mpc_ltv_step(p->ltv, pe->xn, u, w + NWHEEL * k, next, NULL);
+        memcpy(pe->xn, next, sizeof next);
+        for (int r = 0; r < NY; r++) {
+            double du = vec_dot(b->Du[r], u, NMOUNT);
+            double el = vec_dot(b->Cy[r], pe->xl, NX) + du - acc[r], en = vec_dot(b->Cy[r], pe->xn, NX) + du - acc[r];
+            pe->err2[0][r] += el * el;
+            pe->err2[1][r] += en * en;
+            pe->sig2[r] += acc[r] * acc[r];
+        }
+        pe->count++;
+    }
 }
 
 static void solve(Mpc *p, const Sensors *s)
 {
     const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
+    double t_step = now_s();
     for (int j = 0; j < NQ; j++) p->z[j] = s->q[j], p->z[NQ + j] = s->qd[j];
     road_forecast(p, s);
+    road_horizon(p);
     /* without preview the rear columns of Off are zero: leave them out */
     int cols = p->cfg.preview ? p->noff : NX + NWHEEL;
     matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
     matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
-    const double *tof = p->off + nu, *fof = p->off + 2 * nu, *voff = p->off + 3 * nu;
+    double *tof = p->off + nu, *fof = p->off + 2 * nu;
+    const double *voff = p->off + 3 * nu;
     memcpy(p->g, p->off, (size_t)nu * sizeof *p->g);
     for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel : p->cfg.rho_tire;
+    /* the last plan, moved on by a step, is where this one starts from */
+    if (p->have_plan && p->shift) memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
+    if (p->use_ltv) {
+        plan_defects(p, tof, fof);
+    } else {
+        /* predicted mount velocities: free response plus the last plan */
+        memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
+        if (p->have_plan) matvec(p->Vu, nu, nu, nu, p->U, p->vpred, 1);
+    }
     /* travel and tire rows: only their offsets move */
     for (int r = 0; r < nu; r++) {
         p->lo[r] = -p->s_max_mm - tof[r], p->hi[r] = p->s_max_mm - tof[r];
         if (p->cfg.tire_rows)
             p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fof[r], p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fof[r];
-    }
-    /* predicted mount velocities: free response plus the shifted last plan */
-    memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
-    if (p->have_plan) {
-        if (p->shift) memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
-        matvec(p->Vu, nu, nu, nu, p->U, p->vpred, 1);
     }
     /* bounds: the exact band (or force limit) at the first step, the band
      * at the predicted mount velocity over the rest of the horizon */
@@ -495,11 +620,12 @@ static void solve(Mpc *p, const Sensors *s)
         }
     }
     QpInfo info;
-    double t0 = cpu_s();
+    double t0 = now_s();
     int warm = p->have_plan;
     int st = qp_solve(p->qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, p->cfg.max_iter,
                       warm ? QP_WARM : 0, p->U, &info);
-    record_time(p, cpu_s() - t0, info.iterations, warm);
+    double t1 = now_s();
+    record_time(p, t1 - t0, t1 - t_step, info.iterations, warm);
     if (st == QP_OK || st == QP_MAX_ITER) {
         /* a capped solve still holds its bounds, the exact band of the
          * first step: a safe command, if not the optimal one */
@@ -522,7 +648,11 @@ static int mpc_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     p->hist_x[h] = p->pos;
     p->hist_q[h][0] = s->road[0], p->hist_q[h][1] = s->road[1];
     p->nhist++;
-    if (p->count++ % p->nsub == 0) solve(p, s);
+    if (p->count++ % p->nsub == 0) {
+        solve(p, s);
+        /* the figures of the prediction are bookkeeping, outside the step's time */
+        if (p->shift) pred_record(p, s);
+    }
     p->pos += s->speed * s->dt;
     for (int i = 0; i < NMOUNT; i++) u[i] = p->u_model[i] + p->c_lin[i] * s->mount_vel[i] - s->mount_passive[i];
     return 0;
@@ -535,7 +665,9 @@ static void mpc_reset(Ctrl *c)
     p->count = 0;
     p->nhist = 0;
     p->pos = 0;
+    p->pe.made = 0;
     memset(p->u_model, 0, sizeof p->u_model);
+    memset(p->U, 0, (size_t)p->n * sizeof *p->U);   /* the LTV plan starts passive */
 }
 
 static void mpc_free(Ctrl *c)
@@ -546,7 +678,10 @@ static void mpc_free(Ctrl *c)
     free(p->H), free(p->Gx), free(p->Gw), free(p->Vx), free(p->Vu), free(p->Vw);
     free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Off), free(p->z), free(p->off);
     free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U);
-    free(p->vpred), free(p->times);
+    free(p->vpred), free(p->times), free(p->step_times);
+    if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw);
+    free(p->b), free(p->ltv), free(p->Ge), free(p->W), free(p->Xl), free(p->Xn), free(p->E);
+    free(p->pe.x), free(p->pe.w), free(p->pe.u), free(p->pe.acc), free(p->pe.xl), free(p->pe.xn);
     free(p);
 }
 
@@ -577,7 +712,29 @@ static void mpc_emit(Ctrl *c, Emit *e)
     e->num(e, "mean_us", st.us_mean);
     e->num(e, "iterations_mean", st.iterations_mean);
     e->num(e, "cold_max_us", st.cold_us_max);
+    e->str(e, "model", model_names[p->cfg.model]);
+    e->num(e, "step_median_us", st.step_us_median);
+    e->num(e, "step_p99_us", st.step_us_p99);
+    static const char *const axis[3] = { "heave", "pitch", "roll" };
+    const double *rms[3] = { st.pred_err_rms[MPC_MODEL_LTI], st.pred_err_rms[MPC_MODEL_LTV], st.acc_rms };
+    static const char *const what[3] = { "lti", "ltv", "measured" };
+    e->open(e, "prediction", 0);
+    for (int k = 0; k < 3; k++) {
+        e->open(e, what[k], 0);
+        for (int r = 0; r < 3; r++) e->num(e, axis[r], rms[k][r]);
+        e->close(e);
+    }
     e->close(e);
+    e->close(e);
+}
+
+/* Median and 99th percentile of n times [s], in us, sorting a copy in tmp. */
+static void percentiles(float *tmp, const float *t, long n, double *median, double *p99)
+{
+    memcpy(tmp, t, (size_t)n * sizeof *tmp);
+    qsort(tmp, (size_t)n, sizeof *tmp, cmp_float);
+    *median = 1e6 * tmp[n / 2];
+    *p99 = 1e6 * tmp[n * 99 / 100];
 }
 
 int mpc_stats(const Ctrl *c, MpcStats *st)
@@ -594,12 +751,14 @@ int mpc_stats(const Ctrl *c, MpcStats *st)
     st->us_mean = 1e6 * p->t_sum / (double)p->solves;
     st->us_max = 1e6 * p->t_max;
     st->iterations_mean = p->it_sum / (double)p->solves;
+    for (int r = 0; r < 3 && p->pe.count; r++) {
+        for (int k = 0; k < 2; k++) st->pred_err_rms[k][r] = sqrt(p->pe.err2[k][r] / (double)p->pe.count);
+        st->acc_rms[r] = sqrt(p->pe.sig2[r] / (double)p->pe.count);
+    }
     float *tmp = malloc((size_t)p->ntimes * sizeof *tmp);
     if (tmp) {
-        memcpy(tmp, p->times, (size_t)p->ntimes * sizeof *tmp);
-        qsort(tmp, (size_t)p->ntimes, sizeof *tmp, cmp_float);
-        st->us_median = 1e6 * tmp[p->ntimes / 2];
-        st->us_p99 = 1e6 * tmp[p->ntimes * 99 / 100];
+        percentiles(tmp, p->times, p->ntimes, &st->us_median, &st->us_p99);
+        percentiles(tmp, p->step_times, p->ntimes, &st->step_us_median, &st->step_us_p99);
         free(tmp);
     }
     return 0;
@@ -612,6 +771,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
 {
     Mpc *p = calloc(1, sizeof *p);
     Build *b = calloc(1, sizeof *b);
+    if (p) p->b = b;
     Linear lin = { 0 };
     Ctrl *ctrl = NULL;
     int have_lin = 0;
@@ -665,8 +825,17 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
         ALLOC(p->Off, 4 * nu * (NX + NWHEEL + 2 * N)) || ALLOC(p->z, NX + NWHEEL + 2 * N) ||
         ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
-        ALLOC(p->times, MAX_TIMES) || !(p->qp = qp_new(n, p->m)))
+        ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
+        ALLOC(p->W, NWHEEL * N) || ALLOC(p->Xl, NX * (N + 1)) || ALLOC(p->Xn, NX * (N + 1)) ||
+        ALLOC(p->E, NX * N) || ALLOC(p->pe.x, (N + 1) * NX) || ALLOC(p->pe.w, (N + 1) * N * NWHEEL) ||
+        ALLOC(p->pe.u, (N + 1) * NMOUNT) || ALLOC(p->pe.acc, (N + 1) * NY) || ALLOC(p->pe.xl, NX) ||
+        ALLOC(p->pe.xn, NX) || ALLOC(p->ltv, 1) || !(p->qp = qp_new(n, p->m)))
         goto oom;
+    p->use_ltv = c->model == MPC_MODEL_LTV;
+    if (mpc_ltv_init(p->ltv, m, c->ts)) {
+        snprintf(err, errlen, "mpc: the time-varying model could not be built at ts = %g s", c->ts);
+        goto fail;
+    }
     cost(p, b);
     if (qp_set_hessian(p->qp, p->H)) {
         snprintf(err, errlen, "mpc: the cost is not strictly convex (raise mpc.r)");
@@ -687,8 +856,13 @@ fail:
     }
 done:
     if (have_lin) linear_free(&lin);
-    if (b) free(b->Sx), free(b->Su), free(b->Sw);
-    free(b);
+    if (ctrl) {
+        /* the stacked predictions served the build only */
+        free(b->Sx), free(b->Su), free(b->Sw);
+        b->Sx = b->Su = b->Sw = NULL;
+    } else if (!p) {
+        free(b);
+    }
     return ctrl;
 }
 

@@ -13,6 +13,12 @@
  * capped solve's first move still lies in the band and is used; a failed
  * one leaves the mounts passive for that sample.
  *
+ * The prediction is the truck linearised about static equilibrium
+ * (model = "lti") or, by default, the linear time-varying model of
+ * mpc_ltv.h along the last plan (model = "ltv"): the plan's state
+ * trajectory is predicted with the real dampers and tires, and the QP's
+ * sensitivities are the linearisation's (docs/controllers.md).
+ *
  * Between samples the chosen force is held as the linear model sees it:
  * the damper's own nonlinear curve is compensated so that the total force
  * follows c v + u with the model's linear damper c.
@@ -43,16 +49,29 @@ typedef struct MpcCfg {
     double rho_travel;      /* penalty per mm of travel beyond the limit */
     double rho_tire;        /* penalty per kN of dynamic tire load beyond the static load */
     int max_iter;           /* QP active-set changes before giving up */
+    int model;              /* MPC_MODEL_LTI or MPC_MODEL_LTV (mpc_ltv.h) */
 } MpcCfg;
 
-/* Solve figures in this thread's CPU time.  solves and the times are the
- * warm-started solves; cold ones (first of a run, after a fallback) apart. */
+/* The prediction model: one linearisation about static equilibrium, or the
+ * linear time-varying model along the last plan with the real dampers. */
+enum { MPC_MODEL_LTI = 0, MPC_MODEL_LTV = 1 };
+
+/* Solve figures in wall time.  solves and the times are the warm-started
+ * solves; cold ones (first of a run, after a fallback) apart.  A step is
+ * everything a sample costs: prediction along the plan, offsets, bounds and
+ * the QP. */
 typedef struct MpcStats {
     long solves, cold_solves, fallbacks;
     long capped;             /* solves stopped by max_iter (their first move still in the band) */
     double us_median, us_p99, us_max, us_mean;
     double iterations_mean;
     double cold_us_max;
+    double step_us_median, step_us_p99;
+    /* RMS over the horizon of predicted minus measured cab heave, pitch,
+     * roll acceleration by each model [MPC_MODEL_LTI or _LTV], replayed on
+     * the run's trajectory under the forces the dampers gave, and the RMS
+     * of the measured ones (0 when the solve period is not ts) */
+    double pred_err_rms[2][3], acc_rms[3];
 } MpcStats;
 
 void mpc_cfg_default(MpcCfg *c);
