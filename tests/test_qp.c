@@ -661,11 +661,13 @@ static void test_mpc(void)
           info.status, info.iterations, info.n_active);
     CHECKV(kkt(p, x, y, z) <= 1e-6, "MPC KKT from multipliers %.2e", kkt(p, x, y, z));
     CHECKV(fabs(info.kkt_residual - kkt(p, x, y, z)) < 1e-9, "solver's own residual agrees");
-    int ok = 0, steps = 1000, max_it = 0, total_it = 0, cold_it = info.iterations;
+    int ok = 0, steps = 1000, max_it = 0, total_it = 0, cold_it = info.iterations, unchecked = 0;
     for (int t = 1; t <= steps; t++) {
         mpc_limits(c, 0.05 * t);
         p->g[MPC_NX] = p->g[MPC_NX + 1] = 50;
-        solve(qp, p, QP_WARM, x, &info);
+        /* every other solve without the solver's own check, as the MPC runs */
+        solve(qp, p, QP_WARM | (t % 2 ? QP_NO_CHECK : 0), x, &info);
+        unchecked += t % 2 && isnan(info.kkt_residual);
         qp_multipliers(qp, y, z);
         double r = kkt(p, x, y, z);
         worst = fmax(worst, r);
@@ -674,6 +676,7 @@ static void test_mpc(void)
         total_it += info.iterations;
     }
     CHECKV(ok == steps, "%d/%d warm MPC steps optimal, worst KKT %.2e", ok, steps, worst);
+    CHECKV(unchecked == steps / 2, "QP_NO_CHECK leaves the residual unset (%d of %d)", unchecked, steps / 2);
     CHECKV(total_it * 4 < steps * cold_it, "warm start pays: mean %.1f iterations warm (max %d) vs "
            "%d cold, %d active", (double)total_it / steps, max_it, cold_it, info.n_active);
     solve(qp, p, QP_WARM, x, &info);

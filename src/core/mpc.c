@@ -30,6 +30,11 @@
 #define NSLACK 8            /* travel and tire-load slack per corner */
 #define MAX_TIMES 131072    /* solve times kept for the median (11 min at 5 ms) */
 #define HIST 16384          /* front road samples kept for preview (>= L/(u dt)) */
+/* Warm solves between the QP's own KKT check and its cold-retry safety net:
+ * rounding drift in the warm-started factors builds over thousands of
+ * solves (the retry never fired in 27 000), and the check costs 5-7 % of
+ * a solve. */
+#define QP_CHECK_EVERY 64
 
 /* The linear model and its output rows; the stacked predictions Sx, Su, Sw
  * are kept only while building. */
@@ -623,7 +628,7 @@ static void solve(Mpc *p, const Sensors *s)
     double t0 = now_s();
     int warm = p->have_plan;
     int st = qp_solve(p->qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, p->cfg.max_iter,
-                      warm ? QP_WARM : 0, p->U, &info);
+                      warm ? QP_WARM | (p->solves % QP_CHECK_EVERY ? QP_NO_CHECK : 0) : 0, p->U, &info);
     double t1 = now_s();
     record_time(p, t1 - t0, t1 - t_step, info.iterations, warm);
     if (st == QP_OK || st == QP_MAX_ITER) {

@@ -320,8 +320,11 @@ static void add_constraint(Qp *qp, int c, int s, const double *np)
 
 /* Removes active constraint l. R loses a column and turns Hessenberg from l
  * on; rotations of row pairs restore it, and J's columns follow. The
- * multiplier slot of an entering constraint (u[q]) moves down with the rest. */
-static void delete_constraint(Qp *qp, int l)
+ * multiplier slot of an entering constraint (u[q]) moves down with the rest.
+ * If w is given (q entries with R'w = gap of the face), the same rotations
+ * keep that relation for the smaller face: its first q-1 entries are then
+ * the new face's w, an O(q) update instead of a triangular solve. */
+static void delete_constraint(Qp *qp, int l, double *w)
 {
     int n = qp->n;
     double cs, sn;
@@ -347,6 +350,8 @@ static void delete_constraint(Qp *qp, int l)
         }
         R[k * n + k + 1] = 0;
         rotate(qp->J + (size_t)k * n, qp->J + (size_t)(k + 1) * n, n, cs, sn);
+        if (w)
+            rotate(w + k, w + k + 1, 1, cs, sn);
     }
 }
 
@@ -374,18 +379,21 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         int c = qp->act[k], s = qp->side[k];
         double b = 0;
         int ok = (c < n || c - n < P->m) && isfinite(b = rhs(P, n, c, s));
-        if (ok) {
+        if (ok && c < n) {
+            /* a bound's normal is s e_c whatever the data: O(1) */
+            qp->gap[qp->slot[k]] = b - s * qp->x_unc[c];
+        } else if (ok) {
             build_normal(qp, P, c, s, qp->np);
             ok = memcmp(qp->np, qp->N + (size_t)qp->slot[k] * n, (size_t)n * sizeof(double)) == 0;
             qp->gap[qp->slot[k]] = b - vec_dot(qp->np, qp->x_unc, n);
         }
         if (!ok) {
-            delete_constraint(qp, k);
+            delete_constraint(qp, k, NULL);
             changes++;
         }
     }
+    face_multipliers(qp);
     for (;;) {
-        face_multipliers(qp);
         int worst = -1;
         double most = 0;
         for (int k = 0; k < qp->q; k++)
@@ -395,7 +403,8 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
             }
         if (worst < 0)
             break;
-        delete_constraint(qp, worst);
+        delete_constraint(qp, worst, qp->w);
+        back_solve(qp, qp->w, qp->u);
         changes++;
     }
     memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
@@ -514,7 +523,7 @@ static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, i
             add_constraint(qp, c, s, qp->np);
             return QP_OK;
         }
-        delete_constraint(qp, l);
+        delete_constraint(qp, l, NULL);
     }
 }
 
@@ -588,6 +597,8 @@ int qp_solve(Qp *qp, const double *g, int m, const double *A,
         status = solve_from(qp, &P, max_iter, x, &iter);
         if (status == QP_BAD_INPUT)
             goto done;
+        if (flags & QP_NO_CHECK)
+            break;
         qp_multipliers(qp, qp->y, qp->zb);
         /* after QP_OK the last pricing pass saw the returned x */
         info->kkt_residual = kkt_eval(qp, &P, x, qp->y, qp->zb, status == QP_OK ? qp->ax : NULL,
