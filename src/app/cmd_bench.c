@@ -4,8 +4,10 @@
  *
  *   model steps per second   one passive truck, RK4 at dt
  *   real-time factor         simulated / wall time, one controller per run
- *   MPC QP                   median and max warm solve time (thread CPU
- *                            time), iterations, from an MPC run
+ *   MPC QP                   median, 99th percentile and max warm solve
+ *                            time (wall time), iterations, from an MPC run
+ *   MPC step by horizon      median and 99th percentile of a whole MPC
+ *                            sample and of its QP, N = 10, 20, 40, 80
  *   four controllers, 60 s   passive, pid, fuzzy_pid, mpc in lockstep
  *   resident memory          peak RSS of this process
  */
@@ -25,7 +27,10 @@
 #define BENCH_RUN_S 10.0          /* simulated seconds per controller */
 #define FOUR_RUN_S 60.0
 #define TARGET_QP_MEDIAN_US 50.0
+#define TARGET_QP_P99_US 200.0
 #define TARGET_QP_MAX_US 500.0
+#define TARGET_STEP_MEDIAN_US 150.0   /* a whole MPC sample at N = 20 */
+#define SWEEP_RUN_S 5.0               /* simulated seconds per horizon of the sweep */
 #define TARGET_FOUR_S 2.0
 #define TARGET_RSS_MB 50.0
 
@@ -34,9 +39,11 @@ static const char usage[] =
     "\n"
     "Measures on this machine: model steps per second, the real-time factor of\n"
     "each controller of the scenario (default scenarios/paper_class_a.lua), the\n"
-    "MPC's QP solve time (median and max of the warm-started solves, in thread\n"
-    "CPU time) and iterations, a 60 s run of passive, pid, fuzzy_pid and mpc\n"
-    "together, and the peak resident memory, each against its target.\n"
+    "MPC's QP solve time (median, 99th percentile and max of the warm-started\n"
+    "solves, wall time) and iterations, the time of a whole MPC sample and of\n"
+    "its QP at horizons 10, 20, 40 and 80, a 60 s run of passive, pid,\n"
+    "fuzzy_pid and mpc together, and the peak resident memory, each against\n"
+    "its target.\n"
     "\n"
     "  --json          one JSON document: {\"qp\": {\"median_us\", \"max_us\",\n"
     "                  \"iterations_mean\", ...}, \"controllers\": [{\"controller\",\n"
@@ -55,6 +62,9 @@ typedef struct Result {
     char name[64];
     double rtf, step_us;
 } Result;
+
+static const int sweep_horizons[] = { 10, 20, 40, 80 };
+#define NSWEEP (int)(sizeof sweep_horizons / sizeof *sweep_horizons)
 
 /* Runs the scenario for `seconds` with the given controllers; wall time out. */
 static int timed_run(Run *r, const char *const *names, int n, double seconds, double *wall, char *err,
@@ -92,7 +102,7 @@ int cmd_bench(int argc, char **argv)
     Run *run = NULL;
     ScriptOpts opts;
     Result res[SCENARIO_MAX_CTRL];
-    MpcStats qp = { 0 };
+    MpcStats qp = { 0 }, sweep[NSWEEP];
     double wall, four_s = 0, steps_per_s = 0;
 
     for (int i = 1; i < argc; i++) {
@@ -133,6 +143,21 @@ int cmd_bench(int argc, char **argv)
         res[nres].rtf = BENCH_RUN_S / wall;
         res[nres++].step_us = mr.step_us_mean;
     }
+    /* how a sample's cost grows with the horizon, the MPC alone; the
+     * scenario's other settings (ts, preview, gains) stay */
+    const char *only_mpc[] = { "mpc" };
+    for (int k = 0; k <= NSWEEP && mpc; k++) {
+        /* the last pass puts the scenario's own horizon back */
+        char set[64];
+        snprintf(set, sizeof set, "mpc.horizon=%d", k < NSWEEP ? sweep_horizons[k] : mpc->horizon);
+        if (scenario_set_text(run_scenario(run), set, err, sizeof err)) {
+            rc = EXIT_INPUT;
+            goto fail;
+        }
+        if (k == NSWEEP) break;
+        if ((rc = timed_run(run, only_mpc, 1, SWEEP_RUN_S, &wall, err, sizeof err))) goto fail;
+        mpc_stats(sim_lane(run_sim(run), 0)->ctrl, &sweep[k]);
+    }
     /* every built-in together; the QP figures are those of its MPC */
     const char *all[SCENARIO_MAX_BUILTIN];
     int nall = 0;
@@ -167,12 +192,26 @@ int cmd_bench(int argc, char **argv)
             json_end(&j);
         }
         json_end(&j);
+        json_key(&j, "horizons");
+        json_array(&j);
+        for (int k = 0; k < NSWEEP && mpc; k++) {
+            json_object(&j);
+            json_knum(&j, "horizon", sweep_horizons[k]);
+            json_knum(&j, "step_median_us", sweep[k].step_us_median);
+            json_knum(&j, "step_p99_us", sweep[k].step_us_p99);
+            json_knum(&j, "qp_median_us", sweep[k].us_median);
+            json_knum(&j, "qp_p99_us", sweep[k].us_p99);
+            json_end(&j);
+        }
+        json_end(&j);
         json_knum(&j, "four_controller_60s_s", four_s);
         json_knum(&j, "rss_mb", rss_mb);
         json_key(&j, "targets");
         json_object(&j);
         json_knum(&j, "qp_median_us", TARGET_QP_MEDIAN_US);
+        json_knum(&j, "qp_p99_us", TARGET_QP_P99_US);
         json_knum(&j, "qp_max_us", TARGET_QP_MAX_US);
+        json_knum(&j, "step_median_us", TARGET_STEP_MEDIAN_US);
         json_knum(&j, "four_controller_60s_s", TARGET_FOUR_S);
         json_knum(&j, "rss_mb", TARGET_RSS_MB);
         json_end(&j);
@@ -184,11 +223,17 @@ int cmd_bench(int argc, char **argv)
                steps_per_s * listed.dt);
         for (int i = 0; i < nres; i++)
             printf("%-24s x%-8.1f real time, %.2f us per step\n", res[i].name, res[i].rtf, res[i].step_us);
-        printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us,\n"
+        printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us (target < %.0f),\n"
                "                         max %.1f us (target < %.0f), %.1f iterations, %ld solves,\n"
                "                         %ld capped, %ld fallbacks, cold start %.0f us\n",
-               mpc->horizon, 4 * mpc->horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99,
+               mpc->horizon, 4 * mpc->horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99, TARGET_QP_P99_US,
                qp.us_max, TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.capped, qp.fallbacks, qp.cold_us_max);
+        printf("MPC step (whole sample)  median %.1f us (target < %.0f at N = 20), 99th percentile %.1f us\n",
+               qp.step_us_median, TARGET_STEP_MEDIAN_US, qp.step_us_p99);
+        for (int k = 0; k < NSWEEP && mpc; k++)
+            printf("  N = %-3d alone, %g s    step median %.1f us, p99 %.1f us; QP median %.1f us, p99 %.1f us\n",
+                   sweep_horizons[k], SWEEP_RUN_S, sweep[k].step_us_median, sweep[k].step_us_p99, sweep[k].us_median,
+                   sweep[k].us_p99);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
         printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);
     }
