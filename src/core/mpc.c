@@ -49,16 +49,17 @@ typedef struct Build {
 
 /* How well each model predicts the cab accelerations over the horizon, on
  * the run's own trajectory: every solve replays the horizon that began N
- * solves ago, from the state then, under the road forecast then and the
- * forces the dampers really gave since (band clipping included), with both
- * models, against the accelerations the sensors showed.  Only when one
- * solve is one model step, so that samples line up. */
+ * solves ago, from the state then, under the forces the dampers really gave
+ * since (band clipping included), with both models, against the
+ * accelerations the sensors showed; once under the road forecast the MPC
+ * had then, once under the road that came (the models' own error).  Only
+ * when one solve is one model step, so that samples line up. */
 typedef struct PredErr {
-    double *x, *w, *u, *acc;  /* rings of N + 1 solves: state, road forecast (N x 4), force [kN], cab acc */
-    long made;                /* solves stored since the last gap */
-    double err2[2][NY], sig2[NY];
-    long count;               /* predicted samples */
-    double *xl, *xn;          /* NX scratch each */
+    double *x, *w, *road, *u, *acc;  /* rings of N + 1 solves: state, road forecast (N x 4),
+                                      * road now, force [kN], cab acc */
+    long made;                       /* solves stored */
+    double err2[2][2][NY], sig2[NY]; /* [forecast or road that came][model][axis] */
+    long count;                      /* predicted samples */
 } PredErr;
 
 typedef struct Mpc {
@@ -536,7 +537,7 @@ static void plan_defects(Mpc *p, double *tof, double *fof)
         for (int i = 0; i < NMOUNT; i++) p->vpred[NMOUNT * k + i] = vec_dot(b->Cv[i], p->Xn + NX * k, NX);
 }
 
-/* Stores this solve's state, forecast, applied force and measured
+/* Stores this solve's state, forecast, road, applied force and measured
  * accelerations, then replays the horizon that began N solves ago. */
 static void pred_record(Mpc *p, const Sensors *s)
 {
@@ -546,6 +547,7 @@ static void pred_record(Mpc *p, const Sensors *s)
     long c = pe->made++;
     memcpy(pe->x + (c % R) * NX, p->z, NX * sizeof *pe->x);
     memcpy(pe->w + (c % R) * N * NWHEEL, p->W, (size_t)(N * NWHEEL) * sizeof *pe->w);
+    memcpy(pe->road + (c % R) * NWHEEL, p->z + NX, NWHEEL * sizeof *pe->road);
     for (int i = 0; i < NMOUNT; i++) {
         double lin = p->c_lin[i] * s->mount_vel[i], f = lin + p->u_model[i];
         if (p->act.mode == ACT_SEMI_ACTIVE) f = fmin(fmax(f, s->band_lo[i]), s->band_hi[i]);
@@ -554,25 +556,30 @@ static void pred_record(Mpc *p, const Sensors *s)
     memcpy(pe->acc + (c % R) * NY, s->cab_acc, NY * sizeof *pe->acc);
     if (c < N) return;
     long c0 = c - N;
-    const double *w = pe->w + (c0 % R) * N * NWHEEL;
-    memcpy(pe->xl, pe->x + (c0 % R) * NX, NX * sizeof *pe->xl);
-    memcpy(pe->xn, pe->xl, NX * sizeof *pe->xn);
-    for (int k = 0; k < N; k++) {
-        const double *u = pe->u + ((c0 + k) % R) * NMOUNT, *acc = pe->acc + ((c0 + k + 1) % R) * NY;
-        double next[NX];
-        for (int r = 0; r < NX; r++)
-            next[r] = vec_dot(b->Ad[r], pe->xl, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w + NWHEEL * k, NWHEEL);
-        memcpy(pe->xl, next, sizeof next);
-        mpc_ltv_step(p->ltv, pe->xn, u, w + NWHEEL * k, next, NULL);
-        memcpy(pe->xn, next, sizeof next);
-        for (int r = 0; r < NY; r++) {
-            double du = vec_dot(b->Du[r], u, NMOUNT);
-            double el = vec_dot(b->Cy[r], pe->xl, NX) + du - acc[r], en = vec_dot(b->Cy[r], pe->xn, NX) + du - acc[r];
-            pe->err2[0][r] += el * el;
-            pe->err2[1][r] += en * en;
-            pe->sig2[r] += acc[r] * acc[r];
+    for (int known = 0; known < 2; known++) {
+        double xl[NX], xn[NX], next[NX];
+        memcpy(xl, pe->x + (c0 % R) * NX, sizeof xl);
+        memcpy(xn, xl, sizeof xn);
+        for (int k = 0; k < N; k++) {
+            const double *u = pe->u + ((c0 + k) % R) * NMOUNT, *acc = pe->acc + ((c0 + k + 1) % R) * NY;
+            double w[NWHEEL];
+            for (int i = 0; i < NWHEEL; i++)
+                w[i] = known ? 0.5 * (pe->road[((c0 + k) % R) * NWHEEL + i] + pe->road[((c0 + k + 1) % R) * NWHEEL + i])
+                             : pe->w[(c0 % R) * N * NWHEEL + NWHEEL * k + i];
+            for (int r = 0; r < NX; r++)
+                next[r] = vec_dot(b->Ad[r], xl, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w, NWHEEL);
+            memcpy(xl, next, sizeof xl);
+            mpc_ltv_step(p->ltv, xn, u, w, next, NULL);
+            memcpy(xn, next, sizeof xn);
+            for (int r = 0; r < NY; r++) {
+                double du = vec_dot(b->Du[r], u, NMOUNT);
+                double el = vec_dot(b->Cy[r], xl, NX) + du - acc[r], en = vec_dot(b->Cy[r], xn, NX) + du - acc[r];
+                pe->err2[known][MPC_MODEL_LTI][r] += el * el;
+                pe->err2[known][MPC_MODEL_LTV][r] += en * en;
+                if (!known) pe->sig2[r] += acc[r] * acc[r];
+            }
+            pe->count += !known;
         }
-        pe->count++;
     }
 }
 
@@ -686,7 +693,7 @@ static void mpc_free(Ctrl *c)
     free(p->vpred), free(p->times), free(p->step_times);
     if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw);
     free(p->b), free(p->ltv), free(p->Ge), free(p->W), free(p->Xl), free(p->Xn), free(p->E);
-    free(p->pe.x), free(p->pe.w), free(p->pe.u), free(p->pe.acc), free(p->pe.xl), free(p->pe.xn);
+    free(p->pe.x), free(p->pe.w), free(p->pe.road), free(p->pe.u), free(p->pe.acc);
     free(p);
 }
 
@@ -721,10 +728,11 @@ static void mpc_emit(Ctrl *c, Emit *e)
     e->num(e, "step_median_us", st.step_us_median);
     e->num(e, "step_p99_us", st.step_us_p99);
     static const char *const axis[3] = { "heave", "pitch", "roll" };
-    const double *rms[3] = { st.pred_err_rms[MPC_MODEL_LTI], st.pred_err_rms[MPC_MODEL_LTV], st.acc_rms };
-    static const char *const what[3] = { "lti", "ltv", "measured" };
+    const double *rms[5] = { st.pred_err_rms[0][MPC_MODEL_LTI], st.pred_err_rms[0][MPC_MODEL_LTV],
+                             st.pred_err_rms[1][MPC_MODEL_LTI], st.pred_err_rms[1][MPC_MODEL_LTV], st.acc_rms };
+    static const char *const what[5] = { "lti", "ltv", "lti_road", "ltv_road", "measured" };
     e->open(e, "prediction", 0);
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < 5; k++) {
         e->open(e, what[k], 0);
         for (int r = 0; r < 3; r++) e->num(e, axis[r], rms[k][r]);
         e->close(e);
@@ -757,7 +765,8 @@ int mpc_stats(const Ctrl *c, MpcStats *st)
     st->us_max = 1e6 * p->t_max;
     st->iterations_mean = p->it_sum / (double)p->solves;
     for (int r = 0; r < 3 && p->pe.count; r++) {
-        for (int k = 0; k < 2; k++) st->pred_err_rms[k][r] = sqrt(p->pe.err2[k][r] / (double)p->pe.count);
+        for (int f = 0; f < 2; f++)
+            for (int k = 0; k < 2; k++) st->pred_err_rms[f][k][r] = sqrt(p->pe.err2[f][k][r] / (double)p->pe.count);
         st->acc_rms[r] = sqrt(p->pe.sig2[r] / (double)p->pe.count);
     }
     float *tmp = malloc((size_t)p->ntimes * sizeof *tmp);
@@ -833,8 +842,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
         ALLOC(p->W, NWHEEL * N) || ALLOC(p->Xl, NX * (N + 1)) || ALLOC(p->Xn, NX * (N + 1)) ||
         ALLOC(p->E, NX * N) || ALLOC(p->pe.x, (N + 1) * NX) || ALLOC(p->pe.w, (N + 1) * N * NWHEEL) ||
-        ALLOC(p->pe.u, (N + 1) * NMOUNT) || ALLOC(p->pe.acc, (N + 1) * NY) || ALLOC(p->pe.xl, NX) ||
-        ALLOC(p->pe.xn, NX) || ALLOC(p->ltv, 1) || !(p->qp = qp_new(n, p->m)))
+        ALLOC(p->pe.road, (N + 1) * NWHEEL) || ALLOC(p->pe.u, (N + 1) * NMOUNT) || ALLOC(p->pe.acc, (N + 1) * NY) ||
+        ALLOC(p->ltv, 1) || !(p->qp = qp_new(n, p->m)))
         goto oom;
     p->use_ltv = c->model == MPC_MODEL_LTV;
     if (mpc_ltv_init(p->ltv, m, c->ts)) {

@@ -68,10 +68,11 @@ typedef struct MpcStats {
     double cold_us_max;
     double step_us_median, step_us_p99;
     /* RMS over the horizon of predicted minus measured cab heave, pitch,
-     * roll acceleration by each model [MPC_MODEL_LTI or _LTV], replayed on
-     * the run's trajectory under the forces the dampers gave, and the RMS
-     * of the measured ones (0 when the solve period is not ts) */
-    double pred_err_rms[2][3], acc_rms[3];
+     * roll acceleration, replayed on the run's trajectory under the forces
+     * the dampers gave: [0] under the MPC's road forecast, [1] under the
+     * road that came; by model [MPC_MODEL_LTI or _LTV]; and the RMS of the
+     * measured ones (0 when the solve period is not ts) */
+    double pred_err_rms[2][2][3], acc_rms[3];
 } MpcStats;
 
 void mpc_cfg_default(MpcCfg *c);
