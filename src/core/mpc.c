@@ -500,16 +500,17 @@ static void road_horizon(Mpc *p)
     }
 }
 
-/* The linear model's plan from X[0]: x_k+1 = Ad x_k + Bd u_k + Ed w_k. */
+/* One stage of the linear model: xn = Ad x + Bd u + Ed w (xn not aliasing x). */
+static void lti_stage(const Build *b, const double *x, const double *u, const double *w, double *xn)
+{
+    for (int r = 0; r < NX; r++)
+        xn[r] = vec_dot(b->Ad[r], x, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w, NWHEEL);
+}
+
+/* The linear model's plan from X[0] under the road W. */
 static void lti_plan(const Mpc *p, const double *U, double *X)
 {
-    const Build *b = p->b;
-    for (int k = 0; k < p->N; k++) {
-        const double *x = X + NX * k, *u = U + NMOUNT * k, *w = p->W + NWHEEL * k;
-        double *xn = X + NX * (k + 1);
-        for (int r = 0; r < NX; r++)
-            xn[r] = vec_dot(b->Ad[r], x, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w, NWHEEL);
-    }
+    for (int k = 0; k < p->N; k++) lti_stage(p->b, X + NX * k, U + NMOUNT * k, p->W + NWHEEL * k, X + NX * (k + 1));
 }
 
 /* The real-time iteration's linearisation point: the last plan predicted
@@ -566,8 +567,7 @@ static void pred_record(Mpc *p, const Sensors *s)
             for (int i = 0; i < NWHEEL; i++)
                 w[i] = known ? 0.5 * (pe->road[((c0 + k) % R) * NWHEEL + i] + pe->road[((c0 + k + 1) % R) * NWHEEL + i])
                              : pe->w[(c0 % R) * N * NWHEEL + NWHEEL * k + i];
-            for (int r = 0; r < NX; r++)
-                next[r] = vec_dot(b->Ad[r], xl, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w, NWHEEL);
+            lti_stage(b, xl, u, w, next);
             memcpy(xl, next, sizeof xl);
             mpc_ltv_step(p->ltv, xn, u, w, next, NULL);
             memcpy(xn, next, sizeof xn);
