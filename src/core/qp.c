@@ -296,6 +296,21 @@ static double compute_step(Qp *qp, int c, int s, const double *np, double *dd)
     return d2;
 }
 
+/* The same after active constraint l was deleted with d rotated along
+ * (delete_constraint(qp, l, qp->d)): d = J'np still holds for the new J,
+ * the freed column q joins J2, so z gains one term and only r needs a
+ * triangular solve -- O(n + q^2) instead of recomputing d in O(n^2). */
+static double step_after_delete(Qp *qp, double *dd)
+{
+    int n = qp->n, q = qp->q;
+    double *d = qp->d;
+    vec_axpy(qp->z, d[q], qp->J + (size_t)q * n, n);
+    double d2 = vec_dot(d + q, d + q, n - q);
+    back_solve(qp, d, qp->r);
+    *dd = vec_dot(d, d, q) + d2;
+    return d2;
+}
+
 /* Appends (c, s) with normal np, using d from compute_step: rotations fold
  * d2 into its first entry, which becomes R's new diagonal. */
 static void add_constraint(Qp *qp, int c, int s, const double *np)
@@ -496,11 +511,11 @@ static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, i
     build_normal(qp, P, c, s, qp->np);
     double sp = vec_dot(qp->np, x, n) - rhs(P, n, c, s);
     qp->u[qp->q] = 0;
+    double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
     for (;;) {
         if (*iter >= max_iter)
             return QP_MAX_ITER;
         ++*iter;
-        double dd, d2 = compute_step(qp, c, s, qp->np, &dd);
         double t1 = INFINITY, t2 = INFINITY;
         int l = -1;
         for (int k = 0; k < qp->q; k++)
@@ -523,7 +538,8 @@ static int enter(Qp *qp, const Prob *P, int c, int s, double *x, int max_iter, i
             add_constraint(qp, c, s, qp->np);
             return QP_OK;
         }
-        delete_constraint(qp, l, NULL);
+        delete_constraint(qp, l, qp->d);
+        d2 = step_after_delete(qp, &dd);
     }
 }
 
