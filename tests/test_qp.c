@@ -467,7 +467,12 @@ static void test_soft(void)
     p->H[15] = 10;  /* rho_quad */
     p->g[3] = 5;    /* rho_lin */
     p->lb[3] = 0;
-    double row0[4] = {1, 1, 1, 0}, row1[4] = {1, -1, 0, 0};
+    /* static const, not automatic: GCC 12.2 with AVX-512 code generation
+     * (-mavx512f, -march=native here) stores an automatic {1, 1, 1, 0}
+     * copied by memcpy as a broadcast of 1.0 (a miscompilation: the same
+     * three lines alone reproduce it, no undefined behaviour involved);
+     * a table in memory is copied as it is. */
+    static const double row0[4] = {1, 1, 1, 0}, row1[4] = {1, -1, 0, 0};
     memcpy(p->A, row0, sizeof row0);
     memcpy(p->A + 4, row1, sizeof row1);
     p->lo[0] = -INFINITY; p->hi[0] = 2;
@@ -656,11 +661,13 @@ static void test_mpc(void)
           info.status, info.iterations, info.n_active);
     CHECKV(kkt(p, x, y, z) <= 1e-6, "MPC KKT from multipliers %.2e", kkt(p, x, y, z));
     CHECKV(fabs(info.kkt_residual - kkt(p, x, y, z)) < 1e-9, "solver's own residual agrees");
-    int ok = 0, steps = 1000, max_it = 0, total_it = 0, cold_it = info.iterations;
+    int ok = 0, steps = 1000, max_it = 0, total_it = 0, cold_it = info.iterations, unchecked = 0;
     for (int t = 1; t <= steps; t++) {
         mpc_limits(c, 0.05 * t);
         p->g[MPC_NX] = p->g[MPC_NX + 1] = 50;
-        solve(qp, p, QP_WARM, x, &info);
+        /* every other solve without the solver's own check, as the MPC runs */
+        solve(qp, p, QP_WARM | (t % 2 ? QP_NO_CHECK : 0), x, &info);
+        unchecked += t % 2 && isnan(info.kkt_residual);
         qp_multipliers(qp, y, z);
         double r = kkt(p, x, y, z);
         worst = fmax(worst, r);
@@ -669,6 +676,7 @@ static void test_mpc(void)
         total_it += info.iterations;
     }
     CHECKV(ok == steps, "%d/%d warm MPC steps optimal, worst KKT %.2e", ok, steps, worst);
+    CHECKV(unchecked == steps / 2, "QP_NO_CHECK leaves the residual unset (%d of %d)", unchecked, steps / 2);
     CHECKV(total_it * 4 < steps * cold_it, "warm start pays: mean %.1f iterations warm (max %d) vs "
            "%d cold, %d active", (double)total_it / steps, max_it, cold_it, info.n_active);
     solve(qp, p, QP_WARM, x, &info);

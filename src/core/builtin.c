@@ -51,7 +51,7 @@ const Builtin builtin_ctrls[] = {
       pid_defaults, make_pid, pid_tunable },
     { "fuzzy_pid", "the PID loops with gains scheduled by Mamdani inference", fuzzy_pid_fields,
       sizeof(FuzzyPidCfg), fuzzy_pid_defaults, make_fuzzy_pid, fuzzy_pid_tunable },
-    { "mpc", "model predictive control on the linearised truck, semi-active band over the horizon", mpc_fields,
+    { "mpc", "model predictive control along its last plan, semi-active band over the horizon", mpc_fields,
       sizeof(MpcCfg), mpc_defaults, make_mpc, mpc_tunable },
     { NULL, NULL, NULL, 0, NULL, NULL, NULL }
 };
