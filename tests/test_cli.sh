@@ -55,6 +55,8 @@ expect 2 "no section \"rod\"" -- fields rod
 scenario prog 'cablab.run(cablab.scenario { duration = 1.5 })'
 expect 2 "is a program (it runs cablab.run itself): --json and --csv apply to a scenario table" -- \
     run "$tmp/prog.lua" --json
+expect 2 "--param pid.kp takes 3 numbers" -- tune scenarios/paper_class_a.lua --controller pid --param pid.kp=6000,1500
+expect 2 "--csv needs a value" -- run scenarios/paper_class_a.lua --csv
 expect 2 "--set skyhook.c_skyy: unknown parameter of plugins/skyhook.lua (did you mean c_sky?)" -- \
     run scenarios/paper_class_a.lua --set skyhook.c_skyy=1
 expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3

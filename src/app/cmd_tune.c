@@ -24,6 +24,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <time.h>
 
 #include "afile.h"
@@ -86,8 +87,10 @@ typedef struct Tune {
     Param p[MAX_PARAMS];
     int np;
     double passive[3];           /* RMS of the reference controller */
+    double best_rms[3];          /* the tuned controller's RMS at the best J */
     int evals, max_evals;
     int worst;                 /* objective: 1 max of the ratios, 0 their mean */
+    int tty;                   /* stderr is a terminal: progress overwrites one line */
     double best;
     double best_x[MAX_PARAMS];   /* the parameters of the best J seen */
     char err[512];
@@ -123,7 +126,21 @@ static int add_param(Tune *t, const char *spec)
     memcpy(path, spec, len);
     path[len] = 0;
     if (eq) {
-        if (cli_number("tune", "--param", eq + 1, 1e-12, 1e12, &v[0])) return EXIT_INPUT;
+        /* P=V, or P=V1,V2,V3 for a vector field: the start, set first */
+        char text[256], *save = NULL;
+        snprintf(text, sizeof text, "%s", eq + 1);
+        n = 0;
+        for (char *tok = strtok_r(text, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            if (n == (int)(sizeof v / sizeof v[0])) return cli_fail("tune", "--param %s: too many numbers", path);
+            if (cli_number("tune", "--param", tok, 1e-12, 1e12, &v[n++])) return EXIT_INPUT;
+        }
+        int want = n;
+        double cur[16];
+        if (field_values(run_scenario(t->run), path, cur, &want) == 0 && want != n)
+            return cli_fail("tune", "--param %s takes %d numbers (e.g. %s=%s), got %d", path, want, path,
+                            want == 3 ? "6000,1500,3000" : "1", n);
+        if (n > 1 && script_set_text(run_script(t->run), run_scenario(t->run), spec, t->err, sizeof t->err))
+            return cli_fail("tune", "%s", t->err);
     } else if (field_values(run_scenario(t->run), path, v, &n)) {
         return cli_fail("tune", "--param %s: not a numeric field (give plugin parameters a start value, P=V)", path);
     }
@@ -216,8 +233,10 @@ static double objective(const gsl_vector *x, void *ctx)
     if (j < t->best) {
         t->best = j;
         for (int i = 0; i < t->np; i++) t->best_x[i] = t->p[i].value;
-        fprintf(stderr, "\rcablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)   ", t->evals,
-                t->max_evals, j, rms[0], rms[1], rms[2]);
+        memcpy(t->best_rms, rms, sizeof t->best_rms);
+        /* a progress line on a terminal, one line per improvement elsewhere */
+        fprintf(stderr, "%scablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)%s", t->tty ? "\r" : "",
+                t->evals, t->max_evals, j, rms[0], rms[1], rms[2], t->tty ? "   " : "\n");
     }
     return j;
 }
@@ -310,6 +329,7 @@ int cmd_tune(int argc, char **argv)
     double v;
 
     memset(&t, 0, sizeof t);
+    t.tty = isatty(STDERR_FILENO);
     t.max_evals = 80;
     script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
@@ -394,7 +414,12 @@ int cmd_tune(int argc, char **argv)
     gsl_multimin_fminimizer_set(mm, &fn, x, step);
     while (t.evals < t.max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
         if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
-    fputc('\n', stderr);
+    if (t.tty) fputc('\n', stderr);
+    fprintf(stderr, "cablab tune: %s rms  heave %.4f  pitch %.4f  roll %.4f\n", t.reference, t.passive[0],
+            t.passive[1], t.passive[2]);
+    fprintf(stderr, "cablab tune: %s rms  heave %.4f (x%.3f)  pitch %.4f (x%.3f)  roll %.4f (x%.3f) against %s\n",
+            t.name, t.best_rms[0], t.best_rms[0] / t.passive[0], t.best_rms[1], t.best_rms[1] / t.passive[1],
+            t.best_rms[2], t.best_rms[2] / t.passive[2], t.reference);
     if (t.failed) fprintf(stderr, "cablab tune: %d of %d simulations failed (last: %s)\n", t.failed, t.evals, t.err);
     for (int i = 0; i < t.np; i++) t.p[i].value = t.best_x[i];
     apply(&t);
