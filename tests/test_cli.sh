@@ -55,6 +55,12 @@ expect 2 "no section \"rod\"" -- fields rod
 scenario prog 'cablab.run(cablab.scenario { duration = 1.5 })'
 expect 2 "is a program (it runs cablab.run itself): --json and --csv apply to a scenario table" -- \
     run "$tmp/prog.lua" --json
+expect 2 "give one of --class, --gq or --ruler-mm" -- road --class B --gq 1e-4 --speed 10 --duration 2 --psd
+if "$cablab" road --class B --speed 10 --duration 2 --psd 2>&1 >/dev/null | grep -q "too short for the PSD"; then
+    echo "ok  0  a short road record warns that its PSD means little"
+else
+    fail "road --psd on 20 m of road gave no warning"
+fi
 expect 2 "--param pid.kp takes 3 numbers" -- tune scenarios/paper_class_a.lua --controller pid --param pid.kp=6000,1500
 expect 2 "--csv needs a value" -- run scenarios/paper_class_a.lua --csv
 expect 2 "--set skyhook.c_skyy: unknown parameter of plugins/skyhook.lua (did you mean c_sky?)" -- \

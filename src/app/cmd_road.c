@@ -103,6 +103,11 @@ static int spatial_psd(Spatial *s, const double *q, size_t n, double dt, double 
     return 0;
 }
 
+/* The longest wave of the fit is 20 m (0.05 cycles/m); a record of fewer
+ * than ten of them gives Welch too few segments for its level and slope
+ * to mean much. */
+#define FIT_MIN_DISTANCE_M 200.0
+
 /* Prints the estimate in octave bands next to the ISO line, and the level
  * at n0 and slope fitted over 0.05-1 cycles/m. */
 static void print_psd(const Spatial *s, double gq, double n0, double n_max)
@@ -129,6 +134,7 @@ static void print_psd(const Spatial *s, double gq, double n0, double n_max)
         printf("fit over 0.05-1 cycles/m: slope %.3f (ISO -2), G_q(n0) %.4g m^3 (set %.4g m^3)\n",
                slope, pow(10, icpt), gq);
     }
+
 }
 
 /* ISO 8608 classes A..H; each spans a factor 2 either side of its
@@ -181,7 +187,7 @@ int cmd_road(int argc, char **argv)
     Scenario scn;
     char err[320], set[300];
     const char *csv = NULL, *plot = NULL;
-    int psd = 0, have_speed = 0, have_duration = 0;
+    int psd = 0, have_speed = 0, have_duration = 0, roughness = 0;
     static const struct { const char *flag, *path; } map[] = {
         { "--class", "road.class" }, { "--gq", "road.gq_n0" }, { "--speed", "road.speed" },
         { "--duration", "duration" }, { "--seed", "road.seed" }, { "--dt", "dt" },
@@ -205,6 +211,11 @@ int cmd_road(int argc, char **argv)
         if (strcmp(a, "--csv") == 0 || strcmp(a, "--plot") == 0) {
             *(a[2] == 'c' ? &csv : &plot) = argv[++i];
             continue;
+        }
+        /* the roughness is one of the three, not a class overridden by a G_q */
+        if (strcmp(a, "--ruler-mm") == 0 || strcmp(a, "--class") == 0 || strcmp(a, "--gq") == 0) {
+            if (roughness++)
+                return cli_fail("road", "give one of --class, --gq or --ruler-mm: each sets the roughness G_q(n0)");
         }
         if (strcmp(a, "--ruler-mm") == 0) {
             double d;
@@ -274,6 +285,10 @@ int cmd_road(int argc, char **argv)
         goto done;
     }
     if (psd_asked) print_psd(&sp, road_cfg_gq(&rc), rc.n0, rc.n_max);
+    if (psd && rc.speed * scn.duration < FIT_MIN_DISTANCE_M)
+        fprintf(stderr, "cablab road: warning: %.0f m of road is too short for the PSD's level and slope to mean "
+                "much (their longest wave is 20 m); drive at least %.0f m (--duration or --speed)\n",
+                rc.speed * scn.duration, FIT_MIN_DISTANCE_M);
     if (plot) rc_exit = plot_psd(&sp, plot, road_cfg_gq(&rc), rc.n0, rc.n_min, rc.n_max, rc.speed);
 done:
     free(sp.n);
