@@ -104,6 +104,22 @@ else
     fail "a copied scenario: $(head -c 300 "$tmp/err")"
 fi
 
+# Tables and headers say what ran: the overrides, the class a given G_q
+# lies in, a faulted lane marked, no "-0%", no best where nothing moves.
+"$cablab" run scenarios/fault_nan.lua --set duration=6 --set road.gq_n0=1e-4 >"$tmp/out" 2>/dev/null
+grep -q "^overrides: duration=6 road.gq_n0=1e-4" "$tmp/out" || fail "the table header lacks the overrides: $(head -3 "$tmp/out")"
+grep -q "class B, G_q(n0) 0.0001 m^3 as given" "$tmp/out" || fail "the header names the wrong class: $(sed -n 2p "$tmp/out")"
+grep -q "nan_at_5s !" "$tmp/out" && grep -q "^! the controller faulted" "$tmp/out" || fail "the faulted lane is not marked"
+grep -q -- "-0%" "$tmp/out" && fail "a table shows -0%"
+"$cablab" run scenarios/paper_bump.lua --set duration=2 >"$tmp/out" 2>/dev/null
+grep "^roll  rms" "$tmp/out" | grep -q '\*' && fail "a best is marked on the bump's roll, which does not move"
+"$cablab" run scenarios/paper_class_a.lua --set duration=2 --set road.gq_n0=1e-4 --json >"$tmp/json" 2>/dev/null
+if command -v python3 >/dev/null; then
+    python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["scenario"]; assert s["road"]["class"]=="B" and s["overrides"]==["duration=2","road.gq_n0=1e-4"] and s["settings"]["mpc"]["horizon"]==20' "$tmp/json" ||
+        fail "run --json does not record the class, the overrides and the settings"
+fi
+echo "ok  0  headers and tables say what ran"
+
 # A result that cannot be written is a failure, named on stderr.
 if [ -w /dev/full ]; then
     "$cablab" run scenarios/paper_class_a.lua --set duration=2 --json >/dev/full 2>"$tmp/err"

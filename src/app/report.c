@@ -39,12 +39,14 @@ void report_table(FILE *f, Sim *sim, ReportSets sets)
         fputc('\n', f);
     }
     fputc('\n', f);
+    int faulted = 0;
     fprintf(f, "%-20s", "");
     for (int i = 0; i < n; i++) {
         const Lane *l = sim_lane(sim, i);
         char head[80];
         /* a lane that fell back to passive is marked: its figures are not all its own */
-        snprintf(head, sizeof head, "%s%s", l->ctrl->name, l->fallback ? " (fault)" : "");
+        snprintf(head, sizeof head, "%.*s%s", l->fallback ? 14 : 16, l->ctrl->name, l->fallback ? " !" : "");
+        faulted |= l->fallback;
         fprintf(f, "  %-16.16s", head);
     }
     fputc('\n', f);
@@ -73,6 +75,7 @@ void report_table(FILE *f, Sim *sim, ReportSets sets)
         }
         fputc('\n', f);
     }
+    if (faulted) fputs("! the controller faulted and its lane ran passive from then on (see the warnings)\n", f);
 }
 
 int report_faults(FILE *f, Sim *sim)
