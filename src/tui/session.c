@@ -30,7 +30,7 @@ static void catch_print(void *ud, const char *line)
 /* The live class and speed from the road as the scenario set it up. */
 static void road_from_scenario(Session *s)
 {
-    const RoadCfg *rc = &s->scn.road;
+    const RoadCfg *rc = &run_scenario(s->run)->road;
     s->cls = rc->kind == ROAD_ISO8608 && rc->gq == 0 ? rc->cls : -1;
     s->speed = road_speed(sim_road(s->sim));
 }
@@ -52,7 +52,6 @@ int session_open(Session *s, const char *path, const ScriptOpts *opts, char *err
         return rc;
     }
     s->sim = run_sim(s->run);
-    s->scn = *run_scenario(s->run);
     road_from_scenario(s);
     hist_reset(&s->hist, 0);
     return 0;
@@ -79,16 +78,16 @@ int session_reload(Session *s)
 {
     char err[sizeof s->message];
     RunReload what;
+    RoadCfg before = run_scenario(s->run)->road;
     if (run_reload(s->run, &what, err, sizeof err)) {
         snprintf(s->message, sizeof s->message, "%s", err);
         s->reload_failed = 1;
         return -1;
     }
-    const Scenario *now = run_scenario(s->run);
+    const RoadCfg *now = &run_scenario(s->run)->road;
     /* the keys' road settings stay unless the file changed that setting */
-    int cls_changed = now->road.cls != s->scn.road.cls || now->road.gq != s->scn.road.gq;
+    int cls_changed = now->cls != before.cls || now->gq != before.gq;
     int cls = s->cls;
-    s->scn = *now;
     if (what == RUN_RELOAD_RESTARTED) {
         s->sim = run_sim(s->run);
         s->diverged = 0;
@@ -117,8 +116,9 @@ int session_restart(Session *s)
     s->diverged = 0;
     hist_reset(&s->hist, 0);
     /* the restarted road is the scenario's: put the live settings back */
-    if (s->speed != s->scn.road.speed) road_set_speed(sim_road(s->sim), s->speed);
-    if (s->cls >= 0 && (s->cls != s->scn.road.cls || s->scn.road.kind != ROAD_ISO8608))
+    const RoadCfg *rc = &run_scenario(s->run)->road;
+    if (s->speed != rc->speed) road_set_speed(sim_road(s->sim), s->speed);
+    if (s->cls >= 0 && (s->cls != rc->cls || rc->kind != ROAD_ISO8608))
         road_set_gq(sim_road(s->sim), road_class_gq(s->cls));
     return 0;
 }
@@ -140,7 +140,7 @@ int session_set_speed(Session *s, double u)
 
 int session_bump(Session *s, int side)
 {
-    const RoadCfg *rc = &s->scn.road;
+    const RoadCfg *rc = &run_scenario(s->run)->road;
     return road_add_bump(sim_road(s->sim), rc->height, rc->length, side, 0);
 }
 

@@ -24,8 +24,7 @@
 
 typedef struct Session {
     char path[1024];         /* the scenario file */
-    Run *run;
-    Scenario scn;            /* the last one that loaded */
+    Run *run;                /* run_scenario(run) is the last version that loaded */
     Sim *sim;                /* run_sim(run), which a restarting reload replaces */
     Hist hist;
     int cls;                 /* ISO class shown and moved by the keys, -1: the scenario's own G_q */

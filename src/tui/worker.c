@@ -187,7 +187,7 @@ static void reload(Worker *w, Loop *r)
 static int step_batch(Worker *w, Loop *r)
 {
     Session *s = w->session;
-    double now = worker_now(), dt = s->scn.dt;
+    double now = worker_now(), dt = sim_scenario(s->sim)->dt;
     int running = !r->paused && !s->diverged;
     /* no debt across a pause: only time spent running is owed */
     if (running && r->was_running && r->factor > 0) r->debt += (now - r->last) * r->factor;
