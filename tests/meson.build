@@ -111,14 +111,12 @@ test('test_lua_api_fields', executable('test_lua_api_fields', 'test_lua_api_fiel
     dependencies : [core_dep]),
   workdir : meson.project_source_root(), suite : 'plots')
 # Grids of variants: sweeps, shards and merge (docs/batch.md); the GNU
-# parallel path (skipped without parallel); the speed-up of -j 2, alone on
-# the machine since it times itself.
+# parallel path (skipped without parallel).  The speed-up of -j 2 is a
+# measurement, not a test (a loaded machine decides a timed test): run
+# `tests/test_sweep.sh build/src/app/cablab speed` on a quiet machine.
 test('test_sweep', find_program('test_sweep.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 180,
   workdir : meson.project_source_root(), suite : 'cli')
 test('test_sweep_parallel', find_program('test_sweep.sh'),
   args : [cablab_exe, 'parallel'], depends : cablab_exe, timeout : 180,
   workdir : meson.project_source_root(), suite : 'cli')
-test('test_sweep_speed', find_program('test_sweep.sh'),
-  args : [cablab_exe, 'speed'], depends : cablab_exe, timeout : 300,
-  workdir : meson.project_source_root(), is_parallel : false, suite : 'cli')
