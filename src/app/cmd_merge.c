@@ -22,11 +22,12 @@
 #include "cli.h"
 #include "json.h"
 #include "metrics.h"
+#include "plot.h"
 #include "sim.h"
 #include "sweep.h"
 
 static const char usage[] =
-    "usage: cablab merge FILE... [--json | --csv]\n"
+    "usage: cablab merge FILE... [--json | --csv] [--plot FILE]\n"
     "\n"
     "Merges the JSON lines of `cablab run SCENARIO --sweep ... --jsonl` (one file, or\n"
     "the files of its shards in any order; - is stdin) into the grid's table: each\n"
@@ -37,6 +38,9 @@ static const char usage[] =
     "\n"
     "  --json      one JSON document instead (docs/cli.md)\n"
     "  --csv       CSV instead: a row per point and controller, and per pair\n"
+    "  --plot FILE also the figure (.png, .svg, .pdf): each controller's reduction of\n"
+    "              cab heave, pitch and roll RMS against passive [%] at each point\n"
+    "              (along the axis for a one-axis sweep), bars the 95 % interval\n"
     "  -h, --help  this text\n"
     "\n"
     "Every variant of the grid must be there exactly once, from one grid: else\n"
@@ -737,9 +741,139 @@ static void write_table(const Merge *m, FILE *out)
     free(ps);
 }
 
+/* ---- the figure ----------------------------------------------------------- */
+
+/* 1 when the points lie along one axis of numbers: they are then the x
+ * axis at their values, else points are placed one after the other and
+ * named. */
+static int numeric_axis(const Merge *m, int *axis)
+{
+    *axis = -1;
+    for (int a = 0; a < m->grid.naxes; a++)
+        if (a != m->grid.seed_axis) {
+            if (*axis >= 0) return 0;
+            *axis = a;
+        }
+    if (*axis < 0) return 0;
+    const SweepAxis *ax = &m->grid.axes[*axis];
+    for (long i = 0; i < ax->n; i++) {
+        char *end;
+        double x = strtod(ax->values[i], &end);
+        if (end == ax->values[i] || *end || !isfinite(x)) return 0;
+    }
+    return 1;
+}
+
+/* Point p's value on that axis. */
+static double point_x(const Merge *m, int axis, long p)
+{
+    return strtod(m->grid.axes[axis].values[sweep_coord(&m->grid, sweep_variant(&m->grid, p, 0), axis)], NULL);
+}
+
+/* The controllers of the usable runs in order of first appearance: the
+ * lanes' order, so that each has its colour of `run --plot`. */
+static int plot_controllers(const Merge *m, const char **names)
+{
+    int n = 0;
+    for (long v = 0; v < m->grid.size; v++)
+        for (int c = 0; usable(&m->var[v]) && c < m->var[v].nctrl; c++) {
+            int k = 0;
+            while (k < n && strcmp(names[k], m->var[v].ctrl[c])) k++;
+            if (k == n && n < SIM_MAX_LANES) names[n++] = m->var[v].ctrl[c];
+        }
+    return n;
+}
+
+/* The reduction of the RMS figures (heave, pitch, roll) of every
+ * controller at every point, the means and intervals of the table
+ * (point_stats), one panel per axis. */
+static int write_plot(const Merge *m, const char *path, char *err, size_t errlen)
+{
+    enum { WIDTH = 1000, HEIGHT = 1200 };
+    const char *names[SIM_MAX_LANES];
+    int fig[3], nax = 0, axis, numeric = numeric_axis(m, &axis), nc = plot_controllers(m, names);
+    long np = sweep_npoints(&m->grid);
+    for (int f = 0; f < m->nfig && nax < 3; f++)
+        if (m->fig[f].f->group && strcmp(m->fig[f].f->group, "rms") == 0) fig[nax++] = f;
+    double lo = INFINITY, hi = -INFINITY;
+    for (long p = 0; numeric && p < np; p++) {
+        lo = fmin(lo, point_x(m, axis, p)), hi = fmax(hi, point_x(m, axis, p));
+    }
+    /* the controllers side by side at each point, so their bars do not hide
+     * one another */
+    double dx = numeric ? 0.02 * (hi - lo) : 0.08;
+    PointStats *ps = malloc(sizeof *ps);
+    Plot *pl = ps ? plot_open(path, WIDTH, HEIGHT, err, errlen) : NULL;
+    if (!pl) {
+        if (!ps) snprintf(err, errlen, "--plot: out of memory");
+        free(ps);
+        return -1;
+    }
+    /* one row per point: x, then per controller and axis the mean and the
+     * half-width of its interval (NaN where it has none) */
+    plot_block_begin(pl, "red");
+    for (long p = 0; p < np; p++) {
+        double row[1 + SIM_MAX_LANES * 3 * 2];
+        point_stats(m, p, ps);
+        row[0] = numeric ? point_x(m, axis, p) : (double)p;
+        for (int k = 0; k < nc; k++) {
+            int c = 0;
+            while (c < ps->nctrl && strcmp(ps->ctrl[c], names[k])) c++;
+            for (int a = 0; a < nax; a++) {
+                Stat s = c < ps->nctrl ? ps->red[c][fig[a]] : (Stat){ NAN, NAN, 0 };
+                row[1 + 2 * (k * nax + a)] = s.mean;
+                row[2 + 2 * (k * nax + a)] = s.ci;
+            }
+        }
+        plot_block_row(pl, row, 1 + 2 * nc * nax);
+    }
+    plot_block_end(pl);
+    free(ps);
+
+    char title[1024], q[2 * NAME_MAX_LEN + 8];
+    int k = snprintf(title, sizeof title, "%s: reduction of cab RMS acceleration against passive", m->scenario);
+    for (int a = 0, first = 1; a < m->grid.naxes && k > 0 && (size_t)k < sizeof title; a++)
+        if (a != m->grid.seed_axis)
+            k += snprintf(title + k, sizeof title - (size_t)k, "%s%s", first ? ", sweep " : " x ", m->grid.axes[a].key),
+                first = 0;
+    if (m->grid.seed_axis >= 0 && k > 0 && (size_t)k < sizeof title)
+        snprintf(title + k, sizeof title - (size_t)k, "; mean and 95 %% interval over %ld seeds",
+                 m->grid.axes[m->grid.seed_axis].n);
+    plot_cmd(pl, "set multiplot layout 3,1 title %s", plot_quote(title, q, sizeof q));
+    plot_cmd(pl, "set key outside right top vertical; set rmargin 18");
+    plot_cmd(pl, "set xzeroaxis lt 1 lc rgb '#808080'");
+    if (numeric) {
+        plot_cmd(pl, "set xlabel %s", plot_quote(m->grid.axes[axis].key, q, sizeof q));
+        plot_cmd(pl, "set xrange [%.10g:%.10g]", lo - 5 * dx - (hi == lo), hi + 5 * dx + (hi == lo));
+    } else {
+        plot_cmd(pl, "set xlabel 'grid point'; set xrange [-0.5:%ld.5]; set xtics rotate by -20", np - 1);
+        plot_text(pl, "set xtics (");
+        for (long p = 0; p < np; p++) {
+            char name[NAME_MAX_LEN];
+            sweep_name(&m->grid, sweep_variant(&m->grid, p, 0), 0, name, sizeof name);
+            plot_text(pl, "%s%s %ld", p ? ", " : "", plot_quote(name, q, sizeof q), p);
+        }
+        plot_cmd(pl, ")");
+    }
+    for (int a = 0; a < nax; a++) {
+        snprintf(title, sizeof title, "%s RMS reduction [%%]", m->fig[fig[a]].f->key);
+        plot_cmd(pl, "set ylabel %s", plot_quote(title, q, sizeof q));
+        plot_text(pl, "plot ");
+        for (int c = 0; c < nc; c++)
+            plot_text(pl, "%s$red using ($1%+g):%d:%d with yerrorlines lw 1.5 pt 7 ps 0.8 lc rgb '%s' title %s",
+                      c ? ", " : "", (c - (nc - 1) / 2.0) * dx, 2 + 2 * (c * nax + a), 3 + 2 * (c * nax + a),
+                      plot_colour(c), a ? "''" : plot_quote(names[c], q, sizeof q));
+        plot_cmd(pl, "%s", "");
+    }
+    plot_cmd(pl, "unset multiplot");
+    return plot_close(pl, err, errlen);
+}
+
 int cmd_merge(int argc, char **argv)
 {
     Merge m = { .files = argv + 1 };
+    const char *plot = NULL;
+    char err[512];
     int json = 0, csv = 0, nfiles = 0, rc = EXIT_INPUT;
     sweep_init(&m.grid);
     for (int i = 1; i < argc; i++) {
@@ -750,6 +884,9 @@ int cmd_merge(int argc, char **argv)
             json = 1;
         } else if (strcmp(argv[i], "--csv") == 0) {
             csv = 1;
+        } else if (strcmp(argv[i], "--plot") == 0) {
+            if (i + 1 >= argc) return cli_fail("merge", "--plot needs a value");
+            plot = argv[++i];
         } else if (argv[i][0] == '-' && argv[i][1]) {
             return cli_fail("merge", "unknown option \"%s\"", argv[i]);
         } else {
@@ -758,6 +895,7 @@ int cmd_merge(int argc, char **argv)
     }
     if (!nfiles) return cli_fail("merge", "which files? e.g. cablab merge shard-*.jsonl");
     if (json && csv) return cli_fail("merge", "--json or --csv, not both");
+    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("merge", "%s", err);
     for (const MetricsField *f = metrics_fields; f->key && m.nfig < (int)(sizeof m.fig / sizeof m.fig[0]); f++)
         if (f->reduction) {
             m.fig[m.nfig].f = f;
@@ -783,6 +921,10 @@ int cmd_merge(int argc, char **argv)
     if (json) write_json(&m, stdout);
     else if (csv) write_csv(&m, stdout);
     else write_table(&m, stdout);
+    if (plot && write_plot(&m, plot, err, sizeof err)) {
+        fprintf(stderr, "cablab merge: %s\n", err);
+        rc = EXIT_INPUT;
+    }
 done:
     merge_free(&m);
     return rc;
