@@ -84,7 +84,7 @@ test('test_calibrate', find_program('test_calibrate.sh'),
 
 # Figures (gnuplot), frequency responses and labs, through the real program.
 python3 = find_program('python3')
-# --plot on run, road, frf and psd: PNG and SVG of the right size, not
+# --plot on run, road, frf, psd and merge: PNG and SVG of the right size, not
 # blank, one trace colour per controller.
 test('test_plots', python3, args : [files('test_plots.py'), cablab_exe],
   depends : cablab_exe, timeout : 240, workdir : meson.project_source_root(), suite : 'plots',

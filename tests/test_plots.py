@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
-"""test_plots.py -- the figures of run, road, frf and psd, as files (and
+"""test_plots.py -- the figures of run, road, frf, psd and merge, as files (and
 run --csv --every, the other way the run's series leave the program).
 
 Each --plot writes PNG and SVG (and one PDF).  A figure must have the
 size asked, not be blank, and hold one trace colour per controller (per
 input for frf): the colours are read from the SVG, where gnuplot names
 them, and each must also be drawn in the PNG.  Greys are axes and grid.
-Usage: test_plots.py CABLAB (run from the source root).
+Usage: test_plots.py CABLAB (run from the source root); 77 (skipped)
+without gnuplot.
 """
 import os
 import re
+import shutil
 import struct
 import subprocess
 import sys
@@ -18,6 +20,9 @@ import zlib
 
 CABLAB = sys.argv[1]
 failed = 0
+if not shutil.which("gnuplot"):
+    print("skip: gnuplot is not installed")
+    sys.exit(77)
 
 
 def check(ok, what):
@@ -109,6 +114,19 @@ with tempfile.TemporaryDirectory() as tmp:
     five = ["passive", "pid", "fuzzy_pid", "mpc", "plugins/skyhook.lua"]
     figure("run5", ["run", "scenarios/paper_class_a.lua", "--set", "duration=2", "--set",
                     "controllers=" + ",".join(five)], 1200, 1500, len(five), tmp)
+
+    # merge --plot: a 2-point sweep over 2 seeds, one colour per controller
+    jsonl = os.path.join(tmp, "sweep.jsonl")
+    with open(jsonl, "w") as out:
+        r = subprocess.run([CABLAB, "run", "scenarios/paper_class_a.lua", "--set", "duration=2", "--set",
+                            "controllers=" + ",".join(ctrls), "--sweep", "road.speed=5,10", "--seeds", "2",
+                            "-j", "2", "--jsonl"], stdout=out)
+    check(r.returncode == 0, "run --sweep --seeds 2 --jsonl exits 0")
+    figure("merge", ["merge", jsonl], 1000, 1200, len(ctrls), tmp)
+    bad = os.path.join(tmp, "merge.gif")
+    r = subprocess.run([CABLAB, "merge", jsonl, "--plot", bad], capture_output=True, text=True)
+    check(r.returncode == 2 and not r.stdout and not os.path.exists(bad) and ".png, .svg or .pdf" in r.stderr,
+          "merge --plot merge.gif is refused with exit 2 before merging, nothing written")
 
     pdf = os.path.join(tmp, "frf.pdf")
     r = subprocess.run([CABLAB, "frf", "--points", "50", "--plot", pdf], capture_output=True)
