@@ -844,6 +844,7 @@ static int write_plot(const Merge *m, const char *path, char *err, size_t errlen
     plot_cmd(pl, "set xzeroaxis lt 1 lc rgb '#808080'");
     if (numeric) {
         plot_cmd(pl, "set xlabel %s", plot_quote(m->grid.axes[axis].key, q, sizeof q));
+        /* a margin of the spread's tenth, or of 1 when there is one value */
         plot_cmd(pl, "set xrange [%.10g:%.10g]", lo - 5 * dx - (hi == lo), hi + 5 * dx + (hi == lo));
     } else {
         plot_cmd(pl, "set xlabel 'grid point'; set xrange [-0.5:%ld.5]; set xtics rotate by -20", np - 1);
