@@ -62,6 +62,11 @@ test('test_schema', find_program('test_schema.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root(), suite : 'cli')
+# What run writes for a spreadsheet: --csv --units and --rate, and a
+# program's cablab.output rows through --out.
+test('test_output', find_program('test_output.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 120,
+  workdir : meson.project_source_root(), suite : 'cli')
 # docs/cli.md holds every command's current --help (tools/cli_help.py
 # --write brings it up to date).
 test('test_help_docs', find_program('python3'),

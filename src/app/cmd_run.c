@@ -9,6 +9,7 @@
  * assignments after the fixed --sets, and its line is the run --json
  * document (report_json_doc) inside the grid and the variant's settings.
  */
+#include <math.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,7 +29,8 @@
 #define MAX_JOBS 1024
 
 static const char usage[] =
-    "usage: cablab run SCENARIO [--json] [--csv FILE [--every N]] [--plot FILE]\n"
+    "usage: cablab run SCENARIO [--json] [--csv FILE [--every N | --rate HZ] [--units]]\n"
+    "                  [--plot FILE]\n"
     "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M]\n"
     "                  [--step-ms MS] [--max-cpu S] [--max-sim S]\n"
     "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
@@ -44,6 +46,9 @@ static const char usage[] =
     "                  atomically: an interrupted run leaves no partial file; - is\n"
     "                  stdout, and the table or JSON then goes to stderr\n"
     "  --every N       a CSV row every N steps only (default 1)\n"
+    "  --rate HZ       a CSV row HZ times a simulated second: 1/dt divided by a\n"
+    "                  whole number (100 with dt = 0.001 s is --every 10)\n"
+    "  --units         a second CSV row under the header: the unit of each column\n"
     "  --plot FILE     draw cab heave, pitch and roll acceleration over time and\n"
     "                  the RMS bars of every controller (.png, .svg or .pdf; gnuplot)\n"
     "  --set K=V       override a scenario field: road.speed=12, duration=60,\n"
@@ -75,7 +80,8 @@ static const char usage[] =
 
 typedef struct RunArgs {
     const char *scenario, *csv, *plot;
-    int json, watch, every, jsonl;
+    int json, watch, every, jsonl, units;
+    double rate;    /* --rate [Hz], 0: none; its --every is known with dt */
     char *sets[MAX_SETS];
     int nsets;
     ScriptOpts opts;
@@ -132,6 +138,11 @@ static int parse(int argc, char **argv, RunArgs *a)
         } else if (strcmp(s, "--every") == 0) {
             if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, 1e9, &v)) return EXIT_INPUT;
             a->every = (int)v;
+        } else if (strcmp(s, "--rate") == 0) {
+            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1e-9, 1e12, &v)) return EXIT_INPUT;
+            a->rate = v;
+        } else if (strcmp(s, "--units") == 0) {
+            a->units = 1;
         } else if (strcmp(s, "--set") == 0 && i + 1 < argc) {
             if (a->nsets == MAX_SETS) return cli_fail("run", "at most %d --set options", MAX_SETS);
             a->sets[a->nsets++] = argv[++i];
@@ -152,7 +163,7 @@ static int parse(int argc, char **argv, RunArgs *a)
             a->opts.max_sim_s = v;
         } else if (s[0] == '-') {
             /* an option that takes a value, given last without one */
-            static const char *const valued[] = { "--set", "--csv", "--plot", "--every", "--sweep", "--shard",
+            static const char *const valued[] = { "--set", "--csv", "--plot", "--every", "--rate", "--sweep", "--shard",
                                                   "--seeds", "-j", NULL };
             for (int k = 0; valued[k]; k++)
                 if (strcmp(s, valued[k]) == 0) return cli_fail("run", "%s needs a value", s);
@@ -165,7 +176,9 @@ static int parse(int argc, char **argv, RunArgs *a)
     }
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
     if (a->plot && plot_check_path(a->plot, err, sizeof err)) return cli_fail("run", "%s", err);
-    if (a->every && !a->csv) return cli_fail("run", "--every thins the --csv rows: give --csv too");
+    if ((a->every || a->rate || a->units) && !a->csv)
+        return cli_fail("run", "--every, --rate and --units shape the --csv rows: give --csv too");
+    if (a->every && a->rate) return cli_fail("run", "--every N or --rate HZ: one of them");
     if (!a->jsonl && (a->sweep.naxes || a->seeds || a->shard_n > 1))
         return cli_fail("run", "--sweep, --seeds and --shard write JSON lines: add --jsonl");
     if (a->jsonl && (a->json || a->csv || a->watch))
@@ -180,13 +193,44 @@ static int parse(int argc, char **argv, RunArgs *a)
     return 0;
 }
 
-static void csv_header(FILE *f, Sim *sim)
+/* The CSV's columns in csv_row's order: the road's once, then each lane's
+ * under its controller's name.  The header and the units row both walk it,
+ * so a column cannot gain a name without its unit. */
+static const struct CsvCol {
+    const char *name, *unit;
+    int per_lane;
+} csv_cols[] = {
+    { "t", "s", 0 },          { "q1", "m", 0 },          { "q2", "m", 0 },         { "q3", "m", 0 },
+    { "q4", "m", 0 },         { "heave", "m/s^2", 1 },   { "pitch", "rad/s^2", 1 }, { "roll", "rad/s^2", 1 },
+    { "f1", "N", 1 },         { "f2", "N", 1 },          { "f3", "N", 1 },         { "f4", "N", 1 },
+};
+#define NCSV_COLS (sizeof csv_cols / sizeof csv_cols[0])
+
+/* The header row, or (units) the row of units under it. */
+static void csv_names(FILE *f, Sim *sim, int units)
 {
-    static const char *const cols[] = { "heave", "pitch", "roll", "f1", "f2", "f3", "f4" };
-    fputs("t,q1,q2,q3,q4", f);
+    for (size_t c = 0; c < NCSV_COLS; c++)
+        if (!csv_cols[c].per_lane) fprintf(f, "%s%s", c ? "," : "", units ? csv_cols[c].unit : csv_cols[c].name);
     for (int i = 0; i < sim_nlanes(sim); i++)
-        for (size_t c = 0; c < sizeof cols / sizeof cols[0]; c++) csv_put_name(f, sim_lane(sim, i)->ctrl->name, cols[c]);
+        for (size_t c = 0; c < NCSV_COLS; c++) {
+            if (!csv_cols[c].per_lane) continue;
+            if (units) fprintf(f, ",%s", csv_cols[c].unit);
+            else csv_put_name(f, sim_lane(sim, i)->ctrl->name, csv_cols[c].name);
+        }
     fputc('\n', f);
+}
+
+/* --rate HZ as a row every N steps: N must be whole, since a row is a step. */
+static int rate_every(double rate, double dt, int *every)
+{
+    double n = 1 / (rate * dt);
+    if (!(n >= 1 - 1e-9) || fabs(n - round(n)) > 1e-9 * n) {
+        fprintf(stderr, "cablab run: --rate %g: a row every %g steps of dt = %g s; the rate must be %g Hz "
+                "divided by a whole number (%g, %g, %g, ...)\n", rate, n, dt, 1 / dt, 1 / dt, 1 / dt / 2, 1 / dt / 3);
+        return EXIT_INPUT;
+    }
+    *every = (int)round(n);
+    return 0;
 }
 
 /* Where each step goes: the CSV (every `every` steps) and the plot's trace. */
@@ -250,16 +294,19 @@ static int run_once(const RunArgs *a, Watch *w)
         goto done;
     }
     if (!sim) goto done;     /* a program: it did its own work */
+    const Scenario *scn = sim_scenario(sim);
+    int every = a->every ? a->every : 1;
+    if (a->rate && (rc = rate_every(a->rate, scn->dt, &every))) goto done;
     if (a->csv && !(csv = afile_open(&af, a->csv, err, sizeof err))) {
         fprintf(stderr, "cablab run: %s\n", err);
         rc = EXIT_INPUT;
         goto done;
     }
-    if (csv) csv_header(csv, sim);
-    const Scenario *scn = sim_scenario(sim);
+    if (csv) csv_names(csv, sim, 0);
+    if (csv && a->units) csv_names(csv, sim, 1);
     PlotTrace trace;
     plot_trace_init(&trace, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, 0);
-    Rows sink = { csv, a->every ? a->every : 1, 0, a->plot ? &trace : NULL };
+    Rows sink = { csv, every, 0, a->plot ? &trace : NULL };
     rc = run_to_end(run, csv || a->plot ? rows : NULL, &sink);
     const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
     if (stopped) fprintf(stderr, "cablab run: %s\n", stopped);
