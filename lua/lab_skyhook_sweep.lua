@@ -1,6 +1,7 @@
 -- lab_skyhook_sweep.lua -- a lab exercise as a program: how much skyhook
 -- damping is right?  Runs one short scenario per c_sky and prints cab
 -- heave RMS against passive.  Try: cablab run lua/lab_skyhook_sweep.lua
+-- or, for a spreadsheet of the rows: ... --out sweep.csv (or sweep.jsonl)
 local lab = require "cablab_lab"
 
 local base = {
@@ -12,4 +13,17 @@ local base = {
 
 local modes = cablab.modes()
 print(string.format("lowest mode %.2f Hz (%s)", modes[1].freq_hz, modes[1].dominant))
-lab.print_sweep(lab.sweep(base, "skyhook.c_sky", { 1000, 2000, 4000, 8000, 16000 }), "skyhook", "heave")
+local rows = lab.sweep(base, "skyhook.c_sky", { 1000, 2000, 4000, 8000, 16000 })
+lab.print_sweep(rows, "skyhook", "heave")
+if cablab.has_output() then
+  for _, row in ipairs(rows) do
+    local sky, passive = row.results.skyhook, row.results.passive
+    cablab.output {
+      c_sky = row.value,
+      heave = sky.rms.heave, pitch = sky.rms.pitch, roll = sky.rms.roll,
+      passive_heave = passive.rms.heave,
+      heave_change_pct = (sky.rms.heave - passive.rms.heave) / passive.rms.heave * 100,
+      clipped = sky.clip_fraction,
+    }
+  end
+end

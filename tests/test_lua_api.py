@@ -4,7 +4,8 @@
 Each ```lua block is written to a file in a scratch directory and run
 with `cablab run` there; it must exit 0.  A block whose first line is
 `-- file: NAME.lua` is only saved under NAME.lua, for the blocks after it
-(a controller and the scenario that uses it).  Every function of the
+(a controller and the scenario that uses it); one whose first line is
+`-- args: ...` is run with those arguments after the file.  Every function of the
 module must appear in an example.  Usage: test_lua_api.py CABLAB (run from
 the source root).
 """
@@ -15,7 +16,8 @@ import sys
 import tempfile
 
 CABLAB = os.path.abspath(sys.argv[1])
-FUNCTIONS = ["scenario", "controller", "run", "params", "equilibrium", "modes", "linear", "lqr", "road", "version"]
+FUNCTIONS = ["scenario", "controller", "run", "params", "equilibrium", "modes", "linear", "lqr", "road", "output",
+             "has_output", "version"]
 failed = 0
 
 
@@ -39,7 +41,9 @@ with tempfile.TemporaryDirectory() as tmp:
             continue
         path = os.path.join(tmp, "example%d.lua" % i)
         open(path, "w").write(b)
-        r = subprocess.run([CABLAB, "run", path], capture_output=True, text=True, cwd=tmp)
+        m = re.match(r"-- args: (.*)\n", b)
+        args = m.group(1).split() if m else []
+        r = subprocess.run([CABLAB, "run", path] + args, capture_output=True, text=True, cwd=tmp)
         first = b.strip().splitlines()[0][:60]
         check(r.returncode == 0, "example %d (%s) exits %d %s" % (i, first, r.returncode, r.stderr[-400:]))
 

@@ -18,6 +18,7 @@
 #include "afile.h"
 #include "cli.h"
 #include "csv.h"
+#include "output.h"
 #include "plot.h"
 #include "report.h"
 #include "run.h"
@@ -30,7 +31,7 @@
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE [--every N | --rate HZ] [--units]]\n"
-    "                  [--plot FILE]\n"
+    "                  [--plot FILE] [--out FILE]\n"
     "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M]\n"
     "                  [--step-ms MS] [--max-cpu S] [--max-sim S]\n"
     "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
@@ -51,6 +52,9 @@ static const char usage[] =
     "  --units         a second CSV row under the header: the unit of each column\n"
     "  --plot FILE     draw cab heave, pitch and roll acceleration over time and\n"
     "                  the RMS bars of every controller (.png, .svg or .pdf; gnuplot)\n"
+    "  --out FILE      a program's cablab.output rows (docs/lua-api.md), atomically:\n"
+    "                  FILE.csv (header: the first row's keys), FILE.jsonl, or -\n"
+    "                  for CSV on stdout\n"
     "  --set K=V       override a scenario field: road.speed=12, duration=60,\n"
     "                  mpc.horizon=30, vehicle.cab_mass=1100, skyhook.c_sky=4000\n"
     "  --watch         run again whenever the scenario or a file it loaded changes\n"
@@ -79,7 +83,7 @@ static const char usage[] =
     "highest of its runs'.\n";
 
 typedef struct RunArgs {
-    const char *scenario, *csv, *plot;
+    const char *scenario, *csv, *plot, *out;
     int json, watch, every, jsonl, units;
     double rate;    /* --rate [Hz], 0: none; its --every is known with dt */
     char *sets[MAX_SETS];
@@ -133,6 +137,9 @@ static int parse(int argc, char **argv, RunArgs *a)
             a->opts.trust = 1;
         } else if (strcmp(s, "--csv") == 0 && i + 1 < argc) {
             a->csv = argv[++i];
+        } else if (strcmp(s, "--out") == 0 && i + 1 < argc) {
+            a->out = argv[++i];
+            if (output_check_name(a->out, err, sizeof err)) return cli_fail("run", "%s", err);
         } else if (strcmp(s, "--plot") == 0 && i + 1 < argc) {
             a->plot = argv[++i];
         } else if (strcmp(s, "--every") == 0) {
@@ -163,7 +170,7 @@ static int parse(int argc, char **argv, RunArgs *a)
             a->opts.max_sim_s = v;
         } else if (s[0] == '-') {
             /* an option that takes a value, given last without one */
-            static const char *const valued[] = { "--set", "--csv", "--plot", "--every", "--rate", "--sweep", "--shard",
+            static const char *const valued[] = { "--set", "--csv", "--out", "--plot", "--every", "--rate", "--sweep", "--shard",
                                                   "--seeds", "-j", NULL };
             for (int k = 0; valued[k]; k++)
                 if (strcmp(s, valued[k]) == 0) return cli_fail("run", "%s needs a value", s);
@@ -181,8 +188,8 @@ static int parse(int argc, char **argv, RunArgs *a)
     if (a->every && a->rate) return cli_fail("run", "--every N or --rate HZ: one of them");
     if (!a->jsonl && (a->sweep.naxes || a->seeds || a->shard_n > 1))
         return cli_fail("run", "--sweep, --seeds and --shard write JSON lines: add --jsonl");
-    if (a->jsonl && (a->json || a->csv || a->watch))
-        return cli_fail("run", "--jsonl writes the results itself: not with --json, --csv or --watch");
+    if (a->jsonl && (a->json || a->csv || a->out || a->watch))
+        return cli_fail("run", "--jsonl writes the results itself: not with --json, --csv, --out or --watch");
     if (a->seeds) {
         if (a->sweep.seed_axis >= 0) return cli_fail("run", "--seeds and --sweep %s: one of them", SWEEP_SEED_KEY);
         char spec[64];
@@ -190,6 +197,7 @@ static int parse(int argc, char **argv, RunArgs *a)
         if (sweep_add(&a->sweep, spec, err, sizeof err)) return cli_fail("run", "--seeds: %s", err);
     }
     if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = print_stderr;   /* stdout is the series */
+    if (a->out && strcmp(a->out, "-") == 0) a->opts.print = print_stderr;   /* stdout is the rows */
     return 0;
 }
 
@@ -274,7 +282,13 @@ static int run_once(const RunArgs *a, Watch *w)
     AFile af;
     FILE *csv = NULL;
     char err[512];
-    int rc = run_open(&run, a->scenario, &a->opts, a->sets, a->nsets, err, sizeof err);
+    ScriptOpts opts = a->opts;
+    Output rows_out;
+    int program = 0;
+    if (a->out && output_open(&rows_out, a->out, err, sizeof err))
+        return fprintf(stderr, "cablab run: %s\n", err), EXIT_INPUT;
+    if (a->out) opts.output = output_row, opts.output_ud = &rows_out;
+    int rc = run_open(&run, a->scenario, &opts, a->sets, a->nsets, err, sizeof err);
     if (w) {
         watch_clear(w);
         watch_add(w, a->scenario);
@@ -285,6 +299,13 @@ static int run_once(const RunArgs *a, Watch *w)
         goto done;
     }
     Sim *sim = run_sim(run);
+    program = !sim;
+    if (sim && a->out) {
+        fprintf(stderr, "cablab run: %s is a scenario table: --out takes the rows a program writes with "
+                "cablab.output; --csv writes a scenario's time series\n", a->scenario);
+        rc = EXIT_INPUT;
+        goto done;
+    }
     if (!sim && (a->json || a->csv)) {
         /* a program has done its own work by now; what it printed went to
          * stderr under --json, so stdout holds no half document */
@@ -330,6 +351,11 @@ static int run_once(const RunArgs *a, Watch *w)
     }
     plot_trace_free(&trace);
 done:
+    /* the rows appear only if the program ran to its end */
+    if (a->out && output_close(&rows_out, !rc && program, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
     run_free(run);
     return rc;
 }

@@ -19,6 +19,7 @@ app_src = files(
   'cmd_psd.c',
   'cmd_lab.c',
   'sweep.c',
+  'output.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep, dependency('threads')],

@@ -299,16 +299,36 @@ void csv_free(CsvSeries *s)
     memset(s, 0, sizeof *s);
 }
 
+/* The characters that make a cell need quotes. */
+#define CSV_SPECIAL ",\"\r\n"
+
+/* s inside the quotes of a cell: a quote inside is doubled. */
+static void put_quoted(FILE *f, const char *s)
+{
+    for (const char *p = s; *p; p++) {
+        if (*p == '"') fputc('"', f);
+        fputc(*p, f);
+    }
+}
+
 void csv_put_name(FILE *f, const char *name, const char *suffix)
 {
-    if (!strpbrk(name, ",\"\r\n")) {
+    if (!strpbrk(name, CSV_SPECIAL)) {
         fprintf(f, ",%s_%s", name, suffix);
         return;
     }
     fputs(",\"", f);
-    for (const char *p = name; *p; p++) {
-        if (*p == '"') fputc('"', f);    /* a quote inside is doubled */
-        fputc(*p, f);
-    }
+    put_quoted(f, name);
     fprintf(f, "_%s\"", suffix);
+}
+
+void csv_put_cell(FILE *f, const char *s)
+{
+    if (!strpbrk(s, CSV_SPECIAL)) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    put_quoted(f, s);
+    fputc('"', f);
 }

@@ -57,4 +57,7 @@ void csv_free(CsvSeries *s);
  * quoted (quotes doubled) when a controller's name would break the row. */
 void csv_put_name(FILE *f, const char *name, const char *suffix);
 
+/* Writes the text s as one cell (no separator), quoted in the same way. */
+void csv_put_cell(FILE *f, const char *s);
+
 #endif

@@ -892,12 +892,67 @@ static int l_road(lua_State *L)
     return 1;
 }
 
+/* Most cells in one cablab.output row (the app may take fewer). */
+#define OUTPUT_MAX_CELLS 256
+
+static int cell_cmp(const void *a, const void *b)
+{
+    return strcmp(((const ScriptCell *)a)->key, ((const ScriptCell *)b)->key);
+}
+
+/* cablab.output{ key = number|string|boolean, ... }: one row into the file
+ * the user named (ScriptOpts.output), never a file handle, so a sandboxed
+ * script can save its results but cannot choose where. */
+static int l_output(lua_State *L)
+{
+    ScriptCell cells[OUTPUT_MAX_CELLS];
+    char err[MSG_LEN];
+    int n = 0;
+    luaL_checktype(L, 1, LUA_TTABLE);
+    lua_settop(L, 1);
+    const ScriptOpts *o = script_opts(script_of(L));
+    if (!o->output)
+        lcablab_input_error(L, caller_where(L), "cablab.output: no file to write to: pass --out FILE (.csv or .jsonl) to "
+                            "cablab run");
+    for (lua_pushnil(L); lua_next(L, 1); lua_pop(L, 1)) {
+        if (lua_type(L, -2) != LUA_TSTRING || !*lua_tostring(L, -2))
+            return luaL_error(L, "cablab.output: a row's keys are column names, got %s",
+                              lua_type(L, -2) == LUA_TSTRING ? "\"\"" : luaL_typename(L, -2));
+        if (n == OUTPUT_MAX_CELLS) return luaL_error(L, "cablab.output: more than %d columns", n);
+        /* the table holds the key and value strings while the sink runs */
+        ScriptCell *c = &cells[n++];
+        c->key = lua_tostring(L, -2);
+        c->str = NULL;
+        switch (lua_type(L, -1)) {
+        case LUA_TNUMBER: c->type = 'n', c->num = lua_tonumber(L, -1); break;
+        case LUA_TBOOLEAN: c->type = 'b', c->num = lua_toboolean(L, -1); break;
+        case LUA_TSTRING: c->type = 's', c->str = lua_tostring(L, -1); break;
+        default:
+            return luaL_error(L, "cablab.output: %s is a %s: a row holds numbers, strings and booleans", c->key,
+                              luaL_typename(L, -1));
+        }
+    }
+    if (!n) return luaL_error(L, "cablab.output: an empty row");
+    qsort(cells, (size_t)n, sizeof *cells, cell_cmp);   /* pairs() has no order; columns need one */
+    if (o->output(o->output_ud, cells, n, err, sizeof err)) return luaL_error(L, "cablab.output: %s", err);
+    return 0;
+}
+
+/* cablab.has_output() -> true when cablab.output has a file: a program
+ * that also prints its results can write rows only when asked. */
+static int l_has_output(lua_State *L)
+{
+    lua_pushboolean(L, script_opts(script_of(L))->output != NULL);
+    return 1;
+}
+
 int luaopen_cablab(lua_State *L)
 {
     static const luaL_Reg funcs[] = {
         { "scenario", l_scenario }, { "controller", l_controller }, { "run", l_run },
         { "params", l_params }, { "equilibrium", l_equilibrium }, { "modes", l_modes },
-        { "linear", l_linear }, { "lqr", l_lqr }, { "road", l_road }, { NULL, NULL },
+        { "linear", l_linear }, { "lqr", l_lqr }, { "road", l_road }, { "output", l_output },
+        { "has_output", l_has_output }, { NULL, NULL },
     };
     luaL_newmetatable(L, INPUT_ERROR_MT);
     lua_pushcfunction(L, input_error_tostring);

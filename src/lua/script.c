@@ -97,6 +97,8 @@ void script_opts_default(ScriptOpts *o)
     o->data_dir = data_dir();
     o->print = NULL;
     o->print_ud = NULL;
+    o->output = NULL;
+    o->output_ud = NULL;
     o->max_sim_s = 0;
     o->step_limit_s = DEFAULT_STEP_LIMIT_S;
     o->max_cpu_s = DEFAULT_MAX_CPU_S;

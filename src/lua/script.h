@@ -21,6 +21,15 @@
 #include "model.h"
 #include "scenario.h"
 
+/* One cell of a row a program writes with cablab.output: a number, a
+ * string or a boolean (type 'n', 's' or 'b'; num holds the boolean). */
+typedef struct ScriptCell {
+    const char *key;
+    char type;
+    double num;
+    const char *str;
+} ScriptCell;
+
 typedef struct ScriptOpts {
     int trust;              /* 1: full standard libraries (--trust) */
     long budget;            /* VM instructions per controller step (--budget) */
@@ -32,6 +41,12 @@ typedef struct ScriptOpts {
      * screen stdout is, catches them here instead. */
     void (*print)(void *ud, const char *line);
     void *print_ud;
+    /* Where cablab.output's rows go, its cells sorted by key: the file the
+     * user named (run --out), so a script writes results without ever
+     * holding a file.  NULL: cablab.output is an error.  Returns 0, or -1
+     * with a message (a row whose keys differ from the first's). */
+    int (*output)(void *ud, const ScriptCell *cells, int n, char *err, size_t errlen);
+    void *output_ud;
     /* Simulated time all cablab.run and cablab.road calls of one Script
      * may ask for together [s]; 0 = no limit.  C work is not charged to the
      * instruction budget, so a harness that must finish (the fuzz target)
