@@ -64,7 +64,7 @@ typedef struct SimLimits {
 
 /* Controller compute time a lane may use before the mean is held to
  * SimLimits.step_s [s]: start-up work (a first cold solve) is not a fault. */
-#define SIM_CTRL_GRACE_S 2.0
+#define SIM_CTRL_GRACE_S 1.0
 
 typedef struct Sim Sim;
 
