@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "afile.h"
 #include "cli.h"
@@ -385,6 +386,8 @@ typedef struct SweepRun {
     const RunArgs *a;
     char id[17];
     long *variants;     /* those of this shard, in grid order */
+    long n, done;       /* runs of this shard, and how many have ended */
+    int tty;            /* stderr is a terminal: one line counts the runs */
     int worst;          /* the highest exit status of the runs so far */
 } SweepRun;
 
@@ -434,7 +437,7 @@ static int sweep_job(void *ud, long i, FILE *out)
         snprintf(err, sizeof err, "the assignments are longer than %d bytes", VARIANT_SETS_MAX), msg = err;
     else if ((rc = run_open(&run, a->scenario, &a->opts, sets, a->nsets + a->sweep.naxes, err, sizeof err)))
         msg = err;
-    else if ((sim = run_sim(run)) && (rc = run_to_end(run, NULL, NULL)))
+    else if ((sim = run_sim(run)) && (run_set_progress(run, 0), rc = run_to_end(run, NULL, NULL)))
         msg = sim_error(sim);
     if (msg) fprintf(stderr, "cablab run: %s: %s\n", name, msg);
     if (sim && report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
@@ -479,6 +482,7 @@ static int sweep_done(void *ud, long i, int status, const char *out, size_t len)
     }
     fwrite(out, 1, len, stdout);
     if (status > sr->worst) sr->worst = status;
+    if (sr->tty) fprintf(stderr, "\rcablab run: %ld of %ld runs done ", ++sr->done, sr->n);
     return ferror(stdout) ? -1 : 0;
 }
 
@@ -492,7 +496,7 @@ static int sweep_checked(void *ud, long job, int status, const char *out, size_t
 
 static int run_sweep(const RunArgs *a)
 {
-    SweepRun sr = { a, "", NULL, 0 };
+    SweepRun sr = { .a = a };
     if (sweep_pool(1, 1, sweep_check, sweep_checked, &sr)) {
         perror("cablab run: checking the sweep");
         return EXIT_SIM;
@@ -504,10 +508,13 @@ static int run_sweep(const RunArgs *a)
     long n = 0;
     for (long v = 0; v < a->sweep.size; v++)
         if (sweep_in_shard(v, a->shard_k, a->shard_n)) sr.variants[n++] = v;
+    sr.n = n;
+    sr.tty = isatty(STDERR_FILENO);
     if (sweep_pool(a->jobs, n, sweep_job, sweep_done, &sr) && !ferror(stdout)) {
         perror("cablab run: starting a run");
         sr.worst = EXIT_SIM;
     }
+    if (sr.tty) fprintf(stderr, "\r%60s\r", "");
     free(sr.variants);
     return sr.worst;
 }

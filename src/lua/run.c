@@ -30,6 +30,7 @@ struct Run {
     unsigned long long modules_fp;  /* the files the running version read, hashed */
     Scenario scn;              /* the running version, as loaded and overridden */
     Sim *sim;
+    int quiet;                 /* no progress line (run_set_progress) */
 };
 
 Ctrl *run_make_ctrl(void *ud, const Scenario *s, const Model *m, const char *name, int *status, char *err,
@@ -171,10 +172,13 @@ static int observe(void *ud, Sim *sim)
     return 0;
 }
 
+void run_set_progress(Run *r, int on) { r->quiet = !on; }
+
 int run_to_end(Run *r, RunRow row, void *ud)
 {
     const Scenario *s = sim_scenario(r->sim);
-    Progress p = { row, ud, isatty(STDERR_FILENO), 0, 0, (long)(s->duration / s->dt + 0.5), wall_s(), 0 };
+    Progress p = { row, ud, !r->quiet && isatty(STDERR_FILENO), 0, 0, (long)(s->duration / s->dt + 0.5), wall_s(),
+                   0 };
     int rc = sim_run(r->sim, observe, &p);
     if (p.shown) fprintf(stderr, "\r%60s\r", "");
     return rc < 0 ? sim_status(r->sim) : rc > 0 ? EXIT_INPUT : EXIT_OK;

@@ -84,6 +84,10 @@ Scenario *run_scenario(Run *r);
 /* One step.  0, or -1 when the simulation diverged (sim_error). */
 int run_step(Run *r);
 
+/* Whether run_to_end shows its progress line on a terminal (on by
+ * default; a sweep turns it off in its runs and counts runs instead). */
+void run_set_progress(Run *r, int on);
+
 /* Called after each step of run_to_end (may be NULL); -1 stops the run. */
 typedef int (*RunRow)(void *ud, Sim *sim);
 
