@@ -1,0 +1,27 @@
+#!/bin/sh
+# test_tui_small.sh -- the default 80 x 24 terminal: the legend still names
+# every controller on the heave chart, the key line fits with restart and
+# export in it, the help overlay has a frame, and two exports in the same
+# second get two files.
+#
+# usage: test_tui_small.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
+
+. "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
+
+four_lanes "$SRC"
+# five lanes, as the paper scenarios have: their full legend needs 94 columns
+sed 's/"passive", "pid"/"passive", "mpc", "pid"/' "$TMP/four.lua" > "$TMP/five.lua"
+start_tui 80 24 five.lua
+need "starts at 80 x 24" wait_for "cab roll acceleration" 10
+check "the legend names the controllers" wait_for "heave acceleration.*passive.*skyhook" 2
+check "the key line has restart and export" wait_for "r:restart e:export" 2
+keys e
+keys e
+check "two exports in one second" wait_for "exported .* rows to cablab-export-[0-9-]*-2.csv" 3
+check "two files" [ "$(ls "$TMP"/cablab-export-*.csv 2>/dev/null | wc -l)" -eq 2 ]
+keys '?'
+check "the help has a frame" wait_for "┌─+┐" 2
+keys '?'
+keys q
+check "quits with 0" [ "$(wait_exit 5)" = "EXIT=0" ]
+finish
