@@ -10,6 +10,11 @@
 
 RELOADS=100
 LIMIT_KB=102400
+# Under AddressSanitizer freed memory waits in a quarantine of up to 256 MB
+# before it is reused, which would count as resident here; without it the
+# sanitizer build measures what the plain one does (any other build ignores
+# the variable).
+TUI_ENV="ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=0:thread_local_quarantine_size_kb=0"
 cat > "$TMP/hold.lua" <<'LUA'
 return cablab.controller { init = function(self) self.big = string.rep("x", 1e6) end,
   step = function() return 0, 0, 0, 0 end }
