@@ -14,11 +14,16 @@
 #define ROAD_LEN 2000.0     /* m of road per spectrum: ~40 Welch segments */
 #define SEG_LEN 80.0        /* m per Welch segment: bins ~0.012 cycles/m apart */
 
+/* The truck the roads are laid out for: its wheelbase d1 + d2 delays the
+ * rear wheels, its track d3 + d4 sets the coherence filter. */
+static Params truck;
+#define WHEELBASE (truck.d1 + truck.d2)
+
 /* Heights of all four wheels for n steps; rows of 4. */
 static double *drive(const RoadCfg *c, double dt, size_t n)
 {
     char err[256];
-    Road *r = road_new(c, dt, err, sizeof err);
+    Road *r = road_new(c, &truck, dt, err, sizeof err);
     CHECK(r != NULL, "road_new: %s", r ? "ok" : err);
     if (!r) exit(tu_done("test_road"));
     double *q = malloc(4 * n * sizeof *q);
@@ -232,7 +237,7 @@ static void test_delay_and_coherence(void)
     RoadCfg c;
     road_cfg_default(&c);
     double dt = 1e-3, dx = c.speed * dt;
-    size_t n = (size_t)(ROAD_LEN / dx), lag = (size_t)lround(c.wheelbase / dx);
+    size_t n = (size_t)(ROAD_LEN / dx), lag = (size_t)lround(WHEELBASE / dx);
     double *q = drive(&c, dt, n), worst = 0, step1 = 0, step4 = 0;
     for (size_t i = 0; i + lag < n; i++) {
         worst = fmax(worst, fabs(q[4 * (i + lag) + 3] - q[4 * i + 0]));
@@ -300,7 +305,7 @@ static void test_stationary_start(void)
     char err[256];
     for (int i = 0; i < NSEED; i++) {
         c.seed = 100 + i;
-        Road *r = road_new(&c, 1e-3, err, sizeof err);
+        Road *r = road_new(&c, &truck, 1e-3, err, sizeof err);
         road_heights(r, q);
         s1 += q[0] * q[0];
         s4 += q[3] * q[3];
@@ -359,7 +364,7 @@ static void test_bumps(void)
     CHECK_NEAR(h, c.height, 1e-4, "front bump peak is h");
     CHECK_NEAR(t, t_front, 1.5 * dt, "front wheels top the bump l/(2u) after bump_at");
     CHECK_NEAR(hr, c.height, 1e-4, "rear bump peak is h");
-    CHECK_NEAR(tr - t, c.wheelbase / c.speed, 1.5 * dt, "rear wheels top it L/u later");
+    CHECK_NEAR(tr - t, WHEELBASE / c.speed, 1.5 * dt, "rear wheels top it L/u later");
     CHECK(q[4 * (size_t)lround(t / dt) + 1] == h, "a both-sided bump is under both tracks");
     free(q);
 
@@ -373,7 +378,7 @@ static void test_bumps(void)
     /* road_add_bump on a random road: the difference is exactly the bump */
     road_cfg_default(&c);
     char err[256];
-    Road *a = road_new(&c, dt, err, sizeof err), *b = road_new(&c, dt, err, sizeof err);
+    Road *a = road_new(&c, &truck, dt, err, sizeof err), *b = road_new(&c, &truck, dt, err, sizeof err);
     double qa[4], qb[4], top = 0, t_top = 0;
     for (int i = 0; i < 500; i++) { road_advance(a); road_advance(b); }
     CHECK(road_add_bump(b, 0.03, 2.0, ROAD_SIDE_BOTH, 0.2) == 0, "bump added on a rough road");
@@ -398,7 +403,7 @@ static void test_live_changes(void)
     enum { N = 6000 };
     static double xs[N], f1[N], f2[N];
     char err[256];
-    Road *r = road_new(&c, dt, err, sizeof err);
+    Road *r = road_new(&c, &truck, dt, err, sizeof err);
     road_heights(r, prev);
     for (int i = 0; i < N; i++) {
         if (i == N / 3) CHECK(road_set_speed(r, 20) == 0, "speed raised to 20 m/s");
@@ -410,7 +415,7 @@ static void test_live_changes(void)
          * where the front was sampled at x - L (the steps are 1, 2 and 0.4 cm,
          * so that is often), else between two front samples up to 2 cm
          * apart, where a straight line is all the test has. */
-        double xr = xs[i] - c.wheelbase;
+        double xr = xs[i] - WHEELBASE;
         for (int k = 1; k < i; k++)
             if (xs[k] >= xr && xs[k - 1] <= xr) {
                 int j = fabs(xs[k] - xr) < 1e-9 ? k : fabs(xs[k - 1] - xr) < 1e-9 ? k - 1 : -1;
@@ -457,7 +462,7 @@ static void test_live_changes(void)
 static void refused(const RoadCfg *c, double dt, const char *want, const char *why)
 {
     char err[256] = "";
-    Road *r = road_new(c, dt, err, sizeof err);
+    Road *r = road_new(c, &truck, dt, err, sizeof err);
     CHECK(r == NULL && strstr(err, want) != NULL, "%s refused: %s", why, err);
     road_free(r);
 }
@@ -472,7 +477,8 @@ static void test_refused(void)
     d = c; d.gq = 16;              refused(&d, 1e-3, "m^3", "G_q 16 (meant 16e-6)");
     d = c; d.gq = -1e-6;           refused(&d, 1e-3, "road.gq_n0", "negative G_q");
     d = c; d.n_min = 3;            refused(&d, 1e-3, "road.n_min", "n_min above n_max");
-    d = c; d.wheelbase = 0;        refused(&d, 1e-3, "road.wheelbase", "zero wheelbase");
+    truck.d1 = truck.d2 = 0;       refused(&c, 1e-3, "road.wheelbase", "a truck without a wheelbase");
+    params_default(&truck);
     d = c; d.kind = ROAD_BUMP; d.length = 0;
                                    refused(&d, 1e-3, "road.length", "zero bump length");
     refused(&c, 0, "dt", "dt 0");
@@ -482,7 +488,7 @@ static void test_refused(void)
     d = c; d.n_max = 20;           refused(&d, 1e-3, "road.n_max", "n_max beyond the road grid");
     char err[256];
     /* the road is a function of distance: a coarse step only reads it less often */
-    Road *r = road_new(&c, 0.01, err, sizeof err);
+    Road *r = road_new(&c, &truck, 0.01, err, sizeof err);
     CHECK(r != NULL, "dt 10 ms at 10 m/s accepted: %s", r ? "ok" : err);
     road_free(r);
     const Field *f = field_find(road_fields, "class");
@@ -496,6 +502,7 @@ static void test_refused(void)
 
 int main(void)
 {
+    params_default(&truck);
     test_welch();
     test_spectrum();
     test_same_road();

@@ -240,9 +240,7 @@ int cmd_road(int argc, char **argv)
     if (csv && check_size(scn.duration, scn.dt)) return EXIT_INPUT;
 
     RoadCfg rc = scn.road;
-    rc.wheelbase = scn.vehicle.d1 + scn.vehicle.d2;
-    rc.track = scn.vehicle.d3 + scn.vehicle.d4;
-    Road *road = road_new(&rc, scn.dt, err, sizeof err);
+    Road *road = road_new(&rc, &scn.vehicle, scn.dt, err, sizeof err);
     if (!road) return cli_fail("road", "%s", err);
 
     size_t n = (size_t)llround(scn.duration / scn.dt) + 1;

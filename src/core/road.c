@@ -139,7 +139,6 @@ void road_cfg_default(RoadCfg *c)
         .coherence = ROAD_COH_PADE,
         .n0 = 0.1, .n_min = 0.011, .n_max = 2.83,
         .height = 0.05, .length = 1.0, .side = ROAD_SIDE_BOTH, .bump_at = 1.0,
-        .wheelbase = 5.0, .track = 1.2,
     };
 }
 
@@ -413,8 +412,12 @@ static void grid_heights(const Road *r, double x, double *q1, double *q2)
 
 /* ----------------------------------------------------------------- road */
 
-Road *road_new(const RoadCfg *c, double dt, char *err, size_t errlen)
+Road *road_new(const RoadCfg *cfg, const Params *vehicle, double dt, char *err, size_t errlen)
 {
+    RoadCfg laid = *cfg;
+    laid.wheelbase = vehicle->d1 + vehicle->d2;
+    laid.track = vehicle->d3 + vehicle->d4;
+    const RoadCfg *c = &laid;
     if (check_cfg(c, dt, err, errlen)) return NULL;
     Road *r = calloc(1, sizeof *r);
     if (!r) goto oom;

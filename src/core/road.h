@@ -44,6 +44,7 @@
 #include <stddef.h>
 
 #include "fields.h"
+#include "params.h"
 
 typedef enum { ROAD_ISO8608, ROAD_BUMP } RoadKind;
 typedef enum { ROAD_COH_PADE, ROAD_COH_INDEPENDENT, ROAD_COH_WAVELENGTH } RoadCoherence;
@@ -62,8 +63,9 @@ typedef struct RoadCfg {
     double height, length;     /* bump: height h [m] (negative: a pothole), length l [m] */
     int side;                  /* RoadSide the bump is on */
     double bump_at;            /* s until the front wheels reach the bump */
-    double wheelbase, track;   /* L = d1 + d2, B = d3 + d4 [m]: set by the caller
-                                * from the vehicle, not fields */
+    double wheelbase, track;   /* L = d1 + d2, B = d3 + d4 [m]: road_new takes them
+                                * from the vehicle it lays the road out for (its
+                                * one owner); not settings, a caller's are ignored */
 } RoadCfg;
 
 /* Rows "kind", "class", "gq_n0", "speed", "seed", "coherence", "n0", "n_min",
@@ -71,7 +73,7 @@ typedef struct RoadCfg {
 extern const Field road_fields[];
 
 /* Class A, 10 m/s, seed 1, pade, n0 0.1, n_min 0.011, n_max 2.83, bump 0.05 m
- * by 1 m on both sides at 1 s, L = 5.0 m, B = 1.2 m. */
+ * by 1 m on both sides at 1 s. */
 void road_cfg_default(RoadCfg *c);
 
 /* Effective G_q(n0) [m^3]: gq if set, else the class's; 0 for a bump road. */
@@ -93,13 +95,14 @@ double road_gq_from_straightedge(double d_mm);
 
 typedef struct Road Road;
 
-/* A road read every dt seconds, at t = 0 with the front axle at x = 0.
+/* A road read every dt seconds, at t = 0 with the front axle at x = 0,
+ * laid out for the axles and tracks of vehicle (d1 + d2, d3 + d4).
  * Returns NULL with a message naming the field in err on a bad
  * configuration (also when dt is not positive and finite, or moves the
  * axle more than 1 m per step -- the road is a function of distance and
  * takes any finer step; whether dt resolves the truck is the model's check)
  * or when out of memory. */
-Road *road_new(const RoadCfg *c, double dt, char *err, size_t errlen);
+Road *road_new(const RoadCfg *c, const Params *vehicle, double dt, char *err, size_t errlen);
 void road_free(Road *r);
 
 /* Heights under the four wheels now [m]: q[0] FL, q[1] FR, q[2] RR, q[3] RL. */

@@ -106,10 +106,8 @@ static int build_model(const Scenario *s, const double road0[NWHEEL], Model *m, 
 static int build_road(Sim *sim, char *err, size_t errlen)
 {
     RoadCfg rc = sim->scn.road;
-    rc.wheelbase = sim->scn.vehicle.d1 + sim->scn.vehicle.d2;
-    rc.track = sim->scn.vehicle.d3 + sim->scn.vehicle.d4;
     road_free(sim->road);
-    sim->road = road_new(&rc, sim->scn.dt, err, errlen);
+    sim->road = road_new(&rc, &sim->scn.vehicle, sim->scn.dt, err, errlen);
     if (!sim->road) return -1;
     road_heights(sim->road, sim->road_now);
     memcpy(sim->road0, sim->road_now, sizeof sim->road0);

@@ -861,15 +861,13 @@ static int l_road(lua_State *L)
     road_cfg_default(&rc);
     fill_fields(L, 1, road_fields, &rc, "road.", where, skip);
     params_default(&p);
-    rc.wheelbase = p.d1 + p.d2;
-    rc.track = p.d3 + p.d4;
     Road **box = lua_newuserdatauv(L, sizeof *box, 0);
     *box = NULL;
     lua_createtable(L, 0, 1);
     lua_pushcfunction(L, road_box_gc);
     lua_setfield(L, -2, "__gc");
     lua_setmetatable(L, -2);
-    if (!(*box = road_new(&rc, dt, err, sizeof err))) lcablab_input_error(L, where, "%s", err);
+    if (!(*box = road_new(&rc, &p, dt, err, sizeof err))) lcablab_input_error(L, where, "%s", err);
     long n = lround(duration / dt) + 1;
     lua_newtable(L);
     int out = lua_gettop(L);
