@@ -8,6 +8,7 @@
 
 #include <complex.h>
 #include <math.h>
+#include <string.h>
 #include <stdio.h>
 
 /* The standard's formulas written out as printed (normalised "1 + ..."
@@ -106,6 +107,32 @@ int main(void)
         snprintf(what, sizeof what, "We streamed %.0f Hz", sine_f[i]);
         CHECK_REL(streamed_amplitude(&we, sine_f[i], 1000.0), filter_gain(&we, sine_f[i], 1000.0),
                   5e-4, what);
+    }
+
+    printf("the state-space form computes what filter_run does\n");
+    for (int w = 0; w < 2; w++) {
+        Filter f;
+        double A[FILTER_MAX_STATES * FILTER_MAX_STATES], B[FILTER_MAX_STATES], C[FILTER_MAX_STATES], D;
+        double st[FILTER_MAX_STATES] = { 0 }, nx[FILTER_MAX_STATES], worst = 0, peak = 0;
+        iso_weighting_design(&f, w ? ISO_WE : ISO_WK, 1000.0);
+        int n = filter_state_space(&f, A, B, C, &D);
+        CHECK(n == 2 * f.n, "%s: %d states", w ? "We" : "Wk", n);
+        unsigned seed = 7;
+        for (int k = 0; k < 3000; k++) {
+            seed = seed * 1103515245u + 12345u;
+            double x = (double)(seed >> 8) / (double)(1u << 24) - 0.5, y = D * x;
+            for (int i = 0; i < n; i++) y += C[i] * st[i];
+            for (int i = 0; i < n; i++) {
+                nx[i] = B[i] * x;
+                for (int j = 0; j < n; j++) nx[i] += A[i * n + j] * st[j];
+            }
+            memcpy(st, nx, sizeof st);
+            double ref = filter_run(&f, x);
+            worst = fmax(worst, fabs(y - ref));
+            peak = fmax(peak, fabs(ref));
+        }
+        snprintf(what, sizeof what, "%s: state space against filter_run, 3000 samples", w ? "We" : "Wk");
+        CHECK_NEAR(worst, 0.0, 1e-10 * peak, what);   /* rounding, against O(peak) for a wrong term */
     }
 
     printf("Butterworth band-pass 0.5-15 Hz at 1000 Hz\n");

@@ -13,6 +13,7 @@
 #include <gsl/gsl_complex.h>
 #include <gsl/gsl_complex_math.h>
 #include <math.h>
+#include <string.h>
 
 /* Angle of the upper pole of the second-order Butterworth low-pass
  * prototype, s^2 + sqrt(2) s + 1: exp(j 3 pi / 4). */
@@ -92,6 +93,31 @@ double filter_run(Filter *f, double x)
         x = y;
     }
     return x;
+}
+
+int filter_state_space(const Filter *f, double *A, double *B, double *C, double *D)
+{
+    const int n = 2 * f->n;
+    /* the signal entering section i, as c . s + d x */
+    double c[FILTER_MAX_STATES] = { 0 }, d = 1;
+    memset(A, 0, (size_t)n * (size_t)n * sizeof *A);
+    for (int i = 0; i < f->n; i++) {
+        const Biquad *q = &f->s[i];
+        const int j = 2 * i;
+        double g1 = q->b1 - q->a1 * q->b0, g2 = q->b2 - q->a2 * q->b0;
+        /* y = b0 in + z1;  z1+ = b1 in - a1 y + z2;  z2+ = b2 in - a2 y */
+        for (int k = 0; k < n; k++) A[j * n + k] = g1 * c[k], A[(j + 1) * n + k] = g2 * c[k];
+        A[j * n + j] -= q->a1;
+        A[j * n + j + 1] += 1;
+        A[(j + 1) * n + j] -= q->a2;
+        B[j] = g1 * d, B[j + 1] = g2 * d;
+        for (int k = 0; k < n; k++) c[k] *= q->b0;
+        c[j] += 1;
+        d *= q->b0;
+    }
+    memcpy(C, c, (size_t)n * sizeof *C);
+    *D = d;
+    return n;
 }
 
 double filter_gain(const Filter *f, double f_hz, double fs)

@@ -18,6 +18,7 @@
 /* Enough for the largest cascade in use: ISO Wk (band high-pass, band
  * low-pass, transition, upward step). */
 #define FILTER_MAX_SECTIONS 4
+#define FILTER_MAX_STATES (2 * FILTER_MAX_SECTIONS)
 
 /* One digital section, transposed direct form II:
  * H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2); z1, z2 are the
@@ -65,6 +66,14 @@ void filter_reset(Filter *f);
 
 /* Feeds one sample, returns one output sample. */
 double filter_run(Filter *f, double x);
+
+/* The cascade as one discrete state-space system
+ *     s+ = A s + B x,    y = C s + D x,
+ * its state the sections' (z1, z2) in order, so it computes what
+ * filter_run does; a model that predicts the filter (the MPC's ISO 2631
+ * cost) takes it.  A is n x n row-major (n <= FILTER_MAX_STATES), B and C
+ * have n entries.  Returns n = 2 f->n. */
+int filter_state_space(const Filter *f, double *A, double *B, double *C, double *D);
 
 /* |H(e^{j 2 pi f_hz / fs})| of the whole cascade. */
 double filter_gain(const Filter *f, double f_hz, double fs);
