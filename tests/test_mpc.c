@@ -107,6 +107,71 @@ static void test_lqr_equivalence(const Model *m)
     gsl_matrix_free(K);
 }
 
+/* The first of two moves, with the ISO filters fed one measured
+ * acceleration before each, from horizon N (q_iso as given). */
+static int iso_moves(const Model *m, MpcCfg c, const double q_iso[3], int N, double acc, double u[4])
+{
+    ActuatorCfg act;
+    char err[256];
+    actuator_cfg_default(&act);
+    act.mode = ACT_ACTIVE;
+    act.f_max = 1e7;
+    c.horizon = N;
+    memcpy(c.q_iso, q_iso, sizeof c.q_iso);
+    Ctrl *ctl = mpc_new(&c, m, &act, c.ts, err, sizeof err);
+    CHECK(ctl != NULL, "mpc with q_iso built: %s", err);
+    if (!ctl) return -1;
+    double x[NX] = { 0 };
+    x[Q_ZC] = 0.004, x[Q_THC] = -0.002, x[Q_PHC] = 0.003, x[Q_ZF] = -0.003;
+    x[NQ + Q_ZC] = 0.05, x[NQ + Q_PHF] = -0.02, x[NQ + Q_THC] = 0.03;
+    Sensors s;
+    sensors_at(m, x, c.ts, &s);
+    s.cab_acc[0] = 0.8 * acc, s.cab_acc[1] = -0.5 * acc, s.cab_acc[2] = 0.3 * acc;
+    ctl->ops->step(ctl, &s, u);
+    x[Q_ZC] = 0.001, x[NQ + Q_THC] = -0.04, x[NQ + Q_ZW1] = 0.2;
+    sensors_at(m, x, c.ts, &s);
+    s.cab_acc[0] = -0.4 * acc, s.cab_acc[1] = 0.6 * acc, s.cab_acc[2] = -0.2 * acc;
+    ctl->ops->step(ctl, &s, u);
+    ctrl_free(ctl);
+    return 0;
+}
+
+/* The ISO-weighted cost: its filter states join the model and the
+ * terminal cost, so without active constraints the first move is the
+ * augmented LQR's whatever the horizon -- N = 1 (one stage, then the
+ * Riccati cost over truck and filters) against N = 5 and 20 catches any
+ * disagreement between the stage rows, the filter recursion, the measured
+ * filter state and the terminal weight.  And the weights must move it. */
+static void test_iso_cost(const Model *m)
+{
+    MpcCfg c;
+    mpc_cfg_default(&c);
+    c.q_vel[0] = 50, c.q_vel[1] = 20, c.q_vel[2] = 30;
+    c.ts = 0.002;
+    c.model = MPC_MODEL_LTI;
+    const double none[3] = { 0, 0, 0 }, iso[3] = { 30, 1000, 1000 };
+    double u1[4], uN[4], u0[4], ua[4];
+    if (iso_moves(m, c, iso, 1, 1, u1) || iso_moves(m, c, none, 1, 1, u0) || iso_moves(m, c, iso, 1, 0, ua)) return;
+    double scale = 0, moved = 0, heard = 0;
+    for (int i = 0; i < 4; i++) {
+        scale = fmax(scale, fabs(u1[i]));
+        moved = fmax(moved, fabs(u1[i] - u0[i]));
+        heard = fmax(heard, fabs(u1[i] - ua[i]));
+    }
+    CHECK(moved > 0.05 * scale, "q_iso moves the first move: %.4g N of %.4g", moved, scale);
+    /* the filters' state is the measured accelerations' */
+    CHECK(heard > 0.01 * scale, "the filtered accelerations move it: %.4g N of %.4g", heard, scale);
+    const int horizons[] = { 5, 20 };
+    for (int h = 0; h < 2; h++) {
+        if (iso_moves(m, c, iso, horizons[h], 1, uN)) continue;
+        double worst = 0;
+        for (int i = 0; i < 4; i++) worst = fmax(worst, fabs(uN[i] - u1[i]));
+        char what[80];
+        snprintf(what, sizeof what, "q_iso, N = %d against N = 1: max diff [N]", horizons[h]);
+        CHECK_NEAR(worst, 0, 1e-6 * scale + 1e-6, what);
+    }
+}
+
 /* Semi-active: from many states, with the band the actuator gives at each
  * mount's velocity, the MPC's request at a solve keeps the total damper
  * force (passive + u) inside [band_lo, band_hi] -- it asks only for what a
@@ -251,6 +316,7 @@ int main(void)
     params_default(&p);
     CHECK(model_init(&m, &p, err, sizeof err) == 0, "model");
     test_lqr_equivalence(&m);
+    test_iso_cost(&m);
     test_semi_active_band(&m);
     test_ltv_prediction(&m);
     return tu_done("test_mpc");

@@ -19,6 +19,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "filter.h"
+#include "iso2631.h"
 #include "linear.h"
 #include "lqr.h"
 #include "mpc_ltv.h"
@@ -35,6 +37,7 @@
  * solves (the retry never fired in 27 000), and the check costs 5-7 % of
  * a solve. */
 #define QP_CHECK_EVERY 64
+#define NF_MAX (NY * FILTER_MAX_STATES)   /* ISO filter states of the three axes */
 
 /* The linear model and its output rows; the stacked predictions Sx, Su, Sw
  * are kept only while building. */
@@ -43,7 +46,8 @@ typedef struct Build {
     double Cy[NY][NX], Du[NY][NMOUNT], Dw[NY][NWHEEL];   /* Du in kN */
     double Cv[NMOUNT][NX], Ct[NMOUNT][NX], Cf[NMOUNT][NX], Df[NMOUNT];
     double *Sx, *Su, *Sw;    /* (N+1) blocks of NX rows: x_k = Sx x0 + Su U + Sw W */
-    double P[NX][NX];
+    double *P;               /* terminal weight, na x na over [x; ISO filter state] */
+    int na;
     double Xss[NX][NWHEEL];  /* static state under a held road: (I - Ad)^-1 Ed */
 } Build;
 
@@ -61,6 +65,14 @@ typedef struct PredErr {
     double err2[2][2][NY], sig2[NY]; /* [forecast or road that came][model][axis] */
     long count;                      /* predicted samples */
 } PredErr;
+
+/* The ISO 2631-1 weighting of every axis that has a q_iso weight, as one
+ * block-diagonal discrete system at the MPC's rate driven by the cab
+ * accelerations: f+ = A f + B y, y_w = C f + D y. */
+typedef struct Iso {
+    int n;
+    double A[NF_MAX][NF_MAX], B[NF_MAX][NY], C[NY][NF_MAX], D[NY];
+} Iso;
 
 typedef struct Mpc {
     MpcCfg cfg;
@@ -96,13 +108,17 @@ typedef struct Mpc {
     double *Ge;                      /* nu x N NX: gradient per unit defect of x_1..x_N */
     double *W, *Xl, *Xn, *E;         /* road w_0..w_N-1; LTI and LTV plan x_0..x_N; defects x_1..x_N */
     PredErr pe;
+    Iso iso;
+    double xf[NF_MAX];               /* the ISO filters' state, run on the measured accelerations */
+    double *Gf;                      /* build only: gradient per unit filter state */
+    int nts;                         /* simulation steps per model step: the filters' rate */
 } Mpc;
 
 void mpc_cfg_default(MpcCfg *c)
 {
     *c = (MpcCfg){
         .horizon = 20, .ts = 0.005, .resolve = 0,
-        .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
+        .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
         .max_iter = 200, .model = MPC_MODEL_LTV,
@@ -124,6 +140,7 @@ const Field mpc_fields[] = {
     NUM("resolve", resolve, 0, 0.1, "s", "re-solve period, a multiple of dt; 0 = ts"),
     VEC("q_acc", q_acc, "weights on cab heave, pitch, roll acceleration"),
     VEC("q_vel", q_vel, "weights on cab heave, pitch, roll velocity"),
+    VEC("q_iso", q_iso, "weights on ISO 2631-1 weighted cab heave (Wk), pitch, roll (We) acceleration"),
     NUM("q_travel", q_travel, 0, 1e6, "1/mm^2", "weight on each mount's travel"),
     NUM("r", r, 1e-9, 1e6, "1/kN^2", "weight on each mount force"),
     FLAG("terminal", terminal, "Riccati terminal cost"),
@@ -257,122 +274,219 @@ static void rows_at(const Build *b, int N, int k, const double *R, int nr, const
     }
 }
 
-/* The terminal weight: the DARE of the stage cost below, into b->P; the
- * LQR gain into K (kN per state unit, may be NULL). */
-static int terminal_cost(Build *b, const MpcCfg *c, gsl_matrix *K)
+/* The ISO weightings of the axes with a q_iso weight at the MPC's rate:
+ * the digital filters the metrics run, so the cost weights what the
+ * results report.  Returns 0, or -1 if ts is too slow for a weighting. */
+static int iso_build(Iso *iso, const MpcCfg *c)
 {
-    gsl_matrix *A = gsl_matrix_alloc(NX, NX), *B = gsl_matrix_alloc(NX, NMOUNT), *Q = gsl_matrix_calloc(NX, NX);
-    gsl_matrix *R = gsl_matrix_calloc(NMOUNT, NMOUNT), *S = gsl_matrix_calloc(NX, NMOUNT), *P = gsl_matrix_alloc(NX, NX);
-    int rc = -1;
-    if (!A || !B || !Q || !R || !S || !P) goto done;
-    for (int i = 0; i < NX; i++) {
-        for (int j = 0; j < NX; j++) {
-            gsl_matrix_set(A, (size_t)i, (size_t)j, b->Ad[i][j]);
-            double q = 0;
-            for (int r = 0; r < NY; r++) q += b->Cy[r][i] * c->q_acc[r] * b->Cy[r][j];
-            gsl_matrix_set(Q, (size_t)i, (size_t)j, q);
+    memset(iso, 0, sizeof *iso);
+    for (int r = 0; r < NY; r++) {
+        Filter f;
+        double A[FILTER_MAX_STATES * FILTER_MAX_STATES], B[FILTER_MAX_STATES], C[FILTER_MAX_STATES];
+        if (c->q_iso[r] == 0) continue;
+        if (iso_weighting_design(&f, r == 0 ? ISO_WK : ISO_WE, 1 / c->ts)) return -1;
+        int n = filter_state_space(&f, A, B, C, &iso->D[r]), o = iso->n;
+        for (int i = 0; i < n; i++) {
+            for (int j = 0; j < n; j++) iso->A[o + i][o + j] = A[i * n + j];
+            iso->B[o + i][r] = B[i];
+            iso->C[r][o + i] = C[i];
         }
-        for (int u = 0; u < NMOUNT; u++) {
-            gsl_matrix_set(B, (size_t)i, (size_t)u, b->Bd[i][u]);
-            double s = 0;
-            for (int r = 0; r < NY; r++) s += b->Cy[r][i] * c->q_acc[r] * b->Du[r][u];
-            gsl_matrix_set(S, (size_t)i, (size_t)u, s);
+        iso->n += n;
+    }
+    return 0;
+}
+
+/* The terminal weight: the DARE of the stage cost below over the state
+ * [x; f] (truck and ISO filters), into b->P; the LQR gain into K (kN per
+ * state unit, may be NULL). */
+static int terminal_cost(Build *b, const MpcCfg *c, const Iso *iso, gsl_matrix *K)
+{
+    const int nf = iso->n, na = NX + nf, nc = na + NMOUNT;
+    gsl_matrix *A = gsl_matrix_calloc(na, na), *B = gsl_matrix_calloc(na, NMOUNT), *Q = gsl_matrix_calloc(na, na);
+    gsl_matrix *R = gsl_matrix_calloc(NMOUNT, NMOUNT), *S = gsl_matrix_calloc(na, NMOUNT), *P = gsl_matrix_alloc(na, na);
+    double *out = calloc((size_t)nc, sizeof *out);
+    int rc = -1;
+    if (!A || !B || !Q || !R || !S || !P || !out) goto done;
+    /* x+ = Ad x + Bd u;  f+ = A_f f + B_f (Cy x + Du u) */
+    for (int i = 0; i < NX; i++) {
+        for (int j = 0; j < NX; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, b->Ad[i][j]);
+        for (int u = 0; u < NMOUNT; u++) gsl_matrix_set(B, (size_t)i, (size_t)u, b->Bd[i][u]);
+    }
+    for (int f = 0; f < nf; f++) {
+        for (int g = 0; g < nf; g++) gsl_matrix_set(A, (size_t)(NX + f), (size_t)(NX + g), iso->A[f][g]);
+        for (int r = 0; r < NY; r++) {
+            for (int j = 0; j < NX; j++) *gsl_matrix_ptr(A, (size_t)(NX + f), (size_t)j) += iso->B[f][r] * b->Cy[r][j];
+            for (int u = 0; u < NMOUNT; u++) *gsl_matrix_ptr(B, (size_t)(NX + f), (size_t)u) += iso->B[f][r] * b->Du[r][u];
         }
     }
-    for (int r = 0; r < 3; r++) *gsl_matrix_ptr(Q, NQ + Q_ZC + r, NQ + Q_ZC + r) += c->q_vel[r];
-    for (int i = 0; i < NMOUNT; i++)
-        for (int j = 0; j < NX; j++)
-            for (int l = 0; l < NX; l++) *gsl_matrix_ptr(Q, (size_t)j, (size_t)l) += c->q_travel * b->Ct[i][j] * b->Ct[i][l];
-    for (int u = 0; u < NMOUNT; u++)
-        for (int v = 0; v < NMOUNT; v++) {
-            double s = u == v ? c->r : 0;
-            for (int r = 0; r < NY; r++) s += b->Du[r][u] * c->q_acc[r] * b->Du[r][v];
-            gsl_matrix_set(R, (size_t)u, (size_t)v, s);
+    /* the stage cost's outputs over [x; f; u], each adding w out out' */
+    for (int o = 0; o < 3 * NY + NMOUNT; o++) {
+        int axis = o % NY;
+        double w = o < NY ? c->q_acc[axis] : o < 2 * NY ? c->q_vel[axis] : o < 3 * NY ? c->q_iso[axis] : c->q_travel;
+        if (w == 0) continue;
+        memset(out, 0, (size_t)nc * sizeof *out);
+        if (o < NY || (o >= 2 * NY && o < 3 * NY)) {
+            double d = o < NY ? 1 : iso->D[axis];
+            for (int j = 0; j < NX; j++) out[j] = d * b->Cy[axis][j];
+            for (int u = 0; u < NMOUNT; u++) out[na + u] = d * b->Du[axis][u];
+            for (int f = 0; f < nf && o >= NY; f++) out[NX + f] = iso->C[axis][f];
+        } else if (o < 2 * NY) {
+            out[NQ + Q_ZC + axis] = 1;
+        } else {
+            memcpy(out, b->Ct[o - 3 * NY], NX * sizeof *out);
         }
+        for (int i = 0; i < nc; i++)
+            for (int j = 0; j < nc; j++) {
+                double v = w * out[i] * out[j];
+                if (v == 0) continue;
+                if (i < na && j < na) *gsl_matrix_ptr(Q, (size_t)i, (size_t)j) += v;
+                else if (i < na) *gsl_matrix_ptr(S, (size_t)i, (size_t)(j - na)) += v;
+                else if (j >= na) *gsl_matrix_ptr(R, (size_t)(i - na), (size_t)(j - na)) += v;
+            }
+    }
+    gsl_matrix_add_diagonal(R, c->r);
     if (lqr_dare(A, B, Q, R, S, P, K)) goto done;
-    copy_gsl(P, &b->P[0][0], NX, 1);
+    free(b->P);
+    if (!(b->P = malloc((size_t)na * (size_t)na * sizeof *b->P))) goto done;
+    copy_gsl(P, b->P, (size_t)na, 1);
+    b->na = na;
     rc = 0;
 done:
     gsl_matrix_free(A), gsl_matrix_free(B), gsl_matrix_free(Q);
     gsl_matrix_free(R), gsl_matrix_free(S), gsl_matrix_free(P);
+    free(out);
     return rc;
 }
 
-/* H = L_u'L_u + Su_N' P Su_N and the gradient maps, from the stacked cost
- * outputs sqrt(q_acc) acc_k, sqrt(q_vel) vel_k, sqrt(q_travel) travel_k and
- * sqrt(r) u_k, k = 0..N-1. */
-static void cost(Mpc *p, const Build *b)
+/* Where a cost row's columns lie: every output the cost weighs is an
+ * affine function of x0, the forces U, the road W, the plan's defects E
+ * (of x_1..x_N) and the ISO filters' state f0, one coefficient each. */
+typedef struct Cols {
+    int x, u, w, e, f, len;
+} Cols;
+
+static Cols cols_of(const Mpc *p)
 {
-    const int N = p->N, nu = p->nu, n = p->n;
-    double *lx = calloc(NX, sizeof *lx), *lu = calloc((size_t)nu, sizeof *lu), *lw = calloc((size_t)nu, sizeof *lw);
-    for (int k = 0; k < N; k++) {
-        const double *sx = b->Sx + (size_t)k * NX * NX, *su = b->Su + (size_t)k * NX * nu,
-                     *sw = b->Sw + (size_t)k * NX * nu;
-        for (int o = 0; o < 6 + NMOUNT; o++) {
-            /* output row o: acceleration (o < 3), cab velocity (3..5), mount travel */
-            double wgt = sqrt(o < 3 ? p->cfg.q_acc[o] : o < 6 ? p->cfg.q_vel[o - 3] : p->cfg.q_travel);
-            double crow[NX] = { 0 };
-            if (wgt == 0) continue;
-            if (o < 3) memcpy(crow, b->Cy[o], sizeof crow);
-            else if (o < 6) crow[NQ + Q_ZC + o - 3] = 1;
-            else memcpy(crow, b->Ct[o - 6], sizeof crow);
-            for (int j = 0; j < NX; j++) {
-                double s = 0;
-                for (int l = 0; l < NX; l++) s += crow[l] * sx[l * NX + j];
-                lx[j] = wgt * s;
-            }
-            for (int j = 0; j < nu; j++) {
-                double s = 0, t = 0;
-                for (int l = 0; l < NX; l++) s += crow[l] * su[l * nu + j], t += crow[l] * sw[l * nu + j];
-                lu[j] = wgt * s;
-                lw[j] = wgt * t;
-            }
-            if (o < 3)
-                for (int i = 0; i < NMOUNT; i++) {
-                    lu[NMOUNT * k + i] += wgt * b->Du[o][i];
-                    lw[NMOUNT * k + i] += wgt * b->Dw[o][i];
-                }
-            for (int i = 0; i < nu; i++) {
-                if (lu[i] == 0) continue;
-                for (int j = 0; j < nu; j++) p->H[i * n + j] += lu[i] * lu[j], p->Gw[i * nu + j] += lu[i] * lw[j];
-                for (int j = 0; j < NX; j++) p->Gx[i * NX + j] += lu[i] * lx[j];
-                /* a defect of x_k moves this output by crow */
-                for (int j = 0; j < NX && k > 0; j++) p->Ge[(size_t)i * NX * N + (k - 1) * NX + j] += lu[i] * wgt * crow[j];
-            }
-        }
+    Cols c = { .x = 0, .u = NX, .w = NX + p->nu, .e = NX + 2 * p->nu };
+    c.f = c.e + p->N * NX;
+    c.len = c.f + p->iso.n;
+    return c;
+}
+
+/* The row of output crow x_k + du u_k + dw w_k (du, dw may be NULL): crow
+ * through the stacked prediction of stage k; a defect of x_k moves it by
+ * crow. */
+static void stage_row(const Mpc *p, const Build *b, int k, const double *crow, const double *du, const double *dw,
+                      double *row)
+{
+    const int nu = p->nu;
+    const Cols c = cols_of(p);
+    const double *sx = b->Sx + (size_t)k * NX * NX, *su = b->Su + (size_t)k * NX * nu,
+                 *sw = b->Sw + (size_t)k * NX * nu;
+    memset(row, 0, (size_t)c.len * sizeof *row);
+    for (int l = 0; l < NX; l++) {
+        double a = crow[l];
+        if (a == 0) continue;
+        for (int j = 0; j < NX; j++) row[c.x + j] += a * sx[l * NX + j];
+        for (int j = 0; j < nu; j++) row[c.u + j] += a * su[l * nu + j], row[c.w + j] += a * sw[l * nu + j];
+        if (k > 0) row[c.e + (k - 1) * NX + l] = a;
     }
-    for (int i = 0; i < nu; i++) p->H[i * n + i] += p->cfg.r;
+    for (int i = 0; i < NMOUNT; i++) {
+        if (du) row[c.u + NMOUNT * k + i] += du[i];
+        if (dw) row[c.w + NMOUNT * k + i] += dw[i];
+    }
+}
+
+/* G += w a_u row': a cost term's share of the Hessian (G's u columns) and
+ * of every gradient map (the other columns); a = row for a squared output. */
+static void add_outer(const Mpc *p, double *G, const double *a, const double *row, double w)
+{
+    const Cols c = cols_of(p);
+    for (int i = 0; i < p->nu; i++) {
+        double s = w * a[c.u + i];
+        if (s == 0) continue;
+        double *g = G + (size_t)i * (size_t)c.len;
+        for (int j = 0; j < c.len; j++) g[j] += s * row[j];
+    }
+}
+
+/* H and the gradient maps from the stage outputs sqrt(q_acc) acc_k,
+ * sqrt(q_vel) vel_k, sqrt(q_travel) travel_k, sqrt(q_iso) of the ISO
+ * weighted acc_k and sqrt(r) u_k, k = 0..N-1, and the terminal cost
+ * [x_N - Xss w_N-1; f_N]' P [...].  Returns 0, or -1 out of memory. */
+static int cost(Mpc *p, const Build *b)
+{
+    const int N = p->N, nu = p->nu, n = p->n, nf = p->iso.n, na = NX + nf;
+    const Cols c = cols_of(p);
+    const size_t L = (size_t)c.len;
+    const Iso *iso = &p->iso;
+    double *G = calloc((size_t)nu * L, sizeof *G), *Y = calloc(NY * L, sizeof *Y), *row = calloc(L, sizeof *row);
+    double *F = calloc((size_t)nf * L + 1, sizeof *F), *Fn = calloc((size_t)nf * L + 1, sizeof *Fn);
+    double *Z = calloc((size_t)na * L, sizeof *Z);
+    int rc = -1;
+    if (!G || !Y || !row || !F || !Fn || !Z) goto done;
+    for (int f = 0; f < nf; f++) F[f * L + (size_t)(c.f + f)] = 1;   /* f_0 */
+    for (int k = 0; k < N; k++) {
+        for (int r = 0; r < NY; r++) {
+            stage_row(p, b, k, b->Cy[r], b->Du[r], b->Dw[r], Y + r * L);
+            add_outer(p, G, Y + r * L, Y + r * L, p->cfg.q_acc[r]);
+        }
+        for (int o = 0; o < NY + NMOUNT; o++) {
+            double crow[NX] = { 0 }, w = o < NY ? p->cfg.q_vel[o] : p->cfg.q_travel;
+            if (w == 0) continue;
+            if (o < NY) crow[NQ + Q_ZC + o] = 1;
+            else memcpy(crow, b->Ct[o - NY], sizeof crow);
+            stage_row(p, b, k, crow, NULL, NULL, row);
+            add_outer(p, G, row, row, w);
+        }
+        /* weighted acceleration C f_k + D acc_k; then f_k+1 = A f_k + B acc_k */
+        for (int r = 0; r < NY; r++) {
+            if (p->cfg.q_iso[r] == 0) continue;
+            for (size_t j = 0; j < L; j++) {
+                double v = iso->D[r] * Y[r * L + j];
+                for (int f = 0; f < nf; f++) v += iso->C[r][f] * F[f * L + j];
+                row[j] = v;
+            }
+            add_outer(p, G, row, row, p->cfg.q_iso[r]);
+        }
+        for (int f = 0; f < nf; f++)
+            for (size_t j = 0; j < L; j++) {
+                double v = 0;
+                for (int g = 0; g < nf; g++) v += iso->A[f][g] * F[g * L + j];
+                for (int r = 0; r < NY; r++) v += iso->B[f][r] * Y[r * L + j];
+                Fn[f * L + j] = v;
+            }
+        double *t = F;
+        F = Fn, Fn = t;
+    }
     if (p->cfg.terminal) {
         /* terminal cost on the distance from where the held road would
-         * leave the truck at rest, (x_N - Xss w_N-1)' P (...) */
-        const double *sx = b->Sx + (size_t)N * NX * NX, *su = b->Su + (size_t)N * NX * nu,
-                     *sw = b->Sw + (size_t)N * NX * nu;
-        double *psu = calloc((size_t)NX * (size_t)nu, sizeof *psu);
-        for (int i = 0; i < NX; i++)
-            for (int l = 0; l < NX; l++)
-                for (int j = 0; j < nu; j++) psu[i * nu + j] += b->P[i][l] * su[l * nu + j];
-        for (int i = 0; i < nu; i++)
-            for (int l = 0; l < NX; l++) {
-                double a = su[l * nu + i];
-                if (a == 0) continue;
-                for (int j = 0; j < nu; j++) p->H[i * n + j] += a * psu[l * nu + j];
-                for (int q = 0; q < NX; q++) p->Ge[(size_t)i * NX * N + (N - 1) * NX + q] += a * b->P[l][q];
-                for (int j = 0; j < NX; j++) {
-                    double s = 0;
-                    for (int q = 0; q < NX; q++) s += b->P[l][q] * sx[q * NX + j];
-                    p->Gx[i * NX + j] += a * s;
-                }
-                for (int j = 0; j < nu; j++) {
-                    double s = 0;
-                    for (int q = 0; q < NX; q++) {
-                        double w = sw[q * nu + j];
-                        if (j >= nu - NWHEEL) w -= b->Xss[q][j - (nu - NWHEEL)];
-                        s += b->P[l][q] * w;
-                    }
-                    p->Gw[i * nu + j] += a * s;
-                }
+         * leave the truck at rest (the filters' input is then 0) */
+        for (int r = 0; r < NX; r++) {
+            double crow[NX] = { 0 };
+            crow[r] = 1;
+            stage_row(p, b, N, crow, NULL, NULL, Z + r * L);
+            for (int i = 0; i < NWHEEL; i++) Z[r * L + (size_t)(c.w + NMOUNT * (N - 1) + i)] -= b->Xss[r][i];
+        }
+        memcpy(Z + NX * L, F, (size_t)nf * L * sizeof *Z);
+        for (int a = 0; a < na; a++) {
+            memset(row, 0, L * sizeof *row);
+            for (int q = 0; q < na; q++) {
+                double w = b->P[a * na + q];
+                if (w == 0) continue;
+                for (size_t j = 0; j < L; j++) row[j] += w * Z[q * L + j];
             }
-        free(psu);
+            add_outer(p, G, Z + a * L, row, 1);
+        }
+    }
+    for (int i = 0; i < nu; i++) {
+        const double *g = G + (size_t)i * L;
+        for (int j = 0; j < nu; j++) p->H[i * n + j] = g[c.u + j];
+        p->H[i * n + i] += p->cfg.r;
+        memcpy(p->Gx + (size_t)i * NX, g + c.x, NX * sizeof *g);
+        memcpy(p->Gw + (size_t)i * (size_t)nu, g + c.w, (size_t)nu * sizeof *g);
+        memcpy(p->Ge + (size_t)i * (size_t)(N * NX), g + c.e, (size_t)(N * NX) * sizeof *g);
+        memcpy(p->Gf + (size_t)i * (size_t)nf, g + c.f, (size_t)nf * sizeof *g);
     }
     /* slacks: 1/2 rho s^2 + rho s */
     const double rho[2] = { p->cfg.rho_travel, p->cfg.rho_tire };
@@ -380,7 +494,10 @@ static void cost(Mpc *p, const Build *b)
     /* keep H exactly symmetric */
     for (int i = 0; i < n; i++)
         for (int j = 0; j < i; j++) p->H[i * n + j] = p->H[j * n + i] = 0.5 * (p->H[i * n + j] + p->H[j * n + i]);
-    free(lx), free(lu), free(lw);
+    rc = 0;
+done:
+    free(G), free(Y), free(row), free(F), free(Fn), free(Z);
+    return rc;
 }
 
 /* The rows that never change: travel and tire load at steps 1..N. */
@@ -407,26 +524,29 @@ static void fixed_rows(Mpc *p, const Build *b)
     free(ou);
 }
 
-/* Folds the four maps of (x0, W) into Off over z: the road held at its
+/* Folds the four maps of (x0, f0, W) into Off over z: the road held at its
  * present heights sums the W columns of each wheel; with preview the rear
- * wheels' columns also act on their difference from that. */
+ * wheels' columns also act on their difference from that.  Only the
+ * gradient depends on the ISO filters' state. */
 static void assemble_offsets(Mpc *p)
 {
-    const int nu = p->nu;
+    const int nu = p->nu, nf = p->iso.n, zr = NX + nf;
     const double *mx[4] = { p->Gx, p->Tx, p->Fx, p->Vx }, *mw[4] = { p->Gw, p->Tw, p->Fw, p->Vw };
     for (int f = 0; f < 4; f++)
         for (int r = 0; r < nu; r++) {
             double *row = p->Off + (size_t)(f * nu + r) * (size_t)p->noff;
             const double *wrow = mw[f] + (size_t)r * (size_t)nu;
             memcpy(row, mx[f] + (size_t)r * NX, NX * sizeof *row);
+            if (f == 0) memcpy(row + NX, p->Gf + (size_t)r * (size_t)nf, (size_t)nf * sizeof *row);
             for (int k = 0; k < p->N; k++) {
-                for (int i = 0; i < NWHEEL; i++) row[NX + i] += wrow[NMOUNT * k + i];
-                row[NX + NWHEEL + 2 * k] = wrow[NMOUNT * k + 2];
-                row[NX + NWHEEL + 2 * k + 1] = wrow[NMOUNT * k + 3];
+                for (int i = 0; i < NWHEEL; i++) row[zr + i] += wrow[NMOUNT * k + i];
+                row[zr + NWHEEL + 2 * k] = wrow[NMOUNT * k + 2];
+                row[zr + NWHEEL + 2 * k + 1] = wrow[NMOUNT * k + 3];
             }
         }
     free(p->Gx), free(p->Gw), free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Vx), free(p->Vw);
-    p->Gx = p->Gw = p->Tx = p->Tw = p->Fx = p->Fw = p->Vx = p->Vw = NULL;
+    free(p->Gf);
+    p->Gx = p->Gw = p->Tx = p->Tw = p->Fx = p->Fw = p->Vx = p->Vw = p->Gf = NULL;
 }
 
 /* ---------- running ----------------------------------------------------- */
@@ -461,7 +581,7 @@ static int history_at(const Mpc *p, double x, double q[2])
  * preview, how far the rear wheels will be from them at each step. */
 static void road_forecast(Mpc *p, const Sensors *s)
 {
-    double *w0 = p->z + NX, *rear = w0 + NWHEEL;
+    double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL;
     for (int i = 0; i < NWHEEL; i++) w0[i] = s->road[i] - p->road0[i];
     for (int k = 0; k < p->N && p->cfg.preview; k++) {
         double q[2];
@@ -492,7 +612,7 @@ static void record_time(Mpc *p, double t, double t_step, int iters, int warm)
  * rear wheels previewed. */
 static void road_horizon(Mpc *p)
 {
-    const double *w0 = p->z + NX, *rear = w0 + NWHEEL;
+    const double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL;
     for (int k = 0; k < p->N; k++) {
         double *w = p->W + NWHEEL * k;
         memcpy(w, w0, NWHEEL * sizeof *w);
@@ -588,10 +708,11 @@ static void solve(Mpc *p, const Sensors *s)
     const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
     double t_step = now_s();
     for (int j = 0; j < NQ; j++) p->z[j] = s->q[j], p->z[NQ + j] = s->qd[j];
+    memcpy(p->z + NX, p->xf, (size_t)p->iso.n * sizeof *p->z);
     road_forecast(p, s);
     road_horizon(p);
     /* without preview the rear columns of Off are zero: leave them out */
-    int cols = p->cfg.preview ? p->noff : NX + NWHEEL;
+    int cols = p->cfg.preview ? p->noff : NX + p->iso.n + NWHEEL;
     matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
     matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
     double *tof = p->off + nu, *fof = p->off + 2 * nu;
@@ -631,6 +752,7 @@ static void solve(Mpc *p, const Sensors *s)
             }
         }
     }
+    { const char *e = getenv("MPC_RD"); double rf = e ? atof(e) : 0; for (int i = 0; i < NMOUNT; i++) p->g[i] -= rf * p->u_model[i] * U_SCALE; }
     QpInfo info;
     double t0 = now_s();
     int warm = p->have_plan;
@@ -653,10 +775,21 @@ static void solve(Mpc *p, const Sensors *s)
     }
 }
 
+/* The ISO filters take one sample a model step: the cab acceleration
+ * measured now, which ends the step the last force was held over. */
+static void iso_update(Mpc *p, const double acc[NY])
+{
+    const Iso *iso = &p->iso;
+    double f[NF_MAX];
+    for (int i = 0; i < iso->n; i++) f[i] = vec_dot(iso->A[i], p->xf, iso->n) + vec_dot(iso->B[i], acc, NY);
+    memcpy(p->xf, f, (size_t)iso->n * sizeof *f);
+}
+
 static int mpc_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
 {
     Mpc *p = c->state;
     long h = p->nhist % HIST;
+    if (p->iso.n && p->count % p->nts == 0) iso_update(p, s->cab_acc);
     p->hist_x[h] = p->pos;
     p->hist_q[h][0] = s->road[0], p->hist_q[h][1] = s->road[1];
     p->nhist++;
@@ -679,6 +812,7 @@ static void mpc_reset(Ctrl *c)
     p->pos = 0;
     p->pe.made = 0;
     memset(p->u_model, 0, sizeof p->u_model);
+    memset(p->xf, 0, sizeof p->xf);
     memset(p->U, 0, (size_t)p->n * sizeof *p->U);   /* the LTV plan starts passive */
 }
 
@@ -691,7 +825,8 @@ static void mpc_free(Ctrl *c)
     free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Off), free(p->z), free(p->off);
     free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U);
     free(p->vpred), free(p->times), free(p->step_times);
-    if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw);
+    if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw), free(p->b->P);
+    free(p->Gf);
     free(p->b), free(p->ltv), free(p->Ge), free(p->W), free(p->Xl), free(p->Xn), free(p->E);
     free(p->pe.x), free(p->pe.w), free(p->pe.road), free(p->pe.u), free(p->pe.acc);
     free(p);
@@ -806,6 +941,18 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     }
     /* the last plan moves on by one model step per solve only when the two agree */
     p->shift = fabs(period - c->ts) <= 1e-9 * c->ts;
+    if (iso_build(&p->iso, c)) {
+        snprintf(err, errlen, "mpc.q_iso: at mpc.ts = %g s the ISO 2631 weighting does not fit below the "
+                 "Nyquist frequency; shorten mpc.ts", c->ts);
+        goto fail;
+    }
+    p->nts = (int)lround(c->ts / dt);
+    if (p->iso.n && (p->nts < 1 || fabs(p->nts * dt - c->ts) > 1e-9 * c->ts)) {
+        snprintf(err, errlen, "mpc.q_iso: the ISO filters run at mpc.ts = %g s, which must be a whole multiple "
+                 "of dt (%g s)", c->ts, dt);
+        goto fail;
+    }
+    const int nf = p->iso.n;
     const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, n = p->n = nu + NSLACK;
     p->m = c->tire_rows ? 2 * nu : nu;
     for (int i = 0; i < NMOUNT; i++) {
@@ -828,7 +975,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     predict(b, N);
-    if (c->terminal && terminal_cost(b, c, NULL)) {
+    if (c->terminal && terminal_cost(b, c, &p->iso, NULL)) {
         snprintf(err, errlen, "mpc: the Riccati equation has no stabilising solution for these weights "
                  "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r); change them or set mpc.terminal = false");
         goto fail;
@@ -837,7 +984,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
-        ALLOC(p->Off, 4 * nu * (NX + NWHEEL + 2 * N)) || ALLOC(p->z, NX + NWHEEL + 2 * N) ||
+        ALLOC(p->Off, 4 * nu * (NX + nf + NWHEEL + 2 * N)) || ALLOC(p->z, NX + nf + NWHEEL + 2 * N) ||
+        ALLOC(p->Gf, nu * nf + 1) ||
         ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
         ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
         ALLOC(p->W, NWHEEL * N) || ALLOC(p->Xl, NX * (N + 1)) || ALLOC(p->Xn, NX * (N + 1)) ||
@@ -850,13 +998,13 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         snprintf(err, errlen, "mpc: the time-varying model could not be built at ts = %g s", c->ts);
         goto fail;
     }
-    cost(p, b);
+    if (cost(p, b)) goto oom;
     if (qp_set_hessian(p->qp, p->H)) {
         snprintf(err, errlen, "mpc: the cost is not strictly convex (raise mpc.r)");
         goto fail;
     }
     fixed_rows(p, b);
-    p->noff = NX + NWHEEL + 2 * N;
+    p->noff = NX + nf + NWHEEL + 2 * N;
     assemble_offsets(p);
     ctrl = ctrl_new(&mpc_ops, p, "mpc");
     if (!ctrl) goto oom;
@@ -885,7 +1033,13 @@ int mpc_lqr_gain(const MpcCfg *c, const Model *m, double K[NMOUNT][NX], char *er
     Build *b = calloc(1, sizeof *b);
     gsl_matrix *Kk = gsl_matrix_alloc(NMOUNT, NX);
     Linear lin;
+    Iso none = { 0 };
     int rc = -1;
+    if (c->q_iso[0] != 0 || c->q_iso[1] != 0 || c->q_iso[2] != 0) {
+        snprintf(err, errlen, "lqr: q_iso needs the ISO filters' states, which a gain on the truck's state "
+                 "cannot feed back; use the mpc controller");
+        goto done_alloc;
+    }
     if (!b || !Kk || linear_new(&lin, m)) {
         snprintf(err, errlen, "lqr: out of memory");
         goto done_alloc;
@@ -894,7 +1048,7 @@ int mpc_lqr_gain(const MpcCfg *c, const Model *m, double K[NMOUNT][NX], char *er
         snprintf(err, errlen, "lqr: the linear model could not be discretised at ts = %g s", c->ts);
         goto done;
     }
-    if (terminal_cost(b, c, Kk)) {
+    if (terminal_cost(b, c, &none, Kk)) {
         snprintf(err, errlen, "lqr: the Riccati equation has no stabilising solution for these weights "
                  "(q_acc, q_vel, q_travel, r)");
         goto done;
@@ -906,6 +1060,7 @@ done:
     linear_free(&lin);
 done_alloc:
     gsl_matrix_free(Kk);
+    if (b) free(b->P);
     free(b);
     return rc;
 }

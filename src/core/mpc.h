@@ -19,6 +19,11 @@
  * trajectory is predicted with the real dampers and tires, and the QP's
  * sensitivities are the linearisation's (docs/controllers.md).
  *
+ * With q_iso the cost also weights the cab accelerations through the ISO
+ * 2631-1 filters the results report (Wk heave, We pitch and roll), whose
+ * states are run on the measured accelerations and join the model, the
+ * terminal cost included: the MPC then lowers what a driver feels.
+ *
  * Between samples the chosen force is held as the linear model sees it:
  * the damper's own nonlinear curve is compensated so that the total force
  * follows c v + u with the model's linear damper c.
@@ -39,6 +44,8 @@ typedef struct MpcCfg {
     double resolve;         /* re-solve period [s], a multiple of dt; 0 = ts */
     double q_acc[3];        /* weights on cab heave, pitch, roll acceleration */
     double q_vel[3];        /* weights on cab heave, pitch, roll velocity */
+    double q_iso[3];        /* weights on ISO 2631-1 weighted cab heave (Wk), pitch and roll (We)
+                             * acceleration: the filters' states join the model */
     double q_travel;        /* weight on each mount's travel [1/mm^2]: keeps an active cab from drifting */
     double r;               /* weight on each mount force [1/kN^2] */
     int terminal;           /* Riccati terminal cost */
