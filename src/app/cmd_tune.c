@@ -3,15 +3,20 @@
  * ride objective on a scenario's road, and write them as Lua.
  *
  * The objective compares the controller's RMS cab acceleration with the
- * passive truck's on the same road, axis by axis (heave, pitch, roll):
- * "mean" is J = (1/3) sum rms/rms_passive, "max" is the worst of the three
- * ratios, which will not buy one axis with another.  J = 1 is passive,
- * lower is better.
+ * references' on the same road, axis by axis (heave, pitch, roll).  With
+ * several references (--reference A,B) each axis takes the lowest of
+ * their RMS, so that J < 1 with "max" beats every one of them on every
+ * axis, not just the one that is best overall.  --iso adds the ISO 2631-1
+ * weighted heave (Wk), pitch and roll (We), each against the passive
+ * truck: what a driver feels, not only what the accelerometer reads.
+ * "mean" is J = the mean of the ratios, "max" the worst of them, which
+ * will not buy one axis with another.  J = 1 is the reference (passive by
+ * default), lower is better.
  * GSL's Nelder-Mead simplex (nmsimplex2) searches in log space, so every
  * gain stays positive and the steps are relative.
  *
  * Nelder-Mead is sequential: each step depends on the last.  What it does
- * not need in order is known before it starts: the reference run and the
+ * not need in order is known before it starts: the reference runs and the
  * first simplex (the start point and one vertex per parameter), so these
  * are simulated at once on the machine's cores (sweep_pool, -j) and kept;
  * the search then reads them in its own order, counting each as one
@@ -30,6 +35,7 @@
 #include "afile.h"
 #include "builtin.h"
 #include "cli.h"
+#include "metrics.h"
 #include "run.h"
 #include "sweep.h"
 
@@ -39,30 +45,44 @@
 #define FAILED_J 1e3         /* objective of a point whose simulation failed */
 #define REF_EPS 1e-9         /* a reference RMS below this is round-off, not motion */
 #define MAX_JOBS 1024        /* as run's -j */
+#define MAX_REFS 4           /* --reference A,B,...: a handful of rivals, not a sweep */
+#define TEXT_(x) #x
+#define TEXT(x) TEXT_(x)     /* a number above as the usage prints it */
+
+/* The figures J compares, in this order in every array below: the RMS of
+ * the three cab axes, then (with --iso) their ISO 2631-1 weighted RMS. */
+#define NFIG (2 * METRICS_NAXES)
+static const char *const fig_name[NFIG] = { "heave", "pitch", "roll", "heave Wk", "pitch We", "roll We" };
+#define ISO_TEXT "and ISO 2631 weighted / passive"   /* what --iso adds to J */
 
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
-    "                   [--objective mean|max] [--reference NAME] [--evaluations N]\n"
-    "                   [--set KEY=VALUE]... [--out FILE]\n"
+    "                   [--objective mean|max] [--reference NAME[,NAME]...] [--iso]\n"
+    "                   [--evaluations N] [--set KEY=VALUE]... [--out FILE]\n"
     "\n"
     "Tunes a controller on the scenario's road by Nelder-Mead (GSL nmsimplex2),\n"
-    "minimising J over the ratios rms / rms_passive of the cab heave, pitch and\n"
-    "roll acceleration (1 = passive): their mean, or with --objective max the\n"
-    "worst of the three.  Gains are searched in log space (they stay\n"
-    "positive).  The result is printed as a Lua table for the controller's\n"
-    "section of a scenario, e.g. `pid = require \"gains.class_a_pid\"`.\n"
+    "minimising J over the ratios rms / rms_ref of the cab heave, pitch and\n"
+    "roll acceleration (1 = the reference, passive by default): their mean,\n"
+    "or with --objective max the worst of them.  Gains are searched in log\n"
+    "space (they stay positive).  The result is printed as a Lua table for\n"
+    "the controller's section of a scenario, e.g.\n"
+    "`pid = require \"gains.class_a_pid\"`.\n"
     "\n"
     "  --controller N   pid, fuzzy_pid, mpc, or a plugin such as plugins/skyhook.lua\n"
     "  --param P[=V]    a field to tune (a whole vector is tuned entry by entry);\n"
     "                   defaults: pid and fuzzy_pid kp, kd; mpc q_acc, q_vel, r.\n"
     "                   Plugin parameters need a start value: skyhook.c_sky=5000\n"
-    "  --objective O    mean (default) or max of the three ratios\n"
-    "  --reference R    the controller the ratios compare with (default passive),\n"
-    "                   e.g. plugins/skyhook.lua: J < 1 with max beats it on every axis\n"
+    "  --objective O    mean (default) or max of the ratios\n"
+    "  --reference R    the controllers the ratios compare with (default passive),\n"
+    "                   up to " TEXT(MAX_REFS) ", comma-separated: each axis takes the lowest RMS\n"
+    "                   of them, so with plugins/skyhook.lua,plugins/lqr.lua and\n"
+    "                   max, J < 1 beats both on every axis\n"
+    "  --iso            the ISO 2631 weighted heave (Wk), pitch and roll (We) enter\n"
+    "                   J too, each as a ratio to the passive truck's\n"
     "  --evaluations N  simulations to spend (default 80)\n"
     "  --set K=V        scenario overrides, e.g. duration=20 to tune faster\n"
     "  --out FILE       write the Lua table there (atomically) instead of stdout\n"
-    "  -j N             simulations at a time for the reference and the first\n"
+    "  -j N             simulations at a time for the references and the first\n"
     "                   simplex, one process each (default: every core)\n"
     "  -h, --help       this text\n";
 
@@ -76,18 +96,26 @@ typedef struct Param {
 /* A point simulated ahead, in log space, and what became of it. */
 typedef struct Ahead {
     double x[MAX_PARAMS];
-    double rms[3];
+    double fig[NFIG];
     int ok;
     char err[512];
 } Ahead;
 
 typedef struct Tune {
     Run *run;
-    const char *name, *reference;
+    const char *name;
+    char refbuf[1024];           /* --reference, split at its commas */
+    const char *ref[MAX_REFS + 1];  /* the references, then passive if --iso needs it and it is none of them */
+    int nref, nruns;             /* references; runs of ref[] (nref, or nref + 1) */
+    int passive;                 /* index of passive in ref[], -1 if it is not run */
+    double ref_fig[MAX_REFS + 1][NFIG];   /* what each of ref[] scored */
+    double base[NFIG];           /* the denominators of J's ratios */
+    int base_from[NFIG];         /* the index in ref[] each one came from */
+    int nfig;                    /* figures in J: the RMS, and the ISO ones with --iso */
+    char jdef[1200];             /* "rms / min(rms_a, rms_b) per axis", for stderr and the file */
     Param p[MAX_PARAMS];
     int np;
-    double passive[3];           /* RMS of the reference controller */
-    double best_rms[3];          /* the tuned controller's RMS at the best J */
+    double best_fig[NFIG];       /* the tuned controller's figures at the best J */
     int evals, max_evals;
     int worst;                 /* objective: 1 max of the ratios, 0 their mean */
     int tty;                   /* stderr is a terminal: progress overwrites one line */
@@ -154,6 +182,45 @@ static int add_param(Tune *t, const char *spec)
     return 0;
 }
 
+/* Splits --reference A,B,... into t->ref, adds passive when --iso needs
+ * it and names J's denominators in t->jdef.  An empty entry or too many
+ * is refused, naming the flag. */
+static int set_references(Tune *t, const char *list)
+{
+    if (strlen(list) >= sizeof t->refbuf) return cli_fail("tune", "--reference: a list of %zu characters at most", sizeof t->refbuf - 1);
+    snprintf(t->refbuf, sizeof t->refbuf, "%s", list);
+    t->passive = -1;
+    for (char *s = t->refbuf, *comma;; s = comma + 1) {
+        if ((comma = strchr(s, ','))) *comma = '\0';
+        if (!*s) return cli_fail("tune", "--reference \"%s\": an empty name (give A,B,... with one comma between)", list);
+        if (t->nref == MAX_REFS) return cli_fail("tune", "--reference \"%s\": at most %d controllers", list, MAX_REFS);
+        if (strcmp(s, "passive") == 0) t->passive = t->nref;
+        t->ref[t->nref++] = s;
+        if (!comma) break;
+    }
+    t->nruns = t->nref;
+    if (t->nfig > METRICS_NAXES && t->passive < 0) t->ref[t->passive = t->nruns++] = "passive";
+    /* fits: refbuf's characters, and under 10 more for each of MAX_REFS names */
+    int used = snprintf(t->jdef, sizeof t->jdef, "rms / %s", t->nref > 1 ? "min(" : "");
+    for (int k = 0; k < t->nref; k++) used += snprintf(t->jdef + used, sizeof t->jdef - (size_t)used, "%srms_%s", k ? ", " : "", t->ref[k]);
+    if (t->nref > 1) snprintf(t->jdef + used, sizeof t->jdef - (size_t)used, ") per axis");
+    return 0;
+}
+
+/* The denominators of J, once the references have run: for each axis the
+ * lowest RMS of the references (and which one it was), for the ISO
+ * figures the passive truck's. */
+static void set_base(Tune *t)
+{
+    for (int a = 0; a < t->nfig; a++) {
+        int from = a < METRICS_NAXES ? 0 : t->passive;
+        for (int k = 1; a < METRICS_NAXES && k < t->nref; k++)
+            if (t->ref_fig[k][a] < t->ref_fig[from][a]) from = k;
+        t->base_from[a] = from;
+        t->base[a] = t->ref_fig[from][a];
+    }
+}
+
 /* Writes the parameters into the scenario (through the script, so plugin
  * parameters work too). */
 static int apply(Tune *t)
@@ -172,19 +239,21 @@ static int apply(Tune *t)
 }
 
 /* Runs the scenario with one controller (with the current parameters when
- * it is the tuned one); rms[3] out. */
-static int simulate(Tune *t, const char *name, int tuned, double rms[3])
+ * it is the tuned one); fig[NFIG] out, the ISO figures whether J counts
+ * them or not (they cost nothing more). */
+static int simulate(Tune *t, const char *name, int tuned, double fig[NFIG])
 {
     MetricsResult r;
     run_scenario(t->run)->ncontrollers = 0;
-    scenario_add_controller(run_scenario(t->run), name, t->err, sizeof t->err);
+    if (scenario_add_controller(run_scenario(t->run), name, t->err, sizeof t->err)) return -1;
     if (tuned && apply(t)) return -1;
     if (run_rebuild(t->run, t->err, sizeof t->err) || run_to_end(t->run, NULL, NULL)) {
         if (sim_error(run_sim(t->run))[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(run_sim(t->run)));
         return -1;
     }
     metrics_result(&sim_lane(run_sim(t->run), 0)->metrics, &r);
-    memcpy(rms, r.rms, sizeof r.rms);
+    memcpy(fig, r.rms, sizeof r.rms);
+    memcpy(fig + METRICS_NAXES, r.wrms, sizeof r.wrms);
     return 0;
 }
 
@@ -199,33 +268,33 @@ static const Ahead *ahead_of(const Tune *t, const gsl_vector *x)
     return NULL;
 }
 
-/* The tuned controller's RMS at the current parameters, simulated or as
- * simulated ahead. */
-static int evaluate(Tune *t, const gsl_vector *x, double rms[3])
+/* The tuned controller's figures at the current parameters, simulated or
+ * as simulated ahead. */
+static int evaluate(Tune *t, const gsl_vector *x, double fig[NFIG])
 {
     const Ahead *a = ahead_of(t, x);
-    if (!a) return simulate(t, t->name, 1, rms);
+    if (!a) return simulate(t, t->name, 1, fig);
     if (!a->ok) return snprintf(t->err, sizeof t->err, "%s", a->err), -1;
-    memcpy(rms, a->rms, sizeof a->rms);
+    memcpy(fig, a->fig, sizeof a->fig);
     return 0;
 }
 
 static double objective(const gsl_vector *x, void *ctx)
 {
     Tune *t = ctx;
-    double rms[3];
+    double fig[NFIG];
     for (int i = 0; i < t->np; i++) t->p[i].value = exp(gsl_vector_get(x, (size_t)i));
     if (t->evals >= t->max_evals) return t->best + 1;   /* spent: no more simulations */
     t->evals++;
-    if (evaluate(t, x, rms)) {
+    if (evaluate(t, x, fig)) {
         t->failed++;
         return FAILED_J;     /* a diverged or refused point is simply bad */
     }
     double j = 0;
     int axes = 0;
-    for (int a = 0; a < 3; a++) {
-        if (t->passive[a] < REF_EPS) continue;     /* no motion to compare: a bump across both tracks has no roll */
-        double ratio = rms[a] / t->passive[a];
+    for (int a = 0; a < t->nfig; a++) {
+        if (t->base[a] < REF_EPS) continue;     /* no motion to compare: a bump across both tracks has no roll */
+        double ratio = fig[a] / t->base[a];
         j = t->worst ? fmax(j, ratio) : j + ratio;
         axes++;
     }
@@ -233,47 +302,57 @@ static double objective(const gsl_vector *x, void *ctx)
     if (j < t->best) {
         t->best = j;
         for (int i = 0; i < t->np; i++) t->best_x[i] = t->p[i].value;
-        memcpy(t->best_rms, rms, sizeof t->best_rms);
+        memcpy(t->best_fig, fig, sizeof t->best_fig);
         /* a progress line on a terminal, one line per improvement elsewhere */
         fprintf(stderr, "%scablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)%s", t->tty ? "\r" : "",
-                t->evals, t->max_evals, j, rms[0], rms[1], rms[2], t->tty ? "   " : "\n");
+                t->evals, t->max_evals, j, fig[0], fig[1], fig[2], t->tty ? "   " : "\n");
     }
     return j;
 }
 
-/* Job 0 of the batch is the reference, job k the point ahead[k - 1]; the
- * three RMS go back as hex floats, exactly. */
+/* Jobs 0 .. nruns - 1 of the batch are the references, job nruns + k the
+ * point ahead[k]; the figures go back as hex floats, exactly. */
 static int batch_job(void *ud, long job, FILE *out)
 {
     Tune *t = ud;
-    double rms[3];
-    if (job > 0)
-        for (int i = 0; i < t->np; i++) t->p[i].value = exp(t->ahead[job - 1].x[i]);
-    if (simulate(t, job ? t->name : t->reference, job > 0, rms)) {
+    double fig[NFIG];
+    int tuned = job >= t->nruns;
+    if (tuned)
+        for (int i = 0; i < t->np; i++) t->p[i].value = exp(t->ahead[job - t->nruns].x[i]);
+    if (simulate(t, tuned ? t->name : t->ref[job], tuned, fig)) {
         fputs(t->err, out);
         return EXIT_SIM;
     }
-    fprintf(out, "%a %a %a", rms[0], rms[1], rms[2]);
+    for (int a = 0; a < NFIG; a++) fprintf(out, "%a ", fig[a]);
     return EXIT_OK;
 }
 
 static int batch_done(void *ud, long job, int status, const char *out, size_t len)
 {
     Tune *t = ud;
-    Ahead *a = job ? &t->ahead[job - 1] : NULL;
-    double *rms = a ? a->rms : t->passive;
-    int ok = status == EXIT_OK && sscanf(out, "%la %la %la", &rms[0], &rms[1], &rms[2]) == 3;
-    char *err = a ? a->err : t->err;
-    size_t errlen = a ? sizeof a->err : sizeof t->err;
-    snprintf(err, errlen, "%.*s", (int)len, ok ? "" : len ? out : "the simulation's process ended without a result");
-    if (a) a->ok = ok;
-    return job == 0 && !ok ? -1 : 0;    /* without the reference there is nothing to compare */
+    int tuned = job >= t->nruns;
+    Ahead *a = tuned ? &t->ahead[job - t->nruns] : NULL;
+    double *fig = a ? a->fig : t->ref_fig[job];
+    int ok = status == EXIT_OK, used = 0;
+    const char *p = out;
+    for (int k = 0; k < NFIG && ok; k++, p += used) ok = sscanf(p, "%la %n", &fig[k], &used) == 1;
+    /* a process that died wrote nothing: say so rather than nothing */
+    const char *why = ok ? "" : len ? out : "the simulation's process ended without a result";
+    int whylen = len && !ok ? (int)len : (int)strlen(why);
+    if (a) {
+        snprintf(a->err, sizeof a->err, "%.*s", whylen, why);
+        a->ok = ok;
+        return 0;
+    }
+    if (!ok)    /* without every reference there is nothing to compare */
+        snprintf(t->err, sizeof t->err, "reference %s: %.*s", t->ref[job], whylen, why);
+    return ok ? 0 : -1;
 }
 
-/* The reference and the points the search starts with, as nmsimplex2
+/* The references and the points the search starts with, as nmsimplex2
  * makes them: x0 (evaluated twice, for J at the start and by the
  * minimiser's set), then x0 with step_i added to entry i, as many as the
- * evaluation cap will ask for.  Returns -1 when the reference failed. */
+ * evaluation cap will ask for.  Returns -1 when a reference failed. */
 static int simulate_ahead(Tune *t, const gsl_vector *x, const gsl_vector *step, int jobs)
 {
     int nvertices = t->max_evals - 2 < t->np ? t->max_evals - 2 : t->np;
@@ -282,7 +361,7 @@ static int simulate_ahead(Tune *t, const gsl_vector *x, const gsl_vector *step, 
         for (int i = 0; i < t->np; i++)
             t->ahead[k].x[i] = gsl_vector_get(x, (size_t)i) + (k == i + 1 ? gsl_vector_get(step, (size_t)i) : 0);
     t->err[0] = '\0';
-    if (sweep_pool(jobs, 1 + t->nahead, batch_job, batch_done, t) && !t->err[0])
+    if (sweep_pool(jobs, t->nruns + t->nahead, batch_job, batch_done, t) && !t->err[0])
         snprintf(t->err, sizeof t->err, "starting the simulations: %s", strerror(errno));
     return t->err[0] ? -1 : 0;
 }
@@ -299,8 +378,8 @@ static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j
     fputc('\n', f);
     fprintf(f, "-- (%d simulations of %g s).  Objective J = %s over heave, pitch and roll of\n", t->evals,
             run_scenario(t->run)->duration, t->worst ? "the largest" : "the mean");
-    fprintf(f, "-- rms / rms_%s of the cab acceleration: %.4f at the start, %.4f tuned.\n", t->reference, j0,
-            t->best);
+    fprintf(f, "-- %s of the cab acceleration%s%s: %.4f at the start, %.4f tuned.\n", t->jdef,
+            t->nfig > METRICS_NAXES ? ",\n-- " : "", t->nfig > METRICS_NAXES ? ISO_TEXT : "", j0, t->best);
     fprintf(f, "return {\n");
     for (int i = 0; i < t->np; i++) {
         int seen = 0;
@@ -331,6 +410,7 @@ int cmd_tune(int argc, char **argv)
     memset(&t, 0, sizeof t);
     t.tty = isatty(STDERR_FILENO);
     t.max_evals = 80;
+    t.nfig = METRICS_NAXES;
     script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -341,6 +421,10 @@ int cmd_tune(int argc, char **argv)
         if (a[0] != '-') {
             if (scenario) return cli_fail("tune", "one scenario at a time");
             scenario = a;
+            continue;
+        }
+        if (strcmp(a, "--iso") == 0) {     /* the one switch: it takes no value */
+            t.nfig = NFIG;
             continue;
         }
         if (!val) return cli_fail("tune", "%s needs a value", a);
@@ -368,7 +452,7 @@ int cmd_tune(int argc, char **argv)
         } else return cli_fail("tune", "unknown option \"%s\"", a);
     }
     if (!scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
-    t.reference = reference;
+    if ((rc = set_references(&t, reference))) return rc;
 
     rc = run_open(&t.run, scenario, &opts, sets, nsets, t.err, sizeof t.err);
     if (!rc && !run_sim(t.run)) {
@@ -405,6 +489,9 @@ int cmd_tune(int argc, char **argv)
         rc = EXIT_SIM;
         goto done_min;
     }
+    set_base(&t);
+    fprintf(stderr, "cablab tune: J = %s over the axes of %s%s%s\n", t.worst ? "the largest" : "the mean", t.jdef,
+            t.nfig > METRICS_NAXES ? " " : "", t.nfig > METRICS_NAXES ? ISO_TEXT : "");
     j0 = objective(x, &t);
     if (j0 >= FAILED_J) {
         fprintf(stderr, "cablab tune: the starting point does not run: %s\n", t.err);
@@ -415,11 +502,12 @@ int cmd_tune(int argc, char **argv)
     while (t.evals < t.max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
         if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
     if (t.tty) fputc('\n', stderr);
-    fprintf(stderr, "cablab tune: %s rms  heave %.4f  pitch %.4f  roll %.4f\n", t.reference, t.passive[0],
-            t.passive[1], t.passive[2]);
-    fprintf(stderr, "cablab tune: %s rms  heave %.4f (x%.3f)  pitch %.4f (x%.3f)  roll %.4f (x%.3f) against %s\n",
-            t.name, t.best_rms[0], t.best_rms[0] / t.passive[0], t.best_rms[1], t.best_rms[1] / t.passive[1],
-            t.best_rms[2], t.best_rms[2] / t.passive[2], t.reference);
+    for (int a = 0; a < t.nfig; a++) {
+        char ratio[32] = "not in J: no motion";
+        if (t.base[a] >= REF_EPS) snprintf(ratio, sizeof ratio, "x%.3f", t.best_fig[a] / t.base[a]);
+        fprintf(stderr, "cablab tune: %-8s  %s %.4f  best reference %.4f (%s)  %s\n", fig_name[a], t.name,
+                t.best_fig[a], t.base[a], t.ref[t.base_from[a]], ratio);
+    }
     if (t.failed) fprintf(stderr, "cablab tune: %d of %d simulations failed (last: %s)\n", t.failed, t.evals, t.err);
     for (int i = 0; i < t.np; i++) t.p[i].value = t.best_x[i];
     apply(&t);
