@@ -2,8 +2,10 @@
 # tune_all.sh -- redo the gains shipped in scenarios/gains/ (docs/controllers.md).
 # Each controller is tuned on its scenario's road by `cablab tune` with the
 # "max" objective: the worst of the heave, pitch and roll RMS ratios to the
-# reference, passive for pid and fuzzy_pid, clipped skyhook for mpc (J < 1
-# then beats skyhook on every axis).
+# reference.  pid and fuzzy_pid are tuned against passive; mpc against the
+# better of clipped skyhook and LQR on each axis, and with --iso also
+# against passive's ISO 2631 weighted heave, pitch and roll, so J < 1 beats
+# both rivals on every axis without giving up the ride as weighted.
 # CONTROLLERS="mpc" redoes one controller only; EVALS sets the simulations each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,9 +16,9 @@ for case in class_a class_b bump; do
   scenario=scenarios/paper_$case.lua
   [ "$case" = bump ] && dur=5 || dur=15
   for ctrl in $controllers; do
-    ref=passive
-    [ "$ctrl" = mpc ] && ref=plugins/skyhook.lua
-    "$cablab" tune "$scenario" --controller "$ctrl" --objective max --reference "$ref" --evaluations "$evals" \
+    against=(--reference passive)
+    [ "$ctrl" = mpc ] && against=(--reference plugins/skyhook.lua,plugins/lqr.lua --iso)
+    "$cablab" tune "$scenario" --controller "$ctrl" --objective max "${against[@]}" --evaluations "$evals" \
       --set duration=$dur --out "scenarios/gains/${case}_${ctrl}.lua"
   done
 done
