@@ -62,6 +62,12 @@ test('test_schema', find_program('test_schema.sh'),
 test('test_cli', find_program('test_cli.sh'),
   args : [cablab_exe], depends : cablab_exe, timeout : 120,
   workdir : meson.project_source_root(), suite : 'cli')
+# tune against several references: each axis's reference figure is the
+# lowest of theirs, as run --json measures them; --iso adds the weighted
+# axes against passive; a malformed --reference is refused.
+test('test_tune', find_program('test_tune.sh'),
+  args : [cablab_exe], depends : cablab_exe, timeout : 120,
+  workdir : meson.project_source_root(), suite : 'cli')
 # What run writes for a spreadsheet: --csv --units and --rate, and a
 # program's cablab.output rows through --out.
 test('test_output', find_program('test_output.sh'),
