@@ -458,6 +458,46 @@ static void test_live_changes(void)
     road_free(r);
 }
 
+/* The look-ahead sensor reads, lookahead ahead, the heights the front
+ * wheels meet lookahead / u later, on the random road and on a bump; and
+ * a truck with the sensor drives the same road as one without. */
+static void test_lookahead(void)
+{
+    RoadCfg c;
+    char err[256];
+    road_cfg_default(&c);
+    const double dt = 1e-3, ahead = 3.0;
+    const size_t n = 20000, lag = (size_t)lround(ahead / (c.speed * dt));
+    for (int bump = 0; bump < 2; bump++) {
+        c.kind = bump ? ROAD_BUMP : ROAD_ISO8608;
+        Params seeing = truck;
+        seeing.lookahead = ahead;
+        Road *r = road_new(&c, &seeing, dt, err, sizeof err), *blind = road_new(&c, &truck, dt, err, sizeof err);
+        CHECK(r && blind, "roads with and without the sensor: %s", err);
+        if (!r || !blind) return;
+        double *seen = malloc(2 * n * sizeof *seen), worst = 0, same = 0, peak = 0;
+        for (size_t i = 0; i < n; i++) {
+            double q[4], qb[4];
+            road_heights(r, q);
+            road_heights(blind, qb);
+            road_heights_ahead(r, seen + 2 * i);
+            if (i >= lag)
+                for (int s = 0; s < 2; s++) worst = fmax(worst, fabs(q[s] - seen[2 * (i - lag) + s]));
+            for (int w = 0; w < 4; w++) same = fmax(same, fabs(q[w] - qb[w])), peak = fmax(peak, fabs(q[w]));
+            road_advance(r);
+            road_advance(blind);
+        }
+        printf("  %s: front wheels meet the look-ahead heights %.1f m later to %.2g m (peak %.3g m)\n",
+               bump ? "bump" : "class A", ahead, worst, peak);
+        CHECK(worst < 1e-9 * fmax(peak, 1e-3), "%s: look-ahead heights met %g m later (worst %.2g m)",
+              bump ? "bump" : "class A", ahead, worst);
+        CHECK(same == 0, "%s: the sensor leaves the road as it was (worst %.2g m)", bump ? "bump" : "class A", same);
+        free(seen);
+        road_free(r);
+        road_free(blind);
+    }
+}
+
 /* road_new must refuse cfg with err naming want. */
 static void refused(const RoadCfg *c, double dt, const char *want, const char *why)
 {
@@ -513,6 +553,7 @@ int main(void)
     test_measured();
     test_bumps();
     test_live_changes();
+    test_lookahead();
     test_refused();
     return tu_done("test_road");
 }

@@ -25,6 +25,8 @@ const SensorField sensor_fields[] = {
     SV("band_hi", band_hi, NMOUNT, NULL, "N", "highest total damper force the actuator can give now"),
     SV("tire_force", tire_force, NWHEEL, NULL, "N", "tire force, static load included"),
     SV("road", road, NWHEEL, NULL, "m", "road height under each wheel"),
+    SV("road_ahead", road_ahead, 2, NULL, "m",
+       "left, right track height vehicle.lookahead ahead of the front axle (the look-ahead sensor)"),
     SV("q", q, NQ, NULL, "m, rad", "all ten coordinates from static equilibrium"),
     SV("qd", qd, NQ, NULL, "m/s, rad/s", "their rates"),
     { NULL, 0, 0, NULL, NULL, NULL }

@@ -26,6 +26,8 @@ typedef struct Sensors {
     double band_lo[NMOUNT], band_hi[NMOUNT]; /* total damper force the actuator can give now [N] */
     double tire_force[NWHEEL];         /* [N], static load included */
     double road[NWHEEL];               /* road heights under the wheels [m] */
+    double road_ahead[2];              /* left, right track vehicle.lookahead ahead of the front
+                                        * axle [m]; with no sensor (0 m) the front wheels' road */
     double q[NQ], qd[NQ];              /* full state, relative to equilibrium */
 } Sensors;
 

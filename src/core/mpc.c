@@ -31,7 +31,7 @@
 #define TRAVEL_SCALE 1e3    /* m -> mm */
 #define NSLACK 8            /* travel and tire-load slack per corner */
 #define MAX_TIMES 131072    /* solve times kept for the median (11 min at 5 ms) */
-#define HIST 16384          /* front road samples kept for preview (>= L/(u dt)) */
+#define HIST 16384          /* front road samples kept for preview (>= (L + lookahead)/(u dt)) */
 /* Warm solves between the QP's own KKT check and its cold-retry safety net:
  * rounding drift in the warm-started factors builds over thousands of
  * solves (the retry never fired in 27 000), and the check costs 5-7 % of
@@ -88,7 +88,7 @@ typedef struct Mpc {
     double *Tx, *Tw, *Fx, *Fw;       /* build only: travel [mm] and tire load [kN] maps */
     double *Vu;                      /* mount velocity at steps 0..N-1 from the plan */
     /* Everything that moves with the measurement, as one map Off z of
-     * z = [x0; road now; rear preview - road now]: rows are the gradient,
+     * z = [x0; ISO filter state; road now; rear, front preview - road now]: rows are the gradient,
      * the travel and tire-load offsets and the free mount velocities. */
     double *Off, *z, *off;
     int noff;
@@ -96,7 +96,8 @@ typedef struct Mpc {
     double u_model[NMOUNT];          /* held force as the linear model sees it [N] */
     int have_plan;
     long count;
-    double hist_x[HIST], hist_q[HIST][2], pos;
+    double hist_x[HIST], hist_q[HIST][2], pos;   /* the front tracks by position */
+    double lookahead;                /* how far ahead of pos the front tracks are known [m] */
     long nhist;
     float *times, *step_times;
     long ntimes, solves, colds, fallbacks, capped;
@@ -119,7 +120,7 @@ void mpc_cfg_default(MpcCfg *c)
     *c = (MpcCfg){
         .horizon = 20, .ts = 0.005, .resolve = 0,
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
-        .terminal = 1, .band_horizon = 1, .preview = 0, .tire_rows = 0,
+        .terminal = 1, .band_horizon = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
         .max_iter = 200, .model = MPC_MODEL_LTV,
     };
@@ -146,6 +147,7 @@ const Field mpc_fields[] = {
     FLAG("terminal", terminal, "Riccati terminal cost"),
     FLAG("band_horizon", band_horizon, "semi-active band over the whole horizon"),
     FLAG("preview", preview, "rear wheels previewed from the front wheels' road"),
+    FLAG("front_preview", front_preview, "front wheels previewed from the look-ahead sensor (vehicle.lookahead)"),
     FLAG("tire_rows", tire_rows, "soft dynamic tire-load limit (off: see docs/controllers.md)"),
     NUM("rho_travel", rho_travel, 1e-6, 1e9, "1/mm", "penalty on travel beyond the limit"),
     NUM("rho_tire", rho_tire, 1e-6, 1e9, "1/kN", "penalty on tire load beyond static"),
@@ -542,6 +544,8 @@ static void assemble_offsets(Mpc *p)
                 for (int i = 0; i < NWHEEL; i++) row[zr + i] += wrow[NMOUNT * k + i];
                 row[zr + NWHEEL + 2 * k] = wrow[NMOUNT * k + 2];
                 row[zr + NWHEEL + 2 * k + 1] = wrow[NMOUNT * k + 3];
+                row[zr + NWHEEL + 2 * (p->N + k)] = wrow[NMOUNT * k + 0];
+                row[zr + NWHEEL + 2 * (p->N + k) + 1] = wrow[NMOUNT * k + 1];
             }
         }
     free(p->Gx), free(p->Gw), free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Vx), free(p->Vw);
@@ -562,11 +566,13 @@ static void band_at(const Mpc *p, int i, double v, double *lo, double *hi)
     *hi = fmax(a, b) * U_SCALE;
 }
 
-/* Front road height at a position already passed, for preview. */
+/* Front track heights at position x, from what the front wheels (or the
+ * look-ahead sensor) met; beyond the newest, the newest. */
 static int history_at(const Mpc *p, double x, double q[2])
 {
     long lo = p->nhist > HIST ? p->nhist - HIST : 0, hi = p->nhist - 1;
-    if (hi < 1 || x < p->hist_x[lo % HIST] || x > p->hist_x[hi % HIST]) return -1;
+    if (hi < 1 || x < p->hist_x[lo % HIST]) return -1;
+    if (x > p->hist_x[hi % HIST]) x = p->hist_x[hi % HIST];
     while (hi - lo > 1) {
         long mid = (lo + hi) / 2;
         if (p->hist_x[mid % HIST] <= x) lo = mid;
@@ -578,17 +584,21 @@ static int history_at(const Mpc *p, double x, double q[2])
 }
 
 /* The road part of z: heights now (held over the horizon) and, with
- * preview, how far the rear wheels will be from them at each step. */
+ * preview, how far the rear wheels (and with front_preview the front ones)
+ * will be from them at each step. */
 static void road_forecast(Mpc *p, const Sensors *s)
 {
-    double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL;
+    double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL, *front = rear + 2 * p->N;
     for (int i = 0; i < NWHEEL; i++) w0[i] = s->road[i] - p->road0[i];
-    for (int k = 0; k < p->N && p->cfg.preview; k++) {
-        double q[2];
+    for (int k = 0; k < p->N; k++) {
+        double q[2], x = p->pos + s->speed * p->cfg.ts * k;
         /* rear-right follows front-right, rear-left follows front-left */
-        int seen = history_at(p, p->pos + s->speed * p->cfg.ts * k - p->wheelbase, q) == 0;
+        int seen = p->cfg.preview && history_at(p, x - p->wheelbase, q) == 0;
         rear[2 * k] = seen ? q[1] - s->road[2] : 0;
         rear[2 * k + 1] = seen ? q[0] - s->road[3] : 0;
+        seen = p->cfg.front_preview && history_at(p, x, q) == 0;
+        front[2 * k] = seen ? q[0] - s->road[0] : 0;
+        front[2 * k + 1] = seen ? q[1] - s->road[1] : 0;
     }
 }
 
@@ -612,11 +622,12 @@ static void record_time(Mpc *p, double t, double t_step, int iters, int warm)
  * rear wheels previewed. */
 static void road_horizon(Mpc *p)
 {
-    const double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL;
+    const double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL, *front = rear + 2 * p->N;
     for (int k = 0; k < p->N; k++) {
         double *w = p->W + NWHEEL * k;
         memcpy(w, w0, NWHEEL * sizeof *w);
-        if (p->cfg.preview) w[2] += rear[2 * k], w[3] += rear[2 * k + 1];
+        w[0] += front[2 * k], w[1] += front[2 * k + 1];   /* zero unless previewed */
+        w[2] += rear[2 * k], w[3] += rear[2 * k + 1];
     }
 }
 
@@ -711,8 +722,8 @@ static void solve(Mpc *p, const Sensors *s)
     memcpy(p->z + NX, p->xf, (size_t)p->iso.n * sizeof *p->z);
     road_forecast(p, s);
     road_horizon(p);
-    /* without preview the rear columns of Off are zero: leave them out */
-    int cols = p->cfg.preview ? p->noff : NX + p->iso.n + NWHEEL;
+    /* without preview the preview columns of Off are zero: leave them out */
+    int cols = p->cfg.preview || p->cfg.front_preview ? p->noff : NX + p->iso.n + NWHEEL;
     matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
     matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
     double *tof = p->off + nu, *fof = p->off + 2 * nu;
@@ -790,8 +801,15 @@ static int mpc_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     Mpc *p = c->state;
     long h = p->nhist % HIST;
     if (p->iso.n && p->count % p->nts == 0) iso_update(p, s->cab_acc);
-    p->hist_x[h] = p->pos;
-    p->hist_q[h][0] = s->road[0], p->hist_q[h][1] = s->road[1];
+    if (p->lookahead > 0 && p->nhist == 0) {
+        /* the first sample: the front wheels' road, so that the rear one
+         * is known (interpolated) up to the look-ahead from the start */
+        p->hist_x[0] = p->pos;
+        p->hist_q[0][0] = s->road[0], p->hist_q[0][1] = s->road[1];
+        h = ++p->nhist;
+    }
+    p->hist_x[h] = p->pos + p->lookahead;
+    memcpy(p->hist_q[h], p->lookahead > 0 ? s->road_ahead : s->road, sizeof p->hist_q[h]);
     p->nhist++;
     if (p->count++ % p->nsub == 0) {
         solve(p, s);
@@ -964,6 +982,12 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         p->f_static_kn[i] = m->f0[E_TIRE + i] * U_SCALE;
     }
     p->wheelbase = m->p.d1 + m->p.d2;
+    if (c->front_preview && !(m->p.lookahead > 0)) {
+        snprintf(err, errlen, "mpc.front_preview: the truck has no look-ahead sensor; give vehicle.lookahead "
+                 "(how far ahead of the front axle it reads the road, m)");
+        goto fail;
+    }
+    p->lookahead = c->front_preview ? m->p.lookahead : 0;
     p->s_max_mm = m->p.s_max * TRAVEL_SCALE;
 
     if (ALLOC(b->Sx, (N + 1) * NX * NX) || ALLOC(b->Su, (N + 1) * NX * nu) || ALLOC(b->Sw, (N + 1) * NX * nu))
@@ -984,7 +1008,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
-        ALLOC(p->Off, 4 * nu * (NX + nf + NWHEEL + 2 * N)) || ALLOC(p->z, NX + nf + NWHEEL + 2 * N) ||
+        ALLOC(p->Off, 4 * nu * (NX + nf + NWHEEL + 4 * N)) || ALLOC(p->z, NX + nf + NWHEEL + 4 * N) ||
         ALLOC(p->Gf, nu * nf + 1) ||
         ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
         ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
@@ -1004,7 +1028,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     fixed_rows(p, b);
-    p->noff = NX + nf + NWHEEL + 2 * N;
+    p->noff = NX + nf + NWHEEL + 4 * N;
     assemble_offsets(p);
     ctrl = ctrl_new(&mpc_ops, p, "mpc");
     if (!ctrl) goto oom;

@@ -51,6 +51,8 @@ typedef struct MpcCfg {
     int terminal;           /* Riccati terminal cost */
     int band_horizon;       /* semi-active band over the whole horizon (else first step only) */
     int preview;            /* rear wheels meet what the front wheels met L/u earlier */
+    int front_preview;      /* front wheels previewed from the look-ahead sensor, vehicle.lookahead
+                             * ahead (no paper controller had one: reported apart) */
     int tire_rows;          /* soft tire-load limit: off by default, the stiff tire turns
                              * mm of road forecast error into kN of predicted load */
     double rho_travel;      /* penalty per mm of travel beyond the limit */

@@ -83,6 +83,8 @@ const Field params_fields[] = {
     NUM("tire_pressure_kpa", tire_pressure_kpa, 100, 1500, "kPa", "tire inflation pressure"),
     { "tire_alpha", FIELD_VEC, offsetof(Params, tire_alpha), 4, -1e4, 1e4, NULL, "",
       "tire fit: k1 = a1 p + a2, k2 = a3 p + a4" },
+    NUM("lookahead", lookahead, 0, PARAMS_LOOKAHEAD_MAX, "m",
+        "road look-ahead sensor: how far ahead of the front axle it reads the road (0: none)"),
     NUM("mount_travel_max", s_max, 0.002, 0.5, "m", "cab mount travel each way before the bump stop"),
     NUM("bumpstop_stiffness", k_bumpstop, 1e3, 1e9, "N/m", "cab mount bump stop stiffness"),
     NUM("gravity", g, 0, 30, "m/s^2", "gravitational acceleration"),

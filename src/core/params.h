@@ -29,6 +29,11 @@ typedef struct DamperFit {
     double tens[3];
 } DamperFit;
 
+/* The farthest a look-ahead sensor reads: the road is generated that far
+ * ahead of the front axle (a 20 m lidar horizon is well beyond what a
+ * cab controller's horizon of tenths of a second covers at highway speed). */
+#define PARAMS_LOOKAHEAD_MAX 20.0
+
 typedef struct Params {
     double d1, d2, d3, d4;           /* frame suspension points from frame CoM [m] */
     double b1, b2;                   /* frame-side cab mounts, x from frame CoM [m] */
@@ -41,6 +46,8 @@ typedef struct Params {
     double tire_pressure_kpa;
     double tire_alpha[4];            /* k1 = a1 p + a2, k2 = a3 p + a4 (p in kPa) */
     double s_max;                    /* cab mount travel before the bump stop [m] */
+    double lookahead;                /* road look-ahead sensor: reads the road this far ahead
+                                      * of the front axle [m]; 0 = the truck has none */
     double k_bumpstop;               /* bump stop stiffness [N/m] */
     double g;                        /* [m/s^2] */
 } Params;

@@ -417,6 +417,7 @@ Road *road_new(const RoadCfg *cfg, const Params *vehicle, double dt, char *err, 
     RoadCfg laid = *cfg;
     laid.wheelbase = vehicle->d1 + vehicle->d2;
     laid.track = vehicle->d3 + vehicle->d4;
+    laid.lookahead = vehicle->lookahead;
     const RoadCfg *c = &laid;
     if (check_cfg(c, dt, err, errlen)) return NULL;
     Road *r = calloc(1, sizeof *r);
@@ -451,7 +452,7 @@ Road *road_new(const RoadCfg *cfg, const Params *vehicle, double dt, char *err, 
     r->rng_left = gsl_rng_alloc(gsl_rng_mt19937);
     r->rng_right = gsl_rng_alloc(gsl_rng_mt19937);
     long long behind = (long long)ceil(c->wheelbase / ROAD_DX);
-    r->gcap = (size_t)behind + GRID_MARGIN;
+    r->gcap = (size_t)behind + (size_t)ceil(c->lookahead / ROAD_DX) + GRID_MARGIN;
     r->grid = malloc(r->gcap * sizeof *r->grid);
     if (!r->rng_left || !r->rng_right || !r->grid) goto oom;
     gsl_rng_set(r->rng_left, (unsigned long)c->seed);
@@ -467,7 +468,7 @@ Road *road_new(const RoadCfg *cfg, const Params *vehicle, double dt, char *err, 
      * road from t = 0. */
     r->kbase = r->kend = -behind - 1;
     grid_push(r);
-    grid_reach(r, 0);
+    grid_reach(r, c->lookahead);
     if (c->kind == ROAD_BUMP &&
         road_add_bump(r, c->height, c->length, c->side, c->bump_at)) goto oom;
     return r;
@@ -511,11 +512,20 @@ void road_heights(const Road *r, double q[4])
     q[3] = q1r + bumps_at(r, xr, ROAD_SIDE_LEFT);
 }
 
+void road_heights_ahead(const Road *r, double q[2])
+{
+    double x = r->x + r->cfg.lookahead;
+    grid_heights(r, x, &q[0], &q[1]);
+    q[0] += bumps_at(r, x, ROAD_SIDE_LEFT);
+    q[1] += bumps_at(r, x, ROAD_SIDE_RIGHT);
+}
+
 void road_advance(Road *r)
 {
     r->t += r->dt;
     r->x += r->cfg.speed * r->dt;
-    grid_reach(r, r->x);
+    /* the grid runs ahead as far as the look-ahead sensor reads */
+    grid_reach(r, r->x + r->cfg.lookahead);
 }
 
 double road_time(const Road *r) { return r->t; }

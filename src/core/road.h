@@ -63,9 +63,10 @@ typedef struct RoadCfg {
     double height, length;     /* bump: height h [m] (negative: a pothole), length l [m] */
     int side;                  /* RoadSide the bump is on */
     double bump_at;            /* s until the front wheels reach the bump */
-    double wheelbase, track;   /* L = d1 + d2, B = d3 + d4 [m]: road_new takes them
-                                * from the vehicle it lays the road out for (its
-                                * one owner); not settings, a caller's are ignored */
+    double wheelbase, track;   /* L = d1 + d2, B = d3 + d4 [m], and how far ahead the */
+    double lookahead;          /* look-ahead sensor reads: road_new takes them from the
+                                * vehicle it lays the road out for (their one owner);
+                                * not settings, a caller's are ignored */
 } RoadCfg;
 
 /* Rows "kind", "class", "gq_n0", "speed", "seed", "coherence", "n0", "n_min",
@@ -107,6 +108,10 @@ void road_free(Road *r);
 
 /* Heights under the four wheels now [m]: q[0] FL, q[1] FR, q[2] RR, q[3] RL. */
 void road_heights(const Road *r, double q[4]);
+/* Heights the vehicle's look-ahead sensor reads now, its lookahead ahead of
+ * the front axle, bumps included [m]: q[0] left track, q[1] right.  The
+ * same profile the front wheels meet lookahead / speed later. */
+void road_heights_ahead(const Road *r, double q[2]);
 /* Moves on by one dt. */
 void road_advance(Road *r);
 double road_time(const Road *r);

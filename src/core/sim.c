@@ -32,6 +32,7 @@ struct Sim {
     double t;
     double road0[NWHEEL];        /* under the wheels at t = 0: the equilibrium's road */
     double road_now[NWHEEL];
+    double ahead_now[2];             /* what the look-ahead sensor reads at road_now's place */
     int nlanes;
     Lane lanes[SIM_MAX_LANES];
     atomic_int *lane_out;        /* sim_publish_lane, may be NULL */
@@ -110,6 +111,7 @@ static int build_road(Sim *sim, char *err, size_t errlen)
     sim->road = road_new(&rc, &sim->scn.vehicle, sim->scn.dt, err, errlen);
     if (!sim->road) return -1;
     road_heights(sim->road, sim->road_now);
+    road_heights_ahead(sim->road, sim->ahead_now);
     memcpy(sim->road0, sim->road_now, sizeof sim->road0);
     sim->t = 0;
     return 0;
@@ -216,6 +218,7 @@ void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
         s->tire_force[i] = l->forces.elem[E_TIRE + i];
         s->road[i] = sim->road_now[i];
     }
+    memcpy(s->road_ahead, sim->ahead_now, sizeof s->road_ahead);
 }
 
 static void record_fault(Sim *sim, Lane *l, const char *why)
@@ -333,6 +336,7 @@ int sim_step(Sim *sim)
     }
     sim->t += dt;
     memcpy(sim->road_now, next, sizeof next);
+    road_heights_ahead(sim->road, sim->ahead_now);
     for (int k = 0; k < sim->nlanes; k++)
         if (sim->lanes[k].enabled) feed_metrics(sim, &sim->lanes[k], next);
     return 0;

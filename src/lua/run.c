@@ -199,9 +199,11 @@ int run_rebuild(Run *r, char *err, size_t errlen)
 static const char *const live_road[] = { "speed", "class", "gq_n0", NULL };
 static int needs_restart(const Scenario *a, const Scenario *b)
 {
-    /* the wheelbase d1 + d2 and the track d3 + d4 the road was laid out for */
+    /* the wheelbase d1 + d2, the track d3 + d4 and the look-ahead the road
+     * was laid out for */
     const Params *p = &a->vehicle, *q = &b->vehicle;
-    int geometry = p->d1 != q->d1 || p->d2 != q->d2 || p->d3 != q->d3 || p->d4 != q->d4;
+    int geometry = p->d1 != q->d1 || p->d2 != q->d2 || p->d3 != q->d3 || p->d4 != q->d4 ||
+                   p->lookahead != q->lookahead;
     return a->dt != b->dt || geometry || !field_equal(road_fields, &a->road, &b->road, live_road);
 }
 
