@@ -5,7 +5,7 @@
 --
 -- Try it one-sided (a roll input): --set road.side=left
 local mpc = require "gains.bump_mpc"
-mpc.horizon, mpc.ts, mpc.preview = 20, 0.002, true
+mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 
 return cablab.scenario {
   name = "Paper: 5 cm bump at 15 m/s",

@@ -6,7 +6,7 @@
 --   cablab run scenarios/paper_class_a.lua
 --   cablab run scenarios/paper_class_a.lua --json --set duration=60
 local mpc = require "gains.class_a_mpc"
-mpc.horizon, mpc.ts, mpc.preview = 20, 0.002, true
+mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 
 return cablab.scenario {
   name = "Paper: class A road at 10 m/s",

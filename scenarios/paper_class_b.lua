@@ -5,7 +5,7 @@
 -- (docs/controllers.md).
 --   cablab run scenarios/paper_class_b.lua
 local mpc = require "gains.class_b_mpc"
-mpc.horizon, mpc.ts, mpc.preview = 20, 0.002, true
+mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 
 return cablab.scenario {
   name = "Paper: class B road at 5 m/s",

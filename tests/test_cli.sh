@@ -115,7 +115,7 @@ grep -q -- "-0%" "$tmp/out" && fail "a table shows -0%"
 grep "^roll  rms" "$tmp/out" | grep -q '\*' && fail "a best is marked on the bump's roll, which does not move"
 "$cablab" run scenarios/paper_class_a.lua --set duration=2 --set road.gq_n0=1e-4 --json >"$tmp/json" 2>/dev/null
 if command -v python3 >/dev/null; then
-    python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["scenario"]; assert s["road"]["class"]=="B" and s["overrides"]==["duration=2","road.gq_n0=1e-4"] and s["settings"]["mpc"]["horizon"]==20' "$tmp/json" ||
+    python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["scenario"]; assert s["road"]["class"]=="B" and s["overrides"]==["duration=2","road.gq_n0=1e-4"] and s["settings"]["mpc"]["horizon"]==15' "$tmp/json" ||
         fail "run --json does not record the class, the overrides and the settings"
 fi
 echo "ok  0  headers and tables say what ran"

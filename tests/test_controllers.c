@@ -28,17 +28,17 @@ typedef struct Pinned {
 
 static const Pinned class_a[] = {
     { "passive", { 0.2731, 0.1830, 0.0903 } }, { "pid", { 0.2274, 0.1498, 0.0743 } },
-    { "fuzzy_pid", { 0.2205, 0.1447, 0.0627 } }, { "mpc", { 0.1886, 0.1093, 0.0452 } },
+    { "fuzzy_pid", { 0.2205, 0.1447, 0.0627 } }, { "mpc", { 0.1855, 0.1064, 0.0442 } },
     { "skyhook", { 0.1831, 0.1059, 0.0434 } }, { NULL, { 0 } },
 };
 static const Pinned class_b[] = {
     { "passive", { 0.2655, 0.1793, 0.1479 } }, { "pid", { 0.2085, 0.1300, 0.1068 } },
-    { "fuzzy_pid", { 0.1924, 0.1306, 0.1032 } }, { "mpc", { 0.1855, 0.1034, 0.0773 } },
+    { "fuzzy_pid", { 0.1924, 0.1306, 0.1032 } }, { "mpc", { 0.1884, 0.1051, 0.0745 } },
     { "skyhook", { 0.1929, 0.1093, 0.0820 } }, { NULL, { 0 } },
 };
 static const Pinned bump[] = {
     { "passive", { 3.6434, 6.7265, -1 } }, { "pid", { 2.4109, 4.4251, -1 } },
-    { "fuzzy_pid", { 2.4107, 4.4437, -1 } }, { "mpc", { 2.2785, 3.6720, -1 } },
+    { "fuzzy_pid", { 2.4107, 4.4437, -1 } }, { "mpc", { 2.3078, 3.8236, -1 } },
     { "skyhook", { 2.3042, 3.7413, -1 } }, { NULL, { 0 } },
 };
 
@@ -107,8 +107,51 @@ done:
     run_free(run);
 }
 
+/* The MPC's cab RMS in scenario path with the given settings. */
+static int mpc_rms(const char *path, char **sets, int nsets, double rms[3], char *err, size_t errlen)
+{
+    ScriptOpts o;
+    Run *run;
+    script_opts_default(&o);
+    int rc = run_open(&run, path, &o, sets, nsets, err, errlen);
+    if (rc) return rc;
+    rc = run_to_end(run, NULL, NULL);
+    Sim *sim = run_sim(run);
+    for (int l = 0; l < sim_nlanes(sim); l++)
+        if (strcmp(sim_lane(sim, l)->ctrl->name, "mpc") == 0) {
+            MetricsResult r;
+            metrics_result(&sim_lane(sim, l)->metrics, &r);
+            memcpy(rms, r.rms, sizeof r.rms);
+        }
+    run_free(run);
+    return rc;
+}
+
+/* A look-ahead sensor tells the MPC the road its front wheels will meet:
+ * with the same gains it must ride better on every axis than without
+ * (class A, 10 s); and asking for front preview on a truck without the
+ * sensor is refused by name. */
+static void check_front_preview(void)
+{
+    const char *path = "scenarios/lookahead_class_a.lua";
+    char err[512], *seeing[] = { "duration=10", "controllers=passive,mpc" },
+         *plain[] = { "duration=10", "controllers=passive,mpc", "mpc.front_preview=false" },
+         *blind[] = { "duration=10", "controllers=passive,mpc", "vehicle.lookahead=0" };
+    double without[3] = { 0 }, with[3] = { 0 };
+    CHECK(mpc_rms(path, plain, 3, without, err, sizeof err) == EXIT_OK, "class A without preview: %s", err);
+    CHECK(mpc_rms(path, seeing, 2, with, err, sizeof err) == EXIT_OK, "class A with a 1 m look-ahead: %s", err);
+    for (int a = 0; a < 3; a++) {
+        printf("  front preview, axis %d: %.4f against %.4f without\n", a, with[a], without[a]);
+        CHECK(with[a] < without[a], "front preview lowers the MPC's RMS on axis %d: %.4f, %.4f without", a, with[a],
+              without[a]);
+    }
+    CHECK(mpc_rms(path, blind, 3, with, err, sizeof err) == EXIT_INPUT && strstr(err, "mpc.front_preview"),
+          "front preview without a sensor refused: %s", err);
+}
+
 int main(void)
 {
+    check_front_preview();
     check_scenario("scenarios/paper_class_a.lua", class_a, 1);
     check_scenario("scenarios/paper_class_b.lua", class_b, 1);
     check_scenario("scenarios/paper_bump.lua", bump, 0);

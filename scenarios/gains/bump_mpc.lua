@@ -1,9 +1,17 @@
--- Gains for mpc found on 2026-12-15 by
---   cablab tune scenarios/paper_bump.lua --controller mpc --objective max --reference plugins/skyhook.lua --evaluations 80 --set duration=5 --out scenarios/gains/bump_mpc.lua
--- (80 simulations of 5 s).  Objective J = the largest over heave, pitch and roll of
--- rms / rms_plugins/skyhook.lua of the cab acceleration: 0.9908 at the start, 0.9889 tuned.
+-- Gains for mpc found on 2026-12-15 by rounds of
+--   cablab tune scenarios/paper_bump.lua --controller mpc --objective max \
+--     --reference plugins/skyhook.lua,plugins/lqr.lua --iso \
+--     --param mpc.q_acc --param mpc.q_vel --param mpc.r --param mpc.q_iso \
+--     --evaluations 300 --set duration=5 --out scenarios/gains/bump_mpc.lua
+-- (tools/tune_all.sh), 300 simulations of 5 s each, every round from the last
+-- one's gains; one round at horizon 20, ts 0.002, then one at the
+-- scenario's horizon 15, ts 0.004.
+-- Objective J = the largest over heave, pitch and roll of
+-- rms / min(rms_plugins/skyhook.lua, rms_plugins/lqr.lua) per axis of the cab
+-- acceleration, and ISO 2631 weighted / passive: 1.0220 after the last round.
 return {
-  q_acc = { 0.93129, 0.19793, 5.3665 },
-  q_vel = { 34.991, 27.455, 0.37386 },
-  r = 0.087211,
+  q_acc = { 0.64017, 0.082092, 4.4693 },
+  q_vel = { 65.162, 227.3, 0.91519 },
+  r = 0.20151,
+  q_iso = { 0.3173, 0.70454, 15.738 },
 }

@@ -1,9 +1,17 @@
--- Gains for mpc found on 2026-12-15 by
---   cablab tune scenarios/paper_class_b.lua --controller mpc --objective max --reference plugins/skyhook.lua --evaluations 80 --set duration=15 --out scenarios/gains/class_b_mpc.lua
--- (80 simulations of 15 s).  Objective J = the largest over heave, pitch and roll of
--- rms / rms_plugins/skyhook.lua of the cab acceleration: 0.9678 at the start, 0.9669 tuned.
+-- Gains for mpc found on 2026-12-15 by rounds of
+--   cablab tune scenarios/paper_class_b.lua --controller mpc --objective max \
+--     --reference plugins/skyhook.lua,plugins/lqr.lua --iso \
+--     --param mpc.q_acc --param mpc.q_vel --param mpc.r --param mpc.q_iso \
+--     --evaluations 300 --set duration=15 --out scenarios/gains/class_b_mpc.lua
+-- (tools/tune_all.sh), 300 simulations of 15 s each, every round from the last
+-- one's gains; one round at horizon 20, ts 0.002, one at horizon 30,
+-- ts 0.003, then one at the scenario's horizon 15, ts 0.004.
+-- Objective J = the largest over heave, pitch and roll of
+-- rms / min(rms_plugins/skyhook.lua, rms_plugins/lqr.lua) per axis of the cab
+-- acceleration, and ISO 2631 weighted / passive: 0.9779 after the last round.
 return {
-  q_acc = { 1.5123, 0.61007, 11.35 },
-  q_vel = { 142.02, 1.4054, 124.43 },
-  r = 0.0013079,
+  q_acc = { 1.3515, 0.30874, 13.934 },
+  q_vel = { 170.1, 2.7422, 165.29 },
+  r = 0.0035347,
+  q_iso = { 0.4314, 4.5103, 11.686 },
 }

@@ -679,7 +679,7 @@ static void pred_record(Mpc *p, const Sensors *s)
     long c = pe->made++;
     memcpy(pe->x + (c % R) * NX, p->z, NX * sizeof *pe->x);
     memcpy(pe->w + (c % R) * N * NWHEEL, p->W, (size_t)(N * NWHEEL) * sizeof *pe->w);
-    memcpy(pe->road + (c % R) * NWHEEL, p->z + NX, NWHEEL * sizeof *pe->road);
+    memcpy(pe->road + (c % R) * NWHEEL, p->z + NX + p->iso.n, NWHEEL * sizeof *pe->road);
     for (int i = 0; i < NMOUNT; i++) {
         double lin = p->c_lin[i] * s->mount_vel[i], f = lin + p->u_model[i];
         if (p->act.mode == ACT_SEMI_ACTIVE) f = fmin(fmax(f, s->band_lo[i]), s->band_hi[i]);
