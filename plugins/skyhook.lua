@@ -3,7 +3,7 @@
 -- Each mount asks for the force an ideal damper between the cab and the
 -- sky would give at its cab-side point: F_i = -c_sky * v_i, with v_i the
 -- absolute vertical velocity of cab-side mount i (cab heave, pitch and roll
--- rates through the mount's position, SPEC 1).  The semi-active damper adds
+-- rates through the mount's position).  The semi-active damper adds
 -- the request to its passive force, so the request is F_i minus what the
 -- passive curve gives now; the actuator clips the total into its
 -- dissipative band, which is what makes this the "clipped" skyhook.

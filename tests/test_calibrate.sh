@@ -9,11 +9,7 @@
 #
 # usage: test_calibrate.sh CABLAB   (run from the source root)
 set -u
-cablab=${1:?usage: test_calibrate.sh CABLAB}
-tmp=$(mktemp -d /tmp/cablab-calibrate-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+. "$(dirname "$0")/shlib.sh" "$@"
 
 set_file=lua/vehicles/paper_calibrated.lua
 # what the shipped set was fitted with, read from its record
@@ -52,5 +48,4 @@ for point in 20:0.26183 60:0.45766; do
         echo "ok  validate --vehicle on the new set at ${point%%:*} km/h: A_c $acc %" ||
         fail "validate --vehicle on the new set at ${point%%:*} km/h: A_c $acc %"
 done
-[ $failed -eq 0 ] && echo "all passed" || echo "$failed failed"
-exit $((failed > 0))
+finish

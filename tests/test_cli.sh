@@ -1,18 +1,13 @@
 #!/usr/bin/env bash
 # test_cli.sh -- the real program on bad input, as a new user would try it
-# (SPEC 8 and 11): each mistake must end with exit status 2 (bad input) or
+# (the command line and bad-input contract): each mistake must end with exit status 2 (bad input) or
 # 3 (a script error), exactly one line on stderr that names the file, line
 # or field, and nothing on stdout.  Also: every --json document parses
 # whatever the scenario's name holds, and --help works for every command.
 #
 # usage: test_cli.sh CABLAB   (run from the source root, where scenarios/ is)
 set -u
-cablab=${1:?usage: test_cli.sh CABLAB}
-tmp=$(mktemp -d /tmp/cablab-cli-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
-
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+. "$(dirname "$0")/shlib.sh" "$@"
 
 # expect STATUS WANT -- ARGS...: the run of cablab ARGS must exit with
 # STATUS, print nothing on stdout and one line on stderr containing WANT.
@@ -174,5 +169,4 @@ expect 2 "about 631 GB of CSV, more than the 2 GB limit: shorten --duration" -- 
 # An unknown terminal is bad input (2), not a diverged simulation (1).
 TERM=cablab-no-such-terminal expect 2 "TERM=cablab-no-such-terminal: not a terminal type" -- tui
 
-[ "$failed" -eq 0 ] && echo "test_cli: passed" || echo "test_cli: $failed failed"
-[ "$failed" -eq 0 ]
+finish

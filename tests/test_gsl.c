@@ -2,7 +2,7 @@
  * test_gsl.c -- GSL failures are statuses, never an abort: the core's
  * constructor (src/core/gsl_errors.c) has turned GSL's aborting handler off
  * in this test as in every program that links the core, and in-range
- * extreme MPC weights (SPEC 11: bad input never crashes) give the MPC's and
+ * extreme MPC weights (bad input never crashes) give the MPC's and
  * the LQR's error with the settings named.
  */
 #include <gsl/gsl_errno.h>

@@ -12,12 +12,7 @@
 #
 # usage: test_hostile.sh CABLAB   (run from the source root)
 set -u
-cablab=${1:?usage: test_hostile.sh CABLAB}
-tmp=$(mktemp -d /tmp/cablab-hostile-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
-
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+. "$(dirname "$0")/shlib.sh" "$@"
 
 has_all() {
     local rest=$1
@@ -93,4 +88,4 @@ printf 'return cablab.scenario { duration = 2, controllers = { "passive", "plugi
 "$cablab" run "$tmp/tree/sky.lua" >/dev/null 2>"$tmp/err" || fail "the data dir's plugins/skyhook.lua: $(cat "$tmp/err")"
 "$cablab" run --trust "$tmp/tree/s_abs.lua" >/dev/null 2>"$tmp/err" || fail "--trust loads $tmp/outside/away.lua: $(cat "$tmp/err")"
 
-[ "$failed" -eq 0 ] && echo "all hostile cases contained" || { echo "$failed failed"; exit 1; }
+finish

@@ -123,7 +123,7 @@ static void test_zoh(const Linear *lin)
 
 static void test_modes(const Linear *lin)
 {
-    /* figures of an independent implementation of the SPEC model (issue 2) */
+    /* figures of an independent implementation of the same model */
     const double ref[NQ] = { 0.70, 1.85, 2.80, 3.72, 4.37, 17.9, 38.0, 38.3, 52.0, 52.0 };
     Mode modes[NQ];
     CHECK(linear_modes(lin, modes) == 0, "modes solved");

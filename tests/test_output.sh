@@ -5,12 +5,8 @@
 #
 # usage: test_output.sh CABLAB   (run from the source root)
 set -u
-cablab=${1:?usage: test_output.sh CABLAB}
-tmp=$(mktemp -d /tmp/cablab-output-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
+. "$(dirname "$0")/shlib.sh" "$@"
 
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
 ok() { echo "ok   $*"; }
 
 # refused STATUS WANT ARGS...: exits STATUS with WANT on stderr, and
@@ -91,5 +87,4 @@ refused 3 "cablab.output: a is a table: a row holds numbers, strings and boolean
 refused 2 "--out $tmp/res.txt: the name says the format" run "$tmp/prog.lua" --out "$tmp/res.txt"
 refused 2 "is a scenario table: --out takes the rows a program writes" run "${short[@]}" --out "$tmp/res.csv"
 
-echo "test_output: $([ $failed -eq 0 ] && echo passed || echo "FAILED ($failed)")"
-[ $failed -eq 0 ]
+finish

@@ -77,7 +77,7 @@ static double rms_diff(const double *q, size_t n, int w, double dt)
     return sqrt(s / (double)(n - 1));
 }
 
-/* Integral of (2 pi f)^(2k) times the SPEC's temporal spectrum
+/* Integral of (2 pi f)^(2k) times the road model's temporal spectrum
  * Gq n0^2 u / (f^2 + (n_min u)^2) times the low-pass |H|^2 = 1/(1 + (f/fc)^4):
  * k = 0 the height variance, k = 1 the wheel velocity variance. */
 static double spectrum_moment(const RoadCfg *c, int k)

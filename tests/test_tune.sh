@@ -7,12 +7,7 @@
 #
 # usage: test_tune.sh CABLAB   (run from the source root, where scenarios/ is)
 set -u
-cablab=${1:?usage: test_tune.sh CABLAB}
-tmp=$(mktemp -d /tmp/cablab-tune-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
-
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+. "$(dirname "$0")/shlib.sh" "$@"
 
 # check SCENARIO REFS ISO DURATION: tune pid against REFS (with --iso when
 # ISO is 1) and compare its report with run --json of the same controllers.
@@ -99,5 +94,4 @@ expect "--reference" ",passive"
 expect "--reference" "passive,"
 expect "at most 4" "passive,pid,mpc,fuzzy_pid,plugins/skyhook.lua"
 
-[ "$failed" -eq 0 ] && echo "all passed" || echo "$failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -18,14 +18,10 @@
 #
 # usage: test_validate.sh CABLAB   (run from the source root)
 set -u
-cablab=${1:?usage: test_validate.sh CABLAB}
+. "$(dirname "$0")/shlib.sh" "$@"
 cablab=$(cd "$(dirname "$cablab")" && pwd)/$(basename "$cablab")   # the scenario checks run elsewhere
-tmp=$(mktemp -d /tmp/cablab-validate-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
 
-# the training points of the paper's road test (SPEC section 6)
+# the training points of the paper's road test
 M20=0.26183
 M60=0.45766
 
@@ -156,5 +152,4 @@ expect "vehicle \"nosuch\"" -- validate --measured-rms 0.26 --speed 20 --ruler-m
 expect "--out FILE.lua is required" -- calibrate --ruler-mm 3 --point 20:0.26
 [ -e "$tmp/x.lua" ] && fail "a refused calibration wrote $tmp/x.lua"
 
-[ $failed -eq 0 ] && echo "all passed" || echo "$failed failed"
-exit $((failed > 0))
+finish
