@@ -3,7 +3,8 @@
 # the reference figure it reports for each axis is the lowest RMS of the
 # references on that axis (as `cablab run --json` measures them on the
 # same road), and names the reference it came from; --iso adds the ISO 2631
-# weighted axes against passive; a malformed --reference is refused.
+# weighted axes against passive; --seeds judges on several roads; a
+# malformed --reference or --seeds is refused.
 #
 # usage: test_tune.sh CABLAB   (run from the source root, where scenarios/ is)
 set -u
@@ -76,6 +77,45 @@ check scenarios/paper_class_a.lua plugins/skyhook.lua 0 2
 # on the bump LQR has the lower heave and skyhook the lower pitch: the
 # best reference differs from axis to axis
 check scenarios/paper_bump.lua plugins/skyhook.lua,plugins/lqr.lua 1 3
+
+# --seeds 2: the reference figure is the RMS over both roads, the root of
+# the mean of the two squared RMS that run --json measures on seeds 1 and 2
+if "$cablab" tune scenarios/paper_class_a.lua --controller pid --reference passive --seeds 2 --evaluations 2 \
+       --set duration=2 -j 2 >"$tmp/gains.lua" 2>"$tmp/tune.err" &&
+   "$cablab" run scenarios/paper_class_a.lua --json --set duration=2 --set controllers=passive \
+       --set road.seed=1 >"$tmp/s1.json" &&
+   "$cablab" run scenarios/paper_class_a.lua --json --set duration=2 --set controllers=passive \
+       --set road.seed=2 >"$tmp/s2.json"; then
+    if python3 - "$tmp/s1.json" "$tmp/s2.json" "$tmp/tune.err" "$tmp/gains.lua" <<'EOF'; then
+import json, math, re, sys
+a, b = (json.load(open(f))["results"][0]["rms"] for f in sys.argv[1:3])
+text, gains = open(sys.argv[3]).read(), open(sys.argv[4]).read()
+bad = []
+for axis in ("heave", "pitch", "roll"):
+    want = "%.4f" % math.sqrt((a[axis] ** 2 + b[axis] ** 2) / 2)
+    m = re.search(r"^cablab tune: %s +pid [0-9.]+ +best reference ([0-9.]+)" % axis, text, re.M)
+    if not m or m.group(1) != want:
+        bad.append("%s: reported %s, want %s" % (axis, m and m.group(1), want))
+if "each on 2 roads of 2 s" not in gains:
+    bad.append("the gains file's header does not say 2 roads")
+for x in bad:
+    print("   ", x)
+sys.exit(1 if bad else 0)
+EOF
+        echo "ok  tune --seeds 2: the reference is the RMS over both roads"
+    else
+        fail "tune --seeds 2 (stderr: $(tr '\n' '|' <"$tmp/tune.err"))"
+    fi
+else
+    fail "tune --seeds 2 did not run: $(cat "$tmp/tune.err")"
+fi
+for bad in 0 1.5 101; do
+    if "$cablab" tune scenarios/paper_class_a.lua --controller pid --seeds $bad >/dev/null 2>"$tmp/err"; then
+        fail "--seeds $bad was taken"
+    elif ! grep -q -- "--seeds" "$tmp/err"; then
+        fail "--seeds $bad refused without naming it: $(cat "$tmp/err")"
+    fi
+done
 
 # expect WANT REFS: --reference REFS is refused with status 2, one line on
 # stderr containing WANT, nothing on stdout.

@@ -11,7 +11,9 @@
  * truck: what a driver feels, not only what the accelerometer reads.
  * "mean" is J = the mean of the ratios, "max" the worst of them, which
  * will not buy one axis with another.  J = 1 is the reference (passive by
- * default), lower is better.
+ * default), lower is better.  With --seeds N every figure is the RMS
+ * over N roads (the scenario's seed and the ones after it), so the gains
+ * fit the road's statistics rather than one stretch of it.
  * GSL's Nelder-Mead simplex (nmsimplex2) searches in log space, so every
  * gain stays positive and the steps are relative.
  *
@@ -46,6 +48,7 @@
 #define REF_EPS 1e-9         /* a reference RMS below this is round-off, not motion */
 #define MAX_JOBS 1024        /* as run's -j */
 #define MAX_REFS 4           /* --reference A,B,...: a handful of rivals, not a sweep */
+#define MAX_SEEDS 100        /* --seeds: roads a point is judged on */
 #define TEXT_(x) #x
 #define TEXT(x) TEXT_(x)     /* a number above as the usage prints it */
 
@@ -58,7 +61,7 @@ static const char *const fig_name[NFIG] = { "heave", "pitch", "roll", "heave Wk"
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
     "                   [--objective mean|max] [--reference NAME[,NAME]...] [--iso]\n"
-    "                   [--evaluations N] [--set KEY=VALUE]... [--out FILE]\n"
+    "                   [--evaluations N] [--seeds N] [--set KEY=VALUE]... [--out FILE]\n"
     "\n"
     "Tunes a controller on the scenario's road by Nelder-Mead (GSL nmsimplex2),\n"
     "minimising J over the ratios rms / rms_ref of the cab heave, pitch and\n"
@@ -79,7 +82,10 @@ static const char usage[] =
     "                   max, J < 1 beats both on every axis\n"
     "  --iso            the ISO 2631 weighted heave (Wk), pitch and roll (We) enter\n"
     "                   J too, each as a ratio to the passive truck's\n"
-    "  --evaluations N  simulations to spend (default 80)\n"
+    "  --evaluations N  points to try (default 80)\n"
+    "  --seeds N        judge every point on N roads, the scenario's road.seed and\n"
+    "                   the N - 1 after it, by the RMS over all of them (default 1):\n"
+    "                   gains that fit one stretch of road may not fit the next\n"
     "  --set K=V        scenario overrides, e.g. duration=20 to tune faster\n"
     "  --out FILE       write the Lua table there (atomically) instead of stdout\n"
     "  -j N             simulations at a time for the references and the first\n"
@@ -117,6 +123,7 @@ typedef struct Tune {
     int np;
     double best_fig[NFIG];       /* the tuned controller's figures at the best J */
     int evals, max_evals;
+    int seeds, seed0;            /* --seeds, and the first road's seed */
     int worst;                 /* objective: 1 max of the ratios, 0 their mean */
     int tty;                   /* stderr is a terminal: progress overwrites one line */
     double best;
@@ -243,18 +250,30 @@ static int apply(Tune *t)
  * them or not (they cost nothing more). */
 static int simulate(Tune *t, const char *name, int tuned, double fig[NFIG])
 {
-    MetricsResult r;
-    run_scenario(t->run)->ncontrollers = 0;
-    if (scenario_add_controller(run_scenario(t->run), name, t->err, sizeof t->err)) return -1;
+    Scenario *scn = run_scenario(t->run);
+    double sum2[NFIG] = { 0 };
+    int rc = 0;
+    scn->ncontrollers = 0;
+    if (scenario_add_controller(scn, name, t->err, sizeof t->err)) return -1;
     if (tuned && apply(t)) return -1;
-    if (run_rebuild(t->run, t->err, sizeof t->err) || run_to_end(t->run, NULL, NULL)) {
-        if (sim_error(run_sim(t->run))[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(run_sim(t->run)));
-        return -1;
+    /* the RMS over every road: the root of the mean square of each */
+    for (int k = 0; k < t->seeds && !rc; k++) {
+        MetricsResult r;
+        scn->road.seed = t->seed0 + k;
+        if (run_rebuild(t->run, t->err, sizeof t->err) || run_to_end(t->run, NULL, NULL)) {
+            if (sim_error(run_sim(t->run))[0]) snprintf(t->err, sizeof t->err, "%s", sim_error(run_sim(t->run)));
+            rc = -1;
+            break;
+        }
+        metrics_result(&sim_lane(run_sim(t->run), 0)->metrics, &r);
+        for (int f = 0; f < NFIG; f++) {
+            double v = f < METRICS_NAXES ? r.rms[f] : r.wrms[f - METRICS_NAXES];
+            sum2[f] += v * v;
+        }
     }
-    metrics_result(&sim_lane(run_sim(t->run), 0)->metrics, &r);
-    memcpy(fig, r.rms, sizeof r.rms);
-    memcpy(fig + METRICS_NAXES, r.wrms, sizeof r.wrms);
-    return 0;
+    scn->road.seed = t->seed0;
+    for (int f = 0; f < NFIG && !rc; f++) fig[f] = sqrt(sum2[f] / t->seeds);
+    return rc;
 }
 
 /* The point x if it was simulated ahead, else NULL. */
@@ -376,8 +395,11 @@ static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j
     fprintf(f, "-- Gains for %s found on %s by\n--   cablab", t->name, date);
     for (int i = 0; i < argc; i++) fprintf(f, " %s", argv[i]);
     fputc('\n', f);
-    fprintf(f, "-- (%d simulations of %g s).  Objective J = %s over heave, pitch and roll of\n", t->evals,
-            run_scenario(t->run)->duration, t->worst ? "the largest" : "the mean");
+    if (t->seeds > 1)
+        fprintf(f, "-- (%d points, each on %d roads of %g s).", t->evals, t->seeds, run_scenario(t->run)->duration);
+    else
+        fprintf(f, "-- (%d simulations of %g s).", t->evals, run_scenario(t->run)->duration);
+    fprintf(f, "  Objective J = %s over heave, pitch and roll of\n", t->worst ? "the largest" : "the mean");
     fprintf(f, "-- %s of the cab acceleration%s%s: %.4f at the start, %.4f tuned.\n", t->jdef,
             t->nfig > METRICS_NAXES ? ",\n-- " : "", t->nfig > METRICS_NAXES ? ISO_TEXT : "", j0, t->best);
     fprintf(f, "return {\n");
@@ -410,6 +432,7 @@ int cmd_tune(int argc, char **argv)
     memset(&t, 0, sizeof t);
     t.tty = isatty(STDERR_FILENO);
     t.max_evals = 80;
+    t.seeds = 1;
     t.nfig = METRICS_NAXES;
     script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
@@ -446,6 +469,10 @@ int cmd_tune(int argc, char **argv)
         else if (strcmp(a, "--evaluations") == 0) {
             if (cli_number("tune", a, val, 2, 1e6, &v)) return EXIT_INPUT;
             t.max_evals = (int)v;
+        } else if (strcmp(a, "--seeds") == 0) {
+            if (cli_number("tune", a, val, 1, MAX_SEEDS, &v) || v != floor(v))
+                return cli_fail("tune", "--seeds: a whole number of roads from 1 to %d, not \"%s\"", MAX_SEEDS, val);
+            t.seeds = (int)v;
         } else if (strcmp(a, "-j") == 0) {
             if (cli_number("tune", a, val, 1, MAX_JOBS, &v)) return EXIT_INPUT;
             jobs = (int)v;
@@ -463,6 +490,7 @@ int cmd_tune(int argc, char **argv)
         fprintf(stderr, "cablab tune: %s\n", t.err);
         goto done;
     }
+    t.seed0 = run_scenario(t.run)->road.seed;
     if (nparams == 0) {
         const Builtin *b = builtin_find(t.name);
         for (int i = 0; b && b->tunable && b->tunable[i] && nparams < MAX_PARAMS; i++) params[nparams++] = b->tunable[i];
