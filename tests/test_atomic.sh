@@ -66,11 +66,27 @@ else
   rm -f "$dir"/.out.csv.tmp*
 fi
 
+# true when process $2 ignores signal $1: one it was started with ignored
+# (as under nohup), which cablab rightly keeps ignored, so that there is
+# nothing to test for that signal here
+ignores() {
+  local mask bit
+  mask=$(awk '/^SigIgn:/ { print $2 }' /proc/"$2"/status 2>/dev/null || echo 0)
+  bit=$(( $(kill -l "$1") - 1 ))
+  [ $(( (16#$mask >> bit) & 1 )) -eq 1 ]
+}
+
 # the named temporary file, as where O_TMPFILE is missing
 for sig in INT TERM HUP QUIT; do
   CABLAB_AFILE=rename "$cablab" run scenarios/paper_class_a.lua --csv "$dir/out.csv" --set duration=3600 >/dev/null 2>&1 & pid=$!
   check "CABLAB_AFILE=rename: the run writes a named temporary file" \
     "wait_writing && ls '$dir'/.out.csv.tmp* >/dev/null 2>&1"
+  if ignores "$sig" "$pid"; then
+    echo "  skipped: SIG$sig was ignored when this test started (nohup?), and cablab keeps it so"
+    kill -KILL "$pid"; wait "$pid" 2>/dev/null
+    rm -f "$dir"/.out.csv.tmp*
+    continue
+  fi
   kill -"$sig" "$pid"; wait "$pid" 2>/dev/null
   check "SIG$sig removes it, out.csv unchanged ($(entries))" \
     "[ \"\$(ls -A '$dir')\" = out.csv ] && [ \"\$(sha256sum < '$dir/out.csv' | cut -d' ' -f1)\" = '$before' ]"
