@@ -87,9 +87,9 @@ typedef struct Mpc {
     double *Gx, *Gw, *Vx, *Vw;       /* build only: gradient and mount velocity maps */
     double *Tx, *Tw, *Fx, *Fw;       /* build only: travel [mm] and tire load [kN] maps */
     double *Vu;                      /* mount velocity at steps 0..N-1 from the plan */
-    /* Everything that moves with the measurement, as one map Off z of
-     * z = [x0; ISO filter state; road now; rear, front preview - road now]: rows are the gradient,
-     * the travel and tire-load offsets and the free mount velocities. */
+    /* Everything that moves with the measurement, as one map Off z (z's
+     * blocks: z_at): rows are the gradient, the travel and tire-load
+     * offsets and the free mount velocities. */
     double *Off, *z, *off;
     int noff;
     double *A, *lo, *hi, *lb, *ub, *g, *U, *vpred;
@@ -298,6 +298,45 @@ static int iso_build(Iso *iso, const MpcCfg *c)
     return 0;
 }
 
+/* One weighted output of the stage cost, linear in the truck state x,
+ * the ISO filter state f, the mount forces u [kN] and the road w. */
+typedef struct CostOut {
+    double w, x[NX], f[NF_MAX], u[NMOUNT], road[NWHEEL];
+} CostOut;
+#define MAX_COST_OUT (3 * NY + NMOUNT)
+
+/* The outputs the stage cost weighs (those with a weight): the cab
+ * accelerations, velocities, their ISO weighted versions and the mount
+ * travels.  The one list the horizon's rows and the Riccati terminal
+ * weight are both built from.  Returns their number. */
+static int cost_outputs(const Build *b, const MpcCfg *c, const Iso *iso, CostOut out[MAX_COST_OUT])
+{
+    int n = 0;
+    for (int r = 0; r < NY; r++) {
+        const double d[2] = { 1, iso->D[r] }, w[2] = { c->q_acc[r], c->q_iso[r] };
+        for (int weighted = 0; weighted < 2; weighted++) {   /* acc, then C f + D acc */
+            if (w[weighted] == 0) continue;
+            CostOut *o = memset(&out[n++], 0, sizeof *out);
+            o->w = w[weighted];
+            for (int j = 0; j < NX; j++) o->x[j] = d[weighted] * b->Cy[r][j];
+            for (int i = 0; i < NMOUNT; i++)
+                o->u[i] = d[weighted] * b->Du[r][i], o->road[i] = d[weighted] * b->Dw[r][i];
+            if (weighted) memcpy(o->f, iso->C[r], sizeof o->f);
+        }
+        if (c->q_vel[r] != 0) {
+            CostOut *o = memset(&out[n++], 0, sizeof *out);
+            o->w = c->q_vel[r];
+            o->x[NQ + Q_ZC + r] = 1;
+        }
+    }
+    for (int i = 0; i < NMOUNT && c->q_travel != 0; i++) {
+        CostOut *o = memset(&out[n++], 0, sizeof *out);
+        o->w = c->q_travel;
+        memcpy(o->x, b->Ct[i], sizeof o->x);
+    }
+    return n;
+}
+
 /* The terminal weight: the DARE of the stage cost below over the state
  * [x; f] (truck and ISO filters), into b->P; the LQR gain into K (kN per
  * state unit, may be NULL). */
@@ -307,6 +346,7 @@ static int terminal_cost(Build *b, const MpcCfg *c, const Iso *iso, gsl_matrix *
     gsl_matrix *A = gsl_matrix_calloc(na, na), *B = gsl_matrix_calloc(na, NMOUNT), *Q = gsl_matrix_calloc(na, na);
     gsl_matrix *R = gsl_matrix_calloc(NMOUNT, NMOUNT), *S = gsl_matrix_calloc(na, NMOUNT), *P = gsl_matrix_alloc(na, na);
     double *out = calloc((size_t)nc, sizeof *out);
+    CostOut outs[MAX_COST_OUT];
     int rc = -1;
     if (!A || !B || !Q || !R || !S || !P || !out) goto done;
     /* x+ = Ad x + Bd u;  f+ = A_f f + B_f (Cy x + Du u) */
@@ -321,22 +361,13 @@ static int terminal_cost(Build *b, const MpcCfg *c, const Iso *iso, gsl_matrix *
             for (int u = 0; u < NMOUNT; u++) *gsl_matrix_ptr(B, (size_t)(NX + f), (size_t)u) += iso->B[f][r] * b->Du[r][u];
         }
     }
-    /* the stage cost's outputs over [x; f; u], each adding w out out' */
-    for (int o = 0; o < 3 * NY + NMOUNT; o++) {
-        int axis = o % NY;
-        double w = o < NY ? c->q_acc[axis] : o < 2 * NY ? c->q_vel[axis] : o < 3 * NY ? c->q_iso[axis] : c->q_travel;
-        if (w == 0) continue;
-        memset(out, 0, (size_t)nc * sizeof *out);
-        if (o < NY || (o >= 2 * NY && o < 3 * NY)) {
-            double d = o < NY ? 1 : iso->D[axis];
-            for (int j = 0; j < NX; j++) out[j] = d * b->Cy[axis][j];
-            for (int u = 0; u < NMOUNT; u++) out[na + u] = d * b->Du[axis][u];
-            for (int f = 0; f < nf && o >= NY; f++) out[NX + f] = iso->C[axis][f];
-        } else if (o < 2 * NY) {
-            out[NQ + Q_ZC + axis] = 1;
-        } else {
-            memcpy(out, b->Ct[o - 3 * NY], NX * sizeof *out);
-        }
+    /* the stage cost's outputs over [x; f; u] (the road is the disturbance),
+     * each adding w out out' */
+    for (int k = 0, no = cost_outputs(b, c, iso, outs); k < no; k++) {
+        const double w = outs[k].w;
+        memcpy(out, outs[k].x, NX * sizeof *out);
+        memcpy(out + NX, outs[k].f, (size_t)nf * sizeof *out);
+        memcpy(out + na, outs[k].u, NMOUNT * sizeof *out);
         for (int i = 0; i < nc; i++)
             for (int j = 0; j < nc; j++) {
                 double v = w * out[i] * out[j];
@@ -412,9 +443,8 @@ static void add_outer(const Mpc *p, double *G, const double *a, const double *ro
     }
 }
 
-/* H and the gradient maps from the stage outputs sqrt(q_acc) acc_k,
- * sqrt(q_vel) vel_k, sqrt(q_travel) travel_k, sqrt(q_iso) of the ISO
- * weighted acc_k and sqrt(r) u_k, k = 0..N-1, and the terminal cost
+/* H and the gradient maps from the stage outputs of cost_outputs and
+ * sqrt(r) u_k, k = 0..N-1, and the terminal cost
  * [x_N - Xss w_N-1; f_N]' P [...].  Returns 0, or -1 out of memory. */
 static int cost(Mpc *p, const Build *b)
 {
@@ -425,32 +455,23 @@ static int cost(Mpc *p, const Build *b)
     double *G = calloc((size_t)nu * L, sizeof *G), *Y = calloc(NY * L, sizeof *Y), *row = calloc(L, sizeof *row);
     double *F = calloc((size_t)nf * L + 1, sizeof *F), *Fn = calloc((size_t)nf * L + 1, sizeof *Fn);
     double *Z = calloc((size_t)na * L, sizeof *Z);
+    CostOut outs[MAX_COST_OUT];
+    const int no = cost_outputs(b, &p->cfg, iso, outs);
     int rc = -1;
     if (!G || !Y || !row || !F || !Fn || !Z) goto done;
     for (int f = 0; f < nf; f++) F[f * L + (size_t)(c.f + f)] = 1;   /* f_0 */
     for (int k = 0; k < N; k++) {
-        for (int r = 0; r < NY; r++) {
-            stage_row(p, b, k, b->Cy[r], b->Du[r], b->Dw[r], Y + r * L);
-            add_outer(p, G, Y + r * L, Y + r * L, p->cfg.q_acc[r]);
+        /* each output at stage k: its truck part through the prediction,
+         * its filter part through the filters' rows F */
+        for (int o = 0; o < no; o++) {
+            stage_row(p, b, k, outs[o].x, outs[o].u, outs[o].road, row);
+            for (int f = 0; f < nf; f++)
+                if (outs[o].f[f] != 0)
+                    for (size_t j = 0; j < L; j++) row[j] += outs[o].f[f] * F[f * L + j];
+            add_outer(p, G, row, row, outs[o].w);
         }
-        for (int o = 0; o < NY + NMOUNT; o++) {
-            double crow[NX] = { 0 }, w = o < NY ? p->cfg.q_vel[o] : p->cfg.q_travel;
-            if (w == 0) continue;
-            if (o < NY) crow[NQ + Q_ZC + o] = 1;
-            else memcpy(crow, b->Ct[o - NY], sizeof crow);
-            stage_row(p, b, k, crow, NULL, NULL, row);
-            add_outer(p, G, row, row, w);
-        }
-        /* weighted acceleration C f_k + D acc_k; then f_k+1 = A f_k + B acc_k */
-        for (int r = 0; r < NY; r++) {
-            if (p->cfg.q_iso[r] == 0) continue;
-            for (size_t j = 0; j < L; j++) {
-                double v = iso->D[r] * Y[r * L + j];
-                for (int f = 0; f < nf; f++) v += iso->C[r][f] * F[f * L + j];
-                row[j] = v;
-            }
-            add_outer(p, G, row, row, p->cfg.q_iso[r]);
-        }
+        /* the filters' input, the cab accelerations: f_k+1 = A f_k + B acc_k */
+        for (int r = 0; r < NY && nf; r++) stage_row(p, b, k, b->Cy[r], b->Du[r], b->Dw[r], Y + r * L);
         for (int f = 0; f < nf; f++)
             for (size_t j = 0; j < L; j++) {
                 double v = 0;
@@ -526,26 +547,38 @@ static void fixed_rows(Mpc *p, const Build *b)
     free(ou);
 }
 
+/* z = [x0; ISO filter state; road now; rear preview - road now (2 a
+ * stage); front preview - road now (2 a stage)], and Off's columns alike:
+ * where block `block` starts (Z_END: the length). */
+enum { Z_X, Z_F, Z_ROAD, Z_REAR, Z_FRONT, Z_END };
+static int z_at(const Mpc *p, int block)
+{
+    const int len[Z_END] = { NX, p->iso.n, NWHEEL, 2 * p->N, 2 * p->N };
+    int at = 0;
+    for (int i = 0; i < block; i++) at += len[i];
+    return at;
+}
+
 /* Folds the four maps of (x0, f0, W) into Off over z: the road held at its
  * present heights sums the W columns of each wheel; with preview the rear
  * wheels' columns also act on their difference from that.  Only the
  * gradient depends on the ISO filters' state. */
 static void assemble_offsets(Mpc *p)
 {
-    const int nu = p->nu, nf = p->iso.n, zr = NX + nf;
+    const int nu = p->nu, nf = p->iso.n, zr = z_at(p, Z_ROAD), zb = z_at(p, Z_REAR), zf = z_at(p, Z_FRONT);
     const double *mx[4] = { p->Gx, p->Tx, p->Fx, p->Vx }, *mw[4] = { p->Gw, p->Tw, p->Fw, p->Vw };
     for (int f = 0; f < 4; f++)
         for (int r = 0; r < nu; r++) {
             double *row = p->Off + (size_t)(f * nu + r) * (size_t)p->noff;
             const double *wrow = mw[f] + (size_t)r * (size_t)nu;
             memcpy(row, mx[f] + (size_t)r * NX, NX * sizeof *row);
-            if (f == 0) memcpy(row + NX, p->Gf + (size_t)r * (size_t)nf, (size_t)nf * sizeof *row);
+            if (f == 0) memcpy(row + z_at(p, Z_F), p->Gf + (size_t)r * (size_t)nf, (size_t)nf * sizeof *row);
             for (int k = 0; k < p->N; k++) {
                 for (int i = 0; i < NWHEEL; i++) row[zr + i] += wrow[NMOUNT * k + i];
-                row[zr + NWHEEL + 2 * k] = wrow[NMOUNT * k + 2];
-                row[zr + NWHEEL + 2 * k + 1] = wrow[NMOUNT * k + 3];
-                row[zr + NWHEEL + 2 * (p->N + k)] = wrow[NMOUNT * k + 0];
-                row[zr + NWHEEL + 2 * (p->N + k) + 1] = wrow[NMOUNT * k + 1];
+                row[zb + 2 * k] = wrow[NMOUNT * k + 2];
+                row[zb + 2 * k + 1] = wrow[NMOUNT * k + 3];
+                row[zf + 2 * k] = wrow[NMOUNT * k + 0];
+                row[zf + 2 * k + 1] = wrow[NMOUNT * k + 1];
             }
         }
     free(p->Gx), free(p->Gw), free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Vx), free(p->Vw);
@@ -588,7 +621,7 @@ static int history_at(const Mpc *p, double x, double q[2])
  * will be from them at each step. */
 static void road_forecast(Mpc *p, const Sensors *s)
 {
-    double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL, *front = rear + 2 * p->N;
+    double *w0 = p->z + z_at(p, Z_ROAD), *rear = p->z + z_at(p, Z_REAR), *front = p->z + z_at(p, Z_FRONT);
     for (int i = 0; i < NWHEEL; i++) w0[i] = s->road[i] - p->road0[i];
     for (int k = 0; k < p->N; k++) {
         double q[2], x = p->pos + s->speed * p->cfg.ts * k;
@@ -622,7 +655,7 @@ static void record_time(Mpc *p, double t, double t_step, int iters, int warm)
  * rear wheels previewed. */
 static void road_horizon(Mpc *p)
 {
-    const double *w0 = p->z + NX + p->iso.n, *rear = w0 + NWHEEL, *front = rear + 2 * p->N;
+    const double *w0 = p->z + z_at(p, Z_ROAD), *rear = p->z + z_at(p, Z_REAR), *front = p->z + z_at(p, Z_FRONT);
     for (int k = 0; k < p->N; k++) {
         double *w = p->W + NWHEEL * k;
         memcpy(w, w0, NWHEEL * sizeof *w);
@@ -679,7 +712,7 @@ static void pred_record(Mpc *p, const Sensors *s)
     long c = pe->made++;
     memcpy(pe->x + (c % R) * NX, p->z, NX * sizeof *pe->x);
     memcpy(pe->w + (c % R) * N * NWHEEL, p->W, (size_t)(N * NWHEEL) * sizeof *pe->w);
-    memcpy(pe->road + (c % R) * NWHEEL, p->z + NX + p->iso.n, NWHEEL * sizeof *pe->road);
+    memcpy(pe->road + (c % R) * NWHEEL, p->z + z_at(p, Z_ROAD), NWHEEL * sizeof *pe->road);
     for (int i = 0; i < NMOUNT; i++) {
         double lin = p->c_lin[i] * s->mount_vel[i], f = lin + p->u_model[i];
         if (p->act.mode == ACT_SEMI_ACTIVE) f = fmin(fmax(f, s->band_lo[i]), s->band_hi[i]);
@@ -719,11 +752,11 @@ static void solve(Mpc *p, const Sensors *s)
     const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
     double t_step = now_s();
     for (int j = 0; j < NQ; j++) p->z[j] = s->q[j], p->z[NQ + j] = s->qd[j];
-    memcpy(p->z + NX, p->xf, (size_t)p->iso.n * sizeof *p->z);
+    memcpy(p->z + z_at(p, Z_F), p->xf, (size_t)p->iso.n * sizeof *p->z);
     road_forecast(p, s);
     road_horizon(p);
     /* without preview the preview columns of Off are zero: leave them out */
-    int cols = p->cfg.preview || p->cfg.front_preview ? p->noff : NX + p->iso.n + NWHEEL;
+    int cols = p->cfg.preview || p->cfg.front_preview ? p->noff : z_at(p, Z_REAR);
     matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
     matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
     double *tof = p->off + nu, *fof = p->off + 2 * nu;
@@ -1008,7 +1041,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
-        ALLOC(p->Off, 4 * nu * (NX + nf + NWHEEL + 4 * N)) || ALLOC(p->z, NX + nf + NWHEEL + 4 * N) ||
+        ALLOC(p->Off, 4 * nu * z_at(p, Z_END)) || ALLOC(p->z, z_at(p, Z_END)) ||
         ALLOC(p->Gf, nu * nf + 1) ||
         ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
         ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
@@ -1028,7 +1061,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     fixed_rows(p, b);
-    p->noff = NX + nf + NWHEEL + 4 * N;
+    p->noff = z_at(p, Z_END);
     assemble_offsets(p);
     ctrl = ctrl_new(&mpc_ops, p, "mpc");
     if (!ctrl) goto oom;
