@@ -12,12 +12,8 @@
 #                                    of a 16-run sweep (77: fewer than 2 cores)
 # Run from the source root, where scenarios/ is.
 set -u
-cablab=${1:?usage: test_sweep.sh CABLAB [parallel|speed]}
+. "$(dirname "$0")/shlib.sh" "$@"
 mode=${2:-}
-tmp=$(mktemp -d /tmp/cablab-sweep-XXXXXX)
-trap 'rm -rf "$tmp"' EXIT
-failed=0
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
 
 # The study: 2 speeds x 2 horizons x 2 seeds of a short class A road.
 study=(scenarios/paper_class_a.lua --set duration=2 --set controllers=passive,mpc,plugins/skyhook.lua
@@ -33,12 +29,6 @@ merged() {
     "$cablab" merge "$@" >"$tmp/$name.txt" || fail "merge $*: exit $?"
     "$cablab" merge "$@" --json >"$tmp/$name.json" || fail "merge --json $*: exit $?"
     "$cablab" merge "$@" --csv >"$tmp/$name.csv" || fail "merge --csv $*: exit $?"
-}
-
-finish() {
-    [ "$failed" -eq 0 ] && echo "all passed" && exit 0
-    echo "$failed failed"
-    exit 1
 }
 
 if [ "$mode" = parallel ]; then

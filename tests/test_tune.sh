@@ -13,8 +13,9 @@ set -u
 # check SCENARIO REFS ISO DURATION: tune pid against REFS (with --iso when
 # ISO is 1) and compare its report with run --json of the same controllers.
 check() {
-    local scenario=$1 refs=$2 iso=$3 dur=$4 flag=()
+    local scenario=$1 refs=$2 iso=$3 dur=$4 seeds=${5:-1} flag=() runs=()
     [ "$iso" = 1 ] && flag=(--iso)
+    [ "$seeds" -gt 1 ] && flag+=(--seeds "$seeds")
     if ! "$cablab" tune "$scenario" --controller pid --reference "$refs" "${flag[@]}" --evaluations 3 \
         --set duration="$dur" -j 2 >"$tmp/gains.lua" 2>"$tmp/tune.err"; then
         fail "tune $scenario --reference $refs ${flag[*]}: $(cat "$tmp/tune.err")"
@@ -23,15 +24,24 @@ check() {
     local want=$refs
     # the ISO figures compare with passive, whether or not it is a reference
     [ "$iso" = 1 ] && [[ ",$refs," != *,passive,* ]] && want="$refs,passive"
-    if ! "$cablab" run "$scenario" --json --set duration="$dur" --set controllers="$want" >"$tmp/run.json"; then
-        fail "run $scenario --set controllers=$want"
-        return
-    fi
-    if python3 - "$refs" "$want" "$iso" "$tmp/run.json" "$tmp/tune.err" "$tmp/gains.lua" <<'EOF'; then
-import json, re, sys
+    for k in $(seq "$seeds"); do
+        if ! "$cablab" run "$scenario" --json --set duration="$dur" --set controllers="$want" \
+             --set road.seed="$k" >"$tmp/run$k.json"; then
+            fail "run $scenario --set controllers=$want --set road.seed=$k"
+            return
+        fi
+        runs+=("$tmp/run$k.json")
+    done
+    if python3 - "$refs" "$want" "$iso" "$tmp/tune.err" "$tmp/gains.lua" "${runs[@]}" <<'EOF'; then
+import json, math, re, sys
 refs, ran, iso = sys.argv[1].split(","), sys.argv[2].split(","), sys.argv[3] == "1"
-run, err, gains = sys.argv[4:7]
-results = json.load(open(run))["results"]          # in the order of the controllers list
+err, gains, runs = sys.argv[4], sys.argv[5], sys.argv[6:]
+# over several roads a figure is the RMS over all of them: the root of the
+# mean of the squared RMS of each, controller by controller
+docs = [json.load(open(r))["results"] for r in runs]   # in the order of the controllers list
+results = [{group: {key: math.sqrt(sum(d[c][group][key] ** 2 for d in docs) / len(docs))
+                    for key in docs[0][c][group]}
+            for group in ("rms", "iso2631")} for c in range(len(ran))]
 text = open(err).read()
 bad = []
 report = {m.group(1): (m.group(2), m.group(3))
@@ -59,8 +69,11 @@ line = "cablab tune: J = the mean over the axes of " + rms + (" " + iso_text if 
 if line not in text:
     bad.append("no line " + line.strip())
 header = "-- " + rms + " of the cab acceleration" + (",\n-- " + iso_text if iso else "") + ": "
-if header not in open(gains).read():
+gains_text = open(gains).read()
+if header not in gains_text:
     bad.append("the gains file's header lacks " + repr(header))
+if len(runs) > 1 and "each on %d roads" % len(runs) not in gains_text:
+    bad.append("the gains file's header does not say %d roads" % len(runs))
 for b in bad:
     print("   ", b)
 sys.exit(1 if bad else 0)
@@ -74,41 +87,12 @@ EOF
 check scenarios/paper_class_a.lua passive,plugins/skyhook.lua 0 2
 check scenarios/paper_class_a.lua passive,plugins/skyhook.lua 1 2
 check scenarios/paper_class_a.lua plugins/skyhook.lua 0 2
+# --seeds 2: every figure is the RMS over seeds 1 and 2
+check scenarios/paper_class_a.lua passive,plugins/skyhook.lua 1 2 2
 # on the bump LQR has the lower heave and skyhook the lower pitch: the
 # best reference differs from axis to axis
 check scenarios/paper_bump.lua plugins/skyhook.lua,plugins/lqr.lua 1 3
 
-# --seeds 2: the reference figure is the RMS over both roads, the root of
-# the mean of the two squared RMS that run --json measures on seeds 1 and 2
-if "$cablab" tune scenarios/paper_class_a.lua --controller pid --reference passive --seeds 2 --evaluations 2 \
-       --set duration=2 -j 2 >"$tmp/gains.lua" 2>"$tmp/tune.err" &&
-   "$cablab" run scenarios/paper_class_a.lua --json --set duration=2 --set controllers=passive \
-       --set road.seed=1 >"$tmp/s1.json" &&
-   "$cablab" run scenarios/paper_class_a.lua --json --set duration=2 --set controllers=passive \
-       --set road.seed=2 >"$tmp/s2.json"; then
-    if python3 - "$tmp/s1.json" "$tmp/s2.json" "$tmp/tune.err" "$tmp/gains.lua" <<'EOF'; then
-import json, math, re, sys
-a, b = (json.load(open(f))["results"][0]["rms"] for f in sys.argv[1:3])
-text, gains = open(sys.argv[3]).read(), open(sys.argv[4]).read()
-bad = []
-for axis in ("heave", "pitch", "roll"):
-    want = "%.4f" % math.sqrt((a[axis] ** 2 + b[axis] ** 2) / 2)
-    m = re.search(r"^cablab tune: %s +pid [0-9.]+ +best reference ([0-9.]+)" % axis, text, re.M)
-    if not m or m.group(1) != want:
-        bad.append("%s: reported %s, want %s" % (axis, m and m.group(1), want))
-if "each on 2 roads of 2 s" not in gains:
-    bad.append("the gains file's header does not say 2 roads")
-for x in bad:
-    print("   ", x)
-sys.exit(1 if bad else 0)
-EOF
-        echo "ok  tune --seeds 2: the reference is the RMS over both roads"
-    else
-        fail "tune --seeds 2 (stderr: $(tr '\n' '|' <"$tmp/tune.err"))"
-    fi
-else
-    fail "tune --seeds 2 did not run: $(cat "$tmp/tune.err")"
-fi
 for bad in 0 1.5 101; do
     if "$cablab" tune scenarios/paper_class_a.lua --controller pid --seeds $bad >/dev/null 2>"$tmp/err"; then
         fail "--seeds $bad was taken"
