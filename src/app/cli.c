@@ -43,6 +43,17 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 
 int cli_is_help(const char *arg) { return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0; }
 
+CliCommon cli_common(const char *arg, const char *usage, int *json)
+{
+    if (cli_is_help(arg)) {
+        fputs(usage, stdout);
+        return CLI_HELP;
+    }
+    if (strcmp(arg, "--json") != 0) return CLI_OWN;
+    *json = 1;
+    return CLI_JSON;
+}
+
 int cli_scenario_arg(const char *cmd, CliScenario *s, int argc, char **argv, int *i)
 {
     const char *a = argv[*i];

@@ -106,12 +106,10 @@ int cmd_bench(int argc, char **argv)
     double wall, four_s = 0, steps_per_s = 0;
 
     for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
+        CliCommon k = cli_common(argv[i], usage, &json);
+        if (k == CLI_HELP) return EXIT_OK;
+        if (k == CLI_JSON) continue;
+        if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
             scenario = argv[++i];
         } else {
             return cli_fail("bench", "unknown argument \"%s\"", argv[i]);

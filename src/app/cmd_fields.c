@@ -34,12 +34,10 @@ int cmd_fields(int argc, char **argv)
     const char *only = NULL;
     int json = 0;
     for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (argv[i][0] != '-' && !only) {
+        CliCommon k = cli_common(argv[i], usage, &json);
+        if (k == CLI_HELP) return EXIT_OK;
+        if (k == CLI_JSON) continue;
+        if (argv[i][0] != '-' && !only) {
             only = strcmp(argv[i], "top") == 0 ? "" : argv[i];
         } else {
             return cli_fail("fields", "unexpected argument \"%s\"", argv[i]);

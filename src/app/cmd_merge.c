@@ -878,12 +878,10 @@ int cmd_merge(int argc, char **argv)
     int json = 0, csv = 0, nfiles = 0, rc = EXIT_INPUT;
     sweep_init(&m.grid);
     for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[i], "--csv") == 0) {
+        CliCommon k = cli_common(argv[i], usage, &json);
+        if (k == CLI_HELP) return EXIT_OK;
+        if (k == CLI_JSON) continue;
+        if (strcmp(argv[i], "--csv") == 0) {
             csv = 1;
         } else if (strcmp(argv[i], "--plot") == 0) {
             if (i + 1 >= argc) return cli_fail("merge", "--plot needs a value");

@@ -32,12 +32,10 @@ int cmd_modes(int argc, char **argv)
 
     scenario_default(&scn);
     for (int i = 1; i < argc; i++) {
-        if (cli_is_help(argv[i])) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
+        CliCommon k = cli_common(argv[i], usage, &json);
+        if (k == CLI_HELP) return EXIT_OK;
+        if (k == CLI_JSON) continue;
+        if (strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
             if (strncmp(argv[++i], "vehicle.", 8) != 0)
                 return cli_fail("modes", "--set %s: only vehicle.* settings change the modes", argv[i]);
             if (scenario_set_text(&scn, argv[i], err, sizeof err)) return cli_fail("modes", "%s", err);

@@ -113,14 +113,9 @@ static int parse(int argc, char **argv, ValArgs *a)
     snprintf(a->scn.name, sizeof a->scn.name, "validation");
     for (int i = 1; i < argc; i++) {
         const char *s = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (cli_is_help(s)) {
-            fputs(usage, stdout);
-            return 1;
-        }
-        if (strcmp(s, "--json") == 0) {
-            a->json = 1;
-            continue;
-        }
+        CliCommon k = cli_common(s, usage, &a->json);
+        if (k == CLI_HELP) return 1;
+        if (k == CLI_JSON) continue;
         if (!takes_value(s))
             return cli_fail("validate", "%s \"%s\"", s[0] == '-' ? "unknown option" : "unexpected argument", s);
         if (!val) return cli_fail("validate", "%s needs a value", s);
