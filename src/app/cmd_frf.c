@@ -273,14 +273,11 @@ int cmd_frf(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int took = cli_scenario_arg("frf", &sa, argc, argv, &i);
-        if (took) {
-            if (took < 0) return EXIT_INPUT;
-        } else if (cli_is_help(a)) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(a, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(a, "--fmin") == 0 || strcmp(a, "--fmax") == 0) {
+        if (took < 0) return EXIT_INPUT;
+        CliCommon k = took ? CLI_OWN : cli_common(a, usage, &json);
+        if (k == CLI_HELP) return EXIT_OK;
+        if (took || k == CLI_JSON) continue;
+        if (strcmp(a, "--fmin") == 0 || strcmp(a, "--fmax") == 0) {
             if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 1e-4, 1e4, strcmp(a, "--fmin") == 0 ? &fmin : &fmax))
                 return EXIT_INPUT;
         } else if (strcmp(a, "--points") == 0) {

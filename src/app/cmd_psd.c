@@ -182,14 +182,11 @@ int cmd_psd(int argc, char **argv)
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int took = cli_scenario_arg("psd", &sa, argc, argv, &i);
-        if (took) {
-            if (took < 0) return EXIT_INPUT;
-        } else if (cli_is_help(a)) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(a, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(a, "--fmax") == 0) {
+        if (took < 0) return EXIT_INPUT;
+        CliCommon k = took ? CLI_OWN : cli_common(a, usage, &json);
+        if (k == CLI_HELP) return EXIT_OK;
+        if (took || k == CLI_JSON) continue;
+        if (strcmp(a, "--fmax") == 0) {
             if (cli_number("psd", a, i + 1 < argc ? argv[++i] : NULL, 0.1, 1e5, &fmax)) return EXIT_INPUT;
         } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
             plot = argv[++i];
