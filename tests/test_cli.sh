@@ -9,21 +9,6 @@
 set -u
 . "$(dirname "$0")/shlib.sh" "$@"
 
-# expect STATUS WANT -- ARGS...: the run of cablab ARGS must exit with
-# STATUS, print nothing on stdout and one line on stderr containing WANT.
-expect() {
-    local status=$1 want=$2
-    shift 3
-    "$cablab" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-    local rc=$? lines
-    lines=$(wc -l <"$tmp/err")
-    if [ "$rc" -ne "$status" ]; then fail "cablab $*: exit $rc, want $status"
-    elif [ -s "$tmp/out" ]; then fail "cablab $*: wrote on stdout: $(head -c 200 "$tmp/out")"
-    elif [ "$lines" -ne 1 ]; then fail "cablab $*: $lines lines on stderr, want 1: $(cat "$tmp/err")"
-    elif ! grep -qF -- "$want" "$tmp/err"; then fail "cablab $*: message lacks \"$want\": $(cat "$tmp/err")"
-    else echo "ok  $status  $(cat "$tmp/err")"
-    fi
-}
 
 scenario() {  # scenario NAME LUA: a scenario file in the temp dir
     printf '%s\n' "$2" >"$tmp/$1.lua"

@@ -120,21 +120,6 @@ assert [(q["a"], q["b"]) for q in p["paired"]] == [("mpc", "skyhook")]
 EOF
 
 # ---- merge refuses what is not the whole grid ------------------------------
-# expect STATUS WANT -- ARGS...: exit STATUS, nothing on stdout, one line on
-# stderr holding WANT
-expect() {
-    local status=$1 want=$2
-    shift 3
-    "$cablab" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-    local rc=$? lines
-    lines=$(wc -l <"$tmp/err")
-    if [ "$rc" -ne "$status" ]; then fail "cablab $*: exit $rc, want $status: $(cat "$tmp/err")"
-    elif [ -s "$tmp/out" ]; then fail "cablab $*: wrote on stdout: $(head -c 200 "$tmp/out")"
-    elif [ "$lines" -ne 1 ]; then fail "cablab $*: $lines lines on stderr, want 1: $(cat "$tmp/err")"
-    elif ! grep -qF -- "$want" "$tmp/err"; then fail "cablab $*: message lacks \"$want\": $(cat "$tmp/err")"
-    else echo "ok  $status  $(cut -c 1-150 "$tmp/err")"
-    fi
-}
 # shard 2 of 3 holds variants 1, 4 and 7: v = ((speed * 2) + horizon) * 2 + seed
 expect 2 "3 of 8 variants are missing: road.speed=5 mpc.horizon=10 road.seed=2; road.speed=10 mpc.horizon=10 road.seed=1; road.speed=10 mpc.horizon=20 road.seed=2" -- \
     merge "$tmp/shard-1.jsonl" "$tmp/shard-3.jsonl"

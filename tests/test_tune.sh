@@ -94,28 +94,17 @@ check scenarios/paper_class_a.lua passive,plugins/skyhook.lua 1 2 2
 check scenarios/paper_bump.lua plugins/skyhook.lua,plugins/lqr.lua 1 3
 
 for bad in 0 1.5 101; do
-    if "$cablab" tune scenarios/paper_class_a.lua --controller pid --seeds $bad >/dev/null 2>"$tmp/err"; then
-        fail "--seeds $bad was taken"
-    elif ! grep -q -- "--seeds" "$tmp/err"; then
-        fail "--seeds $bad refused without naming it: $(cat "$tmp/err")"
-    fi
+    expect 2 "--seeds" -- tune scenarios/paper_class_a.lua --controller pid --seeds $bad
 done
 
-# expect WANT REFS: --reference REFS is refused with status 2, one line on
+# refused WANT REFS: --reference REFS is refused with status 2, one line on
 # stderr containing WANT, nothing on stdout.
-expect() {
-    "$cablab" tune scenarios/paper_class_a.lua --controller pid --reference "$2" --evaluations 3 \
-        --set duration=2 >"$tmp/out" 2>"$tmp/err" </dev/null
-    local rc=$?
-    if [ "$rc" -ne 2 ] || [ -s "$tmp/out" ] || [ "$(wc -l <"$tmp/err")" -ne 1 ] || ! grep -qF -- "$1" "$tmp/err"; then
-        fail "tune --reference \"$2\": exit $rc, stderr: $(cat "$tmp/err")"
-    else
-        echo "ok  2  $(cat "$tmp/err")"
-    fi
+refused() {
+    expect 2 "$1" -- tune scenarios/paper_class_a.lua --controller pid --reference "$2" --evaluations 3 --set duration=2
 }
-expect "--reference" "passive,,x"
-expect "--reference" ",passive"
-expect "--reference" "passive,"
-expect "at most 4" "passive,pid,mpc,fuzzy_pid,plugins/skyhook.lua"
+refused "--reference" "passive,,x"
+refused "--reference" ",passive"
+refused "--reference" "passive,"
+refused "at most 4" "passive,pid,mpc,fuzzy_pid,plugins/skyhook.lua"
 
 finish

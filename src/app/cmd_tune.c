@@ -470,8 +470,8 @@ int cmd_tune(int argc, char **argv)
             if (cli_number("tune", a, val, 2, 1e6, &v)) return EXIT_INPUT;
             t.max_evals = (int)v;
         } else if (strcmp(a, "--seeds") == 0) {
-            if (cli_number("tune", a, val, 1, MAX_SEEDS, &v) || v != floor(v))
-                return cli_fail("tune", "--seeds: a whole number of roads from 1 to %d, not \"%s\"", MAX_SEEDS, val);
+            if (cli_number("tune", a, val, 1, MAX_SEEDS, &v)) return EXIT_INPUT;
+            if (v != floor(v)) return cli_fail("tune", "--seeds: a whole number of roads, not \"%s\"", val);
             t.seeds = (int)v;
         } else if (strcmp(a, "-j") == 0) {
             if (cli_number("tune", a, val, 1, MAX_JOBS, &v)) return EXIT_INPUT;
