@@ -50,48 +50,48 @@ endforeach
 test('test_atomic', find_program('test_atomic.sh'),
   args : [meson.project_source_root(), cablab_exe],
   depends : cablab_exe, timeout : 60, suite : 'cli')
-# Scripts that would spend more than a run may: each ends within 5 s.
-test('test_limits', find_program('test_limits.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 90, suite : 'cli')
-# The key paths of a result in run --json, cablab.run and docs/cli.md.
-test('test_schema', find_program('test_schema.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 60,
-  workdir : meson.project_source_root(), suite : 'cli')
-# The real program on bad input, as a user would give it: exit status, one
-# line on stderr, nothing on stdout; JSON that parses; --help everywhere.
-test('test_cli', find_program('test_cli.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 120,
-  workdir : meson.project_source_root(), suite : 'cli')
-# tune against several references: each axis's reference figure is the
-# lowest of theirs, as run --json measures them; --iso adds the weighted
-# axes against passive; a malformed --reference is refused.
-test('test_tune', find_program('test_tune.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 120,
-  workdir : meson.project_source_root(), suite : 'cli')
-# What run writes for a spreadsheet: --csv --units and --rate, and a
-# program's cablab.output rows through --out.
-test('test_output', find_program('test_output.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 120,
-  workdir : meson.project_source_root(), suite : 'cli')
+# The shell tests of the real program, run from the source root: name,
+# script, suite, timeout [s] and the arguments after the program.
+program_tests = [
+  # scripts that would spend more than a run may: each ends within 5 s
+  ['test_limits', 'test_limits.sh', 'cli', 90, []],
+  # the key paths of a result in run --json, cablab.run and docs/cli.md
+  ['test_schema', 'test_schema.sh', 'cli', 60, []],
+  # bad input as a user would give it: exit status, one line on stderr,
+  # nothing on stdout; JSON that parses; --help everywhere
+  ['test_cli', 'test_cli.sh', 'cli', 120, []],
+  # tune against several references and roads: each axis's reference
+  # figure is the lowest of theirs, the RMS over the roads, as run --json
+  # measures them; --iso adds the weighted axes; bad options are refused
+  ['test_tune', 'test_tune.sh', 'cli', 120, []],
+  # what run writes for a spreadsheet: --csv --units and --rate, and a
+  # program's cablab.output rows through --out
+  ['test_output', 'test_output.sh', 'cli', 120, []],
+  # hostile scenarios and plugins: every attack ends within 5 s with exit
+  # status 2 or 3 and a message naming the limit
+  ['test_hostile_run', 'test_hostile.sh', 'cli', 240, []],
+  # validate and calibrate against the physics (coherence, sensor) and the
+  # shipped calibrated set; test_calibrate redoes that set's fit from the
+  # defaults (a minute or two)
+  ['test_validate', 'test_validate.sh', 'validate', 300, []],
+  ['test_calibrate', 'test_calibrate.sh', 'validate', 900, []],
+  # grids of variants: sweeps, shards and merge (docs/batch.md), and the
+  # GNU parallel path (skipped without parallel).  The speed-up of -j 2 is
+  # a measurement, not a test (a loaded machine decides a timed test): run
+  # `tests/test_sweep.sh build/src/app/cablab speed` on a quiet machine.
+  ['test_sweep', 'test_sweep.sh', 'cli', 180, []],
+  ['test_sweep_parallel', 'test_sweep.sh', 'cli', 180, ['parallel']],
+]
+foreach t : program_tests
+  test(t[0], find_program(t[1]), args : [cablab_exe] + t[4], depends : cablab_exe, timeout : t[3],
+    workdir : meson.project_source_root(), suite : t[2])
+endforeach
+
 # docs/cli.md holds every command's current --help (tools/cli_help.py
 # --write brings it up to date).
 test('test_help_docs', find_program('python3'),
   args : [files('../tools/cli_help.py'), cablab_exe, '--check'], depends : cablab_exe,
   workdir : meson.project_source_root(), suite : 'cli')
-# Hostile scenarios and plugins through the real program: every attack ends
-# within 5 s with exit status 2 or 3 and a message naming the limit.
-test('test_hostile_run', find_program('test_hostile.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 240,
-  workdir : meson.project_source_root(), suite : 'cli')
-# validate and calibrate against the physics (coherence, sensor) and the
-# shipped calibrated set; test_calibrate redoes that set's fit from the
-# spec's defaults (a minute or two).
-test('test_validate', find_program('test_validate.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 300,
-  workdir : meson.project_source_root(), suite : 'validate')
-test('test_calibrate', find_program('test_calibrate.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 900,
-  workdir : meson.project_source_root(), suite : 'validate')
 
 # Figures (gnuplot), frequency responses and labs, through the real program.
 python3 = find_program('python3')
@@ -121,13 +121,3 @@ test('test_lua_api', python3, args : [files('test_lua_api.py'), cablab_exe],
 test('test_lua_api_fields', executable('test_lua_api_fields', 'test_lua_api_fields.c', 'testutil.c',
     dependencies : [core_dep]),
   workdir : meson.project_source_root(), suite : 'plots')
-# Grids of variants: sweeps, shards and merge (docs/batch.md); the GNU
-# parallel path (skipped without parallel).  The speed-up of -j 2 is a
-# measurement, not a test (a loaded machine decides a timed test): run
-# `tests/test_sweep.sh build/src/app/cablab speed` on a quiet machine.
-test('test_sweep', find_program('test_sweep.sh'),
-  args : [cablab_exe], depends : cablab_exe, timeout : 180,
-  workdir : meson.project_source_root(), suite : 'cli')
-test('test_sweep_parallel', find_program('test_sweep.sh'),
-  args : [cablab_exe, 'parallel'], depends : cablab_exe, timeout : 180,
-  workdir : meson.project_source_root(), suite : 'cli')
