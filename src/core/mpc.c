@@ -796,7 +796,6 @@ static void solve(Mpc *p, const Sensors *s)
             }
         }
     }
-    { const char *e = getenv("MPC_RD"); double rf = e ? atof(e) : 0; for (int i = 0; i < NMOUNT; i++) p->g[i] -= rf * p->u_model[i] * U_SCALE; }
     QpInfo info;
     double t0 = now_s();
     int warm = p->have_plan;
