@@ -3,8 +3,9 @@
 # the reference figure it reports for each axis is the lowest RMS of the
 # references on that axis (as `cablab run --json` measures them on the
 # same road), and names the reference it came from; --iso adds the ISO 2631
-# weighted axes against passive; --seeds judges on several roads; a
-# malformed --reference or --seeds is refused.
+# weighted axes against passive; --seeds judges on several roads; --axes
+# keeps J to the axes named; a malformed --reference, --seeds or --axes is
+# refused.
 #
 # usage: test_tune.sh CABLAB   (run from the source root, where scenarios/ is)
 set -u
@@ -65,7 +66,7 @@ if len(report) != len(want):
 names = ", ".join("rms_" + r for r in refs)
 rms = ("rms / min(%s) per axis" % names) if len(refs) > 1 else "rms / " + names
 iso_text = "and ISO 2631 weighted / passive"
-line = "cablab tune: J = the mean over the axes of " + rms + (" " + iso_text if iso else "") + "\n"
+line = "cablab tune: J = the mean over heave, pitch and roll of " + rms + (" " + iso_text if iso else "") + "\n"
 if line not in text:
     bad.append("no line " + line.strip())
 header = "-- " + rms + " of the cab acceleration" + (",\n-- " + iso_text if iso else "") + ": "
@@ -95,6 +96,42 @@ check scenarios/paper_bump.lua plugins/skyhook.lua,plugins/lqr.lua 1 3
 
 for bad in 0 1.5 101; do
     expect 2 "--seeds" -- tune scenarios/paper_class_a.lua --controller pid --seeds $bad
+done
+
+# --axes roll with --iso and the mean: J is the mean of the roll and roll We
+# ratios the report prints, and heave and pitch say they are left out
+if "$cablab" tune scenarios/paper_class_a.lua --controller pid --axes roll --iso --evaluations 3 \
+       --set duration=2 -j 2 >"$tmp/gains.lua" 2>"$tmp/tune.err"; then
+    if python3 - "$tmp/tune.err" "$tmp/gains.lua" <<'EOF'; then
+import re, sys
+text, gains = open(sys.argv[1]).read(), open(sys.argv[2]).read()
+ratios = {m.group(1): m.group(2) for m in re.finditer(r"^cablab tune: (\w+(?: W[ek])?) +pid .*  (x[0-9.]+|not in J: [^\n]+)$", text, re.M)}
+j = re.search(r"the mean over roll of\n.*?: [0-9.]+ at the start, ([0-9.]+) tuned", gains, re.S)
+bad = []
+if set(ratios) != {"heave", "pitch", "roll", "heave Wk", "pitch We", "roll We"}:
+    bad.append("report lines: %s" % sorted(ratios))
+elif not j:
+    bad.append("the gains file does not say J is the mean over roll")
+else:
+    mean = (float(ratios["roll"][1:]) + float(ratios["roll We"][1:])) / 2
+    if abs(float(j.group(1)) - mean) > 1e-3:
+        bad.append("J %s, want the mean of the roll ratios %.4f" % (j.group(1), mean))
+    for axis in ("heave", "pitch", "heave Wk", "pitch We"):
+        if ratios[axis] != "not in J: --axes":
+            bad.append("%s: %s" % (axis, ratios[axis]))
+for b in bad:
+    print("   ", b)
+sys.exit(1 if bad else 0)
+EOF
+        echo "ok  tune --axes roll: J is the roll figures' alone"
+    else
+        fail "tune --axes roll (stderr: $(tr '\n' '|' <"$tmp/tune.err"))"
+    fi
+else
+    fail "tune --axes roll did not run: $(cat "$tmp/tune.err")"
+fi
+for bad in yaw "" heave,,roll; do
+    expect 2 "--axes" -- tune scenarios/paper_class_a.lua --controller pid --axes "$bad"
 done
 
 # refused WANT REFS: --reference REFS is refused with status 2, one line on

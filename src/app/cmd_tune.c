@@ -13,7 +13,9 @@
  * will not buy one axis with another.  J = 1 is the reference (passive by
  * default), lower is better.  With --seeds N every figure is the RMS
  * over N roads (the scenario's seed and the ones after it), so the gains
- * fit the road's statistics rather than one stretch of it.
+ * fit the road's statistics rather than one stretch of it.  --axes keeps
+ * J to some of the axes: what a controller can reach on one axis when the
+ * others are let go is the edge of the trade-off it makes between them.
  * GSL's Nelder-Mead simplex (nmsimplex2) searches in log space, so every
  * gain stays positive and the steps are relative.
  *
@@ -61,7 +63,8 @@ static const char *const fig_name[NFIG] = { "heave", "pitch", "roll", "heave Wk"
 static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
     "                   [--objective mean|max] [--reference NAME[,NAME]...] [--iso]\n"
-    "                   [--evaluations N] [--seeds N] [--set KEY=VALUE]... [--out FILE]\n"
+    "                   [--axes AXIS[,AXIS]...] [--evaluations N] [--seeds N]\n"
+    "                   [--set KEY=VALUE]... [--out FILE]\n"
     "\n"
     "Tunes a controller on the scenario's road by Nelder-Mead (GSL nmsimplex2),\n"
     "minimising J over the ratios rms / rms_ref of the cab heave, pitch and\n"
@@ -82,6 +85,9 @@ static const char usage[] =
     "                   max, J < 1 beats both on every axis\n"
     "  --iso            the ISO 2631 weighted heave (Wk), pitch and roll (We) enter\n"
     "                   J too, each as a ratio to the passive truck's\n"
+    "  --axes A         the axes J counts, of heave, pitch and roll (default all\n"
+    "                   three; with --iso their weighted figures alike): e.g.\n"
+    "                   --axes heave shows how far heave alone can go\n"
     "  --evaluations N  points to try (default 80)\n"
     "  --seeds N        judge every point on N roads, the scenario's road.seed and\n"
     "                   the N - 1 after it, by the RMS over all of them (default 1):\n"
@@ -118,6 +124,8 @@ typedef struct Tune {
     double base[NFIG];           /* the denominators of J's ratios */
     int base_from[NFIG];         /* the index in ref[] each one came from */
     int nfig;                    /* figures in J: the RMS, and the ISO ones with --iso */
+    unsigned axes;               /* bit a: axis a (and its ISO figure) counts in J */
+    char axes_text[64];          /* "heave, pitch and roll", for stderr and the file */
     char jdef[1200];             /* "rms / min(rms_a, rms_b) per axis", for stderr and the file */
     Param p[MAX_PARAMS];
     int np;
@@ -298,6 +306,42 @@ static int evaluate(Tune *t, const gsl_vector *x, double fig[NFIG])
     return 0;
 }
 
+/* Whether figure a enters J: its axis is one of --axes and the
+ * reference moved on it (a bump across both tracks has no roll). */
+static int counts(const Tune *t, int a)
+{
+    return (t->axes >> (a % METRICS_NAXES) & 1) && t->base[a] >= REF_EPS;
+}
+
+/* --axes heave,roll into t->axes and the words J's description uses. */
+static int set_axes(Tune *t, const char *list)
+{
+    char buf[64];
+    if (strlen(list) >= sizeof buf) return cli_fail("tune", "--axes \"%s\": heave, pitch, roll, comma-separated", list);
+    snprintf(buf, sizeof buf, "%s", list);
+    t->axes = 0;
+    for (char *tok = buf, *comma;; tok = comma + 1) {
+        if ((comma = strchr(tok, ','))) *comma = '\0';
+        int a = 0;
+        while (a < METRICS_NAXES && strcmp(tok, fig_name[a])) a++;
+        if (a == METRICS_NAXES)
+            return cli_fail("tune", "--axes \"%s\": \"%s\" is not an axis (heave, pitch, roll, comma-separated)", list, tok);
+        t->axes |= 1u << a;
+        if (!comma) break;
+    }
+    int n = 0, left = 0;
+    for (int a = 0; a < METRICS_NAXES; a++) left += t->axes >> a & 1;
+    t->axes_text[0] = '\0';
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        if (!(t->axes >> a & 1)) continue;
+        size_t used = strlen(t->axes_text);
+        snprintf(t->axes_text + used, sizeof t->axes_text - used, "%s%s", n == 0 ? "" : left == 1 ? " and " : ", ",
+                 fig_name[a]);
+        n++, left--;
+    }
+    return 0;
+}
+
 static double objective(const gsl_vector *x, void *ctx)
 {
     Tune *t = ctx;
@@ -312,7 +356,7 @@ static double objective(const gsl_vector *x, void *ctx)
     double j = 0;
     int axes = 0;
     for (int a = 0; a < t->nfig; a++) {
-        if (t->base[a] < REF_EPS) continue;     /* no motion to compare: a bump across both tracks has no roll */
+        if (!counts(t, a)) continue;
         double ratio = fig[a] / t->base[a];
         j = t->worst ? fmax(j, ratio) : j + ratio;
         axes++;
@@ -399,7 +443,7 @@ static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j
         fprintf(f, "-- (%d points, each on %d roads of %g s).", t->evals, t->seeds, run_scenario(t->run)->duration);
     else
         fprintf(f, "-- (%d simulations of %g s).", t->evals, run_scenario(t->run)->duration);
-    fprintf(f, "  Objective J = %s over heave, pitch and roll of\n", t->worst ? "the largest" : "the mean");
+    fprintf(f, "  Objective J = %s over %s of\n", t->worst ? "the largest" : "the mean", t->axes_text);
     fprintf(f, "-- %s of the cab acceleration%s%s: %.4f at the start, %.4f tuned.\n", t->jdef,
             t->nfig > METRICS_NAXES ? ",\n-- " : "", t->nfig > METRICS_NAXES ? ISO_TEXT : "", j0, t->best);
     fprintf(f, "return {\n");
@@ -434,6 +478,7 @@ int cmd_tune(int argc, char **argv)
     t.max_evals = 80;
     t.seeds = 1;
     t.nfig = METRICS_NAXES;
+    set_axes(&t, "heave,pitch,roll");
     script_opts_default(&opts);
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -455,6 +500,9 @@ int cmd_tune(int argc, char **argv)
         if (strcmp(a, "--controller") == 0) t.name = val;
         else if (strcmp(a, "--out") == 0) out = val;
         else if (strcmp(a, "--reference") == 0) reference = val;
+        else if (strcmp(a, "--axes") == 0) {
+            if ((rc = set_axes(&t, val))) return rc;
+        }
         else if (strcmp(a, "--objective") == 0) {
             if (strcmp(val, "mean") && strcmp(val, "max")) return cli_fail("tune", "--objective: mean or max, not \"%s\"", val);
             t.worst = strcmp(val, "max") == 0;
@@ -518,7 +566,7 @@ int cmd_tune(int argc, char **argv)
         goto done_min;
     }
     set_base(&t);
-    fprintf(stderr, "cablab tune: J = %s over the axes of %s%s%s\n", t.worst ? "the largest" : "the mean", t.jdef,
+    fprintf(stderr, "cablab tune: J = %s over %s of %s%s%s\n", t.worst ? "the largest" : "the mean", t.axes_text, t.jdef,
             t.nfig > METRICS_NAXES ? " " : "", t.nfig > METRICS_NAXES ? ISO_TEXT : "");
     j0 = objective(x, &t);
     if (j0 >= FAILED_J) {
@@ -532,7 +580,8 @@ int cmd_tune(int argc, char **argv)
     if (t.tty) fputc('\n', stderr);
     for (int a = 0; a < t.nfig; a++) {
         char ratio[32] = "not in J: no motion";
-        if (t.base[a] >= REF_EPS) snprintf(ratio, sizeof ratio, "x%.3f", t.best_fig[a] / t.base[a]);
+        if (counts(&t, a)) snprintf(ratio, sizeof ratio, "x%.3f", t.best_fig[a] / t.base[a]);
+        else if (!(t.axes >> (a % METRICS_NAXES) & 1)) snprintf(ratio, sizeof ratio, "not in J: --axes");
         fprintf(stderr, "cablab tune: %-8s  %s %.4f  best reference %.4f (%s)  %s\n", fig_name[a], t.name,
                 t.best_fig[a], t.base[a], t.ref[t.base_from[a]], ratio);
     }
