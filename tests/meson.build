@@ -46,6 +46,12 @@ foreach t : tui_tests
     depends : cablab_exe, timeout : 60, is_parallel : false, suite : 'tui')
 endforeach
 
+# The option parser every command reads its command line with
+# (src/app/cli.c), on its own: each kind of option and each mistake.
+test('test_cli_parse', executable('test_cli_parse', 'test_cli_parse.c', 'testutil.c', '../src/app/cli.c',
+    include_directories : include_directories('../src/app'), dependencies : [core_dep]),
+  suite : 'cli')
+
 # An interrupted run leaves no half-written output file.
 test('test_atomic', find_program('test_atomic.sh'),
   args : [meson.project_source_root(), cablab_exe],

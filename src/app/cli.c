@@ -1,5 +1,16 @@
 /*
- * cli.c -- shared command-line helpers.
+ * cli.c -- the command line of every subcommand.
+ *
+ * A command declares what it takes as a static const table (cli.h): each
+ * entry names an option, its kind and where its value goes, as an offset
+ * into the command's own struct of arguments.  So the checks every option
+ * needs (a value that is missing, a number that is not one or lies out of
+ * range, an option nobody knows) are written once, here, worded the same
+ * for every command, and a table reads as the list of what the command
+ * takes.  cli_parse walks argv once and stops at the first mistake, as the
+ * user typed it from the left.  What ties options together (run's --sweep
+ * needs --jsonl) stays in the command, after the walk: a table says what
+ * each option is, not how they combine.
  */
 #include "cli.h"
 
@@ -42,6 +53,98 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 }
 
 int cli_is_help(const char *arg) { return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0; }
+
+const CliOpt cli_scenario_options[] = {
+    { "scenario", CLI_STR, .off = offsetof(CliScenario, path) },
+    { "--set", CLI_LIST, .off = offsetof(CliScenario, sets), .max = CLI_MAX_SETS,
+      .count = offsetof(CliScenario, nsets) },
+    { "--trust", CLI_FLAG, .off = offsetof(CliScenario, trust) },
+    { .kind = CLI_END },
+};
+
+/* "-" alone is not an option but a file name: stdin. */
+static int is_option(const char *arg) { return arg[0] == '-' && arg[1]; }
+
+/* The entry of table (or of a group in it) that takes arg, and in *base
+ * the base its offsets count from; NULL when none does. */
+static const CliOpt *find(const CliOpt *table, char **base, const char *arg)
+{
+    for (const CliOpt *o = table; o->kind != CLI_END; o++) {
+        char *group_base = *base + o->off;
+        const CliOpt *g = o->kind == CLI_GROUP ? find(o->group, &group_base, arg) : NULL;
+        if (g) {
+            *base = group_base;
+            return g;
+        }
+        if (o->kind != CLI_GROUP && (is_option(arg) ? strcmp(o->name, arg) == 0 : o->name[0] != '-')) return o;
+    }
+    return NULL;
+}
+
+/* The values an option takes after it. */
+static int nvalues(const CliOpt *o)
+{
+    if (o->kind == CLI_FLAG) return 0;
+    return o->kind == CLI_CALL && o->nvalues > 1 ? o->nvalues : 1;
+}
+
+/* Stores what o takes from vals into the struct at base. */
+static int take(const char *cmd, const CliOpt *o, char *base, char *const *vals)
+{
+    char *at = base + o->off;
+    double v;
+    switch (o->kind) {
+    case CLI_FLAG:
+        *(int *)at = 1;
+        return 0;
+    case CLI_STR:
+        *(const char **)at = vals[0];
+        return 0;
+    case CLI_LIST: {
+        int *n = (int *)(base + o->count);
+        if (*n == o->max) return cli_fail(cmd, "at most %d %s options", o->max, o->name);
+        ((char **)at)[(*n)++] = vals[0];
+        return 0;
+    }
+    case CLI_CALL:
+        return o->call(cmd, o, vals, at);
+    default:      /* a number */
+        break;
+    }
+    if (cli_number(cmd, o->name, vals[0], o->lo, o->hi, &v)) return EXIT_INPUT;
+    if (o->kind == CLI_WHOLE && v != floor(v))
+        return cli_fail(cmd, "%s: \"%s\" is not a whole number", o->name, vals[0]);
+    if (o->kind == CLI_NUM) *(double *)at = v;
+    else if (o->kind == CLI_LONG) *(long *)at = (long)v;
+    else *(int *)at = (int)v;
+    return 0;
+}
+
+int cli_parse(const char *cmd, const char *usage, const CliOpt *table, int argc, char **argv, void *base)
+{
+    const char *positional = NULL;    /* the first positional argument, for "one ... at a time" */
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        char *level = base;     /* what the entry's offsets count from */
+        if (cli_is_help(a)) {
+            fputs(usage, stdout);
+            return CLI_HELPED;
+        }
+        const CliOpt *o = find(table, &level, a);
+        int option = is_option(a), rc;
+        if (!o) return cli_fail(cmd, "%s \"%s\"", option ? "unknown option" : "unexpected argument", a);
+        int n = option ? nvalues(o) : 0;
+        if (argc - 1 - i < n)
+            return n > 1 ? cli_fail(cmd, "%s needs %d values", a, n) : cli_fail(cmd, "%s needs a value", a);
+        if (!option && positional && o->kind != CLI_LIST && o->kind != CLI_CALL)
+            return cli_fail(cmd, "one %s at a time (got \"%s\" and \"%s\")", o->name, positional, a);
+        if (!option && !positional) positional = a;
+        /* an option's values follow it; a positional argument is its own */
+        if ((rc = take(cmd, o, level, argv + i + option))) return rc;
+        i += n;
+    }
+    return 0;
+}
 
 CliCommon cli_common(const char *arg, const char *usage, int *json)
 {

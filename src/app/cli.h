@@ -1,9 +1,12 @@
 /*
- * cli.h -- what the subcommands share: exit statuses, option parsing
- * helpers and one way of reporting a bad command line.
+ * cli.h -- what the subcommands share: exit statuses, one option parser
+ * over a table of what each command takes, and one way of reporting a bad
+ * command line.
  */
 #ifndef CABLAB_CLI_H
 #define CABLAB_CLI_H
+
+#include <stddef.h>
 
 #include "scenario.h"
 #include "status.h"
@@ -26,14 +29,75 @@ int cli_is_help(const char *arg);
 typedef enum { CLI_OWN, CLI_HELP, CLI_JSON } CliCommon;
 CliCommon cli_common(const char *arg, const char *usage, int *json);
 
+/* ---- the option table ------------------------------------------------ */
+
+/* What an entry takes and what it stores at its offset.  The numbers are
+ * checked against [lo, hi] by cli_number; CLI_INT and CLI_LONG drop a
+ * fraction, as the options always have (-j 2.5 is -j 2), CLI_WHOLE
+ * refuses one. */
+typedef enum {
+    CLI_END,        /* ends a table */
+    CLI_FLAG,       /* no value: int, set to 1 */
+    CLI_STR,        /* const char *: the value (the last one given counts) */
+    CLI_NUM,        /* double */
+    CLI_INT,        /* int */
+    CLI_LONG,       /* long */
+    CLI_WHOLE,      /* int */
+    CLI_LIST,       /* char *[max]: every value in order, their number in the int at count */
+    CLI_CALL,       /* call checks and stores the value(s) itself */
+    CLI_GROUP,      /* the entries of group, their offsets counted from off */
+} CliKind;
+
+typedef struct CliOpt CliOpt;
+
+/* Takes the values of opt (vals[0], ... vals[nvalues - 1]); at is the base
+ * of the table plus opt->off.  Returns 0, or the status of cli_fail after
+ * reporting a bad value. */
+typedef int (*CliCall)(const char *cmd, const CliOpt *opt, char *const *vals, void *at);
+
+/* One entry.  name is the option ("--csv", "-j"); a name without a dash is
+ * the positional argument (a word not starting with "-", or "-" alone,
+ * which names stdin), and the name is what messages call it ("scenario").
+ * A table has at most one positional entry; of a kind other than CLI_LIST
+ * and CLI_CALL it takes one argument. */
+struct CliOpt {
+    const char *name;
+    CliKind kind;
+    size_t off;               /* of the target, from the base cli_parse is given */
+    double lo, hi;            /* the numbers' range */
+    int max;                  /* CLI_LIST: room in the array */
+    size_t count;             /* CLI_LIST: offset of the int that counts the values */
+    int nvalues;              /* CLI_CALL: values after the option when more than one */
+    CliCall call;             /* CLI_CALL */
+    const char *extra;        /* CLI_CALL: a constant for call (road: the scenario path) */
+    const CliOpt *group;      /* CLI_GROUP */
+};
+
+/* What cli_parse returns after printing the usage for --help or -h: the
+ * command then ends with EXIT_OK. */
+#define CLI_HELPED (-1)
+
+/* Walks argv[1..argc-1] once, left to right: --help or -h prints usage
+ * and ends the walk (CLI_HELPED); every other argument goes to its entry of
+ * table, whose targets lie in the struct at base.  An option's values are
+ * the arguments after it, whatever they look like.  Stops at the first
+ * mistake (an unknown option, a missing value, a number that is not one or
+ * lies out of range, a second positional argument, what a CLI_CALL
+ * refuses) and returns EXIT_INPUT after cli_fail has named the option and
+ * the value; 0 when all was taken.  Targets keep what the command put
+ * there until an option sets them: defaults go in before the call. */
+int cli_parse(const char *cmd, const char *usage, const CliOpt *table, int argc, char **argv, void *base);
+
 /* What the commands that read one scenario file share: the SCENARIO
- * argument, --set KEY=VALUE and --trust. */
+ * argument, --set KEY=VALUE and --trust, as the CLI_GROUP entry
+ * { .kind = CLI_GROUP, .off = offsetof(Args, scenario), .group = cli_scenario_options }. */
 #define CLI_MAX_SETS 64
 typedef struct CliScenario {
     const char *path;            /* NULL until given */
     char *sets[CLI_MAX_SETS];
     int nsets, trust;
 } CliScenario;
+extern const CliOpt cli_scenario_options[];
 
 /* Takes argv[*i] when it is one of those (advancing *i past its value):
  * returns 1, 0 when argv[*i] is something else, or -1 after reporting a
