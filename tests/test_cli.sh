@@ -60,6 +60,24 @@ expect 2 "--gq G or --ruler-mm D" -- \
     validate --measured docs/examples/measured_20kmh.csv --speed 20 --gq 20e-6 --ruler-mm 3
 expect 2 "unknown command" -- frobnicate
 
+# Every command reads its options through one parser (src/app/cli.c): a
+# value option given last, a number out of range or not one, a fraction
+# where a whole number goes, an unknown option, a word where none goes, a
+# second positional argument.
+a=scenarios/paper_class_a.lua
+expect 2 "--plot needs a value" -- merge "$tmp/a.jsonl" --plot
+expect 2 "unknown option \"--jsn\"" -- merge "$tmp/a.jsonl" --jsn
+expect 2 "--set needs a value" -- modes --set
+expect 2 "unexpected argument \"x\"" -- modes x
+expect 2 "--scenario needs a value" -- bench --scenario
+expect 2 "--eval needs 3 values" -- fuzzy --eval heave 0.1
+expect 2 "--eval E: \"x\" is not a number" -- fuzzy --eval heave x 0
+expect 2 "one section at a time (got \"road\" and \"mpc\")" -- fields road mpc
+expect 2 "--points: \"many\" is not a number" -- frf --points many
+expect 2 "--fmax: 0 is out of range" -- psd $a --fmax 0
+expect 2 "N: 9 is out of range" -- lab 9
+expect 2 "N: \"1.5\" is not a whole number" -- lab 1.5
+
 # JSON stays JSON whatever the name holds: quotes, backslashes, a control byte.
 scenario name 'return cablab.scenario { name = "say \"hi\" \\ back\1slash\n", duration = 2, controllers = { "passive" } }'
 json_ok() {  # json_ok WHAT: stdout of the last command parses as JSON

@@ -156,22 +156,3 @@ CliCommon cli_common(const char *arg, const char *usage, int *json)
     *json = 1;
     return CLI_JSON;
 }
-
-int cli_scenario_arg(const char *cmd, CliScenario *s, int argc, char **argv, int *i)
-{
-    const char *a = argv[*i];
-    if (strcmp(a, "--trust") == 0) {
-        s->trust = 1;
-    } else if (strcmp(a, "--set") == 0) {
-        if (*i + 1 >= argc) return cli_fail(cmd, "--set needs a value"), -1;
-        if (s->nsets == CLI_MAX_SETS) return cli_fail(cmd, "at most %d --set options", CLI_MAX_SETS), -1;
-        s->sets[s->nsets++] = argv[++*i];
-    } else if (a[0] == '-') {
-        return 0;
-    } else if (s->path) {
-        return cli_fail(cmd, "one scenario at a time (got \"%s\" and \"%s\")", s->path, a), -1;
-    } else {
-        s->path = a;
-    }
-    return 1;
-}

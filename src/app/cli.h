@@ -99,11 +99,6 @@ typedef struct CliScenario {
 } CliScenario;
 extern const CliOpt cli_scenario_options[];
 
-/* Takes argv[*i] when it is one of those (advancing *i past its value):
- * returns 1, 0 when argv[*i] is something else, or -1 after reporting a
- * bad one with cli_fail. */
-int cli_scenario_arg(const char *cmd, CliScenario *s, int argc, char **argv, int *i);
-
 /* The commands. */
 int cmd_run(int argc, char **argv);
 int cmd_merge(int argc, char **argv);

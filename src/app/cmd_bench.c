@@ -94,10 +94,21 @@ static int qp_lane(Sim *sim)
     return -1;
 }
 
+typedef struct BenchArgs {
+    const char *scenario;
+    int json;
+} BenchArgs;
+
+static const CliOpt options[] = {
+    { "--json", CLI_FLAG, .off = offsetof(BenchArgs, json) },
+    { "--scenario", CLI_STR, .off = offsetof(BenchArgs, scenario) },
+    { .kind = CLI_END },
+};
+
 int cmd_bench(int argc, char **argv)
 {
-    const char *scenario = run_default_scenario();
-    int json = 0, rc, nres = 0;
+    BenchArgs a = { .scenario = run_default_scenario() };
+    int rc, nres = 0;
     char err[512];
     Run *run = NULL;
     ScriptOpts opts;
@@ -105,16 +116,8 @@ int cmd_bench(int argc, char **argv)
     MpcStats qp = { 0 }, sweep[NSWEEP];
     double wall, four_s = 0, steps_per_s = 0;
 
-    for (int i = 1; i < argc; i++) {
-        CliCommon k = cli_common(argv[i], usage, &json);
-        if (k == CLI_HELP) return EXIT_OK;
-        if (k == CLI_JSON) continue;
-        if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
-            scenario = argv[++i];
-        } else {
-            return cli_fail("bench", "unknown argument \"%s\"", argv[i]);
-        }
-    }
+    if ((rc = cli_parse("bench", usage, options, argc, argv, &a))) return rc == CLI_HELPED ? EXIT_OK : rc;
+    const char *scenario = a.scenario;
     script_opts_default(&opts);
     if ((rc = run_open(&run, scenario, &opts, NULL, 0, err, sizeof err))) goto fail;
     if (!run_sim(run)) {
@@ -170,7 +173,7 @@ int cmd_bench(int argc, char **argv)
     getrusage(RUSAGE_SELF, &ru);
     double rss_mb = (double)ru.ru_maxrss / 1024.0;
 
-    if (json) {
+    if (a.json) {
         Json j;
         Emit e;
         json_init(&j, stdout);

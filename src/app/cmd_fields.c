@@ -22,6 +22,17 @@ static const char usage[] =
     "                  \"unit\", \"help\"}, ...]}\n"
     "  -h, --help      this text\n";
 
+typedef struct FieldsArgs {
+    int json;
+    const char *section;      /* NULL: all of them */
+} FieldsArgs;
+
+static const CliOpt options[] = {
+    { "section", CLI_STR, .off = offsetof(FieldsArgs, section) },
+    { "--json", CLI_FLAG, .off = offsetof(FieldsArgs, json) },
+    { .kind = CLI_END },
+};
+
 /* "[0.5, 60]" for a ranged number, "" otherwise. */
 static void range_text(const Field *f, char *buf, size_t len)
 {
@@ -31,21 +42,14 @@ static void range_text(const Field *f, char *buf, size_t len)
 
 int cmd_fields(int argc, char **argv)
 {
-    const char *only = NULL;
-    int json = 0;
-    for (int i = 1; i < argc; i++) {
-        CliCommon k = cli_common(argv[i], usage, &json);
-        if (k == CLI_HELP) return EXIT_OK;
-        if (k == CLI_JSON) continue;
-        if (argv[i][0] != '-' && !only) {
-            only = strcmp(argv[i], "top") == 0 ? "" : argv[i];
-        } else {
-            return cli_fail("fields", "unexpected argument \"%s\"", argv[i]);
-        }
-    }
+    FieldsArgs a = { 0 };
+    int rc = cli_parse("fields", usage, options, argc, argv, &a);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    /* the top-level fields are the section without a name */
+    const char *only = a.section && strcmp(a.section, "top") == 0 ? "" : a.section;
     if (only && !scenario_section(only)) return cli_fail("fields", "no section \"%s\"", only);
     Json j;
-    if (json) {
+    if (a.json) {
         json_init(&j, stdout);
         json_object(&j);
         json_key(&j, "fields");
@@ -59,7 +63,7 @@ int cmd_fields(int argc, char **argv)
             snprintf(path, sizeof path, "%s%s%s", sec->name, *sec->name ? "." : "", f->name);
             field_kind_name(f, kind, sizeof kind);
             range_text(f, range, sizeof range);
-            if (!json) {
+            if (!a.json) {
                 printf("%-26s %-22s %-18s %-8s %s\n", path, kind, range, f->unit, f->help);
                 continue;
             }
@@ -75,7 +79,7 @@ int cmd_fields(int argc, char **argv)
             json_end(&j);
         }
     }
-    if (json) {
+    if (a.json) {
         json_end(&j);
         json_end(&j);
         fputc('\n', stdout);

@@ -262,67 +262,64 @@ static void write_table(const Frf *r)
     }
 }
 
+typedef struct FrfArgs {
+    CliScenario sa;
+    const char *csv, *plot;
+    int json;
+    double fmin, fmax, points;
+} FrfArgs;
+
+static const CliOpt options[] = {
+    { .kind = CLI_GROUP, .off = offsetof(FrfArgs, sa), .group = cli_scenario_options },
+    { "--json", CLI_FLAG, .off = offsetof(FrfArgs, json) },
+    { "--fmin", CLI_NUM, .off = offsetof(FrfArgs, fmin), .lo = 1e-4, .hi = 1e4 },
+    { "--fmax", CLI_NUM, .off = offsetof(FrfArgs, fmax), .lo = 1e-4, .hi = 1e4 },
+    { "--points", CLI_NUM, .off = offsetof(FrfArgs, points), .lo = 2, .hi = FRF_MAX_POINTS },
+    { "--csv", CLI_STR, .off = offsetof(FrfArgs, csv) },
+    { "--plot", CLI_STR, .off = offsetof(FrfArgs, plot) },
+    { .kind = CLI_END },
+};
+
 int cmd_frf(int argc, char **argv)
 {
-    const char *csv = NULL, *plot = NULL;
-    CliScenario sa = { 0 };
-    int json = 0;
-    double fmin = FRF_FMIN, fmax = FRF_FMAX, points = FRF_POINTS;
+    FrfArgs a = { .fmin = FRF_FMIN, .fmax = FRF_FMAX, .points = FRF_POINTS };
+    const CliScenario *sa = &a.sa;
     char err[512];
+    int rc = cli_parse("frf", usage, options, argc, argv, &a);
 
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int took = cli_scenario_arg("frf", &sa, argc, argv, &i);
-        if (took < 0) return EXIT_INPUT;
-        CliCommon k = took ? CLI_OWN : cli_common(a, usage, &json);
-        if (k == CLI_HELP) return EXIT_OK;
-        if (took || k == CLI_JSON) continue;
-        if (strcmp(a, "--fmin") == 0 || strcmp(a, "--fmax") == 0) {
-            if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 1e-4, 1e4, strcmp(a, "--fmin") == 0 ? &fmin : &fmax))
-                return EXIT_INPUT;
-        } else if (strcmp(a, "--points") == 0) {
-            if (cli_number("frf", a, i + 1 < argc ? argv[++i] : NULL, 2, FRF_MAX_POINTS, &points)) return EXIT_INPUT;
-        } else if (strcmp(a, "--csv") == 0 && i + 1 < argc) {
-            csv = argv[++i];
-        } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
-            plot = argv[++i];
-        } else {
-            return cli_fail("frf", "unknown option \"%s\"", a);
-        }
-    }
-    if (fmin >= fmax) return cli_fail("frf", "--fmin %g must be below --fmax %g", fmin, fmax);
-    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("frf", "%s", err);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (a.fmin >= a.fmax) return cli_fail("frf", "--fmin %g must be below --fmax %g", a.fmin, a.fmax);
+    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("frf", "%s", err);
 
     Scenario scn;
-    int rc = EXIT_OK;
-    if (sa.path) {
+    if (sa->path) {
         Script *script = NULL;
         ScriptOpts opts;
         script_opts_default(&opts);
-        opts.trust = sa.trust;
-        rc = run_load(sa.path, &opts, sa.sets, sa.nsets, &script, &scn, err, sizeof err);
+        opts.trust = sa->trust;
+        rc = run_load(sa->path, &opts, sa->sets, sa->nsets, &script, &scn, err, sizeof err);
         if (!rc && script_is_program(script)) {
-            snprintf(err, sizeof err, "%s is a program, not a scenario table", sa.path);
+            snprintf(err, sizeof err, "%s is a program, not a scenario table", sa->path);
             rc = EXIT_INPUT;
         }
         script_free(script);
     } else {
         scenario_default(&scn);
-        for (int i = 0; i < sa.nsets && !rc; i++)
-            rc = scenario_set_text(&scn, sa.sets[i], err, sizeof err) ? EXIT_INPUT : EXIT_OK;
+        for (int i = 0; i < sa->nsets && !rc; i++)
+            rc = scenario_set_text(&scn, sa->sets[i], err, sizeof err) ? EXIT_INPUT : EXIT_OK;
     }
     if (rc) {
         fprintf(stderr, "cablab frf: %s\n", err);
         return rc;
     }
 
-    Frf r = { .n = (size_t)points };
-    rc = frf_compute(&r, &scn, sa.path != NULL, fmin, fmax, err, sizeof err);
+    Frf r = { .n = (size_t)a.points };
+    rc = frf_compute(&r, &scn, sa->path != NULL, a.fmin, a.fmax, err, sizeof err);
     if (rc) fprintf(stderr, "cablab frf: %s\n", err);
-    if (!rc && csv) rc = write_csv(&r, csv);
-    if (!rc && plot) rc = write_plot(&r, plot, sa.path ? scn.name : "default truck");
+    if (!rc && a.csv) rc = write_csv(&r, a.csv);
+    if (!rc && a.plot) rc = write_plot(&r, a.plot, sa->path ? scn.name : "default truck");
     if (!rc) {
-        if (json) write_json(&r);
+        if (a.json) write_json(&r);
         else write_table(&r);
     }
     frf_free(&r);

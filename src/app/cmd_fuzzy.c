@@ -45,48 +45,62 @@ static void snap_zero(const FuzzyCfg *c, int axis, double out[3])
         if (fabs(out[o]) < ROUND_OFF * c->axis[axis].out_range[o]) out[o] = 0;
 }
 
+#define FUZZY_MAX_SETS 32
+
+typedef struct FuzzyArgs {
+    const char *scenario, *out, *eval_axis;
+    char *sets[FUZZY_MAX_SETS];
+    int nsets, axis;          /* --axis, -1: all three */
+    double e, ec;
+} FuzzyArgs;
+
+static int axis_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    (void)opt;
+    if ((((FuzzyArgs *)at)->axis = axis_index(vals[0])) < 0) return cli_fail(cmd, "--axis: heave, pitch or roll");
+    return 0;
+}
+
+/* --eval AXIS E EC; the axis is checked once the command line is read. */
+static int eval_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    FuzzyArgs *a = at;
+    (void)opt;
+    a->eval_axis = vals[0];
+    return cli_number(cmd, "--eval E", vals[1], -1e9, 1e9, &a->e) ||
+           cli_number(cmd, "--eval EC", vals[2], -1e9, 1e9, &a->ec) ? EXIT_INPUT : 0;
+}
+
+static const CliOpt options[] = {
+    { "scenario", CLI_STR, .off = offsetof(FuzzyArgs, scenario) },
+    { "--export-fll", CLI_STR, .off = offsetof(FuzzyArgs, out) },
+    { "--axis", CLI_CALL, .call = axis_opt },
+    { "--eval", CLI_CALL, .nvalues = 3, .call = eval_opt },
+    { "--set", CLI_LIST, .off = offsetof(FuzzyArgs, sets), .max = FUZZY_MAX_SETS, .count = offsetof(FuzzyArgs, nsets) },
+    { .kind = CLI_END },
+};
+
 int cmd_fuzzy(int argc, char **argv)
 {
-    const char *scenario = NULL, *out = NULL, *eval_axis = NULL;
-    char *sets[32], err[512];
-    int nsets = 0, axis = -1, rc = EXIT_OK;
-    double e = 0, ec = 0;
+    FuzzyArgs a = { .axis = -1 };
+    char err[512];
+    int rc = cli_parse("fuzzy", usage, options, argc, argv, &a);
     Script *script = NULL;
     Scenario scn;
 
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (cli_is_help(a)) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(a, "--export-fll") == 0 && i + 1 < argc) {
-            out = argv[++i];
-        } else if (strcmp(a, "--axis") == 0 && i + 1 < argc) {
-            if ((axis = axis_index(argv[++i])) < 0) return cli_fail("fuzzy", "--axis: heave, pitch or roll");
-        } else if (strcmp(a, "--eval") == 0 && i + 3 < argc) {
-            eval_axis = argv[++i];
-            if (cli_number("fuzzy", "--eval E", argv[++i], -1e9, 1e9, &e) ||
-                cli_number("fuzzy", "--eval EC", argv[++i], -1e9, 1e9, &ec))
-                return EXIT_INPUT;
-        } else if (strcmp(a, "--set") == 0 && i + 1 < argc && nsets < 32) {
-            sets[nsets++] = argv[++i];
-        } else if (a[0] != '-' && !scenario) {
-            scenario = a;
-        } else {
-            return cli_fail("fuzzy", "unexpected argument \"%s\"", a);
-        }
-    }
-    if (!out && !eval_axis) return cli_fail("fuzzy", "--export-fll FILE or --eval AXIS E EC is needed");
-    if (eval_axis && axis_index(eval_axis) < 0) return cli_fail("fuzzy", "--eval: the axis is heave, pitch or roll");
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (!a.out && !a.eval_axis) return cli_fail("fuzzy", "--export-fll FILE or --eval AXIS E EC is needed");
+    if (a.eval_axis && axis_index(a.eval_axis) < 0)
+        return cli_fail("fuzzy", "--eval: the axis is heave, pitch or roll");
 
-    if (scenario) {
+    if (a.scenario) {
         ScriptOpts opts;
         script_opts_default(&opts);
-        if ((rc = run_load(scenario, &opts, sets, nsets, &script, &scn, err, sizeof err))) goto fail;
+        if ((rc = run_load(a.scenario, &opts, a.sets, a.nsets, &script, &scn, err, sizeof err))) goto fail;
     } else {
         scenario_default(&scn);
-        for (int i = 0; i < nsets; i++)
-            if (scenario_set_text(&scn, sets[i], err, sizeof err)) {
+        for (int i = 0; i < a.nsets; i++)
+            if (scenario_set_text(&scn, a.sets[i], err, sizeof err)) {
                 rc = EXIT_INPUT;
                 goto fail;
             }
@@ -98,30 +112,30 @@ int cmd_fuzzy(int argc, char **argv)
         rc = EXIT_INPUT;
         goto fail;
     }
-    if (eval_axis) {
+    if (a.eval_axis) {
         double direct[3], table[3];
         FuzzyLut *lut = fuzzy_lut_new(fz);
-        fuzzy_infer(fz, axis_index(eval_axis), e, ec, direct);
-        snap_zero(fz, axis_index(eval_axis), direct);
-        printf("%s e=%g ec=%g\n  direct inference  dKp %.6g  dKi %.6g  dKd %.6g\n", eval_axis, e, ec, direct[0],
+        fuzzy_infer(fz, axis_index(a.eval_axis), a.e, a.ec, direct);
+        snap_zero(fz, axis_index(a.eval_axis), direct);
+        printf("%s e=%g ec=%g\n  direct inference  dKp %.6g  dKi %.6g  dKd %.6g\n", a.eval_axis, a.e, a.ec, direct[0],
                direct[1], direct[2]);
         if (lut) {
-            fuzzy_lut_eval(lut, axis_index(eval_axis), e, ec, table);
-            snap_zero(fz, axis_index(eval_axis), table);
+            fuzzy_lut_eval(lut, axis_index(a.eval_axis), a.e, a.ec, table);
+            snap_zero(fz, axis_index(a.eval_axis), table);
             printf("  lookup table      dKp %.6g  dKi %.6g  dKd %.6g\n", table[0], table[1], table[2]);
         }
         fuzzy_lut_free(lut);
     }
-    if (out) {
+    if (a.out) {
         AFile af;
-        FILE *f = afile_open(&af, out, err, sizeof err);
+        FILE *f = afile_open(&af, a.out, err, sizeof err);
         if (!f) {
             rc = EXIT_INPUT;
             goto fail;
         }
-        if ((axis >= 0 ? fuzzy_export_fll(fz, axis, f) : fuzzy_export_fll_all(fz, f)) != 0) {
+        if ((a.axis >= 0 ? fuzzy_export_fll(fz, a.axis, f) : fuzzy_export_fll_all(fz, f)) != 0) {
             afile_abort(&af);
-            snprintf(err, sizeof err, "%s: write error", out);
+            snprintf(err, sizeof err, "%s: write error", a.out);
             rc = EXIT_INPUT;
             goto fail;
         }

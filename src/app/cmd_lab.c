@@ -193,45 +193,40 @@ static int lab_step(const Lab *lab, const Step *st, const char *data, const char
     return EXIT_INPUT;
 }
 
+typedef struct LabArgs {
+    int n, answers;           /* n: 0 until given */
+    const char *plot;
+    char *sets[CLI_MAX_SETS];
+    int nsets;
+} LabArgs;
+
+static const CliOpt options[] = {
+    { "N", CLI_WHOLE, .off = offsetof(LabArgs, n), .lo = 1, .hi = NLABS },
+    { "--answers", CLI_FLAG, .off = offsetof(LabArgs, answers) },
+    { "--plot", CLI_STR, .off = offsetof(LabArgs, plot) },
+    { "--set", CLI_LIST, .off = offsetof(LabArgs, sets), .max = CLI_MAX_SETS, .count = offsetof(LabArgs, nsets) },
+    { .kind = CLI_END },
+};
+
 int cmd_lab(int argc, char **argv)
 {
-    int n = 0, answers = 0;
-    const char *plot = NULL;
-    CliScenario sa = { 0 };
+    LabArgs a = { .n = 0 };
     char err[256];
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (cli_is_help(a)) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        } else if (strcmp(a, "--answers") == 0) {
-            answers = 1;
-        } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
-            plot = argv[++i];
-        } else if (strcmp(a, "--set") == 0) {
-            if (cli_scenario_arg("lab", &sa, argc, argv, &i) < 0) return EXIT_INPUT;
-        } else if (!n && a[0] != '-') {
-            double v = 0;
-            if (cli_number("lab", "N", a, 1, NLABS, &v)) return EXIT_INPUT;
-            if (v != (int)v) return cli_fail("lab", "N is a whole number 1-%d", NLABS);
-            n = (int)v;
-        } else {
-            return cli_fail("lab", "unknown argument \"%s\"", a);
-        }
-    }
-    if (!n) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", NLABS);
-    if (plot && !answers) return cli_fail("lab", "--plot draws the answer key's figure: give --answers too");
-    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("lab", "%s", err);
+    int rc = cli_parse("lab", usage, options, argc, argv, &a);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (!a.n) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", NLABS);
+    if (a.plot && !a.answers) return cli_fail("lab", "--plot draws the answer key's figure: give --answers too");
+    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("lab", "%s", err);
 
-    const Lab *lab = &lab_table[n - 1];
+    const Lab *lab = &lab_table[a.n - 1];
     ScriptOpts o;
     script_opts_default(&o);
     const char *data = o.data_dir ? o.data_dir : ".";
     char buf[1200];
-    printf("Lab %d: %s\n", n, lab->title);
+    printf("Lab %d: %s\n", a.n, lab->title);
     printf("handout:   %s/%s\n", data, lab->handout);
     printf("scenario:  %s/%s\n", data, lab->scenario);
-    if (!answers) {
+    if (!a.answers) {
         printf("\nstart with:\n");
         for (int k = 0; k < 2 && lab->steps[k].question; k++) {
             printf("  cablab");
@@ -239,17 +234,16 @@ int cmd_lab(int argc, char **argv)
                 printf(" %s", expand(lab->steps[k].args[j], lab, data, "FILE.png", buf, sizeof buf));
             printf("    # %s\n", lab->steps[k].question);
         }
-        printf("\nthe answer key, computed now: cablab lab %d --answers [--plot FILE.png]\n", n);
+        printf("\nthe answer key, computed now: cablab lab %d --answers [--plot FILE.png]\n", a.n);
         return EXIT_OK;
     }
     for (int k = 0; k < LAB_MAX_STEPS && lab->steps[k].question; k++) {
         const Step *st = &lab->steps[k];
-        if (is_figure(st) && !plot) {
-            printf("\n== %s: cablab lab %d --answers --plot FILE.png draws it\n", st->question, n);
+        if (is_figure(st) && !a.plot) {
+            printf("\n== %s: cablab lab %d --answers --plot FILE.png draws it\n", st->question, a.n);
             continue;
         }
-        int rc = lab_step(lab, st, data, plot, sa.sets, sa.nsets);
-        if (rc) {
+        if ((rc = lab_step(lab, st, data, a.plot, a.sets, a.nsets))) {
             fprintf(stderr, "cablab lab: question \"%s\" failed with exit status %d\n", st->question, rc);
             return rc;
         }
@@ -261,25 +255,34 @@ int cmd_lab(int argc, char **argv)
  * term centre of the seven-term partition. */
 #define SURFACE_POINTS 49
 
-/* `surface SCENARIO [--plot FILE] [--set K=V]...`: the fuzzy PID's gain
- * changes over (e, ec) for cab heave, from the scenario's fuzzy system
- * (direct inference, as the LUT is tested against it). */
+typedef struct SurfaceArgs {
+    CliScenario sa;
+    const char *plot;
+} SurfaceArgs;
+
+static const CliOpt surface_options[] = {
+    { .kind = CLI_GROUP, .off = offsetof(SurfaceArgs, sa), .group = cli_scenario_options },
+    { "--plot", CLI_STR, .off = offsetof(SurfaceArgs, plot) },
+    { .kind = CLI_END },
+};
+
+static const char surface_usage[] = "usage (a step of cablab lab): surface SCENARIO [--plot FILE] [--set K=V]...\n";
+
+/* The fuzzy PID's gain changes over (e, ec) for cab heave, from the
+ * scenario's fuzzy system (direct inference, as the LUT is tested against
+ * it). */
 static int cmd_surface(int argc, char **argv)
 {
-    CliScenario sa = { 0 };
-    const char *plot = NULL;
+    SurfaceArgs a = { .plot = NULL };
+    const CliScenario *sa = &a.sa;
     char err[512];
-    for (int i = 1; i < argc; i++) {
-        int took = cli_scenario_arg("lab", &sa, argc, argv, &i);
-        if (took < 0) return EXIT_INPUT;
-        if (!took && strcmp(argv[i], "--plot") == 0 && i + 1 < argc) plot = argv[++i];
-        else if (!took) return cli_fail("lab", "unknown argument \"%s\"", argv[i]);
-    }
+    int rc = cli_parse("lab", surface_usage, surface_options, argc, argv, &a);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
     Scenario scn;
     Script *script = NULL;
     ScriptOpts opts;
     script_opts_default(&opts);
-    int rc = run_load(sa.path, &opts, sa.sets, sa.nsets, &script, &scn, err, sizeof err);
+    rc = run_load(sa->path, &opts, sa->sets, sa->nsets, &script, &scn, err, sizeof err);
     script_free(script);
     if (rc) {
         fprintf(stderr, "cablab lab: %s\n", err);
@@ -287,13 +290,13 @@ static int cmd_surface(int argc, char **argv)
     }
     const FuzzyPidCfg *fp = scenario_ctrl_cfg_const(&scn, "fuzzy_pid");
     if (!fp) {
-        fprintf(stderr, "cablab lab: %s has no fuzzy_pid settings\n", sa.path);
+        fprintf(stderr, "cablab lab: %s has no fuzzy_pid settings\n", sa->path);
         return EXIT_INPUT;
     }
     const FuzzyCfg *c = &fp->fuzzy;
     const FuzzyAxisCfg *ax = &c->axis[FUZZY_HEAVE];
     double d[FUZZY_NOUT];
-    if (!plot) {
+    if (!a.plot) {
         printf("dKp of heave at the term centres (rows e, columns ec)\n%10s", "e \\ ec");
         for (int j = 0; j < FUZZY_NTERMS; j++) printf(" %8.3g", ax->ec_range * (j - 3) / 3.0);
         printf("\n");
@@ -309,7 +312,7 @@ static int cmd_surface(int argc, char **argv)
         }
         return EXIT_OK;
     }
-    Plot *p = plot_open(plot, 1500, 520, err, sizeof err);
+    Plot *p = plot_open(a.plot, 1500, 520, err, sizeof err);
     if (!p) {
         fprintf(stderr, "cablab lab: %s\n", err);
         return EXIT_INPUT;

@@ -255,7 +255,10 @@ typedef struct Merge {
     int grid_file, grid_line;   /* the line the grid was taken from */
     Jv sets;                /* the grid's fixed --sets, kept for the output */
     Variant *var;
-    char *const *files;
+    /* the command line: the files at the front of argv, in their order */
+    char **files;
+    int nfiles, json, csv;
+    const char *plot;
 } Merge;
 
 static void merge_free(Merge *m)
@@ -870,41 +873,45 @@ static int write_plot(const Merge *m, const char *path, char *err, size_t errlen
     return plot_close(pl, err, errlen);
 }
 
+/* A FILE: into the slot of argv the walk has passed, so the files need no
+ * room of their own. */
+static int add_file(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    Merge *m = at;
+    (void)cmd, (void)opt;
+    m->files[m->nfiles++] = vals[0];
+    return 0;
+}
+
+static const CliOpt options[] = {
+    { "file", CLI_CALL, .call = add_file },
+    { "--json", CLI_FLAG, .off = offsetof(Merge, json) },
+    { "--csv", CLI_FLAG, .off = offsetof(Merge, csv) },
+    { "--plot", CLI_STR, .off = offsetof(Merge, plot) },
+    { .kind = CLI_END },
+};
+
 int cmd_merge(int argc, char **argv)
 {
     Merge m = { .files = argv + 1 };
-    const char *plot = NULL;
     char err[512];
-    int json = 0, csv = 0, nfiles = 0, rc = EXIT_INPUT;
+    int rc = cli_parse("merge", usage, options, argc, argv, &m);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (!m.nfiles) return cli_fail("merge", "which files? e.g. cablab merge shard-*.jsonl");
+    if (m.json && m.csv) return cli_fail("merge", "--json or --csv, not both");
+    if (m.plot && plot_check_path(m.plot, err, sizeof err)) return cli_fail("merge", "%s", err);
+    rc = EXIT_INPUT;
     sweep_init(&m.grid);
-    for (int i = 1; i < argc; i++) {
-        CliCommon k = cli_common(argv[i], usage, &json);
-        if (k == CLI_HELP) return EXIT_OK;
-        if (k == CLI_JSON) continue;
-        if (strcmp(argv[i], "--csv") == 0) {
-            csv = 1;
-        } else if (strcmp(argv[i], "--plot") == 0) {
-            if (i + 1 >= argc) return cli_fail("merge", "--plot needs a value");
-            plot = argv[++i];
-        } else if (argv[i][0] == '-' && argv[i][1]) {
-            return cli_fail("merge", "unknown option \"%s\"", argv[i]);
-        } else {
-            argv[1 + nfiles++] = argv[i];     /* the files, in order, at the front */
-        }
-    }
-    if (!nfiles) return cli_fail("merge", "which files? e.g. cablab merge shard-*.jsonl");
-    if (json && csv) return cli_fail("merge", "--json or --csv, not both");
-    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("merge", "%s", err);
     for (const MetricsField *f = metrics_fields; f->key && m.nfig < (int)(sizeof m.fig / sizeof m.fig[0]); f++)
         if (f->reduction) {
             m.fig[m.nfig].f = f;
             snprintf(m.fig[m.nfig].head, sizeof m.fig[m.nfig].head, "%.9s", f->label);
             m.nfig++;
         }
-    for (int fi = 0; fi < nfiles; fi++)
+    for (int fi = 0; fi < m.nfiles; fi++)
         if (read_file(&m, fi)) goto done;
     if (!m.var) {
-        fprintf(stderr, "cablab merge: no lines in %s%s\n", m.files[0], nfiles > 1 ? " and the others" : "");
+        fprintf(stderr, "cablab merge: no lines in %s%s\n", m.files[0], m.nfiles > 1 ? " and the others" : "");
         goto done;
     }
     if (name_variants(&m, 0) + name_variants(&m, 1)) goto done;
@@ -917,10 +924,10 @@ int cmd_merge(int argc, char **argv)
                     m.files[m.var[v].file], m.var[v].line, m.var[v].status);
             rc = EXIT_SIM;
         }
-    if (json) write_json(&m, stdout);
-    else if (csv) write_csv(&m, stdout);
+    if (m.json) write_json(&m, stdout);
+    else if (m.csv) write_csv(&m, stdout);
     else write_table(&m, stdout);
-    if (plot && write_plot(&m, plot, err, sizeof err)) {
+    if (m.plot && write_plot(&m, m.plot, err, sizeof err)) {
         fprintf(stderr, "cablab merge: %s\n", err);
         rc = EXIT_INPUT;
     }

@@ -21,35 +21,45 @@ static const char usage[] =
     "  --set K=V       override a vehicle parameter, e.g. --set vehicle.cab_mass=1100\n"
     "  -h, --help      this text\n";
 
+typedef struct ModesArgs {
+    Scenario scn;
+    int json;
+} ModesArgs;
+
+/* --set K=V, of the vehicle only: nothing else moves a mode. */
+static int vehicle_set(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    char err[256];
+    (void)opt;
+    if (strncmp(vals[0], "vehicle.", 8) != 0)
+        return cli_fail(cmd, "--set %s: only vehicle.* settings change the modes", vals[0]);
+    return scenario_set_text(&((ModesArgs *)at)->scn, vals[0], err, sizeof err) ? cli_fail(cmd, "%s", err) : 0;
+}
+
+static const CliOpt options[] = {
+    { "--json", CLI_FLAG, .off = offsetof(ModesArgs, json) },
+    { "--set", CLI_CALL, .call = vehicle_set },
+    { .kind = CLI_END },
+};
+
 int cmd_modes(int argc, char **argv)
 {
-    Scenario scn;
+    ModesArgs a = { .json = 0 };
     Model m;
     Linear lin;
     Mode modes[NQ];
     char err[256];
-    int json = 0;
 
-    scenario_default(&scn);
-    for (int i = 1; i < argc; i++) {
-        CliCommon k = cli_common(argv[i], usage, &json);
-        if (k == CLI_HELP) return EXIT_OK;
-        if (k == CLI_JSON) continue;
-        if (strcmp(argv[i], "--set") == 0 && i + 1 < argc) {
-            if (strncmp(argv[++i], "vehicle.", 8) != 0)
-                return cli_fail("modes", "--set %s: only vehicle.* settings change the modes", argv[i]);
-            if (scenario_set_text(&scn, argv[i], err, sizeof err)) return cli_fail("modes", "%s", err);
-        } else {
-            return cli_fail("modes", "unknown argument \"%s\"", argv[i]);
-        }
-    }
-    if (model_init(&m, &scn.vehicle, err, sizeof err)) return cli_fail("modes", "%s", err);
+    scenario_default(&a.scn);
+    int rc = cli_parse("modes", usage, options, argc, argv, &a);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (model_init(&m, &a.scn.vehicle, err, sizeof err)) return cli_fail("modes", "%s", err);
     if (linear_new(&lin, &m) || linear_modes(&lin, modes)) {
         fprintf(stderr, "cablab modes: the eigenvalue problem could not be solved\n");
         return EXIT_SIM;
     }
     linear_free(&lin);
-    if (json) {
+    if (a.json) {
         Json j;
         json_init(&j, stdout);
         json_object(&j);

@@ -170,42 +170,42 @@ static int write_plot(const Spectra *s, Sim *sim, const char *path, char *err, s
     return plot_close(p, err, errlen);
 }
 
+typedef struct PsdArgs {
+    CliScenario sa;
+    const char *plot;
+    int json;
+    double fmax;
+} PsdArgs;
+
+static const CliOpt options[] = {
+    { .kind = CLI_GROUP, .off = offsetof(PsdArgs, sa), .group = cli_scenario_options },
+    { "--json", CLI_FLAG, .off = offsetof(PsdArgs, json) },
+    { "--fmax", CLI_NUM, .off = offsetof(PsdArgs, fmax), .lo = 0.1, .hi = 1e5 },
+    { "--plot", CLI_STR, .off = offsetof(PsdArgs, plot) },
+    { .kind = CLI_END },
+};
+
 int cmd_psd(int argc, char **argv)
 {
-    const char *plot = NULL;
-    CliScenario sa = { 0 };
-    int json = 0;
-    double fmax = PSD_FMAX;
+    PsdArgs a = { .fmax = PSD_FMAX };
+    const CliScenario *sa = &a.sa;
     ScriptOpts opts;
     char err[512];
+    int rc = cli_parse("psd", usage, options, argc, argv, &a);
 
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int took = cli_scenario_arg("psd", &sa, argc, argv, &i);
-        if (took < 0) return EXIT_INPUT;
-        CliCommon k = took ? CLI_OWN : cli_common(a, usage, &json);
-        if (k == CLI_HELP) return EXIT_OK;
-        if (took || k == CLI_JSON) continue;
-        if (strcmp(a, "--fmax") == 0) {
-            if (cli_number("psd", a, i + 1 < argc ? argv[++i] : NULL, 0.1, 1e5, &fmax)) return EXIT_INPUT;
-        } else if (strcmp(a, "--plot") == 0 && i + 1 < argc) {
-            plot = argv[++i];
-        } else {
-            return cli_fail("psd", "unknown option \"%s\"", a);
-        }
-    }
-    if (!sa.path) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
-    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("psd", "%s", err);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (!sa->path) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
+    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("psd", "%s", err);
     script_opts_default(&opts);
-    opts.trust = sa.trust;
+    opts.trust = sa->trust;
 
     Run *run = NULL;
     PlotTrace tr;
     Spectra s = { 0 };
-    int rc = run_open(&run, sa.path, &opts, sa.sets, sa.nsets, err, sizeof err);
+    rc = run_open(&run, sa->path, &opts, sa->sets, sa->nsets, err, sizeof err);
     Sim *sim = rc ? NULL : run_sim(run);
     if (!rc && !sim) {
-        snprintf(err, sizeof err, "%s is a program, not a scenario table", sa.path);
+        snprintf(err, sizeof err, "%s is a program, not a scenario table", sa->path);
         rc = EXIT_INPUT;
     }
     if (rc) {
@@ -222,14 +222,14 @@ int cmd_psd(int argc, char **argv)
         fprintf(stderr, "cablab psd: %zu samples after the settle time: too few for a spectrum "
                         "(a longer duration, or a shorter settle)\n", tr.n);
         rc = EXIT_INPUT;
-    } else if (spectra_compute(&s, &tr, scn->dt, fmax)) {
+    } else if (spectra_compute(&s, &tr, scn->dt, a.fmax)) {
         fprintf(stderr, "cablab psd: out of memory\n");
         rc = EXIT_SIM;
     } else {
-        if (plot && write_plot(&s, sim, plot, err, sizeof err)) {
+        if (a.plot && write_plot(&s, sim, a.plot, err, sizeof err)) {
             fprintf(stderr, "cablab psd: %s\n", err);
             rc = EXIT_INPUT;
-        } else if (json) {
+        } else if (a.json) {
             write_json(&s, sim);
         } else {
             write_table(&s, sim);
