@@ -65,18 +65,31 @@ expect 2 "unknown command" -- frobnicate
 # where a whole number goes, an unknown option, a word where none goes, a
 # second positional argument.
 a=scenarios/paper_class_a.lua
+expect 2 "--every needs a value" -- run $a --csv "$tmp/r.csv" --every
+expect 2 "--max-cpu: -1 is out of range" -- run $a --max-cpu -1
+expect 2 "--rate: \"fast\" is not a number" -- run $a --csv "$tmp/r.csv" --rate fast
+expect 2 "one scenario at a time (got \"$a\" and \"x.lua\")" -- run $a x.lua
 expect 2 "--plot needs a value" -- merge "$tmp/a.jsonl" --plot
 expect 2 "unknown option \"--jsn\"" -- merge "$tmp/a.jsonl" --jsn
 expect 2 "--set needs a value" -- modes --set
 expect 2 "unexpected argument \"x\"" -- modes x
+expect 2 "--speed needs a value" -- road --class B --duration 2 --psd --speed
+expect 2 "unknown option \"--clas\"" -- road --clas B --speed 10 --duration 2 --psd
 expect 2 "--scenario needs a value" -- bench --scenario
+expect 2 "--evaluations: 1 is out of range" -- tune $a --controller pid --evaluations 1
+expect 2 "--controller needs a value" -- tune $a --controller
 expect 2 "--eval needs 3 values" -- fuzzy --eval heave 0.1
 expect 2 "--eval E: \"x\" is not a number" -- fuzzy --eval heave x 0
+expect 2 "--fs: 0 is out of range" -- validate --measured docs/examples/measured_20kmh.csv --speed 20 --gq 20e-6 --fs 0
+expect 2 "unexpected argument \"x\"" -- validate x
+expect 2 "--tol needs a value" -- calibrate --ruler-mm 3 --point 20:0.26 --out "$tmp/c.lua" --tol
+expect 2 "unknown option \"--poin\"" -- calibrate --ruler-mm 3 --poin 20:0.26
 expect 2 "one section at a time (got \"road\" and \"mpc\")" -- fields road mpc
 expect 2 "--points: \"many\" is not a number" -- frf --points many
 expect 2 "--fmax: 0 is out of range" -- psd $a --fmax 0
 expect 2 "N: 9 is out of range" -- lab 9
 expect 2 "N: \"1.5\" is not a whole number" -- lab 1.5
+expect 2 "at most 64 --set options" -- run $a $(for i in $(seq 65); do printf -- '--set duration=2 '; done)
 
 # JSON stays JSON whatever the name holds: quotes, backslashes, a control byte.
 scenario name 'return cablab.scenario { name = "say \"hi\" \\ back\1slash\n", duration = 2, controllers = { "passive" } }'

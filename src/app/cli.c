@@ -145,14 +145,3 @@ int cli_parse(const char *cmd, const char *usage, const CliOpt *table, int argc,
     }
     return 0;
 }
-
-CliCommon cli_common(const char *arg, const char *usage, int *json)
-{
-    if (cli_is_help(arg)) {
-        fputs(usage, stdout);
-        return CLI_HELP;
-    }
-    if (strcmp(arg, "--json") != 0) return CLI_OWN;
-    *json = 1;
-    return CLI_JSON;
-}

@@ -23,12 +23,6 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 /* 1 if argv[i] is "--help" or "-h". */
 int cli_is_help(const char *arg);
 
-/* The head every option loop shares, for one argument: --help or -h
- * prints usage (CLI_HELP: the command then returns EXIT_OK), --json sets
- * *json (CLI_JSON); anything else is the command's own (CLI_OWN). */
-typedef enum { CLI_OWN, CLI_HELP, CLI_JSON } CliCommon;
-CliCommon cli_common(const char *arg, const char *usage, int *json);
-
 /* ---- the option table ------------------------------------------------ */
 
 /* What an entry takes and what it stores at its offset.  The numbers are

@@ -141,6 +141,7 @@ typedef struct Cal {
     int evals, max_evals, json, failed;
     double tol;
     const char *out, *vehicle;
+    ValOptions opt;            /* as given, until applied */
     FILE *progress;
     char err[512], fit_text[1024];
     /* the best evaluation of the current search */
@@ -371,44 +372,59 @@ static int search(Cal *c)
 
 /* ---- command line ----------------------------------------------------- */
 
-static const char *const value_options[] = { "--point", "--fit", "--tol", "--evaluations", "--out", NULL };
-
-static int takes_value(const char *s)
-{
-    for (const char *const *o = value_options; *o; o++)
-        if (strcmp(s, *o) == 0) return 1;
-    return val_is_option(s);
-}
-
-static int parse_point(Cal *c, const char *text)
+static int parse_point(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
     const Field *speed = field_find(road_fields, "speed");
+    Cal *c = at;
+    const char *text = vals[0];
     char *end;
-    if (c->npts == MAX_POINTS) return cli_fail("calibrate", "--point: at most %d points", MAX_POINTS);
+    (void)opt;
+    if (c->npts == MAX_POINTS) return cli_fail(cmd, "--point: at most %d points", MAX_POINTS);
     Point p;
     p.kmh = strtod(text, &end);
     const char *r = end + 1;
     if (end == text || *end != ':' || (p.rms = strtod(r, &end), end == r) || *end || !isfinite(p.kmh) ||
         !isfinite(p.rms))
-        return cli_fail("calibrate", "--point: \"%s\" is not KMH:RMS (a speed in km/h, an RMS in m/s^2)", text);
+        return cli_fail(cmd, "--point: \"%s\" is not KMH:RMS (a speed in km/h, an RMS in m/s^2)", text);
     if (p.kmh < speed->lo * KMH_PER_MS || p.kmh > speed->hi * KMH_PER_MS)
-        return cli_fail("calibrate", "--point %s: the speed %g km/h is out of range [%g, %g]", text, p.kmh,
+        return cli_fail(cmd, "--point %s: the speed %g km/h is out of range [%g, %g]", text, p.kmh,
                         speed->lo * KMH_PER_MS, speed->hi * KMH_PER_MS);
     if (!(p.rms > 0))
-        return cli_fail("calibrate", "--point %s: the RMS %g m/s^2 must be above 0 (an RMS is never negative, and "
+        return cli_fail(cmd, "--point %s: the RMS %g m/s^2 must be above 0 (an RMS is never negative, and "
                         "0 cannot be matched in ratio)", text, p.rms);
     c->pts[c->npts++] = p;
     return 0;
 }
 
-/* Returns 0, 1 after --help, or an exit status (message printed). */
+/* --fit, into a list of them all: the set's header quotes the command
+ * line, so the split is of a copy. */
+static int add_fit(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    Cal *c = at;
+    size_t used = strlen(c->fit_text);
+    (void)opt;
+    if (used + strlen(vals[0]) + 2 > sizeof c->fit_text) return cli_fail(cmd, "--fit: too long");
+    snprintf(c->fit_text + used, sizeof c->fit_text - used, "%s%s", used ? "," : "", vals[0]);
+    return 0;
+}
+
+static const CliOpt options[] = {
+    { "--json", CLI_FLAG, .off = offsetof(Cal, json) },
+    { "--point", CLI_CALL, .call = parse_point },
+    { "--fit", CLI_CALL, .call = add_fit },
+    { "--tol", CLI_NUM, .off = offsetof(Cal, tol), .lo = 1e-3, .hi = 50 },
+    { "--evaluations", CLI_INT, .off = offsetof(Cal, max_evals), .lo = 1, .hi = MAX_EVALS },
+    { "--out", CLI_STR, .off = offsetof(Cal, out) },
+    { .kind = CLI_GROUP, .off = offsetof(Cal, opt), .group = val_cli_options },
+    { .kind = CLI_END },
+};
+
+/* Returns 0, CLI_HELPED, or an exit status (message printed). */
 static int parse(int argc, char **argv, Cal *c)
 {
-    ValOptions o = { 0 };
     const char *fits[MAX_PARAMS + 1];
     int nfits = 0;
     char err[512];
-    double v;
 
     memset(c, 0, sizeof *c);
     scenario_default(&c->scn);
@@ -418,42 +434,17 @@ static int parse(int argc, char **argv, Cal *c)
     c->setup.duration = DEFAULT_DURATION_S;
     c->tol = DEFAULT_TOL_PCT;
     c->max_evals = DEFAULT_EVALS;
-    for (int i = 1; i < argc; i++) {
-        const char *s = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        CliCommon k = cli_common(s, usage, &c->json);
-        if (k == CLI_HELP) return 1;
-        if (k == CLI_JSON) continue;
-        if (!takes_value(s))
-            return cli_fail("calibrate", "%s \"%s\"", s[0] == '-' ? "unknown option" : "unexpected argument", s);
-        if (!val) return cli_fail("calibrate", "%s needs a value", s);
-        i++;
-        if (strcmp(s, "--point") == 0) {
-            if (parse_point(c, val)) return EXIT_INPUT;
-        } else if (strcmp(s, "--fit") == 0) {
-            /* split a copy: the set's header quotes the command line */
-            size_t used = strlen(c->fit_text);
-            if (used + strlen(val) + 2 > sizeof c->fit_text) return cli_fail("calibrate", "--fit: too long");
-            snprintf(c->fit_text + used, sizeof c->fit_text - used, "%s%s", used ? "," : "", val);
-        } else if (strcmp(s, "--tol") == 0) {
-            if (cli_number("calibrate", s, val, 1e-3, 50, &c->tol)) return EXIT_INPUT;
-        } else if (strcmp(s, "--evaluations") == 0) {
-            if (cli_number("calibrate", s, val, 1, MAX_EVALS, &v)) return EXIT_INPUT;
-            c->max_evals = (int)v;
-        } else if (strcmp(s, "--out") == 0) {
-            c->out = val;
-        } else if (val_option(&o, s, val, err, sizeof err)) {
-            return cli_fail("calibrate", "%s", err);
-        }
-    }
+    int rc = cli_parse("calibrate", usage, options, argc, argv, c);
+    if (rc) return rc;
     if (c->npts == 0) return cli_fail("calibrate", "give the measurements: --point KMH:RMS, once per speed");
     if (!c->out) return cli_fail("calibrate", "--out FILE.lua is required: the fitted vehicle set goes there");
-    int rc = val_options_apply(&o, &c->scn, &c->setup, err, sizeof err);
+    rc = val_options_apply(&c->opt, &c->scn, &c->setup, err, sizeof err);
     if (rc == EXIT_INPUT) return cli_fail("calibrate", "%s", err);
     if (rc) {
         fprintf(stderr, "cablab calibrate: %s\n", err);
         return rc;
     }
-    c->vehicle = o.vehicle;
+    c->vehicle = c->opt.vehicle;
     for (char *item = strtok(c->fit_text, ","); item; item = strtok(NULL, ",")) {
         if (nfits == MAX_PARAMS + 1) return cli_fail("calibrate", "--fit: at most %d entries", MAX_PARAMS);
         fits[nfits++] = item;
@@ -598,7 +589,7 @@ int cmd_calibrate(int argc, char **argv)
     AFile af;
     double t0 = now_s();
     int rc = parse(argc, argv, &c);
-    if (rc) return rc == 1 ? EXIT_OK : rc;
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
 
     /* the output is opened first, so a bad path fails before minutes of work */
     FILE *f = afile_open(&af, c.out, err, sizeof err);

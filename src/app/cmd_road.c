@@ -182,79 +182,86 @@ fail:
     return EXIT_INPUT;
 }
 
+typedef struct RoadArgs {
+    Scenario scn;
+    const char *csv, *plot;
+    int psd, have_speed, have_duration, roughness;
+} RoadArgs;
+
+/* An option that is a scenario setting, its path in opt->extra. */
+static int road_set(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    RoadArgs *r = at;
+    char set[300], err[320];
+    snprintf(set, sizeof set, "%s=%s", opt->extra, vals[0]);
+    if (scenario_set_text(&r->scn, set, err, sizeof err))
+        return cli_fail(cmd, "%s: %s", opt->name, strchr(err, ':') ? strchr(err, ':') + 2 : err);
+    r->have_speed |= strcmp(opt->name, "--speed") == 0;
+    r->have_duration |= strcmp(opt->name, "--duration") == 0;
+    return 0;
+}
+
+/* --class, --gq or --ruler-mm: the roughness is one of the three, not a
+ * class overridden by a G_q. */
+static int roughness(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    RoadArgs *r = at;
+    double d;
+    if (r->roughness++)
+        return cli_fail(cmd, "give one of --class, --gq or --ruler-mm: each sets the roughness G_q(n0)");
+    if (opt->extra) return road_set(cmd, opt, vals, at);
+    if (cli_number(cmd, opt->name, vals[0], opt->lo, opt->hi, &d)) return EXIT_INPUT;
+    r->scn.road.gq = road_gq_from_straightedge(d);
+    return 0;
+}
+
+static const CliOpt options[] = {
+    { "--class", CLI_CALL, .call = roughness, .extra = "road.class" },
+    { "--gq", CLI_CALL, .call = roughness, .extra = "road.gq_n0" },
+    { "--ruler-mm", CLI_CALL, .lo = 0.07, .hi = 100, .call = roughness },
+    { "--speed", CLI_CALL, .call = road_set, .extra = "road.speed" },
+    { "--duration", CLI_CALL, .call = road_set, .extra = "duration" },
+    { "--seed", CLI_CALL, .call = road_set, .extra = "road.seed" },
+    { "--dt", CLI_CALL, .call = road_set, .extra = "dt" },
+    { "--coherence", CLI_CALL, .call = road_set, .extra = "road.coherence" },
+    { "--csv", CLI_STR, .off = offsetof(RoadArgs, csv) },
+    { "--plot", CLI_STR, .off = offsetof(RoadArgs, plot) },
+    { "--psd", CLI_FLAG, .off = offsetof(RoadArgs, psd) },
+    { .kind = CLI_END },
+};
+
 int cmd_road(int argc, char **argv)
 {
-    Scenario scn;
-    char err[320], set[300];
-    const char *csv = NULL, *plot = NULL;
-    int psd = 0, have_speed = 0, have_duration = 0, roughness = 0;
-    static const struct { const char *flag, *path; } map[] = {
-        { "--class", "road.class" }, { "--gq", "road.gq_n0" }, { "--speed", "road.speed" },
-        { "--duration", "duration" }, { "--seed", "road.seed" }, { "--dt", "dt" },
-        { "--coherence", "road.coherence" },
-    };
+    RoadArgs a = { .csv = NULL };
+    char err[320];
 
-    scenario_default(&scn);
-    scn.settle = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        size_t k;
-        if (cli_is_help(a)) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        }
-        if (strcmp(a, "--psd") == 0) {
-            psd = 1;
-            continue;
-        }
-        if (i + 1 >= argc) return cli_fail("road", "%s needs a value", a);
-        if (strcmp(a, "--csv") == 0 || strcmp(a, "--plot") == 0) {
-            *(a[2] == 'c' ? &csv : &plot) = argv[++i];
-            continue;
-        }
-        /* the roughness is one of the three, not a class overridden by a G_q */
-        if (strcmp(a, "--ruler-mm") == 0 || strcmp(a, "--class") == 0 || strcmp(a, "--gq") == 0) {
-            if (roughness++)
-                return cli_fail("road", "give one of --class, --gq or --ruler-mm: each sets the roughness G_q(n0)");
-        }
-        if (strcmp(a, "--ruler-mm") == 0) {
-            double d;
-            if (cli_number("road", a, argv[++i], 0.07, 100, &d)) return EXIT_INPUT;
-            scn.road.gq = road_gq_from_straightedge(d);
-            continue;
-        }
-        for (k = 0; k < sizeof map / sizeof map[0]; k++)
-            if (strcmp(a, map[k].flag) == 0) break;
-        if (k == sizeof map / sizeof map[0]) return cli_fail("road", "unknown argument \"%s\"", a);
-        snprintf(set, sizeof set, "%s=%s", map[k].path, argv[++i]);
-        if (scenario_set_text(&scn, set, err, sizeof err))
-            return cli_fail("road", "%s: %s", a, strchr(err, ':') ? strchr(err, ':') + 2 : err);
-        have_speed |= strcmp(a, "--speed") == 0;
-        have_duration |= strcmp(a, "--duration") == 0;
-    }
-    if (!have_speed || !have_duration || !(csv || psd || plot))
+    scenario_default(&a.scn);
+    a.scn.settle = 0;
+    int status = cli_parse("road", usage, options, argc, argv, &a);
+    if (status) return status == CLI_HELPED ? EXIT_OK : status;
+    if (!a.have_speed || !a.have_duration || !(a.csv || a.psd || a.plot))
         return cli_fail("road", "--speed, --duration and one of --csv, --psd or --plot are required");
-    if (plot && plot_check_path(plot, err, sizeof err)) return cli_fail("road", "%s", err);
-    int psd_asked = psd;   /* --plot alone draws the estimate without printing it */
-    psd |= plot != NULL;
-    if (csv && check_size(scn.duration, scn.dt)) return EXIT_INPUT;
+    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("road", "%s", err);
+    int psd_asked = a.psd;   /* --plot alone draws the estimate without printing it */
+    a.psd |= a.plot != NULL;
+    if (a.csv && check_size(a.scn.duration, a.scn.dt)) return EXIT_INPUT;
 
-    RoadCfg rc = scn.road;
-    Road *road = road_new(&rc, &scn.vehicle, scn.dt, err, sizeof err);
+    RoadCfg rc = a.scn.road;
+    Road *road = road_new(&rc, &a.scn.vehicle, a.scn.dt, err, sizeof err);
     if (!road) return cli_fail("road", "%s", err);
 
-    size_t n = (size_t)llround(scn.duration / scn.dt) + 1;
-    double *q1 = psd ? malloc(n * sizeof *q1) : NULL;
+    size_t n = (size_t)llround(a.scn.duration / a.scn.dt) + 1;
+    double *q1 = a.psd ? malloc(n * sizeof *q1) : NULL;
     AFile af;
     FILE *f = NULL;
     Spatial sp = { 0 };
     int rc_exit = EXIT_OK, tty = isatty(STDERR_FILENO);
-    if (psd && !q1) {
+    if (a.psd && !q1) {
         fprintf(stderr, "cablab road: out of memory\n");
         rc_exit = EXIT_INPUT;
         goto done;
     }
-    if (csv && !(f = afile_open(&af, csv, err, sizeof err))) {
+    if (a.csv && !(f = afile_open(&af, a.csv, err, sizeof err))) {
         fprintf(stderr, "cablab road: %s\n", err);
         rc_exit = EXIT_INPUT;
         goto done;
@@ -264,7 +271,7 @@ int cmd_road(int argc, char **argv)
     for (size_t i = 0; i < n; i++) {
         double q[4];
         road_heights(road, q);
-        if (f) fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", (double)i * scn.dt, q[0], q[1], q[2], q[3]);
+        if (f) fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", (double)i * a.scn.dt, q[0], q[1], q[2], q[3]);
         if (q1) q1[i] = q[0];
         road_advance(road);
         if (tty && i % 200000 == 0 && n > 1000000)
@@ -276,18 +283,18 @@ int cmd_road(int argc, char **argv)
         rc_exit = EXIT_INPUT;
         goto done;
     }
-    if (!psd) goto done;
-    if (spatial_psd(&sp, q1, n, scn.dt, rc.speed)) {
+    if (!a.psd) goto done;
+    if (spatial_psd(&sp, q1, n, a.scn.dt, rc.speed)) {
         fprintf(stderr, "cablab road: the record is too short for a PSD estimate\n");
         rc_exit = EXIT_INPUT;
         goto done;
     }
     if (psd_asked) print_psd(&sp, road_cfg_gq(&rc), rc.n0, rc.n_max);
-    if (psd && rc.speed * scn.duration < FIT_MIN_DISTANCE_M)
+    if (a.psd && rc.speed * a.scn.duration < FIT_MIN_DISTANCE_M)
         fprintf(stderr, "cablab road: warning: %.0f m of road is too short for the PSD's level and slope to mean "
                 "much (their longest wave is 20 m); drive at least %.0f m (--duration or --speed)\n",
-                rc.speed * scn.duration, FIT_MIN_DISTANCE_M);
-    if (plot) rc_exit = plot_psd(&sp, plot, road_cfg_gq(&rc), rc.n0, rc.n_min, rc.n_max, rc.speed);
+                rc.speed * a.scn.duration, FIT_MIN_DISTANCE_M);
+    if (a.plot) rc_exit = plot_psd(&sp, a.plot, road_cfg_gq(&rc), rc.n0, rc.n_min, rc.n_max, rc.speed);
 done:
     free(sp.n);
     free(sp.g);

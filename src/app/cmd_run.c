@@ -93,6 +93,7 @@ typedef struct RunArgs {
     Sweep sweep;
     long seeds, shard_k, shard_n;   /* 0: none; shard 1/1 without --shard */
     int jobs;
+    double mem_mb, step_ms;         /* into opts after the parse; 0 and -1: not given */
 } RunArgs;
 
 /* With --json (or --csv -), stdout holds one document: scripts print to stderr. */
@@ -102,86 +103,69 @@ static void print_stderr(void *ud, const char *line)
     script_put_line(stderr, line);
 }
 
-static int parse(int argc, char **argv, RunArgs *a)
+static int sweep_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
     char err[512];
+    (void)opt;
+    return sweep_add(&((RunArgs *)at)->sweep, vals[0], err, sizeof err) ? cli_fail(cmd, "--sweep %s", err) : 0;
+}
+
+static int shard_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    RunArgs *a = at;
+    char err[512];
+    (void)opt;
+    return sweep_shard(vals[0], &a->shard_k, &a->shard_n, err, sizeof err) ? cli_fail(cmd, "%s", err) : 0;
+}
+
+/* --out FILE: its name says the format, checked before anything runs. */
+static int out_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    char err[512];
+    (void)opt;
+    ((RunArgs *)at)->out = vals[0];
+    return output_check_name(vals[0], err, sizeof err) ? cli_fail(cmd, "%s", err) : 0;
+}
+
+static const CliOpt options[] = {
+    { "scenario", CLI_STR, .off = offsetof(RunArgs, scenario) },
+    { "--json", CLI_FLAG, .off = offsetof(RunArgs, json) },
+    { "--jsonl", CLI_FLAG, .off = offsetof(RunArgs, jsonl) },
+    { "--sweep", CLI_CALL, .call = sweep_opt },
+    { "--seeds", CLI_LONG, .off = offsetof(RunArgs, seeds), .lo = 1, .hi = SWEEP_MAX_VARIANTS },
+    { "--shard", CLI_CALL, .call = shard_opt },
+    { "-j", CLI_INT, .off = offsetof(RunArgs, jobs), .lo = 1, .hi = MAX_JOBS },
+    { "--watch", CLI_FLAG, .off = offsetof(RunArgs, watch) },
+    { "--trust", CLI_FLAG, .off = offsetof(RunArgs, opts.trust) },
+    { "--csv", CLI_STR, .off = offsetof(RunArgs, csv) },
+    { "--out", CLI_CALL, .call = out_opt },
+    { "--plot", CLI_STR, .off = offsetof(RunArgs, plot) },
+    { "--every", CLI_INT, .off = offsetof(RunArgs, every), .lo = 1, .hi = 1e9 },
+    { "--rate", CLI_NUM, .off = offsetof(RunArgs, rate), .lo = 1e-9, .hi = 1e12 },
+    { "--units", CLI_FLAG, .off = offsetof(RunArgs, units) },
+    { "--set", CLI_LIST, .off = offsetof(RunArgs, sets), .max = MAX_SETS, .count = offsetof(RunArgs, nsets) },
+    { "--budget", CLI_LONG, .off = offsetof(RunArgs, opts.budget), .lo = 1e3, .hi = 1e12 },
+    { "--mem-mb", CLI_NUM, .off = offsetof(RunArgs, mem_mb), .lo = 1, .hi = 65536 },
+    { "--step-ms", CLI_NUM, .off = offsetof(RunArgs, step_ms), .lo = 0, .hi = 1e6 },
+    { "--max-cpu", CLI_NUM, .off = offsetof(RunArgs, opts.max_cpu_s), .lo = 0, .hi = 1e9 },
+    { "--max-sim", CLI_NUM, .off = offsetof(RunArgs, opts.max_sim_s), .lo = 0, .hi = 1e12 },
+    { .kind = CLI_END },
+};
+
+static int parse(int argc, char **argv, RunArgs *a)
+{
     memset(a, 0, sizeof *a);
     script_opts_default(&a->opts);
     sweep_init(&a->sweep);
     a->shard_k = a->shard_n = 1;
     a->jobs = sweep_cores();
-    for (int i = 1; i < argc; i++) {
-        const char *s = argv[i];
-        double v;
-        if (cli_is_help(s)) {
-            fputs(usage, stdout);
-            return -1;
-        } else if (strcmp(s, "--json") == 0) {
-            a->json = 1;
-            a->opts.print = print_stderr;
-        } else if (strcmp(s, "--jsonl") == 0) {
-            a->jsonl = 1;
-            a->opts.print = print_stderr;
-        } else if (strcmp(s, "--sweep") == 0 && i + 1 < argc) {
-            if (sweep_add(&a->sweep, argv[++i], err, sizeof err)) return cli_fail("run", "--sweep %s", err);
-        } else if (strcmp(s, "--seeds") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, SWEEP_MAX_VARIANTS, &v)) return EXIT_INPUT;
-            a->seeds = (long)v;
-        } else if (strcmp(s, "--shard") == 0 && i + 1 < argc) {
-            if (sweep_shard(argv[++i], &a->shard_k, &a->shard_n, err, sizeof err)) return cli_fail("run", "%s", err);
-        } else if (strcmp(s, "-j") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, MAX_JOBS, &v)) return EXIT_INPUT;
-            a->jobs = (int)v;
-        } else if (strcmp(s, "--watch") == 0) {
-            a->watch = 1;
-        } else if (strcmp(s, "--trust") == 0) {
-            a->opts.trust = 1;
-        } else if (strcmp(s, "--csv") == 0 && i + 1 < argc) {
-            a->csv = argv[++i];
-        } else if (strcmp(s, "--out") == 0 && i + 1 < argc) {
-            a->out = argv[++i];
-            if (output_check_name(a->out, err, sizeof err)) return cli_fail("run", "%s", err);
-        } else if (strcmp(s, "--plot") == 0 && i + 1 < argc) {
-            a->plot = argv[++i];
-        } else if (strcmp(s, "--every") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, 1e9, &v)) return EXIT_INPUT;
-            a->every = (int)v;
-        } else if (strcmp(s, "--rate") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1e-9, 1e12, &v)) return EXIT_INPUT;
-            a->rate = v;
-        } else if (strcmp(s, "--units") == 0) {
-            a->units = 1;
-        } else if (strcmp(s, "--set") == 0 && i + 1 < argc) {
-            if (a->nsets == MAX_SETS) return cli_fail("run", "at most %d --set options", MAX_SETS);
-            a->sets[a->nsets++] = argv[++i];
-        } else if (strcmp(s, "--budget") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1e3, 1e12, &v)) return EXIT_INPUT;
-            a->opts.budget = (long)v;
-        } else if (strcmp(s, "--mem-mb") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 1, 65536, &v)) return EXIT_INPUT;
-            a->opts.mem_cap = (size_t)v << 20;
-        } else if (strcmp(s, "--step-ms") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 0, 1e6, &v)) return EXIT_INPUT;
-            a->opts.step_limit_s = v * 1e-3;
-        } else if (strcmp(s, "--max-cpu") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 0, 1e9, &v)) return EXIT_INPUT;
-            a->opts.max_cpu_s = v;
-        } else if (strcmp(s, "--max-sim") == 0) {
-            if (cli_number("run", s, i + 1 < argc ? argv[++i] : NULL, 0, 1e12, &v)) return EXIT_INPUT;
-            a->opts.max_sim_s = v;
-        } else if (s[0] == '-') {
-            /* an option that takes a value, given last without one */
-            static const char *const valued[] = { "--set", "--csv", "--out", "--plot", "--every", "--rate", "--sweep", "--shard",
-                                                  "--seeds", "-j", NULL };
-            for (int k = 0; valued[k]; k++)
-                if (strcmp(s, valued[k]) == 0) return cli_fail("run", "%s needs a value", s);
-            return cli_fail("run", "unknown option \"%s\"", s);
-        } else if (!a->scenario) {
-            a->scenario = s;
-        } else {
-            return cli_fail("run", "one scenario at a time (got \"%s\" and \"%s\")", a->scenario, s);
-        }
-    }
+    a->step_ms = -1;
+    int rc = cli_parse("run", usage, options, argc, argv, a);
+    if (rc) return rc;
+    if (a->mem_mb) a->opts.mem_cap = (size_t)a->mem_mb << 20;
+    if (a->step_ms >= 0) a->opts.step_limit_s = a->step_ms * 1e-3;
+    if (a->json || a->jsonl) a->opts.print = print_stderr;
+    char err[512];
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
     if (a->plot && plot_check_path(a->plot, err, sizeof err)) return cli_fail("run", "%s", err);
     if ((a->every || a->rate || a->units) && !a->csv)
@@ -528,5 +512,5 @@ int cmd_run(int argc, char **argv)
         rc = a.jsonl ? run_sweep(&a) : a.watch ? run_watch(&a) : run_once(&a, NULL);
     }
     sweep_free(&a.sweep);
-    return rc < 0 ? EXIT_OK : rc;
+    return rc == CLI_HELPED ? EXIT_OK : rc;
 }

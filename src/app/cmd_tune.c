@@ -140,6 +140,10 @@ typedef struct Tune {
     int failed;                  /* simulations that failed */
     Ahead ahead[MAX_PARAMS + 1];  /* the first simplex, simulated in parallel */
     int nahead;
+    /* the rest of the command line, as cli_parse leaves it */
+    const char *scenario, *out, *reference;
+    char *params[MAX_PARAMS], *sets[MAX_SETS];
+    int nparams, nsets, jobs, iso;
 } Tune;
 
 /* The current values of the field at path (built-in sections only). */
@@ -464,74 +468,59 @@ static void write_result(FILE *f, const Tune *t, int argc, char **argv, double j
     fprintf(f, "}\n");
 }
 
+static int axes_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    (void)cmd, (void)opt;
+    return set_axes(at, vals[0]);
+}
+
+static int objective_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    (void)opt;
+    if (strcmp(vals[0], "mean") && strcmp(vals[0], "max"))
+        return cli_fail(cmd, "--objective: mean or max, not \"%s\"", vals[0]);
+    ((Tune *)at)->worst = strcmp(vals[0], "max") == 0;
+    return 0;
+}
+
+static const CliOpt options[] = {
+    { "scenario", CLI_STR, .off = offsetof(Tune, scenario) },
+    { "--iso", CLI_FLAG, .off = offsetof(Tune, iso) },
+    { "--controller", CLI_STR, .off = offsetof(Tune, name) },
+    { "--out", CLI_STR, .off = offsetof(Tune, out) },
+    { "--reference", CLI_STR, .off = offsetof(Tune, reference) },
+    { "--axes", CLI_CALL, .call = axes_opt },
+    { "--objective", CLI_CALL, .call = objective_opt },
+    { "--param", CLI_LIST, .off = offsetof(Tune, params), .max = MAX_PARAMS, .count = offsetof(Tune, nparams) },
+    { "--set", CLI_LIST, .off = offsetof(Tune, sets), .max = MAX_SETS, .count = offsetof(Tune, nsets) },
+    { "--evaluations", CLI_INT, .off = offsetof(Tune, max_evals), .lo = 2, .hi = 1e6 },
+    { "--seeds", CLI_WHOLE, .off = offsetof(Tune, seeds), .lo = 1, .hi = MAX_SEEDS },
+    { "-j", CLI_INT, .off = offsetof(Tune, jobs), .lo = 1, .hi = MAX_JOBS },
+    { .kind = CLI_END },
+};
+
 int cmd_tune(int argc, char **argv)
 {
     static Tune t;
-    const char *scenario = NULL, *out = NULL, *reference = "passive", *params[MAX_PARAMS];
-    char *sets[MAX_SETS];
-    int nparams = 0, nsets = 0, rc, jobs = sweep_cores();
+    int rc;
     ScriptOpts opts;
-    double v;
 
     memset(&t, 0, sizeof t);
     t.tty = isatty(STDERR_FILENO);
     t.max_evals = 80;
     t.seeds = 1;
-    t.nfig = METRICS_NAXES;
+    t.reference = "passive";
+    t.jobs = sweep_cores();
     set_axes(&t, "heave,pitch,roll");
     script_opts_default(&opts);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (cli_is_help(a)) {
-            fputs(usage, stdout);
-            return EXIT_OK;
-        }
-        if (a[0] != '-') {
-            if (scenario) return cli_fail("tune", "one scenario at a time");
-            scenario = a;
-            continue;
-        }
-        if (strcmp(a, "--iso") == 0) {     /* the one switch: it takes no value */
-            t.nfig = NFIG;
-            continue;
-        }
-        if (!val) return cli_fail("tune", "%s needs a value", a);
-        i++;
-        if (strcmp(a, "--controller") == 0) t.name = val;
-        else if (strcmp(a, "--out") == 0) out = val;
-        else if (strcmp(a, "--reference") == 0) reference = val;
-        else if (strcmp(a, "--axes") == 0) {
-            if ((rc = set_axes(&t, val))) return rc;
-        }
-        else if (strcmp(a, "--objective") == 0) {
-            if (strcmp(val, "mean") && strcmp(val, "max")) return cli_fail("tune", "--objective: mean or max, not \"%s\"", val);
-            t.worst = strcmp(val, "max") == 0;
-        }
-        else if (strcmp(a, "--param") == 0) {
-            if (nparams == MAX_PARAMS) return cli_fail("tune", "at most %d --param options", MAX_PARAMS);
-            params[nparams++] = val;
-        } else if (strcmp(a, "--set") == 0) {
-            if (nsets == MAX_SETS) return cli_fail("tune", "at most %d --set options", MAX_SETS);
-            sets[nsets++] = argv[i];
-        }
-        else if (strcmp(a, "--evaluations") == 0) {
-            if (cli_number("tune", a, val, 2, 1e6, &v)) return EXIT_INPUT;
-            t.max_evals = (int)v;
-        } else if (strcmp(a, "--seeds") == 0) {
-            if (cli_number("tune", a, val, 1, MAX_SEEDS, &v)) return EXIT_INPUT;
-            if (v != floor(v)) return cli_fail("tune", "--seeds: a whole number of roads, not \"%s\"", val);
-            t.seeds = (int)v;
-        } else if (strcmp(a, "-j") == 0) {
-            if (cli_number("tune", a, val, 1, MAX_JOBS, &v)) return EXIT_INPUT;
-            jobs = (int)v;
-        } else return cli_fail("tune", "unknown option \"%s\"", a);
-    }
-    if (!scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
-    if ((rc = set_references(&t, reference))) return rc;
+    if ((rc = cli_parse("tune", usage, options, argc, argv, &t))) return rc == CLI_HELPED ? EXIT_OK : rc;
+    t.nfig = t.iso ? NFIG : METRICS_NAXES;
+    if (!t.scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
+    if ((rc = set_references(&t, t.reference))) return rc;
 
-    rc = run_open(&t.run, scenario, &opts, sets, nsets, t.err, sizeof t.err);
+    rc = run_open(&t.run, t.scenario, &opts, t.sets, t.nsets, t.err, sizeof t.err);
     if (!rc && !run_sim(t.run)) {
-        snprintf(t.err, sizeof t.err, "%s is a program, not a scenario table: nothing to tune", scenario);
+        snprintf(t.err, sizeof t.err, "%s is a program, not a scenario table: nothing to tune", t.scenario);
         rc = EXIT_INPUT;
     }
     if (rc) {
@@ -539,16 +528,16 @@ int cmd_tune(int argc, char **argv)
         goto done;
     }
     t.seed0 = run_scenario(t.run)->road.seed;
-    if (nparams == 0) {
-        const Builtin *b = builtin_find(t.name);
-        for (int i = 0; b && b->tunable && b->tunable[i] && nparams < MAX_PARAMS; i++) params[nparams++] = b->tunable[i];
-        if (!nparams) {
-            rc = cli_fail("tune", "name the parameters of %s with --param", t.name);
-            goto done;
-        }
+    /* without --param, the controller's own defaults */
+    const Builtin *b = t.nparams ? NULL : builtin_find(t.name);
+    if (!t.nparams && !(b && b->tunable && b->tunable[0])) {
+        rc = cli_fail("tune", "name the parameters of %s with --param", t.name);
+        goto done;
     }
-    for (int i = 0; i < nparams; i++)
-        if ((rc = add_param(&t, params[i]))) goto done;
+    for (int i = 0; i < t.nparams; i++)
+        if ((rc = add_param(&t, t.params[i]))) goto done;
+    for (int i = 0; b && b->tunable[i] && i < MAX_PARAMS; i++)
+        if ((rc = add_param(&t, b->tunable[i]))) goto done;
     if (t.np == 0) {
         rc = cli_fail("tune", "no positive parameter to tune");
         goto done;
@@ -560,7 +549,7 @@ int cmd_tune(int argc, char **argv)
     for (int i = 0; i < t.np; i++) gsl_vector_set(x, (size_t)i, log(t.p[i].value));
     gsl_vector_set_all(step, INITIAL_STEP);
     t.best = INFINITY;
-    if (simulate_ahead(&t, x, step, jobs)) {
+    if (simulate_ahead(&t, x, step, t.jobs)) {
         fprintf(stderr, "cablab tune: %s\n", t.err);
         rc = EXIT_SIM;
         goto done_min;
@@ -594,9 +583,9 @@ done_min:
     gsl_vector_free(step);
     if (rc) goto done;
 
-    if (out) {
+    if (t.out) {
         AFile af;
-        FILE *f = afile_open(&af, out, t.err, sizeof t.err);
+        FILE *f = afile_open(&af, t.out, t.err, sizeof t.err);
         if (!f) {
             fprintf(stderr, "cablab tune: %s\n", t.err);
             rc = EXIT_INPUT;
@@ -608,7 +597,7 @@ done_min:
             rc = EXIT_INPUT;
             goto done;
         }
-        fprintf(stderr, "cablab tune: wrote %s (J %.4f -> %.4f)\n", out, j0, t.best);
+        fprintf(stderr, "cablab tune: wrote %s (J %.4f -> %.4f)\n", t.out, j0, t.best);
     } else {
         write_result(stdout, &t, argc, argv, j0);
     }

@@ -71,10 +71,11 @@ static const char usage[] =
 
 typedef struct ValArgs {
     const char *measured, *column, *vehicle;
-    double measured_rms;    /* --measured-rms; used when measured is NULL */
+    double measured_rms;    /* --measured-rms, 0 until given; used when measured is NULL */
     double fs;              /* 0: from the time column */
-    double speed_kmh;
+    double speed_kmh;       /* 0 until given */
     int have_duration, json;
+    ValOptions o;           /* as given, until applied */
     Scenario scn;
     ValSetup setup;
 } ValArgs;
@@ -86,69 +87,59 @@ typedef struct ValResult {
     char column[CSV_MAX_NAME];
 } ValResult;
 
-/* The options of validate alone that take a value, so that a misspelt
- * one is called unknown rather than short of a value. */
-static const char *const value_options[] = {
-    "--measured", "--measured-rms", "--column", "--fs", "--speed", NULL
-};
-
-static int takes_value(const char *s)
+/* --measured-rms: a band-passed RMS a cab on a road can have. */
+static int measured_rms_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
-    for (const char *const *o = value_options; *o; o++)
-        if (strcmp(s, *o) == 0) return 1;
-    return val_is_option(s);
+    ValArgs *a = at;
+    if (cli_number(cmd, opt->name, vals[0], -INFINITY, INFINITY, &a->measured_rms)) return EXIT_INPUT;
+    if (!(a->measured_rms > 0 && a->measured_rms <= MEASURED_RMS_MAX))
+        return cli_fail(cmd, "--measured-rms: %g m/s^2 is not an RMS; it must be above 0 and at most %g m/s^2",
+                        a->measured_rms, MEASURED_RMS_MAX);
+    return 0;
 }
 
-/* Returns 0, 1 after --help, or EXIT_INPUT (message printed). */
+/* --speed in km/h, within the road field's range in m/s. */
+static int speed_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    ValArgs *a = at;
+    const Field *f = field_find(road_fields, "speed");
+    char err[512];
+    if (cli_number(cmd, opt->name, vals[0], f->lo * KMH_PER_MS, f->hi * KMH_PER_MS, &a->speed_kmh))
+        return EXIT_INPUT;
+    if (val_set_num(&a->scn, opt->name, "road.speed", a->speed_kmh / KMH_PER_MS, err, sizeof err))
+        return cli_fail(cmd, "%s", err);
+    return 0;
+}
+
+static const CliOpt options[] = {
+    { "--json", CLI_FLAG, .off = offsetof(ValArgs, json) },
+    { "--measured", CLI_STR, .off = offsetof(ValArgs, measured) },
+    { "--measured-rms", CLI_CALL, .call = measured_rms_opt },
+    { "--column", CLI_STR, .off = offsetof(ValArgs, column) },
+    { "--fs", CLI_NUM, .off = offsetof(ValArgs, fs), .lo = 1, .hi = FS_MAX_HZ },
+    { "--speed", CLI_CALL, .call = speed_opt },
+    { .kind = CLI_GROUP, .off = offsetof(ValArgs, o), .group = val_cli_options },
+    { .kind = CLI_END },
+};
+
+/* Returns 0, CLI_HELPED, or an exit status (message printed). */
 static int parse(int argc, char **argv, ValArgs *a)
 {
-    const Field *speed = field_find(road_fields, "speed");
-    ValOptions o = { 0 };
-    int have_speed = 0, have_rms = 0;
     char err[512];
 
     memset(a, 0, sizeof *a);
     scenario_default(&a->scn);
     val_setup_default(&a->setup);
     snprintf(a->scn.name, sizeof a->scn.name, "validation");
-    for (int i = 1; i < argc; i++) {
-        const char *s = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        CliCommon k = cli_common(s, usage, &a->json);
-        if (k == CLI_HELP) return 1;
-        if (k == CLI_JSON) continue;
-        if (!takes_value(s))
-            return cli_fail("validate", "%s \"%s\"", s[0] == '-' ? "unknown option" : "unexpected argument", s);
-        if (!val) return cli_fail("validate", "%s needs a value", s);
-        i++;
-        if (strcmp(s, "--measured") == 0) {
-            a->measured = val;
-        } else if (strcmp(s, "--measured-rms") == 0) {
-            if (cli_number("validate", s, val, -INFINITY, INFINITY, &a->measured_rms)) return EXIT_INPUT;
-            if (!(a->measured_rms > 0 && a->measured_rms <= MEASURED_RMS_MAX))
-                return cli_fail("validate", "--measured-rms: %g m/s^2 is not an RMS; it must be above 0 and at "
-                                "most %g m/s^2", a->measured_rms, MEASURED_RMS_MAX);
-            have_rms = 1;
-        } else if (strcmp(s, "--column") == 0) {
-            a->column = val;
-        } else if (strcmp(s, "--fs") == 0) {
-            if (cli_number("validate", s, val, 1, FS_MAX_HZ, &a->fs)) return EXIT_INPUT;
-        } else if (strcmp(s, "--speed") == 0) {
-            if (cli_number("validate", s, val, speed->lo * KMH_PER_MS, speed->hi * KMH_PER_MS, &a->speed_kmh))
-                return EXIT_INPUT;
-            if (val_set_num(&a->scn, s, "road.speed", a->speed_kmh / KMH_PER_MS, err, sizeof err))
-                return cli_fail("validate", "%s", err);
-            have_speed = 1;
-        } else if (val_option(&o, s, val, err, sizeof err)) {
-            return cli_fail("validate", "%s", err);
-        }
-    }
-    if (!a->measured == !have_rms || !have_speed)
+    int rc = cli_parse("validate", usage, options, argc, argv, a);
+    if (rc) return rc;
+    if (!a->measured == !(a->measured_rms > 0) || !(a->speed_kmh > 0))
         return cli_fail("validate", "give --speed and one of --measured FILE and --measured-rms R");
-    if (have_rms && (a->column || a->fs > 0))
+    if (a->measured_rms > 0 && (a->column || a->fs > 0))
         return cli_fail("validate", "--column and --fs describe a --measured FILE, not --measured-rms");
-    a->vehicle = o.vehicle;
-    a->have_duration = o.duration != NULL;
-    int rc = val_options_apply(&o, &a->scn, &a->setup, err, sizeof err);
+    a->vehicle = a->o.vehicle;
+    a->have_duration = a->o.duration != NULL;
+    rc = val_options_apply(&a->o, &a->scn, &a->setup, err, sizeof err);
     if (rc == EXIT_INPUT) return cli_fail("validate", "%s", err);
     if (rc) fprintf(stderr, "cablab validate: %s\n", err);
     return rc;
@@ -299,7 +290,7 @@ int cmd_validate(int argc, char **argv)
     char err[512];
     int rc = parse(argc, argv, &a);
 
-    if (rc) return rc == 1 ? EXIT_OK : rc;
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
     memset(&r, 0, sizeof r);
     if (a.measured) {
         if (measure(&a, &r, err, sizeof err)) {

@@ -12,6 +12,7 @@
 #ifndef CABLAB_VALIDATION_H
 #define CABLAB_VALIDATION_H
 
+#include "cli.h"
 #include "filter.h"
 #include "scenario.h"
 
@@ -128,11 +129,9 @@ typedef struct ValOptions {
     "  --seeds N        average over N roads, seeds S .. S+N-1 (default 1)\n" \
     "  --seed S         the first simulated road's random stream (default 1)\n"
 
-/* 1 if flag is one of the shared options (all take a value). */
-int val_is_option(const char *flag);
-
-/* Records one shared option; 0, or -1 with a message naming the flag. */
-int val_option(ValOptions *o, const char *flag, const char *value, char *err, size_t errlen);
+/* Those options, for a CLI_GROUP entry at the command's ValOptions;
+ * --gq and --ruler-mm are checked as they come, the others when applied. */
+extern const CliOpt val_cli_options[];
 
 /* Sets the roughness, the vehicle and *v from the options (on top of
  * defaults in scn and v).  Returns an exit status with a message. */
