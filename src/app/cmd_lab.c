@@ -26,7 +26,7 @@
 /* Which of the teacher's --set a step takes. */
 typedef enum { SETS_NONE, SETS_ALL, SETS_VEHICLE } SetsUse;
 
-#define STEP_MAX_ARGS 14
+#define STEP_MAX_ARGS 24   /* lab 6's tune steps: 22 words and the NULL */
 #define LAB_MAX_STEPS 8
 
 /* In args: "@S" is the lab's scenario, "@D/..." a path in the data dir,
@@ -43,6 +43,12 @@ typedef struct Lab {
 } Lab;
 
 static int cmd_surface(int argc, char **argv);
+
+/* Lab 6's trade between the axes: the MPC tuned on one axis against skyhook. */
+#define TRADE_STEP(axis)                                                                              \
+    "tune", "@S", "--controller", "mpc", "--reference", "plugins/skyhook.lua", "--axes", axis,      \
+        "--objective", "max", "--param", "mpc.q_acc", "--param", "mpc.q_vel=50,50,50", "--param", \
+        "mpc.r", "--set", "duration=5", "--set", "mpc.resolve=0.001", "--evaluations", "30"
 
 static const Lab lab_table[] = {
     { "the passive truck, its modes and frequency response", "docs/labs/lab1.md",
@@ -104,6 +110,8 @@ static const Lab lab_table[] = {
         { "6.4 no weight on cab velocity", { "run", "@S", "--set", "mpc.q_vel=0,0,0" }, SETS_ALL },
         { "6.5 a tight travel limit, softened", { "run", "@S", "--set", "vehicle.mount_travel_max=0.004" },
           SETS_ALL },
+        { "6.6 tuned for heave alone, re-solved every 1 ms", { TRADE_STEP("heave") }, SETS_ALL },
+        { "6.7 tuned for roll alone", { TRADE_STEP("roll") }, SETS_ALL },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
     } },
     { "your own controller in Lua", "docs/labs/lab7.md", "scenarios/labs/lab7_own.lua", {
