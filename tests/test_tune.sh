@@ -11,6 +11,21 @@
 set -u
 . "$(dirname "$0")/shlib.sh" "$@"
 
+# verdict WHAT ARGS...: the Python check on stdin prints what is wrong with
+# ARGS, one line each; nothing printed is a pass.  A failure quotes tune's
+# stderr.
+verdict() {
+    local what=$1 out
+    shift
+    out=$(python3 - "$@" 2>&1)
+    if [ -z "$out" ]; then
+        echo "ok  $what"
+    else
+        echo "$out" | sed 's/^/    /'
+        fail "$what (stderr: $(tr '\n' '|' <"$tmp/tune.err"))"
+    fi
+}
+
 # check SCENARIO REFS ISO DURATION: tune pid against REFS (with --iso when
 # ISO is 1) and compare its report with run --json of the same controllers.
 check() {
@@ -33,7 +48,8 @@ check() {
         fi
         runs+=("$tmp/run$k.json")
     done
-    if python3 - "$refs" "$want" "$iso" "$tmp/tune.err" "$tmp/gains.lua" "${runs[@]}" <<'EOF'; then
+    verdict "tune $scenario --reference $refs ${flag[*]}" "$refs" "$want" "$iso" "$tmp/tune.err" "$tmp/gains.lua" \
+        "${runs[@]}" <<'EOF'
 import json, math, re, sys
 refs, ran, iso = sys.argv[1].split(","), sys.argv[2].split(","), sys.argv[3] == "1"
 err, gains, runs = sys.argv[4], sys.argv[5], sys.argv[6:]
@@ -75,14 +91,8 @@ if header not in gains_text:
     bad.append("the gains file's header lacks " + repr(header))
 if len(runs) > 1 and "each on %d roads" % len(runs) not in gains_text:
     bad.append("the gains file's header does not say %d roads" % len(runs))
-for b in bad:
-    print("   ", b)
-sys.exit(1 if bad else 0)
+print("\n".join(bad))
 EOF
-        echo "ok  tune $scenario --reference $refs ${flag[*]}"
-    else
-        fail "tune $scenario --reference $refs ${flag[*]} (stderr: $(tr '\n' '|' <"$tmp/tune.err"))"
-    fi
 }
 
 check scenarios/paper_class_a.lua passive,plugins/skyhook.lua 0 2
@@ -102,7 +112,7 @@ done
 # ratios the report prints, and heave and pitch say they are left out
 if "$cablab" tune scenarios/paper_class_a.lua --controller pid --axes roll --iso --evaluations 3 \
        --set duration=2 -j 2 >"$tmp/gains.lua" 2>"$tmp/tune.err"; then
-    if python3 - "$tmp/tune.err" "$tmp/gains.lua" <<'EOF'; then
+    verdict "tune --axes roll: J is the roll figures' alone" "$tmp/tune.err" "$tmp/gains.lua" <<'EOF'
 import re, sys
 text, gains = open(sys.argv[1]).read(), open(sys.argv[2]).read()
 ratios = {m.group(1): m.group(2) for m in re.finditer(r"^cablab tune: (\w+(?: W[ek])?) +pid .*  (x[0-9.]+|not in J: [^\n]+)$", text, re.M)}
@@ -119,14 +129,8 @@ else:
     for axis in ("heave", "pitch", "heave Wk", "pitch We"):
         if ratios[axis] != "not in J: --axes":
             bad.append("%s: %s" % (axis, ratios[axis]))
-for b in bad:
-    print("   ", b)
-sys.exit(1 if bad else 0)
+print("\n".join(bad))
 EOF
-        echo "ok  tune --axes roll: J is the roll figures' alone"
-    else
-        fail "tune --axes roll (stderr: $(tr '\n' '|' <"$tmp/tune.err"))"
-    fi
 else
     fail "tune --axes roll did not run: $(cat "$tmp/tune.err")"
 fi
