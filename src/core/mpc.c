@@ -93,6 +93,7 @@ typedef struct Mpc {
     double *Off, *z, *off;
     int noff;
     double *A, *lo, *hi, *lb, *ub, *g, *U, *vpred;
+    double *zmul;                    /* the QP's bound multipliers (edge_request) */
     double u_model[NMOUNT];          /* held force as the linear model sees it [N] */
     int have_plan;
     long count;
@@ -120,7 +121,7 @@ void mpc_cfg_default(MpcCfg *c)
     *c = (MpcCfg){
         .horizon = 20, .ts = 0.005, .resolve = 0,
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
-        .terminal = 1, .band_horizon = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
+        .terminal = 1, .band_horizon = 1, .edge_request = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
         .max_iter = 200, .model = MPC_MODEL_LTV,
     };
@@ -146,6 +147,7 @@ const Field mpc_fields[] = {
     NUM("r", r, 1e-9, 1e6, "1/kN^2", "weight on each mount force"),
     FLAG("terminal", terminal, "Riccati terminal cost"),
     FLAG("band_horizon", band_horizon, "semi-active band over the whole horizon"),
+    FLAG("edge_request", edge_request, "at a band edge, ask beyond it: the damper holds the edge through the step"),
     FLAG("preview", preview, "rear wheels previewed from the front wheels' road"),
     FLAG("front_preview", front_preview, "front wheels previewed from the look-ahead sensor (vehicle.lookahead)"),
     FLAG("tire_rows", tire_rows, "soft dynamic tire-load limit (off: see docs/controllers.md)"),
@@ -747,6 +749,21 @@ static void pred_record(Mpc *p, const Sensors *s)
     }
 }
 
+/* A first move held at an edge of the band is a choice of that edge (as
+ * soft or as hard as the damper goes), not of the force the edge allowed
+ * at the start of the step: as the mount's velocity moves within the step,
+ * so does the edge.  Asking for the move the QP would have made without
+ * the edge -- to first order the move plus its bound multiplier over its
+ * Hessian diagonal -- lets the damper clip the request into its band at
+ * every instant, so the force follows the edge, as it follows for a
+ * clipped law.  At the step's start the clip gives the QP's move exactly;
+ * moves inside the band are asked for as they are. */
+static void edge_request(Mpc *p)
+{
+    qp_multipliers(p->qp, NULL, p->zmul);
+    for (int i = 0; i < NMOUNT; i++) p->u_model[i] += p->zmul[i] / p->H[i * p->n + i] / U_SCALE;
+}
+
 static void solve(Mpc *p, const Sensors *s)
 {
     const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
@@ -807,6 +824,7 @@ static void solve(Mpc *p, const Sensors *s)
         /* a capped solve still holds its bounds, the exact band of the
          * first step: a safe command, if not the optimal one */
         for (int i = 0; i < NMOUNT; i++) p->u_model[i] = p->U[i] / U_SCALE;
+        if (st == QP_OK && p->cfg.edge_request) edge_request(p);
         p->have_plan = 1;
         p->capped += st == QP_MAX_ITER;
     } else {
@@ -873,7 +891,7 @@ static void mpc_free(Ctrl *c)
     qp_free(p->qp);
     free(p->H), free(p->Gx), free(p->Gw), free(p->Vx), free(p->Vu), free(p->Vw);
     free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Off), free(p->z), free(p->off);
-    free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U);
+    free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U), free(p->zmul);
     free(p->vpred), free(p->times), free(p->step_times);
     if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw), free(p->b->P);
     free(p->Gf);
@@ -1039,7 +1057,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     if (ALLOC(p->H, n * n) || ALLOC(p->Gx, nu * NX) || ALLOC(p->Gw, nu * nu) || ALLOC(p->Vx, nu * NX) ||
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
-        ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) ||
+        ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) || ALLOC(p->zmul, n) ||
         ALLOC(p->Off, 4 * nu * z_at(p, Z_END)) || ALLOC(p->z, z_at(p, Z_END)) ||
         ALLOC(p->Gf, nu * nf + 1) ||
         ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||

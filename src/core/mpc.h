@@ -26,7 +26,10 @@
  *
  * Between samples the chosen force is held as the linear model sees it:
  * the damper's own nonlinear curve is compensated so that the total force
- * follows c v + u with the model's linear damper c.
+ * follows c v + u with the model's linear damper c.  A first move at an
+ * edge of the band is asked for beyond that edge (edge_request), so that
+ * the damper, which clips into its band at every instant, holds the edge
+ * while the mount's velocity moves it within the step.
  */
 #ifndef CABLAB_MPC_H
 #define CABLAB_MPC_H
@@ -50,6 +53,8 @@ typedef struct MpcCfg {
     double r;               /* weight on each mount force [1/kN^2] */
     int terminal;           /* Riccati terminal cost */
     int band_horizon;       /* semi-active band over the whole horizon (else first step only) */
+    int edge_request;       /* a first move at a band edge is asked for beyond it, so that the
+                             * damper's own clipping holds the edge as the band moves in the step */
     int preview;            /* rear wheels meet what the front wheels met L/u earlier */
     int front_preview;      /* front wheels previewed from the look-ahead sensor, vehicle.lookahead
                              * ahead (no paper controller had one: reported apart) */
