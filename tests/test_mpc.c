@@ -173,10 +173,12 @@ static void test_iso_cost(const Model *m)
 }
 
 /* Semi-active: from many states, with the band the actuator gives at each
- * mount's velocity, the MPC's request at a solve keeps the total damper
- * force (passive + u) inside [band_lo, band_hi] -- it asks only for what a
- * dissipative damper can give.  (Between solves, every ts, the command is
- * held and the actuator clips it.)  A fixed pseudo-random sequence of
+ * mount's velocity, the MPC's first move keeps the total damper force
+ * (passive + u) inside [band_lo, band_hi] -- it plans only what a
+ * dissipative damper can give.  With edge_request (the default) a move at
+ * an edge is asked for beyond it, on the side of that edge, and what the
+ * damper's clip makes of the request is the first move exactly; a move
+ * inside the band is asked for as it is.  A fixed pseudo-random sequence of
  * states, velocities of both signs; the simulation step is ts, so every
  * step solves. */
 static void test_semi_active_band(const Model *m)
@@ -186,14 +188,17 @@ static void test_semi_active_band(const Model *m)
     char err[256];
     mpc_cfg_default(&c);
     actuator_cfg_default(&act);              /* semi-active, soft 0.2, hard 3.0 */
-    Ctrl *ctl = mpc_new(&c, m, &act, c.ts, err, sizeof err);
-    CHECK(ctl != NULL, "semi-active mpc built: %s", err);
-    if (!ctl) return;
+    Ctrl *edge = mpc_new(&c, m, &act, c.ts, err, sizeof err);
+    CHECK(edge != NULL, "semi-active mpc built: %s", err);
+    c.edge_request = 0;
+    Ctrl *move = mpc_new(&c, m, &act, c.ts, err, sizeof err);
+    CHECK(move != NULL, "semi-active mpc without edge requests built: %s", err);
+    if (!edge || !move) return;
     unsigned seed = 12345;
-    long outside = 0, binding = 0, n = 0;
-    double worst = 0;
+    long outside = 0, binding = 0, beyond = 0, wrong = 0, n = 0;
+    double worst = 0, worst_clip = 0;
     for (int trial = 0; trial < 300; trial++) {
-        double x[NX] = { 0 }, u[4];
+        double x[NX] = { 0 }, u[4], ue[4];
         for (int j = 0; j < NX; j++) {
             seed = seed * 1103515245u + 12345u;
             double r = ((seed >> 8) & 0xffff) / 32768.0 - 1;       /* -1 .. 1 */
@@ -203,19 +208,32 @@ static void test_semi_active_band(const Model *m)
         sensors_at(m, x, c.ts, &s);
         s.t = trial * c.ts;
         for (int i = 0; i < NMOUNT; i++) actuator_band(&act, s.mount_passive[i], &s.band_lo[i], &s.band_hi[i]);
-        CHECK(ctl->ops->step(ctl, &s, u) == 0, "step %d", trial);
+        CHECK(move->ops->step(move, &s, u) == 0, "step %d", trial);
+        CHECK(edge->ops->step(edge, &s, ue) == 0, "step %d with edge requests", trial);
         for (int i = 0; i < NMOUNT; i++, n++) {
-            double f = s.mount_passive[i] + u[i], tol = 1e-6 * (1 + fabs(s.band_hi[i] - s.band_lo[i]));
-            double over = fmax(s.band_lo[i] - f, f - s.band_hi[i]);
+            double lo = s.band_lo[i], hi = s.band_hi[i], tol = 1e-6 * (1 + fabs(hi - lo));
+            double f = s.mount_passive[i] + u[i], fe = s.mount_passive[i] + ue[i];
+            double over = fmax(lo - f, f - hi), clip = fmin(fmax(fe, lo), hi);
             worst = fmax(worst, over);
+            worst_clip = fmax(worst_clip, fabs(clip - f));
             if (over > tol) outside++;
-            if (over > -tol) binding++;
+            int at_lo = f < lo + tol, at_hi = f > hi - tol;
+            binding += at_lo || at_hi;
+            if (fe < lo - tol || fe > hi + tol) {
+                beyond++;
+                if (!(at_lo && fe < lo) && !(at_hi && fe > hi)) wrong++;
+            }
         }
     }
-    CHECK(outside == 0, "semi-active: %ld of %ld requests outside the band (worst %.3g N)", outside, n, worst);
-    CHECK(binding > 0, "the band binds for some requests (%ld of %ld), so the test tests something", binding, n);
-    printf("  semi-active band: %ld requests, %ld on a band edge, none outside (worst %.2g N)\n", n, binding, worst);
-    ctrl_free(ctl);
+    CHECK(outside == 0, "semi-active: %ld of %ld first moves outside the band (worst %.3g N)", outside, n, worst);
+    CHECK(binding > 0, "the band binds for some moves (%ld of %ld), so the test tests something", binding, n);
+    CHECK_NEAR(worst_clip, 0, 1e-6, "edge requests clipped into the band against the first moves [N]");
+    CHECK(beyond > 0 && wrong == 0, "edge requests beyond the band: %ld, %ld of them not beyond the move's own edge",
+          beyond, wrong);
+    printf("  semi-active band: %ld moves, %ld on a band edge, none outside (worst %.2g N); "
+           "%ld asked beyond their edge\n", n, binding, worst, beyond);
+    ctrl_free(edge);
+    ctrl_free(move);
 }
 
 /* The nonlinear truck from x0 with the mount dampers held linear (total
