@@ -5,6 +5,9 @@
  * the random roads, the cab RMS of every controller is where
  * docs/controllers.md says it is (so a change that moves a published
  * figure is seen), and pid, fuzzy_pid and mpc each ride better than passive.
+ * Against the two clipped laws: on every paper road the MPC's cab RMS is
+ * below both skyhook's and the clipped LQR's on every axis that moves, and
+ * its ISO 2631 weighted RMS below passive's on every axis.
  */
 #include <math.h>
 #include <stdio.h>
@@ -28,17 +31,17 @@ typedef struct Pinned {
 
 static const Pinned class_a[] = {
     { "passive", { 0.2731, 0.1830, 0.0903 } }, { "pid", { 0.2274, 0.1498, 0.0743 } },
-    { "fuzzy_pid", { 0.2205, 0.1447, 0.0627 } }, { "mpc", { 0.1855, 0.1064, 0.0442 } },
+    { "fuzzy_pid", { 0.2205, 0.1447, 0.0627 } }, { "mpc", { 0.1823, 0.1054, 0.0427 } },
     { "skyhook", { 0.1831, 0.1059, 0.0434 } }, { NULL, { 0 } },
 };
 static const Pinned class_b[] = {
     { "passive", { 0.2655, 0.1793, 0.1479 } }, { "pid", { 0.2085, 0.1300, 0.1068 } },
-    { "fuzzy_pid", { 0.1924, 0.1306, 0.1032 } }, { "mpc", { 0.1884, 0.1051, 0.0745 } },
+    { "fuzzy_pid", { 0.1924, 0.1306, 0.1032 } }, { "mpc", { 0.1860, 0.1036, 0.0734 } },
     { "skyhook", { 0.1929, 0.1093, 0.0820 } }, { NULL, { 0 } },
 };
 static const Pinned bump[] = {
     { "passive", { 3.6434, 6.7265, -1 } }, { "pid", { 2.4109, 4.4251, -1 } },
-    { "fuzzy_pid", { 2.4107, 4.4437, -1 } }, { "mpc", { 2.3078, 3.8236, -1 } },
+    { "fuzzy_pid", { 2.4107, 4.4437, -1 } }, { "mpc", { 2.1210, 3.5133, -1 } },
     { "skyhook", { 2.3042, 3.7413, -1 } }, { NULL, { 0 } },
 };
 
@@ -149,9 +152,49 @@ static void check_front_preview(void)
           "front preview without a sensor refused: %s", err);
 }
 
+/* The run of path with passive, mpc, skyhook and the clipped LQR: the
+ * MPC below the better of the two clipped laws on every axis that moves,
+ * and below passive on every ISO 2631 weighted axis. */
+static void check_best(const char *path)
+{
+    ScriptOpts o;
+    Run *run;
+    char err[512], *sets[] = { "controllers=passive,mpc,plugins/skyhook.lua,plugins/lqr.lua" };
+    script_opts_default(&o);
+    int rc = run_open(&run, path, &o, sets, 1, err, sizeof err);
+    CHECK(rc == 0, "%s with the clipped laws opens: %s", path, err);
+    if (rc) return;
+    CHECK(run_to_end(run, NULL, NULL) == EXIT_OK, "%s runs: %s", path, sim_error(run_sim(run)));
+    Sim *sim = run_sim(run);
+    static const char *const names[4] = { "passive", "mpc", "skyhook", "lqr" };
+    MetricsResult r[4];
+    for (int k = 0; k < 4; k++) {
+        int l = 0;
+        while (l < sim_nlanes(sim) && strcmp(sim_lane(sim, l)->ctrl->name, names[k])) l++;
+        CHECK(l < sim_nlanes(sim), "%s: a %s lane", path, names[k]);
+        if (l == sim_nlanes(sim)) goto done;
+        metrics_result(&sim_lane(sim, l)->metrics, &r[k]);
+    }
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        double best = fmin(r[2].rms[a], r[3].rms[a]);
+        if (best < FORCE_EPS) continue;    /* a bump across both tracks has no roll */
+        printf("  %-32s axis %d: mpc %.4f, skyhook %.4f, lqr %.4f (%+.1f%%); ISO %.4f, passive %.4f\n", path, a,
+               r[1].rms[a], r[2].rms[a], r[3].rms[a], 100 * (r[1].rms[a] / best - 1), r[1].wrms[a], r[0].wrms[a]);
+        CHECK(r[1].rms[a] < best, "%s: mpc cab RMS on axis %d %.4f, not below the better clipped law's %.4f", path,
+              a, r[1].rms[a], best);
+        CHECK(r[1].wrms[a] < r[0].wrms[a], "%s: mpc ISO weighted RMS on axis %d %.4f, not below passive's %.4f",
+              path, a, r[1].wrms[a], r[0].wrms[a]);
+    }
+done:
+    run_free(run);
+}
+
 int main(void)
 {
     check_front_preview();
+    check_best("scenarios/paper_class_a.lua");
+    check_best("scenarios/paper_class_b.lua");
+    check_best("scenarios/paper_bump.lua");
     check_scenario("scenarios/paper_class_a.lua", class_a, 1);
     check_scenario("scenarios/paper_class_b.lua", class_b, 1);
     check_scenario("scenarios/paper_bump.lua", bump, 0);

@@ -3,15 +3,17 @@
 --     --reference plugins/skyhook.lua,plugins/lqr.lua --iso \
 --     --param mpc.q_acc --param mpc.q_vel --param mpc.r --param mpc.q_iso \
 --     --evaluations 300 --set duration=15 --out scenarios/gains/class_a_mpc.lua
--- (tools/tune_all.sh), 300 simulations of 15 s each, every round from the last
--- one's gains; two rounds at horizon 30, ts 0.003, then one at the
--- scenario's horizon 15, ts 0.004.
+-- (tools/tune_all.sh), 300 simulations each, every round from the last
+-- one's gains: two rounds of 15 s at horizon 30, ts 0.003, one at the
+-- scenario's horizon 15, ts 0.004, one more once the first move was asked
+-- for beyond the band edges (mpc.edge_request), and a last one on the
+-- scenario's whole 30 s road (--set duration=30).
 -- Objective J = the largest over heave, pitch and roll of
 -- rms / min(rms_plugins/skyhook.lua, rms_plugins/lqr.lua) per axis of the cab
--- acceleration, and ISO 2631 weighted / passive: 1.0229 after the last round.
+-- acceleration, and ISO 2631 weighted / passive: 0.9954 after the last round.
 return {
-  q_acc = { 1.4612, 0.32672, 19.257 },
-  q_vel = { 87.935, 2.8434, 3.0144 },
-  r = 0.20456,
-  q_iso = { 0.26591, 0.054691, 3.8717 },
+  q_acc = { 1.4112, 0.31101, 19.749 },
+  q_vel = { 89.508, 2.9661, 4.3027 },
+  r = 0.16229,
+  q_iso = { 0.38171, 0.050311, 7.3554 },
 }
