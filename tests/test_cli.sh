@@ -161,10 +161,13 @@ printf '%s\n' 'return cablab.scenario { name = "n\xfe\xe2\x82", duration = 2, co
 [ $? -eq 3 ] || fail "run --json with a failing plugin: want exit 3: $(cat "$tmp/err")"
 json_ok "run --json with invalid UTF-8 in the name, the file name and a fault message"
 
-# In-range weights whose Riccati equation breaks down: an input error
-# naming them, not GSL's abort (exit 134).
-expect 2 "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r)" -- \
-    run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9
+# In-range weights whose Riccati equation breaks down, or whose QP is not
+# strictly convex: an input error naming them, not GSL's abort (exit 134).
+expect 2 "(mpc.q_acc, mpc.q_vel, mpc.q_iso, mpc.q_travel, mpc.r)" -- \
+    run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9 --set mpc.q_iso=0,0,0
+expect 2 "not strictly convex (raise mpc.r)" -- \
+    run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9 --set mpc.q_vel=0,0,0 \
+    --set mpc.q_iso=0,0,0 --set mpc.terminal=false
 scenario lqr 'return cablab.lqr(nil, { q_acc = { 1e9, 1, 1 }, r = 1e-9 })'
 expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- run "$tmp/lqr.lua"
 

@@ -1051,7 +1051,7 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     predict(b, N);
     if (c->terminal && terminal_cost(b, c, &p->iso, NULL)) {
         snprintf(err, errlen, "mpc: the Riccati equation has no stabilising solution for these weights "
-                 "(mpc.q_acc, mpc.q_vel, mpc.q_travel, mpc.r); change them or set mpc.terminal = false");
+                 "(mpc.q_acc, mpc.q_vel, mpc.q_iso, mpc.q_travel, mpc.r); change them or set mpc.terminal = false");
         goto fail;
     }
     if (ALLOC(p->H, n * n) || ALLOC(p->Gx, nu * NX) || ALLOC(p->Gw, nu * nu) || ALLOC(p->Vx, nu * NX) ||
