@@ -27,7 +27,7 @@
 typedef enum { SETS_NONE, SETS_ALL, SETS_VEHICLE } SetsUse;
 
 #define STEP_MAX_ARGS 24   /* lab 6's tune steps: 22 words and the NULL */
-#define LAB_MAX_STEPS 8
+#define LAB_MAX_STEPS 9
 
 /* In args: "@S" is the lab's scenario, "@D/..." a path in the data dir,
  * "@P" the --plot file. */
@@ -112,6 +112,7 @@ static const Lab lab_table[] = {
           SETS_ALL },
         { "6.6 tuned for heave alone, re-solved every 1 ms", { TRADE_STEP("heave") }, SETS_ALL },
         { "6.7 tuned for roll alone", { TRADE_STEP("roll") }, SETS_ALL },
+        { "6.8 the first move asked for as it is", { "run", "@S", "--set", "mpc.edge_request=false" }, SETS_ALL },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
     } },
     { "your own controller in Lua", "docs/labs/lab7.md", "scenarios/labs/lab7_own.lua", {
