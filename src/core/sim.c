@@ -104,6 +104,15 @@ static int build_model(const Scenario *s, const double road0[NWHEEL], Model *m, 
     return 0;
 }
 
+/* What the look-ahead sensor reads at road_now's place; a truck without
+ * one (lookahead 0) reads its front wheels' road, which needs no second
+ * evaluation of the road every step. */
+static void read_ahead(Sim *sim)
+{
+    if (sim->scn.vehicle.lookahead > 0) road_heights_ahead(sim->road, sim->ahead_now);
+    else memcpy(sim->ahead_now, sim->road_now, sizeof sim->ahead_now);   /* front left, front right */
+}
+
 static int build_road(Sim *sim, char *err, size_t errlen)
 {
     RoadCfg rc = sim->scn.road;
@@ -111,7 +120,7 @@ static int build_road(Sim *sim, char *err, size_t errlen)
     sim->road = road_new(&rc, &sim->scn.vehicle, sim->scn.dt, err, errlen);
     if (!sim->road) return -1;
     road_heights(sim->road, sim->road_now);
-    road_heights_ahead(sim->road, sim->ahead_now);
+    read_ahead(sim);
     memcpy(sim->road0, sim->road_now, sizeof sim->road0);
     sim->t = 0;
     return 0;
@@ -336,7 +345,7 @@ int sim_step(Sim *sim)
     }
     sim->t += dt;
     memcpy(sim->road_now, next, sizeof next);
-    road_heights_ahead(sim->road, sim->ahead_now);
+    read_ahead(sim);
     for (int k = 0; k < sim->nlanes; k++)
         if (sim->lanes[k].enabled) feed_metrics(sim, &sim->lanes[k], next);
     return 0;
