@@ -209,13 +209,12 @@ static int set_references(Tune *t, const char *list)
     if (strlen(list) >= sizeof t->refbuf) return cli_fail("tune", "--reference: a list of %zu characters at most", sizeof t->refbuf - 1);
     snprintf(t->refbuf, sizeof t->refbuf, "%s", list);
     t->passive = -1;
-    for (char *s = t->refbuf, *comma;; s = comma + 1) {
-        if ((comma = strchr(s, ','))) *comma = '\0';
+    char *rest = t->refbuf;
+    for (char *s; (s = strsep(&rest, ","));) {
         if (!*s) return cli_fail("tune", "--reference \"%s\": an empty name (give A,B,... with one comma between)", list);
         if (t->nref == MAX_REFS) return cli_fail("tune", "--reference \"%s\": at most %d controllers", list, MAX_REFS);
         if (strcmp(s, "passive") == 0) t->passive = t->nref;
         t->ref[t->nref++] = s;
-        if (!comma) break;
     }
     t->nruns = t->nref;
     if (t->nfig > METRICS_NAXES && t->passive < 0) t->ref[t->passive = t->nruns++] = "passive";
@@ -324,14 +323,13 @@ static int set_axes(Tune *t, const char *list)
     if (strlen(list) >= sizeof buf) return cli_fail("tune", "--axes \"%s\": heave, pitch, roll, comma-separated", list);
     snprintf(buf, sizeof buf, "%s", list);
     t->axes = 0;
-    for (char *tok = buf, *comma;; tok = comma + 1) {
-        if ((comma = strchr(tok, ','))) *comma = '\0';
+    char *rest = buf;
+    for (char *tok; (tok = strsep(&rest, ","));) {
         int a = 0;
         while (a < METRICS_NAXES && strcmp(tok, fig_name[a])) a++;
         if (a == METRICS_NAXES)
             return cli_fail("tune", "--axes \"%s\": \"%s\" is not an axis (heave, pitch, roll, comma-separated)", list, tok);
         t->axes |= 1u << a;
-        if (!comma) break;
     }
     int n = 0, left = 0;
     for (int a = 0; a < METRICS_NAXES; a++) left += t->axes >> a & 1;
