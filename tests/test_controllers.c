@@ -110,8 +110,11 @@ done:
     run_free(run);
 }
 
-/* The MPC's cab RMS in scenario path with the given settings. */
-static int mpc_rms(const char *path, char **sets, int nsets, double rms[3], char *err, size_t errlen)
+/* Runs path with the given settings and fills r[k] with the results of
+ * the lane named names[k].  Returns run_open's or run_to_end's status
+ * (EXIT_OK), or -1 (err says which) when a named lane is missing. */
+static int lane_results(const char *path, char **sets, int nsets, const char *const *names, int n,
+                        MetricsResult *r, char *err, size_t errlen)
 {
     ScriptOpts o;
     Run *run;
@@ -119,14 +122,29 @@ static int mpc_rms(const char *path, char **sets, int nsets, double rms[3], char
     int rc = run_open(&run, path, &o, sets, nsets, err, errlen);
     if (rc) return rc;
     rc = run_to_end(run, NULL, NULL);
+    if (rc) snprintf(err, errlen, "%s", sim_error(run_sim(run)));
     Sim *sim = run_sim(run);
-    for (int l = 0; l < sim_nlanes(sim); l++)
-        if (strcmp(sim_lane(sim, l)->ctrl->name, "mpc") == 0) {
-            MetricsResult r;
-            metrics_result(&sim_lane(sim, l)->metrics, &r);
-            memcpy(rms, r.rms, sizeof r.rms);
+    for (int k = 0; k < n && rc == EXIT_OK; k++) {
+        int l = 0;
+        while (l < sim_nlanes(sim) && strcmp(sim_lane(sim, l)->ctrl->name, names[k])) l++;
+        if (l == sim_nlanes(sim)) {
+            snprintf(err, errlen, "no %s lane", names[k]);
+            rc = -1;
+        } else {
+            metrics_result(&sim_lane(sim, l)->metrics, &r[k]);
         }
+    }
     run_free(run);
+    return rc;
+}
+
+/* The MPC's cab RMS in scenario path with the given settings. */
+static int mpc_rms(const char *path, char **sets, int nsets, double rms[3], char *err, size_t errlen)
+{
+    static const char *const mpc[] = { "mpc" };
+    MetricsResult r;
+    int rc = lane_results(path, sets, nsets, mpc, 1, &r, err, errlen);
+    if (rc == EXIT_OK) memcpy(rms, r.rms, sizeof r.rms);
     return rc;
 }
 
@@ -157,24 +175,12 @@ static void check_front_preview(void)
  * and below passive on every ISO 2631 weighted axis. */
 static void check_best(const char *path)
 {
-    ScriptOpts o;
-    Run *run;
-    char err[512], *sets[] = { "controllers=passive,mpc,plugins/skyhook.lua,plugins/lqr.lua" };
-    script_opts_default(&o);
-    int rc = run_open(&run, path, &o, sets, 1, err, sizeof err);
-    CHECK(rc == 0, "%s with the clipped laws opens: %s", path, err);
-    if (rc) return;
-    CHECK(run_to_end(run, NULL, NULL) == EXIT_OK, "%s runs: %s", path, sim_error(run_sim(run)));
-    Sim *sim = run_sim(run);
     static const char *const names[4] = { "passive", "mpc", "skyhook", "lqr" };
+    char err[512], *sets[] = { "controllers=passive,mpc,plugins/skyhook.lua,plugins/lqr.lua" };
     MetricsResult r[4];
-    for (int k = 0; k < 4; k++) {
-        int l = 0;
-        while (l < sim_nlanes(sim) && strcmp(sim_lane(sim, l)->ctrl->name, names[k])) l++;
-        CHECK(l < sim_nlanes(sim), "%s: a %s lane", path, names[k]);
-        if (l == sim_nlanes(sim)) goto done;
-        metrics_result(&sim_lane(sim, l)->metrics, &r[k]);
-    }
+    int rc = lane_results(path, sets, 1, names, 4, r, err, sizeof err);
+    CHECK(rc == EXIT_OK, "%s with the clipped laws runs: %s", path, err);
+    if (rc != EXIT_OK) return;
     for (int a = 0; a < METRICS_NAXES; a++) {
         double best = fmin(r[2].rms[a], r[3].rms[a]);
         if (best < FORCE_EPS) continue;    /* a bump across both tracks has no roll */
@@ -185,8 +191,6 @@ static void check_best(const char *path)
         CHECK(r[1].wrms[a] < r[0].wrms[a], "%s: mpc ISO weighted RMS on axis %d %.4f, not below passive's %.4f",
               path, a, r[1].wrms[a], r[0].wrms[a]);
     }
-done:
-    run_free(run);
 }
 
 int main(void)
