@@ -27,6 +27,8 @@ endif
 
 m_dep = cc.find_library('m', required : false)
 gsl_dep = dependency('gsl')
+# the NLP solver of `cablab bound` (Debian coinor-libipopt-dev)
+ipopt_dep = dependency('ipopt')
 lua_dep = dependency('lua5.4')
 curses_dep = dependency('ncursesw')
 threads_dep = dependency('threads')

@@ -55,6 +55,17 @@ double damper_force(const Damper *d, double v)
     return v >= 0 ? side_force(&d->comp, vmm) : -side_force(&d->tens, vmm);
 }
 
+static double side_slope(const DamperSide *s, double vmm)
+{
+    return vmm <= s->v_e ? dpoly(s->c, vmm) : s->slope;
+}
+
+double damper_slope(const Damper *d, double v)
+{
+    double vmm = fabs(v) * MM_PER_M;
+    return (v >= 0 ? side_slope(&d->comp, vmm) : side_slope(&d->tens, vmm)) * MM_PER_M;
+}
+
 double damper_slope0(const Damper *d)
 {
     return 0.5 * (d->comp.c[2] + d->tens.c[2]) * MM_PER_M;

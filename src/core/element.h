@@ -33,6 +33,10 @@ int damper_init(Damper *d, const DamperFit *fit);
  * opposes v, is continuous, and never falls as |v| grows. */
 double damper_force(const Damper *d, double v);
 
+/* Slope d damper_force / dv [N s/m] at v, the side v lies on (at v = 0
+ * the compression side's): what a derivative of the model needs. */
+double damper_slope(const Damper *d, double v);
+
 /* Slope at v = 0 [N s/m]: the mean of compression and tension c3. */
 double damper_slope0(const Damper *d);
 
