@@ -16,6 +16,7 @@ core_tests = [
   'test_fuzzylite',
   'test_csv',
   'test_gsl',
+  'test_bound',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep, io_dep])

@@ -454,6 +454,15 @@ static Bool ip_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *i
     return TRUE;
 }
 
+/* Never called with a limited-memory Hessian, but Ipopt 3.11 wants one. */
+static Bool ip_h(Index n, Number *x, Bool new_x, Number of, Index m, Number *lam, Bool new_lam, Index nele,
+                 Index *ir, Index *jc, Number *v, UserDataPtr ud)
+{
+    (void)n, (void)x, (void)new_x, (void)of, (void)m, (void)lam, (void)new_lam, (void)nele, (void)ir, (void)jc,
+        (void)v, (void)ud;
+    return FALSE;
+}
+
 static Bool ip_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu, Number d_norm,
                     Number reg, Number alpha_du, Number alpha_pr, Index ls, UserDataPtr ud)
 {
@@ -489,7 +498,8 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     in->j_start = bound_eval(b, x, NULL, NULL);
     keep_best(b, x, in->j_start);
     if (!isfinite(in->j_start)) goto done;
-    nlp = CreateIpoptProblem((Index)b->nvar, lo, hi, 0, NULL, NULL, 0, 0, 0, ip_f, ip_g, ip_grad, ip_jac, NULL);
+    double none[1] = { 0 };     /* no constraints: Ipopt still wants their arrays */
+    nlp = CreateIpoptProblem((Index)b->nvar, lo, hi, 0, none, none, 0, 0, 0, ip_f, ip_g, ip_grad, ip_jac, ip_h);
     if (!nlp) goto done;
     AddIpoptStrOption(nlp, "hessian_approximation", "limited-memory");
     AddIpoptStrOption(nlp, "sb", "yes");

@@ -1,0 +1,218 @@
+/*
+ * test_bound.c -- the semi-active optimum (bound.c): its forward pass is
+ * the simulation's, its gradient the derivative of its objective, its
+ * optimum is reached by a second method too, and the schedule it finds
+ * does in the simulation what it predicted, inside the band.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bound.h"
+#include "builtin.h"
+#include "qp.h"
+#include "sim.h"
+#include "testutil.h"
+
+/* A short class-A road with passive and pid: its road heights, the
+ * passive figures and the sim (the caller frees both). */
+typedef struct Case {
+    Sim *sim;
+    double *road;
+    long n;
+    double base[BOUND_NFIG];
+} Case;
+
+typedef struct Rec {
+    double *road;
+    long k;
+} Rec;
+
+static int record(void *ud, Sim *sim)
+{
+    Rec *r = ud;
+    Sensors s;
+    sim_sensors(sim, sim_lane(sim, 0), &s);
+    memcpy(r->road + (size_t)++r->k * NWHEEL, s.road, sizeof s.road);
+    return 0;
+}
+
+static void figures_of(const Lane *l, double fig[BOUND_NFIG])
+{
+    MetricsResult r;
+    metrics_result(&l->metrics, &r);
+    for (int a = 0; a < BOUND_NAXES; a++) fig[a] = r.rms[a], fig[BOUND_NAXES + a] = r.wrms[a];
+}
+
+static int case_open(Case *c, double duration, double settle)
+{
+    Scenario s;
+    char err[256];
+    int status;
+    scenario_default(&s);
+    s.duration = duration;
+    s.settle = settle;
+    s.ncontrollers = 0;
+    scenario_add_controller(&s, "passive", err, sizeof err);
+    scenario_add_controller(&s, "pid", err, sizeof err);
+    memset(c, 0, sizeof *c);
+    c->sim = sim_build(&s, NULL, NULL, &status, err, sizeof err);
+    CHECK(c->sim != NULL, "sim: %s", err);
+    if (!c->sim) return -1;
+    c->n = lround(duration / s.dt);
+    c->road = malloc(sizeof(double) * NWHEEL * (size_t)(c->n + 1));
+    Rec rec = { c->road, 0 };
+    Sensors s0;
+    sim_sensors(c->sim, sim_lane(c->sim, 0), &s0);
+    memcpy(c->road, s0.road, sizeof s0.road);
+    CHECK(sim_run(c->sim, record, &rec) == 0, "the case runs");
+    figures_of(sim_lane(c->sim, 0), c->base);
+    return 0;
+}
+
+static void case_close(Case *c)
+{
+    sim_free(c->sim);
+    free(c->road);
+}
+
+static BoundSpec spec_of(const Case *c, BoundPlant plant, long grid, int iso)
+{
+    const Scenario *s = sim_scenario(c->sim);
+    BoundSpec b = { .model = sim_model(c->sim), .act = s->actuator, .plant = plant, .dt = s->dt,
+                    .nsteps = c->n, .road = c->road, .grid = grid, .iso = iso };
+    b.first = lround(s->settle / s->dt) - 1;
+    memcpy(b.base, c->base, sizeof b.base);
+    return b;
+}
+
+/* The passive schedule (r = 1) gives the passive lane's figures: the
+ * forward pass is the simulation's own, to round-off. */
+static void test_forward_is_the_sim(void)
+{
+    Case c;
+    char err[256];
+    if (case_open(&c, 2, 0.5)) return;
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 5, 1);
+    Bound *b = bound_new(&sp, err, sizeof err);
+    CHECK(b != NULL, "bound_new: %s", err);
+    double *r = malloc(sizeof(double) * (size_t)bound_nvars(b)), fig[BOUND_NFIG];
+    for (long i = 0; i < bound_nvars(b); i++) r[i] = 1;
+    double j = bound_eval(b, r, NULL, fig);
+    CHECK_NEAR(j, 1.0, 1e-12, "J of the passive schedule against passive");
+    for (int f = 0; f < BOUND_NFIG; f++) CHECK_REL(fig[f], c.base[f], 1e-12, "a passive figure, bound vs sim");
+    free(r);
+    bound_free(b);
+    case_close(&c);
+}
+
+/* The adjoint gradient against central differences, on both plants, with
+ * the weighted figures, at a schedule inside the band where the clip and
+ * the band's ends are met as the road goes. */
+static void test_gradient(BoundPlant plant)
+{
+    Case c;
+    char err[256];
+    if (case_open(&c, 1.5, 0.3)) return;
+    BoundSpec sp = spec_of(&c, plant, 10, 1);
+    Bound *b = bound_new(&sp, err, sizeof err);
+    CHECK(b != NULL, "bound_new: %s", err);
+    long n = bound_nvars(b);
+    double *r = malloc(sizeof(double) * (size_t)n), *g = malloc(sizeof(double) * (size_t)n);
+    srand(7);
+    for (long i = 0; i < n; i++) r[i] = 0.4 + 2.2 * rand() / (double)RAND_MAX;
+    bound_eval(b, r, g, NULL);
+    double worst = 0, gmax = 0;
+    for (long i = 0; i < n; i++) gmax = fmax(gmax, fabs(g[i]));
+    for (long i = 0; i < n; i += 7) {
+        const double h = 1e-6;
+        double keep = r[i];
+        r[i] = keep + h;
+        double jp = bound_eval(b, r, NULL, NULL);
+        r[i] = keep - h;
+        double jm = bound_eval(b, r, NULL, NULL);
+        r[i] = keep;
+        double fd = (jp - jm) / (2 * h);
+        worst = fmax(worst, fabs(fd - g[i]) / gmax);
+    }
+    printf("gradient (%s plant): %ld multipliers, largest |dJ/dr| %.3g, worst |fd - adjoint| / max %.2g\n",
+           plant == BOUND_LINEAR ? "linear" : "nonlinear", n, gmax, worst);
+    CHECK(gmax > 1e-6, "the gradient is not zero");
+    CHECK(worst < 1e-5, "adjoint gradient = finite differences (worst %g of the largest entry)", worst);
+    free(r);
+    free(g);
+    bound_free(b);
+    case_close(&c);
+}
+
+typedef struct Watch {
+    const ActuatorCfg *act;
+    int lane;
+    double worst;     /* largest excursion out of the band [N] */
+} Watch;
+
+static int watch_band(void *ud, Sim *sim)
+{
+    Watch *w = ud;
+    const Lane *l = sim_lane(sim, w->lane);
+    for (int i = 0; i < NMOUNT; i++) {
+        double lo, hi, f = l->forces.mount_damper[i];
+        actuator_band(w->act, l->forces.mount_passive[i], &lo, &hi);
+        w->worst = fmax(w->worst, fmax(lo - f, f - hi));
+    }
+    return 0;
+}
+
+/* The optimum on the nonlinear truck: below passive and pid, replayed in a
+ * fresh simulation of the same road as predicted, inside the band. */
+static void test_solve_and_replay(void)
+{
+    Case c;
+    char err[256];
+    int status;
+    if (case_open(&c, 2.5, 0.5)) return;
+    double pid[BOUND_NFIG];
+    figures_of(sim_lane(c.sim, 1), pid);
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 5, 0);
+    Bound *b = bound_new(&sp, err, sizeof err);
+    long n = bound_nvars(b);
+    double *r = malloc(sizeof(double) * (size_t)n);
+    for (long i = 0; i < n; i++) r[i] = 1;
+    BoundSolveCfg cfg = { 60, 1e-6 };
+    BoundInfo info;
+    CHECK(bound_solve(b, r, &cfg, &info) == 0, "the solve starts");
+    double j_pid = 0;
+    for (int a = 0; a < BOUND_NAXES; a++) j_pid += pid[a] / c.base[a] / BOUND_NAXES;
+    printf("solve: status %d, %ld multipliers, J %.4f -> %.4f (pid %.4f), %d iterations, %ld evaluations, %.2f s CPU\n",
+           info.status, n, info.j_start, info.j, j_pid, info.iterations, info.evaluations, info.cpu_s);
+    CHECK(info.j < j_pid, "the bound (%g) is below pid (%g)", info.j, j_pid);
+    for (long i = 0; i < n; i++)
+        CHECK(r[i] >= sp.act.soft && r[i] <= sp.act.hard, "multiplier %ld inside [soft, hard]", i);
+
+    /* the replay: a new simulation of the same scenario, the schedule a lane */
+    Sim *sim = sim_build(sim_scenario(c.sim), NULL, NULL, &status, err, sizeof err);
+    int lane = sim_add_lane(sim, bound_replay_new(r, bound_intervals(b), sp.grid, NULL, NULL));
+    Watch w = { &sim_scenario(sim)->actuator, lane, 0 };
+    CHECK(sim_run(sim, watch_band, &w) == 0, "the replay runs");
+    double fig[BOUND_NFIG], pas[BOUND_NFIG], jr = 0;
+    figures_of(sim_lane(sim, lane), fig);
+    figures_of(sim_lane(sim, 0), pas);
+    for (int a = 0; a < BOUND_NAXES; a++) jr += fig[a] / pas[a] / BOUND_NAXES;
+    printf("replay: J %.6f predicted %.6f; largest excursion out of the band %.3g N\n", jr, info.j, w.worst);
+    CHECK_REL(jr, info.j, 0.01, "replayed J = predicted J within 1 %");
+    CHECK(w.worst <= 1e-9, "the replayed damper never leaves its band (%g N)", w.worst);
+    sim_free(sim);
+    free(r);
+    bound_free(b);
+    case_close(&c);
+}
+
+int main(void)
+{
+    test_forward_is_the_sim();
+    test_gradient(BOUND_LINEAR);
+    test_gradient(BOUND_NONLINEAR);
+    test_solve_and_replay();
+    return tu_done("test_bound");
+}
