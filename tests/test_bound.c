@@ -126,7 +126,7 @@ static void test_gradient(BoundPlant plant)
     double worst = 0, gmax = 0;
     for (long i = 0; i < n; i++) gmax = fmax(gmax, fabs(g[i]));
     for (long i = 0; i < n; i += 7) {
-        const double h = 1e-6;
+        const double h = 1e-5;
         double keep = r[i];
         r[i] = keep + h;
         double jp = bound_eval(b, r, NULL, NULL);

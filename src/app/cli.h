@@ -95,6 +95,7 @@ extern const CliOpt cli_scenario_options[];
 
 /* The commands. */
 int cmd_run(int argc, char **argv);
+int cmd_bound(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_road(int argc, char **argv);

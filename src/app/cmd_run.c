@@ -18,6 +18,7 @@
 
 #include "afile.h"
 #include "cli.h"
+#include "cmd_bound.h"
 #include "csv.h"
 #include "output.h"
 #include "plot.h"
@@ -32,7 +33,7 @@
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE [--every N | --rate HZ] [--units]]\n"
-    "                  [--plot FILE] [--out FILE]\n"
+    "                  [--plot FILE] [--out FILE] [--bound]\n"
     "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M]\n"
     "                  [--step-ms MS] [--max-cpu S] [--max-sim S]\n"
     "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
@@ -53,6 +54,9 @@ static const char usage[] =
     "  --units         a second CSV row under the header: the unit of each column\n"
     "  --plot FILE     draw cab heave, pitch and roll acceleration over time and\n"
     "                  the RMS bars of every controller (.png, .svg or .pdf; gnuplot)\n"
+    "  --bound         add the lane \"bound\": the clairvoyant semi-active optimum on\n"
+    "                  this road, replayed (cablab bound, with its defaults), and\n"
+    "                  each controller's share of the possible reduction\n"
     "  --out FILE      a program's cablab.output rows (docs/lua-api.md), atomically:\n"
     "                  FILE.csv (header: the first row's keys), FILE.jsonl, or -\n"
     "                  for CSV on stdout\n"
@@ -85,7 +89,7 @@ static const char usage[] =
 
 typedef struct RunArgs {
     const char *scenario, *csv, *plot, *out;
-    int json, watch, every, jsonl, units;
+    int json, watch, every, jsonl, units, bound;
     double rate;    /* --rate [Hz], 0: none; its --every is known with dt */
     char *sets[MAX_SETS];
     int nsets;
@@ -143,6 +147,7 @@ static const CliOpt options[] = {
     { "--every", CLI_INT, .off = offsetof(RunArgs, every), .lo = 1, .hi = 1e9 },
     { "--rate", CLI_NUM, .off = offsetof(RunArgs, rate), .lo = 1e-9, .hi = 1e12 },
     { "--units", CLI_FLAG, .off = offsetof(RunArgs, units) },
+    { "--bound", CLI_FLAG, .off = offsetof(RunArgs, bound) },
     { "--set", CLI_LIST, .off = offsetof(RunArgs, sets), .max = MAX_SETS, .count = offsetof(RunArgs, nsets) },
     { "--budget", CLI_LONG, .off = offsetof(RunArgs, opts.budget), .lo = 1e3, .hi = 1e12 },
     { "--mem-mb", CLI_NUM, .off = offsetof(RunArgs, mem_mb), .lo = 1, .hi = 65536 },
@@ -175,6 +180,7 @@ static int parse(int argc, char **argv, RunArgs *a)
         return cli_fail("run", "--sweep, --seeds and --shard write JSON lines: add --jsonl");
     if (a->jsonl && (a->json || a->csv || a->out || a->watch))
         return cli_fail("run", "--jsonl writes the results itself: not with --json, --csv, --out or --watch");
+    if (a->bound && (a->jsonl || a->watch)) return cli_fail("run", "--bound is one optimisation of one run: not with --jsonl or --watch");
     if (a->seeds) {
         if (a->sweep.seed_axis >= 0) return cli_fail("run", "--seeds and --sweep %s: one of them", SWEEP_SEED_KEY);
         char spec[64];
@@ -269,6 +275,7 @@ static int run_once(const RunArgs *a, Watch *w)
     char err[512];
     ScriptOpts opts = a->opts;
     Output rows_out;
+    BoundLane *bound = NULL;
     int program = 0;
     if (a->out && output_open(&rows_out, a->out, err, sizeof err))
         return fprintf(stderr, "cablab run: %s\n", err), EXIT_INPUT;
@@ -300,6 +307,13 @@ static int run_once(const RunArgs *a, Watch *w)
         goto done;
     }
     if (!sim) goto done;     /* a program: it did its own work */
+    BoundLaneCfg bcfg;
+    bound_lane_cfg_default(&bcfg);
+    if (a->bound && (rc = bound_lane_attach(run, &bcfg, &bound, err, sizeof err))) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        goto done;
+    }
+    sim = run_sim(run);      /* the bound built it again, with its lane */
     const Scenario *scn = sim_scenario(sim);
     int every = a->every ? a->every : 1;
     if (a->rate && (rc = rate_every(a->rate, scn->dt, &every))) goto done;
@@ -328,6 +342,7 @@ static int run_once(const RunArgs *a, Watch *w)
     ReportSets sets = { a->sets, a->nsets };
     if (a->json) report_json(out, sim, stopped, sets);
     else report_table(out, sim, sets);
+    if (bound && !a->json) bound_lane_print(out, bound);
     fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
     if (a->plot && rc != EXIT_INPUT && plot_run(a->plot, sim, &trace, err, sizeof err)) {
@@ -341,6 +356,7 @@ done:
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
+    bound_lane_free(bound);
     run_free(run);
     return rc;
 }

@@ -24,6 +24,7 @@ static const Command commands[] = {
     { "tui", cmd_tui, "the live terminal workbench (the default)" },
     { "run", cmd_run, "a scenario headless: table, JSON or CSV of every controller" },
     { "merge", cmd_merge, "the JSON lines of a sweep or its shards, as the grid's table" },
+    { "bound", cmd_bound, "the clairvoyant semi-active optimum on a scenario's road" },
     { "tune", cmd_tune, "find controller gains by Nelder-Mead on the ride objective" },
     { "fuzzy", cmd_fuzzy, "export the fuzzy PID system to fuzzylite FLL, or evaluate it" },
     { "bench", cmd_bench, "performance figures: steps/s, real-time factors, QP times" },

@@ -5,6 +5,7 @@ app_src = files(
   'cmd_modes.c',
   'cmd_road.c',
   'cmd_run.c',
+  'cmd_bound.c',
   'cmd_merge.c',
   'cmd_tune.c',
   'cmd_fuzzy.c',

@@ -120,7 +120,8 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     b->nvar = b->nint * NMOUNT;
     b->ncount = s->nsteps - s->first;
     for (int f = 0; f < BOUND_NFIG; f++) {
-        b->counted[f] = (f < BOUND_NAXES || s->iso) && s->base[f] >= BOUND_ROUND_OFF;
+        unsigned axes = s->axes ? s->axes : (1u << BOUND_NAXES) - 1;
+        b->counted[f] = (f < BOUND_NAXES || s->iso) && (axes >> (f % BOUND_NAXES) & 1) && s->base[f] >= BOUND_ROUND_OFF;
         b->nfig += b->counted[f];
     }
     b->x = malloc(sizeof(double) * NX * (size_t)(s->nsteps + 1));
@@ -472,11 +473,13 @@ static Bool ip_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
     return TRUE;
 }
 
-/* The start is a good schedule (a controller's): the interior point method
- * should leave it where it is rather than push it off the band's ends, so
- * the bound push is small and the barrier starts low. */
-#define BOUND_PUSH 1e-6
-#define BOUND_MU_INIT 1e-4
+/* The start is a good schedule (a controller's), mostly at the band's ends:
+ * the interior point method should move it a little inside, not to the
+ * middle of the box, and start its barrier low.  Measured on 3 s of the
+ * class A road (docs/controllers.md): these reach J 0.443 in 200
+ * iterations where Ipopt's defaults (0.01, 0.1, monotone) reach 0.465. */
+#define BOUND_PUSH 1e-3
+#define BOUND_MU_INIT 1e-3
 
 int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
 {
@@ -509,6 +512,7 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     AddIpoptNumOption(nlp, "bound_push", BOUND_PUSH);
     AddIpoptNumOption(nlp, "bound_frac", BOUND_PUSH);
     AddIpoptNumOption(nlp, "mu_init", BOUND_MU_INIT);
+    AddIpoptStrOption(nlp, "mu_strategy", "adaptive");
     SetIntermediateCallback(nlp, ip_iter);
     b->info = in;
     double obj;

@@ -62,6 +62,8 @@ typedef struct BoundSpec {
     long first;                  /* samples 0 .. first - 1 (output after step k
                                   * is sample k) are not counted: the settle */
     int iso;                     /* the weighted figures enter J too */
+    unsigned axes;               /* bit a: axis a (and its weighted figure) counts;
+                                  * 0: all three */
     double base[BOUND_NFIG];     /* the reference's figures (the passive truck's) */
 } BoundSpec;
 

@@ -1,0 +1,43 @@
+/*
+ * cmd_bound.h -- the lane "bound" of a run: the clairvoyant semi-active
+ * optimum on the run's road (bound.h), found before the run and replayed
+ * in it as one more lane, for `cablab bound` and `cablab run --bound`.
+ */
+#ifndef CABLAB_CMD_BOUND_H
+#define CABLAB_CMD_BOUND_H
+
+#include <stdio.h>
+
+#include "run.h"
+
+typedef struct BoundLaneCfg {
+    double grid_ms;      /* control interval [ms]: a whole number of steps */
+    int max_iter;        /* Ipopt iterations */
+    int iso;             /* the ISO 2631 weighted figures enter the objective */
+    unsigned axes;       /* bit a: cab axis a (heave, pitch, roll) counts */
+    int quiet;           /* no progress lines on stderr */
+} BoundLaneCfg;
+
+/* The defaults of `cablab bound` and `run --bound`. */
+void bound_lane_cfg_default(BoundLaneCfg *c);
+
+typedef struct BoundLane BoundLane;
+
+/* Runs r's scenario once (its controllers and passive, which is added when
+ * it is not listed), solves for the optimum from the schedule of the
+ * controller that did best on the objective, then rebuilds r's Sim from
+ * t = 0 with the replay as a last lane named "bound": run it to the end
+ * as any run.  Returns EXIT_OK with *out set (the caller's to free, after
+ * the Sim's last report), or a status with a message and *out NULL; r's
+ * Sim may then have run. */
+int bound_lane_attach(Run *r, const BoundLaneCfg *cfg, BoundLane **out, char *err, size_t errlen);
+void bound_lane_free(BoundLane *bl);
+
+/* After the run: the solve in one line, then per axis each controller's
+ * share of the possible reduction, (passive - it) / (passive - bound). */
+void bound_lane_print(FILE *f, BoundLane *bl);
+
+/* The replayed objective and the optimiser's prediction of it. */
+void bound_lane_objective(const BoundLane *bl, double *predicted, double *replayed);
+
+#endif
