@@ -208,8 +208,114 @@ static void test_solve_and_replay(void)
     case_close(&c);
 }
 
+/* J and the figures of schedule r by the forward pass alone, and the
+ * sensitivities S of every counted output to every multiplier by forward
+ * differences: what the second method sees of the problem. */
+static double sensitivities(Bound *b, const BoundSpec *sp, double *r, double *S, double fig[BOUND_NFIG])
+{
+    long n = bound_nvars(b), m = (sp->nsteps - sp->first) * BOUND_NAXES;
+    const double h = 1e-6;
+    double j = bound_eval(b, r, NULL, fig);
+    double *y0 = malloc(sizeof(double) * (size_t)m);
+    for (long k = 0; k < m; k++) y0[k] = bound_outputs(b)[(sp->first + k / BOUND_NAXES) * BOUND_NFIG + k % BOUND_NAXES];
+    for (long i = 0; i < n; i++) {
+        double keep = r[i];
+        r[i] = keep + h;
+        bound_eval(b, r, NULL, NULL);
+        r[i] = keep;
+        for (long k = 0; k < m; k++)
+            S[k * n + i] = (bound_outputs(b)[(sp->first + k / BOUND_NAXES) * BOUND_NFIG + k % BOUND_NAXES] - y0[k]) / h;
+    }
+    memcpy(S + m * n, y0, sizeof(double) * (size_t)m);     /* the outputs themselves after S */
+    free(y0);
+    return j;
+}
+
+/* The second method: sequential QPs on qp.c, each the Gauss-Newton model
+ * of J (the gradient and a Hessian built from the output sensitivities,
+ * not from the adjoint) inside a trust region within the band's box. */
+static double sqp_minimise(Bound *b, const BoundSpec *sp, double *r, int *iters)
+{
+    long n = bound_nvars(b), m = (sp->nsteps - sp->first) * BOUND_NAXES, cnt = sp->nsteps - sp->first;
+    double *S = malloc(sizeof(double) * (size_t)((m + 1) * n + m)), *H = malloc(sizeof(double) * (size_t)(n * n));
+    double *g = malloc(sizeof(double) * (size_t)n), *d = malloc(sizeof(double) * (size_t)n);
+    double *lb = malloc(sizeof(double) * (size_t)n), *ub = malloc(sizeof(double) * (size_t)n);
+    double *trial = malloc(sizeof(double) * (size_t)n), fig[BOUND_NFIG], rho = 0.5;
+    Qp *qp = qp_new((int)n, 1);
+    double j = sensitivities(b, sp, r, S, fig);
+    int it = 0;
+    for (; it < 200 && rho > 1e-7; it++) {
+        const double *y = S + m * n;
+        /* J = mean_a sqrt(mean_k y_ak^2) / base_a: its gradient, and the
+         * Gauss-Newton Hessian of each root (an upper bound on its curvature) */
+        memset(g, 0, sizeof(double) * (size_t)n);
+        memset(H, 0, sizeof(double) * (size_t)(n * n));
+        for (long k = 0; k < m; k++) {
+            int a = (int)(k % BOUND_NAXES);
+            double w = 1.0 / (BOUND_NAXES * sp->base[a] * fig[a] * (double)cnt);
+            const double *row = S + k * n;
+            for (long i = 0; i < n; i++) {
+                g[i] += w * y[k] * row[i];
+                for (long l = 0; l < n; l++) H[i * n + l] += w * row[i] * row[l];
+            }
+        }
+        for (long i = 0; i < n; i++) H[i * n + i] += 1e-9;
+        qp_set_hessian(qp, H);
+        for (long i = 0; i < n; i++) {
+            lb[i] = fmax(sp->act.soft - r[i], -rho);
+            ub[i] = fmin(sp->act.hard - r[i], rho);
+        }
+        QpInfo qi;
+        qp_solve(qp, g, 0, NULL, NULL, NULL, lb, ub, 500, 0, d, &qi);
+        double step = 0;
+        for (long i = 0; i < n; i++) trial[i] = r[i] + d[i], step = fmax(step, fabs(d[i]));
+        double jt = bound_eval(b, trial, NULL, NULL);
+        if (jt < j) {
+            memcpy(r, trial, sizeof(double) * (size_t)n);
+            j = sensitivities(b, sp, r, S, fig);
+            if (step > 0.9 * rho) rho *= 2;
+            if (step < 1e-7) break;
+        } else {
+            rho = 0.25 * fmin(rho, step);
+        }
+    }
+    *iters = it;
+    qp_free(qp);
+    free(S), free(H), free(g), free(d), free(lb), free(ub), free(trial);
+    return j;
+}
+
+/* On the linear truck over 2 s with a coarse schedule, Ipopt on the
+ * adjoint and sequential QPs on finite-difference sensitivities, both from
+ * the passive schedule, reach the same optimum. */
+static void test_second_method(void)
+{
+    Case c;
+    char err[256];
+    if (case_open(&c, 2, 0.3)) return;
+    BoundSpec sp = spec_of(&c, BOUND_LINEAR, 200, 0);
+    Bound *b = bound_new(&sp, err, sizeof err);
+    long n = bound_nvars(b);
+    double *r1 = malloc(sizeof(double) * (size_t)n), *r2 = malloc(sizeof(double) * (size_t)n);
+    for (long i = 0; i < n; i++) r1[i] = r2[i] = 1;
+    BoundSolveCfg cfg = { 300, 1e-9 };
+    BoundInfo info;
+    bound_solve(b, r1, &cfg, &info);
+    int iters;
+    double j2 = sqp_minimise(b, &sp, r2, &iters);
+    printf("linear truck, %ld multipliers: Ipopt J %.5f (%d iterations), sequential QPs J %.5f (%d iterations)\n", n,
+           info.j, info.iterations, j2, iters);
+    CHECK(info.j < 0.95, "the optimum is well below passive (%g)", info.j);
+    CHECK_REL(info.j, j2, 0.01, "Ipopt's optimum = the sequential QPs' within 1 %");
+    free(r1);
+    free(r2);
+    bound_free(b);
+    case_close(&c);
+}
+
 int main(void)
 {
+    test_second_method();
     test_forward_is_the_sim();
     test_gradient(BOUND_LINEAR);
     test_gradient(BOUND_NONLINEAR);
