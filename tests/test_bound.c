@@ -187,8 +187,11 @@ static void test_solve_and_replay(void)
     printf("solve: status %d, %ld multipliers, J %.4f -> %.4f (pid %.4f), %d iterations, %ld evaluations, %.2f s CPU\n",
            info.status, n, info.j_start, info.j, j_pid, info.iterations, info.evaluations, info.cpu_s);
     CHECK(info.j < j_pid, "the bound (%g) is below pid (%g)", info.j, j_pid);
-    for (long i = 0; i < n; i++)
-        CHECK(r[i] >= sp.act.soft && r[i] <= sp.act.hard, "multiplier %ld inside [soft, hard]", i);
+    double lo, hi;
+    bound_box(&sp, &lo, &hi);
+    int out = 0;
+    for (long i = 0; i < n; i++) out += !(r[i] >= lo && r[i] <= hi);
+    CHECK(out == 0, "every multiplier inside the box (%d outside)", out);
 
     /* the replay: a new simulation of the same scenario, the schedule a lane */
     Sim *sim = sim_build(sim_scenario(c.sim), NULL, NULL, &status, err, sizeof err);

@@ -1,321 +1,17 @@
 /*
- * cmd_bound.c -- `cablab bound`, and the lane "bound" of `run --bound`.
- *
- * The bound needs the road before the run: a first run of the scenario
- * records the road heights under the wheels at every step and the damper
- * multiplier every controller applied (its force over the passive force,
- * at the step's start, as the optimiser parametrises a schedule).  The
- * controller with the lowest objective gives the start, averaged over each
- * control interval; Ipopt improves it (bound.h); then the scenario is
- * built again from t = 0 and the optimum rides along as one more lane, so
- * that every figure of it in the table, the JSON and the plot is what the
- * simulation did with the schedule, not what the optimiser said.
+ * cmd_bound.c -- `cablab bound`: the lane "bound" (boundlane.h) with its
+ * own options, reported as `run` reports a scenario.
  */
-#include "cmd_bound.h"
-
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "bound.h"
+#include "boundlane.h"
 #include "cli.h"
 #include "plot.h"
 #include "report.h"
 
-#define GRID_MS_DEFAULT 5.0      /* the MPC's sample time: a damper valve follows in a few ms */
-#define MAX_ITER_DEFAULT 300     /* enough on a 30 s road (docs/controllers.md) */
-#define BOUND_TOL 1e-7           /* Ipopt's; the iteration cap ends most solves first */
 #define MAX_SETS 64
-
-static const char *const axis_name[BOUND_NFIG] = { "heave", "pitch", "roll", "heave_wk", "pitch_we", "roll_we" };
-
-void bound_lane_cfg_default(BoundLaneCfg *c)
-{
-    *c = (BoundLaneCfg){ .grid_ms = GRID_MS_DEFAULT, .max_iter = MAX_ITER_DEFAULT, .axes = (1u << BOUND_NAXES) - 1 };
-}
-
-struct BoundLane {
-    BoundLaneCfg cfg;
-    Sim *sim;                    /* the replay's (borrowed from the Run) */
-    int lane;                    /* of the replay in sim */
-    long grid, nint;
-    char start[64];              /* the controller the solve started from */
-    double j_start_ctrl;         /* its objective in the first run */
-    BoundInfo info;
-};
-
-/* What the first run records: road heights and each lane's multipliers. */
-typedef struct Record {
-    const ActuatorCfg *act;
-    long n, k;
-    double *road;                        /* (n + 1) x NWHEEL */
-    double *r[SIM_MAX_LANES];            /* n x NMOUNT each */
-    double passive[SIM_MAX_LANES][NMOUNT];   /* at the start of the coming step */
-} Record;
-
-static void lane_passive(const Sim *sim, const Lane *l, double p[NMOUNT])
-{
-    Sensors s;
-    sim_sensors(sim, l, &s);
-    memcpy(p, s.mount_passive, sizeof s.mount_passive);
-}
-
-static int record_row(void *ud, Sim *sim)
-{
-    Record *rec = ud;
-    if (rec->k >= rec->n) return 0;
-    for (int i = 0; i < sim_nlanes(sim); i++) {
-        const Lane *l = sim_lane(sim, i);
-        double *r = rec->r[i] + (size_t)rec->k * NMOUNT;
-        for (int m = 0; m < NMOUNT; m++) {
-            double p = rec->passive[i][m], f = actuator_apply(rec->act, p, l->u_cmd[m], NULL);
-            /* without motion any setting gives no force: call it passive */
-            r[m] = fabs(p) > 0 ? fmin(rec->act->hard, fmax(rec->act->soft, f / p)) : 1;
-        }
-        lane_passive(sim, l, rec->passive[i]);
-    }
-    Sensors s;
-    sim_sensors(sim, sim_lane(sim, 0), &s);
-    memcpy(rec->road + (size_t)++rec->k * NWHEEL, s.road, sizeof s.road);
-    return 0;
-}
-
-static void record_free(Record *rec)
-{
-    free(rec->road);
-    for (int i = 0; i < SIM_MAX_LANES; i++) free(rec->r[i]);
-}
-
-/* The objective of a lane's result against the passive one (bound.h). */
-static double lane_objective(Sim *sim, int lane, int ref, const BoundLaneCfg *cfg, double fig[BOUND_NFIG])
-{
-    MetricsResult r, p;
-    metrics_result(&sim_lane(sim, lane)->metrics, &r);
-    metrics_result(&sim_lane(sim, ref)->metrics, &p);
-    double j = 0;
-    int n = 0;
-    for (int f = 0; f < BOUND_NFIG; f++) {
-        int a = f % BOUND_NAXES;
-        double v = f < BOUND_NAXES ? r.rms[a] : r.wrms[a], base = f < BOUND_NAXES ? p.rms[a] : p.wrms[a];
-        if (fig) fig[f] = base;
-        if ((f >= BOUND_NAXES && !cfg->iso) || !(cfg->axes >> a & 1) || base < BOUND_ROUND_OFF) continue;
-        j += v / base;
-        n++;
-    }
-    return n ? j / n : NAN;
-}
-
-static int fail(char *err, size_t errlen, int status, const char *msg)
-{
-    snprintf(err, errlen, "%s", msg);
-    return status;
-}
-
-/* The replay's own figures in its result: the solve, and the shares. */
-static void bound_emit(void *ud, Emit *e)
-{
-    BoundLane *bl = ud;
-    double pred, rep;
-    bound_lane_objective(bl, &pred, &rep);
-    e->open(e, "bound", 0);
-    e->num(e, "objective_predicted", pred);
-    e->num(e, "objective_replayed", rep);
-    e->str(e, "start", bl->start);
-    e->num(e, "objective_start", bl->j_start_ctrl);
-    e->num(e, "grid_ms", bl->cfg.grid_ms);
-    e->num(e, "multipliers", (double)(bl->nint * NMOUNT));
-    e->num(e, "iterations", bl->info.iterations);
-    e->num(e, "evaluations", (double)bl->info.evaluations);
-    e->num(e, "solve_cpu_s", bl->info.cpu_s);
-    e->boolean(e, "iso", bl->cfg.iso);
-    e->open(e, "axes", 1);
-    for (int a = 0; a < BOUND_NAXES; a++)
-        if (bl->cfg.axes >> a & 1) e->str(e, NULL, axis_name[a]);
-    e->close(e);
-    /* (passive - controller) / (passive - bound), per axis */
-    MetricsResult p, b;
-    int ref = sim_passive_lane(bl->sim);
-    metrics_result(&sim_lane(bl->sim, ref)->metrics, &p);
-    metrics_result(&sim_lane(bl->sim, bl->lane)->metrics, &b);
-    e->open(e, "share", 1);
-    for (int i = 0; i < sim_nlanes(bl->sim); i++) {
-        if (i == ref || i == bl->lane) continue;
-        MetricsResult c;
-        metrics_result(&sim_lane(bl->sim, i)->metrics, &c);
-        e->open(e, NULL, 0);
-        e->str(e, "controller", sim_lane(bl->sim, i)->ctrl->name);
-        for (int f = 0; f < BOUND_NFIG; f++) {
-            int a = f % BOUND_NAXES;
-            double pv = f < BOUND_NAXES ? p.rms[a] : p.wrms[a], cv = f < BOUND_NAXES ? c.rms[a] : c.wrms[a];
-            double bv = f < BOUND_NAXES ? b.rms[a] : b.wrms[a];
-            e->num(e, axis_name[f], pv - bv > BOUND_ROUND_OFF ? (pv - cv) / (pv - bv) : NAN);
-        }
-        e->close(e);
-    }
-    e->close(e);
-    e->close(e);
-}
-
-int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *err, size_t errlen)
-{
-    Scenario *scn = run_scenario(run);
-    Record rec = { 0 };
-    Bound *b = NULL;
-    double *r = NULL;
-    BoundLane *bl = calloc(1, sizeof *bl);
-    int rc;
-    *out = NULL;
-    if (!bl) return fail(err, errlen, EXIT_SCRIPT, "out of memory");
-    bl->cfg = *cfg;
-    double steps = cfg->grid_ms * 1e-3 / scn->dt;
-    bl->grid = lround(steps);
-    if (bl->grid < 1 || fabs(steps - (double)bl->grid) > 1e-9 * steps) {
-        snprintf(err, errlen, "--grid %g: the control interval must be a whole number of steps of dt = %g ms",
-                 cfg->grid_ms, scn->dt * 1e3);
-        rc = EXIT_INPUT;
-        goto done;
-    }
-    int has_passive = 0;
-    for (int i = 0; i < scn->ncontrollers; i++) has_passive |= strcmp(scn->controllers[i], "passive") == 0;
-    if (!has_passive && scenario_add_controller(scn, "passive", err, errlen)) {
-        rc = EXIT_INPUT;
-        goto done;
-    }
-    if ((rc = run_rebuild(run, err, errlen))) goto done;
-
-    /* the first run: the road and what every controller did on it */
-    Sim *sim = run_sim(run);
-    rec.act = &scn->actuator;
-    rec.n = lround(scn->duration / scn->dt);
-    rec.road = malloc(sizeof(double) * NWHEEL * (size_t)(rec.n + 1));
-    for (int i = 0; i < sim_nlanes(sim); i++) {
-        rec.r[i] = malloc(sizeof(double) * NMOUNT * (size_t)rec.n);
-        if (!rec.r[i]) break;
-        lane_passive(sim, sim_lane(sim, i), rec.passive[i]);
-    }
-    if (!rec.road || (sim_nlanes(sim) && !rec.r[sim_nlanes(sim) - 1])) {
-        rc = fail(err, errlen, EXIT_SCRIPT, "out of memory recording the road");
-        goto done;
-    }
-    Sensors s0;
-    sim_sensors(sim, sim_lane(sim, 0), &s0);
-    memcpy(rec.road, s0.road, sizeof s0.road);
-    if (!cfg->quiet) fprintf(stderr, "cablab bound: running the controllers on the road\n");
-    if ((rc = run_to_end(run, record_row, &rec))) {
-        snprintf(err, errlen, "%s", sim_error(sim));
-        goto done;
-    }
-
-    /* the start: the controller of the lowest objective */
-    int ref = sim_passive_lane(sim), best = ref;
-    double base[BOUND_NFIG];
-    double jbest = lane_objective(sim, ref, ref, cfg, base);
-    for (int i = 0; i < sim_nlanes(sim); i++) {
-        double j = lane_objective(sim, i, ref, cfg, NULL);
-        if (j < jbest && !sim_lane(sim, i)->fallback) jbest = j, best = i;
-    }
-    snprintf(bl->start, sizeof bl->start, "%s", sim_lane(sim, best)->ctrl->name);
-    bl->j_start_ctrl = jbest;
-
-    char berr[256];
-    BoundSpec spec = { .model = sim_model(sim), .act = scn->actuator, .plant = BOUND_NONLINEAR, .dt = scn->dt,
-                       .nsteps = rec.n, .road = rec.road, .grid = bl->grid, .iso = cfg->iso, .axes = cfg->axes };
-    /* sample k is taken at (k + 1) dt; metrics count t >= settle - dt / 2 */
-    spec.first = lround(ceil(scn->settle / scn->dt - 1.5));
-    if (spec.first < 0) spec.first = 0;
-    memcpy(spec.base, base, sizeof base);
-    if (!(b = bound_new(&spec, berr, sizeof berr))) {
-        rc = fail(err, errlen, EXIT_INPUT, berr);
-        goto done;
-    }
-    bl->nint = bound_intervals(b);
-    if (!(r = malloc(sizeof(double) * (size_t)bound_nvars(b)))) {
-        rc = fail(err, errlen, EXIT_SCRIPT, "out of memory");
-        goto done;
-    }
-    for (long j = 0; j < bl->nint; j++)
-        for (int m = 0; m < NMOUNT; m++) {
-            double sum = 0;
-            long k0 = j * bl->grid, k1 = k0 + bl->grid < rec.n ? k0 + bl->grid : rec.n;
-            for (long k = k0; k < k1; k++) sum += rec.r[best][(size_t)k * NMOUNT + m];
-            r[j * NMOUNT + m] = sum / (double)(k1 - k0);
-        }
-    if (!cfg->quiet)
-        fprintf(stderr, "cablab bound: %ld multipliers (%g ms grid) from %s's schedule (J %.4f), Ipopt up to %d iterations\n",
-                bound_nvars(b), cfg->grid_ms, bl->start, jbest, cfg->max_iter);
-    BoundSolveCfg sc = { cfg->max_iter, BOUND_TOL };
-    if (bound_solve(b, r, &sc, &bl->info)) {
-        rc = fail(err, errlen, EXIT_SIM, "the optimiser could not start (the starting schedule does not simulate)");
-        goto done;
-    }
-    if (!cfg->quiet)
-        fprintf(stderr, "cablab bound: J %.4f -> %.4f in %d iterations (%ld simulations, %.1f s CPU)\n",
-                bl->info.j_start, bl->info.j, bl->info.iterations, bl->info.evaluations, bl->info.cpu_s);
-
-    /* the replay: the same scenario from t = 0, the schedule one more lane */
-    if ((rc = run_rebuild(run, err, errlen))) goto done;
-    bl->sim = run_sim(run);
-    Ctrl *c = bound_replay_new(r, bl->nint, bl->grid, bound_emit, bl);
-    if (!c || (bl->lane = sim_add_lane(bl->sim, c)) < 0) {
-        ctrl_free(c);
-        rc = fail(err, errlen, EXIT_INPUT, "no room for one more lane: the scenario lists too many controllers");
-        goto done;
-    }
-    *out = bl;
-    bl = NULL;
-    rc = EXIT_OK;
-done:
-    bound_free(b);
-    free(r);
-    record_free(&rec);
-    free(bl);
-    return rc;
-}
-
-void bound_lane_free(BoundLane *bl) { free(bl); }
-
-void bound_lane_objective(const BoundLane *bl, double *predicted, double *replayed)
-{
-    *predicted = bl->info.j;
-    *replayed = lane_objective(bl->sim, bl->lane, sim_passive_lane(bl->sim), &bl->cfg, NULL);
-}
-
-void bound_lane_print(FILE *f, BoundLane *bl)
-{
-    double pred, rep;
-    bound_lane_objective(bl, &pred, &rep);
-    char axes[64] = "";
-    for (int a = 0; a < BOUND_NAXES; a++)
-        if (bl->cfg.axes >> a & 1) snprintf(axes + strlen(axes), sizeof axes - strlen(axes), "%s%s", axes[0] ? "," : "", axis_name[a]);
-    fprintf(f, "\nbound: J = %.4f replayed, %.4f predicted (mean of rms / passive over %s%s); from %s (%.4f),\n"
-               "       %ld multipliers on a %g ms grid, %d Ipopt iterations, %.1f s CPU\n",
-            rep, pred, axes, bl->cfg.iso ? " and their ISO 2631 weighted" : "", bl->start, bl->j_start_ctrl,
-            bl->nint * NMOUNT, bl->cfg.grid_ms, bl->info.iterations, bl->info.cpu_s);
-    int ref = sim_passive_lane(bl->sim), nf = bl->cfg.iso ? BOUND_NFIG : BOUND_NAXES;
-    MetricsResult p, b;
-    metrics_result(&sim_lane(bl->sim, ref)->metrics, &p);
-    metrics_result(&sim_lane(bl->sim, bl->lane)->metrics, &b);
-    fprintf(f, "share of the possible reduction, (passive - controller) / (passive - bound):\n  %-14s", "");
-    for (int k = 0; k < nf; k++) fprintf(f, " %9s", axis_name[k]);
-    fputc('\n', f);
-    for (int i = 0; i < sim_nlanes(bl->sim); i++) {
-        if (i == ref || i == bl->lane) continue;
-        MetricsResult c;
-        metrics_result(&sim_lane(bl->sim, i)->metrics, &c);
-        fprintf(f, "  %-14.14s", sim_lane(bl->sim, i)->ctrl->name);
-        for (int k = 0; k < nf; k++) {
-            int a = k % BOUND_NAXES;
-            double pv = k < BOUND_NAXES ? p.rms[a] : p.wrms[a], cv = k < BOUND_NAXES ? c.rms[a] : c.wrms[a];
-            double bv = k < BOUND_NAXES ? b.rms[a] : b.wrms[a];
-            if (pv - bv > BOUND_ROUND_OFF) fprintf(f, " %8.0f%%", 100 * (pv - cv) / (pv - bv));
-            else fprintf(f, " %9s", "-");
-        }
-        fputc('\n', f);
-    }
-}
-
-/* ---- the command ------------------------------------------------------- */
 
 static const char usage[] =
     "usage: cablab bound SCENARIO [--window T0:T1] [--iso] [--json] [--plot FILE]\n"
@@ -342,7 +38,8 @@ static const char usage[] =
     "  --axes A        the axes the objective counts, of heave, pitch and roll\n"
     "                  (default all three): --axes heave is the most any damper\n"
     "                  schedule can take off heave, whatever pitch and roll do\n"
-    "  --grid MS       control interval in ms, a whole number of steps (default 5)\n"
+    "  --grid MS       control interval in ms, a whole number of steps (default:\n"
+    "                  one step, a request every step as the controllers make)\n"
     "  --iterations N  Ipopt iterations at most (default 300)\n"
     "  --set K=V       override a scenario field, as in run\n"
     "  --trust         full Lua libraries for the scenario's scripts\n"
@@ -380,18 +77,9 @@ static int window_opt(const char *cmd, const CliOpt *opt, char *const *vals, voi
 /* --axes heave,roll into the mask of the objective's axes. */
 static int axes_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
-    char buf[64], *rest = buf;
-    unsigned mask = 0;
+    char err[256];
     (void)opt;
-    if (strlen(vals[0]) >= sizeof buf) return cli_fail(cmd, "--axes \"%.40s...\": heave, pitch, roll, comma-separated", vals[0]);
-    snprintf(buf, sizeof buf, "%s", vals[0]);
-    for (char *tok; (tok = strsep(&rest, ","));) {
-        int a = 0;
-        while (a < BOUND_NAXES && strcmp(tok, axis_name[a])) a++;
-        if (a == BOUND_NAXES) return cli_fail(cmd, "--axes \"%s\": \"%s\" is not an axis (heave, pitch, roll)", vals[0], tok);
-        mask |= 1u << a;
-    }
-    ((BoundArgs *)at)->cfg.axes = mask;
+    if (bound_lane_axes(vals[0], &((BoundArgs *)at)->cfg.axes, err, sizeof err)) return cli_fail(cmd, "--axes %s", err);
     return 0;
 }
 

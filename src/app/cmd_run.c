@@ -18,7 +18,7 @@
 
 #include "afile.h"
 #include "cli.h"
-#include "cmd_bound.h"
+#include "boundlane.h"
 #include "csv.h"
 #include "output.h"
 #include "plot.h"

@@ -495,7 +495,7 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     b->evals = 0;
     if (!lo || !hi || !x) goto done;
     for (long i = 0; i < b->nvar; i++) {
-        lo[i] = b->s.act.soft, hi[i] = b->s.act.hard;
+        bound_box(&b->s, &lo[i], &hi[i]);
         x[i] = fmin(hi[i], fmax(lo[i], r[i]));
     }
     in->j_start = bound_eval(b, x, NULL, NULL);
@@ -528,6 +528,14 @@ done:
     free(hi);
     free(x);
     return rc;
+}
+
+void bound_box(const BoundSpec *s, double *lo, double *hi)
+{
+    /* the linear plant has no clip: its box is the band */
+    double reach = s->plant == BOUND_NONLINEAR ? BOUND_REACH * (s->act.hard - s->act.soft) : 0;
+    *lo = s->act.soft - reach;
+    *hi = s->act.hard + reach;
 }
 
 /* ---- the replay -------------------------------------------------------- */

@@ -3,13 +3,19 @@
  * on a road known in advance, as a nonlinear program.
  *
  * The decision is a multiplier r of the passive mount damper force, per
- * mount, piecewise constant on a control grid of `grid` simulation steps,
- * inside the band's box [soft, hard].  At every step the controller's
- * request is u = (r - 1) x passive(v), v the mount's velocity at the
- * step's start, held over the step and clipped into the band by the
- * actuator at every stage of the integrator: exactly what a controller
- * asking for r x passive gets in the simulation (sim.c), so a schedule
- * replayed there (bound_replay_new) reproduces the figures predicted here.
+ * mount, piecewise constant on a control grid of `grid` simulation steps.
+ * At every step the request is u = (r - 1) x passive(v), v the mount's
+ * velocity at the step's start, held over the step and clipped into the
+ * band [soft, hard] x passive by the actuator at every stage of the
+ * integrator: exactly what a controller asking for r x passive gets in
+ * the simulation (sim.c), so a schedule replayed there (bound_replay_new)
+ * reproduces the figures predicted here, and the damper never leaves its
+ * band whatever r is.  The box of r (bound_box) reaches BOUND_REACH band
+ * widths beyond [soft, hard]: a request past the band's end holds the
+ * force on that end while the velocity grows within a step, as the
+ * clipped controllers' requests do; r inside [soft, hard] alone cannot,
+ * and a clipped skyhook's schedule then loses 4 % on class A, an MPC's
+ * 20 % on the bump (measured, docs/controllers.md).
  *
  * The objective is the one `cablab tune` minimises against the passive
  * truck: the mean over the counted figures f of fig_f / base_f, fig_f the
@@ -88,6 +94,13 @@ double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG
 /* Cab accelerations of the last bound_eval, nsteps x BOUND_NAXES. */
 const double *bound_outputs(const Bound *b);
 
+/* The box of the multipliers: on the nonlinear truck [soft, hard] widened
+ * by BOUND_REACH x (hard - soft) on either side (half a width reproduces
+ * the controllers' schedules within 0.2 %, a whole one no better); on the
+ * linear one, which has no clip, the band [soft, hard] itself. */
+#define BOUND_REACH 0.5
+void bound_box(const BoundSpec *s, double *lo, double *hi);
+
 typedef struct BoundSolveCfg {
     int max_iter;      /* Ipopt iterations */
     double tol;        /* Ipopt's (scaled) optimality tolerance */
@@ -114,8 +127,9 @@ typedef void (*BoundEmit)(void *ud, Emit *e);
 
 /* The controller "bound": it plays schedule r (copied; nint intervals of
  * grid steps) open loop, at step k asking for (r - 1) x passive of
- * interval k / grid (the last one beyond the end).  emit and ud (borrowed)
- * write its figures.  NULL when out of memory. */
+ * interval k / grid (the last one beyond the end).  emit (may be NULL;
+ * ud borrowed) writes its figures into its result.  NULL when out of
+ * memory. */
 Ctrl *bound_replay_new(const double *r, long nint, long grid, BoundEmit emit, void *ud);
 
 #endif

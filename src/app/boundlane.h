@@ -1,17 +1,17 @@
 /*
- * cmd_bound.h -- the lane "bound" of a run: the clairvoyant semi-active
+ * boundlane.h -- the lane "bound" of a run: the clairvoyant semi-active
  * optimum on the run's road (bound.h), found before the run and replayed
  * in it as one more lane, for `cablab bound` and `cablab run --bound`.
  */
-#ifndef CABLAB_CMD_BOUND_H
-#define CABLAB_CMD_BOUND_H
+#ifndef CABLAB_BOUNDLANE_H
+#define CABLAB_BOUNDLANE_H
 
 #include <stdio.h>
 
 #include "run.h"
 
 typedef struct BoundLaneCfg {
-    double grid_ms;      /* control interval [ms]: a whole number of steps */
+    double grid_ms;      /* control interval [ms]: a whole number of steps; 0: one step */
     int max_iter;        /* Ipopt iterations */
     int iso;             /* the ISO 2631 weighted figures enter the objective */
     unsigned axes;       /* bit a: cab axis a (heave, pitch, roll) counts */
@@ -20,6 +20,10 @@ typedef struct BoundLaneCfg {
 
 /* The defaults of `cablab bound` and `run --bound`. */
 void bound_lane_cfg_default(BoundLaneCfg *c);
+
+/* A list of axes, "heave,roll", into cfg.axes; -1 with a message naming
+ * what is not an axis. */
+int bound_lane_axes(const char *list, unsigned *mask, char *err, size_t errlen);
 
 typedef struct BoundLane BoundLane;
 
