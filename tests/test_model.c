@@ -211,6 +211,40 @@ static void test_dampers(const Model *m)
     CHECK(tire_force(&m->p, -0.001) == 0, "tire pulls nothing");
 }
 
+/* The two readings of the tire fit's units: in cm the same force needs ten
+ * times the deflection, so the tangent stiffness is a tenth. */
+static void test_tire_reading(void)
+{
+    Params mm, cm;
+    params_default(&mm);
+    mm.tire_fit_unit = TIRE_FIT_MM;
+    cm = mm;
+    cm.tire_fit_unit = TIRE_FIT_CM;
+    const double x = 0.003;
+    CHECK_REL(tire_force(&cm, 10 * x), tire_force(&mm, x), 1e-12, "cm reading: 10x the deflection for one force [N]");
+    CHECK_REL(tire_stiffness(&cm, 10 * x), tire_stiffness(&mm, x) / 10, 1e-12, "cm reading: a tenth of the stiffness");
+    /* 0.3857 * 800 + 372.18 = 680.74 N/cm^2, 0.0138 * 800 - 4.8361 = 6.2039 N/cm at 3 cm */
+    CHECK_REL(tire_force(&cm, 0.03), 680.74 * 9 + 6.2039 * 3, 1e-12, "cm reading at 3 cm against the fit by hand [N]");
+}
+
+/* Soft frame springs on soft tires sag far from the solver's start; the
+ * equilibrium is still found, and it is one. */
+static void test_soft_equilibrium(void)
+{
+    Params p;
+    Model m;
+    char err[256];
+    params_default(&p);
+    p.tire_fit_unit = TIRE_FIT_CM;
+    p.k_susp_front = 150e3;
+    p.k_susp_rear = 225e3;
+    p.k_mount_front = 120e3;
+    p.k_mount_rear = 80e3;
+    CHECK(model_init(&m, &p, err, sizeof err) == 0, "soft truck on cm-read tires builds: %s", err);
+    test_equilibrium(&m);
+    CHECK(m.defl0[E_TIRE] > 0.03, "its front tire compressed %.1f mm (a truck tire's tens of mm)", m.defl0[E_TIRE] * 1e3);
+}
+
 int main(void)
 {
     Params p;
@@ -227,6 +261,8 @@ int main(void)
     test_modes(&lin);
     test_small_input();
     test_dampers(&m);
+    test_tire_reading();
+    test_soft_equilibrium();
     linear_free(&lin);
     return tu_done("test_model");
 }

@@ -68,17 +68,17 @@ static void tire_coeffs(const Params *p, double *k1, double *k2)
 
 double tire_force(const Params *p, double x)
 {
-    double k1, k2, xmm = x * MM_PER_M;
-    if (xmm <= 0) return 0;
+    double k1, k2, xu = x * params_tire_unit_per_m(p);
+    if (xu <= 0) return 0;
     tire_coeffs(p, &k1, &k2);
-    return fmax(0.0, (k1 * xmm + k2) * xmm);
+    return fmax(0.0, (k1 * xu + k2) * xu);
 }
 
 double tire_stiffness(const Params *p, double x)
 {
-    double k1, k2, xmm = x * MM_PER_M;
-    if (xmm <= 0) return 0;
+    double k1, k2, per_m = params_tire_unit_per_m(p), xu = x * per_m;
+    if (xu <= 0) return 0;
     tire_coeffs(p, &k1, &k2);
-    if ((k1 * xmm + k2) * xmm <= 0) return 0;
-    return (2 * k1 * xmm + k2) * MM_PER_M;
+    if ((k1 * xu + k2) * xu <= 0) return 0;
+    return (2 * k1 * xu + k2) * per_m;
 }

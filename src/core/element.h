@@ -3,7 +3,7 @@
  * and the nonlinear tire.
  *
  * The paper's fits keep their own units: dampers take mm/s and give N, the
- * tire takes mm and gives N.  These functions take SI (m/s, m) and return N,
+ * tire takes mm or cm (vehicle.tire_fit_unit) and gives N.  These functions take SI (m/s, m) and return N,
  * so that no other file needs to know about the fits' units.
  */
 #ifndef CABLAB_ELEMENT_H

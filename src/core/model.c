@@ -16,6 +16,7 @@
 
 #define EQUILIBRIUM_TOL 1e-9     /* N: residual force accepted at rest */
 #define EQUILIBRIUM_MAX_ITER 200
+#define EQUILIBRIUM_GRAVITY_STEPS 8  /* continuation steps when the full load fails */
 
 /* Adds s * [1, x, y] at the body whose heave coordinate is qz. */
 static void add_point(double row[NQ], int qz, double x, double y, double s)
@@ -76,25 +77,25 @@ void model_deflections(const Model *m, const double q[NQ], const double road[NWH
 static int is_heave(int q) { return q <= Q_ZW4 || q == Q_ZF || q == Q_ZC; }
 
 /* Static generalised force: springs and gravity, no dampers, no stops. */
-static void static_force(const Model *m, const double q[NQ], const double road[NWHEEL],
+static void static_force(const Model *m, const double q[NQ], const double road[NWHEEL], double g,
                          double f[NELEM], double Q[NQ])
 {
     double defl[NELEM];
     model_deflections(m, q, road, defl);
-    for (int j = 0; j < NQ; j++) Q[j] = is_heave(j) ? -m->mass[j] * m->p.g : 0;
+    for (int j = 0; j < NQ; j++) Q[j] = is_heave(j) ? -m->mass[j] * g : 0;
     for (int e = 0; e < NELEM; e++) {
         f[e] = e < E_SUSP ? tire_force(&m->p, defl[e]) : m->k[e] * defl[e];
         for (int j = 0; j < NQ; j++) Q[j] -= m->jac[e][j] * f[e];
     }
 }
 
-typedef struct { const Model *m; const double *road; } EqCtx;
+typedef struct { const Model *m; const double *road; double g; } EqCtx;
 
 static int eq_f(const gsl_vector *x, void *ctx, gsl_vector *out)
 {
     const EqCtx *c = ctx;
     double f[NELEM], Q[NQ];
-    static_force(c->m, x->data, c->road, f, Q);
+    static_force(c->m, x->data, c->road, c->g, f, Q);
     for (int j = 0; j < NQ; j++) gsl_vector_set(out, (size_t)j, Q[j]);
     return GSL_SUCCESS;
 }
@@ -121,29 +122,61 @@ static int eq_fdf(const gsl_vector *x, void *ctx, gsl_vector *f, gsl_matrix *jm)
     return eq_df(x, ctx, jm);
 }
 
-int model_equilibrium(Model *m, const double road[NWHEEL])
+/* Newton from x at gravity g: 0, or -1 when it does not converge. */
+static int solve_at(const Model *m, const double road[NWHEEL], double g, gsl_multiroot_fdfsolver *s, gsl_vector *x)
 {
-    EqCtx ctx = { m, road };
+    EqCtx ctx = { m, road, g };
     gsl_multiroot_function_fdf fn = { eq_f, eq_df, eq_fdf, NQ, &ctx };
-    gsl_multiroot_fdfsolver *s = gsl_multiroot_fdfsolver_alloc(gsl_multiroot_fdfsolver_hybridsj, NQ);
-    gsl_vector *x = gsl_vector_calloc(NQ);
-    int status = GSL_CONTINUE, rc = -1;
-    if (!s || !x) goto done;
-    /* Start with every tire a little compressed so the tangent stiffness is not zero. */
-    for (int i = 0; i < NWHEEL; i++) gsl_vector_set(x, (size_t)i, road[i] - 0.005);
-    for (int i = 0; i < 3; i++) gsl_vector_set(x, (size_t)Q_ZF + (size_t)i, 0);
-    if (gsl_multiroot_fdfsolver_set(s, &fn, x)) goto done;
+    int status = GSL_CONTINUE;
+    if (gsl_multiroot_fdfsolver_set(s, &fn, x)) return -1;
     for (int it = 0; it < EQUILIBRIUM_MAX_ITER && status == GSL_CONTINUE; it++) {
         if (gsl_multiroot_fdfsolver_iterate(s)) break;
         status = gsl_multiroot_test_residual(s->f, EQUILIBRIUM_TOL);
     }
-    if (status != GSL_SUCCESS) goto done;
-    memcpy(m->q0, s->x->data, sizeof m->q0);
+    if (status != GSL_SUCCESS) return -1;
+    gsl_vector_memcpy(x, s->x);
+    return 0;
+}
+
+int model_equilibrium(Model *m, const double road[NWHEEL])
+{
+    gsl_multiroot_fdfsolver *s = gsl_multiroot_fdfsolver_alloc(gsl_multiroot_fdfsolver_hybridsj, NQ);
+    gsl_vector *x = gsl_vector_calloc(NQ);
+    int rc = -1;
+    if (!s || !x) goto done;
+    if (m->have_eq) {
+        /* From the last equilibrium, the wheels moved with their road: a
+         * soft tire's Newton start 5 mm from the road can lie outside the
+         * basin when the four road heights differ. */
+        for (int i = 0; i < NQ; i++) gsl_vector_set(x, (size_t)i, m->q0[i]);
+        for (int i = 0; i < NWHEEL; i++) gsl_vector_set(x, (size_t)i, m->q0[i] + road[i] - m->road0[i]);
+        if (solve_at(m, road, m->p.g, s, x)) goto done;
+    } else {
+        /* Every tire a little compressed so the tangent stiffness is not
+         * zero; soft springs sag far from that start, so gravity is raised
+         * in steps, each solved from the last (a continuation), when the
+         * full load at once does not converge. */
+        for (int i = 0; i < NWHEEL; i++) gsl_vector_set(x, (size_t)i, road[i] - 0.005);
+        gsl_vector *start = gsl_vector_alloc(NQ);
+        if (!start) goto done;
+        gsl_vector_memcpy(start, x);
+        int failed = solve_at(m, road, m->p.g, s, x);
+        if (failed) {
+            gsl_vector_memcpy(x, start);
+            failed = 0;
+            for (int k = 1; k <= EQUILIBRIUM_GRAVITY_STEPS && !failed; k++)
+                failed = solve_at(m, road, m->p.g * k / EQUILIBRIUM_GRAVITY_STEPS, s, x);
+        }
+        gsl_vector_free(start);
+        if (failed) goto done;
+    }
+    memcpy(m->q0, x->data, sizeof m->q0);
     memcpy(m->road0, road, sizeof m->road0);
     double Q[NQ];
-    static_force(m, m->q0, road, m->f0, Q);
+    static_force(m, m->q0, road, m->p.g, m->f0, Q);
     model_deflections(m, m->q0, road, m->defl0);
     for (int i = 0; i < NWHEEL; i++) m->k[E_TIRE + i] = tire_stiffness(&m->p, m->defl0[E_TIRE + i]);
+    m->have_eq = 1;
     rc = 0;
 done:
     gsl_multiroot_fdfsolver_free(s);

@@ -32,6 +32,7 @@ typedef struct Model {
     Damper damper[NELEM];       /* suspension and mount dampers (tires have none) */
     double road0[NWHEEL];       /* road heights of the equilibrium */
     double q0[NQ];              /* static equilibrium */
+    int have_eq;                /* q0 holds a solved equilibrium (the next search starts there) */
     double defl0[NELEM];        /* static compressions [m] */
     double f0[NELEM];           /* static element forces [N] */
 } Model;

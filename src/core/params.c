@@ -44,6 +44,13 @@ const char *params_check(const Params *p)
     return NULL;
 }
 
+static const char *const tire_unit_names[] = {"mm", "cm", NULL};
+
+double params_tire_unit_per_m(const Params *p)
+{
+    return p->tire_fit_unit == TIRE_FIT_CM ? 100.0 : 1000.0;
+}
+
 #define NUM(name, member, lo, hi, unit, help) \
     { name, FIELD_NUM, offsetof(Params, member), 1, lo, hi, NULL, unit, help }
 #define FIT(name, member, help) \
@@ -83,6 +90,8 @@ const Field params_fields[] = {
     NUM("tire_pressure_kpa", tire_pressure_kpa, 100, 1500, "kPa", "tire inflation pressure"),
     { "tire_alpha", FIELD_VEC, offsetof(Params, tire_alpha), 4, -1e4, 1e4, NULL, "",
       "tire fit: k1 = a1 p + a2, k2 = a3 p + a4" },
+    { "tire_fit_unit", FIELD_ENUM, offsetof(Params, tire_fit_unit), 1, 0, 1, tire_unit_names, "",
+      "length unit the tire fit's deflection x is read in (force in N): mm or cm" },
     NUM("lookahead", lookahead, 0, PARAMS_LOOKAHEAD_MAX, "m",
         "road look-ahead sensor: how far ahead of the front axle it reads the road (0: none)"),
     NUM("mount_travel_max", s_max, 0.002, 0.5, "m", "cab mount travel each way before the bump stop"),

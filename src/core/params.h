@@ -34,6 +34,10 @@ typedef struct DamperFit {
  * cab controller's horizon of tenths of a second covers at highway speed). */
 #define PARAMS_LOOKAHEAD_MAX 20.0
 
+/* The paper prints the tire fit F = k1 x^2 + k2 x without units; F is in
+ * N, x is read in one of these (docs/model.md, section 6). */
+typedef enum { TIRE_FIT_MM, TIRE_FIT_CM } TireFitUnit;
+
 typedef struct Params {
     double d1, d2, d3, d4;           /* frame suspension points from frame CoM [m] */
     double b1, b2;                   /* frame-side cab mounts, x from frame CoM [m] */
@@ -45,6 +49,7 @@ typedef struct Params {
     DamperFit susp_front, susp_rear, mount_front, mount_rear;
     double tire_pressure_kpa;
     double tire_alpha[4];            /* k1 = a1 p + a2, k2 = a3 p + a4 (p in kPa) */
+    int tire_fit_unit;               /* TireFitUnit: the length x of the fit is in */
     double s_max;                    /* cab mount travel before the bump stop [m] */
     double lookahead;                /* road look-ahead sensor: reads the road this far ahead
                                       * of the front axle [m]; 0 = the truck has none */
@@ -53,6 +58,9 @@ typedef struct Params {
 } Params;
 
 void params_default(Params *p);
+
+/* Per metre, in the unit the tire fit's x is read in (1000 for mm). */
+double params_tire_unit_per_m(const Params *p);
 
 /* Cross-field checks that a per-field range cannot express; returns NULL or
  * a message naming the field. */
