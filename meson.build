@@ -31,9 +31,20 @@ lua_dep = dependency('lua5.4')
 curses_dep = dependency('ncursesw')
 threads_dep = dependency('threads')
 
+# The layers, each a static library that may include only the layers named
+# before it (an arrow A <- B: B includes A):
+#   io      file formats and streams; knows no truck
+#   core    the physics, roads, controllers, metrics; includes nothing above
+#   lua <- core                 scenarios, the cablab module, Lua controllers
+#   study <- core, io, lua      the engines: sweep, merge, validation, report,
+#                               plot, output
+#   tui <- core, io, lua        the live workbench
+#   app <- all of them          the commands: options, usage, writers
+# io and core stand side by side: neither includes the other.
 subdir('src/io')
 subdir('src/core')
 subdir('src/lua')
+subdir('src/study')
 subdir('src/tui')
 subdir('src/app')
 # What an installed cablab finds beside it (the data dir of src/lua), and

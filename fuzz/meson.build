@@ -37,6 +37,7 @@ fuzz_targets = {
   'fuzz_set' : fuzz_core_dep,
   'fuzz_fields' : fuzz_core_dep,
   'fuzz_csv' : fuzz_io_dep,
+  'fuzz_jsonread' : fuzz_io_dep,
   'fuzz_scenario' : fuzz_lua_dep,
 }
 foreach name, dep : fuzz_targets

@@ -127,3 +127,17 @@ test('test_lua_api', python3, args : [files('test_lua_api.py'), cablab_exe],
 test('test_lua_api_fields', executable('test_lua_api_fields', 'test_lua_api_fields.c', 'testutil.c',
     dependencies : [core_dep]),
   workdir : meson.project_source_root(), suite : 'plots')
+
+# The study engines (src/study) and the JSON reader they read sweeps with,
+# each on its own: merge statistics on hand-made lines, sweep grids and
+# shards, validation's band-passed RMS.
+study_tests = [
+  'test_jsonread',
+  'test_merge',
+  'test_sweep_grid',
+  'test_validation',
+]
+foreach t : study_tests
+  exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
+  test(t, exe, timeout : 60, suite : 'study')
+endforeach

@@ -57,9 +57,9 @@ static void test_lockstep(void)
     scenario_default(&s);
     s.duration = 5;
     Sim *sim = sim_new(&s, err, sizeof err);
-    sim_add_lane(sim, builtin_new("pid", &s, sim_model(sim), err, sizeof err));
-    sim_add_lane(sim, builtin_new("passive", &s, sim_model(sim), err, sizeof err));
-    sim_add_lane(sim, builtin_new("pid", &s, sim_model(sim), err, sizeof err));
+    sim_add_lane(sim, scenario_ctrl_new(&s, "pid", sim_model(sim), err, sizeof err));
+    sim_add_lane(sim, scenario_ctrl_new(&s, "passive", sim_model(sim), err, sizeof err));
+    sim_add_lane(sim, scenario_ctrl_new(&s, "pid", sim_model(sim), err, sizeof err));
     for (int k = 0; k < 5000; k++) sim_step(sim);
     metrics_result(&sim_lane(sim, 0)->metrics, &r0);
     metrics_result(&sim_lane(sim, 2)->metrics, &r1);

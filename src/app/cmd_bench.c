@@ -160,7 +160,7 @@ int cmd_bench(int argc, char **argv)
         mpc_stats(sim_lane(run_sim(run), 0)->ctrl, &sweep[k]);
     }
     /* every built-in together; the QP figures are those of its MPC */
-    const char *all[SCENARIO_MAX_BUILTIN];
+    const char *all[BUILTIN_MAX];
     int nall = 0;
     for (const Builtin *b = builtin_ctrls; b->name; b++) all[nall++] = b->name;
     if ((rc = timed_run(run, all, nall, FOUR_RUN_S, &four_s, err, sizeof err))) goto fail;

@@ -34,7 +34,7 @@
 #include "cli.h"
 #include "json.h"
 #include "script.h"
-#include "validation.h"
+#include "val_cli.h"
 
 static const char usage[] =
     "usage: cablab calibrate (--gq G | --ruler-mm D) --point KMH:RMS [--point KMH:RMS]...\n"

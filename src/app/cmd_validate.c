@@ -31,7 +31,7 @@
 #include "cli.h"
 #include "csv.h"
 #include "json.h"
-#include "validation.h"
+#include "val_cli.h"
 
 static const char usage[] =
     "usage: cablab validate (--measured FILE | --measured-rms R) --speed KMH (--gq G | --ruler-mm D)\n"

@@ -1,4 +1,4 @@
-# The program: subcommands over the core, the Lua layer and the TUI.
+# The program: the subcommands, front ends over the study engines and the TUI.
 app_src = files(
   'main.c',
   'cli.c',
@@ -12,15 +12,11 @@ app_src = files(
   'cmd_validate.c',
   'cmd_fields.c',
   'cmd_calibrate.c',
-  'validation.c',
-  'report.c',
-  'plot.c',
+  'val_cli.c',
   'cmd_frf.c',
   'cmd_psd.c',
   'cmd_lab.c',
-  'sweep.c',
-  'output.c',
 )
 cablab_exe = executable('cablab', app_src,
-  dependencies : [core_dep, io_dep, lua_layer_dep, tui_dep, dependency('threads')],
+  dependencies : [study_dep, tui_dep, threads_dep],
   install : true)

@@ -10,29 +10,29 @@
 #include <stdio.h>
 #include <string.h>
 
-static Ctrl *make_passive(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_passive(const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err, size_t errlen)
 {
-    (void)cfg, (void)s, (void)m;
+    (void)cfg, (void)m, (void)act, (void)dt;
     Ctrl *c = ctrl_passive_new();
     if (!c) snprintf(err, errlen, "out of memory");
     return c;
 }
 
-static Ctrl *make_pid(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_pid(const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err, size_t errlen)
 {
-    (void)s;
+    (void)act, (void)dt;
     return pid_new(cfg, m, err, errlen);
 }
 
-static Ctrl *make_fuzzy_pid(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_fuzzy_pid(const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err, size_t errlen)
 {
-    (void)s;
+    (void)act, (void)dt;
     return fuzzy_pid_new(cfg, m, err, errlen);
 }
 
-static Ctrl *make_mpc(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen)
+static Ctrl *make_mpc(const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err, size_t errlen)
 {
-    return mpc_new(cfg, m, &s->actuator, s->dt, err, errlen);
+    return mpc_new(cfg, m, act, dt, err, errlen);
 }
 
 static void pid_defaults(void *cfg) { pid_cfg_default(cfg); }
@@ -56,11 +56,11 @@ const Builtin builtin_ctrls[] = {
     { NULL, NULL, NULL, 0, NULL, NULL, NULL }
 };
 
-static_assert(sizeof(PidCfg) <= SCENARIO_CFG_BYTES && sizeof(FuzzyPidCfg) <= SCENARIO_CFG_BYTES &&
-                  sizeof(MpcCfg) <= SCENARIO_CFG_BYTES,
-              "a controller's settings must fit a scenario slot: raise SCENARIO_CFG_BYTES");
-static_assert(sizeof builtin_ctrls / sizeof builtin_ctrls[0] - 1 <= SCENARIO_MAX_BUILTIN,
-              "more built-in controllers than scenario slots: raise SCENARIO_MAX_BUILTIN");
+static_assert(sizeof(PidCfg) <= BUILTIN_CFG_BYTES && sizeof(FuzzyPidCfg) <= BUILTIN_CFG_BYTES &&
+                  sizeof(MpcCfg) <= BUILTIN_CFG_BYTES,
+              "a controller's settings must fit a scenario slot: raise BUILTIN_CFG_BYTES");
+static_assert(sizeof builtin_ctrls / sizeof builtin_ctrls[0] - 1 <= BUILTIN_MAX,
+              "more built-in controllers than scenario slots: raise BUILTIN_MAX");
 
 const Builtin *builtin_find(const char *name)
 {
@@ -80,18 +80,12 @@ const char *builtin_names(void)
     return list;
 }
 
-Ctrl *builtin_new(const char *name, const Scenario *s, const Model *m, char *err, size_t errlen)
+Ctrl *builtin_make(const Builtin *b, const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err,
+                   size_t errlen)
 {
-    const Builtin *b = builtin_find(name);
-    if (!b) {
-        snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
-                 name, builtin_names());
-        return NULL;
-    }
-    const void *cfg = scenario_ctrl_cfg_const(s, name);
-    Ctrl *c = b->make(cfg, s, m, err, errlen);
+    Ctrl *c = b->make(cfg, m, act, dt, err, errlen);
     if (!c) return NULL;
-    c->fp = field_hash_bytes(FIELD_HASH_SEED, name, strlen(name));
+    c->fp = field_hash_bytes(FIELD_HASH_SEED, b->name, strlen(b->name));
     if (b->fields) c->fp = field_hash(b->fields, cfg, c->fp);
     return c;
 }

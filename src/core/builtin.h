@@ -6,7 +6,8 @@
  * their defaults, how to make it, and the settings `cablab tune` varies when
  * told nothing else.  The scenario keeps each controller's settings as
  * opaque bytes in a slot of this table, so scenario.h knows no controller
- * and a new controller is one row here and its own files.  A controller's
+ * and a new controller is one row here and its own files.  The registry
+ * knows no scenario: scenario.c reads it, not the other way round.  A controller's
  * figures for results (the MPC's solve times) come from its CtrlOps.emit.
  */
 #ifndef CABLAB_BUILTIN_H
@@ -14,10 +15,16 @@
 
 #include <stddef.h>
 
+#include "actuator.h"
 #include "ctrl.h"
 #include "fields.h"
 #include "model.h"
-#include "scenario.h"
+
+/* Slots a scenario keeps for the built-in controllers' settings: room for
+ * more than today's four, each larger than the largest settings struct
+ * (checked in builtin.c). */
+#define BUILTIN_MAX 8
+#define BUILTIN_CFG_BYTES 1024
 
 typedef struct Builtin {
     const char *name;
@@ -25,13 +32,13 @@ typedef struct Builtin {
     const Field *fields;               /* its settings (NULL: none) */
     size_t cfg_size;                   /* bytes of its settings struct */
     void (*defaults)(void *cfg);       /* may be NULL when there are no settings */
-    /* Makes it with settings cfg for truck m in scenario s (actuator, dt).
-     * NULL with a message naming the field. */
-    Ctrl *(*make)(const void *cfg, const Scenario *s, const Model *m, char *err, size_t errlen);
+    /* Makes it with settings cfg for truck m, its actuators act and the
+     * step dt [s].  NULL with a message naming the field. */
+    Ctrl *(*make)(const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err, size_t errlen);
     const char *const *tunable;        /* --set paths tune varies by default, NULL-terminated; may be NULL */
 } Builtin;
 
-/* Ends with a row whose name is NULL; at most SCENARIO_MAX_BUILTIN rows. */
+/* Ends with a row whose name is NULL; at most BUILTIN_MAX rows. */
 extern const Builtin builtin_ctrls[];
 
 /* The row named name, or NULL. */
@@ -43,9 +50,11 @@ int builtin_is(const char *name);
 /* A comma-separated list of the built-in names, for messages. */
 const char *builtin_names(void);
 
-/* Makes the built-in controller `name` with the scenario's settings for a
- * truck m, and sets its fingerprint.  NULL with a message when the name is
- * unknown or its settings are inconsistent. */
-Ctrl *builtin_new(const char *name, const Scenario *s, const Model *m, char *err, size_t errlen);
+/* Makes the controller of row b with its settings cfg (b->cfg_size bytes,
+ * NULL when b has no fields) through b->make, and sets its fingerprint
+ * (the name and the settings).  NULL with make's message when the settings
+ * are inconsistent.  scenario_ctrl_new finds b and cfg by name. */
+Ctrl *builtin_make(const Builtin *b, const void *cfg, const Model *m, const ActuatorCfg *act, double dt, char *err,
+                   size_t errlen);
 
 #endif

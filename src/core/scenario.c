@@ -44,7 +44,7 @@ static const ScenarioSection base_sections[] = {
 /* The controllers' sections, from the registry: the same for the whole
  * program, so built once (by the first caller, before any thread starts:
  * every front end reads a scenario first). */
-static ScenarioSection ctrl_sections[SCENARIO_MAX_BUILTIN];
+static ScenarioSection ctrl_sections[BUILTIN_MAX];
 static int nctrl_sections = -1;
 
 static void build_ctrl_sections(void)
@@ -80,6 +80,17 @@ const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name)
 }
 
 void *scenario_ctrl_cfg(Scenario *s, const char *name) { return (void *)scenario_ctrl_cfg_const(s, name); }
+
+Ctrl *scenario_ctrl_new(const Scenario *s, const char *name, const Model *m, char *err, size_t errlen)
+{
+    const Builtin *b = builtin_find(name);
+    if (!b) {
+        snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
+                 name, builtin_names());
+        return NULL;
+    }
+    return builtin_make(b, scenario_ctrl_cfg_const(s, name), m, &s->actuator, s->dt, err, errlen);
+}
 
 /* "--set road.speeed: unknown setting (did you mean road.speed?)": the
  * field of a known section, or the section, closest to what was typed. */

@@ -14,16 +14,13 @@
 #include <stddef.h>
 
 #include "actuator.h"
+#include "builtin.h"
 #include "fields.h"
 #include "params.h"
 #include "road.h"
 
 #define SCENARIO_MAX_CTRL 9
 #define SCENARIO_CTRL_NAME 256
-/* Slots for the built-in controllers' settings: room for more than today's
- * four, each larger than the largest settings struct (checked in builtin.c). */
-#define SCENARIO_MAX_BUILTIN 8
-#define SCENARIO_CFG_BYTES 1024
 
 typedef struct Scenario {
     char name[128];
@@ -34,8 +31,8 @@ typedef struct Scenario {
     ActuatorCfg actuator;
     union {
         max_align_t align;
-        unsigned char bytes[SCENARIO_CFG_BYTES];
-    } ctrl_cfg[SCENARIO_MAX_BUILTIN];  /* builtin_ctrls[i]'s settings in slot i */
+        unsigned char bytes[BUILTIN_CFG_BYTES];
+    } ctrl_cfg[BUILTIN_MAX];  /* builtin_ctrls[i]'s settings in slot i */
     int ncontrollers;
     char controllers[SCENARIO_MAX_CTRL][SCENARIO_CTRL_NAME];  /* built-in name or a .lua path */
 } Scenario;
@@ -59,6 +56,11 @@ const ScenarioSection *scenario_section(const char *name);
  * NULL when there is no such controller. */
 void *scenario_ctrl_cfg(Scenario *s, const char *name);
 const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name);
+
+/* Makes the built-in controller `name` with s's settings, actuators and
+ * step for a truck m, its fingerprint set (builtin_make).  NULL with a
+ * message when the name is unknown or its settings are inconsistent. */
+Ctrl *scenario_ctrl_new(const Scenario *s, const char *name, const Model *m, char *err, size_t errlen);
 
 /* Applies one `path=value` assignment ("road.speed=12", "duration=60").
  * Returns 0, or -1 with a message naming the path. */

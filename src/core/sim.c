@@ -151,7 +151,7 @@ Sim *sim_build(const Scenario *s, SimMakeCtrl make, void *ud, int *status, char 
     for (int i = 0; i < sim->scn.ncontrollers; i++) {
         const char *name = sim->scn.controllers[i];
         Ctrl *c = make ? make(ud, &sim->scn, &sim->model, name, status, err, errlen)
-                       : builtin_new(name, &sim->scn, &sim->model, err, errlen);
+                       : scenario_ctrl_new(&sim->scn, name, &sim->model, err, errlen);
         if (!c) {
             sim_free(sim);
             return NULL;

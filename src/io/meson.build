@@ -1,10 +1,11 @@
-# File and stream I/O shared by the program and the TUI: the JSON writer,
-# the CSV reader, atomic file writes and file watches.  Below the core in
+# File and stream I/O shared by the program and the TUI: the JSON writer
+# and reader, the CSV reader, atomic file writes and file watches.  Below the core in
 # the layering: it knows nothing of trucks, and the core does not use it.
 io_src = files(
   'afile.c',
   'csv.c',
   'json.c',
+  'jsonread.c',
   'watch.c',
 )
 

@@ -545,7 +545,7 @@ Ctrl *script_ctrl_new(Script *s, lua_State *L, int tbl, const Scenario *scn, con
     char stem[SCENARIO_CTRL_NAME], path[SCRIPT_PATH];
     *status = EXIT_INPUT;
     if (lcablab_ctrl_stem(name, stem, sizeof stem)) {
-        Ctrl *c = builtin_new(name, scn, m, err, errlen);
+        Ctrl *c = scenario_ctrl_new(scn, name, m, err, errlen);
         if (!c) s->status = *status;
         return c;
     }

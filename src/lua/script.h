@@ -3,7 +3,7 @@
  *
  * A Script is one Lua state with the `cablab` module, the sandbox and the
  * files the last load read.  It turns a scenario file into a Scenario and
- * controller names into Ctrl objects (built-ins through builtin_new, ".lua"
+ * controller names into Ctrl objects (built-ins through scenario_ctrl_new, ".lua"
  * names as Lua controllers).  Every failure comes back as a status and a
  * one-line message naming the file, the line where known, and the field.
  *

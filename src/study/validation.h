@@ -12,9 +12,9 @@
 #ifndef CABLAB_VALIDATION_H
 #define CABLAB_VALIDATION_H
 
-#include "cli.h"
 #include "filter.h"
 #include "scenario.h"
+#include "status.h"
 
 #define BAND_LO_HZ 0.5      /* the paper's band of road-induced cab vibration */
 #define BAND_HI_HZ 15.0
@@ -128,10 +128,6 @@ typedef struct ValOptions {
     "                   fitted with, unless these flags say otherwise\n" \
     "  --seeds N        average over N roads, seeds S .. S+N-1 (default 1)\n" \
     "  --seed S         the first simulated road's random stream (default 1)\n"
-
-/* Those options, for a CLI_GROUP entry at the command's ValOptions;
- * --gq and --ruler-mm are checked as they come, the others when applied. */
-extern const CliOpt val_cli_options[];
 
 /* Sets the roughness, the vehicle and *v from the options (on top of
  * defaults in scn and v).  Returns an exit status with a message. */

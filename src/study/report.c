@@ -6,7 +6,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "cli.h"
+#include "status.h"
 #include "json.h"
 
 static const char *const class_names = "ABCDEFGH";

@@ -1,0 +1,18 @@
+# The engines under the commands: sweeps and the merge of their results,
+# validation against measurements, the run report, plots and program
+# output.  No option parsing and no terminal: the commands in src/app are
+# their front ends.
+study_src = files(
+  'merge.c',
+  'output.c',
+  'plot.c',
+  'report.c',
+  'sweep.c',
+  'validation.c',
+)
+
+study_lib = static_library('cablab_study', study_src,
+  dependencies : [core_dep, io_dep, lua_layer_dep, threads_dep])
+study_dep = declare_dependency(link_with : study_lib,
+  include_directories : include_directories('.'),
+  dependencies : [core_dep, io_dep, lua_layer_dep, threads_dep])
