@@ -2,6 +2,11 @@
  * output.h -- the file of `cablab run PROGRAM --out FILE`: the rows a
  * program writes with cablab.output (ScriptOpts.output), as CSV or JSON
  * lines by the name's extension, written atomically (afile.h).
+ *
+ * Contract: an Output owns its file and its column names from output_open
+ * to output_close, which frees them whatever happens; a failed row is
+ * refused by output_row with a message and the file is then not put into
+ * place unless the caller asks.  One Output belongs to one thread.
  */
 #ifndef CABLAB_OUTPUT_H
 #define CABLAB_OUTPUT_H

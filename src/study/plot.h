@@ -7,6 +7,13 @@
  * an atomic output file (afile.h) on its stdout, so an interrupted or failed
  * plot never leaves half an image.  The numbers plotted are the callers':
  * each figure takes them from the same result its JSON is written from.
+ *
+ * Contract: a Plot owns its gnuplot process and its output file until
+ * plot_close, which every plot_open must be paired with (on error too:
+ * the file is then left untouched).  While a Plot is open SIGPIPE is
+ * ignored process-wide (a gnuplot that died must not kill cablab), so one
+ * thread draws at a time; the commands are written to gnuplot unchecked
+ * and their failure shows at plot_close.
  */
 #ifndef CABLAB_PLOT_H
 #define CABLAB_PLOT_H

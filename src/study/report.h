@@ -5,6 +5,11 @@
  * Both walk the core's schemas (metrics_fields through sim_emit_lane), as
  * the Lua module and the TUI do, so every writer shows the same figures
  * under the same names.
+ *
+ * Contract: the writers only read the Sim (after its run, or between
+ * steps) and own nothing of it; a failed write to f shows in ferror(f),
+ * which the caller checks (json.h's writer is the same).  No state of their
+ * own: any thread may write the report of a Sim it owns.
  */
 #ifndef CABLAB_REPORT_H
 #define CABLAB_REPORT_H

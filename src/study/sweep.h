@@ -14,6 +14,12 @@
  * that crashes costs only itself.  Each job writes into a pipe; the pool
  * hands the outputs back in job order, so a parallel sweep writes exactly
  * what a serial one writes.
+ *
+ * Contract: a Sweep owns copies of its keys and values (sweep_free);
+ * a refused axis leaves the grid as it was.  The grid functions are pure
+ * and thread-safe on a Sweep no one changes.  sweep_pool forks: call it
+ * from a process with one thread (the commands do), and jobs must not
+ * rely on anything the parent does after the fork.
  */
 #ifndef CABLAB_SWEEP_H
 #define CABLAB_SWEEP_H

@@ -8,6 +8,13 @@
  * acceleration at a point on the cab floor, band-passed 0.5-15 Hz (the
  * paper's filter), with a measured RMS.  Keeping the simulation in one
  * place makes a calibration reproduce exactly what validate then shows.
+ *
+ * Contract: errors come back as an exit status and a one-line message in
+ * err.  val_simulate and val_simulate_speeds run the roads on their own
+ * threads (each with its own Sim) and return when all are done; the first
+ * failure in seed order is the one reported, whatever thread met it.
+ * val_meta_fields fills its table's enum choices on each call: call it
+ * before starting threads, as the commands do.
  */
 #ifndef CABLAB_VALIDATION_H
 #define CABLAB_VALIDATION_H
