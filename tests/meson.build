@@ -16,7 +16,6 @@ core_tests = [
   'test_fuzzylite',
   'test_csv',
   'test_gsl',
-  'test_bound',
 ]
 foreach t : core_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [core_dep, io_dep])
@@ -137,8 +136,15 @@ study_tests = [
   'test_merge',
   'test_sweep_grid',
   'test_validation',
+  'test_bound',
 ]
 foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
   test(t, exe, timeout : 60, suite : 'study')
 endforeach
+# The bound on a short window of each paper road, from the source root
+# where the scenarios and plugins are: below every shipped controller,
+# replayed as predicted, inside the band.
+test('test_bound_roads', executable('test_bound_roads', 'test_bound_roads.c', 'testutil.c',
+    dependencies : [study_dep]),
+  timeout : 300, workdir : meson.project_source_root(), suite : 'study')

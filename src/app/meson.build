@@ -6,7 +6,6 @@ app_src = files(
   'cmd_road.c',
   'cmd_run.c',
   'cmd_bound.c',
-  'boundlane.c',
   'cmd_merge.c',
   'cmd_tune.c',
   'cmd_fuzzy.c',

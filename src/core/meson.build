@@ -24,14 +24,13 @@ core_src = files(
   'psd.c',
   'road.c',
   'qp.c',
-  'bound.c',
 )
 
 core_lib = static_library('cablab_core', core_src,
-  dependencies : [gsl_dep, ipopt_dep, m_dep])
+  dependencies : [gsl_dep, m_dep])
 # gsl_errors.c goes into every target that uses the core (see its comment)
 core_gsl_errors = files('gsl_errors.c')
 core_dep = declare_dependency(link_with : core_lib,
   sources : core_gsl_errors,
   include_directories : include_directories('.'),
-  dependencies : [gsl_dep, ipopt_dep, m_dep])
+  dependencies : [gsl_dep, m_dep])

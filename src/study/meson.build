@@ -1,8 +1,10 @@
 # The engines under the commands: sweeps and the merge of their results,
-# validation against measurements, the run report, plots and program
+# validation against measurements, the semi-active bound (Ipopt), the run report, plots and program
 # output.  No option parsing and no terminal: the commands in src/app are
 # their front ends.
 study_src = files(
+  'bound.c',
+  'boundlane.c',
   'merge.c',
   'output.c',
   'plot.c',
@@ -12,7 +14,7 @@ study_src = files(
 )
 
 study_lib = static_library('cablab_study', study_src,
-  dependencies : [core_dep, io_dep, lua_layer_dep, threads_dep])
+  dependencies : [core_dep, io_dep, lua_layer_dep, ipopt_dep, threads_dep])
 study_dep = declare_dependency(link_with : study_lib,
   include_directories : include_directories('.'),
-  dependencies : [core_dep, io_dep, lua_layer_dep, threads_dep])
+  dependencies : [core_dep, io_dep, lua_layer_dep, ipopt_dep, threads_dep])
