@@ -70,6 +70,9 @@ program_tests = [
   # figure is the lowest of theirs, the RMS over the roads, as run --json
   # measures them; --iso adds the weighted axes; bad options are refused
   ['test_tune', 'test_tune.sh', 'cli', 120, []],
+  # bound and run --bound: the lane, its solve and shares in JSON and the
+  # table; bad options and actuators it cannot model refused
+  ['test_bound_cli', 'test_bound.sh', 'cli', 240, []],
   # what run writes for a spreadsheet: --csv --units and --rate, and a
   # program's cablab.output rows through --out
   ['test_output', 'test_output.sh', 'cli', 120, []],

@@ -95,17 +95,19 @@ done:
     return rc;
 }
 
+int bound_check_actuator(const ActuatorCfg *act, char *err, size_t errlen)
+{
+    if (act->mode != ACT_SEMI_ACTIVE)
+        return snprintf(err, errlen, "actuator.mode: the bound is the semi-active optimum; the actuator is not semi-active"), -1;
+    if (act->lag > 0)
+        return snprintf(err, errlen, "actuator.lag: the bound assumes a damper that follows at once (lag 0), not %g s", act->lag), -1;
+    return 0;
+}
+
 Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
 {
     assert(s->model && s->road && s->dt > 0);
-    if (s->act.mode != ACT_SEMI_ACTIVE) {
-        snprintf(err, errlen, "actuator.mode: the bound is the semi-active optimum; the actuator is not semi-active");
-        return NULL;
-    }
-    if (s->act.lag > 0) {
-        snprintf(err, errlen, "actuator.lag: the bound assumes a damper that follows at once (lag 0), not %g s", s->act.lag);
-        return NULL;
-    }
+    if (bound_check_actuator(&s->act, err, errlen)) return NULL;
     if (s->grid < 1 || s->nsteps < 1 || s->first < 0 || s->first >= s->nsteps) {
         snprintf(err, errlen, "the window holds no sample to count (%ld steps, settle of %ld)", s->nsteps, s->first);
         return NULL;

@@ -75,6 +75,10 @@ typedef struct BoundSpec {
 
 typedef struct Bound Bound;
 
+/* 0 when the bound can model actuator act (semi-active, no lag), else -1
+ * with a message naming the field. */
+int bound_check_actuator(const ActuatorCfg *act, char *err, size_t errlen);
+
 /* Checks the spec and allocates the workspace.  NULL with a message naming
  * what is wrong (an active or lagged actuator, a window without samples,
  * no figure with motion) or "out of memory". */

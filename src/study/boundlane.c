@@ -178,6 +178,10 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     *out = NULL;
     if (!bl) return fail(err, errlen, EXIT_SCRIPT, "out of memory");
     bl->cfg = *cfg;
+    if (bound_check_actuator(&scn->actuator, err, errlen)) {
+        rc = EXIT_INPUT;
+        goto done;
+    }
     double steps = cfg->grid_ms > 0 ? cfg->grid_ms * 1e-3 / scn->dt : 1;
     bl->grid = lround(steps);
     if (bl->grid < 1 || fabs(steps - (double)bl->grid) > 1e-9 * steps) {

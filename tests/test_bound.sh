@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# test_bound.sh -- `cablab bound` and `run --bound` as a user runs them:
+# the JSON document holds the lane "bound" among the results with its
+# solve and each controller's share of the possible reduction, consistent
+# with the RMS figures of the same document; the table prints the shares;
+# bad options and actuators the bound cannot model are refused with exit 2.
+#
+# usage: test_bound.sh CABLAB   (run from the source root, where scenarios/ is)
+set -u
+. "$(dirname "$0")/shlib.sh" "$@"
+
+quick=(--set controllers=passive,pid,plugins/skyhook.lua)
+
+# check FILE: the Python check of a JSON document with a bound lane
+check() {
+    python3 - "$1" <<'PY' || fail "the JSON of $1"
+import json, sys
+doc = json.load(open(sys.argv[1]))
+res = {r["controller"]: r for r in doc["results"]}
+assert "bound" in res and "passive" in res, sorted(res)
+b = res["bound"]["bound"]
+assert abs(b["objective_replayed"] - b["objective_predicted"]) <= 0.01 * b["objective_predicted"], b
+p = res["passive"]["rms"]
+j = sum(res["bound"]["rms"][a] / p[a] for a in ("heave", "pitch", "roll")) / 3
+assert abs(j - b["objective_replayed"]) < 1e-9, (j, b)
+shares = {s["controller"]: s for s in b["share"]}
+assert set(shares) == set(res) - {"passive", "bound"}, shares
+for name, s in shares.items():
+    for a in ("heave", "pitch", "roll"):
+        want = (p[a] - res[name]["rms"][a]) / (p[a] - res["bound"]["rms"][a])
+        assert abs(s[a] - want) < 1e-9, (name, a, s[a], want)
+    jc = sum(res[name]["rms"][a] / p[a] for a in ("heave", "pitch", "roll")) / 3
+    assert b["objective_replayed"] < jc, (name, jc, b["objective_replayed"])
+print("ok  bound J %.4f below every controller, shares as the RMS say" % b["objective_replayed"])
+PY
+}
+
+if "$cablab" bound scenarios/paper_class_a.lua --window 0.5:2 --iterations 20 --json "${quick[@]}" \
+    >"$tmp/bound.json" 2>"$tmp/err"; then check "$tmp/bound.json"
+else fail "bound --json: $(cat "$tmp/err")"; fi
+
+if "$cablab" run scenarios/paper_class_a.lua --bound --json --set duration=2 "${quick[@]}" \
+    >"$tmp/run.json" 2>"$tmp/err"; then check "$tmp/run.json"
+else fail "run --bound --json: $(cat "$tmp/err")"; fi
+
+if "$cablab" bound scenarios/paper_bump.lua --window 0.5:2 --iterations 5 --axes heave "${quick[@]}" \
+    >"$tmp/table" 2>"$tmp/err"; then
+    grep -q "share of the possible reduction" "$tmp/table" && grep -q "^  skyhook " "$tmp/table" \
+        && grep -q "over heave)" "$tmp/table" && echo "ok  the table prints the shares" \
+        || fail "bound's table: $(cat "$tmp/table")"
+else fail "bound --axes heave: $(cat "$tmp/err")"; fi
+
+a=scenarios/paper_class_a.lua
+expect 2 "T1 must come after T0" -- bound $a --window 3:1
+expect 2 "--window" -- bound $a --window 3
+expect 2 "--window" -- bound $a --window a:2
+expect 2 "the run lasts 30 s" -- bound $a --window 1:40
+expect 2 "whole number of steps" -- bound $a --grid 1.5
+expect 2 "not an axis" -- bound $a --axes heave,yaw
+expect 2 "--iterations" -- bound $a --iterations -1
+expect 2 "not semi-active" -- bound $a --window 0:1 --set actuator.mode=active
+expect 2 "lag 0" -- bound $a --window 0:1 --set actuator.lag=0.01
+expect 2 "--plot" -- bound $a --plot out.txt
+expect 2 "not with --jsonl" -- run $a --bound --jsonl
+expect 2 "which scenario" -- bound
+finish
