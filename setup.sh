@@ -4,9 +4,10 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-# gnuplot-nox draws the --plot figures (its cairo terminals: png, svg, pdf);
+# coinor-libipopt-dev is the NLP solver of `cablab bound`; gnuplot-nox draws
+# the --plot figures (its cairo terminals: png, svg, pdf);
 # man-db renders the man page in the tests; parallel runs the batch example.
-packages=(meson ninja-build pkg-config gcc liblua5.4-dev libncurses-dev libgsl-dev tmux python3 gnuplot-nox man-db parallel)
+packages=(meson ninja-build pkg-config gcc liblua5.4-dev libncurses-dev libgsl-dev coinor-libipopt-dev tmux python3 gnuplot-nox man-db parallel)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# bound_tables.sh -- the tables of docs/controllers.md, "The semi-active
+# bound": for every paper road, passive, each shipped controller and the
+# bound per axis (RMS of cab heave, pitch and roll acceleration), with each
+# controller's share of the possible reduction, (passive - it) /
+# (passive - bound).  The bound is `cablab bound` on the whole road (the
+# objective of `cablab tune`, all three axes), and with AXES=1 also the
+# bound of each axis alone (--axes AXIS), the most a damper schedule can
+# take off that axis whatever the others do.
+#
+#   tools/bound_tables.sh            # markdown on stdout
+#   ITER=300 AXES=1 tools/bound_tables.sh
+#   WINDOW=1:10 tools/bound_tables.sh   # a stretch of each road: faster
+#
+# Nothing here knows which truck: the scenarios decide, so the tables follow
+# a change of the default vehicle by running this again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cablab=./build/src/app/cablab
+iter=${ITER:-300}
+out=${OUT:-$(mktemp -d)}
+window=()
+[ -n "${WINDOW:-}" ] && window=(--window "$WINDOW")
+ctrls=controllers=passive,pid,fuzzy_pid,mpc,plugins/skyhook.lua,plugins/lqr.lua
+for case in class_a class_b bump; do
+  scenario=scenarios/paper_$case.lua
+  runs=("$out/$case.json")
+  "$cablab" bound "$scenario" --json --iterations "$iter" "${window[@]}" --set "$ctrls" >"$out/$case.json"
+  if [ "${AXES:-0}" = 1 ]; then
+    axes="heave pitch roll"
+    [ "$case" = bump ] && axes="heave pitch"    # both tracks alike: no roll
+    for axis in $axes; do
+      "$cablab" bound "$scenario" --json --iterations "$iter" "${window[@]}" --set "$ctrls" --axes "$axis" \
+        >"$out/${case}_$axis.json"
+      runs+=("$out/${case}_$axis.json")
+    done
+  fi
+  python3 - "$scenario" "${runs[@]}" <<'PY'
+import json, sys
+scenario, main, *single = sys.argv[1:]
+doc = json.load(open(main))
+res = {r["controller"]: r for r in doc["results"]}
+axes = ("heave", "pitch", "roll")
+p, b = res["passive"]["rms"], res["bound"]["rms"]
+info = res["bound"]["bound"]
+alone = {}
+for f in single:
+    d = {r["controller"]: r for r in json.load(open(f))["results"]}
+    a = d["bound"]["bound"]["axes"][0]
+    alone[a] = d["bound"]["rms"][a]
+print("\n%s (%s), %g s counted from %g s:\n" % (doc["scenario"]["name"], scenario,
+      doc["scenario"]["duration"] - doc["scenario"].get("settle", 0), doc["scenario"].get("settle", 0)))
+print("| | heave m/s^2 | share | pitch rad/s^2 | share | roll rad/s^2 | share |")
+print("|---|---|---|---|---|---|---|")
+def cell(name, a):
+    v = res[name]["rms"][a]
+    if p[a] < 1e-9:
+        return "%.4f | -" % v
+    red = 100 * (p[a] - v) / p[a]
+    share = "-" if name in ("passive", "bound") or p[a] - b[a] < 1e-9 else "%.0f %%" % (100 * (p[a] - v) / (p[a] - b[a]))
+    return "%.4f (%+.0f %%) | %s" % (v, -red, share)
+for name in res:
+    if name != "bound":
+        print("| %s | %s |" % (name, " | ".join(cell(name, a) for a in axes)))
+print("| **bound** | %s |" % " | ".join(cell("bound", a) for a in axes))
+if alone:
+    print("| bound of the axis alone | %s |" % " | ".join(
+        ("%.4f (%+.0f %%) | -" % (alone[a], -100 * (p[a] - alone[a]) / p[a])) if a in alone else "- | -" for a in axes))
+print("\nBound: J = %.4f replayed (%.4f predicted), from %s (J %.4f); %d multipliers, %d Ipopt iterations, %.0f s CPU."
+      % (info["objective_replayed"], info["objective_predicted"], info["start"], info["objective_start"],
+         info["multipliers"], info["iterations"], info["solve_cpu_s"]))
+PY
+done
