@@ -146,26 +146,9 @@ static void test_gradient(BoundPlant plant)
     case_close(&c);
 }
 
-typedef struct Watch {
-    const ActuatorCfg *act;
-    int lane;
-    double worst;     /* largest excursion out of the band [N] */
-} Watch;
-
-static int watch_band(void *ud, Sim *sim)
-{
-    Watch *w = ud;
-    const Lane *l = sim_lane(sim, w->lane);
-    for (int i = 0; i < NMOUNT; i++) {
-        double lo, hi, f = l->forces.mount_damper[i];
-        actuator_band(w->act, l->forces.mount_passive[i], &lo, &hi);
-        w->worst = fmax(w->worst, fmax(lo - f, f - hi));
-    }
-    return 0;
-}
-
 /* The optimum on the nonlinear truck: below passive and pid, replayed in a
- * fresh simulation of the same road as predicted, inside the band. */
+ * fresh simulation of the same road as predicted (test_bound_roads checks
+ * the band on the paper roads). */
 static void test_solve_and_replay(void)
 {
     Case c;
@@ -196,15 +179,13 @@ static void test_solve_and_replay(void)
     /* the replay: a new simulation of the same scenario, the schedule a lane */
     Sim *sim = sim_build(sim_scenario(c.sim), NULL, NULL, &status, err, sizeof err);
     int lane = sim_add_lane(sim, bound_replay_new(r, bound_intervals(b), sp.grid, NULL, NULL));
-    Watch w = { &sim_scenario(sim)->actuator, lane, 0 };
-    CHECK(sim_run(sim, watch_band, &w) == 0, "the replay runs");
+    CHECK(sim_run(sim, NULL, NULL) == 0, "the replay runs");
     double fig[BOUND_NFIG], pas[BOUND_NFIG], jr = 0;
     figures_of(sim_lane(sim, lane), fig);
     figures_of(sim_lane(sim, 0), pas);
     for (int a = 0; a < BOUND_NAXES; a++) jr += fig[a] / pas[a] / BOUND_NAXES;
-    printf("replay: J %.6f predicted %.6f; largest excursion out of the band %.3g N\n", jr, info.j, w.worst);
+    printf("replay: J %.6f predicted %.6f\n", jr, info.j);
     CHECK_REL(jr, info.j, 0.01, "replayed J = predicted J within 1 %");
-    CHECK(w.worst <= 1e-9, "the replayed damper never leaves its band (%g N)", w.worst);
     sim_free(sim);
     free(r);
     bound_free(b);

@@ -259,21 +259,31 @@ void model_deriv(const Model *m, const double x[NX], const double road[NWHEEL],
     }
 }
 
+void model_stages(const Model *m, const double x[NX], const double road_a[NWHEEL],
+                  const double road_b[NWHEEL], const ActuatorCfg *act,
+                  const double u[NMOUNT], double dt, ModelStages *st)
+{
+    double *mid = st->road[1];
+    memcpy(st->road[0], road_a, sizeof st->road[0]);
+    memcpy(st->road[2], road_b, sizeof st->road[2]);
+    for (int i = 0; i < NWHEEL; i++) mid[i] = 0.5 * (road_a[i] + road_b[i]);
+    static const int at[4] = { 0, 1, 1, 2 };        /* the road of each stage */
+    static const double frac[4] = { 0, 0.5, 0.5, 1 };  /* how far along the step it starts */
+    memcpy(st->x[0], x, sizeof st->x[0]);
+    for (int s = 0; s < 4; s++) {
+        if (s > 0)
+            for (int i = 0; i < NX; i++) st->x[s][i] = x[i] + frac[s] * dt * st->k[s - 1][i];
+        model_deriv(m, st->x[s], st->road[at[s]], act, u, st->k[s], NULL);
+    }
+}
+
 void model_step(const Model *m, double x[NX], const double road_a[NWHEEL],
                 const double road_b[NWHEEL], const ActuatorCfg *act,
                 const double u[NMOUNT], double dt)
 {
-    double k1[NX], k2[NX], k3[NX], k4[NX], xt[NX], mid[NWHEEL];
-    for (int i = 0; i < NWHEEL; i++) mid[i] = 0.5 * (road_a[i] + road_b[i]);
-
-    model_deriv(m, x, road_a, act, u, k1, NULL);
-    for (int i = 0; i < NX; i++) xt[i] = x[i] + 0.5 * dt * k1[i];
-    model_deriv(m, xt, mid, act, u, k2, NULL);
-    for (int i = 0; i < NX; i++) xt[i] = x[i] + 0.5 * dt * k2[i];
-    model_deriv(m, xt, mid, act, u, k3, NULL);
-    for (int i = 0; i < NX; i++) xt[i] = x[i] + dt * k3[i];
-    model_deriv(m, xt, road_b, act, u, k4, NULL);
-    for (int i = 0; i < NX; i++) x[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    ModelStages st;
+    model_stages(m, x, road_a, road_b, act, u, dt, &st);
+    for (int i = 0; i < NX; i++) x[i] += dt / 6 * (st.k[0][i] + 2 * st.k[1][i] + 2 * st.k[2][i] + st.k[3][i]);
 }
 
 double model_energy(const Model *m, const double x[NX])

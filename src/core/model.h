@@ -65,6 +65,18 @@ void model_deriv(const Model *m, const double x[NX], const double road[NWHEEL],
                  const ActuatorCfg *act, const double u[NMOUNT],
                  double xdot[NX], ModelForces *out);
 
+/* The four stages of model_step from x: the state each starts from,
+ * st->x[s] (x itself for the first), its derivative st->k[s], and the
+ * roads they saw (start, middle, end of the step): what an adjoint of the
+ * step goes back through. */
+typedef struct ModelStages {
+    double x[4][NX], k[4][NX];
+    double road[3][NWHEEL];
+} ModelStages;
+void model_stages(const Model *m, const double x[NX], const double road_a[NWHEEL],
+                  const double road_b[NWHEEL], const ActuatorCfg *act,
+                  const double u[NMOUNT], double dt, ModelStages *st);
+
 /* One classical Runge-Kutta step of length dt; the road moves linearly from
  * road_a to road_b over the step, the request u is held (zero-order hold). */
 void model_step(const Model *m, double x[NX], const double road_a[NWHEEL],

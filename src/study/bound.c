@@ -315,32 +315,21 @@ static void plant_step_vjp(const Bound *b, long k, const double *x, const double
     for (int a = 0; a < BOUND_NAXES; a++) w[NQ + Q_ZC + a] = accbar[a];
     deriv_vjp(m, act, xnext, rb, u, w, lam, ubar);     /* the output at the new state */
 
-    /* the forward stages again */
-    double k1[NX], k2[NX], k3[NX], x2[NX], x3[NX], x4[NX], mid[NWHEEL];
-    for (int i = 0; i < NWHEEL; i++) mid[i] = 0.5 * (ra[i] + rb[i]);
-    model_deriv(m, x, ra, act, u, k1, NULL);
-    for (int i = 0; i < NX; i++) x2[i] = x[i] + 0.5 * h * k1[i];
-    model_deriv(m, x2, mid, act, u, k2, NULL);
-    for (int i = 0; i < NX; i++) x3[i] = x[i] + 0.5 * h * k2[i];
-    model_deriv(m, x3, mid, act, u, k3, NULL);
-    for (int i = 0; i < NX; i++) x4[i] = x[i] + h * k3[i];
-
-    /* x+ = x + h/6 (k1 + 2 k2 + 2 k3 + k4), ks = f(xs) */
+    /* x+ = x + h/6 (k1 + 2 k2 + 2 k3 + k4), ks = f(xs): back through the stages */
+    static const int at[4] = { 0, 1, 1, 2 };
+    static const double wk[4] = { 1.0 / 6, 1.0 / 3, 1.0 / 3, 1.0 / 6 }, frac[4] = { 0, 0.5, 0.5, 1 };
+    ModelStages st;
     double kb[NX], xs[NX];
+    model_stages(m, x, ra, rb, act, u, h, &st);
     memcpy(xbar, lam, sizeof(double) * NX);
-    for (int i = 0; i < NX; i++) kb[i] = h / 6 * lam[i];
     memset(xs, 0, sizeof xs);
-    deriv_vjp(m, act, x4, rb, u, kb, xs, ubar);
-    for (int i = 0; i < NX; i++) xbar[i] += xs[i], kb[i] = h / 3 * lam[i] + h * xs[i];
-    memset(xs, 0, sizeof xs);
-    deriv_vjp(m, act, x3, mid, u, kb, xs, ubar);
-    for (int i = 0; i < NX; i++) xbar[i] += xs[i], kb[i] = h / 3 * lam[i] + 0.5 * h * xs[i];
-    memset(xs, 0, sizeof xs);
-    deriv_vjp(m, act, x2, mid, u, kb, xs, ubar);
-    for (int i = 0; i < NX; i++) xbar[i] += xs[i], kb[i] = h / 6 * lam[i] + 0.5 * h * xs[i];
-    memset(xs, 0, sizeof xs);
-    deriv_vjp(m, act, x, ra, u, kb, xs, ubar);
-    for (int i = 0; i < NX; i++) xbar[i] += xs[i];
+    for (int s = 3; s >= 0; s--) {
+        /* stage s feeds x+ with weight wk[s] and stage s + 1's start with frac[s + 1] */
+        for (int i = 0; i < NX; i++) kb[i] = h * (wk[s] * lam[i] + (s < 3 ? frac[s + 1] * xs[i] : 0));
+        memset(xs, 0, sizeof xs);
+        deriv_vjp(m, act, st.x[s], st.road[at[s]], u, kb, xs, ubar);
+        for (int i = 0; i < NX; i++) xbar[i] += xs[i];
+    }
 }
 
 /* ---- the objective ----------------------------------------------------- */
@@ -519,7 +508,8 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     b->info = in;
     double obj;
     in->status = IpoptSolve(nlp, x, NULL, &obj, NULL, NULL, NULL, b);
-    memcpy(r, b->best_r, sizeof(double) * (size_t)b->nvar);
+    /* Ipopt relaxes the bounds by a few 1e-8: back into the box */
+    for (long i = 0; i < b->nvar; i++) r[i] = fmin(hi[i], fmax(lo[i], b->best_r[i]));
     in->j = bound_eval(b, r, NULL, in->fig);
     rc = 0;
 done:
