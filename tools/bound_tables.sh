@@ -10,7 +10,9 @@
 #
 #   tools/bound_tables.sh            # markdown on stdout
 #   ITER=300 AXES=1 tools/bound_tables.sh
-#   WINDOW=1:10 tools/bound_tables.sh   # a stretch of each road: faster
+#   WINDOW=1:11 tools/bound_tables.sh   # a stretch of the random roads
+#                                       # (the bump's 5 s run stays whole)
+#   OUT=DIR KEEP=1 ...                  # reuse the JSON already in DIR
 #
 # Nothing here knows which truck: the scenarios decide, so the tables follow
 # a change of the default vehicle by running this again.
@@ -19,19 +21,23 @@ cd "$(dirname "$0")/.."
 cablab=./build/src/app/cablab
 iter=${ITER:-300}
 out=${OUT:-$(mktemp -d)}
-window=()
-[ -n "${WINDOW:-}" ] && window=(--window "$WINDOW")
 ctrls=controllers=passive,pid,fuzzy_pid,mpc,plugins/skyhook.lua,plugins/lqr.lua
 for case in class_a class_b bump; do
   scenario=scenarios/paper_$case.lua
-  runs=("$out/$case.json")
-  "$cablab" bound "$scenario" --json --iterations "$iter" "${window[@]}" --set "$ctrls" >"$out/$case.json"
+  runs=("$out/$case.json") window=()
+  [ -n "${WINDOW:-}" ] && [ "$case" != bump ] && window=(--window "$WINDOW")
+  solve() {   # solve FILE [OPTION...]: cablab bound into FILE, unless KEEP=1 and it is there
+    local file=$1
+    shift
+    [ "${KEEP:-0}" = 1 ] && [ -s "$file" ] && return
+    "$cablab" bound "$scenario" --json --iterations "$iter" "${window[@]}" --set "$ctrls" "$@" >"$file"
+  }
+  solve "$out/$case.json"
   if [ "${AXES:-0}" = 1 ]; then
     axes="heave pitch roll"
     [ "$case" = bump ] && axes="heave pitch"    # both tracks alike: no roll
     for axis in $axes; do
-      "$cablab" bound "$scenario" --json --iterations "$iter" "${window[@]}" --set "$ctrls" --axes "$axis" \
-        >"$out/${case}_$axis.json"
+      solve "$out/${case}_$axis.json" --axes "$axis"
       runs+=("$out/${case}_$axis.json")
     done
   fi
@@ -54,7 +60,7 @@ print("| | heave m/s^2 | share | pitch rad/s^2 | share | roll rad/s^2 | share |"
 print("|---|---|---|---|---|---|---|")
 def cell(name, a):
     v = res[name]["rms"][a]
-    if p[a] < 1e-9:
+    if p[a] < 1e-9 or name == "passive":
         return "%.4f | -" % v
     red = 100 * (p[a] - v) / p[a]
     share = "-" if name in ("passive", "bound") or p[a] - b[a] < 1e-9 else "%.0f %%" % (100 * (p[a] - v) / (p[a] - b[a]))
