@@ -12,7 +12,7 @@ mpc.horizon, mpc.ts, mpc.resolve, mpc.preview, mpc.front_preview = 30, 0.003, 0.
 return cablab.scenario {
   name = "Class A at 10 m/s, MPC with a 1 m road look-ahead",
   duration = 30, dt = 0.001, settle = 1,
-  road = { kind = "iso8608", class = "A", speed = 10, seed = 1, coherence = "pade" },
+  road = { kind = "iso8608", class = "A", speed = 10, seed = 1, coherence = "independent" },
   vehicle = { lookahead = 1 },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },
   controllers = { "passive", "mpc", "plugins/skyhook.lua", "plugins/lqr.lua" },

@@ -10,7 +10,7 @@ mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 return cablab.scenario {
   name = "Paper: class B road at 5 m/s",
   duration = 30, dt = 0.001, settle = 1,
-  road = { kind = "iso8608", class = "B", speed = 5, seed = 2, coherence = "pade" },
+  road = { kind = "iso8608", class = "B", speed = 5, seed = 2, coherence = "independent" },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },
   controllers = { "passive", "pid", "fuzzy_pid", "mpc", "plugins/skyhook.lua" },
   pid = require "gains.class_b_pid",

@@ -37,6 +37,7 @@ static const char usage[] =
     "usage: cablab validate (--measured FILE | --measured-rms R) --speed KMH (--gq G | --ruler-mm D)\n"
     "                       [--column NAME] [--fs HZ] [--sensor X,Y] [--coherence C]\n"
     "                       [--vehicle NAME|FILE] [--seeds N] [--seed S] [--duration T] [--json]\n"
+    "       cablab validate --report ...   (the model selection; validate --report --help)\n"
     "\n"
     "Compares a measured vertical cab acceleration with the simulated passive truck\n"
     "at the same speed on a road of the same roughness: both are band-passed\n"
@@ -60,7 +61,7 @@ static const char usage[] =
     "examples (the record is synthetic, made by the simulator plus noise, not a\n"
     "real measurement; see docs/examples/README.md):\n"
     "  cablab validate --measured docs/examples/measured_20kmh.csv --speed 20 --ruler-mm 3\n"
-    "  cablab validate --measured-rms 0.26183 --speed 20 --ruler-mm 3 --vehicle paper_calibrated\n"
+    "  cablab validate --measured-rms 0.26183 --speed 20 --ruler-mm 3 --vehicle validated\n"
     "\n"
     "exit status: 0 ok, 1 the simulation diverged, 2 bad input.\n";
 
@@ -288,6 +289,8 @@ int cmd_validate(int argc, char **argv)
     ValArgs a;
     ValResult r;
     char err[512];
+    for (int i = 0; i < argc; i++)
+        if (strcmp(argv[i], "--report") == 0) return val_report(argc, argv);
     int rc = parse(argc, argv, &a);
 
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;

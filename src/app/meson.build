@@ -13,6 +13,7 @@ app_src = files(
   'cmd_fields.c',
   'cmd_calibrate.c',
   'val_cli.c',
+  'val_report.c',
   'cmd_frf.c',
   'cmd_psd.c',
   'cmd_lab.c',

@@ -6,6 +6,7 @@
 #include "val_cli.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,6 +38,30 @@ static int roughness(const char *cmd, const CliOpt *opt, char *const *vals, void
     }
     o->gq = probe.road.gq;
     o->nrough++;
+    return 0;
+}
+
+int val_point_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    const Field *speed = field_find(road_fields, "speed");
+    ValPoints *v = at;
+    const char *text = vals[0];
+    char *end;
+    (void)opt;
+    if (v->n == CALIB_MAX_POINTS) return cli_fail(cmd, "--point: at most %d points", CALIB_MAX_POINTS);
+    CalibPoint p;
+    p.kmh = strtod(text, &end);
+    const char *r = end + 1;
+    if (end == text || *end != ':' || (p.rms = strtod(r, &end), end == r) || *end || !isfinite(p.kmh) ||
+        !isfinite(p.rms))
+        return cli_fail(cmd, "--point: \"%s\" is not KMH:RMS (a speed in km/h, an RMS in m/s^2)", text);
+    if (p.kmh < speed->lo * KMH_PER_MS || p.kmh > speed->hi * KMH_PER_MS)
+        return cli_fail(cmd, "--point %s: the speed %g km/h is out of range [%g, %g]", text, p.kmh,
+                        speed->lo * KMH_PER_MS, speed->hi * KMH_PER_MS);
+    if (!(p.rms > 0))
+        return cli_fail(cmd, "--point %s: the RMS %g m/s^2 must be above 0 (an RMS is never negative, and "
+                        "0 cannot be matched in ratio)", text, p.rms);
+    v->pts[v->n++] = p;
     return 0;
 }
 

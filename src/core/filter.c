@@ -78,6 +78,21 @@ int filter_butter_bandpass(Filter *f, double f_lo, double f_hi, double fs)
     return 0;
 }
 
+int filter_butter_highpass4(Filter *f, double fc, double fs)
+{
+    if (!(fc > 0.0 && fc < fs / 2.0)) return -1;
+    double w = filter_prewarp(fc, fs);
+    /* the fourth-order Butterworth's pole pairs lie at pi/8 and 3 pi/8 from
+     * the negative real axis: damping terms 2 cos(pi/8) and 2 cos(3 pi/8) */
+    const double two_cos[2] = { 2.0 * cos(M_PI / 8.0), 2.0 * cos(3.0 * M_PI / 8.0) };
+    f->n = 0;
+    for (int i = 0; i < 2; i++) {
+        FilterAnalog sec = {{1.0, 0.0, 0.0}, {1.0, two_cos[i] * w, w * w}};
+        if (filter_add_analog(f, &sec, fs) != 0) return -1;
+    }
+    return 0;
+}
+
 void filter_reset(Filter *f)
 {
     for (int i = 0; i < f->n; i++) f->s[i].z1 = f->s[i].z2 = 0.0;

@@ -61,6 +61,11 @@ int filter_add_analog(Filter *f, const FilterAnalog *sec, double fs);
  * unless 0 < f_lo < f_hi < fs/2. */
 int filter_butter_bandpass(Filter *f, double f_lo, double f_hi, double fs);
 
+/* Fourth-order Butterworth high-pass at fc (the -3 dB edge, exact after
+ * prewarping): two sections, 80 dB/decade below fc.  Returns 0, or -1
+ * unless 0 < fc < fs/2. */
+int filter_butter_highpass4(Filter *f, double fc, double fs);
+
 /* Clears the state of every section (the coefficients stay). */
 void filter_reset(Filter *f);
 

@@ -16,10 +16,15 @@ void params_default(Params *p)
         .a4 = 0.5,                          /* gap: taken equal to a3 */
         .m_wheel_front = 60, .m_wheel_rear = 90,
         .m_frame = 3150, .m_cab = 980,
-        .i_frame_pitch = 813, .i_frame_roll = 764,
-        .i_cab_pitch = 346, .i_cab_roll = 2264,
-        .k_susp_front = 300e3, .k_susp_rear = 450e3,   /* gap: leaf springs */
-        .k_mount_front = 60e3, .k_mount_rear = 40e3,   /* gap: cab modes 1-2.5 Hz */
+        /* gap: the paper's 813 gives the frame a radius of gyration of
+         * 0.5 m over a 5 m wheelbase; a dynamic index k^2 / (d1 d2) of 0.5,
+         * the low end of trucks', gives m d1 d2 / 2 = 9828 (docs/model.md) */
+        .i_frame_pitch = 9828, .i_frame_roll = PARAMS_PAPER_I_FRAME_Y,
+        .i_cab_pitch = PARAMS_PAPER_I_CAB_X, .i_cab_roll = PARAMS_PAPER_I_CAB_Y,
+        /* fitted to the road test (lua/vehicles/validated.lua): the
+         * typical values PARAMS_GAP_* scaled, one factor per pair */
+        .k_susp_front = 478.2e3, .k_susp_rear = 717.3e3,
+        .k_mount_front = 77.0e3, .k_mount_rear = 51.3e3,
         /* paper Table 2; the rear frame suspension curve is not printed, so
          * the front one stands in for it */
         .susp_front  = { {0.000022, 0.021163, 7.101091}, {0.000073, -0.080829, 29.347936} },
@@ -28,6 +33,7 @@ void params_default(Params *p)
         .mount_rear  = { {-0.000023, -0.007452, 4.482131}, {0.000032, -0.022581, 6.182971} },
         .tire_pressure_kpa = 800,                      /* gap */
         .tire_alpha = {0.3857, 372.18, 0.0138, -4.8361},
+        .tire_fit_unit = TIRE_FIT_CM,                  /* chosen by the road test */
         .s_max = 0.040, .k_bumpstop = 2e6,             /* gap */
         .g = 9.81,
     };

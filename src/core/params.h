@@ -38,6 +38,21 @@ typedef struct DamperFit {
  * N, x is read in one of these (docs/model.md, section 6). */
 typedef enum { TIRE_FIT_MM, TIRE_FIT_CM } TireFitUnit;
 
+/* The typical values the paper's gaps were first closed with (docs/model.md,
+ * section 4): the starting point of a calibration and the springs of the
+ * paper's literal reading (lua/vehicles/paper_literal.lua). */
+#define PARAMS_GAP_SUSP_FRONT 300e3    /* N/m: a medium truck's front leaf spring */
+#define PARAMS_GAP_SUSP_REAR 450e3     /* N/m: stiffer at the loaded rear axle */
+#define PARAMS_GAP_MOUNT_FRONT 60e3    /* N/m: cab modes near 1-2.5 Hz */
+#define PARAMS_GAP_MOUNT_REAR 40e3
+
+/* The paper's Table 1 inertias [kg m^2], printed as x- and y-direction;
+ * its equations pair the x values with pitch. */
+#define PARAMS_PAPER_I_FRAME_X 813.0
+#define PARAMS_PAPER_I_FRAME_Y 764.0
+#define PARAMS_PAPER_I_CAB_X 346.0
+#define PARAMS_PAPER_I_CAB_Y 2264.0
+
 typedef struct Params {
     double d1, d2, d3, d4;           /* frame suspension points from frame CoM [m] */
     double b1, b2;                   /* frame-side cab mounts, x from frame CoM [m] */

@@ -136,7 +136,7 @@ void road_cfg_default(RoadCfg *c)
 {
     *c = (RoadCfg){
         .kind = ROAD_ISO8608, .cls = 0, .gq = 0, .speed = 10, .seed = 1,
-        .coherence = ROAD_COH_PADE,
+        .coherence = ROAD_COH_INDEPENDENT,   /* chosen by the road test (docs/validate.md) */
         .n0 = 0.1, .n_min = 0.011, .n_max = 2.83,
         .height = 0.05, .length = 1.0, .side = ROAD_SIDE_BOTH, .bump_at = 1.0,
     };

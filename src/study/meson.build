@@ -9,6 +9,8 @@ study_src = files(
   'report.c',
   'sweep.c',
   'validation.c',
+  'calib.c',
+  'modelsel.c',
 )
 
 study_lib = static_library('cablab_study', study_src,

@@ -44,7 +44,9 @@ double band_rms(const BandRms *b) { return b->counted ? sqrt(b->sq / (double)b->
 
 void val_setup_default(ValSetup *v)
 {
-    *v = (ValSetup){ .sensor = {0, 0}, .coherence = ROAD_COH_PADE, .seeds = 1, .seed = 1,
+    /* the sensor where the paper's sat, the road the road test chose */
+    *v = (ValSetup){ .sensor = {VAL_SEAT_FLOOR_X_M, VAL_SEAT_FLOOR_Y_M}, .coherence = ROAD_COH_INDEPENDENT,
+                     .seeds = 1, .seed = 1,
                      /* twice the paper's 30 s records: the simulated RMS of
                       * one road then scatters by a few percent, not ten */
                      .duration = 60 };
@@ -90,12 +92,18 @@ bad:
     return -1;
 }
 
+/* What one road gives: the band-passed RMS, and the share of the raw
+ * signal's variance above the band. */
+typedef struct RoadRms {
+    double band, hi_share;
+} RoadRms;
+
 typedef struct Job {
     const Scenario *scn;
     const ValSetup *v;
     const double *speeds;      /* [m/s] */
     int njobs;                 /* speeds x seeds */
-    double *rms;               /* one per job, speed-major */
+    RoadRms *rms;              /* one per job, speed-major */
     atomic_int next;
     /* the first failure, by seed order, so the message does not depend on
      * which thread got there first */
@@ -106,7 +114,10 @@ typedef struct Job {
 
 typedef struct Probe {
     BandRms b;
+    Filter hp;                 /* above the band: 4th-order high-pass at BAND_HI_HZ */
     double x, y;
+    long seen;                 /* samples so far; those within SKIP_S only run the filters */
+    double raw_sq, hi_sq;
 } Probe;
 
 /* The vertical acceleration of the measuring point: a point at (x, y) sits
@@ -115,11 +126,16 @@ static int probe(void *ud, Sim *sim)
 {
     Probe *p = ud;
     const double *a = sim_lane(sim, 0)->xdot + NQ;
-    band_rms_add(&p->b, a[Q_ZC] + p->x * a[Q_THC] + p->y * a[Q_PHC]);
+    double v = a[Q_ZC] + p->x * a[Q_THC] + p->y * a[Q_PHC], h = filter_run(&p->hp, v);
+    band_rms_add(&p->b, v);
+    if (p->seen++ >= p->b.skip) {
+        p->raw_sq += v * v;
+        p->hi_sq += h * h;
+    }
     return 0;
 }
 
-static int run_one(const Job *j, int job, double *rms, char *err, size_t errlen)
+static int run_one(const Job *j, int job, RoadRms *rms, char *err, size_t errlen)
 {
     Scenario s = *j->scn;
     int i = job % j->v->seeds;
@@ -130,7 +146,7 @@ static int run_one(const Job *j, int job, double *rms, char *err, size_t errlen)
     s.duration = j->v->duration;
     s.road.coherence = j->v->coherence;
     s.road.seed = j->v->seed + i;
-    if (band_rms_init(&p.b, 1 / s.dt)) {
+    if (band_rms_init(&p.b, 1 / s.dt) || filter_butter_highpass4(&p.hp, BAND_HI_HZ, 1 / s.dt)) {
         snprintf(err, errlen, "dt: %g s is too coarse for the %g Hz band edge", s.dt, BAND_HI_HZ);
         return EXIT_INPUT;
     }
@@ -141,7 +157,8 @@ static int run_one(const Job *j, int job, double *rms, char *err, size_t errlen)
         snprintf(err, errlen, "road seed %d: %s", s.road.seed, sim_error(sim));
         rc = EXIT_SIM;
     }
-    *rms = band_rms(&p.b);
+    rms->band = band_rms(&p.b);
+    rms->hi_share = p.raw_sq > 0 ? p.hi_sq / p.raw_sq : 0;
     sim_free(sim);
     return rc;
 }
@@ -167,7 +184,7 @@ static void *worker(void *ud)
 int val_simulate_speeds(const Scenario *scn, const ValSetup *v, const double *speeds, int n, ValRms *out,
                         char *err, size_t errlen)
 {
-    double rms[VAL_MAX_SPEEDS * VAL_MAX_SEEDS];
+    RoadRms rms[VAL_MAX_SPEEDS * VAL_MAX_SEEDS];
     pthread_t th[VAL_THREADS];
     Job j = { .scn = scn, .v = v, .speeds = speeds, .njobs = n * v->seeds, .rms = rms, .failed_seed = -1,
               .status = EXIT_OK };
@@ -191,14 +208,15 @@ int val_simulate_speeds(const Scenario *scn, const ValSetup *v, const double *sp
         return j.status;
     }
     for (int k = 0; k < n; k++) {
-        const double *x = rms + k * v->seeds;
+        const RoadRms *x = rms + k * v->seeds;
         ValRms r = { .n = v->seeds, .min = INFINITY, .max = -INFINITY };
         for (int i = 0; i < r.n; i++) {
-            r.mean += x[i] / r.n;
-            r.min = fmin(r.min, x[i]);
-            r.max = fmax(r.max, x[i]);
+            r.mean += x[i].band / r.n;
+            r.hi_share += x[i].hi_share / r.n;
+            r.min = fmin(r.min, x[i].band);
+            r.max = fmax(r.max, x[i].band);
         }
-        for (int i = 0; i < r.n && r.n > 1; i++) r.sd += (x[i] - r.mean) * (x[i] - r.mean) / (r.n - 1);
+        for (int i = 0; i < r.n && r.n > 1; i++) r.sd += (x[i].band - r.mean) * (x[i].band - r.mean) / (r.n - 1);
         r.sd = sqrt(r.sd);
         out[k] = r;
     }

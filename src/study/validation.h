@@ -44,6 +44,13 @@
  * centre of mass near the middle of the floor (docs/validate.md). */
 #define CAB_FLOOR_HALF_LENGTH_M 1.0
 #define CAB_FLOOR_HALF_WIDTH_M 1.15
+/* The driver's seat floor, where the paper's accelerometer sat: 0.5 m left
+ * of the centre line (a left-hand-drive truck; half the mount track) and
+ * 0.5 m behind the cab's centre of mass (the seats stand behind the engine
+ * tunnel; the front wall and dashboard are ahead).  An assumption: the
+ * paper gives no dimensions (docs/validate.md). */
+#define VAL_SEAT_FLOOR_X_M (-0.5)
+#define VAL_SEAT_FLOOR_Y_M 0.5
 
 /* The RMS of a signal after the validation band-pass, streamed: no buffer,
  * whatever the length.  Samples within SKIP_S of the start only run the
@@ -83,10 +90,13 @@ void val_setup_default(ValSetup *v);
 int val_parse_sensor(const char *flag, const char *text, double sensor[2], char *err, size_t errlen);
 
 /* The simulated RMS over the seeds: their mean, sample standard deviation
- * (0 for one seed), smallest and largest. */
+ * (0 for one seed), smallest and largest; and how much of the unfiltered
+ * signal lies above the band (wheel hop, a stiff frame mode), which the
+ * band-pass then leaves out. */
 typedef struct ValRms {
     int n;
     double mean, sd, min, max;
+    double hi_share;    /* mean over the roads of the share of the raw signal's variance above BAND_HI_HZ */
 } ValRms;
 
 /* Runs the passive truck of scn (its road speed, roughness and vehicle;
@@ -125,12 +135,12 @@ typedef struct ValOptions {
     "  --ruler-mm D     roughness from a 3 m straightedge reading D in mm\n" \
     "                   (IRI = 0.9043 D - 0.0606, G_q(n0) = (IRI / 0.6)^2 1e-6 m^3)\n" \
     "  --sensor X,Y     where the sensor sat, m from the cab's centre of mass,\n" \
-    "                   x forward, y left (default 0,0): the simulated signal is\n" \
-    "                   z'' + X pitch'' + Y roll'' of the cab\n" \
-    "  --coherence C    right track from the left: pade (default), independent,\n" \
+    "                   x forward, y left (default -0.5,0.5, the driver's seat\n" \
+    "                   floor): the simulated signal is z'' + X pitch'' + Y roll''\n" \
+    "  --coherence C    right track from the left: independent (default), pade,\n" \
     "                   wavelength\n" \
     "  --vehicle V      a vehicle set: a name (lua/vehicles/V.lua, e.g.\n" \
-    "                   paper_calibrated) or a .lua file; a calibrated set also\n" \
+    "                   validated, paper_literal) or a .lua file; a calibrated set also\n" \
     "                   gives the sensor, coherence, seeds and duration it was\n" \
     "                   fitted with, unless these flags say otherwise\n" \
     "  --seeds N        average over N roads, seeds S .. S+N-1 (default 1)\n" \
