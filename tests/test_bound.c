@@ -125,16 +125,21 @@ static void test_gradient(BoundPlant plant)
     bound_eval(b, r, g, NULL);
     double worst = 0, gmax = 0;
     for (long i = 0; i < n; i++) gmax = fmax(gmax, fabs(g[i]));
+    /* The band's clip makes J piecewise smooth: a difference whose step
+     * crosses a kink is off, so each entry takes the better of two steps,
+     * and only an entry wrong at both counts. */
+    static const double steps[2] = { 1e-5, 1e-6 };
     for (long i = 0; i < n; i += 7) {
-        const double h = 1e-5;
-        double keep = r[i];
-        r[i] = keep + h;
-        double jp = bound_eval(b, r, NULL, NULL);
-        r[i] = keep - h;
-        double jm = bound_eval(b, r, NULL, NULL);
+        double keep = r[i], err = INFINITY;
+        for (int s = 0; s < 2; s++) {
+            r[i] = keep + steps[s];
+            double jp = bound_eval(b, r, NULL, NULL);
+            r[i] = keep - steps[s];
+            double jm = bound_eval(b, r, NULL, NULL);
+            err = fmin(err, fabs((jp - jm) / (2 * steps[s]) - g[i]));
+        }
         r[i] = keep;
-        double fd = (jp - jm) / (2 * h);
-        worst = fmax(worst, fabs(fd - g[i]) / gmax);
+        worst = fmax(worst, err / gmax);
     }
     printf("gradient (%s plant): %ld multipliers, largest |dJ/dr| %.3g, worst |fd - adjoint| / max %.2g\n",
            plant == BOUND_LINEAR ? "linear" : "nonlinear", n, gmax, worst);
@@ -198,7 +203,7 @@ static void test_solve_and_replay(void)
 static double sensitivities(Bound *b, const BoundSpec *sp, double *r, double *S, double fig[BOUND_NFIG])
 {
     long n = bound_nvars(b), m = (sp->nsteps - sp->first) * BOUND_NAXES;
-    const double h = 1e-6;
+    const double h = 1e-5;
     double j = bound_eval(b, r, NULL, fig);
     double *y0 = malloc(sizeof(double) * (size_t)m);
     for (long k = 0; k < m; k++) y0[k] = bound_outputs(b)[(sp->first + k / BOUND_NAXES) * BOUND_NFIG + k % BOUND_NAXES];
