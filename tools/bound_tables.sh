@@ -13,6 +13,7 @@
 #   WINDOW=1:11 tools/bound_tables.sh   # a stretch of the random roads
 #                                       # (the bump's 5 s run stays whole)
 #   OUT=DIR KEEP=1 ...                  # reuse the JSON already in DIR
+#                                       # (its axes-alone solves included)
 #
 # Nothing here knows which truck: the scenarios decide, so the tables follow
 # a change of the default vehicle by running this again.
@@ -38,9 +39,12 @@ for case in class_a class_b bump; do
     [ "$case" = bump ] && axes="heave pitch"    # both tracks alike: no roll
     for axis in $axes; do
       solve "$out/${case}_$axis.json" --axes "$axis"
-      runs+=("$out/${case}_$axis.json")
     done
   fi
+  # the axes alone: whatever of them OUT holds (AXES=1 solved them now)
+  for axis in heave pitch roll; do
+    [ -s "$out/${case}_$axis.json" ] && runs+=("$out/${case}_$axis.json")
+  done
   python3 - "$scenario" "${runs[@]}" <<'PY'
 import json, sys
 scenario, main, *single = sys.argv[1:]
