@@ -23,6 +23,7 @@
 #include "iso2631.h"
 #include "linear.h"
 #include "lqr.h"
+#include "mpc_gemv.h"
 #include "mpc_ltv.h"
 #include "qp.h"
 #include "vec.h"
@@ -38,6 +39,7 @@
  * a solve. */
 #define QP_CHECK_EVERY 64
 #define NF_MAX (NY * FILTER_MAX_STATES)   /* ISO filter states of the three axes */
+_Static_assert(NWHEEL == 4 && NMOUNT == 4, "the fast stage's inputs are four columns (mpc_gemv4c)");
 
 /* The linear model and its output rows; the stacked predictions Sx, Su, Sw
  * are kept only while building. */
@@ -49,6 +51,7 @@ typedef struct Build {
     double *P;               /* terminal weight, na x na over [x; ISO filter state] */
     int na;
     double Xss[NX][NWHEEL];  /* static state under a held road: (I - Ad)^-1 Ed */
+    double in_cols[2][NWHEEL][NX];   /* Bd and Ed by columns, for the fast stage */
 } Build;
 
 /* How well each model predicts the cab accelerations over the horizon, on
@@ -73,6 +76,19 @@ typedef struct Iso {
     int n;
     double A[NF_MAX][NF_MAX], B[NF_MAX][NY], C[NY][NF_MAX], D[NY];
 } Iso;
+
+/* A product M z of the fast path: the rows it needs and, of their first
+ * `len` columns (those the full product sums), only the aligned groups of
+ * four that can give anything -- a group is left out when each of its
+ * columns is zero in every kept row or meets an entry of z that is always
+ * zero.  Each kept column stays in its lane modulo four and a left-out
+ * product would have added a zero to its lane's sum, which leaves the sum
+ * as it is: the product is bit for bit the full one (mpc_gemv.h). */
+typedef struct Packed {
+    int rows, cols;
+    int *col;                        /* kept column -> column of the full matrix */
+    double *M, *zg;                  /* rows x cols, and z gathered */
+} Packed;
 
 typedef struct Mpc {
     MpcCfg cfg;
@@ -114,6 +130,9 @@ typedef struct Mpc {
     double xf[NF_MAX];               /* the ISO filters' state, run on the measured accelerations */
     double *Gf;                      /* build only: gradient per unit filter state */
     int nts;                         /* simulation steps per model step: the filters' rate */
+    /* the fast path (cfg.fast): the offsets' rows, of the free mount
+     * velocities (LTI only) and the defect gradient, packed */
+    Packed off_pk, voff_pk, ge_pk;
 } Mpc;
 
 void mpc_cfg_default(MpcCfg *c)
@@ -123,7 +142,7 @@ void mpc_cfg_default(MpcCfg *c)
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .edge_request = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
-        .max_iter = 200, .model = MPC_MODEL_LTV,
+        .max_iter = 200, .model = MPC_MODEL_LTV, .fast = 1,
     };
 }
 
@@ -156,14 +175,53 @@ const Field mpc_fields[] = {
     { "max_iter", FIELD_INT, offsetof(MpcCfg, max_iter), 1, 1, 100000, NULL, "", "QP active-set changes per solve" },
     { "model", FIELD_ENUM, offsetof(MpcCfg, model), 1, 0, 0, model_names, "",
       "prediction: lti (one linearisation) or ltv (along the last plan, real dampers and tires)" },
+    FLAG("fast", fast, "the same figures, sooner: products four rows at a time, zero columns left out"),
     { 0 }
 };
 
 /* y[r] (+)= M[r] . x for each row; M row-major with `stride` columns, of
- * which the first `cols` are used. */
+ * which the first `cols` are used.  The old path's loop, one row at a time;
+ * mpc_gemv gives the same bits sooner. */
 static void matvec(const double *M, int rows, int cols, int stride, const double *x, double *y, int add)
 {
     for (int r = 0; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
+}
+
+/* Packs rows [0, rows) of M (row-major, `stride` columns) over its first
+ * len columns; zero_z (may be NULL) marks the entries of z that are always
+ * zero.  Returns 0, or -1 out of memory. */
+static int pack(Packed *pk, const double *M, int rows, int len, int stride, const unsigned char *zero_z)
+{
+    const int tail = len & 3;
+    pk->rows = rows;
+    pk->cols = 0;
+    if (!(pk->col = malloc((size_t)len * sizeof *pk->col + 1))) return -1;
+    for (int j0 = 0; j0 < len; j0 += 4) {
+        int keep = j0 >= len - tail;   /* the tail is summed apart: always kept */
+        for (int j = j0; j < j0 + 4 && j < len && !keep; j++)
+            for (int r = 0; r < rows && !(zero_z && zero_z[j]); r++)
+                if (M[(size_t)r * (size_t)stride + (size_t)j] != 0) keep = 1;
+        for (int j = j0; keep && j < j0 + 4 && j < len; j++) pk->col[pk->cols++] = j;
+    }
+    if (!(pk->M = malloc((size_t)rows * (size_t)pk->cols * sizeof *pk->M + 1)) ||
+        !(pk->zg = malloc((size_t)pk->cols * sizeof *pk->zg + 1)))
+        return -1;
+    for (int r = 0; r < rows; r++)
+        for (int j = 0; j < pk->cols; j++)
+            pk->M[(size_t)r * (size_t)pk->cols + (size_t)j] = M[(size_t)r * (size_t)stride + (size_t)pk->col[j]];
+    return 0;
+}
+
+static void packed_free(Packed *pk)
+{
+    free(pk->col), free(pk->M), free(pk->zg);
+}
+
+/* y (+)= M z, as matvec over the packed matrix's full columns. */
+static void packed_apply(const Packed *pk, const double *z, double *y, int add)
+{
+    for (int j = 0; j < pk->cols; j++) pk->zg[j] = z[pk->col[j]];
+    mpc_gemv(pk->M, pk->rows, pk->cols, pk->cols, pk->zg, y, add);
 }
 
 /* Wall time from the vDSO's CLOCK_MONOTONIC (tens of ns): thread CPU time
@@ -196,6 +254,8 @@ static int discretise(Build *b, const Model *m, double ts, Linear *lin)
     copy_gsl(lin->Cy, &b->Cy[0][0], NX, 1);
     copy_gsl(lin->Du, &b->Du[0][0], NMOUNT, 1 / U_SCALE);
     copy_gsl(lin->Dw, &b->Dw[0][0], NWHEEL, 1);
+    for (int r = 0; r < NX; r++)
+        for (int c = 0; c < NWHEEL; c++) b->in_cols[0][c][r] = b->Bd[r][c], b->in_cols[1][c][r] = b->Ed[r][c];
     memset(b->Cv, 0, sizeof b->Cv);
     memset(b->Ct, 0, sizeof b->Ct);
     memset(b->Cf, 0, sizeof b->Cf);
@@ -666,9 +726,16 @@ static void road_horizon(Mpc *p)
     }
 }
 
-/* One stage of the linear model: xn = Ad x + Bd u + Ed w (xn not aliasing x). */
-static void lti_stage(const Build *b, const double *x, const double *u, const double *w, double *xn)
+/* One stage of the linear model: xn = Ad x + Bd u + Ed w (xn not aliasing
+ * x); fast: Ad x four rows at a time, the same bits. */
+static void lti_stage(const Build *b, const double *x, const double *u, const double *w, double *xn, int fast)
 {
+    if (fast) {
+        mpc_gemv(&b->Ad[0][0], NX, NX, NX, x, xn, 0);
+        mpc_gemv4c(&b->in_cols[0][0][0], NX, u, xn, 1);
+        mpc_gemv4c(&b->in_cols[1][0][0], NX, w, xn, 1);
+        return;
+    }
     for (int r = 0; r < NX; r++)
         xn[r] = vec_dot(b->Ad[r], x, NX) + vec_dot(b->Bd[r], u, NMOUNT) + vec_dot(b->Ed[r], w, NWHEEL);
 }
@@ -676,7 +743,15 @@ static void lti_stage(const Build *b, const double *x, const double *u, const do
 /* The linear model's plan from X[0] under the road W. */
 static void lti_plan(const Mpc *p, const double *U, double *X)
 {
-    for (int k = 0; k < p->N; k++) lti_stage(p->b, X + NX * k, U + NMOUNT * k, p->W + NWHEEL * k, X + NX * (k + 1));
+    for (int k = 0; k < p->N; k++)
+        lti_stage(p->b, X + NX * k, U + NMOUNT * k, p->W + NWHEEL * k, X + NX * (k + 1), p->cfg.fast);
+}
+
+/* y (+)= C x for the NMOUNT rows of C, a map of the state. */
+static void mount_rows(const Mpc *p, const double C[NMOUNT][NX], const double *x, double *y, int add)
+{
+    if (p->cfg.fast) mpc_gemv(&C[0][0], NMOUNT, NX, NX, x, y, add);
+    else matvec(&C[0][0], NMOUNT, NX, NX, x, y, add);
 }
 
 /* The real-time iteration's linearisation point: the last plan predicted
@@ -693,15 +768,14 @@ static void plan_defects(Mpc *p, double *tof, double *fof)
     for (int k = 0; k < N; k++)
         mpc_ltv_step(p->ltv, p->Xn + NX * k, p->U + NMOUNT * k, p->W + NWHEEL * k, p->Xn + NX * (k + 1), NULL);
     for (int j = 0; j < N * NX; j++) p->E[j] = p->Xn[NX + j] - p->Xl[NX + j];
-    matvec(p->Ge, p->nu, N * NX, N * NX, p->E, p->g, 1);
-    for (int k = 1; k <= N; k++)
-        for (int i = 0; i < NMOUNT; i++) {
-            const double *e = p->E + NX * (k - 1);
-            tof[NMOUNT * (k - 1) + i] += vec_dot(b->Ct[i], e, NX);
-            if (p->cfg.tire_rows) fof[NMOUNT * (k - 1) + i] += vec_dot(b->Cf[i], e, NX);
-        }
-    for (int k = 0; k < N; k++)
-        for (int i = 0; i < NMOUNT; i++) p->vpred[NMOUNT * k + i] = vec_dot(b->Cv[i], p->Xn + NX * k, NX);
+    if (p->cfg.fast) packed_apply(&p->ge_pk, p->E, p->g, 1);
+    else matvec(p->Ge, p->nu, N * NX, N * NX, p->E, p->g, 1);
+    for (int k = 1; k <= N; k++) {
+        const double *e = p->E + NX * (k - 1);
+        mount_rows(p, b->Ct, e, tof + NMOUNT * (k - 1), 1);
+        if (p->cfg.tire_rows) mount_rows(p, b->Cf, e, fof + NMOUNT * (k - 1), 1);
+    }
+    for (int k = 0; k < N; k++) mount_rows(p, b->Cv, p->Xn + NX * k, p->vpred + NMOUNT * k, 0);
 }
 
 /* Stores this solve's state, forecast, road, applied force and measured
@@ -733,7 +807,7 @@ static void pred_record(Mpc *p, const Sensors *s)
             for (int i = 0; i < NWHEEL; i++)
                 w[i] = known ? 0.5 * (pe->road[((c0 + k) % R) * NWHEEL + i] + pe->road[((c0 + k + 1) % R) * NWHEEL + i])
                              : pe->w[(c0 % R) * N * NWHEEL + NWHEEL * k + i];
-            lti_stage(b, xl, u, w, next);
+            lti_stage(b, xl, u, w, next, 0);
             memcpy(xl, next, sizeof xl);
             mpc_ltv_step(p->ltv, xn, u, w, next, NULL);
             memcpy(xn, next, sizeof xn);
@@ -764,6 +838,32 @@ static void edge_request(Mpc *p)
     for (int i = 0; i < NMOUNT; i++) p->u_model[i] += p->zmul[i] / p->H[i * p->n + i] / U_SCALE;
 }
 
+/* The columns of Off the offsets sum: without preview its preview
+ * columns meet zeros, and the old path leaves them out. */
+static int off_cols(const Mpc *p)
+{
+    return p->cfg.preview || p->cfg.front_preview ? p->noff : z_at(p, Z_REAR);
+}
+
+/* The fast path's packed products, over the columns the old path sums.
+ * Returns 0, or -1 out of memory. */
+static int pack_fast(Mpc *p)
+{
+    const int nu = p->nu, cols = off_cols(p), zb = z_at(p, Z_REAR), zf = z_at(p, Z_FRONT);
+    unsigned char *zero = calloc((size_t)p->noff, 1);
+    int rc = -1;
+    if (!zero) return -1;
+    for (int j = zb; j < zf && !p->cfg.preview; j++) zero[j] = 1;
+    for (int j = zf; j < p->noff && !p->cfg.front_preview; j++) zero[j] = 1;
+    if (pack(&p->off_pk, p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, zero)) goto done;
+    if (!p->use_ltv && pack(&p->voff_pk, p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, zero))
+        goto done;
+    rc = pack(&p->ge_pk, p->Ge, nu, p->N * NX, p->N * NX, NULL);
+done:
+    free(zero);
+    return rc;
+}
+
 static void solve(Mpc *p, const Sensors *s)
 {
     const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
@@ -773,9 +873,15 @@ static void solve(Mpc *p, const Sensors *s)
     road_forecast(p, s);
     road_horizon(p);
     /* without preview the preview columns of Off are zero: leave them out */
-    int cols = p->cfg.preview || p->cfg.front_preview ? p->noff : z_at(p, Z_REAR);
-    matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
-    matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
+    if (p->cfg.fast) {
+        /* the free mount velocities serve the LTI model only */
+        packed_apply(&p->off_pk, p->z, p->off, 0);
+        if (!p->use_ltv) packed_apply(&p->voff_pk, p->z, p->off + 3 * nu, 0);
+    } else {
+        int cols = off_cols(p);
+        matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
+        matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
+    }
     double *tof = p->off + nu, *fof = p->off + 2 * nu;
     const double *voff = p->off + 3 * nu;
     memcpy(p->g, p->off, (size_t)nu * sizeof *p->g);
@@ -816,8 +922,8 @@ static void solve(Mpc *p, const Sensors *s)
     QpInfo info;
     double t0 = now_s();
     int warm = p->have_plan;
-    int st = qp_solve(p->qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, p->cfg.max_iter,
-                      warm ? QP_WARM | (p->solves % QP_CHECK_EVERY ? QP_NO_CHECK : 0) : 0, p->U, &info);
+    int flags = (warm ? QP_WARM | (p->solves % QP_CHECK_EVERY ? QP_NO_CHECK : 0) : 0) | (p->cfg.fast ? QP_FAST : 0);
+    int st = qp_solve(p->qp, p->g, p->m, p->A, p->lo, p->hi, p->lb, p->ub, p->cfg.max_iter, flags, p->U, &info);
     double t1 = now_s();
     record_time(p, t1 - t0, t1 - t_step, info.iterations, warm);
     if (st == QP_OK || st == QP_MAX_ITER) {
@@ -897,6 +1003,7 @@ static void mpc_free(Ctrl *c)
     free(p->Gf);
     free(p->b), free(p->ltv), free(p->Ge), free(p->W), free(p->Xl), free(p->Xn), free(p->E);
     free(p->pe.x), free(p->pe.w), free(p->pe.road), free(p->pe.u), free(p->pe.acc);
+    packed_free(&p->off_pk), packed_free(&p->voff_pk), packed_free(&p->ge_pk);
     free(p);
 }
 
@@ -1080,6 +1187,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     fixed_rows(p, b);
     p->noff = z_at(p, Z_END);
     assemble_offsets(p);
+    p->ltv->fast = c->fast;
+    if (c->fast && pack_fast(p)) goto oom;
     ctrl = ctrl_new(&mpc_ops, p, "mpc");
     if (!ctrl) goto oom;
     goto done;

@@ -64,6 +64,9 @@ typedef struct MpcCfg {
     double rho_tire;        /* penalty per kN of dynamic tire load beyond the static load */
     int max_iter;           /* QP active-set changes before giving up */
     int model;              /* MPC_MODEL_LTI or MPC_MODEL_LTV (mpc_ltv.h) */
+    int fast;               /* the same arithmetic, reorganised: products four rows at a time,
+                             * zero columns left out (the same bits; off: the old loops, which
+                             * cablab bench measures against) */
 } MpcCfg;
 
 /* The prediction model: one linearisation about static equilibrium, or the

@@ -14,9 +14,11 @@
 #include <string.h>
 
 #include "linear.h"
+#include "mpc_gemv.h"
 #include "vec.h"
 
 #define KN_PER_N 1e-3
+_Static_assert(NWHEEL == 4 && NMOUNT == 4, "the fast stage's inputs are four columns (mpc_gemv4c)");
 
 /* Continuous input columns of a generalised force -J_e' f / M per element e
  * of the group starting at `first` (mounts, frame suspensions, tires). */
@@ -79,12 +81,22 @@ done:
 int mpc_ltv_init(MpcLtv *t, const Model *m, double ts)
 {
     t->m = *m;
+    t->fast = 0;
     for (int i = 0; i < NWHEEL; i++) {
         t->c_side[i][0] = m->damper[E_SUSP + i].comp.c[2] * 1e3;
         t->c_side[i][1] = m->damper[E_SUSP + i].tens.c[2] * 1e3;
     }
-    for (int s = 0; s < MPC_SIDES; s++)
+    for (int s = 0; s < MPC_SIDES; s++) {
+        const MpcStage *st = &t->side[s];
         if (side_stage(m, s, ts, &t->side[s])) return -1;
+        for (int r = 0; r < NX; r++)
+            for (int c = 0; c < NWHEEL; c++) {
+                t->in_cols[s][0][c][r] = st->Bd[r][c];
+                t->in_cols[s][1][c][r] = st->Ed[r][c];
+                t->in_cols[s][2][c][r] = st->Gs[r][c];
+                t->in_cols[s][3][c][r] = st->Gt[r][c];
+            }
+    }
     return 0;
 }
 
@@ -115,11 +127,20 @@ static void held_forces(const MpcLtv *t, const double x[NX], const double w[NWHE
     }
 }
 
-static void stage(const MpcStage *st, const double x[NX], const double u[NMOUNT], const double w[NWHEEL],
+/* xn = Ad x + Bd (u + rb) + Ed w + Gs rs + Gt rt for side combination
+ * `sides`, the products summed left to right. */
+static void stage(const MpcLtv *t, int sides, const double x[NX], const double u[NMOUNT], const double w[NWHEEL],
                   const double rs[NWHEEL], const double rt[NWHEEL], const double rb[NMOUNT], double xn[NX])
 {
+    const MpcStage *st = &t->side[sides];
     double um[NMOUNT];
     for (int i = 0; i < NMOUNT; i++) um[i] = u[i] + rb[i];
+    if (t->fast) {
+        const double *in[4] = { um, w, rs, rt };
+        mpc_gemv(&st->Ad[0][0], NX, NX, NX, x, xn, 0);
+        for (int k = 0; k < 4; k++) mpc_gemv4c(&t->in_cols[sides][k][0][0], NX, in[k], xn, 1);
+        return;
+    }
     for (int r = 0; r < NX; r++)
         xn[r] = vec_dot(st->Ad[r], x, NX) + vec_dot(st->Bd[r], um, NMOUNT) + vec_dot(st->Ed[r], w, NWHEEL) +
                 vec_dot(st->Gs[r], rs, NWHEEL) + vec_dot(st->Gt[r], rt, NWHEEL);
@@ -135,10 +156,10 @@ void mpc_ltv_step(const MpcLtv *t, const double x[NX], const double u[NMOUNT], c
      * taken for the real step. */
     int sides = mpc_ltv_sides(t, x);
     held_forces(t, x, w, sides, rs, rt, rb);
-    stage(&t->side[sides], x, u, w, rs, rt, rb, mid);
+    stage(t, sides, x, u, w, rs, rt, rb, mid);
     for (int r = 0; r < NX; r++) mid[r] = 0.5 * (mid[r] + x[r]);
     sides = mpc_ltv_sides(t, mid);
     held_forces(t, mid, w, sides, rs, rt, rb);
-    stage(&t->side[sides], x, u, w, rs, rt, rb, xn);
+    stage(t, sides, x, u, w, rs, rt, rb, xn);
     if (sides_out) *sides_out = sides;
 }

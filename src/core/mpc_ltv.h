@@ -37,6 +37,11 @@ typedef struct MpcLtv {
     Model m;
     MpcStage side[MPC_SIDES];
     double c_side[NWHEEL][2];   /* frame damper compression, rebound slope at 0 [N s/m] */
+    /* the fast stage: Ad x four rows at a time and the four-column inputs
+     * (Bd, Ed, Gs, Gt) of each side stored by columns (mpc_gemv.h), the
+     * same bits sooner; mpc_ltv_init leaves fast off */
+    int fast;
+    double in_cols[MPC_SIDES][4][NWHEEL][NX];
 } MpcLtv;
 
 /* Builds the table at sample time ts.  Returns 0, or -1 if a discretisation

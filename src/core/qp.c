@@ -29,6 +29,7 @@
  */
 #include "qp.h"
 
+#include "mpc_gemv.h"
 #include "vec.h"
 
 #include <gsl/gsl_errno.h>
@@ -57,6 +58,7 @@ struct Qp {
     int have_h;         /* a good Hessian is set */
     int q;              /* active constraints */
     int m;              /* rows of the last solve (for qp_multipliers) */
+    int fast;           /* QP_FAST in this solve's flags */
     double *H;          /* n*n row-major, symmetrised */
     double *J0;         /* L^-T, column-major: column k at J0 + k*n */
     double *J;          /* current J, column-major */
@@ -283,13 +285,18 @@ static double compute_step(Qp *qp, int c, int s, const double *np, double *dd)
     if (c < n) {  /* a bound: J'e_c is row c of J */
         for (int j = 0; j < n; j++)
             d[j] = s * qp->J[j * n + c];
+    } else if (qp->fast) {
+        mpc_gemv(qp->J, n, n, n, np, d, 0);
     } else {
         for (int j = 0; j < n; j++)
             d[j] = vec_dot(qp->J + (size_t)j * n, np, n);
     }
     memset(z, 0, (size_t)n * sizeof(double));
-    for (int j = q; j < n; j++)
-        vec_axpy(z, d[j], qp->J + (size_t)j * n, n);
+    if (qp->fast)
+        mpc_colsum(z, qp->J + (size_t)q * n, n, d + q, n - q, n);
+    else
+        for (int j = q; j < n; j++)
+            vec_axpy(z, d[j], qp->J + (size_t)j * n, n);
     double d2 = vec_dot(d + q, d + q, n - q);
     back_solve(qp, d, qp->r);
     *dd = vec_dot(d, d, q) + d2;
@@ -423,8 +430,11 @@ static int warm_start(Qp *qp, const Prob *P, double *x)
         changes++;
     }
     memcpy(x, qp->x_unc, (size_t)n * sizeof(double));
-    for (int k = 0; k < qp->q; k++)
-        vec_axpy(x, qp->w[k], qp->J + (size_t)k * n, n);
+    if (qp->fast)
+        mpc_colsum(x, qp->J, n, qp->w, qp->q, n);
+    else
+        for (int k = 0; k < qp->q; k++)
+            vec_axpy(x, qp->w[k], qp->J + (size_t)k * n, n);
     return changes;
 }
 
@@ -474,10 +484,12 @@ static int price(Qp *qp, const Prob *P, const double *x)
             if (v > QP_FEAS_TOL)
                 note_candidate(qp, j, s, v);
         }
+    if (qp->fast)
+        mpc_gemv(P->A, P->m, n, n, x, qp->ax, 0);
     for (int i = 0; i < P->m; i++) {
         if (P->lo[i] == -INFINITY && P->hi[i] == INFINITY)
             continue;
-        double ax = qp->ax[i] = vec_dot(P->A + (size_t)i * n, x, n);
+        double ax = qp->fast ? qp->ax[i] : (qp->ax[i] = vec_dot(P->A + (size_t)i * n, x, n));
         if (isnan(ax))
             return -1;
         for (int s = 1; !qp->state[n + i] && s >= -1; s -= 2) {
@@ -579,8 +591,16 @@ static int solve_from(Qp *qp, const Prob *P, int max_iter, double *x, int *iter)
     for (int k = 0; k < n; k++)
         qp->w[k] = vec_dot(qp->J0 + (size_t)k * n, P->g, k + 1);
     memset(qp->x_unc, 0, (size_t)n * sizeof(double));
-    for (int k = 0; k < n; k++)
-        vec_axpy(qp->x_unc, -qp->w[k], qp->J0 + (size_t)k * n, k + 1);
+    if (qp->fast) {
+        /* column k is zero below entry k: the terms it would add there are
+         * zeros, which leave a sum as it is */
+        for (int k = 0; k < n; k++)
+            qp->np[k] = -qp->w[k];
+        mpc_colsum(qp->x_unc, qp->J0, n, qp->np, n, n);
+    } else {
+        for (int k = 0; k < n; k++)
+            vec_axpy(qp->x_unc, -qp->w[k], qp->J0 + (size_t)k * n, k + 1);
+    }
     *iter += warm_start(qp, P, x);
     int status = iterate(qp, P, x, max_iter, iter);
     if (status == QP_MAX_ITER || status == QP_INFEASIBLE)
@@ -609,6 +629,7 @@ int qp_solve(Qp *qp, const double *g, int m, const double *A,
     if (!(flags & QP_WARM))
         reset(qp);
     qp->m = m;
+    qp->fast = !!(flags & QP_FAST);
     for (int retry = !!(flags & QP_WARM);; retry = 0) {
         status = solve_from(qp, &P, max_iter, x, &iter);
         if (status == QP_BAD_INPUT)

@@ -51,7 +51,11 @@ enum {
      * info->obj are then NaN.  For a caller that checks every so often
      * (the retry never fired in 27 000 warm MPC solves; the check is 5-7 %
      * of a solve). */
-    QP_NO_CHECK = 2
+    QP_NO_CHECK = 2,
+    /* The products of a step and of pricing four rows at a time: the same
+     * bits as without, sooner (the flag's absence keeps the old loops to
+     * measure against). */
+    QP_FAST = 4
 };
 
 /* Workspace for n variables and up to max_rows rows, allocated once.
