@@ -66,6 +66,54 @@ static inline void mpc_gemv(const double *restrict M, int rows, int cols, int st
     for (; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
 }
 
+/* The lanes of row m (of length len) from column `from` on, into a, then
+ * its sum as vec_dot ends it: whole groups of four, the tail into lane 0,
+ * (s0 + s1) + (s2 + s3). */
+static inline double mpc_row_finish(MpcLanes a, const double *restrict m, const double *restrict x, int from, int len)
+{
+    int j = from;
+    for (; j + 4 <= len; j += 4) {
+        MpcLanes xv, v;
+        memcpy(&xv, x + j, sizeof xv);
+        memcpy(&v, m + j, sizeof v);
+        a += v * xv;
+    }
+    double t = a[0];
+    for (; j < len; j++) t += m[j] * x[j];
+    return (t + a[1]) + (a[2] + a[3]);
+}
+
+/* y[r] = vec_dot(M_r, x, first + r) for r < rows: the rows of a triangle,
+ * row r `first + r` long, `stride` apart.  Four rows at once over the
+ * groups of four they all have, each row then finished alone. */
+static inline void mpc_gemv_tri(const double *restrict M, int rows, int first, int stride, const double *restrict x,
+                                double *restrict y)
+{
+    int r = 0;
+    for (; r + 4 <= rows; r += 4) {
+        const double *m0 = M + (size_t)r * (size_t)stride, *m1 = m0 + stride, *m2 = m1 + stride, *m3 = m2 + stride;
+        const int len = first + r, c4 = len & ~3;
+        MpcLanes a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
+        for (int j = 0; j < c4; j += 4) {
+            MpcLanes xv, v0, v1, v2, v3;
+            memcpy(&xv, x + j, sizeof xv);
+            memcpy(&v0, m0 + j, sizeof v0);
+            memcpy(&v1, m1 + j, sizeof v1);
+            memcpy(&v2, m2 + j, sizeof v2);
+            memcpy(&v3, m3 + j, sizeof v3);
+            a0 += v0 * xv;
+            a1 += v1 * xv;
+            a2 += v2 * xv;
+            a3 += v3 * xv;
+        }
+        y[r] = mpc_row_finish(a0, m0, x, c4, len);
+        y[r + 1] = mpc_row_finish(a1, m1, x, c4, len + 1);
+        y[r + 2] = mpc_row_finish(a2, m2, x, c4, len + 2);
+        y[r + 3] = mpc_row_finish(a3, m3, x, c4, len + 3);
+    }
+    for (; r < rows; r++) y[r] = vec_dot(M + (size_t)r * (size_t)stride, x, first + r);
+}
+
 /* y[r] = (add ? y[r] : 0) + vec_dot(M_r, x, 4) for r < rows (a multiple
  * of four), M a matrix of four columns stored by columns: column j at
  * T + j * rows.  Four rows of the short products at once, each summed as

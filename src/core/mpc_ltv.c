@@ -100,29 +100,59 @@ int mpc_ltv_init(MpcLtv *t, const Model *m, double ts)
     return 0;
 }
 
-int mpc_ltv_sides(const MpcLtv *t, const double x[NX])
+/* What the nonlinear elements of state x feel: each frame damper's
+ * velocity, each tire's and mount's compression by the truck (the road
+ * not yet added). */
+typedef struct Motion {
+    double v[NWHEEL], tire[NWHEEL], travel[NMOUNT];
+} Motion;
+
+static void motion(const MpcLtv *t, const double x[NX], Motion *mo)
+{
+    const Model *m = &t->m;
+    if (t->fast) {
+        mpc_gemv(m->jac[E_SUSP], NWHEEL, NQ, NQ, x + NQ, mo->v, 0);
+        mpc_gemv(m->jac[E_TIRE], NWHEEL, NQ, NQ, x, mo->tire, 0);
+        mpc_gemv(m->jac[E_MOUNT], NMOUNT, NQ, NQ, x, mo->travel, 0);
+        return;
+    }
+    for (int i = 0; i < NWHEEL; i++) {
+        mo->v[i] = vec_dot(m->jac[E_SUSP + i], x + NQ, NQ);
+        mo->tire[i] = vec_dot(m->jac[E_TIRE + i], x, NQ);
+        mo->travel[i] = vec_dot(m->jac[E_MOUNT + i], x, NQ);
+    }
+}
+
+static int sides_of(const Motion *mo)
 {
     int sides = 0;
     for (int i = 0; i < NWHEEL; i++)
-        if (vec_dot(t->m.jac[E_SUSP + i], x + NQ, NQ) < 0) sides |= 1 << i;
+        if (mo->v[i] < 0) sides |= 1 << i;
     return sides;
 }
 
-/* The forces a stage holds: at state x, what each nonlinear element gives
- * beyond the linear law of the stage's sides. */
-static void held_forces(const MpcLtv *t, const double x[NX], const double w[NWHEEL], int sides,
+int mpc_ltv_sides(const MpcLtv *t, const double x[NX])
+{
+    Motion mo;
+    motion(t, x, &mo);
+    return sides_of(&mo);
+}
+
+/* The forces a stage holds: at the state of motion mo, what each nonlinear
+ * element gives beyond the linear law of the stage's sides. */
+static void held_forces(const MpcLtv *t, const Motion *mo, const double w[NWHEEL], int sides,
                         double rs[NWHEEL], double rt[NWHEEL], double rb[NMOUNT])
 {
     const Model *m = &t->m;
     for (int i = 0; i < NWHEEL; i++) {
         /* frame damper: the curve beyond the side's slope */
-        double v = vec_dot(m->jac[E_SUSP + i], x + NQ, NQ);
+        double v = mo->v[i];
         rs[i] = damper_force(&m->damper[E_SUSP + i], v) - t->c_side[i][sides >> i & 1] * v;
         /* tire: the fit beyond its tangent at the static load, lift-off included */
-        double dx = vec_dot(m->jac[E_TIRE + i], x, NQ) + w[i];
+        double dx = mo->tire[i] + w[i];
         rt[i] = tire_force(&m->p, m->defl0[E_TIRE + i] + dx) - m->f0[E_TIRE + i] - m->k[E_TIRE + i] * dx;
         /* mount: the bump stop beyond the travel limit [kN] */
-        double travel = vec_dot(m->jac[E_MOUNT + i], x, NQ), over = fabs(travel) - m->p.s_max;
+        double travel = mo->travel[i], over = fabs(travel) - m->p.s_max;
         rb[i] = over > 0 ? copysign(m->p.k_bumpstop * over, travel) * KN_PER_N : 0;
     }
 }
@@ -154,12 +184,15 @@ void mpc_ltv_step(const MpcLtv *t, const double x[NX], const double u[NMOUNT], c
      * only (the wheels' 10-50 Hz motion moves them within a stage); a
      * predictor step gives the stage's midpoint, where sides and forces are
      * taken for the real step. */
-    int sides = mpc_ltv_sides(t, x);
-    held_forces(t, x, w, sides, rs, rt, rb);
+    Motion mo;
+    motion(t, x, &mo);
+    int sides = sides_of(&mo);
+    held_forces(t, &mo, w, sides, rs, rt, rb);
     stage(t, sides, x, u, w, rs, rt, rb, mid);
     for (int r = 0; r < NX; r++) mid[r] = 0.5 * (mid[r] + x[r]);
-    sides = mpc_ltv_sides(t, mid);
-    held_forces(t, mid, w, sides, rs, rt, rb);
+    motion(t, mid, &mo);
+    sides = sides_of(&mo);
+    held_forces(t, &mo, w, sides, rs, rt, rb);
     stage(t, sides, x, u, w, rs, rt, rb, xn);
     if (sides_out) *sides_out = sides;
 }

@@ -588,8 +588,11 @@ static int solve_from(Qp *qp, const Prob *P, int max_iter, double *x, int *iter)
 {
     int n = qp->n;
     /* x_unc = -H^-1 g = -J0 J0'g, J0 upper triangular */
-    for (int k = 0; k < n; k++)
-        qp->w[k] = vec_dot(qp->J0 + (size_t)k * n, P->g, k + 1);
+    if (qp->fast)
+        mpc_gemv_tri(qp->J0, n, 1, n, P->g, qp->w);
+    else
+        for (int k = 0; k < n; k++)
+            qp->w[k] = vec_dot(qp->J0 + (size_t)k * n, P->g, k + 1);
     memset(qp->x_unc, 0, (size_t)n * sizeof(double));
     if (qp->fast) {
         /* column k is zero below entry k: the terms it would add there are
