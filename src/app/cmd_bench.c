@@ -8,10 +8,13 @@
  *                            time (wall time), iterations, from an MPC run
  *   MPC step by horizon      median and 99th percentile of a whole MPC
  *                            sample and of its QP, N = 10, 20, 40, 80
+ *   MPC fast path            the step median of mpc.fast against the old
+ *                            loops (mpc.fast=false), in the same run
  *   four controllers, 60 s   passive, pid, fuzzy_pid, mpc in lockstep
  *   resident memory          peak RSS of this process
  */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -26,11 +29,15 @@
 
 #define BENCH_RUN_S 10.0          /* simulated seconds per controller */
 #define FOUR_RUN_S 60.0
-#define TARGET_QP_MEDIAN_US 50.0
-#define TARGET_QP_P99_US 200.0
+#define TARGET_QP_MEDIAN_US 12.0      /* at the paper scenarios' N = 15 */
+#define TARGET_QP_P99_US 100.0
 #define TARGET_QP_MAX_US 500.0
 #define TARGET_STEP_MEDIAN_US 150.0   /* a whole MPC sample at N = 20 */
 #define SWEEP_RUN_S 5.0               /* simulated seconds per horizon of the sweep */
+/* The old path against the fast one: pairs of runs in turn, so that a
+ * neighbour's load on a shared machine falls on both; the median pair. */
+#define FAST_PAIRS 3
+#define TARGET_FAST_RATIO 2.0
 #define TARGET_FOUR_S 2.0
 #define TARGET_RSS_MB 50.0
 
@@ -64,6 +71,12 @@ typedef struct Result {
 } Result;
 
 static const int sweep_horizons[] = { 10, 20, 40, 80 };
+
+/* The MPC's step on its old loops and on the fast path, medians over the
+ * pairs of runs. */
+typedef struct FastPath {
+    double old_step_us, step_us, old_qp_us, qp_us, ratio;
+} FastPath;
 #define NSWEEP (int)(sizeof sweep_horizons / sizeof *sweep_horizons)
 
 /* Runs the scenario for `seconds` with the given controllers; wall time out. */
@@ -84,6 +97,43 @@ static int timed_run(Run *r, const char *const *names, int n, double seconds, do
     *wall = wall_s() - t0;
     if (rc) snprintf(err, errlen, "%s", sim_error(run_sim(r)));
     return rc;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double pairs_median(double v[FAST_PAIRS])
+{
+    qsort(v, FAST_PAIRS, sizeof *v, cmp_double);
+    return v[FAST_PAIRS / 2];
+}
+
+/* Runs the MPC alone FAST_PAIRS times on the old loops and on the fast
+ * path in turn; leaves mpc.fast on. */
+static int fast_path(Run *r, FastPath *fp, char *err, size_t errlen)
+{
+    const char *only_mpc[] = { "mpc" };
+    double v[4][FAST_PAIRS], ratio[FAST_PAIRS], wall;
+    for (int k = 0; k < 2 * FAST_PAIRS; k++) {
+        int fast = k % 2, rc;
+        MpcStats st;
+        if (scenario_set_text(run_scenario(r), fast ? "mpc.fast=true" : "mpc.fast=false", err, errlen))
+            return EXIT_INPUT;
+        if ((rc = timed_run(r, only_mpc, 1, SWEEP_RUN_S, &wall, err, errlen))) return rc;
+        mpc_stats(sim_lane(run_sim(r), 0)->ctrl, &st);
+        v[2 * fast][k / 2] = st.step_us_median;
+        v[2 * fast + 1][k / 2] = st.us_median;
+        if (fast) ratio[k / 2] = v[0][k / 2] / st.step_us_median;
+    }
+    fp->old_step_us = pairs_median(v[0]);
+    fp->old_qp_us = pairs_median(v[1]);
+    fp->step_us = pairs_median(v[2]);
+    fp->qp_us = pairs_median(v[3]);
+    fp->ratio = pairs_median(ratio);
+    return 0;
 }
 
 /* The lane whose controller reports its own figures (the MPC), or -1. */
@@ -114,6 +164,7 @@ int cmd_bench(int argc, char **argv)
     ScriptOpts opts;
     Result res[SCENARIO_MAX_CTRL];
     MpcStats qp = { 0 }, sweep[NSWEEP];
+    FastPath fp = { 0 };
     double wall, four_s = 0, steps_per_s = 0;
 
     if ((rc = cli_parse("bench", usage, options, argc, argv, &a))) return rc == CLI_HELPED ? EXIT_OK : rc;
@@ -159,6 +210,7 @@ int cmd_bench(int argc, char **argv)
         if ((rc = timed_run(run, only_mpc, 1, SWEEP_RUN_S, &wall, err, sizeof err))) goto fail;
         mpc_stats(sim_lane(run_sim(run), 0)->ctrl, &sweep[k]);
     }
+    if (mpc && (rc = fast_path(run, &fp, err, sizeof err))) goto fail;
     /* every built-in together; the QP figures are those of its MPC */
     const char *all[SCENARIO_MAX_BUILTIN];
     int nall = 0;
@@ -205,6 +257,16 @@ int cmd_bench(int argc, char **argv)
             json_end(&j);
         }
         json_end(&j);
+        if (mpc) {
+            json_key(&j, "fast_path");
+            json_object(&j);
+            json_knum(&j, "old_step_median_us", fp.old_step_us);
+            json_knum(&j, "step_median_us", fp.step_us);
+            json_knum(&j, "old_qp_median_us", fp.old_qp_us);
+            json_knum(&j, "qp_median_us", fp.qp_us);
+            json_knum(&j, "step_ratio", fp.ratio);
+            json_end(&j);
+        }
         json_knum(&j, "four_controller_60s_s", four_s);
         json_knum(&j, "rss_mb", rss_mb);
         json_key(&j, "targets");
@@ -213,6 +275,7 @@ int cmd_bench(int argc, char **argv)
         json_knum(&j, "qp_p99_us", TARGET_QP_P99_US);
         json_knum(&j, "qp_max_us", TARGET_QP_MAX_US);
         json_knum(&j, "step_median_us", TARGET_STEP_MEDIAN_US);
+        json_knum(&j, "fast_step_ratio", TARGET_FAST_RATIO);
         json_knum(&j, "four_controller_60s_s", TARGET_FOUR_S);
         json_knum(&j, "rss_mb", TARGET_RSS_MB);
         json_end(&j);
@@ -235,6 +298,10 @@ int cmd_bench(int argc, char **argv)
             printf("  N = %-3d alone, %g s    step median %.1f us, p99 %.1f us; QP median %.1f us, p99 %.1f us\n",
                    sweep_horizons[k], SWEEP_RUN_S, sweep[k].step_us_median, sweep[k].step_us_p99, sweep[k].us_median,
                    sweep[k].us_p99);
+        if (mpc)
+            printf("MPC fast path, N = %-3d  step median %.1f us against %.1f us on the old loops (mpc.fast=false):\n"
+                   "                         x%.2f (target >= %.0f); QP median %.1f us against %.1f us\n",
+                   mpc->horizon, fp.step_us, fp.old_step_us, fp.ratio, TARGET_FAST_RATIO, fp.qp_us, fp.old_qp_us);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
         printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);
     }
