@@ -1,7 +1,8 @@
 /*
  * test_mpc.c -- the MPC against theory: without active constraints its
  * first move is the LQR move (the Riccati terminal cost makes the finite
- * horizon exact), and in semi-active mode its forces stay in the band.
+ * horizon exact), and in semi-active mode its forces stay in the band;
+ * its fast path asks for the old path's forces, bit for bit.
  */
 #include <math.h>
 #include <stdio.h>
@@ -11,6 +12,8 @@
 #include "lqr.h"
 #include "mpc.h"
 #include "mpc_ltv.h"
+#include "scenario.h"
+#include "sim.h"
 #include "testutil.h"
 
 /* Sensors for a truck at deviation x from equilibrium, flat road. */
@@ -326,6 +329,69 @@ static void test_ltv_prediction(const Model *m)
     linear_free(&lin);
 }
 
+/* mpc.fast reorganises the sample's products (four rows at a time, zero
+ * columns left out) but keeps every sum in the old order, so it must ask
+ * for the old path's forces to the bit: tolerance 0.  On a class A road
+ * with the paper scenario's MPC (N = 15, ts 4 ms re-solved every 1 ms,
+ * rear preview, the ISO weights of its gains), semi-active, two lanes of
+ * one run, every step compared; the band must bind now and then, so
+ * that the active set moves and the warm-started QP is exercised. */
+static void test_fast_path(void)
+{
+    Scenario s;
+    char err[256];
+    scenario_default(&s);
+    s.duration = 4;
+    s.dt = 0.001;
+    MpcCfg c;
+    mpc_cfg_default(&c);
+    c.horizon = 15, c.ts = 0.004, c.resolve = 0.001, c.preview = 1;
+    const double q_acc[3] = { 1.4112, 0.31101, 19.749 }, q_vel[3] = { 89.508, 2.9661, 4.3027 },
+                 q_iso[3] = { 0.38171, 0.050311, 7.3554 };
+    memcpy(c.q_acc, q_acc, sizeof q_acc), memcpy(c.q_vel, q_vel, sizeof q_vel), memcpy(c.q_iso, q_iso, sizeof q_iso);
+    c.r = 0.16229;
+    Sim *sim = sim_new(&s, err, sizeof err);
+    CHECK(sim != NULL, "sim: %s", err);
+    if (!sim) return;
+    CHECK(s.actuator.mode == ACT_SEMI_ACTIVE, "the default actuator is semi-active");
+    Ctrl *fast = mpc_new(&c, sim_model(sim), &s.actuator, s.dt, err, sizeof err);
+    CHECK(fast != NULL, "fast mpc built: %s", err);
+    c.fast = 0;
+    Ctrl *old = mpc_new(&c, sim_model(sim), &s.actuator, s.dt, err, sizeof err);
+    CHECK(old != NULL, "old mpc built: %s", err);
+    if (!fast || !old) {
+        ctrl_free(fast), ctrl_free(old), sim_free(sim);
+        return;
+    }
+    sim_add_lane(sim, fast);
+    sim_add_lane(sim, old);
+    long steps = 0, differ = 0, active = 0;
+    double worst = 0, size = 0;
+    for (; steps < 4000; steps++) {
+        CHECK(sim_step(sim) == 0, "step %ld: %s", steps, sim_error(sim));
+        const Lane *a = sim_lane(sim, 0), *b = sim_lane(sim, 1);
+        for (int i = 0; i < NMOUNT; i++) {
+            differ += memcmp(&a->u_req[i], &b->u_req[i], sizeof a->u_req[i]) != 0;
+            worst = fmax(worst, fabs(a->u_req[i] - b->u_req[i]));
+            size = fmax(size, fabs(a->u_req[i]));
+            active += a->u_req[i] != 0;
+        }
+    }
+    MpcStats sf, so;
+    mpc_stats(fast, &sf);
+    mpc_stats(old, &so);
+    CHECK(differ == 0, "fast path: %ld of %ld forces differ from the old path's (worst %.3g N)", differ,
+          steps * NMOUNT, worst);
+    CHECK(size > 100 && active > steps, "the MPC acts (largest request %.0f N)", size);
+    CHECK(sf.iterations_mean > 0.5 && sf.solves > 3000, "the QP's active set moves (%.2f changes a solve, %ld solves)",
+          sf.iterations_mean, sf.solves);
+    CHECK(sf.iterations_mean == so.iterations_mean, "the same active-set changes (%.4f, %.4f a solve)",
+          sf.iterations_mean, so.iterations_mean);
+    printf("  fast path: %ld steps, every force the old path's to the bit (largest %.0f N, %.2f QP changes a solve)\n",
+           steps, size, sf.iterations_mean);
+    sim_free(sim);
+}
+
 int main(void)
 {
     Params p;
@@ -337,5 +403,6 @@ int main(void)
     test_iso_cost(&m);
     test_semi_active_band(&m);
     test_ltv_prediction(&m);
+    test_fast_path();
     return tu_done("test_mpc");
 }

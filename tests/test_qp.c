@@ -693,6 +693,50 @@ static void test_mpc(void)
     free(c);
 }
 
+/* QP_FAST sums every product in the order of the loops it replaces, so
+ * its solves are the plain ones to the bit: the same point, multipliers
+ * and iterations, cold on random problems of every size from 1 to 24
+ * (every tail of the four-row and sixteen-entry kernels) and warm along
+ * the MPC-sized sequence (82 variables).  Tolerance 0. */
+static void test_fast(void)
+{
+    Problem *p = calloc(1, sizeof *p);
+    double xf[MAXN], xo[MAXN], yf[MAXM], yo[MAXM];
+    QpInfo inf, ino;
+    int differ = 0, count = 0;
+    for (int n = 1; n <= 24; n++)
+        for (int t = 0; t < 10; t++, count++) {
+            random_problem(p, n, n + 3);
+            Qp *qp = solver_for(p);
+            solve(qp, p, QP_FAST, xf, &inf);
+            qp_multipliers(qp, yf, NULL);
+            solve(qp, p, 0, xo, &ino);
+            qp_multipliers(qp, yo, NULL);
+            differ += memcmp(xf, xo, (size_t)n * sizeof *xf) != 0 || memcmp(yf, yo, (size_t)p->m * sizeof *yf) != 0 ||
+                      inf.status != ino.status || inf.iterations != ino.iterations;
+            qp_free(qp);
+        }
+    CHECKV(differ == 0, "QP_FAST: %d of %d cold random solves differ from the plain ones", differ, count);
+    Mpc *c = mpc_problem();
+    Qp *fast = solver_for(&c->p), *plain = solver_for(&c->p);
+    int warm_differ = 0, changes = 0;
+    for (int t = 0; t <= 1000; t++) {
+        mpc_limits(c, 0.05 * t);
+        c->p.g[MPC_NX] = c->p.g[MPC_NX + 1] = 50;
+        int flags = t ? QP_WARM : 0;
+        solve(fast, &c->p, flags | QP_FAST, xf, &inf);
+        solve(plain, &c->p, flags, xo, &ino);
+        warm_differ += memcmp(xf, xo, (size_t)c->p.n * sizeof *xf) != 0 || inf.iterations != ino.iterations;
+        changes += inf.iterations;
+    }
+    CHECKV(warm_differ == 0 && changes > 1000, "QP_FAST: %d of 1001 warm MPC solves differ (%d active-set changes)",
+           warm_differ, changes);
+    qp_free(fast);
+    qp_free(plain);
+    free(c);
+    free(p);
+}
+
 int main(void)
 {
     test_handmade();
@@ -700,5 +744,6 @@ int main(void)
     test_soft();
     test_warm();
     test_mpc();
+    test_fast();
     return tu_done("test_qp");
 }
