@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# study_time.sh -- how long the paper's study takes on this machine: the
+# three paper roads, SEEDS seeds each (default 100: 300 runs), every
+# controller of each scenario in one run, JOBS runs at a time (default 2),
+# the JSON lines thrown away.  Prints the wall time and the CPU time
+# (user + sys of every run), which a machine shared with other work
+# disturbs less than the wall time, with the load average before and after
+# (docs/batch.md).
+#   tools/study_time.sh                 the study as shipped
+#   FAST=false tools/study_time.sh      the MPC on its old loops (mpc.fast=false)
+#   SEEDS=10 tools/study_time.sh        a tenth of it
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cablab=./build/src/app/cablab
+seeds=${SEEDS:-100}
+jobs=${JOBS:-2}
+fast=${FAST:-true}
+[ -x "$cablab" ] || { echo "study_time.sh: build first (ninja -C build)" >&2; exit 2; }
+echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), $(nproc) cores"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+TIMEFORMAT='%R %U %S'
+t=$( { time for road in class_a class_b bump; do
+         "$cablab" run "scenarios/paper_$road.lua" --jsonl --seeds "$seeds" -j "$jobs" \
+           --set "mpc.fast=$fast" > /dev/null
+       done; } 2>&1 )
+read -r wall user sys <<< "$t"
+echo "load average after:  $(cut -d' ' -f1-3 /proc/loadavg)"
+awk -v w="$wall" -v u="$user" -v s="$sys" -v n=$((3 * seeds)) -v j="$jobs" -v f="$fast" 'BEGIN {
+  printf "%d runs, -j %d, mpc.fast=%s: wall %.1f s, CPU %.1f s (user %.1f + sys %.1f)\n", n, j, f, w, u + s, u, s }'
