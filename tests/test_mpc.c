@@ -331,34 +331,31 @@ static void test_ltv_prediction(const Model *m)
 
 /* mpc.fast reorganises the sample's products (four rows at a time, zero
  * columns left out) but keeps every sum in the old order, so it must ask
- * for the old path's forces to the bit: tolerance 0.  On a class A road
- * with the paper scenario's MPC (N = 15, ts 4 ms re-solved every 1 ms,
- * rear preview, the ISO weights of its gains), semi-active, two lanes of
- * one run, every step compared; the band must bind now and then, so
- * that the active set moves and the warm-started QP is exercised. */
-static void test_fast_path(void)
+ * for the old path's forces to the bit: tolerance 0.  On a class A road,
+ * semi-active, fast and old as two lanes of one run, every step compared:
+ * the paper scenario's MPC (N = 15, ts 4 ms re-solved every 1 ms, rear
+ * preview, the ISO weights of its gains, the ltv model), and the lti model
+ * without preview but with the tire rows (the other packed products).  The
+ * MPC must act and its QP's active set move, so that the warm-started
+ * solver is exercised. */
+static void fast_against_old(const MpcCfg *cfg, const char *what)
 {
     Scenario s;
     char err[256];
     scenario_default(&s);
     s.duration = 4;
     s.dt = 0.001;
-    MpcCfg c;
-    mpc_cfg_default(&c);
-    c.horizon = 15, c.ts = 0.004, c.resolve = 0.001, c.preview = 1;
-    const double q_acc[3] = { 1.4112, 0.31101, 19.749 }, q_vel[3] = { 89.508, 2.9661, 4.3027 },
-                 q_iso[3] = { 0.38171, 0.050311, 7.3554 };
-    memcpy(c.q_acc, q_acc, sizeof q_acc), memcpy(c.q_vel, q_vel, sizeof q_vel), memcpy(c.q_iso, q_iso, sizeof q_iso);
-    c.r = 0.16229;
+    MpcCfg c = *cfg;
     Sim *sim = sim_new(&s, err, sizeof err);
     CHECK(sim != NULL, "sim: %s", err);
     if (!sim) return;
     CHECK(s.actuator.mode == ACT_SEMI_ACTIVE, "the default actuator is semi-active");
+    c.fast = 1;
     Ctrl *fast = mpc_new(&c, sim_model(sim), &s.actuator, s.dt, err, sizeof err);
-    CHECK(fast != NULL, "fast mpc built: %s", err);
+    CHECK(fast != NULL, "%s: fast mpc built: %s", what, err);
     c.fast = 0;
     Ctrl *old = mpc_new(&c, sim_model(sim), &s.actuator, s.dt, err, sizeof err);
-    CHECK(old != NULL, "old mpc built: %s", err);
+    CHECK(old != NULL, "%s: old mpc built: %s", what, err);
     if (!fast || !old) {
         ctrl_free(fast), ctrl_free(old), sim_free(sim);
         return;
@@ -380,16 +377,30 @@ static void test_fast_path(void)
     MpcStats sf, so;
     mpc_stats(fast, &sf);
     mpc_stats(old, &so);
-    CHECK(differ == 0, "fast path: %ld of %ld forces differ from the old path's (worst %.3g N)", differ,
-          steps * NMOUNT, worst);
-    CHECK(size > 100 && active > steps, "the MPC acts (largest request %.0f N)", size);
-    CHECK(sf.iterations_mean > 0.5 && sf.solves > 3000, "the QP's active set moves (%.2f changes a solve, %ld solves)",
-          sf.iterations_mean, sf.solves);
-    CHECK(sf.iterations_mean == so.iterations_mean, "the same active-set changes (%.4f, %.4f a solve)",
+    CHECK(differ == 0, "%s: %ld of %ld forces of the fast path differ from the old path's (worst %.3g N)", what,
+          differ, steps * NMOUNT, worst);
+    CHECK(size > 100 && active > steps, "%s: the MPC acts (largest request %.0f N)", what, size);
+    CHECK(sf.iterations_mean > 0.5 && sf.solves > 3000, "%s: the QP's active set moves (%.2f changes a solve, "
+          "%ld solves)", what, sf.iterations_mean, sf.solves);
+    CHECK(sf.iterations_mean == so.iterations_mean, "%s: the same active-set changes (%.4f, %.4f a solve)", what,
           sf.iterations_mean, so.iterations_mean);
-    printf("  fast path: %ld steps, every force the old path's to the bit (largest %.0f N, %.2f QP changes a solve)\n",
-           steps, size, sf.iterations_mean);
+    printf("  fast path, %s: %ld steps, every force the old path's to the bit (largest %.0f N, %.2f QP changes "
+           "a solve)\n", what, steps, size, sf.iterations_mean);
     sim_free(sim);
+}
+
+static void test_fast_path(void)
+{
+    MpcCfg c;
+    mpc_cfg_default(&c);
+    c.horizon = 15, c.ts = 0.004, c.resolve = 0.001, c.preview = 1;
+    const double q_acc[3] = { 1.4112, 0.31101, 19.749 }, q_vel[3] = { 89.508, 2.9661, 4.3027 },
+                 q_iso[3] = { 0.38171, 0.050311, 7.3554 };
+    memcpy(c.q_acc, q_acc, sizeof q_acc), memcpy(c.q_vel, q_vel, sizeof q_vel), memcpy(c.q_iso, q_iso, sizeof q_iso);
+    c.r = 0.16229;
+    fast_against_old(&c, "paper ltv");
+    c.model = MPC_MODEL_LTI, c.preview = 0, c.tire_rows = 1;
+    fast_against_old(&c, "lti, tire rows");
 }
 
 int main(void)
