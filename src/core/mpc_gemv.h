@@ -27,47 +27,33 @@
 
 typedef double MpcLanes __attribute__((vector_size(4 * sizeof(double))));
 
-/* y[r] = (add ? y[r] : 0) + M_r . x for r < rows; M row-major, `stride`
- * doubles from one row to the next, the first `cols` of each used.  y must
- * not overlap M or x. */
-static inline void mpc_gemv(const double *restrict M, int rows, int cols, int stride, const double *restrict x,
-                            double *restrict y, int add)
+/* The lanes of four rows, `stride` apart from m0, over their first c4
+ * columns (a multiple of four). */
+typedef struct MpcLanes4 {
+    MpcLanes a0, a1, a2, a3;
+} MpcLanes4;
+
+static inline MpcLanes4 mpc_lanes4(const double *restrict m0, int stride, const double *restrict x, int c4)
 {
-    const int c4 = cols & ~3;
-    int r = 0;
-    for (; r + 4 <= rows; r += 4) {
-        const double *m0 = M + (size_t)r * (size_t)stride, *m1 = m0 + stride, *m2 = m1 + stride, *m3 = m2 + stride;
-        MpcLanes a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
-        for (int j = 0; j < c4; j += 4) {
-            MpcLanes xv, v0, v1, v2, v3;
-            memcpy(&xv, x + j, sizeof xv);
-            memcpy(&v0, m0 + j, sizeof v0);
-            memcpy(&v1, m1 + j, sizeof v1);
-            memcpy(&v2, m2 + j, sizeof v2);
-            memcpy(&v3, m3 + j, sizeof v3);
-            a0 += v0 * xv;
-            a1 += v1 * xv;
-            a2 += v2 * xv;
-            a3 += v3 * xv;
-        }
-        double t0 = a0[0], t1 = a1[0], t2 = a2[0], t3 = a3[0];
-        for (int j = c4; j < cols; j++) {
-            t0 += m0[j] * x[j];
-            t1 += m1[j] * x[j];
-            t2 += m2[j] * x[j];
-            t3 += m3[j] * x[j];
-        }
-        double *yr = y + r;
-        yr[0] = (add ? yr[0] : 0) + ((t0 + a0[1]) + (a0[2] + a0[3]));
-        yr[1] = (add ? yr[1] : 0) + ((t1 + a1[1]) + (a1[2] + a1[3]));
-        yr[2] = (add ? yr[2] : 0) + ((t2 + a2[1]) + (a2[2] + a2[3]));
-        yr[3] = (add ? yr[3] : 0) + ((t3 + a3[1]) + (a3[2] + a3[3]));
+    const double *m1 = m0 + stride, *m2 = m1 + stride, *m3 = m2 + stride;
+    MpcLanes4 a = { { 0 }, { 0 }, { 0 }, { 0 } };
+    for (int j = 0; j < c4; j += 4) {
+        MpcLanes xv, v0, v1, v2, v3;
+        memcpy(&xv, x + j, sizeof xv);
+        memcpy(&v0, m0 + j, sizeof v0);
+        memcpy(&v1, m1 + j, sizeof v1);
+        memcpy(&v2, m2 + j, sizeof v2);
+        memcpy(&v3, m3 + j, sizeof v3);
+        a.a0 += v0 * xv;
+        a.a1 += v1 * xv;
+        a.a2 += v2 * xv;
+        a.a3 += v3 * xv;
     }
-    for (; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
+    return a;
 }
 
-/* The lanes of row m (of length len) from column `from` on, into a, then
- * its sum as vec_dot ends it: whole groups of four, the tail into lane 0,
+/* The lanes a of row m (of length len) from column `from` on, then its sum
+ * as vec_dot ends it: whole groups of four, the tail into lane 0,
  * (s0 + s1) + (s2 + s3). */
 static inline double mpc_row_finish(MpcLanes a, const double *restrict m, const double *restrict x, int from, int len)
 {
@@ -83,6 +69,26 @@ static inline double mpc_row_finish(MpcLanes a, const double *restrict m, const 
     return (t + a[1]) + (a[2] + a[3]);
 }
 
+/* y[r] = (add ? y[r] : 0) + M_r . x for r < rows; M row-major, `stride`
+ * doubles from one row to the next, the first `cols` of each used.  y must
+ * not overlap M or x. */
+static inline void mpc_gemv(const double *restrict M, int rows, int cols, int stride, const double *restrict x,
+                            double *restrict y, int add)
+{
+    const int c4 = cols & ~3;
+    int r = 0;
+    for (; r + 4 <= rows; r += 4) {
+        const double *m = M + (size_t)r * (size_t)stride;
+        const MpcLanes4 a = mpc_lanes4(m, stride, x, c4);
+        double *yr = y + r;
+        yr[0] = (add ? yr[0] : 0) + mpc_row_finish(a.a0, m, x, c4, cols);
+        yr[1] = (add ? yr[1] : 0) + mpc_row_finish(a.a1, m + stride, x, c4, cols);
+        yr[2] = (add ? yr[2] : 0) + mpc_row_finish(a.a2, m + 2 * stride, x, c4, cols);
+        yr[3] = (add ? yr[3] : 0) + mpc_row_finish(a.a3, m + 3 * stride, x, c4, cols);
+    }
+    for (; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
+}
+
 /* y[r] = vec_dot(M_r, x, first + r) for r < rows: the rows of a triangle,
  * row r `first + r` long, `stride` apart.  Four rows at once over the
  * groups of four they all have, each row then finished alone. */
@@ -91,25 +97,13 @@ static inline void mpc_gemv_tri(const double *restrict M, int rows, int first, i
 {
     int r = 0;
     for (; r + 4 <= rows; r += 4) {
-        const double *m0 = M + (size_t)r * (size_t)stride, *m1 = m0 + stride, *m2 = m1 + stride, *m3 = m2 + stride;
+        const double *m = M + (size_t)r * (size_t)stride;
         const int len = first + r, c4 = len & ~3;
-        MpcLanes a0 = { 0 }, a1 = { 0 }, a2 = { 0 }, a3 = { 0 };
-        for (int j = 0; j < c4; j += 4) {
-            MpcLanes xv, v0, v1, v2, v3;
-            memcpy(&xv, x + j, sizeof xv);
-            memcpy(&v0, m0 + j, sizeof v0);
-            memcpy(&v1, m1 + j, sizeof v1);
-            memcpy(&v2, m2 + j, sizeof v2);
-            memcpy(&v3, m3 + j, sizeof v3);
-            a0 += v0 * xv;
-            a1 += v1 * xv;
-            a2 += v2 * xv;
-            a3 += v3 * xv;
-        }
-        y[r] = mpc_row_finish(a0, m0, x, c4, len);
-        y[r + 1] = mpc_row_finish(a1, m1, x, c4, len + 1);
-        y[r + 2] = mpc_row_finish(a2, m2, x, c4, len + 2);
-        y[r + 3] = mpc_row_finish(a3, m3, x, c4, len + 3);
+        const MpcLanes4 a = mpc_lanes4(m, stride, x, c4);
+        y[r] = mpc_row_finish(a.a0, m, x, c4, len);
+        y[r + 1] = mpc_row_finish(a.a1, m + stride, x, c4, len + 1);
+        y[r + 2] = mpc_row_finish(a.a2, m + 2 * stride, x, c4, len + 2);
+        y[r + 3] = mpc_row_finish(a.a3, m + 3 * stride, x, c4, len + 3);
     }
     for (; r < rows; r++) y[r] = vec_dot(M + (size_t)r * (size_t)stride, x, first + r);
 }
