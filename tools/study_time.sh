@@ -9,9 +9,11 @@
 #   tools/study_time.sh                 the study as shipped
 #   FAST=false tools/study_time.sh      the MPC on its old loops (mpc.fast=false)
 #   SEEDS=10 tools/study_time.sh        a tenth of it
+#   CABLAB=/tmp/cablab tools/study_time.sh   a copy of the program, so that a
+#                                       rebuild meanwhile does not change it
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cablab=./build/src/app/cablab
+cablab=${CABLAB:-./build/src/app/cablab}
 seeds=${SEEDS:-100}
 jobs=${JOBS:-2}
 fast=${FAST:-true}
