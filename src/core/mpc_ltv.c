@@ -158,16 +158,18 @@ static void held_forces(const MpcLtv *t, const Motion *mo, const double w[NWHEEL
 }
 
 /* xn = Ad x + Bd (u + rb) + Ed w + Gs rs + Gt rt for side combination
- * `sides`, the products summed left to right. */
-static void stage(const MpcLtv *t, int sides, const double x[NX], const double u[NMOUNT], const double w[NWHEEL],
-                  const double rs[NWHEEL], const double rt[NWHEEL], const double rb[NMOUNT], double xn[NX])
+ * `sides`, the products summed left to right; the fast stage is given
+ * Ad x in ax. */
+static void stage(const MpcLtv *t, int sides, const double x[NX], const double ax[NX], const double u[NMOUNT],
+                  const double w[NWHEEL], const double rs[NWHEEL], const double rt[NWHEEL], const double rb[NMOUNT],
+                  double xn[NX])
 {
     const MpcStage *st = &t->side[sides];
     double um[NMOUNT];
     for (int i = 0; i < NMOUNT; i++) um[i] = u[i] + rb[i];
     if (t->fast) {
         const double *in[4] = { um, w, rs, rt };
-        mpc_gemv(&st->Ad[0][0], NX, NX, NX, x, xn, 0);
+        memcpy(xn, ax, NX * sizeof *xn);
         for (int k = 0; k < 4; k++) mpc_gemv4c(&t->in_cols[sides][k][0][0], NX, in[k], xn, 1);
         return;
     }
@@ -179,20 +181,24 @@ static void stage(const MpcLtv *t, int sides, const double x[NX], const double u
 void mpc_ltv_step(const MpcLtv *t, const double x[NX], const double u[NMOUNT], const double w[NWHEEL],
                   double xn[NX], int *sides_out)
 {
-    double rs[NWHEEL], rt[NWHEEL], rb[NMOUNT], mid[NX];
+    double rs[NWHEEL], rt[NWHEEL], rb[NMOUNT], mid[NX], ax[NX];
     /* Held at the start of the stage, the forces are first-order accurate
      * only (the wheels' 10-50 Hz motion moves them within a stage); a
      * predictor step gives the stage's midpoint, where sides and forces are
-     * taken for the real step. */
+     * taken for the real step.  Both steps start from x: the fast stage
+     * takes Ad x once unless the midpoint's sides differ. */
     Motion mo;
     motion(t, x, &mo);
     int sides = sides_of(&mo);
+    if (t->fast) mpc_gemv(&t->side[sides].Ad[0][0], NX, NX, NX, x, ax, 0);
     held_forces(t, &mo, w, sides, rs, rt, rb);
-    stage(t, sides, x, u, w, rs, rt, rb, mid);
+    stage(t, sides, x, ax, u, w, rs, rt, rb, mid);
     for (int r = 0; r < NX; r++) mid[r] = 0.5 * (mid[r] + x[r]);
     motion(t, mid, &mo);
-    sides = sides_of(&mo);
+    int mid_sides = sides_of(&mo);
+    if (t->fast && mid_sides != sides) mpc_gemv(&t->side[mid_sides].Ad[0][0], NX, NX, NX, x, ax, 0);
+    sides = mid_sides;
     held_forces(t, &mo, w, sides, rs, rt, rb);
-    stage(t, sides, x, u, w, rs, rt, rb, xn);
+    stage(t, sides, x, ax, u, w, rs, rt, rb, xn);
     if (sides_out) *sides_out = sides;
 }
