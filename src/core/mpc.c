@@ -116,6 +116,8 @@ typedef struct Mpc {
     double hist_x[HIST], hist_q[HIST][2], pos;   /* the front tracks by position */
     double lookahead;                /* how far ahead of pos the front tracks are known [m] */
     long nhist;
+    int hist_dup;                    /* a position was stored not beyond the one before it */
+    long hint[2];                    /* fast path: where the rear and front searches of stage 0 ended */
     float *times, *step_times;
     long ntimes, solves, colds, fallbacks, capped;
     double it_sum, t_sum, t_max, t_cold;
@@ -662,12 +664,22 @@ static void band_at(const Mpc *p, int i, double v, double *lo, double *hi)
 }
 
 /* Front track heights at position x, from what the front wheels (or the
- * look-ahead sensor) met; beyond the newest, the newest. */
-static int history_at(const Mpc *p, double x, double q[2])
+ * look-ahead sensor) met; beyond the newest, the newest.  The fast path
+ * walks from *hint (where a search near x ended, updated) instead of
+ * bisecting: while the stored positions rise strictly, both find the last
+ * entry at or before x, the only answer. */
+static int history_at(const Mpc *p, double x, double q[2], long *hint)
 {
     long lo = p->nhist > HIST ? p->nhist - HIST : 0, hi = p->nhist - 1;
     if (hi < 1 || x < p->hist_x[lo % HIST]) return -1;
     if (x > p->hist_x[hi % HIST]) x = p->hist_x[hi % HIST];
+    if (p->cfg.fast && !p->hist_dup) {
+        long j = *hint < lo ? lo : *hint > hi - 1 ? hi - 1 : *hint;
+        while (j > lo && p->hist_x[j % HIST] > x) j--;
+        while (j + 1 < hi && p->hist_x[(j + 1) % HIST] <= x) j++;
+        *hint = lo = j;
+        hi = j + 1;
+    }
     while (hi - lo > 1) {
         long mid = (lo + hi) / 2;
         if (p->hist_x[mid % HIST] <= x) lo = mid;
@@ -685,15 +697,19 @@ static void road_forecast(Mpc *p, const Sensors *s)
 {
     double *w0 = p->z + z_at(p, Z_ROAD), *rear = p->z + z_at(p, Z_REAR), *front = p->z + z_at(p, Z_FRONT);
     for (int i = 0; i < NWHEEL; i++) w0[i] = s->road[i] - p->road0[i];
+    /* each stage's search starts where the stage before ended, stage 0's
+     * where it ended a sample ago */
+    long hint[2] = { p->hint[0], p->hint[1] };
     for (int k = 0; k < p->N; k++) {
         double q[2], x = p->pos + s->speed * p->cfg.ts * k;
         /* rear-right follows front-right, rear-left follows front-left */
-        int seen = p->cfg.preview && history_at(p, x - p->wheelbase, q) == 0;
+        int seen = p->cfg.preview && history_at(p, x - p->wheelbase, q, &hint[0]) == 0;
         rear[2 * k] = seen ? q[1] - s->road[2] : 0;
         rear[2 * k + 1] = seen ? q[0] - s->road[3] : 0;
-        seen = p->cfg.front_preview && history_at(p, x, q) == 0;
+        seen = p->cfg.front_preview && history_at(p, x, q, &hint[1]) == 0;
         front[2 * k] = seen ? q[0] - s->road[0] : 0;
         front[2 * k + 1] = seen ? q[1] - s->road[1] : 0;
+        if (k == 0) memcpy(p->hint, hint, sizeof hint);
     }
 }
 
@@ -966,6 +982,7 @@ static int mpc_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     }
     p->hist_x[h] = p->pos + p->lookahead;
     memcpy(p->hist_q[h], p->lookahead > 0 ? s->road_ahead : s->road, sizeof p->hist_q[h]);
+    if (p->nhist > 0 && !(p->hist_x[h] > p->hist_x[(p->nhist - 1) % HIST])) p->hist_dup = 1;
     p->nhist++;
     if (p->count++ % p->nsub == 0) {
         solve(p, s);
@@ -983,6 +1000,8 @@ static void mpc_reset(Ctrl *c)
     p->have_plan = 0;
     p->count = 0;
     p->nhist = 0;
+    p->hist_dup = 0;
+    p->hint[0] = p->hint[1] = 0;
     p->pos = 0;
     p->pe.made = 0;
     memset(p->u_model, 0, sizeof p->u_model);
