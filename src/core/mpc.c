@@ -144,7 +144,7 @@ void mpc_cfg_default(MpcCfg *c)
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .edge_request = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
-        .max_iter = 200, .model = MPC_MODEL_LTV, .fast = 1,
+        .max_iter = 200, .model = MPC_MODEL_LTV, .fast = MPC_GEMV_NATIVE,
     };
 }
 

@@ -66,7 +66,8 @@ typedef struct MpcCfg {
     int model;              /* MPC_MODEL_LTI or MPC_MODEL_LTV (mpc_ltv.h) */
     int fast;               /* the same arithmetic, reorganised: products four rows at a time,
                              * zero columns left out (the same bits; off: the old loops, which
-                             * cablab bench measures against) */
+                             * cablab bench measures against); on by default where the build
+                             * has AVX (MPC_GEMV_NATIVE) */
 } MpcCfg;
 
 /* The prediction model: one linearisation about static equilibrium, or the

@@ -27,13 +27,24 @@
 
 typedef double MpcLanes __attribute__((vector_size(4 * sizeof(double))));
 
+/* Whether four lanes are one register here.  Without AVX GCC expands them
+ * piecewise, and the fast path measured slower than the plain loops (a
+ * class A sample 35 us against 24 us), so the MPC leaves it off there. */
+#ifdef __AVX__
+#define MPC_GEMV_NATIVE 1
+#else
+#define MPC_GEMV_NATIVE 0
+#endif
+
 /* The lanes of four rows, `stride` apart from m0, over their first c4
- * columns (a multiple of four). */
+ * columns (a multiple of four), into a.  Vectors go by pointer: passed by
+ * value they would change the ABI between builds with and without AVX. */
 typedef struct MpcLanes4 {
     MpcLanes a0, a1, a2, a3;
 } MpcLanes4;
 
-static inline MpcLanes4 mpc_lanes4(const double *restrict m0, int stride, const double *restrict x, int c4)
+static inline void mpc_lanes4(const double *restrict m0, int stride, const double *restrict x, int c4,
+                              MpcLanes4 *restrict out)
 {
     const double *m1 = m0 + stride, *m2 = m1 + stride, *m3 = m2 + stride;
     MpcLanes4 a = { { 0 }, { 0 }, { 0 }, { 0 } };
@@ -49,14 +60,16 @@ static inline MpcLanes4 mpc_lanes4(const double *restrict m0, int stride, const 
         a.a2 += v2 * xv;
         a.a3 += v3 * xv;
     }
-    return a;
+    *out = a;
 }
 
 /* The lanes a of row m (of length len) from column `from` on, then its sum
  * as vec_dot ends it: whole groups of four, the tail into lane 0,
  * (s0 + s1) + (s2 + s3). */
-static inline double mpc_row_finish(MpcLanes a, const double *restrict m, const double *restrict x, int from, int len)
+static inline double mpc_row_finish(const MpcLanes *lanes, const double *restrict m, const double *restrict x,
+                                    int from, int len)
 {
+    MpcLanes a = *lanes;
     int j = from;
     for (; j + 4 <= len; j += 4) {
         MpcLanes xv, v;
@@ -79,12 +92,13 @@ static inline void mpc_gemv(const double *restrict M, int rows, int cols, int st
     int r = 0;
     for (; r + 4 <= rows; r += 4) {
         const double *m = M + (size_t)r * (size_t)stride;
-        const MpcLanes4 a = mpc_lanes4(m, stride, x, c4);
+        MpcLanes4 a;
+        mpc_lanes4(m, stride, x, c4, &a);
         double *yr = y + r;
-        yr[0] = (add ? yr[0] : 0) + mpc_row_finish(a.a0, m, x, c4, cols);
-        yr[1] = (add ? yr[1] : 0) + mpc_row_finish(a.a1, m + stride, x, c4, cols);
-        yr[2] = (add ? yr[2] : 0) + mpc_row_finish(a.a2, m + 2 * stride, x, c4, cols);
-        yr[3] = (add ? yr[3] : 0) + mpc_row_finish(a.a3, m + 3 * stride, x, c4, cols);
+        yr[0] = (add ? yr[0] : 0) + mpc_row_finish(&a.a0, m, x, c4, cols);
+        yr[1] = (add ? yr[1] : 0) + mpc_row_finish(&a.a1, m + stride, x, c4, cols);
+        yr[2] = (add ? yr[2] : 0) + mpc_row_finish(&a.a2, m + 2 * stride, x, c4, cols);
+        yr[3] = (add ? yr[3] : 0) + mpc_row_finish(&a.a3, m + 3 * stride, x, c4, cols);
     }
     for (; r < rows; r++) y[r] = (add ? y[r] : 0) + vec_dot(M + (size_t)r * (size_t)stride, x, cols);
 }
@@ -99,11 +113,12 @@ static inline void mpc_gemv_tri(const double *restrict M, int rows, int first, i
     for (; r + 4 <= rows; r += 4) {
         const double *m = M + (size_t)r * (size_t)stride;
         const int len = first + r, c4 = len & ~3;
-        const MpcLanes4 a = mpc_lanes4(m, stride, x, c4);
-        y[r] = mpc_row_finish(a.a0, m, x, c4, len);
-        y[r + 1] = mpc_row_finish(a.a1, m + stride, x, c4, len + 1);
-        y[r + 2] = mpc_row_finish(a.a2, m + 2 * stride, x, c4, len + 2);
-        y[r + 3] = mpc_row_finish(a.a3, m + 3 * stride, x, c4, len + 3);
+        MpcLanes4 a;
+        mpc_lanes4(m, stride, x, c4, &a);
+        y[r] = mpc_row_finish(&a.a0, m, x, c4, len);
+        y[r + 1] = mpc_row_finish(&a.a1, m + stride, x, c4, len + 1);
+        y[r + 2] = mpc_row_finish(&a.a2, m + 2 * stride, x, c4, len + 2);
+        y[r + 3] = mpc_row_finish(&a.a3, m + 3 * stride, x, c4, len + 3);
     }
     for (; r < rows; r++) y[r] = vec_dot(M + (size_t)r * (size_t)stride, x, first + r);
 }
