@@ -9,8 +9,10 @@
 #   tools/study_time.sh                 the study as shipped
 #   FAST=false tools/study_time.sh      the MPC on its old loops (mpc.fast=false)
 #   SEEDS=10 tools/study_time.sh        a tenth of it
-#   CABLAB=/tmp/cablab tools/study_time.sh   a copy of the program, so that a
-#                                       rebuild meanwhile does not change it
+#   CABLAB=build/src/app/cablab-copy tools/study_time.sh
+#                                       a copy of the program, so that a rebuild
+#                                       meanwhile does not change it (beside the
+#                                       original: it finds plugins/ from there)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cablab=${CABLAB:-./build/src/app/cablab}
