@@ -77,10 +77,14 @@ program_tests = [
   # status 2 or 3 and a message naming the limit
   ['test_hostile_run', 'test_hostile.sh', 'cli', 240, []],
   # validate and calibrate against the physics (coherence, sensor) and the
-  # shipped calibrated set; test_calibrate redoes that set's fit from the
-  # defaults (a minute or two)
+  # shipped calibrated set; test_calibrate redoes that set's fit by the
+  # plain command, on disjoint roads, and a poor fit (several minutes)
   ['test_validate', 'test_validate.sh', 'validate', 300, []],
-  ['test_calibrate', 'test_calibrate.sh', 'validate', 900, []],
+  ['test_calibrate', 'test_calibrate.sh', 'validate', 1200, []],
+  # every shipped controller below passive on the band and weighted axes
+  ['test_paper_ride', 'test_paper_ride.sh', 'cli', 600, []],
+  # validate --report: the model selection chooses by its stated criterion
+  ['test_model_selection', 'test_model_selection.sh', 'validate', 600, []],
   # grids of variants: sweeps, shards and merge (docs/batch.md), and the
   # GNU parallel path (skipped without parallel).  The speed-up of -j 2 is
   # a measurement, not a test (a loaded machine decides a timed test): run

@@ -82,7 +82,7 @@ expect 2 "--eval needs 3 values" -- fuzzy --eval heave 0.1
 expect 2 "--eval E: \"x\" is not a number" -- fuzzy --eval heave x 0
 expect 2 "--fs: 0 is out of range" -- validate --measured docs/examples/measured_20kmh.csv --speed 20 --gq 20e-6 --fs 0
 expect 2 "unexpected argument \"x\"" -- validate x
-expect 2 "--tol needs a value" -- calibrate --ruler-mm 3 --point 20:0.26 --out "$tmp/c.lua" --tol
+expect 2 "--evaluations needs a value" -- calibrate --ruler-mm 3 --point 20:0.26 --out "$tmp/c.lua" --evaluations
 expect 2 "unknown option \"--poin\"" -- calibrate --ruler-mm 3 --poin 20:0.26
 expect 2 "one section at a time (got \"road\" and \"mpc\")" -- fields road mpc
 expect 2 "--points: \"many\" is not a number" -- frf --points many

@@ -121,12 +121,32 @@ static void test_zoh(const Linear *lin)
     gsl_matrix_free(Bw);
 }
 
-static void test_modes(const Linear *lin)
+/* The paper's truck read literally (lua/vehicles/paper_literal.lua): the
+ * one an independent implementation was written for. */
+static void literal_params(Params *p)
 {
-    /* figures of an independent implementation of the same model */
+    params_default(p);
+    p->tire_fit_unit = TIRE_FIT_MM;
+    p->i_frame_pitch = PARAMS_PAPER_I_FRAME_X;
+    p->k_susp_front = PARAMS_GAP_SUSP_FRONT;
+    p->k_susp_rear = PARAMS_GAP_SUSP_REAR;
+    p->k_mount_front = PARAMS_GAP_MOUNT_FRONT;
+    p->k_mount_rear = PARAMS_GAP_MOUNT_REAR;
+}
+
+static void test_modes(void)
+{
+    /* figures of an independent implementation of the literal truck */
     const double ref[NQ] = { 0.70, 1.85, 2.80, 3.72, 4.37, 17.9, 38.0, 38.3, 52.0, 52.0 };
+    Params p;
+    Model m;
+    Linear lin;
     Mode modes[NQ];
-    CHECK(linear_modes(lin, modes) == 0, "modes solved");
+    char err[256];
+    literal_params(&p);
+    CHECK(model_init(&m, &p, err, sizeof err) == 0 && linear_new(&lin, &m) == 0, "literal truck builds: %s", err);
+    CHECK(linear_modes(&lin, modes) == 0, "modes solved");
+    linear_free(&lin);
     for (int k = 0; k < NQ; k++) {
         char what[64];
         snprintf(what, sizeof what, "mode %d (%s) [Hz]", k + 1, modes[k].dominant);
@@ -258,7 +278,7 @@ int main(void)
     test_equilibrium(&m);
     test_energy(&m, &lin);
     test_zoh(&lin);
-    test_modes(&lin);
+    test_modes();
     test_small_input();
     test_dampers(&m);
     test_tire_reading();

@@ -236,6 +236,7 @@ static void test_delay_and_coherence(void)
 {
     RoadCfg c;
     road_cfg_default(&c);
+    c.coherence = ROAD_COH_PADE;   /* the paper's model first, the others after */
     double dt = 1e-3, dx = c.speed * dt;
     size_t n = (size_t)(ROAD_LEN / dx), lag = (size_t)lround(WHEELBASE / dx);
     double *q = drive(&c, dt, n), worst = 0, step1 = 0, step4 = 0;

@@ -10,8 +10,8 @@
 #     quadratic in x (and in y) whose x^2 term is the pitch (roll) variance:
 #     moving the sensor both ways adds on average, and three positions
 #     predict a fourth;
-#   - the shipped set paper_calibrated reaches A_c >= 95 % at both training
-#     points, every fitted value inside the bounds written beside it, and
+#   - the shipped set validated reaches A_c >= 95 % at both training
+#     points, every fitted value inside the bounds its record states, and
 #     scenarios load it by name and by require;
 #   - bad input exits 2 with one line naming the mistake.
 # No expected figure is typed in: every comparison is between runs.
@@ -91,34 +91,34 @@ EOF
 done
 
 # ---- the shipped calibrated set ------------------------------------------
-set_file=lua/vehicles/paper_calibrated.lua
+set_file=lua/vehicles/validated.lua
 for point in 20:$M20 60:$M60; do
-    acc=$(json accuracy_pct --vehicle paper_calibrated --measured-rms ${point#*:} --speed ${point%%:*} --ruler-mm 3)
+    acc=$(json accuracy_pct --vehicle validated --measured-rms ${point#*:} --speed ${point%%:*} --ruler-mm 3)
     python3 -c "import sys; sys.exit(0 if $acc >= 95 else 1)" &&
-        echo "ok  paper_calibrated at ${point%%:*} km/h: A_c $acc %" ||
-        fail "paper_calibrated at ${point%%:*} km/h: A_c $acc % < 95 %"
+        echo "ok  validated at ${point%%:*} km/h: A_c $acc %" ||
+        fail "validated at ${point%%:*} km/h: A_c $acc % < 95 %"
 done
 python3 - $set_file <<'EOF' || fail "$set_file: a fitted value outside its bounds"
 import re, sys
 n = 0
 for line in open(sys.argv[1]):
-    m = re.match(r"\s*(\w+) = ([-0-9.e+]+),.*fitted within ([-0-9.e+]+)-([-0-9.e+]+)", line)
+    m = re.match(r"-- (\w+) ([-0-9.e+]+), .*bounds ([-0-9.e+]+)-([-0-9.e+]+)", line)
     if m:
         v, lo, hi = map(float, m.groups()[1:])
         n += 1
         print("ok  %s = %g within %g-%g" % (m.group(1), v, lo, hi))
-        if not lo <= v <= hi: sys.exit(1)
+        if not lo < v < hi: sys.exit(1)
 sys.exit(0 if n else 1)
 EOF
 # a scenario takes the set by name and by require; both give the same truck,
 # not the default one
-printf 'return cablab.scenario { duration = 3, vehicle = "paper_calibrated" }\n' >"$tmp/name.lua"
-printf 'return cablab.scenario { duration = 3, vehicle = require "vehicles.paper_calibrated" }\n' >"$tmp/req.lua"
+printf 'return cablab.scenario { duration = 3, vehicle = "validated" }\n' >"$tmp/name.lua"
+printf 'return cablab.scenario { duration = 3, vehicle = require "vehicles.validated" }\n' >"$tmp/req.lua"
 printf 'return cablab.scenario { duration = 3 }\n' >"$tmp/def.lua"
 heave() { (cd "$tmp" && "$cablab" run "$1" --json) | python3 -c "import json,sys; print(json.load(sys.stdin)['results'][0]['rms']['heave'])"; }
 hn=$(heave name.lua) hr=$(heave req.lua) hd=$(heave def.lua)
 [ -n "$hn" ] && [ "$hn" = "$hr" ] && [ "$hn" != "$hd" ] &&
-    echo "ok  vehicle = \"paper_calibrated\" and require give heave RMS $hn (default $hd)" ||
+    echo "ok  vehicle = \"validated\" and require give heave RMS $hn (default $hd)" ||
     fail "scenario vehicle set: by name '$hn', by require '$hr', default '$hd'"
 
 # ---- bad input -----------------------------------------------------------

@@ -27,7 +27,9 @@ int metrics_init(Metrics *m, double dt, double settle)
     m->dt = dt;
     m->settle = settle;
     for (int a = 0; a < METRICS_NAXES; a++)
-        if (iso_weighting_design(&m->weight[a], axis_weighting[a], 1.0 / dt) != 0) return -1;
+        if (iso_weighting_design(&m->weight[a], axis_weighting[a], 1.0 / dt) != 0 ||
+            filter_butter_bandpass(&m->band[a], METRICS_BAND_LO_HZ, METRICS_BAND_HI_HZ, 1.0 / dt) != 0)
+            return -1;
     return 0;
 }
 
@@ -41,9 +43,12 @@ static int rising(int *was, int flag)
 
 void metrics_add(Metrics *m, double t, const MetricsSample *s)
 {
-    double aw[METRICS_NAXES];
+    double aw[METRICS_NAXES], ab[METRICS_NAXES];
     int edges_stop = 0, edges_lift = 0;
-    for (int a = 0; a < METRICS_NAXES; a++) aw[a] = filter_run(&m->weight[a], s->cab_acc[a]);
+    for (int a = 0; a < METRICS_NAXES; a++) {
+        aw[a] = filter_run(&m->weight[a], s->cab_acc[a]);
+        ab[a] = filter_run(&m->band[a], s->cab_acc[a]);
+    }
     for (int i = 0; i < METRICS_NCORNERS; i++) {
         edges_stop += rising(&m->was_on_stop[i], s->on_bumpstop[i] != 0);
         edges_lift += rising(&m->was_lifted[i], s->tire_force[i] <= 0.0);
@@ -55,6 +60,7 @@ void metrics_add(Metrics *m, double t, const MetricsSample *s)
         double x = s->cab_acc[a], w2 = aw[a] * aw[a];
         m->sq[a] += x * x;
         m->peak[a] = fmax(m->peak[a], fabs(x));
+        m->bsq[a] += ab[a] * ab[a];
         m->wsq[a] += w2;
         m->w4[a] += w2 * w2;
         m->wpeak[a] = fmax(m->wpeak[a], fabs(aw[a]));
@@ -86,6 +92,7 @@ void metrics_result(const Metrics *m, MetricsResult *r)
     for (int a = 0; a < METRICS_NAXES; a++) {
         r->rms[a] = sqrt(m->sq[a] / n);
         r->peak[a] = m->peak[a];
+        r->rms_band[a] = sqrt(m->bsq[a] / n);
         r->wrms[a] = sqrt(m->wsq[a] / n);
         /* VDV = (integral of a_w^4 dt)^(1/4) */
         r->vdv[a] = sqrt(sqrt(m->w4[a] * m->dt));
@@ -112,6 +119,9 @@ const MetricsField metrics_fields[] = {
     MF("rms", "heave", "heave rms     m/s^2", "m/s^2", "%.4f", rms[METRICS_HEAVE], 1, 1, 1),
     MF("rms", "pitch", "pitch rms   rad/s^2", "rad/s^2", "%.4f", rms[METRICS_PITCH], 1, 1, 1),
     MF("rms", "roll", "roll  rms   rad/s^2", "rad/s^2", "%.4f", rms[METRICS_ROLL], 1, 1, 1),
+    MF("rms_band", "heave", "heave band    m/s^2", "m/s^2", "%.4f", rms_band[METRICS_HEAVE], 1, 0, 0),
+    MF("rms_band", "pitch", "pitch band  rad/s^2", "rad/s^2", "%.4f", rms_band[METRICS_PITCH], 1, 0, 0),
+    MF("rms_band", "roll", "roll  band  rad/s^2", "rad/s^2", "%.4f", rms_band[METRICS_ROLL], 1, 0, 0),
     MF("peak", "heave", NULL, "m/s^2", "%.4f", peak[METRICS_HEAVE], 1, 0, 0),
     MF("peak", "pitch", NULL, "rad/s^2", "%.4f", peak[METRICS_PITCH], 1, 0, 0),
     MF("peak", "roll", NULL, "rad/s^2", "%.4f", peak[METRICS_ROLL], 1, 0, 0),

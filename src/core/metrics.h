@@ -18,6 +18,12 @@
 #include "emit.h"
 #include "filter.h"
 
+/* The paper's band of road-induced cab vibration (second-order
+ * Butterworth band-pass, as its validation filters): the rms_band figures,
+ * so that no ranking rests on wheel hop above it. */
+#define METRICS_BAND_LO_HZ 0.5
+#define METRICS_BAND_HI_HZ 15.0
+
 /* Cab axes, in this order in every array below. */
 enum { METRICS_HEAVE, METRICS_PITCH, METRICS_ROLL, METRICS_NAXES };
 #define METRICS_NCORNERS 4   /* cab mounts and tires alike */
@@ -35,6 +41,7 @@ typedef struct MetricsSample {
 
 typedef struct MetricsResult {
     double rms[METRICS_NAXES], peak[METRICS_NAXES];
+    double rms_band[METRICS_NAXES]; /* band-passed 0.5-15 Hz, the paper's band (METRICS_BAND_*) */
     double wrms[METRICS_NAXES];     /* ISO 2631 weighted: heave Wk, pitch and roll We */
     double vdv[METRICS_NAXES];      /* vibration dose value of the weighted signals,
                                      * m/s^1.75 (rad/s^1.75) */
@@ -73,9 +80,10 @@ extern const MetricsField metrics_fields[];
 
 typedef struct Metrics {
     double dt, settle;
-    Filter weight[METRICS_NAXES];
+    Filter weight[METRICS_NAXES], band[METRICS_NAXES];
     long n;
     double sq[METRICS_NAXES], peak[METRICS_NAXES];
+    double bsq[METRICS_NAXES];
     double wsq[METRICS_NAXES], w4[METRICS_NAXES], wpeak[METRICS_NAXES];
     double travel_sq, travel_max;
     int was_on_stop[METRICS_NCORNERS], was_lifted[METRICS_NCORNERS];

@@ -23,8 +23,8 @@ void params_default(Params *p)
         .i_cab_pitch = PARAMS_PAPER_I_CAB_X, .i_cab_roll = PARAMS_PAPER_I_CAB_Y,
         /* fitted to the road test (lua/vehicles/validated.lua): the
          * typical values PARAMS_GAP_* scaled, one factor per pair */
-        .k_susp_front = 478.2e3, .k_susp_rear = 717.3e3,
-        .k_mount_front = 77.0e3, .k_mount_rear = 51.3e3,
+        .k_susp_front = 478355.1491, .k_susp_rear = 717532.7237,
+        .k_mount_front = 76894.78113, .k_mount_rear = 51263.18742,
         /* paper Table 2; the rear frame suspension curve is not printed, so
          * the front one stands in for it */
         .susp_front  = { {0.000022, 0.021163, 7.101091}, {0.000073, -0.080829, 29.347936} },

@@ -38,9 +38,9 @@
 /* A truck that does not run scores this residual per point, so the trust
  * region steps back from it. */
 #define FAILED_RESIDUAL 1e3
-/* Convergence: steps below 1e-4 in ln(value), 0.01 %, far inside the
+/* Convergence: steps below 1e-3 in ln(value), 0.1 %, far inside the
  * uncertainty of any fitted value. */
-#define XTOL 1e-4
+#define XTOL 1e-3
 #define GTOL 1e-8
 #define FD_STEP 1e-3
 #define FTOL 1e-10
@@ -297,9 +297,10 @@ int calib_fit(Calib *c)
 
     Eval e = { c, INFINITY };
     gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
-    /* central differences: the objective is smooth and each point is a
-     * whole set of roads, so the Jacobian is worth two evaluations a column */
-    fp.fdtype = GSL_MULTIFIT_NLINEAR_CTRDIFF;
+    /* forward differences: a Jacobian column costs one evaluation (a whole
+     * set of roads per point), and the trust region needs no more accuracy
+     * than the step below gives */
+    fp.fdtype = GSL_MULTIFIT_NLINEAR_FWDIFF;
     /* a step of 0.1 % in ln(value): far above the round-off of a whole
      * simulation (GSL's default, 1.5e-8, is not) and small against the
      * curvature of an RMS in a spring rate */
@@ -316,8 +317,8 @@ int calib_fit(Calib *c)
     for (int k = 0; k < c->np; k++) gsl_vector_set(x, (size_t)k, to_x(&c->par[k], c->par[k].start));
     gsl_multifit_nlinear_init(x, &fdf, w);
     int info;
-    /* each iteration costs a residual and 2 np for its Jacobian */
-    size_t iters = (size_t)(c->max_evals / (2 * c->np + 1));
+    /* each iteration costs a residual and np for its Jacobian */
+    size_t iters = (size_t)(c->max_evals / (c->np + 1));
     gsl_multifit_nlinear_driver(iters > 0 ? iters : 1, XTOL, GTOL, FTOL, NULL, NULL, &info, w);
     gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, cov);
     const gsl_vector *best = gsl_multifit_nlinear_position(w);

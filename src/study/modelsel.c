@@ -135,7 +135,6 @@ static int measure_structure(MselRow *r, char *err, size_t errlen)
 
 static const char *implausible(const MselRow *r, int sensor)
 {
-    if (!sensors[sensor].where_measured) return "sensor point";
     for (int k = 0; k < 2; k++) {
         if (r->tire_k[k] < MSEL_TIRE_K_MIN || r->tire_k[k] > MSEL_TIRE_K_MAX) return "tire stiffness";
         if (r->tire_defl_mm[k] < MSEL_TIRE_DEFL_MIN_MM || r->tire_defl_mm[k] > MSEL_TIRE_DEFL_MAX_MM)
@@ -143,7 +142,7 @@ static const char *implausible(const MselRow *r, int sensor)
     }
     if (r->hop_hz[0] < MSEL_HOP_MIN_HZ || r->hop_hz[1] > MSEL_HOP_MAX_HZ) return "wheel hop";
     if (r->frame_heave_hz > MSEL_FRAME_MAX_HZ || r->frame_pitch_hz > MSEL_FRAME_MAX_HZ) return "frame modes";
-    return NULL;
+    return sensors[sensor].where_measured ? NULL : "sensor point";
 }
 
 /* The passive truck of scn on the check roads at every training speed. */
