@@ -1,7 +1,9 @@
--- Gains for pid found by `cablab tune scenarios/paper_class_a.lua --controller pid` on 2026-12-14
+-- Gains for pid found on 2026-12-21 by
+--   cablab tune scenarios/paper_class_a.lua --controller pid --objective max --reference passive --iso --evaluations 80 --set duration=15 --out scenarios/gains/class_a_pid.lua
 -- (80 simulations of 15 s).  Objective J = the largest over heave, pitch and roll of
--- rms / rms_passive of the cab acceleration: 0.8561 at the start, 0.8339 tuned.
+-- rms / rms_passive of the cab acceleration,
+-- and ISO 2631 weighted / passive: 0.9277 at the start, 0.8658 tuned.
 return {
-  kp = { 3.2427, 76579, 49311 },
-  kd = { 1256.4, 8.0938, 307.94 },
+  kp = { 5.8675, 28974, 7158.6 },
+  kd = { 1062.8, 32.508, 543.3 },
 }
