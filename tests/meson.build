@@ -141,3 +141,6 @@ foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
   test(t, exe, timeout : 60, suite : 'study')
 endforeach
+# merge refuses /dev/zero and lines beyond its limit in bounded memory
+test('test_merge_limits', python3, args : [files('test_merge_limits.py'), cablab_exe],
+  depends : cablab_exe, timeout : 120, suite : 'study')

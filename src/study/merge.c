@@ -143,6 +143,36 @@ done:
     return rc;
 }
 
+/* What read_line found besides a line. */
+enum { LINE_END = -1, LINE_LONG = -2, LINE_NUL = -3 };
+
+/* The next line of f, without its line end, NUL-terminated in *buf (which
+ * grows to at most MERGE_MAX_LINE + 1 bytes).  Returns its length, or
+ * LINE_END at the end of the file (or a read error: ferror says), LINE_LONG
+ * when it is longer than MERGE_MAX_LINE, LINE_NUL when it holds a NUL byte
+ * (what a JSON line never does); the rest of such a line is not read. */
+static long read_line(FILE *f, char **buf, size_t *cap)
+{
+    size_t n = 0;
+    int c;
+    while ((c = getc(f)) != EOF && c != '\n') {
+        if (c == '\0') return LINE_NUL;
+        if (n == MERGE_MAX_LINE) return LINE_LONG;
+        if (n + 1 >= *cap) {
+            size_t want = *cap ? 2 * *cap : 4096;
+            if (want > MERGE_MAX_LINE + 1) want = MERGE_MAX_LINE + 1;
+            char *p = realloc(*buf, want);
+            if (!p) return LINE_LONG;
+            *buf = p, *cap = want;
+        }
+        (*buf)[n++] = (char)c;
+    }
+    if (c == EOF && n == 0) return LINE_END;
+    if (*cap == 0 && !(*buf = malloc(*cap = 1))) return LINE_LONG;
+    (*buf)[n] = '\0';
+    return (long)n;
+}
+
 int merge_read_file(Merge *m, int fi)
 {
     const char *name = m->files[fi];
@@ -150,9 +180,19 @@ int merge_read_file(Merge *m, int fi)
     if (!f) return fprintf(stderr, "cablab merge: %s: cannot open\n", name), -1;
     char *line = NULL;
     size_t cap = 0;
+    long len;
     int rc = 0, ln = 0;
-    while (!rc && getline(&line, &cap, f) >= 0)
-        if (++ln, line[strspn(line, " \t\r\n")]) rc = merge_line(m, fi, ln, line);
+    while (!rc && (len = read_line(f, &line, &cap)) != LINE_END) {
+        ln++;
+        if (len == LINE_LONG)
+            rc = -1, fprintf(stderr, "cablab merge: %s:%d: a line longer than %d MiB (or no memory for it): not a "
+                                     "JSON line of `cablab run --jsonl`\n", name, ln, MERGE_MAX_LINE >> 20);
+        else if (len == LINE_NUL)
+            rc = -1, fprintf(stderr, "cablab merge: %s:%d: a NUL byte: not a JSON line of `cablab run --jsonl`\n",
+                             name, ln);
+        else if (line[strspn(line, " \t\r")])
+            rc = merge_line(m, fi, ln, line);
+    }
     if (!rc && ferror(f)) rc = -1, fprintf(stderr, "cablab merge: %s: read error\n", name);
     free(line);
     if (f != stdin) fclose(f);

@@ -30,6 +30,10 @@
 
 /* Room for the figures: more than the metrics with a reduction. */
 #define MERGE_MAX_FIGURES 32
+/* The longest line read [bytes]: a `run --jsonl` line is some 8 kB with
+ * five lanes, and a file that is no such thing (a binary, /dev/zero) is
+ * refused after this much instead of filling memory. */
+#define MERGE_MAX_LINE (1 << 20)
 /* Room for a variant's name (sweep_name of a grid of long values). */
 #define NAME_MAX_LEN 16384
 
@@ -87,7 +91,9 @@ void merge_init(Merge *m, char **files, int nfiles);
 void merge_free(Merge *m);
 
 /* Reads file fi of m->files ("-" is stdin) line by line; blank lines are
- * skipped.  Returns 0, or -1 after a message. */
+ * skipped, a line longer than MERGE_MAX_LINE or holding a NUL byte is
+ * refused, naming the file and the line, after reading at most
+ * MERGE_MAX_LINE bytes of it.  Returns 0, or -1 after a message. */
 int merge_read_file(Merge *m, int fi);
 
 /* Takes text, line ln of file fi: one `run --jsonl` line.  A variant seen
