@@ -141,6 +141,11 @@ foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
   test(t, exe, timeout : 60, suite : 'study')
 endforeach
+# The metrics schema's rules, and the TUI's and merge's that lean on them
+# (table.h for its row count alone).
+test('test_schema_rules', executable('test_schema_rules', 'test_schema_rules.c', 'testutil.c',
+    include_directories : include_directories('../src/tui'), dependencies : [study_dep]),
+  suite : 'study')
 # merge refuses /dev/zero and lines beyond its limit in bounded memory
 test('test_merge_limits', python3, args : [files('test_merge_limits.py'), cablab_exe],
   depends : cablab_exe, timeout : 120, suite : 'study')

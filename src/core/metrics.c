@@ -135,6 +135,32 @@ const MetricsField metrics_fields[] = {
     { NULL, NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0 }
 };
 
+/* Two names equal, NULL equal to NULL only. */
+static int same(const char *a, const char *b) { return a == b || (a && b && strcmp(a, b) == 0); }
+
+int metrics_schema_check(const MetricsField *fields, char *err, size_t errlen)
+{
+    for (const MetricsField *f = fields; f->key; f++) {
+        const char *g = f->group ? f->group : "";
+        if (same(f->group, "reduction_pct"))
+            return snprintf(err, errlen, "%s.%s: \"reduction_pct\" is the reductions' object, not a group", g,
+                            f->key), -1;
+        if (f->reduction && !f->label)
+            return snprintf(err, errlen, "%s.%s: a figure with a reduction needs a table label", g, f->key), -1;
+        for (const MetricsField *e = fields; e < f; e++) {
+            if (same(e->group, f->group) && strcmp(e->key, f->key) == 0)
+                return snprintf(err, errlen, "%s.%s: a second row of that name", g, f->key), -1;
+            if (e->reduction && f->reduction && strcmp(e->key, f->key) == 0)
+                return snprintf(err, errlen, "%s.%s: reduction_pct.%s is already %s.%s's", g, f->key, f->key,
+                                e->group ? e->group : "", e->key), -1;
+            /* a group seen before, left, and met again */
+            if (f->group && same(e->group, f->group) && !same(f[-1].group, f->group))
+                return snprintf(err, errlen, "%s.%s: the rows of group %s must stand together", g, f->key, g), -1;
+        }
+    }
+    return 0;
+}
+
 double metrics_value(const MetricsField *f, const MetricsResult *r)
 {
     const char *p = (const char *)r + f->offset;

@@ -68,8 +68,17 @@ typedef struct MetricsField {
     int live;                /* also in the TUI's running table */
 } MetricsField;
 
-/* Ends with a row whose key is NULL. */
+/* Ends with a row whose key is NULL.  Its rules, which the writers rely
+ * on and metrics_schema_check states: a (group, key) pair names one row; a
+ * group's rows stand together (a JSON writer opens each group once); the
+ * rows with a reduction have distinct bare keys (the result's
+ * "reduction_pct" object is keyed by the bare key, {"heave": ...}) and a
+ * label (the table rows of merge); no group is called "reduction_pct". */
 extern const MetricsField metrics_fields[];
+
+/* 0 when the table fields (ending with a NULL key) keeps those rules, else
+ * -1 with a message naming the row that breaks one. */
+int metrics_schema_check(const MetricsField *fields, char *err, size_t errlen);
 
 typedef struct Metrics {
     double dt, settle;

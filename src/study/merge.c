@@ -25,7 +25,7 @@ void merge_init(Merge *m, char **files, int nfiles)
     for (const MetricsField *f = metrics_fields; f->key && m->nfig < MERGE_MAX_FIGURES; f++)
         if (f->reduction) {
             m->fig[m->nfig].f = f;
-            snprintf(m->fig[m->nfig].head, sizeof m->fig[m->nfig].head, "%.9s", f->label);
+            snprintf(m->fig[m->nfig].head, sizeof m->fig[m->nfig].head, "%.*s", MERGE_HEAD_CHARS, f->label);
             m->nfig++;
         }
 }
