@@ -136,6 +136,7 @@ study_tests = [
   'test_merge',
   'test_sweep_grid',
   'test_validation',
+  'test_road_kind',
 ]
 foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])

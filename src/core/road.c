@@ -38,6 +38,7 @@
  */
 #include "road.h"
 
+#include <assert.h>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_randist.h>
@@ -86,6 +87,7 @@ typedef struct Bump { double x0, h, l; int side; } Bump;
 
 struct Road {
     RoadCfg cfg;              /* speed follows live changes */
+    const RoadKind *kind;
     double gq;                /* G_q(n0) now: the draws are scaled by its root */
     double dt, t, x;          /* step, time, front axle position */
     int n;                    /* states in use */
@@ -104,7 +106,11 @@ struct Road {
 
 /* ---------------------------------------------------------------- config */
 
-static const char *const kind_names[] = {"iso8608", "bump", NULL};
+/* The kinds' names: the first rows' here, a registered row's added by
+ * road_kind_register; the "kind" field's choices. */
+#define ISO8608_NAME "iso8608"
+#define BUMP_NAME "bump"
+static const char *kind_names[ROAD_MAX_KINDS + 1] = { ISO8608_NAME, BUMP_NAME, NULL };
 static const char *const class_names[] = {"A", "B", "C", "D", "E", "F", "G", "H", NULL};
 static const char *const coherence_names[] = {"pade", "independent", "wavelength", NULL};
 static const char *const side_names[] = {"both", "left", "right", NULL};
@@ -115,7 +121,7 @@ static const char *const side_names[] = {"both", "left", "right", NULL};
     { name, FIELD_ENUM, offsetof(RoadCfg, member), 1, 0, (count) - 1, choices, "", help }
 
 const Field road_fields[] = {
-    ENUM("kind", kind, kind_names, 2, "iso8608 random road, or a flat road with one bump"),
+    ENUM("kind", kind, kind_names, ROAD_MAX_KINDS, "iso8608 random road, or a flat road with one bump"),
     ENUM("class", cls, class_names, ROAD_NCLASS, "ISO 8608 roughness class"),
     NUM("gq_n0", gq, 0, GQ_MAX, "m^3", "G_q(n0) in m^3, e.g. 16e-6 for class A; 0 = from the class"),
     NUM("speed", speed, 0.5, 60, "m/s", "vehicle speed"),
@@ -157,8 +163,70 @@ int road_class_of_gq(double gq)
 
 double road_cfg_gq(const RoadCfg *c)
 {
-    if (c->kind == ROAD_BUMP) return 0;
+    const RoadKind *k = road_kind_of(c);
+    if (!k || !k->random) return 0;
     return c->gq > 0 ? c->gq : road_class_gq(c->cls);
+}
+
+int road_cfg_class(const RoadCfg *c)
+{
+    const RoadKind *k = road_kind_of(c);
+    if (!k || !k->random) return -1;
+    return c->gq > 0 ? road_class_of_gq(c->gq) : c->cls;
+}
+
+/* ----------------------------------------------------------------- kinds */
+
+static void iso8608_describe(const RoadCfg *c, char *buf, size_t len)
+{
+    int k = road_cfg_class(c);
+    snprintf(buf, len, "ISO 8608 class %s, G_q(n0) %.3g m^3%s, %.1f m/s, seed %d", k >= 0 ? class_names[k] : "?",
+             road_cfg_gq(c), c->gq > 0 ? " as given" : "", c->speed, c->seed);
+}
+
+static int bump_lay(Road *r, const RoadCfg *c) { return road_add_bump(r, c->height, c->length, c->side, c->bump_at); }
+
+static void bump_describe(const RoadCfg *c, char *buf, size_t len)
+{
+    snprintf(buf, len, "bump %.3f m high, %.2f m long, %.1f m/s", c->height, c->length, c->speed);
+}
+
+static const char *const iso8608_fields[] = { "class", "gq_n0", "seed", "coherence", "n0", "n_min", "n_max", NULL };
+static const char *const bump_fields[] = { "height", "length", "side", "bump_at", NULL };
+
+static const RoadKind iso8608_kind = {
+    ISO8608_NAME, "the ISO 8608 random road of a class or a G_q(n0)", iso8608_fields, 1, NULL, NULL,
+    iso8608_describe,
+};
+static const RoadKind bump_kind = {
+    BUMP_NAME, "a flat road with one raised-cosine bump (or pothole)", bump_fields, 0, bump_lay, NULL, bump_describe,
+};
+
+/* Row i is kind_names[i]'s. */
+static const RoadKind *kinds[ROAD_MAX_KINDS] = { &iso8608_kind, &bump_kind };
+
+int road_kind_register(const RoadKind *k)
+{
+    assert(k && k->name && k->describe);
+    int i = 0;
+    for (; i < ROAD_MAX_KINDS && kinds[i]; i++)
+        if (strcmp(kinds[i]->name, k->name) == 0) return -1;
+    if (i == ROAD_MAX_KINDS) return -1;
+    kinds[i] = k;
+    kind_names[i] = k->name;
+    return i;
+}
+
+const RoadKind *road_kind_at(int i) { return i >= 0 && i < ROAD_MAX_KINDS ? kinds[i] : NULL; }
+
+const RoadKind *road_kind_of(const RoadCfg *c) { return road_kind_at(c->kind); }
+
+const char *road_describe(const RoadCfg *c, char *buf, size_t len)
+{
+    const RoadKind *k = road_kind_of(c);
+    if (k) k->describe(c, buf, len);
+    else snprintf(buf, len, "a road of no kind (%d)", c->kind);
+    return buf;
 }
 
 double road_iri_from_straightedge(double d_mm) { return 0.9043 * d_mm - 0.0606; }
@@ -209,6 +277,11 @@ static int check_cfg(const RoadCfg *c, double dt, char *err, size_t len)
                         field_kind_name(f, kind, sizeof kind));
         return fail(err, len, "road.%s: %g is out of range [%g, %g] %s (%s)", f->name, v,
                     f->lo, f->hi, f->unit, f->help);
+    }
+    if (!road_kind_of(c)) {
+        char kind[128];
+        return fail(err, len, "road.kind: %d is not %s", c->kind,
+                    field_kind_name(field_find(road_fields, "kind"), kind, sizeof kind));
     }
     if (c->n_min >= c->n_max)
         return fail(err, len, "road.n_min: %g must be below road.n_max (%g cycles/m)",
@@ -423,6 +496,7 @@ Road *road_new(const RoadCfg *cfg, const Params *vehicle, double dt, char *err, 
     Road *r = calloc(1, sizeof *r);
     if (!r) goto oom;
     r->cfg = *c;
+    r->kind = road_kind_of(c);
     r->dt = dt;
     r->gq = road_cfg_gq(c);
     r->n = c->coherence == ROAD_COH_PADE ? TRACK_NSTATE + 1
@@ -469,8 +543,7 @@ Road *road_new(const RoadCfg *cfg, const Params *vehicle, double dt, char *err, 
     r->kbase = r->kend = -behind - 1;
     grid_push(r);
     grid_reach(r, c->lookahead);
-    if (c->kind == ROAD_BUMP &&
-        road_add_bump(r, c->height, c->length, c->side, c->bump_at)) goto oom;
+    if (r->kind->lay && r->kind->lay(r, c)) goto oom;
     return r;
 
 oom:
@@ -510,6 +583,12 @@ void road_heights(const Road *r, double q[4])
     q[1] = q2 + bumps_at(r, r->x, ROAD_SIDE_RIGHT);
     q[2] = q2r + bumps_at(r, xr, ROAD_SIDE_RIGHT);
     q[3] = q1r + bumps_at(r, xr, ROAD_SIDE_LEFT);
+    if (r->kind->height) {
+        q[0] += r->kind->height(&r->cfg, r->x, 0);
+        q[1] += r->kind->height(&r->cfg, r->x, 1);
+        q[2] += r->kind->height(&r->cfg, xr, 1);
+        q[3] += r->kind->height(&r->cfg, xr, 0);
+    }
 }
 
 void road_heights_ahead(const Road *r, double q[2])
@@ -518,6 +597,10 @@ void road_heights_ahead(const Road *r, double q[2])
     grid_heights(r, x, &q[0], &q[1]);
     q[0] += bumps_at(r, x, ROAD_SIDE_LEFT);
     q[1] += bumps_at(r, x, ROAD_SIDE_RIGHT);
+    if (r->kind->height) {
+        q[0] += r->kind->height(&r->cfg, x, 0);
+        q[1] += r->kind->height(&r->cfg, x, 1);
+    }
 }
 
 void road_advance(Road *r)

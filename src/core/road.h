@@ -46,14 +46,15 @@
 #include "fields.h"
 #include "params.h"
 
-typedef enum { ROAD_ISO8608, ROAD_BUMP } RoadKind;
+/* The kinds that come with cablab, the first rows of the kind table. */
+enum { ROAD_ISO8608, ROAD_BUMP };
 typedef enum { ROAD_COH_PADE, ROAD_COH_INDEPENDENT, ROAD_COH_WAVELENGTH } RoadCoherence;
 typedef enum { ROAD_SIDE_BOTH, ROAD_SIDE_LEFT, ROAD_SIDE_RIGHT } RoadSide;
 
 #define ROAD_NCLASS 8          /* ISO 8608 classes A..H */
 
 typedef struct RoadCfg {
-    int kind;                  /* RoadKind: "iso8608" random road, "bump" flat with one bump */
+    int kind;                  /* the row of the kind table (road_kind_at): "iso8608", "bump", ... */
     int cls;                   /* ISO class, 0..7 = A..H */
     double gq;                 /* G_q(n0) [m^3]; 0 = take it from the class */
     double speed;              /* vehicle speed u [m/s], > 0 */
@@ -69,6 +70,52 @@ typedef struct RoadCfg {
                                 * not settings, a caller's are ignored */
 } RoadCfg;
 
+typedef struct Road Road;
+
+/* A kind of road: one row of the kind table, which the "kind" field's
+ * names, the run's header and JSON, and the TUI all read, so a new kind is
+ * a row and its functions (here or registered by a caller), nothing more.
+ * A kind reads the road fields it names in `fields`; all kinds have speed. */
+typedef struct RoadKind {
+    const char *name;              /* road.kind in a scenario: "iso8608" */
+    const char *help;              /* one line, for the fields' help */
+    const char *const *fields;     /* the road fields it reads besides speed, NULL-terminated */
+    /* 1: the ISO 8608 random profile of road.class / road.gq_n0 lies under
+     * it (seed, coherence, n0, n_min, n_max); 0: that profile is flat
+     * (G_q 0, until a live change raises it). */
+    int random;
+    /* Lays what the kind adds once when the road starts (the bump of a
+     * bump road); 0, or -1 when out of memory.  NULL: nothing. */
+    int (*lay)(Road *r, const RoadCfg *c);
+    /* The height the kind adds at distance x [m] of track 0 (left) or 1
+     * (right), on top of the profile and the bumps.  NULL: none. */
+    double (*height)(const RoadCfg *c, double x, int track);
+    /* What the road is, in a few words with its figures, for a run's
+     * header: "ISO 8608 class A, G_q(n0) 1.6e-05 m^3, 10.0 m/s, seed 1". */
+    void (*describe)(const RoadCfg *c, char *buf, size_t len);
+} RoadKind;
+
+/* Room in the kind table. */
+#define ROAD_MAX_KINDS 8
+
+/* Adds kind k (kept, not copied; it must outlive the program's roads) as
+ * the next row, its name a new choice of road.kind.  Returns its index, or
+ * -1 when the table is full or the name is taken.  Threads: the table is
+ * shared by every road, so call it before any thread reads a scenario
+ * (cablab's own kinds need no call). */
+int road_kind_register(const RoadKind *k);
+
+/* Row i of the kind table, NULL beyond its end; the kind of c. */
+const RoadKind *road_kind_at(int i);
+const RoadKind *road_kind_of(const RoadCfg *c);
+
+/* c described by its kind (RoadKind.describe) into buf; returns buf. */
+const char *road_describe(const RoadCfg *c, char *buf, size_t len);
+
+/* The ISO 8608 class that sets c's G_q(n0) -- road.class of a random road
+ * without road.gq_n0 -- or -1 when none does. */
+int road_cfg_class(const RoadCfg *c);
+
 /* Rows "kind", "class", "gq_n0", "speed", "seed", "coherence", "n0", "n_min",
  * "n_max", "height", "length", "side", "bump_at". */
 extern const Field road_fields[];
@@ -77,7 +124,8 @@ extern const Field road_fields[];
  * by 1 m on both sides at 1 s. */
 void road_cfg_default(RoadCfg *c);
 
-/* Effective G_q(n0) [m^3]: gq if set, else the class's; 0 for a bump road. */
+/* Effective G_q(n0) [m^3]: gq if set, else the class's; 0 for a kind
+ * without the random profile (a bump road). */
 double road_cfg_gq(const RoadCfg *c);
 
 /* Geometric mean G_q(n0) of ISO class cls (0 = A: 16e-6 ... 7 = H:
@@ -93,8 +141,6 @@ int road_class_of_gq(double gq);
  * and to G_q(n0) = (IRI/0.6)^2 1e-6 m^3 (Eq. 25; 3 mm gives about 20e-6). */
 double road_iri_from_straightedge(double d_mm);
 double road_gq_from_straightedge(double d_mm);
-
-typedef struct Road Road;
 
 /* A road read every dt seconds, at t = 0 with the front axle at x = 0,
  * laid out for the axles and tracks of vehicle (d1 + d2, d3 + d4).

@@ -9,15 +9,6 @@
 #include "status.h"
 #include "json.h"
 
-static const char *const class_names = "ABCDEFGH";
-
-/* The class a random road's G_q(n0) lies in: its own when the class set
- * it, else the one whose band holds the value given. */
-static char road_class(const RoadCfg *rc)
-{
-    int k = rc->gq > 0 ? road_class_of_gq(rc->gq) : rc->cls;
-    return k >= 0 ? class_names[k] : '?';
-}
 
 void report_table(FILE *f, Sim *sim, ReportSets sets)
 {
@@ -27,11 +18,8 @@ void report_table(FILE *f, Sim *sim, ReportSets sets)
     for (int i = 0; i < n; i++) metrics_result(&sim_lane(sim, i)->metrics, &res[i]);
 
     fprintf(f, "%s\n", s->name);
-    if (s->road.kind == ROAD_BUMP)
-        fprintf(f, "road: bump %.3f m high, %.2f m long, %.1f m/s", s->road.height, s->road.length, s->road.speed);
-    else
-        fprintf(f, "road: ISO 8608 class %c, G_q(n0) %.3g m^3%s, %.1f m/s, seed %d", road_class(&s->road),
-                road_cfg_gq(&s->road), s->road.gq > 0 ? " as given" : "", s->road.speed, s->road.seed);
+    char road[256];
+    fprintf(f, "road: %s", road_describe(&s->road, road, sizeof road));
     fprintf(f, "; %g s at dt %g s, settle %g s\n", sim_time(sim), s->dt, s->settle);
     if (sets.n) {
         fputs("overrides:", f);
@@ -130,8 +118,8 @@ void report_json_emit(Emit *e, Json *j)
 void report_json_doc(Json *j, Sim *sim, const char *diverged, ReportSets sets)
 {
     const Scenario *s = sim_scenario(sim);
-    const char *const *kinds = field_find(road_fields, "kind")->choices;   /* the names scenarios use */
-    char cls[2] = { road_class(&s->road), 0 };
+    const char *const *classes = field_find(road_fields, "class")->choices;
+    int cls = road_cfg_class(&s->road);
     Emit e;
 
     report_json_emit(&e, j);
@@ -146,10 +134,11 @@ void report_json_doc(Json *j, Sim *sim, const char *diverged, ReportSets sets)
     json_knum(j, "settle", s->settle);
     json_key(j, "road");
     json_object(j);
-    json_kstr(j, "kind", kinds[s->road.kind]);
-    /* the class the road's G_q lies in; a bump road has none */
+    json_kstr(j, "kind", road_kind_of(&s->road)->name);
+    /* the class the road's G_q lies in; a road without the random profile
+     * (a bump road) has none */
     json_key(j, "class");
-    if (s->road.kind == ROAD_ISO8608 && cls[0] != '?') json_str(j, cls);
+    if (cls >= 0) json_str(j, classes[cls]);
     else json_null(j);
     json_knum(j, "gq_n0", road_cfg_gq(&s->road));
     json_knum(j, "speed", s->road.speed);

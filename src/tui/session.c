@@ -31,7 +31,7 @@ static void catch_print(void *ud, const char *line)
 static void road_from_scenario(Session *s)
 {
     const RoadCfg *rc = &run_scenario(s->run)->road;
-    s->cls = rc->kind == ROAD_ISO8608 && rc->gq == 0 ? rc->cls : -1;
+    s->cls = rc->gq == 0 ? road_cfg_class(rc) : -1;
     s->speed = road_speed(sim_road(s->sim));
 }
 
@@ -118,7 +118,7 @@ int session_restart(Session *s)
     /* the restarted road is the scenario's: put the live settings back */
     const RoadCfg *rc = &run_scenario(s->run)->road;
     if (s->speed != rc->speed) road_set_speed(sim_road(s->sim), s->speed);
-    if (s->cls >= 0 && (s->cls != rc->cls || rc->kind != ROAD_ISO8608))
+    if (s->cls >= 0 && (s->cls != rc->cls || !road_kind_of(rc)->random))
         road_set_gq(sim_road(s->sim), road_class_gq(s->cls));
     return 0;
 }
@@ -148,7 +148,7 @@ const char *session_road_label(const Session *s, char *buf, size_t len)
 {
     double gq = road_gq(sim_road(s->sim));
     if (s->cls >= 0) snprintf(buf, len, "%c", 'A' + s->cls);
-    else if (gq == 0) snprintf(buf, len, "bump");
+    else if (gq == 0) snprintf(buf, len, "%s", road_kind_of(&run_scenario(s->run)->road)->name);
     else snprintf(buf, len, "Gq %.3g", gq);
     return buf;
 }
