@@ -47,7 +47,11 @@ const Builtin *builtin_find(const char *name);
 /* 1 if name is a built-in controller ("passive", "pid", ...). */
 int builtin_is(const char *name);
 
-/* A comma-separated list of the built-in names, for messages. */
+/* A comma-separated list of the built-in names, for messages.  The list
+ * is a static that the first call fills, so that call must not race
+ * another: cablab calls it from the thread that reads scenarios (a
+ * scenario_ctrl_new of an unknown name, a help text); once filled it may
+ * be read from any thread. */
 const char *builtin_names(void);
 
 /* Makes the controller of row b with its settings cfg (b->cfg_size bytes,

@@ -68,8 +68,11 @@ struct Ctrl {
     unsigned long long fp;
 };
 
-/* Allocates a Ctrl with the given ops and state; NULL on failure. */
+/* Allocates a Ctrl with the given ops and state, which it then owns
+ * (ctrl_free calls ops->free).  NULL when out of memory: state is then not
+ * taken and the caller frees it, as the makers of pid.c and mpc.c do. */
 Ctrl *ctrl_new(const CtrlOps *ops, void *state, const char *name);
+/* Frees c and, through ops->free, its state; NULL is harmless. */
 void ctrl_free(Ctrl *c);
 void ctrl_reset(Ctrl *c);
 

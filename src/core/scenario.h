@@ -46,7 +46,12 @@ typedef struct ScenarioSection {
 void scenario_default(Scenario *s);
 
 /* The i-th section: the top level (""), road, vehicle, actuator, then one
- * per built-in controller with settings; NULL past the last. */
+ * per built-in controller with settings; NULL past the last.  The
+ * controllers' sections are built from the registry by the first call of
+ * this or scenario_section (scenario_default does not): every front end
+ * reads a scenario first, on its main thread, before any worker thread
+ * starts, and a program of its own must do the same; after that any
+ * thread may call them. */
 const ScenarioSection *scenario_section_at(int i);
 
 /* Finds the section named `name` ("" = top level); NULL if there is none. */

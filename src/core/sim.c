@@ -8,6 +8,7 @@
  */
 #include "sim.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -182,6 +183,7 @@ void sim_free(Sim *sim)
 
 int sim_add_lane(Sim *sim, Ctrl *c)
 {
+    assert(c);
     if (sim->nlanes == SIM_MAX_LANES) return -1;
     Lane *l = &sim->lanes[sim->nlanes];
     memset(l, 0, sizeof *l);
@@ -193,6 +195,7 @@ int sim_add_lane(Sim *sim, Ctrl *c)
 
 void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c)
 {
+    assert(lane >= 0 && lane < sim->nlanes && c);
     Lane *l = &sim->lanes[lane];
     ctrl_free(l->ctrl);
     l->ctrl = c;
@@ -406,6 +409,7 @@ int sim_passive_lane(const Sim *sim)
 
 void sim_emit_lane(Sim *sim, int i, Emit *e)
 {
+    assert(i >= 0 && i < sim->nlanes);
     const Lane *l = &sim->lanes[i];
     int ref = sim_passive_lane(sim);
     MetricsResult r, pr;
@@ -439,7 +443,11 @@ int sim_status(const Sim *sim) { return sim->status; }
 const char *sim_error(const Sim *sim) { return sim->err; }
 double sim_time(const Sim *sim) { return sim->t; }
 int sim_nlanes(const Sim *sim) { return sim->nlanes; }
-Lane *sim_lane(Sim *sim, int i) { return &sim->lanes[i]; }
+Lane *sim_lane(Sim *sim, int i)
+{
+    assert(i >= 0 && i < sim->nlanes);
+    return &sim->lanes[i];
+}
 Road *sim_road(Sim *sim) { return sim->road; }
 const Model *sim_model(const Sim *sim) { return &sim->model; }
 const Scenario *sim_scenario(const Sim *sim) { return &sim->scn; }

@@ -105,12 +105,13 @@ void sim_set_limits(Sim *sim, const SimLimits *lim);
  * when the simulation diverged, EXIT_SCRIPT when a limit stopped it. */
 int sim_status(const Sim *sim);
 
-/* Adds a lane; the sim owns the controller from then on.  Returns the lane
- * index or -1 when full. */
+/* Adds a lane; the sim owns the controller (not NULL) from then on.
+ * Returns the lane index, or -1 when full (c is then still the caller's). */
 int sim_add_lane(Sim *sim, Ctrl *c);
 
-/* Swaps a lane's controller (hot reload): the truck state and metrics go
- * on; the old controller's faults are forgotten with it. */
+/* Swaps a lane's controller (hot reload) for c (not NULL; the sim owns it
+ * and frees the old one): the truck state and metrics go on; the old
+ * controller's faults are forgotten with it.  lane < sim_nlanes. */
 void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c);
 
 /* Advances every enabled lane by dt.  Returns 0, or -1 when the simulation
@@ -138,7 +139,7 @@ void sim_metrics_restart(Sim *sim);
 /* The lane named "passive", the reference of every reduction; -1 if none. */
 int sim_passive_lane(const Sim *sim);
 
-/* Writes lane i's result through e: the controller's name, its metrics
+/* Writes lane i's result (0 <= i < sim_nlanes) through e: the controller's name, its metrics
  * with the reductions against the passive lane, fallback, the controller's
  * own figures, the faults, and the time its figures count from. */
 void sim_emit_lane(Sim *sim, int i, Emit *e);
@@ -146,6 +147,8 @@ void sim_emit_lane(Sim *sim, int i, Emit *e);
 const char *sim_error(const Sim *sim);
 double sim_time(const Sim *sim);
 int sim_nlanes(const Sim *sim);
+/* Lane i, 0 <= i < sim_nlanes (asserted: a bad index is a programming
+ * error); valid until the next sim_add_lane or sim_free. */
 Lane *sim_lane(Sim *sim, int i);
 Road *sim_road(Sim *sim);
 const Model *sim_model(const Sim *sim);

@@ -5,6 +5,7 @@
  */
 #include "json.h"
 
+#include <assert.h>
 #include <math.h>
 
 void json_init(Json *j, FILE *f)
@@ -27,13 +28,12 @@ static void sep(Json *j)
 
 static void open(Json *j, int c, int close)
 {
+    assert(j->depth < JSON_MAX_DEPTH - 1);
     sep(j);
     fputc(c, j->f);
-    if (j->depth < JSON_MAX_DEPTH - 1) {
-        j->depth++;
-        j->count[j->depth] = 0;
-        j->close[j->depth] = (char)close;
-    }
+    j->depth++;
+    j->count[j->depth] = 0;
+    j->close[j->depth] = (char)close;
 }
 
 void json_object(Json *j) { open(j, '{', '}'); }
@@ -41,7 +41,7 @@ void json_array(Json *j) { open(j, '[', ']'); }
 
 void json_end(Json *j)
 {
-    if (j->depth == 0) return;
+    assert(j->depth > 0);
     fputc(j->close[j->depth], j->f);
     j->depth--;
 }

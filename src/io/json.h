@@ -5,6 +5,13 @@
  * are escaped (quotes, backslashes, control characters as \u00XX), each
  * invalid UTF-8 sequence in them becomes U+FFFD, and a non-finite number
  * is written as null, since JSON has no NaN or infinity.
+ *
+ * Errors: the writer does not check its writes.  A write error (a full
+ * disk, a closed pipe) shows in ferror(f), which the caller checks after
+ * the document, as an atomic file's commit does (afile.h); the calls then
+ * keep writing into the failed stream harmlessly.  Nesting deeper than
+ * JSON_MAX_DEPTH - 1 and a json_end with nothing open are programming
+ * errors (asserted).  A Json belongs to the thread that writes its f.
  */
 #ifndef CABLAB_JSON_H
 #define CABLAB_JSON_H
