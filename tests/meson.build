@@ -137,6 +137,7 @@ study_tests = [
   'test_sweep_grid',
   'test_validation',
   'test_road_kind',
+  'test_output_rows',
 ]
 foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
