@@ -16,10 +16,15 @@ void params_default(Params *p)
         .a4 = 0.5,                          /* gap: taken equal to a3 */
         .m_wheel_front = 60, .m_wheel_rear = 90,
         .m_frame = 3150, .m_cab = 980,
-        .i_frame_pitch = 813, .i_frame_roll = 764,
-        .i_cab_pitch = 346, .i_cab_roll = 2264,
-        .k_susp_front = 300e3, .k_susp_rear = 450e3,   /* gap: leaf springs */
-        .k_mount_front = 60e3, .k_mount_rear = 40e3,   /* gap: cab modes 1-2.5 Hz */
+        /* gap: the paper's 813 gives the frame a radius of gyration of
+         * 0.5 m over a 5 m wheelbase; a dynamic index k^2 / (d1 d2) of 0.5,
+         * the low end of trucks', gives m d1 d2 / 2 = 9828 (docs/model.md) */
+        .i_frame_pitch = 9828, .i_frame_roll = PARAMS_PAPER_I_FRAME_Y,
+        .i_cab_pitch = PARAMS_PAPER_I_CAB_X, .i_cab_roll = PARAMS_PAPER_I_CAB_Y,
+        /* fitted to the road test (lua/vehicles/validated.lua): the
+         * typical values PARAMS_GAP_* scaled, one factor per pair */
+        .k_susp_front = 478.2e3, .k_susp_rear = 717.3e3,
+        .k_mount_front = 77.0e3, .k_mount_rear = 51.3e3,
         /* paper Table 2; the rear frame suspension curve is not printed, so
          * the front one stands in for it */
         .susp_front  = { {0.000022, 0.021163, 7.101091}, {0.000073, -0.080829, 29.347936} },
@@ -28,6 +33,7 @@ void params_default(Params *p)
         .mount_rear  = { {-0.000023, -0.007452, 4.482131}, {0.000032, -0.022581, 6.182971} },
         .tire_pressure_kpa = 800,                      /* gap */
         .tire_alpha = {0.3857, 372.18, 0.0138, -4.8361},
+        .tire_fit_unit = TIRE_FIT_CM,                  /* chosen by the road test */
         .s_max = 0.040, .k_bumpstop = 2e6,             /* gap */
         .g = 9.81,
     };
@@ -42,6 +48,13 @@ const char *params_check(const Params *p)
     if (k1 < 0 || (k1 == 0 && k2 <= 0))
         return "vehicle.tire_pressure_kpa: the tire fit gives no stiffness at this pressure";
     return NULL;
+}
+
+static const char *const tire_unit_names[] = {"mm", "cm", NULL};
+
+double params_tire_unit_per_m(const Params *p)
+{
+    return p->tire_fit_unit == TIRE_FIT_CM ? 100.0 : 1000.0;
 }
 
 #define NUM(name, member, lo, hi, unit, help) \
@@ -83,6 +96,8 @@ const Field params_fields[] = {
     NUM("tire_pressure_kpa", tire_pressure_kpa, 100, 1500, "kPa", "tire inflation pressure"),
     { "tire_alpha", FIELD_VEC, offsetof(Params, tire_alpha), 4, -1e4, 1e4, NULL, "",
       "tire fit: k1 = a1 p + a2, k2 = a3 p + a4" },
+    { "tire_fit_unit", FIELD_ENUM, offsetof(Params, tire_fit_unit), 1, 0, 1, tire_unit_names, "",
+      "length unit the tire fit's deflection x is read in (force in N): mm or cm" },
     NUM("lookahead", lookahead, 0, PARAMS_LOOKAHEAD_MAX, "m",
         "road look-ahead sensor: how far ahead of the front axle it reads the road (0: none)"),
     NUM("mount_travel_max", s_max, 0.002, 0.5, "m", "cab mount travel each way before the bump stop"),
