@@ -28,8 +28,7 @@ static void sine_describe(const RoadCfg *c, char *buf, size_t len)
 }
 
 static const char *const sine_fields[] = { "height", "length", NULL };
-static const RoadKind sine = { "sine", "a sine wave on both tracks", sine_fields, 0, NULL, sine_height,
-                               sine_describe };
+static const RoadKind sine = { "sine", sine_fields, 0, NULL, sine_height, sine_describe };
 
 /* What f (a memstream) holds, NUL-terminated, from a writer given f. */
 static char *written(void (*write)(FILE *, Sim *), Sim *sim)
@@ -51,6 +50,9 @@ int main(void)
     int k = road_kind_register(&sine);
     CHECK(k >= 2 && road_kind_at(k) == &sine, "registered as row %d", k);
     CHECK(road_kind_register(&sine) == -1, "a name is registered once");
+    for (int i = 0; road_kind_at(i); i++)
+        for (const char *const *f = road_kind_at(i)->fields; *f; f++)
+            CHECK(field_find(road_fields, *f) != NULL, "%s reads road.%s, a road field", road_kind_at(i)->name, *f);
 
     Scenario s;
     scenario_default(&s);

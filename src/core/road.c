@@ -194,20 +194,18 @@ static void bump_describe(const RoadCfg *c, char *buf, size_t len)
 static const char *const iso8608_fields[] = { "class", "gq_n0", "seed", "coherence", "n0", "n_min", "n_max", NULL };
 static const char *const bump_fields[] = { "height", "length", "side", "bump_at", NULL };
 
-static const RoadKind iso8608_kind = {
-    ISO8608_NAME, "the ISO 8608 random road of a class or a G_q(n0)", iso8608_fields, 1, NULL, NULL,
-    iso8608_describe,
-};
-static const RoadKind bump_kind = {
-    BUMP_NAME, "a flat road with one raised-cosine bump (or pothole)", bump_fields, 0, bump_lay, NULL, bump_describe,
-};
+/* The ISO 8608 random road of a class or a G_q(n0); a flat road with one
+ * raised-cosine bump (or pothole). */
+static const RoadKind iso8608_kind = { ISO8608_NAME, iso8608_fields, 1, NULL, NULL, iso8608_describe };
+static const RoadKind bump_kind = { BUMP_NAME, bump_fields, 0, bump_lay, NULL, bump_describe };
 
 /* Row i is kind_names[i]'s. */
 static const RoadKind *kinds[ROAD_MAX_KINDS] = { &iso8608_kind, &bump_kind };
 
 int road_kind_register(const RoadKind *k)
 {
-    assert(k && k->name && k->describe);
+    assert(k && k->name && k->fields && k->describe);
+    for (const char *const *f = k->fields; *f; f++) assert(field_find(road_fields, *f));
     int i = 0;
     for (; i < ROAD_MAX_KINDS && kinds[i]; i++)
         if (strcmp(kinds[i]->name, k->name) == 0) return -1;

@@ -78,7 +78,6 @@ typedef struct Road Road;
  * A kind reads the road fields it names in `fields`; all kinds have speed. */
 typedef struct RoadKind {
     const char *name;              /* road.kind in a scenario: "iso8608" */
-    const char *help;              /* one line, for the fields' help */
     const char *const *fields;     /* the road fields it reads besides speed, NULL-terminated */
     /* 1: the ISO 8608 random profile of road.class / road.gq_n0 lies under
      * it (seed, coherence, n0, n_min, n_max); 0: that profile is flat
@@ -100,7 +99,8 @@ typedef struct RoadKind {
 
 /* Adds kind k (kept, not copied; it must outlive the program's roads) as
  * the next row, its name a new choice of road.kind.  Returns its index, or
- * -1 when the table is full or the name is taken.  Threads: the table is
+ * -1 when the table is full or the name is taken.  Its fields must be
+ * road_fields' names (asserted).  Threads: the table is
  * shared by every road, so call it before any thread reads a scenario
  * (cablab's own kinds need no call). */
 int road_kind_register(const RoadKind *k);
