@@ -24,9 +24,10 @@ check "heave chart" sh -c "echo \"\$0\" | grep -q 'cab heave acceleration \[m/s^
 check "pitch chart" sh -c "echo \"\$0\" | grep -q 'cab pitch acceleration \[rad/s^2\]'" "$s"
 check "time axis" sh -c "echo \"\$0\" | grep -q 't \[s\]'" "$s"
 check "braille traces" sh -c "echo \"\$0\" | LC_ALL=C grep -q '$BRAILLE'" "$s"
-# the RMS table: a numbered column per controller, one value per column in each row
+# the RMS table: a numbered column per controller (four.lua lists 4), one
+# value per column in each row
 ncol=$(echo "$s" | grep '^ RMS' | grep -o ' [1-9] [^ ]' | wc -l)
-check "RMS table has a column per controller ($ncol)" [ "$ncol" -ge 2 ]
+check "RMS table has a column per controller ($ncol of 4)" [ "$ncol" -eq 4 ]
 nval=$(screen | grep '^ heave m/s^2' | grep -Eo '[0-9]+\.[0-9]+' | wc -l)
 check "a heave RMS per controller ($nval of $ncol)" [ "$nval" -eq "$ncol" ]
 check "best value marked" sh -c "screen() { $T capture-pane -p -t tui; }; screen | grep '^ heave' | grep -q '\*'"
@@ -51,8 +52,15 @@ keys - -
 check "speed x0.5" wait_for " x0.5 "
 keys + + + +
 check "speed x10" wait_for " x10 "
-a=$(sim_t); sleep 1; b=$(sim_t)
-check "x10 runs about ten times real time ($a -> $b)" awk -v a="$a" -v b="$b" 'BEGIN { exit !(b - a > 6) }'
+# A paced run never goes faster than its speed, so more than 2 simulated
+# seconds per wall second can only be a speed above x1.  The bound is that
+# loose (x10 is 10) because a loaded machine starves the run: four lanes
+# cost about 0.02 s of CPU per simulated second, so even a tenth of a core
+# gives 5; the wall time is read around the two readings of t, which can
+# only make the rate look lower.
+w0=$(date +%s.%N); a=$(sim_t); sleep 2; b=$(sim_t); w1=$(date +%s.%N)
+check "x10 runs faster than x1 can ($a -> $b s in $(awk -v a="$w0" -v b="$w1" 'BEGIN { printf "%.1f", b - a }') s)" \
+    awk -v a="$a" -v b="$b" -v w0="$w0" -v w1="$w1" 'BEGIN { exit !((b - a) / (w1 - w0) > 2) }'
 
 road=$(screen | head -1 | sed -n 's/.* road \([A-H]\) .*/\1/p')
 next=$(echo "$road" | tr 'A-G' 'B-H')
@@ -77,9 +85,20 @@ check "y scale locked" wait_for "y locked"
 keys y
 check "y scale unlocked" wait_gone "y locked"
 
+# passes T SECONDS: the simulated time gets a simulated second past T (a
+# frozen screen keeps its title and its old t) within SECONDS.
+passes() {
+    n=$(( $2 * 10 ))
+    while [ "$n" -gt 0 ]; do
+        less "$(awk -v t="$1" 'BEGIN { print t + 1 }')" "$(sim_t)" && return 0
+        sleep 0.1
+        n=$((n - 1))
+    done
+    return 1
+}
+tb=$(sim_t)
 keys b B
-sleep 0.3
-check "bumps do not stop it" wait_for "cab roll acceleration"
+check "bumps do not stop it (from t $tb s)" passes "$tb" 10
 
 keys e
 check "export noted" wait_for "exported [0-9]+ rows to cablab-export-"
