@@ -4,8 +4,11 @@
 # (unbounded C recursion before), one whose init does the same, a plugin
 # that takes most of a second per step (a 30 s run would take hours), a
 # program whose failed inner runs hold Lua controllers, a run over its CPU
-# limit.  Each must end within 5 s with status 3 and a message that names
-# the limit; the sanitizer build runs the same script and reports leaks.
+# limit.  Each must end within 5 s of CPU time with status 3 and a message
+# that names the limit; the sanitizer build runs the same script and
+# reports leaks.  CPU time, not wall time: the limits are CPU limits, and
+# a machine running other jobs stretches the wall time of a run, not its
+# CPU time.
 #
 # usage: test_limits.sh CABLAB
 CABLAB=$1
@@ -13,25 +16,26 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT INT TERM
 FAILS=0
 
-# expect NAME STATUS PATTERN -- ARGS...: cablab ARGS within 5 s, exit
-# STATUS, stderr matching PATTERN (grep -E)
+# expect NAME STATUS PATTERN -- ARGS...: cablab ARGS within 5 s of CPU
+# time (user + sys, GNU time), exit STATUS, stderr matching PATTERN
+# (grep -E).  The kill after 60 s of wall time is only a backstop for a
+# run that never ends.
 expect() {
     name=$1 want=$2 pattern=$3
     shift 4
-    start=$(date +%s)
-    timeout -s KILL 10 "$CABLAB" "$@" >"$TMP/out" 2>"$TMP/err"
+    /usr/bin/time -f "%U %S" -o "$TMP/cpu" timeout -s KILL 60 "$CABLAB" "$@" >"$TMP/out" 2>"$TMP/err"
     rc=$?
-    took=$(( $(date +%s) - start ))
+    took=$(tail -n 1 "$TMP/cpu" | awk '{ printf "%.2f", $1 + $2 }')
     if [ "$rc" -ne "$want" ]; then
         echo "FAIL: $name: exit $rc, want $want: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
-    elif [ "$took" -gt 5 ]; then
-        echo "FAIL: $name: took $took s"; FAILS=$((FAILS + 1))
+    elif awk -v t="$took" 'BEGIN { exit !(t > 5) }'; then
+        echo "FAIL: $name: took $took s of CPU"; FAILS=$((FAILS + 1))
     elif ! grep -Eq -- "$pattern" "$TMP/err"; then
         echo "FAIL: $name: stderr lacks /$pattern/: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
     elif grep -q "LeakSanitizer\|AddressSanitizer\|runtime error" "$TMP/err"; then
         echo "FAIL: $name: sanitizer report: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
     else
-        echo "ok: $name: exit $rc in $took s: $(grep -E -- "$pattern" "$TMP/err" | head -1 | cut -c1-160)"
+        echo "ok: $name: exit $rc in $took s of CPU: $(grep -E -- "$pattern" "$TMP/err" | head -1 | cut -c1-160)"
     fi
 }
 
