@@ -4,11 +4,22 @@
  * the fault recorded while the other lanes run on unaffected. */
 #include <math.h>
 #include <string.h>
+#include <sys/resource.h>
 
 #include "run.h"
 #include "sim.h"
 #include "test_lua_util.h"
 #include "testutil.h"
+
+/* CPU time of this process and of the children it has waited for [s]. */
+static double cpu_s(void)
+{
+    struct rusage self, kids;
+    getrusage(RUSAGE_SELF, &self);
+    getrusage(RUSAGE_CHILDREN, &kids);
+    return (double)(self.ru_utime.tv_sec + self.ru_stime.tv_sec + kids.ru_utime.tv_sec + kids.ru_stime.tv_sec) +
+           1e-6 * (double)(self.ru_utime.tv_usec + self.ru_stime.tv_usec + kids.ru_utime.tv_usec + kids.ru_stime.tv_usec);
+}
 
 #define C_SKY 6000.0
 
@@ -126,10 +137,12 @@ static void faults_fall_back(void)
     }
     snprintf(text + used, sizeof text - (size_t)used, " } }\n");
     Script *s = load(tl_write("broken.lua", text), 32u << 20, &scn);
-    double t0 = tl_now();
+    double t0 = cpu_s();
     Sim *sim = run(s, &scn, NULL);
-    double elapsed = tl_now() - t0;
-    CHECK(elapsed < 5, "the run with a looping and a hogging controller took %.2f s", elapsed);
+    double spent = cpu_s() - t0;
+    /* the limits stop the loop and the hog within their budgets: about
+     * 0.3 s of CPU in all; 5 s would be a limit that did not hold */
+    CHECK(spent < 5, "the run with a looping and a hogging controller took %.2f s of CPU", spent);
     MetricsResult passive = result(sim, 0);
     for (int i = 0; i < NBROKEN; i++) {
         Lane *l = sim_lane(sim, 2 + i);
@@ -169,23 +182,32 @@ static void fault_nan_scenario(void)
     script_free(s);
 }
 
-/* A hot reload frees the old Script while its controllers still run. */
+/* A hot reload frees the old Script while its controllers still run.  The
+ * controller counts its steps from init and asks that count as force 1, so
+ * the request shows whether a reset ran init again. */
 static void script_outlived_by_controller(void)
 {
     Scenario scn;
     char err[512];
+    tl_write("count.lua", "return cablab.controller {\n"
+                          "  init = function(self) self.n = 0 end,\n"
+                          "  step = function(self, s) self.n = self.n + 1 return self.n, 0, 0, 0 end }\n");
     Script *s = load(tl_write("life.lua", "return cablab.scenario { duration = 1, settle = 0.1,\n"
-                                          "  controllers = { 'plugins/skyhook.lua' } }\n"), 0, &scn);
+                                          "  controllers = { 'count.lua' } }\n"), 0, &scn);
     Sim *sim = sim_new(&scn, err, sizeof err);
-    Ctrl *c = sim ? script_make_ctrl(s, &scn, sim_model(sim), "plugins/skyhook.lua", err, sizeof err) : NULL;
+    Ctrl *c = sim ? script_make_ctrl(s, &scn, sim_model(sim), "count.lua", err, sizeof err) : NULL;
     CHECK(c != NULL, "controller: %s", err);
     if (!c) return;
     sim_add_lane(sim, c);
     script_free(s);
+    Lane *l = sim_lane(sim, 0);
     int ok = 1;
     for (int k = 0; k < 200 && ok; k++) ok = sim_step(sim) == 0;
-    CHECK(ok && !sim_lane(sim, 0)->fallback, "the controller runs on after script_free");
-    CHECK(sim_restart(sim) == 0 && sim_step(sim) == 0, "reset calls init again");
+    CHECK(ok && !l->fallback && l->u_req[0] == 200, "the controller runs on after script_free (step %g of 200)",
+          l->u_req[0]);
+    ok = sim_restart(sim) == 0 && sim_step(sim) == 0;
+    CHECK(ok && !l->fallback && l->u_req[0] == 1, "reset calls init again: the first step after it counts %g, want 1",
+          l->u_req[0]);
     sim_free(sim);
 }
 
