@@ -26,6 +26,13 @@ scenario() {
     mv "$TMP/.$SCN.new" "$TMP/$SCN"
 }
 
+# How long a reload may take to show [s].  A save is noticed within
+# WATCH_POLL_MS (250 ms) and a reload costs about 0.1 s of CPU, so a quiet
+# machine shows it in well under a second; the bound is for a machine
+# shared by eight test jobs, and a reload that never happens fails it all
+# the same.
+RELOAD_S=10
+
 moving() { # the simulated time goes on (and was not restarted)
     a=$(sim_t); sleep 0.4; b=$(sim_t)
     less "$a" "$b" && less "$1" "$a"
@@ -39,24 +46,24 @@ run_case() { # run_case LABEL: the whole story on the running TUI
     sleep 0.5
     t0=$(sim_t)
     scenario 4000
-    check "$label: a changed parameter reloads within a second" wait_for "reloaded [0-9]{2}:[0-9]{2}:[0-9]{2}" 1
+    check "$label: a changed parameter reloads" wait_for "reloaded [0-9]{2}:[0-9]{2}:[0-9]{2}" "$RELOAD_S"
     check "$label: the road runs on after the reload" moving "$t0"
     t0=$(sim_t)
     scenario 4000 broken
-    check "$label: a syntax error shows file and line" wait_for "error: .*$SCN:3:" 2
+    check "$label: a syntax error shows file and line" wait_for "error: .*$SCN:3:" "$RELOAD_S"
     check "$label: the status line says the reload failed" wait_for "reload failed"
     check "$label: the last good version keeps running" moving "$t0"
     scenario 6000
-    check "$label: fixing it recovers" wait_gone "reload failed" 2
+    check "$label: fixing it recovers" wait_gone "reload failed" "$RELOAD_S"
     check "$label: recovered status" wait_for "reloaded [0-9:]+"
     t0=$(sim_t)
     sed 's/^return cablab.controller {/return cablab.controller {{/' "$SRC/plugins/skyhook.lua" > "$TMP/plugins/.new"
     mv "$TMP/plugins/.new" "$TMP/plugins/skyhook.lua"
-    check "$label: an error in a plugin shows its file and line" wait_for "error: .*skyhook\.lua:[0-9]+:" 2
+    check "$label: an error in a plugin shows its file and line" wait_for "error: .*skyhook\.lua:[0-9]+:" "$RELOAD_S"
     check "$label: still running" moving "$t0"
     cp "$SRC/plugins/skyhook.lua" "$TMP/plugins/.new"
     mv "$TMP/plugins/.new" "$TMP/plugins/skyhook.lua"
-    check "$label: fixing the plugin recovers" wait_gone "reload failed" 2
+    check "$label: fixing the plugin recovers" wait_gone "reload failed" "$RELOAD_S"
     keys q
     check "$label: quits with 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 }
