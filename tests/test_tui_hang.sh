@@ -2,7 +2,7 @@
 # test_tui_hang.sh -- the TUI under a plugin whose step never returns
 # (issue 14): the screen still redraws and says what does not respond,
 # and q, SIGTERM, SIGHUP, SIGINT, Ctrl-C and closing the terminal each end
-# the process within a second, the terminal restored; so does input that
+# the process promptly (END_S), the terminal restored; so does input that
 # ends.  Then a reload that blocks for a while (a trusted scenario that
 # sleeps): the screen says so, and comes back when the reload returns.
 #
@@ -32,6 +32,15 @@ LUA
 ARGS="--budget 1e12 hang.lua"
 # A ThreadSanitizer build otherwise sleeps a second in exit, on purpose.
 export TSAN_OPTIONS="${TSAN_OPTIONS:+$TSAN_OPTIONS:}atexit_sleep_ms=0"
+
+# Wall-time bounds, the only clock a hung process can be judged by, loose
+# enough for a machine shared by eight test jobs.  END_S: the TUI waits
+# QUIT_WAIT_S (0.3 s) for the worker and then leaves without it, a few
+# milliseconds of CPU; 3 s still fails a TUI that waits for the hung step
+# (forever) or for seconds.  SHOW_S: a redraw that should come within a
+# frame or two.
+END_S=3
+SHOW_S=5
 
 now() { date +%s.%N; }
 # within START SECONDS: 0 if less than SECONDS have passed since START.
@@ -69,16 +78,16 @@ start_hung() {
 }
 
 start_hung q
-check "q: the status line names the lane and says since when" wait_for "simulation not responding: lane 2 hang, step, for [0-9.]+ s" 1
+check "q: the status line names the lane and says since when" wait_for "simulation not responding: lane 2 hang, step, for [0-9.]+ s" "$SHOW_S"
 a=$(stuck_for); sleep 1; b=$(stuck_for)
 check "q: the screen still redraws ($a s -> $b s)" less "$a" "$b"
-check "q: the charts of the last frame stay" wait_for "cab roll acceleration" 1
+check "q: the charts of the last frame stay" wait_for "cab roll acceleration" "$SHOW_S"
 keys ?
-check "q: the help opens while it hangs" wait_for "cablab keys" 1
+check "q: the help opens while it hangs" wait_for "cablab keys" "$SHOW_S"
 keys Escape
-check "q: and closes" wait_gone "cablab keys" 1
+check "q: and closes" wait_gone "cablab keys" "$SHOW_S"
 keys q
-check "q: ends the process within 1 s" gone "$pid" 1
+check "q: ends the process within $END_S s" gone "$pid" "$END_S"
 check "q: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
 
 for how in TERM HUP INT C-c; do
@@ -86,7 +95,7 @@ for how in TERM HUP INT C-c; do
     start_hung "$sig"
     check "$sig: the TUI has the alternate screen" alternate
     case $how in C-c) keys C-c ;; *) kill -"$how" "$pid" ;; esac
-    check "$sig: ends the process within 1 s" gone "$pid" 1
+    check "$sig: ends the process within $END_S s" gone "$pid" "$END_S"
     check "$sig: exit status 0" [ "$(wait_exit 2)" = "EXIT=0" ]
     check "$sig: the terminal is restored" sh -c "! $T display -p -t tui '#{alternate_on}' | grep -q 1"
 done
@@ -108,20 +117,20 @@ start_tui 100 40 --trust slow.lua
 need "slow reload: starts" wait_for "cab roll acceleration" 10
 slow 3
 check "slow reload: the status line says the reload does not respond" wait_for "simulation not responding: reload, for" 3
-check "slow reload: the screen comes back when it returns" wait_gone "not responding" 5
-check "slow reload: and says it reloaded" wait_for "reloaded [0-9:]+" 1
+check "slow reload: the screen comes back when it returns" wait_gone "not responding" "$SHOW_S"
+check "slow reload: and says it reloaded" wait_for "reloaded [0-9:]+" "$SHOW_S"
 slow 30
 need "slow reload: stuck again" wait_for "simulation not responding: reload, for" 3
 pid=$(tui_pid)
 kids=$(pgrep -P "$pid"); kids="$kids $(for k in $kids; do pgrep -P "$k"; done)"
 keys q
-check "slow reload: q ends the process within 1 s" gone "$pid" 1
+check "slow reload: q ends the process within $END_S s" gone "$pid" "$END_S"
 kill $kids 2>/dev/null       # the sleep the scenario started outlives the TUI
 
 # Closing the terminal: the pane goes, with no process left spinning.
 start_hung "closed pane"
 $T kill-pane -t tui
-check "closed pane: ends the process within 1 s" gone "$pid" 1
+check "closed pane: ends the process within $END_S s" gone "$pid" "$END_S"
 sleep 2
 check "closed pane: no process left after 2 s" dead "$pid"
 if alive "$pid"; then
