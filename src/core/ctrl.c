@@ -64,3 +64,5 @@ static int passive_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
 static const CtrlOps passive_ops = { passive_step, NULL, NULL, NULL };
 
 Ctrl *ctrl_passive_new(void) { return ctrl_new(&passive_ops, NULL, "passive"); }
+
+int ctrl_reads_sensors(const Ctrl *c) { return c->ops != &passive_ops; }

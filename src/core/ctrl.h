@@ -76,4 +76,8 @@ void ctrl_reset(Ctrl *c);
 /* The passive truck: no request, the damper follows its curve. */
 Ctrl *ctrl_passive_new(void);
 
+/* Whether c's step reads its Sensors.  The passive controller does not: the
+ * runner then builds no sensor view for it and passes NULL. */
+int ctrl_reads_sensors(const Ctrl *c);
+
 #endif

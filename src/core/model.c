@@ -211,6 +211,8 @@ void model_deriv(const Model *m, const double x[NX], const double road[NWHEEL],
             double travel = defl - m->defl0[e], over = fabs(travel) - m->p.s_max;
             double passive = damper_force(&m->damper[e], rate);
             double applied = actuator_apply(act, passive, u ? u[i] : 0, &fo->mount_excess[i]);
+            fo->mount_travel[i] = travel;
+            fo->mount_rate[i] = rate;
             fo->mount_passive[i] = passive;
             fo->mount_damper[i] = applied;
             fo->on_bumpstop[i] = over > 0;

@@ -36,10 +36,13 @@ typedef struct Model {
     double f0[NELEM];           /* static element forces [N] */
 } Model;
 
-/* What one evaluation of the equations of motion found, for sensors and
- * metrics.  Forces are compressive-positive. */
+/* What one evaluation of the equations of motion found: the runner keeps
+ * the one at the end of each step, and the sensors and the metrics read it
+ * instead of evaluating the elements again.  Forces are compressive-positive. */
 typedef struct ModelForces {
     double elem[NELEM];             /* total element forces */
+    double mount_travel[NMOUNT];    /* compression from static [m] */
+    double mount_rate[NMOUNT];      /* compression rate [m/s] */
     double mount_passive[NMOUNT];   /* what the passive mount damper would give */
     double mount_damper[NMOUNT];    /* what the controlled damper gives */
     double mount_excess[NMOUNT];    /* |requested - applied| */

@@ -5,6 +5,12 @@
  * the request through the actuator lag, take one RK4 step, evaluate the
  * forces at the new state, feed the metrics.  The road is advanced once per
  * step for all lanes.
+ *
+ * That one evaluation at the end of a step (Lane.forces: element forces,
+ * mount travel and rate, the passive damper force) is what the metrics of
+ * this step and the sensors of the next read, so the elements are evaluated
+ * once per step outside the integrator; a lane whose controller reads no
+ * sensors (passive) gets no sensor view at all.
  */
 #include "sim.h"
 
@@ -205,7 +211,7 @@ void sim_replace_ctrl(Sim *sim, int lane, Ctrl *c)
 void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
 {
     const Model *m = &sim->model;
-    double defl[NELEM], rate[NELEM];
+    const ModelForces *f = &l->forces;
     s->t = sim->t;
     s->dt = sim->scn.dt;
     s->speed = road_speed(sim->road);
@@ -217,14 +223,12 @@ void sim_sensors(const Sim *sim, const Lane *l, Sensors *s)
         s->cab_vel[r] = l->x[NQ + Q_ZC + r];
         s->cab_acc[r] = l->xdot[NQ + Q_ZC + r];
     }
-    model_deflections(m, l->x, sim->road_now, defl);
-    model_deflections(m, l->x + NQ, (const double[NWHEEL]){ 0 }, rate);
     for (int i = 0; i < NMOUNT; i++) {
-        s->mount_travel[i] = defl[E_MOUNT + i] - m->defl0[E_MOUNT + i];
-        s->mount_vel[i] = rate[E_MOUNT + i];
-        s->mount_passive[i] = damper_force(&m->damper[E_MOUNT + i], rate[E_MOUNT + i]);
+        s->mount_travel[i] = f->mount_travel[i];
+        s->mount_vel[i] = f->mount_rate[i];
+        s->mount_passive[i] = f->mount_passive[i];
         actuator_band(&sim->scn.actuator, s->mount_passive[i], &s->band_lo[i], &s->band_hi[i]);
-        s->tire_force[i] = l->forces.elem[E_TIRE + i];
+        s->tire_force[i] = f->elem[E_TIRE + i];
         s->road[i] = sim->road_now[i];
     }
     memcpy(s->road_ahead, sim->ahead_now, sizeof s->road_ahead);
@@ -250,11 +254,12 @@ static void ask_controller(Sim *sim, Lane *l)
     Sensors s;
     double u[NMOUNT] = { 0 };
     if (!l->fallback) {
-        sim_sensors(sim, l, &s);
+        int reads = ctrl_reads_sensors(l->ctrl);
+        if (reads) sim_sensors(sim, l, &s);
         l->ctrl->err[0] = 0;
         double t0 = now_s();
         publish(sim, (int)(l - sim->lanes));
-        int rc = l->ctrl->ops->step(l->ctrl, &s, u);
+        int rc = l->ctrl->ops->step(l->ctrl, reads ? &s : NULL, u);
         publish(sim, -1);
         l->step_time_s = now_s() - t0;
         l->ctrl_time_s += l->step_time_s;
@@ -300,16 +305,14 @@ static int check_state(Sim *sim, const Lane *l)
     return 0;
 }
 
-static void feed_metrics(Sim *sim, Lane *l, const double road[NWHEEL])
+static void feed_metrics(Sim *sim, Lane *l)
 {
     const Model *m = &sim->model;
     MetricsSample ms;
-    double defl[NELEM];
-    model_deflections(m, l->x, road, defl);
     ms.n_clipped = 0;
     ms.clip_excess = 0;
     for (int i = 0; i < NMOUNT; i++) {
-        ms.mount_travel[i] = defl[E_MOUNT + i] - m->defl0[E_MOUNT + i];
+        ms.mount_travel[i] = l->forces.mount_travel[i];
         ms.on_bumpstop[i] = l->forces.on_bumpstop[i];
         ms.tire_force[i] = l->forces.elem[E_TIRE + i];
         ms.tire_static[i] = m->f0[E_TIRE + i];
@@ -347,7 +350,7 @@ int sim_step(Sim *sim)
     memcpy(sim->road_now, next, sizeof next);
     read_ahead(sim);
     for (int k = 0; k < sim->nlanes; k++)
-        if (sim->lanes[k].enabled) feed_metrics(sim, &sim->lanes[k], next);
+        if (sim->lanes[k].enabled) feed_metrics(sim, &sim->lanes[k]);
     return 0;
 }
 
@@ -386,6 +389,11 @@ void sim_take(Sim *sim, const Scenario *s, const Model *m)
     for (int k = 0; k < sim->nlanes; k++)
         for (int j = 0; j < NQ; j++) sim->lanes[k].x[j] += m->q0[j] - sim->model.q0[j];
     sim->model = *m;
+    /* the sensors read the forces of the last step: those of the new truck */
+    for (int k = 0; k < sim->nlanes; k++) {
+        Lane *l = &sim->lanes[k];
+        model_deriv(&sim->model, l->x, sim->road_now, &sim->scn.actuator, l->u_cmd, l->xdot, &l->forces);
+    }
 }
 
 void sim_metrics_restart(Sim *sim)

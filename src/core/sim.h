@@ -42,7 +42,8 @@ typedef struct Lane {
     double xdot[NX];             /* at the end of the last step */
     double u_req[NMOUNT];        /* what the controller asked */
     double u_cmd[NMOUNT];        /* after the actuator lag */
-    ModelForces forces;          /* at the end of the last step */
+    ModelForces forces;          /* at the end of the last step (or reload): read by
+                                  * the metrics and the next sensor view */
     Metrics metrics;
     double since;                /* time the metrics count from (before settle) [s] */
     double step_time_s;          /* controller compute time, last step */
@@ -150,7 +151,8 @@ Lane *sim_lane(Sim *sim, int i);
 Road *sim_road(Sim *sim);
 const Model *sim_model(const Sim *sim);
 const Scenario *sim_scenario(const Sim *sim);
-/* Sensor view of a lane now (what its controller will see next step). */
+/* Sensor view of a lane now (what its controller will see next step),
+ * from its state and Lane.forces: no element is evaluated again. */
 void sim_sensors(const Sim *sim, const Lane *lane, Sensors *s);
 
 #endif
