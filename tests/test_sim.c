@@ -1,7 +1,8 @@
 /*
  * test_sim.c -- the runner and the integration: results do not depend on
- * the step, lanes in lockstep see one road, and the weighted allocation
- * makes the axis commands it was asked for.
+ * the step, lanes in lockstep see one road, the sensor view is the
+ * lane's state's, and the weighted allocation makes the axis commands it
+ * was asked for.
  */
 #include <math.h>
 #include <stdio.h>
@@ -51,19 +52,80 @@ static void test_step_independence(void)
  * share one road and nothing else. */
 static void test_lockstep(void)
 {
+    static const char *const names[] = { "pid", "passive", "pid" };
     Scenario s;
     char err[256];
-    MetricsResult r0, r1;
+    MetricsResult r0, r1, rp;
     scenario_default(&s);
     s.duration = 5;
     Sim *sim = sim_new(&s, err, sizeof err);
-    sim_add_lane(sim, builtin_new("pid", &s, sim_model(sim), err, sizeof err));
-    sim_add_lane(sim, builtin_new("passive", &s, sim_model(sim), err, sizeof err));
-    sim_add_lane(sim, builtin_new("pid", &s, sim_model(sim), err, sizeof err));
-    for (int k = 0; k < 5000; k++) sim_step(sim);
+    CHECK(sim != NULL, "sim: %s", err);
+    if (!sim) return;
+    for (int i = 0; i < 3; i++) {
+        Ctrl *c = builtin_new(names[i], &s, sim_model(sim), err, sizeof err);
+        CHECK(c != NULL, "lane %d, %s: %s", i, names[i], err);
+        if (!c) goto done;
+        CHECK(sim_add_lane(sim, c) == i, "lane %d, %s: added", i, names[i]);
+    }
+    int rc = 0;
+    long k = 0;
+    while (k < 5000 && rc == 0) rc = sim_step(sim), k++;
+    CHECK(rc == 0, "5000 steps: step %ld failed: %s", k, sim_error(sim));
     metrics_result(&sim_lane(sim, 0)->metrics, &r0);
+    metrics_result(&sim_lane(sim, 1)->metrics, &rp);
     metrics_result(&sim_lane(sim, 2)->metrics, &r1);
+    CHECK(r0.rms[0] > 0 && r0.rms[0] != rp.rms[0], "the PID lanes ran, and not as passive (heave RMS %g, passive %g)",
+          r0.rms[0], rp.rms[0]);
     CHECK(memcmp(r0.rms, r1.rms, sizeof r0.rms) == 0, "same controller, same road, same result");
+done:
+    sim_free(sim);
+}
+
+/* The sensor view is read from the one evaluation of the elements at the
+ * end of a step (Lane.forces), not evaluated again: it must be exactly that
+ * of the lane's state now, after steps and after a new truck is taken over
+ * (a reload), when the forces of the last step belong to the old truck. */
+static void check_view(Sim *sim, const char *when)
+{
+    static const double zero[NWHEEL] = { 0 };
+    const Model *m = sim_model(sim);
+    const Lane *l = sim_lane(sim, 0);
+    Sensors v;
+    ModelForces f;
+    double defl[NELEM], rate[NELEM], xdot[NX];
+    sim_sensors(sim, l, &v);
+    model_deflections(m, l->x, v.road, defl);
+    model_deflections(m, l->x + NQ, zero, rate);
+    model_deriv(m, l->x, v.road, &sim_scenario(sim)->actuator, l->u_cmd, xdot, &f);
+    int ok = 1;
+    for (int i = 0; i < NMOUNT; i++) {
+        int e = E_MOUNT + i;
+        ok &= v.mount_travel[i] == defl[e] - m->defl0[e] && v.mount_vel[i] == rate[e] &&
+              v.mount_passive[i] == damper_force(&m->damper[e], rate[e]) && v.tire_force[i] == f.elem[E_TIRE + i];
+    }
+    for (int r = 0; r < 3; r++) ok &= v.cab_acc[r] == xdot[NQ + Q_ZC + r];
+    CHECK(ok, "%s: the sensor view is the state's (mount 1 travel %.17g, from the state %.17g; cab heave acc %.17g, %.17g)",
+          when, v.mount_travel[0], defl[E_MOUNT] - m->defl0[E_MOUNT], v.cab_acc[0], xdot[NQ + Q_ZC]);
+}
+
+static void test_sensors_of_state(void)
+{
+    Scenario s, heavier;
+    Model m;
+    char err[256];
+    int status, rc = 0;
+    scenario_default(&s);
+    Sim *sim = sim_build(&s, NULL, NULL, &status, err, sizeof err);
+    CHECK(sim != NULL, "sim: %s", err);
+    if (!sim) return;
+    for (int k = 0; k < 300 && rc == 0; k++) rc = sim_step(sim);
+    CHECK(rc == 0, "300 steps: %s", sim_error(sim));
+    check_view(sim, "after 300 steps");
+    heavier = s;
+    heavier.vehicle.m_cab *= 1.3;
+    CHECK(sim_model_for(sim, &heavier, &m, err, sizeof err) == 0, "a heavier cab: %s", err);
+    sim_take(sim, &heavier, &m);
+    check_view(sim, "after a heavier cab is taken over");
     sim_free(sim);
 }
 
@@ -161,6 +223,7 @@ int main(void)
     test_fuzzy_on_off();
     test_step_independence();
     test_lockstep();
+    test_sensors_of_state();
     test_allocation();
     return tu_done("test_sim");
 }
