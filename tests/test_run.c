@@ -9,8 +9,8 @@
  *     its state) and restarts the figures from the reload;
  *   - a new cab mass rebuilds the truck without a jolt: the trucks keep
  *     their deviation from equilibrium;
- *   - a new wheelbase restarts the run, so the rear wheels read the road
- *     at the new wheelbase;
+ *   - a new wheelbase restarts the run, and the rear wheels read the road
+ *     the front ones read L/u earlier, L the new wheelbase;
  *   - 100 reloads of a scenario whose load leaves failed inner runs holding
  *     Lua controllers keep the resident memory bounded (each state is
  *     closed when its last controller goes).
@@ -66,6 +66,54 @@ static void steps(Run *r, double seconds)
             CHECK(0, "steps: %s", sim_error(run_sim(r)));
             return;
         }
+}
+
+/* The rear wheels meet what the front ones met L/u earlier, L the
+ * wheelbase of the truck now running: over 1.5 s the road under each rear
+ * wheel, as the truck gets it (its sensor view), is the front wheel's of
+ * its side delayed by L/u, interpolated between the steps, at several
+ * times; delayed by the wheelbase with the old d1 it is not. */
+static void rear_follows_front(Run *r, double old_d1)
+{
+    enum { T_MAX_MS = 1500 };
+    static double front[T_MAX_MS + 1][2], rear[T_MAX_MS + 1][2];
+    const double times[] = { 0.6, 0.8, 1.0, 1.2, 1.4 };
+    Sim *sim = run_sim(r);
+    const double dt = sim_scenario(sim)->dt, u = sim_scenario(sim)->road.speed;
+    const double d2 = sim_model(sim)->p.d2, L = sim_model(sim)->p.d1 + d2, L_old = old_d1 + d2;
+    long n = lround(T_MAX_MS * 1e-3 / dt);
+    CHECK(dt == 1e-3, "the scenario steps 1 ms (%g s)", dt);
+    if (dt != 1e-3) return;
+    double err = 0, err_old = 0, max_h = 0;
+    for (long k = 0; k <= n; k++) {
+        Sensors s;
+        if (k && run_step(r)) {
+            CHECK(0, "steps: %s", sim_error(sim));
+            return;
+        }
+        sim_sensors(sim, sim_lane(sim, 0), &s);
+        /* wheels 1 FL, 2 FR, 3 RR, 4 RL: RR follows FR, RL follows FL */
+        front[k][0] = s.road[0], front[k][1] = s.road[1];
+        rear[k][0] = s.road[3], rear[k][1] = s.road[2];
+    }
+    for (size_t i = 0; i < sizeof times / sizeof times[0]; i++) {
+        long k = lround(times[i] / dt);
+        for (int side = 0; side < 2; side++) {
+            double at = (times[i] - L / u) / dt, at_old = (times[i] - L_old / u) / dt;
+            long j = (long)floor(at), j_old = (long)floor(at_old);
+            double w = at - (double)j, w_old = at_old - (double)j_old;
+            double delayed = (1 - w) * front[j][side] + w * front[j + 1][side];
+            double delayed_old = (1 - w_old) * front[j_old][side] + w_old * front[j_old + 1][side];
+            err = fmax(err, fabs(rear[k][side] - delayed));
+            err_old = fmax(err_old, fabs(rear[k][side] - delayed_old));
+            max_h = fmax(max_h, fabs(rear[k][side]));
+        }
+    }
+    /* the interpolation between 1 cm of road costs well under a micrometre
+     * on a class B road; the old wheelbase is 20 cm off */
+    CHECK(err < 1e-6 && err_old > 100 * err,
+          "the rear wheels read the road L = %.2f m behind the front (off by %.2g m at most; by %.2g m with L = %.2f m; "
+          "heights up to %.2g m)", L, err, err_old, L_old, max_h);
 }
 
 /* Every lane's state and controller, for "nothing changed". */
@@ -186,7 +234,7 @@ static void changed_reloads(void)
           "a new wheelbase restarts the run: %s", err);
     CHECK(sim_time(run_sim(r)) == 0, "from t = 0");
     CHECK(sim_model(run_sim(r))->p.d1 == 2.6, "with the new d1");
-    steps(r, 0.5);
+    rear_follows_front(r, 2.4);
     run_free(r);
 }
 
