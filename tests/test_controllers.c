@@ -2,9 +2,10 @@
  * test_controllers.c -- the shipped paper scenarios, run as a user runs them
  * (through the run pipeline): every controller stays honest to the
  * semi-active damper at every step, travel stays inside the bump stops on
- * the random roads, the cab RMS of every controller is where
- * docs/controllers.md says it is (so a change that moves a published
- * figure is seen), and pid, fuzzy_pid and mpc each ride better than passive.
+ * the random roads, pid, fuzzy_pid and mpc each ride better than passive,
+ * and, as a regression pin rather than a physical check, the cab RMS of
+ * every controller is where docs/controllers.md publishes it (so a change
+ * that moves a published figure is seen).
  * Against the two clipped laws: on every paper road the MPC's cab RMS is
  * below both skyhook's and the clipped LQR's on every axis that moves, and
  * its ISO 2631 weighted RMS below passive's on every axis.
@@ -22,24 +23,32 @@
 /* The published figures have four digits; this is their last one and a half. */
 #define PIN_REL 2e-3
 
-/* The cab RMS (heave, pitch, roll) docs/controllers.md publishes for each
- * scenario, in its full length. */
-typedef struct Pinned {
+/* REGRESSION PINS, not physics.  The cab RMS (heave, pitch, roll; -1: not
+ * pinned) of the tables of docs/controllers.md, "Results on the paper
+ * scenarios", which are cablab's own output (`cablab run
+ * scenarios/paper_*.lua`, full length) when they were written.  They say
+ * nothing about whether the figures are right, only that the program still
+ * prints what the docs publish: a change that moves them rewrites those
+ * tables and these rows together.  What the figures must satisfy whatever
+ * they are (an honest damper, no bump-stop hits on the random roads, every
+ * controller below passive, the MPC below both clipped laws) is checked
+ * apart from them. */
+typedef struct RegressionPin {
     const char *controller;
     double rms[3];
-} Pinned;
+} RegressionPin;
 
-static const Pinned class_a[] = {
+static const RegressionPin class_a[] = {
     { "passive", { 0.2731, 0.1830, 0.0903 } }, { "pid", { 0.2274, 0.1498, 0.0743 } },
     { "fuzzy_pid", { 0.2205, 0.1447, 0.0627 } }, { "mpc", { 0.1823, 0.1054, 0.0427 } },
     { "skyhook", { 0.1831, 0.1059, 0.0434 } }, { NULL, { 0 } },
 };
-static const Pinned class_b[] = {
+static const RegressionPin class_b[] = {
     { "passive", { 0.2655, 0.1793, 0.1479 } }, { "pid", { 0.2085, 0.1300, 0.1068 } },
     { "fuzzy_pid", { 0.1924, 0.1306, 0.1032 } }, { "mpc", { 0.1860, 0.1036, 0.0734 } },
     { "skyhook", { 0.1929, 0.1093, 0.0820 } }, { NULL, { 0 } },
 };
-static const Pinned bump[] = {
+static const RegressionPin bump[] = {
     { "passive", { 3.6434, 6.7265, -1 } }, { "pid", { 2.4109, 4.4251, -1 } },
     { "fuzzy_pid", { 2.4107, 4.4437, -1 } }, { "mpc", { 2.1210, 3.5133, -1 } },
     { "skyhook", { 2.3042, 3.7413, -1 } }, { NULL, { 0 } },
@@ -66,7 +75,7 @@ static int count_pushing(void *ud, Sim *sim)
     return 0;
 }
 
-static void check_scenario(const char *path, const Pinned *pins, int random_road)
+static void check_scenario(const char *path, const RegressionPin *pins, int random_road)
 {
     ScriptOpts o;
     Run *run;
@@ -93,13 +102,15 @@ static void check_scenario(const char *path, const Pinned *pins, int random_road
         if (random_road)
             CHECK(r.bumpstop_hits == 0, "%s: %s hits the bump stop %d times (travel %.1f mm)", path, name,
                   r.bumpstop_hits, r.mount_travel_max_mm);
-        const Pinned *p = pins;
+        const RegressionPin *p = pins;
         while (p->controller && strcmp(p->controller, name)) p++;
         CHECK(p->controller != NULL, "%s: %s has published figures", path, name);
         for (int a = 0; p->controller && a < 3; a++)
             if (p->rms[a] >= 0)
                 CHECK(fabs(r.rms[a] - p->rms[a]) <= PIN_REL * p->rms[a],
-                      "%s: %s cab RMS on axis %d is %.4f, published %.4f", path, name, a, r.rms[a], p->rms[a]);
+                      "%s: %s cab RMS on axis %d is %.4f, docs/controllers.md publishes %.4f (a regression pin: "
+                      "a change that moves it updates those tables and this one)", path, name, a, r.rms[a],
+                      p->rms[a]);
         if (strcmp(name, "passive") == 0) continue;
         CHECK(r.rms[0] < pr.rms[0], "%s: %s cab heave RMS %.4f below passive %.4f", path, name, r.rms[0],
               pr.rms[0]);
