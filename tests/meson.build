@@ -93,6 +93,13 @@ foreach t : program_tests
     workdir : meson.project_source_root(), suite : t[2])
 endforeach
 
+# The Slurm job array of docs/batch.md, as written and scaled down, on a
+# one-node cluster the test starts and stops itself (munged, slurmctld,
+# slurmd of Debian's munge and slurm-wlm; skipped without slurmctld): the
+# merged CSV is the -j 2 run's, and a failed task's variants are named.
+test('test_slurm', find_program('test_slurm.sh'), args : [cablab_exe], depends : cablab_exe, timeout : 600,
+  workdir : meson.project_source_root(), suite : 'slurm')
+
 # docs/cli.md holds every command's current --help (tools/cli_help.py
 # --write brings it up to date).
 test('test_help_docs', find_program('python3'),
