@@ -62,7 +62,7 @@ static void test_lockstep(void)
     CHECK(sim != NULL, "sim: %s", err);
     if (!sim) return;
     for (int i = 0; i < 3; i++) {
-        Ctrl *c = builtin_new(names[i], &s, sim_model(sim), err, sizeof err);
+        Ctrl *c = scenario_ctrl_new(&s, names[i], sim_model(sim), err, sizeof err);
         CHECK(c != NULL, "lane %d, %s: %s", i, names[i], err);
         if (!c) goto done;
         CHECK(sim_add_lane(sim, c) == i, "lane %d, %s: added", i, names[i]);
