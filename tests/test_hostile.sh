@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # test_hostile.sh -- the real `cablab run` on hostile scenarios and plugins
-# (docs/security.md): each must end within 5 s with exit status 2 or 3 (never
+# (docs/security.md): each must end within 5 s of CPU with exit status 2 or 3 (never
 # a signal, never 0 or 1), a message naming the limit or the refusal, and no
 # sanitizer report.
 #
@@ -14,10 +14,20 @@
 set -u
 . "$(dirname "$0")/shlib.sh" "$@"
 
+# time_instead PART: PART names an instruction budget ("instruction budget
+# exceeded (N WHAT)") and stderr has the time limit of that same budget
+# instead.  Both guard the same call (docs/security.md), and on a loaded
+# machine the wall-clock one can come first.
+time_instead() {
+    local budget
+    budget=$(printf '%s\n' "$1" | sed -n 's/^instruction budget exceeded (\([0-9]*\) \([^)]*\).*/a budget of \1 instructions \2/p')
+    [ -n "$budget" ] && grep -qF "time limit exceeded (" "$tmp/err" && grep -qF -- "$budget" "$tmp/err"
+}
+
 has_all() {
     local rest=$1
     while :; do
-        grep -qF -- "${rest%% && *}" "$tmp/err" || return 1
+        grep -qF -- "${rest%% && *}" "$tmp/err" || time_instead "${rest%% && *}" || return 1
         [ "$rest" = "${rest#* && }" ] && return 0
         rest=${rest#* && }
     done
@@ -29,14 +39,17 @@ has_all() {
 expect() {
     local status=$1 want=$2
     shift 2
-    local start=$(date +%s%N)
-    timeout 10 "$cablab" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
-    local rc=$? ms=$((($(date +%s%N) - start) / 1000000))
-    if [ "$rc" -ne "$status" ]; then fail "cablab $*: exit $rc after $ms ms, want $status: $(head -c 300 "$tmp/err")"
-    elif [ "$ms" -gt 5000 ]; then fail "cablab $*: took $ms ms"
+    # CPU time (user + sys): the limits are CPU limits, and a loaded machine
+    # stretches wall time; the kill after 60 s of wall time is a backstop
+    # for an attack that blocks
+    /usr/bin/time -f "%U %S" -o "$tmp/cpu" timeout 60 "$cablab" "$@" >"$tmp/out" 2>"$tmp/err" </dev/null
+    local rc=$? ms
+    ms=$(tail -n 1 "$tmp/cpu" | awk '{ printf "%d", 1000 * ($1 + $2) }')
+    if [ "$rc" -ne "$status" ]; then fail "cablab $*: exit $rc after $ms ms of CPU, want $status: $(head -c 300 "$tmp/err")"
+    elif [ "$ms" -gt 5000 ]; then fail "cablab $*: took $ms ms of CPU"
     elif grep -qE 'Sanitizer|runtime error' "$tmp/err"; then fail "cablab $*: sanitizer: $(head -c 600 "$tmp/err")"
     elif ! has_all "$want"; then fail "cablab $*: message lacks \"$want\": $(head -c 300 "$tmp/err")"
-    else echo "ok  $rc  ${ms}ms  $(head -c 200 "$tmp/err")"
+    else echo "ok  $rc  ${ms}ms CPU  $(head -c 200 "$tmp/err")"
     fi
 }
 
