@@ -32,9 +32,12 @@ lua_tests = [
   'test_run',
   'test_hostile',
 ]
+# The timeout is a backstop for a hang, not a bound on speed:
+# test_controllers runs the paper scenarios in full, about 11 s of CPU, ten
+# times that under the sanitizers, and more on a machine running other jobs.
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
-  test(t, exe, timeout : 120, workdir : meson.project_source_root(), suite : 'lua')
+  test(t, exe, timeout : 600, workdir : meson.project_source_root(), suite : 'lua')
 endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
