@@ -32,9 +32,12 @@ lua_tests = [
   'test_run',
   'test_hostile',
 ]
+# The timeout is a backstop for a hang, not a bound on speed:
+# test_controllers runs the paper scenarios in full, about 11 s of CPU, ten
+# times that under the sanitizers, and more on a machine running other jobs.
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
-  test(t, exe, timeout : 120, workdir : meson.project_source_root(), suite : 'lua')
+  test(t, exe, timeout : 600, workdir : meson.project_source_root(), suite : 'lua')
 endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
@@ -96,6 +99,13 @@ foreach t : program_tests
   test(t[0], find_program(t[1]), args : [cablab_exe] + t[4], depends : cablab_exe, timeout : t[3],
     workdir : meson.project_source_root(), suite : t[2])
 endforeach
+
+# The Slurm job array of docs/batch.md, as written and scaled down, on a
+# one-node cluster the test starts and stops itself (munged, slurmctld,
+# slurmd of Debian's munge and slurm-wlm; skipped without slurmctld): the
+# merged CSV is the -j 2 run's, and a failed task's variants are named.
+test('test_slurm', find_program('test_slurm.sh'), args : [cablab_exe], depends : cablab_exe, timeout : 600,
+  workdir : meson.project_source_root(), suite : 'slurm')
 
 # docs/cli.md holds every command's current --help (tools/cli_help.py
 # --write brings it up to date).
