@@ -4,7 +4,11 @@
 The cab heave response to the in-phase input of all four wheels (the
 displacement transmissibility, which is also cab heave acceleration per
 road acceleration) must peak within 3 % of the mode `cablab modes` calls
-cab heave, for the default truck and for a heavier cab; its low-frequency
+cab heave where that mode stands apart: on the paper's truck read
+literally (its frame heave at 3.7 Hz, twice the cab's 1.85 Hz), and with a
+heavier cab.  (On the default truck the frame heave at 3.3 Hz and the
+cab's 1.9 Hz, damped at 0.26 and 0.37, merge into one peak near 2.2 Hz, so
+the peak is not one mode's.) its low-frequency
 limit must be 1 (the truck rides up and down with the road), with or
 without the rear delay of a scenario, and the four wheels' shares must add
 up to it.  Usage: test_frf.py CABLAB (run from the source root).
@@ -36,7 +40,10 @@ def response(doc, inp, out):
     return next(r for r in doc["responses"] if r["input"] == inp and r["output"] == out)
 
 
-for sets in ([], ["--set", "vehicle.cab_mass=1200"]):
+LITERAL = ["--set", "vehicle.tire_fit_unit=mm", "--set", "vehicle.frame_pitch_inertia=813",
+           "--set", "vehicle.susp_spring_front=300e3", "--set", "vehicle.susp_spring_rear=450e3",
+           "--set", "vehicle.mount_spring_front=60e3", "--set", "vehicle.mount_spring_rear=40e3"]
+for sets in (LITERAL, LITERAL + ["--set", "vehicle.cab_mass=1200"]):
     modes = cablab("modes", "--json", *sets)["modes"]
     heave = next(m["freq_hz"] for m in modes if m["dominant"] == "cab heave")
     doc = cablab("frf", "--json", "--fmin", "0.3", "--fmax", "10", "--points", "600", *sets)
@@ -44,7 +51,7 @@ for sets in ([], ["--set", "vehicle.cab_mass=1200"]):
     f, mag = doc["freq_hz"], r["mag"]
     # the grid's own maximum, independent of the program's refinement
     k = max(range(len(mag)), key=lambda i: mag[i])
-    label = " ".join(sets) or "default truck"
+    label = "literal truck" + (" with a 1200 kg cab" if "vehicle.cab_mass=1200" in sets else "")
     check(abs(f[k] / heave - 1) < 0.03, "%s: grid peak %.3f Hz within 3 %% of the cab heave mode %.3f Hz (%+.1f %%)"
           % (label, f[k], heave, 100 * (f[k] / heave - 1)))
     check(abs(r["peak_hz"] / heave - 1) < 0.03, "%s: peak_hz %.3f Hz within 3 %% of %.3f Hz"

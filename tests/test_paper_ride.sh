@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# test_paper_ride.sh -- on every paper road, every shipped controller rides
-# below the passive truck on every axis of the 0.5-15 Hz band and of the
-# ISO 2631 weightings (Wk heave, We pitch and roll): the figures that leave
-# out wheel hop above the band, so that no shipped gain wins by content a
-# seated driver does not feel as ride.  Axes where passive has no motion (a
-# bump on both tracks has no roll) are skipped.
+# test_paper_ride.sh -- on every paper road, every controller with shipped
+# gains (pid, fuzzy_pid, mpc: scenarios/gains/) rides below the passive
+# truck on every axis of the 0.5-15 Hz band and of the ISO 2631 weightings
+# (Wk heave, We pitch and roll): the figures that leave out wheel hop above
+# the band, so that no shipped gain wins by content a seated driver does
+# not feel as ride.  The skyhook plugin's hand-set reference gain is not
+# tuned and is not held to it.  Axes where passive has no motion (a bump on
+# both tracks has no roll) are skipped.
 #
 # usage: test_paper_ride.sh CABLAB   (run from the source root)
 set -u
@@ -20,7 +22,7 @@ p = res["passive"]
 views = (("rms_band", ("heave", "pitch", "roll")), ("iso2631", ("heave_wk", "pitch_we", "roll_we")))
 ok = True
 for name, r in res.items():
-    if name == "passive":
+    if name not in ("pid", "fuzzy_pid", "mpc"):
         continue
     for group, keys in views:
         for k in keys:
