@@ -33,7 +33,7 @@ static const char usage[] =
     "  --duration T     length of the record [s]\n"
     "  --seed S         random stream (default 1): the same seed gives the same road\n"
     "  --dt DT          sample step [s] (default 0.001)\n"
-    "  --coherence K    right track from the left (default pade)\n"
+    "  --coherence K    right track from the left (default independent)\n"
     "  --csv FILE       output file, written atomically\n"
     "  --psd            also print the spatial PSD of track 1 (Welch) against G_q(n)\n"
     "  --plot FILE      draw that PSD against the ISO 8608 class lines, log-log, the\n"
