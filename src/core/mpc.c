@@ -8,6 +8,12 @@
  *
  * Units inside the QP are chosen so that its numbers are near one: forces
  * in kN, travel in mm, tire loads in kN.
+ *
+ * The fast path (mpc.fast) runs the same arithmetic reorganised: the
+ * products four rows at a time (mpc_gemv.h), the columns that can only
+ * add zeros left out of the offset and defect maps, every sum in the old
+ * order, so the forces are the old path's to the bit; the old loops stay
+ * for cablab bench to measure against.
  */
 #include "mpc.h"
 

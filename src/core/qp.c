@@ -22,6 +22,11 @@
  * hands several of the most violated to the iteration, each rechecked in
  * O(n) before it enters.
  *
+ * QP_FAST runs the products of pricing and of a step, the sums of scaled
+ * columns and the triangle of the unconstrained minimum four rows or
+ * sixteen entries at a time (mpc_gemv.h), each sum in the order of the
+ * plain loop: the same bits, sooner.
+ *
  * Inside, every limit is a one-sided constraint n'x >= b: side +1 is a lower
  * limit (n = a, b = lo), side -1 an upper one (n = -a, b = -hi); a soft row
  * adds e_s to n. Ids 0..n-1 are the bounds on x, ids n.. the rows, so an id
