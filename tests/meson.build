@@ -32,9 +32,12 @@ lua_tests = [
   'test_run',
   'test_hostile',
 ]
+# The timeout is a backstop for a hang, not a bound on speed:
+# test_controllers runs the paper scenarios in full, about 11 s of CPU, ten
+# times that under the sanitizers, and more on a machine running other jobs.
 foreach t : lua_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [lua_layer_dep])
-  test(t, exe, timeout : 120, workdir : meson.project_source_root(), suite : 'lua')
+  test(t, exe, timeout : 600, workdir : meson.project_source_root(), suite : 'lua')
 endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
@@ -80,10 +83,14 @@ program_tests = [
   # status 2 or 3 and a message naming the limit
   ['test_hostile_run', 'test_hostile.sh', 'cli', 240, []],
   # validate and calibrate against the physics (coherence, sensor) and the
-  # shipped calibrated set; test_calibrate redoes that set's fit from the
-  # defaults (a minute or two)
+  # shipped calibrated set; test_calibrate redoes that set's fit by the
+  # plain command, on disjoint roads, and a poor fit (several minutes)
   ['test_validate', 'test_validate.sh', 'validate', 300, []],
-  ['test_calibrate', 'test_calibrate.sh', 'validate', 900, []],
+  ['test_calibrate', 'test_calibrate.sh', 'validate', 1200, []],
+  # every shipped controller below passive on the band and weighted axes
+  ['test_paper_ride', 'test_paper_ride.sh', 'cli', 600, []],
+  # validate --report: the model selection chooses by its stated criterion
+  ['test_model_selection', 'test_model_selection.sh', 'validate', 600, []],
   # grids of variants: sweeps, shards and merge (docs/batch.md), and the
   # GNU parallel path (skipped without parallel).  The speed-up of -j 2 is
   # a measurement, not a test (a loaded machine decides a timed test): run
@@ -95,6 +102,13 @@ foreach t : program_tests
   test(t[0], find_program(t[1]), args : [cablab_exe] + t[4], depends : cablab_exe, timeout : t[3],
     workdir : meson.project_source_root(), suite : t[2])
 endforeach
+
+# The Slurm job array of docs/batch.md, as written and scaled down, on a
+# one-node cluster the test starts and stops itself (munged, slurmctld,
+# slurmd of Debian's munge and slurm-wlm; skipped without slurmctld): the
+# merged CSV is the -j 2 run's, and a failed task's variants are named.
+test('test_slurm', find_program('test_slurm.sh'), args : [cablab_exe], depends : cablab_exe, timeout : 600,
+  workdir : meson.project_source_root(), suite : 'slurm')
 
 # docs/cli.md holds every command's current --help (tools/cli_help.py
 # --write brings it up to date).
@@ -140,6 +154,8 @@ study_tests = [
   'test_sweep_grid',
   'test_validation',
   'test_bound',
+  'test_road_kind',
+  'test_output_rows',
 ]
 foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
@@ -151,3 +167,11 @@ endforeach
 test('test_bound_roads', executable('test_bound_roads', 'test_bound_roads.c', 'testutil.c',
     dependencies : [study_dep]),
   timeout : 300, workdir : meson.project_source_root(), suite : 'study')
+# The metrics schema's rules, and the TUI's and merge's that lean on them
+# (table.h for its row count alone).
+test('test_schema_rules', executable('test_schema_rules', 'test_schema_rules.c', 'testutil.c',
+    include_directories : include_directories('../src/tui'), dependencies : [study_dep]),
+  suite : 'study')
+# merge refuses /dev/zero and lines beyond its limit in bounded memory
+test('test_merge_limits', python3, args : [files('test_merge_limits.py'), cablab_exe],
+  depends : cablab_exe, timeout : 120, suite : 'study')
