@@ -28,7 +28,8 @@ assert set(shares) == set(res) - {"passive", "bound"}, shares
 for name, s in shares.items():
     for a in ("heave", "pitch", "roll"):
         want = (p[a] - res[name]["rms"][a]) / (p[a] - res["bound"]["rms"][a])
-        assert abs(s[a] - want) < 1e-9, (name, a, s[a], want)
+        # the document's numbers have 10 digits: the ratio of two differences of them less
+        assert abs(s[a] - want) < 1e-6 * max(1, abs(want)), (name, a, s[a], want)
     jc = sum(res[name]["rms"][a] / p[a] for a in ("heave", "pitch", "roll")) / 3
     assert b["objective_replayed"] < jc, (name, jc, b["objective_replayed"])
 print("ok  bound J %.4f below every controller, shares as the RMS say" % b["objective_replayed"])
