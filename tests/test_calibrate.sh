@@ -72,9 +72,9 @@ for f, p in zip(fits, sys.argv[1:]):
 for a, b in itertools.combinations(fits, 2):
     for qa, qb in zip(a["fitted"], b["fitted"]):
         d = abs(math.log(qa["value"] / qb["value"]))
-        tol = 2 * math.hypot(qa["sd"], qb["sd"])
+        tol = math.hypot(qa["sd"], qb["sd"])
         ok = ok and d <= tol
-        print("%s  %s: roads from %d against %d differ by %.3f in ln, within 2 combined sd %.3f" % (
+        print("%s  %s: roads from %d against %d differ by %.3f in ln, within their combined sd %.3f" % (
             "ok " if d <= tol else "BAD", qa["name"], a["seed"], b["seed"], d, tol))
 sys.exit(0 if ok else 1)
 EOF

@@ -99,9 +99,11 @@ static void print_table(const MselCfg *cfg, const MselRow *rows, int n, int chos
     printf("  %-16s %-15s %s\n", "verdict", "fitted A_c %", "frame x, cab x");
     for (int k = 0; k < n; k++) {
         const MselRow *r = &rows[k];
-        printf("%-4s %-9s %-11s %-10s  %5.1f %5.1f  %5.2f  %4.1f-%4.1f  %4.1f %4.1f ", r->tire, r->inertia,
-               r->coherence, r->sensor, r->tire_defl_mm[0], r->tire_defl_mm[1], r->tire_k[0] / 1e6, r->hop_hz[0],
-               r->hop_hz[1], r->frame_heave_hz, r->frame_pitch_hz);
+        char heave[8] = "   -";   /* no mode is the frame's heave alone when it mixes with the cab's */
+        if (r->frame_heave_hz > 0) snprintf(heave, sizeof heave, "%4.1f", r->frame_heave_hz);
+        printf("%-4s %-9s %-11s %-10s  %5.1f %5.1f  %5.2f  %4.1f-%4.1f  %s %4.1f ", r->tire, r->inertia, r->coherence,
+               r->sensor, r->tire_defl_mm[0], r->tire_defl_mm[1], r->tire_k[0] / 1e6, r->hop_hz[0], r->hop_hz[1],
+               heave, r->frame_pitch_hz);
         for (int i = 0; i < cfg->npts; i++) printf(" %4.0f", 100 * r->gap[i].hi_share);
         printf("  ");
         for (int i = 0; i < cfg->npts; i++) printf(" %6.1f", val_accuracy_pct(cfg->pts[i].rms, r->gap[i].mean));
@@ -252,7 +254,7 @@ static int draw(const char *path, const MselCfg *cfg, const MselRow *rows, int n
     plot_block_end(p);
     plot_cmd(p, "set title 'Passive truck against the road test: band-passed (0.5-15 Hz) cab floor RMS'");
     plot_cmd(p, "set xlabel 'speed [km/h]'; set ylabel 'RMS vertical acceleration [m/s^2]'");
-    plot_cmd(p, "set key outside right top font ',9' samplen 2; set grid; set xrange [0:90]; set yrange [0:*]");
+    plot_cmd(p, "set key inside left top font ',8' samplen 2 spacing 0.9; set grid; set xrange [0:90]; set yrange [0:*]");
     plot_text(p, "plot ");
     if (chosen >= 0)
         plot_text(p, "$c%d using 1:3:4 with filledcurves lc rgb '#c8d8f0' title 'chosen, spread of %d roads', ",
