@@ -12,7 +12,7 @@
 #     predict a fourth;
 #   - the shipped set validated reaches A_c >= 95 % at both training
 #     points, every fitted value inside the bounds its record states, and
-#     scenarios load it by name and by require;
+#     scenarios load a set by name and by require;
 #   - bad input exits 2 with one line naming the mistake.
 # No expected figure is typed in: every comparison is between runs.
 #
@@ -110,15 +110,15 @@ for line in open(sys.argv[1]):
         if not lo < v < hi: sys.exit(1)
 sys.exit(0 if n else 1)
 EOF
-# a scenario takes the set by name and by require; both give the same truck,
-# not the default one
-printf 'return cablab.scenario { duration = 3, vehicle = "validated" }\n' >"$tmp/name.lua"
-printf 'return cablab.scenario { duration = 3, vehicle = require "vehicles.validated" }\n' >"$tmp/req.lua"
+# a scenario takes a set by name and by require; both give the same truck,
+# not the default one (paper_literal: validated is the default itself)
+printf 'return cablab.scenario { duration = 3, vehicle = "paper_literal" }\n' >"$tmp/name.lua"
+printf 'return cablab.scenario { duration = 3, vehicle = require "vehicles.paper_literal" }\n' >"$tmp/req.lua"
 printf 'return cablab.scenario { duration = 3 }\n' >"$tmp/def.lua"
 heave() { (cd "$tmp" && "$cablab" run "$1" --json) | python3 -c "import json,sys; print(json.load(sys.stdin)['results'][0]['rms']['heave'])"; }
 hn=$(heave name.lua) hr=$(heave req.lua) hd=$(heave def.lua)
 [ -n "$hn" ] && [ "$hn" = "$hr" ] && [ "$hn" != "$hd" ] &&
-    echo "ok  vehicle = \"validated\" and require give heave RMS $hn (default $hd)" ||
+    echo "ok  vehicle = \"paper_literal\" and require give heave RMS $hn (default $hd)" ||
     fail "scenario vehicle set: by name '$hn', by require '$hr', default '$hd'"
 
 # ---- bad input -----------------------------------------------------------
