@@ -16,6 +16,7 @@
 # usage: test_calibrate.sh CABLAB   (run from the source root)
 set -u
 . "$(dirname "$0")/shlib.sh" "$@"
+cablab=$(cd "$(dirname "$cablab")" && pwd)/$(basename "$cablab")   # one check runs elsewhere
 
 M20=0.26183
 M60=0.45766
