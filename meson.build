@@ -28,6 +28,7 @@ endif
 m_dep = cc.find_library('m', required : false)
 gsl_dep = dependency('gsl')
 lua_dep = dependency('lua5.4')
+seccomp_dep = dependency('libseccomp')
 curses_dep = dependency('ncursesw')
 threads_dep = dependency('threads')
 

@@ -6,7 +6,7 @@ cd "$(dirname "$0")"
 
 # gnuplot-nox draws the --plot figures (its cairo terminals: png, svg, pdf);
 # man-db renders the man page in the tests; parallel runs the batch example.
-packages=(meson ninja-build pkg-config gcc liblua5.4-dev libncurses-dev libgsl-dev tmux python3 gnuplot-nox man-db parallel)
+packages=(meson ninja-build pkg-config gcc liblua5.4-dev libncurses-dev libgsl-dev libseccomp-dev tmux python3 gnuplot-nox man-db parallel)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -9,32 +9,39 @@
  * assignments after the fixed --sets, and its line is the run --json
  * document (report_json_doc) inside the grid and the variant's settings.
  */
+#include <errno.h>
 #include <math.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "afile.h"
 #include "cli.h"
+#include "contain.h"
 #include "csv.h"
 #include "output.h"
 #include "plot.h"
 #include "report.h"
 #include "run.h"
+#include "sandbox.h"
 #include "sweep.h"
 #include "watch.h"
 
 #define MAX_SETS 64
 /* More processes than this is a typo: each holds a Lua state and a Sim. */
 #define MAX_JOBS 1024
+/* A program's rows are results, not a dump: far more than a study needs,
+ * far less than fills a disk. */
+#define DEFAULT_MAX_OUTPUT_MB 256
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE [--every N | --rate HZ] [--units]]\n"
     "                  [--plot FILE] [--out FILE]\n"
     "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M]\n"
-    "                  [--step-ms MS] [--max-cpu S] [--max-sim S]\n"
+    "                  [--step-ms MS] [--max-cpu S] [--max-sim S] [--max-output MB]\n"
     "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
     "                  [-j N] [--set KEY=VALUE]... [--trust] [--budget N] ...\n"
     "\n"
@@ -68,6 +75,9 @@ static const char usage[] =
     "  --max-cpu S     CPU time the whole run may use (default 3600; 0: no limit)\n"
     "  --max-sim S     simulated time a scenario program's cablab.run calls may ask\n"
     "                  for together (default: no limit)\n"
+    "  --max-output MB what a program's cablab.output rows may hold (default 256;\n"
+    "                  0: no limit); past it the program stops (exit 3) and --out\n"
+    "                  keeps the rows before\n"
     "  -h, --help      this text\n"
     "\n"
     "Grids of variants (docs/batch.md), one JSON line per run on stdout:\n"
@@ -94,6 +104,7 @@ typedef struct RunArgs {
     long seeds, shard_k, shard_n;   /* 0: none; shard 1/1 without --shard */
     int jobs;
     double mem_mb, step_ms;         /* into opts after the parse; 0 and -1: not given */
+    double max_output_mb;           /* what a program's cablab.output rows may hold; 0: no limit */
 } RunArgs;
 
 /* With --json (or --csv -), stdout holds one document: scripts print to stderr. */
@@ -149,6 +160,7 @@ static const CliOpt options[] = {
     { "--step-ms", CLI_NUM, .off = offsetof(RunArgs, step_ms), .lo = 0, .hi = 1e6 },
     { "--max-cpu", CLI_NUM, .off = offsetof(RunArgs, opts.max_cpu_s), .lo = 0, .hi = 1e9 },
     { "--max-sim", CLI_NUM, .off = offsetof(RunArgs, opts.max_sim_s), .lo = 0, .hi = 1e12 },
+    { "--max-output", CLI_NUM, .off = offsetof(RunArgs, max_output_mb), .lo = 0, .hi = 1e9 },
     { .kind = CLI_END },
 };
 
@@ -160,6 +172,7 @@ static int parse(int argc, char **argv, RunArgs *a)
     a->shard_k = a->shard_n = 1;
     a->jobs = sweep_cores();
     a->step_ms = -1;
+    a->max_output_mb = DEFAULT_MAX_OUTPUT_MB;
     int rc = cli_parse("run", usage, options, argc, argv, a);
     if (rc) return rc;
     if (a->mem_mb) a->opts.mem_cap = (size_t)a->mem_mb << 20;
@@ -259,30 +272,95 @@ static int rows(void *ud, Sim *sim)
     return r->trace ? plot_trace_row(r->trace, sim) : 0;
 }
 
-/* One run: load, simulate, report; w (may be NULL) is given every file the
- * load read.  Returns the exit status. */
-static int run_once(const RunArgs *a, Watch *w)
+/* What a run's process tells the parent besides its exit status. */
+#define RUN_MAX_WATCHED 32
+typedef struct OnceReply {
+    int keep_csv, keep_out;     /* the output is whole (or a valid part of it): commit it */
+    int nfiles;                 /* the files the load read, for --watch */
+    char files[RUN_MAX_WATCHED][256];
+} OnceReply;
+
+/* One run as its process sees it: the outputs are opened by the parent
+ * before the process starts (it may open no file for writing). */
+typedef struct Once {
+    const RunArgs *a;
+    ScriptOpts opts;            /* a->opts, the rows' sink and the controllers to fail */
+    Output rows;                /* --out */
+    size_t out_bytes;           /* what the rows hold so far, against --max-output */
+    int out_full;
+    AFile af;                   /* --csv */
+    FILE *csv;
+} Once;
+
+/* The bytes a row adds to the output, as --max-output counts them: its
+ * keys and values, and room for a number's digits and the separators. */
+#define ROW_CELL_BYTES 32
+
+/* The rows' sink with the size limit: a row that would pass it is refused
+ * whole, so the file ends with a complete row. */
+static int limited_row(void *ud, const ScriptCell *cells, int n, char *err, size_t errlen)
 {
-    Run *run = NULL;
-    AFile af;
-    FILE *csv = NULL;
-    char err[512];
-    ScriptOpts opts = a->opts;
-    Output rows_out;
-    int program = 0;
-    if (a->out && output_open(&rows_out, a->out, err, sizeof err))
-        return fprintf(stderr, "cablab run: %s\n", err), EXIT_INPUT;
-    if (a->out) opts.output = output_row, opts.output_ud = &rows_out;
-    int rc = run_open(&run, a->scenario, &opts, a->sets, a->nsets, err, sizeof err);
-    if (w) {
-        watch_clear(w);
-        watch_add(w, a->scenario);
-        for (int i = 1; run && i < run_nfiles(run); i++) watch_add(w, run_file(run, i));
+    Once *o = ud;
+    size_t bytes = 0;
+    for (int i = 0; i < n; i++)
+        bytes += strlen(cells[i].key) + (cells[i].str ? strlen(cells[i].str) : 0) + ROW_CELL_BYTES;
+    if (o->a->max_output_mb > 0 && o->out_bytes + bytes > (size_t)(o->a->max_output_mb * (1 << 20))) {
+        o->out_full = 1;
+        snprintf(err, errlen, "the rows would pass --max-output of %g MiB: %s holds the %ld rows before",
+                 o->a->max_output_mb, o->a->out, o->rows.rows);
+        return SCRIPT_OUTPUT_FULL;
     }
+    o->out_bytes += bytes;
+    return output_row(&o->rows, cells, n, err, errlen);
+}
+
+/* 1 when the output name is the file at path (an input of the run). */
+static int same_file(const char *out, const char *path)
+{
+    struct stat a, b;
+    return out && strcmp(out, "-") && stat(out, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev &&
+           a.st_ino == b.st_ino;
+}
+
+/* An output that is one of the run's inputs would replace it: refused. */
+static int output_is_input(const RunArgs *a, const char *input)
+{
+    const char *outs[] = { a->csv, a->out, a->plot };
+    const char *opts[] = { "--csv", "--out", "--plot" };
+    for (int i = 0; i < 3; i++)
+        if (same_file(outs[i], input)) {
+            char esc[1100];
+            sandbox_escape_text(esc, sizeof esc, input);
+            fprintf(stderr, "cablab run: %s %s: that is %s, an input of the run; write the output elsewhere\n",
+                    opts[i], esc, esc);
+            return 1;
+        }
+    return 0;
+}
+
+/* The run itself: load, simulate, report, in the process that may run
+ * untrusted code.  Returns the exit status. */
+static int once_body(void *ud, void *reply)
+{
+    Once *o = ud;
+    OnceReply *r = reply;
+    const RunArgs *a = o->a;
+    Run *run = NULL;
+    FILE *csv = o->csv;
+    char err[512];
+    int program = 0;
+    int rc = run_open(&run, a->scenario, &o->opts, a->sets, a->nsets, err, sizeof err);
+    for (int i = 1; run && i < run_nfiles(run) && r->nfiles < RUN_MAX_WATCHED; i++)
+        snprintf(r->files[r->nfiles++], sizeof r->files[0], "%s", run_file(run, i));
     if (rc) {
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
+    for (int i = 1; i < run_nfiles(run); i++)
+        if (output_is_input(a, run_file(run, i))) {
+            rc = EXIT_INPUT;
+            goto done;
+        }
     Sim *sim = run_sim(run);
     program = !sim;
     if (sim && a->out) {
@@ -303,11 +381,6 @@ static int run_once(const RunArgs *a, Watch *w)
     const Scenario *scn = sim_scenario(sim);
     int every = a->every ? a->every : 1;
     if (a->rate && (rc = rate_every(a->rate, scn->dt, &every))) goto done;
-    if (a->csv && !(csv = afile_open(&af, a->csv, err, sizeof err))) {
-        fprintf(stderr, "cablab run: %s\n", err);
-        rc = EXIT_INPUT;
-        goto done;
-    }
     if (csv) csv_names(csv, sim, 0);
     if (csv && a->units) csv_names(csv, sim, 1);
     PlotTrace trace;
@@ -318,11 +391,8 @@ static int run_once(const RunArgs *a, Watch *w)
     if (stopped) fprintf(stderr, "cablab run: %s\n", stopped);
     if (rc == EXIT_INPUT && a->csv) fprintf(stderr, "cablab run: %s: write error, the run stopped\n", a->csv);
     else if (rc == EXIT_INPUT) fprintf(stderr, "cablab run: out of memory recording the plot\n");
-    if (csv && rc == EXIT_INPUT) afile_abort(&af);
-    else if (csv && afile_commit(&af, err, sizeof err)) {
-        fprintf(stderr, "cablab run: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
-    }
+    r->keep_csv = csv && rc != EXIT_INPUT;
+    if (csv) fflush(csv);
     /* with --csv - the series has stdout, so the report goes to stderr */
     FILE *out = a->csv && strcmp(a->csv, "-") == 0 ? stderr : stdout;
     ReportSets sets = { a->sets, a->nsets };
@@ -336,12 +406,85 @@ static int run_once(const RunArgs *a, Watch *w)
     }
     plot_trace_free(&trace);
 done:
-    /* the rows appear only if the program ran to its end */
-    if (a->out && output_close(&rows_out, !rc && program, err, sizeof err)) {
+    /* the rows appear only if the program ran to its end, or as far as
+     * --max-output let it */
+    r->keep_out = a->out && ((!rc && program) || o->out_full);
+    if (a->out) fflush(o->rows.f);
+    run_free(run);
+    return rc;
+}
+
+/* The run in a contained process (contain.h).  A process that dies in a
+ * controller's step is run again with that controller failing there: the
+ * simulation is deterministic, so every other lane's figures come out as
+ * they would have, and the dead lane runs passive from then on. */
+static int once_contained(Once *o, OnceReply *reply)
+{
+    ScriptDoom doom[SIM_MAX_LANES];
+    ContainLimits lim = { o->a->opts.max_cpu_s, o->a->opts.mem_cap };
+    for (;;) {
+        ContainEnd end;
+        char msg[600];
+        fflush(stdout);
+        fflush(stderr);
+        memset(reply, 0, sizeof *reply);
+        if (contain_run(&lim, once_body, o, reply, sizeof *reply, &end)) {
+            perror("cablab run: starting the run's process");
+            return EXIT_SCRIPT;
+        }
+        if (!end.killed) return end.status;
+        contain_message(&end, msg, sizeof msg);
+        if (end.lane < 0 || !*end.ctrl || o->opts.ndoom == SIM_MAX_LANES) {
+            fprintf(stderr, "cablab run: %s; the run is lost\n", msg);
+            return EXIT_SCRIPT;
+        }
+        ScriptDoom *d = &doom[o->opts.ndoom++];
+        snprintf(d->ctrl, sizeof d->ctrl, "%s", end.ctrl);
+        d->t = end.t;
+        snprintf(d->msg, sizeof d->msg, "%.340s (its process was ended)", msg);
+        o->opts.doom = doom;
+        fprintf(stderr, "cablab run: %s in the step at t = %.3f s; running again with %s passive from then on\n",
+                msg, end.t, end.ctrl);
+        if (o->csv && o->af.kind != AFILE_STDOUT && (ftruncate(fileno(o->csv), 0) || fseek(o->csv, 0, SEEK_SET))) {
+            fprintf(stderr, "cablab run: %s: %s\n", o->a->csv, strerror(errno));
+            return EXIT_INPUT;
+        }
+    }
+}
+
+/* One run: the outputs checked and opened, the run (contained unless
+ * --trust), the outputs committed; w (may be NULL) is given every file the
+ * load read.  Returns the exit status. */
+static int run_once(const RunArgs *a, Watch *w)
+{
+    Once o = { .a = a, .opts = a->opts };
+    OnceReply reply = { 0 };
+    char err[512];
+    int rc = EXIT_INPUT;
+    if (output_is_input(a, a->scenario)) return EXIT_INPUT;
+    if (a->out && output_open(&o.rows, a->out, err, sizeof err))
+        return fprintf(stderr, "cablab run: %s\n", err), EXIT_INPUT;
+    if (a->out) o.opts.output = limited_row, o.opts.output_ud = &o;
+    if (a->csv && !(o.csv = afile_open(&o.af, a->csv, err, sizeof err))) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        goto done;
+    }
+    rc = a->opts.trust ? once_body(&o, &reply) : once_contained(&o, &reply);
+    if (o.csv && !reply.keep_csv) afile_abort(&o.af);
+    else if (o.csv && afile_commit(&o.af, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
-    run_free(run);
+done:
+    if (a->out && output_close(&o.rows, reply.keep_out, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    if (w) {
+        watch_clear(w);
+        watch_add(w, a->scenario);
+        for (int i = 0; i < reply.nfiles; i++) watch_add(w, reply.files[i]);
+    }
     return rc;
 }
 

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <unistd.h>
 
@@ -480,6 +481,13 @@ void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
     }
 }
 
+static double process_cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* The "file:line:" of the Lua code calling the current C function. */
 static const char *caller_where(lua_State *L)
 {
@@ -623,6 +631,7 @@ static int l_run(lua_State *L)
     Scenario scn;
     char err[MSG_LEN];
     int status;
+    sandbox_check(L);
     luaL_checktype(L, 1, LUA_TTABLE);
     lua_settop(L, 1);
     const char *where = lcablab_scenario_where(L, 1);
@@ -648,8 +657,15 @@ static int l_run(lua_State *L)
     run_depth++;                 /* neither call raises, so the count comes back down */
     *box = sim_build(&scn, run_make, &ctx, &status, err, sizeof err);
     if (*box) {
+        /* the CPU limit is the whole process's: a program that runs one
+         * simulation after another (and catches each error) meets it too */
         const ScriptOpts *o = script_opts(s);
-        SimLimits lim = { o->step_limit_s, o->max_cpu_s };
+        SimLimits lim = { o->step_limit_s, o->max_cpu_s > 0 ? o->max_cpu_s - process_cpu_s() : 0 };
+        if (o->max_cpu_s > 0 && lim.cpu_s <= 0) {
+            run_depth--;
+            snprintf(err, sizeof err, "%scablab.run: the CPU time limit of %g s is used up", where, o->max_cpu_s);
+            return sandbox_fail(L, err);
+        }
         sim_set_limits(*box, &lim);
     }
     int diverged = *box && sim_run(*box, NULL, NULL);
@@ -657,6 +673,10 @@ static int l_run(lua_State *L)
     if (!*box) {
         if (status == EXIT_INPUT) lcablab_input_error(L, where, "%s", err);
         return luaL_error(L, "%s", err);
+    }
+    if (diverged && sim_status(*box) == EXIT_SCRIPT) {      /* a limit: it ends the program */
+        snprintf(err, sizeof err, "%scablab.run: %s", where, sim_error(*box));
+        return sandbox_fail(L, err);
     }
     if (diverged) return luaL_error(L, "cablab.run: %s", sim_error(*box));
     Emit e = { L, le_open, le_close, le_num, le_str, le_bool };
@@ -906,6 +926,7 @@ static int l_output(lua_State *L)
     ScriptCell cells[OUTPUT_MAX_CELLS];
     char err[MSG_LEN];
     int n = 0;
+    sandbox_check(L);
     luaL_checktype(L, 1, LUA_TTABLE);
     lua_settop(L, 1);
     const ScriptOpts *o = script_opts(script_of(L));
@@ -932,7 +953,13 @@ static int l_output(lua_State *L)
     }
     if (!n) return luaL_error(L, "cablab.output: an empty row");
     qsort(cells, (size_t)n, sizeof *cells, cell_cmp);   /* pairs() has no order; columns need one */
-    if (o->output(o->output_ud, cells, n, err, sizeof err)) return luaL_error(L, "cablab.output: %s", err);
+    int rc = o->output(o->output_ud, cells, n, err, sizeof err);
+    if (rc == SCRIPT_OUTPUT_FULL) {
+        char msg[MSG_LEN + 64];
+        snprintf(msg, sizeof msg, "%scablab.output: %s", caller_where(L), err);
+        return sandbox_fail(L, msg);
+    }
+    if (rc) return luaL_error(L, "cablab.output: %s", err);
     return 0;
 }
 

@@ -19,6 +19,7 @@
 
 #include <lauxlib.h>
 
+#include "contain.h"
 #include "lualayer.h"
 #include "sandbox.h"
 
@@ -45,6 +46,8 @@ typedef struct LuaCtrl {
     long budget;
     int retained;          /* holds a reference to its Script (luactrl_retain) */
     char file[160];        /* shorter than Ctrl.err, so messages keep their tail */
+    double doom_t;         /* from this simulated time on it fails (ScriptOpts.doom); HUGE_VAL */
+    const char *doom_msg;
     const Sensors *in;     /* the step's input and output, for the protected call */
     double out[NMOUNT];
 } LuaCtrl;
@@ -109,6 +112,8 @@ static void fail(Ctrl *c, LuaCtrl *lc, int status)
 {
     if (status == LUA_ERRMEM)
         sandbox_errmem_message(lc->T, lc->file, c->err, sizeof c->err);
+    else if (status == LUA_OK)                        /* c->err holds the message */
+        ;
     else if (lua_type(lc->T, -1) == LUA_TSTRING)
         snprintf(c->err, sizeof c->err, "%s", lua_tostring(lc->T, -1));
     else if (lcablab_input_message(lc->T, -1)) {      /* a bad scenario made inside the step */
@@ -140,12 +145,24 @@ static int luactrl_step(Ctrl *c, const Sensors *s, double u[NMOUNT])
     }
     lc->in = s;
     lua_State *T = lc->T;                          /* fail() lets go of lc->T */
+    if (s->t >= lc->doom_t) {                      /* it killed the process there in an earlier try */
+        snprintf(c->err, sizeof c->err, "%s", lc->doom_msg);
+        lua_pushnil(T);
+        fail(c, lc, LUA_OK);
+        return -1;
+    }
+    contain_publish_who(lc->file);
+    contain_publish_step(c->name, s->t);
     SandboxBudget saved = sandbox_budget_push(T, lc->budget, "per call; raise it with --budget");
     lua_pushcfunction(T, step_protected);
     lua_pushlightuserdata(T, lc);
     stepping++;
     int status = lua_pcall(T, 1, 0, 0);
     stepping--;
+    if (status == LUA_OK && sandbox_fault(T)) {     /* a limit the plugin caught still ends its step */
+        lua_pushstring(T, sandbox_fault(T));
+        status = LUA_ERRRUN;
+    }
     if (status != LUA_OK) fail(c, lc, status);    /* before the pop: the message needs the call's limits */
     sandbox_budget_pop(T, saved);
     if (status != LUA_OK) return -1;
@@ -193,17 +210,25 @@ static void luactrl_free(Ctrl *c)
 
 static const CtrlOps luactrl_ops = { luactrl_step, luactrl_reset, luactrl_free, NULL };
 
-/* Nesting of parameter tables the fingerprint follows; deeper ones count
- * as changed on every reload, which is safe. */
+/* Nesting of parameter tables the fingerprint follows, and entries it
+ * looks at in all; deeper or further ones count as changed on every
+ * reload, which is safe.  The total bounds the walk whatever the table:
+ * one that contains itself 64 times would be 64^5 entries deep. */
 #define FP_DEPTH 4
+#define FP_MAX_ENTRIES 4096
 
 /* An order-free hash of a parameter table at idx: the sum of one hash per
- * (path, value), so that pairs()'s order does not matter. */
-static unsigned long long params_fp(lua_State *L, int idx, unsigned long long path, int depth)
+ * (path, value), so that pairs()'s order does not matter.  *left counts
+ * down the entries the walk may still visit. */
+static unsigned long long params_fp(lua_State *L, int idx, unsigned long long path, int depth, int *left)
 {
     unsigned long long sum = 0;
     idx = lua_absindex(L, idx);
     for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
+        if (--*left < 0) {                         /* too big to compare: new on every load */
+            lua_pop(L, 2);
+            return sum + (unsigned long long)lua_topointer(L, idx);
+        }
         size_t n;
         lua_pushvalue(L, -2);                      /* tostring on a copy: lua_next needs the key */
         const char *k = lua_tolstring(L, -1, &n);
@@ -212,7 +237,7 @@ static unsigned long long params_fp(lua_State *L, int idx, unsigned long long pa
         int t = lua_type(L, -1);
         h = field_hash_bytes(h, &t, sizeof t);
         if (t == LUA_TTABLE) {
-            sum += depth < FP_DEPTH ? params_fp(L, -1, h, depth + 1) : (unsigned long long)lua_topointer(L, -1);
+            sum += depth < FP_DEPTH ? params_fp(L, -1, h, depth + 1, left) : (unsigned long long)lua_topointer(L, -1);
         } else if (t == LUA_TNUMBER) {
             double v = lua_tonumber(L, -1);
             sum += field_hash_bytes(h, &v, sizeof v);
@@ -275,12 +300,19 @@ Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file
     }
     lua_getfield(L, ctrl_idx, "params");
     c->fp = file_fp(file, field_hash_bytes(FIELD_HASH_SEED, name, strlen(name)));
-    if (lua_istable(L, -1)) c->fp += params_fp(L, -1, c->fp, 0);
+    int left = FP_MAX_ENTRIES;
+    if (lua_istable(L, -1)) c->fp += params_fp(L, -1, c->fp, 0, &left);
     lua_pop(L, 1);
     lc->ref = ref;
     lc->script = s;
     lc->T = T;
     lc->budget = script_opts(s)->budget;
+    lc->doom_t = HUGE_VAL;
+    for (int i = 0; i < script_opts(s)->ndoom; i++)
+        if (strcmp(script_opts(s)->doom[i].ctrl, name) == 0) {
+            lc->doom_t = script_opts(s)->doom[i].t;
+            lc->doom_msg = script_opts(s)->doom[i].msg;
+        }
     snprintf(lc->file, sizeof lc->file, "%s", file);
     return c;
 }

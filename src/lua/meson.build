@@ -2,6 +2,7 @@
 # the sandbox.  Thin over the core; the app and the TUI use script.h.
 lua_src = files(
   'sandbox.c',
+  'contain.c',
   'lcablab.c',
   'luactrl.c',
   'script.c',
@@ -28,7 +29,7 @@ lua_args = [
 
 lua_lib = static_library('cablab_lua', lua_src,
   c_args : lua_args,
-  dependencies : [core_dep, lua_dep])
+  dependencies : [core_dep, lua_dep, seccomp_dep])
 lua_layer_dep = declare_dependency(link_with : lua_lib,
   include_directories : include_directories('.'),
-  dependencies : [core_dep, lua_dep])
+  dependencies : [core_dep, lua_dep, seccomp_dep])

@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "contain.h"
 #include "status.h"
 
 /* Progress is worth showing only for runs longer than this [s of wall time]. */
@@ -79,6 +80,8 @@ static Sim *build(const Run *r, const Scenario *scn, Script *s, int *status, cha
     Sim *sim = sim_build(scn, run_make_ctrl, s, status, err, errlen);
     SimLimits lim = run_limits(&r->opts);
     if (sim) sim_set_limits(sim, &lim);
+    /* a contained run's supervisor must know whose step killed it */
+    if (sim && contain_board) sim_publish_lane(sim, &contain_board->lane);
     return sim;
 }
 

@@ -21,6 +21,8 @@
 #include <lauxlib.h>
 #include <lualib.h>
 
+#include "contain.h"
+
 /* The hook runs every SANDBOX_TICK instructions: often enough that the
  * clock is read before a hundred calls of string.rep can pile up, rarely
  * enough to cost about a percent. */
@@ -33,6 +35,11 @@
 /* Allocations this large look at the clock (small ones are too many, and
  * too cheap to hide much work). */
 #define SANDBOX_TIMED_ALLOC 4096
+/* coroutine.close runs the pending __close handlers of the coroutine on
+ * the C stack, and a handler that closes another coroutine nests: Lua
+ * 5.4.4 does not count those levels, and 30 000 of them overflow the C
+ * stack.  Far more than any real script nests. */
+#define SANDBOX_MAX_CLOSING 200
 /* What making or resuming a coroutine costs: a new thread starts with a
  * fresh hook count, so up to a tick of its work would go uncharged. */
 #define SANDBOX_COROUTINE_COST SANDBOX_TICK
@@ -89,21 +96,46 @@ static double call_time_s(const Sandbox *sb)
 
 static void sandbox_hook(lua_State *L, lua_Debug *ar);
 
-/* Pushes "instruction budget exceeded (...)" or "time limit exceeded (...)"
- * after the where prefix, and makes every further instruction of this
- * thread fail too, so that a pcall around the runaway code cannot swallow
- * the error and go on.  The next call with a fresh budget puts the tick
- * back (the hook does). */
-static int sandbox_limit_error(lua_State *L, const Sandbox *sb, const char *where, const char *by)
+/* Raises the current call's fault from now on: every tick of every
+ * thread (the hook of this one fires at once) and every charged call. */
+static int raise_fault(lua_State *L, Sandbox *sb)
 {
     lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, 1);
+    lua_pushstring(L, sb->fault);
+    return lua_error(L);
+}
+
+int sandbox_fail(lua_State *L, const char *msg)
+{
+    Sandbox *sb = sandbox_of(L);
+    if (!sb->faulted) snprintf(sb->fault, sizeof sb->fault, "%s", msg);
+    sb->faulted = 1;
+    return raise_fault(L, sb);
+}
+
+const char *sandbox_fault(lua_State *L)
+{
+    Sandbox *sb = sandbox_of(L);
+    return sb->faulted ? sb->fault : NULL;
+}
+
+void sandbox_check(lua_State *L)
+{
+    Sandbox *sb = sandbox_of(L);
+    if (sb->faulted) raise_fault(L, sb);
+}
+
+/* Pushes "instruction budget exceeded (...)" or "time limit exceeded (...)"
+ * after the where prefix and makes it the call's fault. */
+static int sandbox_limit_error(lua_State *L, const Sandbox *sb, const char *where, const char *by)
+{
     if (now_s() > sb->deadline)
         lua_pushfstring(L, "%stime limit exceeded (%f s for a budget of %I instructions %s)", where,
                         call_time_s(sb), (lua_Integer)sb->budget, sb->per);
     else
         lua_pushfstring(L, "%sinstruction budget exceeded (%I %s)%s%s", where, (lua_Integer)sb->budget, sb->per,
                         by ? " in " : "", by ? by : "");
-    return lua_error(L);
+    return sandbox_fail(L, lua_tostring(L, -1));
 }
 
 /* The budget or the time of the current call is used up. */
@@ -115,6 +147,7 @@ static void sandbox_hook(lua_State *L, lua_Debug *ar)
 {
     Sandbox *sb = sandbox_of(L);
     int exhausted = lua_gethookcount(L) == 1;
+    if (sb->faulted) raise_fault(L, sb);
     if (!exhausted) sb->remaining -= SANDBOX_TICK;
     if (!sandbox_spent(sb)) {
         if (exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, SANDBOX_TICK);
@@ -129,6 +162,7 @@ static void sandbox_hook(lua_State *L, lua_Debug *ar)
 void sandbox_charge(lua_State *L, lua_Integer n, const char *what)
 {
     Sandbox *sb = sandbox_of(L);
+    if (sb->faulted) raise_fault(L, sb);
     /* past the call's time too: a coroutine tree must stop growing then */
     if (n < sb->remaining && now_s() <= sb->deadline) {
         if (n > 0) sb->remaining -= (long)n;
@@ -181,11 +215,12 @@ SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per)
 {
     Sandbox *sb;
     lua_getallocf(L, (void **)&sb);
-    SandboxBudget saved = { sb->remaining, sb->budget, sb->per, sb->deadline, now_s(), sb->late };
-    sb->late = 0;
+    SandboxBudget saved = { sb->remaining, sb->budget, sb->per, sb->deadline, now_s(), sb->late, sb->faulted };
+    sb->late = sb->faulted = sb->closing = 0;
     sb->remaining = sb->budget = n;
     sb->per = per;
     sb->deadline = saved.started + call_time_s(sb);
+    contain_publish_deadline(sb->deadline);
     return saved;
 }
 
@@ -197,8 +232,10 @@ void sandbox_budget_pop(lua_State *L, SandboxBudget saved)
     sb->budget = saved.budget;
     sb->per = saved.per;
     sb->late = saved.late;
+    sb->faulted = saved.faulted;
     /* the outer call's clock does not run while the inner one works */
     sb->deadline = saved.deadline + (now_s() - saved.started);
+    contain_publish_deadline(sb->deadline);
 }
 
 static const char *const safe_base[] = {
@@ -321,7 +358,7 @@ static int safe_xpcall_done(lua_State *L, int status, lua_KContext ctx)
     if (status == LUA_OK || status == LUA_YIELD) return lua_gettop(L) - 1;
     lua_pushboolean(L, 0);
     lua_replace(L, 2);
-    if (status != LUA_ERRMEM && !sandbox_spent(sandbox_of(L))) {
+    if (status != LUA_ERRMEM && !sandbox_spent(sandbox_of(L)) && !sandbox_of(L)->faulted) {
         lua_pushvalue(L, 1);
         lua_insert(L, 3);
         lua_pcall(L, 1, 1, 0);
@@ -349,6 +386,24 @@ static int charged_coroutine_call(lua_State *L)
 {
     sandbox_charge(L, SANDBOX_COROUTINE_COST, lua_tostring(L, lua_upvalueindex(2)));
     return sandbox_call_real(L);
+}
+
+/* coroutine.close, nested at most SANDBOX_MAX_CLOSING deep.  A level an
+ * error unwinds stays counted until the next call: refusing early is safe. */
+static int safe_close(lua_State *L)
+{
+    Sandbox *sb = sandbox_of(L);
+    sandbox_charge(L, SANDBOX_COROUTINE_COST, "coroutine.close");
+    if (sb->closing >= SANDBOX_MAX_CLOSING) {
+        luaL_where(L, 1);
+        lua_pushfstring(L, "%scoroutine.close: nested more than %d deep (a __close handler that closes "
+                        "another coroutine, and so on)", lua_tostring(L, -1), SANDBOX_MAX_CLOSING);
+        return sandbox_fail(L, lua_tostring(L, -1));
+    }
+    sb->closing++;
+    int n = sandbox_call_real(L);
+    sb->closing--;
+    return n;
 }
 
 /* __index of a sandboxed environment and of its os table: a closed name
@@ -420,6 +475,7 @@ static void push_safe_libs(lua_State *L, int g)
         lua_pushcclosure(L, charged_coroutine_call, 2);
         lua_setfield(L, -2, charged_coroutine[i]);
     }
+    sandbox_wrap_field(L, -1, "close", safe_close);
     lua_pop(L, 1);
     copy_fields(L, g, safe_base);
     sandbox_wrap_field(L, -1, "setmetatable", safe_setmetatable);

@@ -35,6 +35,9 @@ typedef struct Sandbox {
     const char *per;       /* "to load a file", "per call; raise it with --budget" */
     double deadline;       /* monotonic seconds: the current call must end by then */
     int late;              /* the allocator refused memory because the time was up */
+    int faulted;           /* the current call ran into a limit: fault holds the message */
+    char fault[320];
+    int closing;           /* coroutine.close calls nested inside each other */
 } Sandbox;
 
 /* A budget saved by sandbox_budget_push, to be handed back to _pop. */
@@ -42,7 +45,7 @@ typedef struct SandboxBudget {
     long remaining, budget;
     const char *per;
     double deadline, started;
-    int late;
+    int late, faulted;
 } SandboxBudget;
 
 /* A new state with the standard libraries, the allocator capped at sb->cap
@@ -58,6 +61,20 @@ void sandbox_errmem_message(lua_State *L, const char *name, char *buf, size_t le
 /* Starts a call with n instructions; returns what to restore afterwards. */
 SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per);
 void sandbox_budget_pop(lua_State *L, SandboxBudget saved);
+
+/* The message of the limit the current call ran into, or NULL.  A limit
+ * is sticky: every further instruction and every charged or host call of
+ * the call fails with it, on whatever coroutine, so a pcall that caught it
+ * gains nothing, and a call that returned normally has still failed. */
+const char *sandbox_fault(lua_State *L);
+
+/* Makes msg the current call's fault (a limit the host found: the CPU
+ * time, the output size) and raises it. */
+int sandbox_fail(lua_State *L, const char *msg);
+
+/* Raises the current call's fault, if it has one: the first thing a host
+ * function that does real work calls. */
+void sandbox_check(lua_State *L);
 
 /* Pushes a fresh environment table for one chunk: the safe subset when
  * trust is 0, everything (through __index to the real globals) when 1.

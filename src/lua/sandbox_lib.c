@@ -134,15 +134,25 @@ static int sandbox_concat(lua_State *L)
 static int sandbox_unpack(lua_State *L) { return bounded_call(L, 2, "table.unpack"); }
 
 /* table.sort(t [, comp]): n log n comparisons, which may be C functions
- * (tonumber) that never return to the VM.  The real sort asks for the
+ * (tonumber) that never return to the VM, and which compare strings in C
+ * (strcoll, one call per NUL-separated piece): so each comparison is
+ * charged one instruction per byte of the longest string in the table, on
+ * top of a scan of the table charged first.  The real sort asks for the
  * length itself, so a __len would be asked twice: refused. */
 static int sandbox_sort(lua_State *L)
 {
     luaL_checktype(L, 1, LUA_TTABLE);
     if (luaL_getmetafield(L, 1, "__len") != LUA_TNIL)
         return luaL_error(L, "table.sort: a table with a __len metamethod is not sorted in the sandbox");
-    double n = (double)lua_rawlen(L, 1);
-    sandbox_charge(L, (lua_Integer)(n * ceil(log2(n + 2))), "table.sort");
+    lua_Integer n = (lua_Integer)lua_rawlen(L, 1);
+    sandbox_charge(L, n, "table.sort");
+    size_t longest = 0;
+    for (lua_Integer i = 1; i <= n; i++) {
+        if (lua_rawgeti(L, 1, i) == LUA_TSTRING && lua_rawlen(L, -1) > longest) longest = lua_rawlen(L, -1);
+        lua_pop(L, 1);
+    }
+    double cost = (double)n * ceil(log2((double)n + 2)) * (1 + (double)longest);
+    sandbox_charge(L, cost < (double)LUA_MAXINTEGER ? (lua_Integer)cost : LUA_MAXINTEGER, "table.sort");
     return sandbox_call_real(L);
 }
 

@@ -6,8 +6,9 @@
  * instruction budget, so that no error, limit or out-of-memory condition
  * can reach Lua's panic handler, and turns the outcome into an exit status
  * (status.h) and one line of text.  Each file (scenario, plugin, module) runs
- * in its own environment table; a reload makes new ones, and the module
- * cache is emptied so that edited modules are read again.
+ * in its own environment table, and each script (the scenario, each
+ * plugin) with its own module cache; a reload makes new ones, so edited
+ * modules are read again.
  */
 #include "script.h"
 
@@ -22,6 +23,7 @@
 #include <lauxlib.h>
 
 #include "builtin.h"
+#include "contain.h"
 #include "lualayer.h"
 #include "sandbox.h"
 
@@ -56,7 +58,7 @@ struct Script {
 };
 
 /* registry keys */
-static const char script_key = 0, module_key = 0, cache_key = 0;
+static const char script_key = 0, module_key = 0;
 /* the plugin parameters --set gave ("skyhook.c_sky" = true), so that an
  * error in one is blamed on the command line, not on a scenario line */
 static const char set_keys = 0;
@@ -102,6 +104,8 @@ void script_opts_default(ScriptOpts *o)
     o->max_sim_s = 0;
     o->step_limit_s = DEFAULT_STEP_LIMIT_S;
     o->max_cpu_s = DEFAULT_MAX_CPU_S;
+    o->doom = NULL;
+    o->ndoom = 0;
 }
 
 Script *script_of(lua_State *L)
@@ -160,17 +164,21 @@ static int protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, 
 {
     SandboxBudget saved = sandbox_budget_push(L, s->opts.load_budget, per);
     if (arg) arg = lua_absindex(L, arg);
+    contain_publish_who(what);
     lua_pushcfunction(L, f);
     lua_pushlightuserdata(L, ud);
     if (arg) lua_pushvalue(L, arg);
     else lua_pushnil(L);
     int rc = lua_pcall(L, 2, 0, 0);
     char msg[512];
+    const char *fault = sandbox_fault(L);
     if (rc == LUA_ERRMEM) sandbox_errmem_message(L, what, msg, sizeof msg);
+    else if (fault) snprintf(msg, sizeof msg, "%s", fault);   /* caught by the script: it still ends the call */
     sandbox_budget_pop(L, saved);
-    if (rc == LUA_OK) return 0;
+    if (rc == LUA_OK && !fault) return 0;
+    if (rc == LUA_OK) lua_pushnil(L);
     int status = EXIT_SCRIPT;
-    if (rc == LUA_ERRMEM) {
+    if (rc == LUA_ERRMEM || fault) {
         /* the message is in msg already */
     } else if (lcablab_input_message(L, -1)) {
         status = EXIT_INPUT;
@@ -210,16 +218,23 @@ static int script_print(lua_State *L)
 }
 
 /* Pushes a new environment for one file: the sandbox, cablab, require,
- * print. */
-static void push_env(Script *s, lua_State *L)
+ * print.  require's modules table is the one at modules (0: a new one):
+ * each script (the scenario, each plugin) has its own, shared with the
+ * modules it requires, so that no script can patch a module another one
+ * uses.  Its string keys are the loaded modules, its integer keys the
+ * modules being loaded ("name (path)"), for naming a cycle. */
+static void push_env(Script *s, lua_State *L, int modules)
 {
+    if (modules) modules = lua_absindex(L, modules);
     sandbox_push_env(L, s->opts.trust);
     lua_pushcfunction(L, script_print);
     lua_setfield(L, -2, "print");
     lua_rawgetp(L, LUA_REGISTRYINDEX, &module_key);
     lua_setfield(L, -2, "cablab");
     lua_pushvalue(L, -1);
-    lua_pushcclosure(L, script_require, 1);
+    if (modules) lua_pushvalue(L, modules);
+    else lua_newtable(L);
+    lua_pushcclosure(L, script_require, 2);
     lua_setfield(L, -2, "require");
 }
 
@@ -243,8 +258,9 @@ static int confined_path(const Script *s, const char *path, char *real, size_t l
  * cannot be read, or (sandboxed) lies outside the allowed folders, is the
  * user's input (2), a syntax error a script error.  The first file of a
  * load is the scenario the user named, which defines the folder. */
-static void load_file(Script *s, lua_State *L, const char *path)
+static void load_file(Script *s, lua_State *L, const char *path, int modules)
 {
+    if (modules) modules = lua_absindex(L, modules);
     char real[SCRIPT_PATH];
     const char *open_path = path;
     int confined = !s->opts.trust && s->nfiles > 0;
@@ -257,7 +273,7 @@ static void load_file(Script *s, lua_State *L, const char *path)
                                 "run with --trust to allow it", path, s->opts.data_dir ? s->opts.data_dir : "the data dir");
         open_path = real;
     }
-    push_env(s, L);
+    push_env(s, L, modules);
     /* each file its own cablab table: a scenario that replaces
      * cablab.controller must not rewire the plugins loaded after it */
     lua_getfield(L, -1, "cablab");
@@ -297,6 +313,31 @@ static int search_file(const Script *s, const char *rel, char *path, size_t len)
     return -1;
 }
 
+/* Raises "a cycle" when name is among the depth modules being loaded,
+ * naming each file of the cycle: without this, the loads would recurse
+ * until "C stack overflow", which names none. */
+static void require_cycle(lua_State *L, int modules, lua_Integer depth, const char *name)
+{
+    size_t n = strlen(name);
+    for (lua_Integer i = 1; i <= depth; i++) {
+        lua_rawgeti(L, modules, i);
+        const char *e = lua_tostring(L, -1);
+        lua_pop(L, 1);
+        if (!e || strncmp(e, name, n) || strncmp(e + n, " (", 2)) continue;
+        luaL_Buffer b;
+        luaL_buffinit(L, &b);
+        for (lua_Integer k = i; k <= depth; k++) {
+            lua_rawgeti(L, modules, k);
+            luaL_addvalue(&b);
+            luaL_addstring(&b, ", which requires ");
+        }
+        luaL_addstring(&b, name);
+        luaL_addstring(&b, " again");
+        luaL_pushresult(&b);
+        luaL_error(L, "require \"%s\": a cycle: %s", name, lua_tostring(L, -1));
+    }
+}
+
 /* require(name): modules come only from the scenario's folder, lua/ and
  * plugins/ (and the data dir's), loaded as text into their own sandbox. */
 static int script_require(lua_State *L)
@@ -313,8 +354,8 @@ static int script_require(lua_State *L)
         if (strcmp(name, closed_modules[i]) == 0)
             return luaL_error(L, "require \"%s\": not available in the sandbox (os.clock, os.time and os.date "
                                  "are there already; run with --trust for the rest)", name);
-    if (lua_rawgetp(L, LUA_REGISTRYINDEX, &cache_key) == LUA_TTABLE && lua_getfield(L, -1, name) != LUA_TNIL)
-        return 1;
+    const int modules = lua_upvalueindex(2);
+    if (lua_getfield(L, modules, name) != LUA_TNIL) return 1;
     lua_settop(L, 1);
     size_t n = strlen(name);
     int ok = n > 0 && n < 128 && name[0] != '.' && !strstr(name, "..");
@@ -328,17 +369,21 @@ static int script_require(lua_State *L)
     rel[n] = 0;
     strcat(rel, ".lua");
     if (search_file(s, rel, path, sizeof path) == 0) {
-        load_file(s, L, path);
+        lua_Integer depth = (lua_Integer)lua_rawlen(L, modules);
+        require_cycle(L, modules, depth, name);
+        lua_pushfstring(L, "%s (%s)", name, path);
+        lua_rawseti(L, modules, depth + 1);
+        load_file(s, L, path, modules);
         lua_pushvalue(L, 1);
         lua_call(L, 1, 1);
         if (lua_isnil(L, -1)) {
             lua_pop(L, 1);
             lua_pushboolean(L, 1);
         }
-        lua_rawgetp(L, LUA_REGISTRYINDEX, &cache_key);
-        lua_pushvalue(L, -2);
-        lua_setfield(L, -2, name);
-        lua_pop(L, 1);
+        lua_pushvalue(L, -1);
+        lua_setfield(L, modules, name);
+        lua_pushnil(L);
+        lua_rawseti(L, modules, depth + 1);
         return 1;
     }
     if (s->opts.trust) {
@@ -357,8 +402,6 @@ static int init_protected(lua_State *L)
     lua_rawsetp(L, LUA_REGISTRYINDEX, &script_key);
     luaopen_cablab(L);
     lua_rawsetp(L, LUA_REGISTRYINDEX, &module_key);
-    lua_newtable(L);
-    lua_rawsetp(L, LUA_REGISTRYINDEX, &cache_key);
     return 0;
 }
 
@@ -406,7 +449,7 @@ static int load_protected(lua_State *L)
 {
     LoadCtx *c = lua_touserdata(L, 1);
     char where[SCRIPT_PATH + 2];
-    load_file(c->s, L, c->path);
+    load_file(c->s, L, c->path, 0);
     lua_call(L, 0, 1);
     if (lua_istable(L, -1)) {
         const char *w = lcablab_scenario_where(L, -1);
@@ -436,8 +479,6 @@ int script_load_scenario(Script *s, const char *path, Scenario *scn, char *err, 
     snprintf(s->dir, sizeof s->dir, "%.*s", slash ? (int)(slash - path) : 0, path);
     s->nfiles = 0;
     s->program = s->ran = 0;
-    lua_newtable(s->L);   /* a reload reads edited modules again */
-    lua_rawsetp(s->L, LUA_REGISTRYINDEX, &cache_key);
     int rc = protect(s, s->L, load_protected, &c, 0, "to load a file", path, err, errlen);
     if (rc == 0) *scn = tmp;
     return rc;
@@ -526,7 +567,7 @@ static int ctrl_protected(lua_State *L)
 {
     CtrlCtx *c = lua_touserdata(L, 1);
     c->tbl = lua_istable(L, 2) ? 2 : 0;
-    load_file(c->s, L, c->path);
+    load_file(c->s, L, c->path, 0);
     lua_call(L, 0, 1);
     int self = lua_gettop(L);
     if (!lcablab_is_controller(L, self))
@@ -644,12 +685,12 @@ static int push_set(lua_State *L)
     char module[SCRIPT_PATH];
     if (is_lua_path(name)) {
         if (!readable(name)) lcablab_input_error(L, "", "vehicle \"%s\": cannot read the file", name);
-        load_file(s, L, name);
+        load_file(s, L, name, 0);
         lua_call(L, 0, 1);
         return 1;
     }
     snprintf(module, sizeof module, "%s.%s", VEHICLE_SET_DIR, name);
-    push_env(s, L);
+    push_env(s, L, 0);
     lua_getfield(L, -1, "require");
     lua_pushstring(L, module);
     lua_call(L, 1, 1);

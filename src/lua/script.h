@@ -30,6 +30,17 @@ typedef struct ScriptCell {
     const char *str;
 } ScriptCell;
 
+/* A controller that killed a contained run's process at simulated time t
+ * (contain.h): in the run tried again, its step fails there with msg, so
+ * its lane falls back to passive from then on and the others go on. */
+typedef struct ScriptDoom {
+    char ctrl[64];
+    double t;
+    char msg[384];
+} ScriptDoom;
+
+#define SCRIPT_OUTPUT_FULL (-2)
+
 typedef struct ScriptOpts {
     int trust;              /* 1: full standard libraries (--trust) */
     long budget;            /* VM instructions per controller step (--budget) */
@@ -43,8 +54,10 @@ typedef struct ScriptOpts {
     void *print_ud;
     /* Where cablab.output's rows go, its cells sorted by key: the file the
      * user named (run --out), so a script writes results without ever
-     * holding a file.  NULL: cablab.output is an error.  Returns 0, or -1
-     * with a message (a row whose keys differ from the first's). */
+     * holding a file.  NULL: cablab.output is an error.  Returns 0, -1
+     * with a message (a row whose keys differ from the first's), or
+     * SCRIPT_OUTPUT_FULL with a message when the row would pass the size
+     * limit: that ends the program (a limit cannot be caught). */
     int (*output)(void *ud, const ScriptCell *cells, int n, char *err, size_t errlen);
     void *output_ud;
     /* Simulated time all cablab.run and cablab.road calls of one Script
@@ -56,6 +69,9 @@ typedef struct ScriptOpts {
      * per step (--step-ms), and the CPU time of a whole run (--max-cpu),
      * C work done for a script included. */
     double step_limit_s, max_cpu_s;
+    /* The controllers to fail at a time, by name (the caller's array). */
+    const ScriptDoom *doom;
+    int ndoom;
 } ScriptOpts;
 
 /* trust 0, budget 2e6 (about 10 ms of Lua per 1 ms step), load_budget 50e6

@@ -10,6 +10,12 @@ local attacks = {
   insert = [[table.insert(setmetatable({}, {__len = function() return math.maxinteger - 1 end}), 1, 0)]],
   pattern = [[string.find(("a"):rep(40), ("a*"):rep(30) .. "b")]],
   loop = [[while true do end]],
+  -- one comparison of two 16 MiB strings of NULs is 16 Mi calls of
+  -- strcoll in C, 0.1 s: fifty of them pass between two ticks of the hook,
+  -- so only the supervising process sees the time pass
+  strcmp = [[local s = ("\0"):rep(2^24)
+    while true do local _ = s < s or s < s or s < s or s < s or s < s or s < s or s < s or s < s end]],
+  sort = [[local s, t = ("\0"):rep(2^22), {} for i = 1, 200 do t[i] = s end table.sort(t)]],
 }
 
 return cablab.controller {

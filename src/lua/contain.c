@@ -1,0 +1,255 @@
+/*
+ * contain.c -- see contain.h.
+ *
+ * The filter is an allow-list: every system call not named below fails
+ * with EPERM, and those that would reach outside (exec, sockets, new
+ * processes, ptrace) kill the child outright, so an attempt is a clean
+ * "killed by the sandbox's filter" rather than an error a script could
+ * work around.  openat is allowed for reading only: the sandbox's own
+ * checks (sandbox_open_source) say which files, the filter says how.
+ *
+ * The supervisor polls: the child's pidfd wakes it the moment the child
+ * ends, and between ends it looks at the board and the child's CPU clock
+ * every SUPERVISE_EVERY_S, which costs nothing next to a run.
+ */
+#define _GNU_SOURCE     /* O_TMPFILE, strsignal */
+#include "contain.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <seccomp.h>
+
+#include "sandbox.h"
+#include "status.h"
+
+/* How often the supervisor looks at the clocks [s]. */
+#define SUPERVISE_EVERY_S 0.02
+/* Descriptors the child may have open: its inherited outputs and the few
+ * source files a load reads one after the other. */
+#define CONTAIN_MAX_FDS 64
+/* What the address space holds besides the Lua heap: the libraries, the
+ * simulation (an MPC's matrices), the stack. */
+#define CONTAIN_AS_BASE (1ull << 30)
+
+ContainBoard *contain_board;
+
+void contain_publish_deadline(double deadline)
+{
+    if (contain_board)
+        atomic_store_explicit(&contain_board->deadline, isfinite(deadline) ? deadline : 0, memory_order_relaxed);
+}
+
+void contain_publish_who(const char *who)
+{
+    ContainBoard *b = contain_board;
+    if (b && strncmp(b->who, who, sizeof b->who - 1)) snprintf(b->who, sizeof b->who, "%s", who);
+}
+
+void contain_publish_step(const char *ctrl, double t)
+{
+    ContainBoard *b = contain_board;
+    if (!b) return;
+    if (strncmp(b->ctrl, ctrl, sizeof b->ctrl - 1)) snprintf(b->ctrl, sizeof b->ctrl, "%s", ctrl);
+    b->t = t;
+}
+
+/* ---- the child's side ---------------------------------------------------- */
+
+/* What a run needs, beyond openat (read only) and ioctl (terminal queries). */
+static const char *const allowed[] = {
+    "read", "readv", "pread64", "write", "writev", "pwrite64", "lseek", "close", "fstat", "newfstatat",
+    "stat", "lstat", "statx", "access", "faccessat", "faccessat2", "readlink", "readlinkat", "getcwd",
+    "fcntl", "dup", "mmap", "munmap", "mremap", "mprotect", "brk", "madvise", "futex", "clock_gettime",
+    "clock_getres", "gettimeofday", "time", "nanosleep", "clock_nanosleep", "getpid", "gettid", "getrusage",
+    "getrandom", "sched_yield", "prlimit64", "getrlimit", "rt_sigaction", "rt_sigprocmask", "rt_sigreturn",
+    "sigaltstack", "tgkill", "exit", "exit_group", "restart_syscall", "uname", "sysinfo", NULL
+};
+/* What would reach outside the child: refused by killing it. */
+static const char *const fatal[] = {
+    "execve", "execveat", "fork", "vfork", "socket", "socketpair", "connect", "bind", "listen", "accept",
+    "accept4", "sendto", "sendmsg", "ptrace", "process_vm_writev", "kill", "tkill", NULL
+};
+#ifdef __SANITIZE_ADDRESS__
+/* The sanitizer runtime's leak check stops the world from a traced
+ * thread; a sanitizer build is for testing, so it may. */
+static const char *const sanitizer[] = { "clone", "clone3", "ptrace", "prctl", "wait4", "getppid",
+                                         "sched_getaffinity", "openat", "open", "mkdir", NULL };
+#endif
+
+static int add_rules(scmp_filter_ctx ctx, const char *const *names, uint32_t action)
+{
+    for (int i = 0; names[i]; i++) {
+        int nr = seccomp_syscall_resolve_name(names[i]);
+        if (nr != __NR_SCMP_ERROR && seccomp_rule_add(ctx, action, nr, 0) < 0) return -1;
+    }
+    return 0;
+}
+
+static int install_filter(void)
+{
+    scmp_filter_ctx ctx = seccomp_init(SCMP_ACT_ERRNO(EPERM));
+    int rc = -1;
+    if (!ctx) return -1;
+    const uint32_t write_flags = O_WRONLY | O_RDWR | O_CREAT | O_TRUNC | O_APPEND | O_TMPFILE;
+#ifdef __SANITIZE_ADDRESS__
+    if (add_rules(ctx, sanitizer, SCMP_ACT_ALLOW)) goto done;
+#else
+    if (seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(openat), 1, SCMP_A2(SCMP_CMP_MASKED_EQ, write_flags, 0)) ||
+        seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(open), 1, SCMP_A1(SCMP_CMP_MASKED_EQ, write_flags, 0)) ||
+        add_rules(ctx, fatal, SCMP_ACT_KILL_PROCESS))
+        goto done;
+#endif
+    if (add_rules(ctx, allowed, SCMP_ACT_ALLOW) ||
+        seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(ioctl), 1, SCMP_A1(SCMP_CMP_EQ, TCGETS)) ||
+        seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(ioctl), 1, SCMP_A1(SCMP_CMP_EQ, TIOCGWINSZ)))
+        goto done;
+    rc = seccomp_load(ctx);
+done:
+    seccomp_release(ctx);
+    if (rc) errno = rc < 0 ? -rc : EINVAL;
+    return rc ? -1 : 0;
+}
+
+static int set_limit(int what, rlim_t soft, rlim_t hard)
+{
+    struct rlimit r = { soft, hard };
+    return setrlimit(what, &r);
+}
+
+int contain_enter(const ContainLimits *lim)
+{
+    if (lim->cpu_s > 0) {
+        /* the kernel's backstop behind the supervisor's clock: SIGXCPU
+         * once past it, SIGKILL a second later */
+        rlim_t s = (rlim_t)ceil(lim->cpu_s + 2 * CONTAIN_GRACE_S);
+        if (set_limit(RLIMIT_CPU, s, s + 1)) return -1;
+    }
+#ifndef __SANITIZE_ADDRESS__   /* the sanitizer's shadow memory is terabytes of address space */
+    if (lim->mem && set_limit(RLIMIT_AS, lim->mem + CONTAIN_AS_BASE, lim->mem + CONTAIN_AS_BASE)) return -1;
+#endif
+    if (set_limit(RLIMIT_FSIZE, CONTAIN_MAX_FILE, CONTAIN_MAX_FILE) ||
+        set_limit(RLIMIT_NOFILE, CONTAIN_MAX_FDS, CONTAIN_MAX_FDS) || set_limit(RLIMIT_CORE, 0, 0))
+        return -1;
+    return install_filter();
+}
+
+/* ---- the parent's side --------------------------------------------------- */
+
+static double mono_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cpu_of(clockid_t clock)
+{
+    struct timespec ts;
+    if (clock_gettime(clock, &ts)) return 0;
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* What a signal that ended the child means, as a limit where it is one. */
+static void signal_limit(int sig, const ContainLimits *lim, ContainEnd *end)
+{
+    snprintf(end->why, sizeof end->why, "killed by signal %d (%s)", sig, strsignal(sig));
+    if (sig == SIGXCPU) snprintf(end->limit, sizeof end->limit, "its CPU time limit of %g s", lim->cpu_s);
+    else if (sig == SIGXFSZ)
+        snprintf(end->limit, sizeof end->limit, "the file size limit of %llu MiB", CONTAIN_MAX_FILE >> 20);
+    else if (sig == SIGSYS)
+        snprintf(end->limit, sizeof end->limit, "the sandbox's system call filter (no exec, no network)");
+    else if (sig == SIGSEGV || sig == SIGBUS)
+        snprintf(end->limit, sizeof end->limit, "a crash in the C code a script called (a stack overflow?)");
+}
+
+static void supervise(pid_t pid, const ContainBoard *b, const ContainLimits *lim, ContainEnd *end)
+{
+    clockid_t cpu;
+    int have_cpu = clock_getcpuclockid(pid, &cpu) == 0;
+    int pidfd = (int)syscall(SYS_pidfd_open, pid, 0);
+    int st = 0, killed = 0;
+    for (;;) {
+        pid_t r = waitpid(pid, &st, WNOHANG);
+        if (r == pid || (r < 0 && errno != EINTR)) break;
+        double dl = atomic_load_explicit(&b->deadline, memory_order_relaxed);
+        if (!killed && dl > 0 && mono_s() > dl + CONTAIN_GRACE_S) {
+            snprintf(end->why, sizeof end->why, "killed");
+            snprintf(end->limit, sizeof end->limit, "still running %.1f s past the time limit of its call",
+                     CONTAIN_GRACE_S);
+            killed = kill(pid, SIGKILL) == 0;
+        }
+        if (!killed && have_cpu && lim->cpu_s > 0 && cpu_of(cpu) > lim->cpu_s + CONTAIN_GRACE_S) {
+            snprintf(end->why, sizeof end->why, "killed");
+            snprintf(end->limit, sizeof end->limit, "its CPU time limit of %g s is used up", lim->cpu_s);
+            killed = kill(pid, SIGKILL) == 0;
+        }
+        struct pollfd p = { pidfd, POLLIN, 0 };
+        if (pidfd >= 0) poll(&p, 1, (int)(SUPERVISE_EVERY_S * 1e3));
+        else nanosleep(&(struct timespec){ 0, (long)(SUPERVISE_EVERY_S * 1e9) }, NULL);
+    }
+    if (pidfd >= 0) close(pidfd);
+    end->lane = atomic_load(&b->lane);
+    end->t = b->t;
+    memcpy(end->who, b->who, sizeof end->who);
+    memcpy(end->ctrl, b->ctrl, sizeof end->ctrl);
+    end->who[sizeof end->who - 1] = end->ctrl[sizeof end->ctrl - 1] = 0;
+    if (WIFEXITED(st) && !killed) {
+        end->status = WEXITSTATUS(st);
+        return;
+    }
+    end->killed = 1;
+    end->status = EXIT_SCRIPT;
+    if (!killed && WIFSIGNALED(st)) signal_limit(WTERMSIG(st), lim, end);
+}
+
+int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *reply, size_t reply_len,
+                ContainEnd *end)
+{
+    memset(end, 0, sizeof *end);
+    end->lane = -1;
+    size_t size = sizeof(ContainBoard) + reply_len;
+    ContainBoard *b = mmap(NULL, size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (b == MAP_FAILED) return -1;
+    memset(b, 0, size);
+    atomic_store(&b->lane, -1);
+    void *shared_reply = b + 1;
+    pid_t pid = fork();
+    if (pid < 0) {
+        munmap(b, size);
+        return -1;
+    }
+    if (pid == 0) {
+        contain_board = b;
+        int rc = EXIT_SCRIPT;
+        if (contain_enter(lim)) fprintf(stderr, "cablab: cannot start the sandbox: %s\n", strerror(errno));
+        else rc = body(ud, shared_reply);
+        fflush(NULL);
+        _exit(rc);     /* the parent's atexit handlers are the parent's */
+    }
+    supervise(pid, b, lim, end);
+    if (reply_len) memcpy(reply, shared_reply, reply_len);
+    munmap(b, size);
+    return 0;
+}
+
+void contain_message(const ContainEnd *end, char *buf, size_t len)
+{
+    char raw[600];
+    snprintf(raw, sizeof raw, "%s%s%s%s%s", end->who, *end->who ? ": " : "", end->why,
+             *end->limit ? ": " : "", end->limit);
+    sandbox_escape_text(buf, len, raw);
+}
