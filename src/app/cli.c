@@ -145,3 +145,10 @@ int cli_parse(const char *cmd, const char *usage, const CliOpt *table, int argc,
     }
     return 0;
 }
+
+int cli_checked(int rc)
+{
+    if (fflush(stdout) == 0 && !ferror(stdout)) return rc;
+    fprintf(stderr, "cablab: writing the output failed: %s\n", errno ? strerror(errno) : "write error");
+    return rc ? rc : EXIT_INPUT;
+}

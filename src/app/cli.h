@@ -23,6 +23,11 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 /* 1 if argv[i] is "--help" or "-h". */
 int cli_is_help(const char *arg);
 
+/* rc, or EXIT_INPUT with a message when what went to stdout could not be
+ * written (a full disk, a closed pipe): every process that writes a
+ * command's result ends through it (main, a contained run's process). */
+int cli_checked(int rc);
+
 /* ---- the option table ------------------------------------------------ */
 
 /* What an entry takes and what it stores at its offset.  The numbers are

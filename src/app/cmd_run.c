@@ -411,7 +411,7 @@ done:
     r->keep_out = a->out && ((!rc && program) || o->out_full);
     if (a->out) fflush(o->rows.f);
     run_free(run);
-    return rc;
+    return cli_checked(rc);
 }
 
 /* The run in a contained process (contain.h).  A process that dies in a

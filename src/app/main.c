@@ -5,7 +5,6 @@
  * only the table below.  `cablab` alone opens the TUI on the default
  * scenario.
  */
-#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -68,16 +67,7 @@ static int dispatch(int argc, char **argv)
     return EXIT_INPUT;
 }
 
-/* Every command's output on stdout, checked in one place: a result that
- * could not be written (a full disk, a closed pipe) is a failure. */
-static int checked(int rc)
-{
-    if (fflush(stdout) == 0 && !ferror(stdout)) return rc;
-    fprintf(stderr, "cablab: writing the output failed: %s\n", errno ? strerror(errno) : "write error");
-    return rc ? rc : EXIT_INPUT;
-}
-
 int main(int argc, char **argv)
 {
-    return checked(dispatch(argc, argv));
+    return cli_checked(dispatch(argc, argv));
 }
