@@ -76,6 +76,10 @@ program_tests = [
   # hostile scenarios and plugins: every attack ends within 5 s with exit
   # status 2 or 3 and a message naming the limit
   ['test_hostile_run', 'test_hostile.sh', 'cli', 240, []],
+  # the second layer: a step that hangs in C, the run's process killed,
+  # a caught CPU limit, --max-output, module caches, escaped names,
+  # outputs that are inputs
+  ['test_contain', 'test_contain.sh', 'cli', 240, []],
   # validate and calibrate against the physics (coherence, sensor) and the
   # shipped calibrated set; test_calibrate redoes that set's fit from the
   # defaults (a minute or two)

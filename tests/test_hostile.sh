@@ -51,7 +51,8 @@ cp tests/hostile/plugins/step_attack.lua "$tmp/steps/plugins/"
 printf 'return cablab.scenario { duration = 2, controllers = { "passive", "plugins/step_attack.lua" } }\n' >"$step"
 for attack in gc:'__gc finalizers are refused' xpcall:'instruction budget exceeded (2000000 per call' \
     coroutines:"in coroutine." rep:'in string.rep' move:'in table.move' insert:'in table.insert' \
-    pattern:'in a pattern match' loop:'instruction budget exceeded (2000000 per call'; do
+    pattern:'in a pattern match' loop:'instruction budget exceeded (2000000 per call' sort:'in table.sort' \
+    strcmp:'step_attack.lua: killed: still running 1.0 s past the time limit of its call'; do
     expect 3 "${attack#*:} && passive from t = 0.000 s" run "$step" --set "step_attack.attack=${attack%%:*}"
 done
 

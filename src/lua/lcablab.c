@@ -449,6 +449,10 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         lua_pop(L, 1);
     }
     if (scenario_check(scn, err, sizeof err)) lcablab_input_error(L, where, "%s", err);
+    /* the name heads the table on the user's terminal */
+    char raw[sizeof scn->name];
+    memcpy(raw, scn->name, sizeof raw);
+    sandbox_escape_text(scn->name, sizeof scn->name, raw);
 }
 
 void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
@@ -675,7 +679,12 @@ static int l_run(lua_State *L)
         return luaL_error(L, "%s", err);
     }
     if (diverged && sim_status(*box) == EXIT_SCRIPT) {      /* a limit: it ends the program */
-        snprintf(err, sizeof err, "%scablab.run: %s", where, sim_error(*box));
+        const ScriptOpts *o = script_opts(s);
+        if (o->max_cpu_s > 0 && process_cpu_s() >= o->max_cpu_s)
+            snprintf(err, sizeof err, "%scablab.run: the CPU time limit of %g s is used up (this run stopped at "
+                     "t = %.3f s)", where, o->max_cpu_s, sim_time(*box));
+        else
+            snprintf(err, sizeof err, "%scablab.run: %s", where, sim_error(*box));
         return sandbox_fail(L, err);
     }
     if (diverged) return luaL_error(L, "cablab.run: %s", sim_error(*box));

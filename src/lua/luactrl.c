@@ -292,7 +292,9 @@ Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file
     }
     int ref = luaL_ref(L, LUA_REGISTRYINDEX);   /* pops the holder */
     LuaCtrl *lc = calloc(1, sizeof *lc);
-    Ctrl *c = lc ? ctrl_new(&luactrl_ops, lc, name) : NULL;
+    char shown[SCENARIO_CTRL_NAME];   /* a file's name heads a column on the user's terminal */
+    sandbox_escape_text(shown, sizeof shown, name);
+    Ctrl *c = lc ? ctrl_new(&luactrl_ops, lc, shown) : NULL;
     if (!c) {
         free(lc);
         luaL_unref(L, LUA_REGISTRYINDEX, ref);
@@ -309,7 +311,7 @@ Ctrl *luactrl_new(lua_State *L, int ctrl_idx, const char *name, const char *file
     lc->budget = script_opts(s)->budget;
     lc->doom_t = HUGE_VAL;
     for (int i = 0; i < script_opts(s)->ndoom; i++)
-        if (strcmp(script_opts(s)->doom[i].ctrl, name) == 0) {
+        if (strcmp(script_opts(s)->doom[i].ctrl, c->name) == 0) {
             lc->doom_t = script_opts(s)->doom[i].t;
             lc->doom_msg = script_opts(s)->doom[i].msg;
         }

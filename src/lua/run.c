@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "contain.h"
+#include "sandbox.h"
 #include "status.h"
 
 /* Progress is worth showing only for runs longer than this [s of wall time]. */
@@ -103,6 +104,16 @@ static int load(const Run *r, Script **out, Scenario *scn, char *err, size_t err
     return run_load(r->path, &r->opts, r->sets, r->nsets, out, scn, err, errlen);
 }
 
+/* A message for the user's terminal may quote a script's text or a file's
+ * name: escaped here, whichever part of the load wrote it (escaping is
+ * idempotent, so what was escaped already stays as it is). */
+static void escape_message(char *err, size_t errlen)
+{
+    char raw[1024];
+    snprintf(raw, sizeof raw, "%s", err);
+    sandbox_escape_text(err, errlen, raw);
+}
+
 int run_open(Run **out, const char *path, const ScriptOpts *opts, char *const *sets, int nsets, char *err,
              size_t errlen)
 {
@@ -121,6 +132,7 @@ int run_open(Run **out, const char *path, const ScriptOpts *opts, char *const *s
     if (!rc && !script_is_program(r->script))
         r->sim = build(r, &r->scn, r->script, &rc, err, errlen);
     if (rc) {
+        escape_message(err, errlen);
         run_free(r);
         return rc;
     }
@@ -310,6 +322,7 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen)
     return EXIT_OK;
 
 fail:
+    escape_message(err, errlen);
     for (int i = 0; i < SIM_MAX_LANES; i++) ctrl_free(made[i]);
     script_free(r->failed);
     r->failed = ns;

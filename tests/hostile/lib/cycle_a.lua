@@ -1,0 +1,2 @@
+-- a module of require_cycle.lua
+return require "lib.cycle_b"
