@@ -12,7 +12,8 @@
 #   - a params table that contains itself loads at once;
 #   - escape sequences in a scenario name or a plugin's file name reach
 #     the terminal escaped;
-#   - an output that is an input is refused and the input stays.
+#   - an output that is an input is refused and the input stays, and tune
+#     checks its --out before its search.
 # Each is bounded by generous timeouts and the process's CPU time, never a
 # tight wall clock, and must leave no sanitizer report.
 #
@@ -199,5 +200,11 @@ cp "$tmp/mod.lua" "$tmp/mod.orig"
 run_ok "--csv onto a plugin the run loads" 2 "--csv .*mod.lua: that is .*, an input of the run" \
     run "$tmp/input2.lua" --csv "$tmp/mod.lua"
 cmp -s "$tmp/mod.lua" "$tmp/mod.orig" || fail "--csv replaced the plugin"
+
+# --- tune checks its output before the search ---
+if run_ok "tune --out DIR" 2 "cablab tune: .*cannot write here" \
+    tune scenarios/paper_class_a.lua --controller pid --out "$tmp"; then
+    grep -q 'J = ' "$tmp/err" && fail "tune started its search before it checked --out"
+fi
 
 finish

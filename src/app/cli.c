@@ -20,6 +20,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 int cli_fail(const char *cmd, const char *fmt, ...)
 {
@@ -151,4 +152,11 @@ int cli_checked(int rc)
     if (fflush(stdout) == 0 && !ferror(stdout)) return rc;
     fprintf(stderr, "cablab: writing the output failed: %s\n", errno ? strerror(errno) : "write error");
     return rc ? rc : EXIT_INPUT;
+}
+
+int cli_same_file(const char *out, const char *path)
+{
+    struct stat a, b;
+    return out && strcmp(out, "-") && stat(out, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev &&
+           a.st_ino == b.st_ino;
 }

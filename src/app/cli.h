@@ -23,6 +23,10 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 /* 1 if argv[i] is "--help" or "-h". */
 int cli_is_help(const char *arg);
 
+/* 1 when the output name out (may be NULL; "-" is stdout) names the
+ * existing file at path: an output that would replace one of the inputs. */
+int cli_same_file(const char *out, const char *path);
+
 /* rc, or EXIT_INPUT with a message when what went to stdout could not be
  * written (a full disk, a closed pipe): every process that writes a
  * command's result ends through it (main, a contained run's process). */

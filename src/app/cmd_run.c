@@ -15,7 +15,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "afile.h"
@@ -314,21 +313,13 @@ static int limited_row(void *ud, const ScriptCell *cells, int n, char *err, size
     return output_row(&o->rows, cells, n, err, errlen);
 }
 
-/* 1 when the output name is the file at path (an input of the run). */
-static int same_file(const char *out, const char *path)
-{
-    struct stat a, b;
-    return out && strcmp(out, "-") && stat(out, &a) == 0 && stat(path, &b) == 0 && a.st_dev == b.st_dev &&
-           a.st_ino == b.st_ino;
-}
-
 /* An output that is one of the run's inputs would replace it: refused. */
 static int output_is_input(const RunArgs *a, const char *input)
 {
     const char *outs[] = { a->csv, a->out, a->plot };
     const char *opts[] = { "--csv", "--out", "--plot" };
     for (int i = 0; i < 3; i++)
-        if (same_file(outs[i], input)) {
+        if (cli_same_file(outs[i], input)) {
             char esc[1100];
             sandbox_escape_text(esc, sizeof esc, input);
             fprintf(stderr, "cablab run: %s %s: that is %s, an input of the run; write the output elsewhere\n",

@@ -515,6 +515,15 @@ int cmd_tune(int argc, char **argv)
     t.nfig = t.iso ? NFIG : METRICS_NAXES;
     if (!t.scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
     if ((rc = set_references(&t, t.reference))) return rc;
+    /* the output first: a search of minutes must not end in "cannot write here" */
+    AFile af;
+    FILE *outf = NULL;
+    if (t.out && cli_same_file(t.out, t.scenario))
+        return cli_fail("tune", "--out %s: that is the scenario, an input of the search", t.out);
+    if (t.out && !(outf = afile_open(&af, t.out, t.err, sizeof t.err))) {
+        fprintf(stderr, "cablab tune: %s\n", t.err);
+        return EXIT_INPUT;
+    }
 
     rc = run_open(&t.run, t.scenario, &opts, t.sets, t.nsets, t.err, sizeof t.err);
     if (!rc && !run_sim(t.run)) {
@@ -581,15 +590,9 @@ done_min:
     gsl_vector_free(step);
     if (rc) goto done;
 
-    if (t.out) {
-        AFile af;
-        FILE *f = afile_open(&af, t.out, t.err, sizeof t.err);
-        if (!f) {
-            fprintf(stderr, "cablab tune: %s\n", t.err);
-            rc = EXIT_INPUT;
-            goto done;
-        }
-        write_result(f, &t, argc, argv, j0);
+    if (outf) {
+        write_result(outf, &t, argc, argv, j0);
+        outf = NULL;
         if (afile_commit(&af, t.err, sizeof t.err)) {
             fprintf(stderr, "cablab tune: %s\n", t.err);
             rc = EXIT_INPUT;
@@ -600,6 +603,7 @@ done_min:
         write_result(stdout, &t, argc, argv, j0);
     }
 done:
+    if (outf) afile_abort(&af);
     run_free(t.run);
     return rc;
 }
