@@ -509,6 +509,17 @@ typedef struct SweepRun {
     int worst;          /* the highest exit status of the runs so far */
 } SweepRun;
 
+/* A pool job is a process of its own already (sweep.h), and its pool
+ * collects what it writes: it takes the limits and the filter itself
+ * (contain.h), with the kernel's CPU limit as the bound on its time. */
+static int contain_job(const RunArgs *a)
+{
+    ContainLimits lim = { a->opts.max_cpu_s, a->opts.mem_cap };
+    if (a->opts.trust || contain_enter(&lim) == 0) return 0;
+    fprintf(stderr, "cablab run: cannot start the sandbox: %s\n", strerror(errno));
+    return -1;
+}
+
 /* Every swept value assigned once, axis by axis, to the scenario as loaded:
  * an unknown key or a value out of range is refused before any run.  A
  * pool job like the runs, so that whatever the scenario prints while it
@@ -520,6 +531,7 @@ static int sweep_check(void *ud, long job, FILE *out)
     (void)job, (void)out;
     Scenario *scn = malloc(sizeof *scn);
     char err[512];
+    if (contain_job(a)) return EXIT_SCRIPT;
     int rc = scn ? run_load(a->scenario, &a->opts, a->sets, a->nsets, &sc, scn, err, sizeof err) : EXIT_SCRIPT;
     if (!scn) snprintf(err, sizeof err, "out of memory");
     if (rc) fprintf(stderr, "cablab run: %s\n", err);
@@ -549,6 +561,7 @@ static int sweep_job(void *ud, long i, FILE *out)
     Run *run = NULL;
     Sim *sim = NULL;
     int rc = EXIT_INPUT;
+    if (contain_job(a)) return EXIT_SCRIPT;
     memcpy(sets, a->sets, (size_t)a->nsets * sizeof *sets);
     sweep_name(&a->sweep, v, 1, name, sizeof name);
     if (sweep_sets(&a->sweep, v, buf, sizeof buf, sets + a->nsets))
