@@ -9,9 +9,13 @@
  *   MPC step by horizon      median and 99th percentile of a whole MPC
  *                            sample and of its QP, N = 10, 20, 40, 80
  *   four controllers, 60 s   passive, pid, fuzzy_pid, mpc in lockstep
+ *   isolation                a Lua skyhook alone and the whole scenario,
+ *                            untrusted in a contained process (contain.h)
+ *                            against --trust in this one: the ratio
  *   resident memory          peak RSS of this process
  */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -19,6 +23,7 @@
 
 #include "builtin.h"
 #include "cli.h"
+#include "contain.h"
 #include "json.h"
 #include "mpc.h"
 #include "report.h"
@@ -33,6 +38,10 @@
 #define SWEEP_RUN_S 5.0               /* simulated seconds per horizon of the sweep */
 #define TARGET_FOUR_S 2.0
 #define TARGET_RSS_MB 50.0
+#define COST_PLUGIN "plugins/skyhook.lua"
+#define COST_PLUGIN_S 60.0            /* simulated seconds of the plugin alone */
+#define COST_REPEATS 3                /* runs of each kind; the median is kept */
+#define TARGET_COST_RATIO 1.10        /* a whole run contained, against --trust */
 
 static const char usage[] =
     "usage: cablab bench [--json] [--scenario FILE]\n"
@@ -42,8 +51,10 @@ static const char usage[] =
     "MPC's QP solve time (median, 99th percentile and max of the warm-started\n"
     "solves, wall time) and iterations, the time of a whole MPC sample and of\n"
     "its QP at horizons 10, 20, 40 and 80, a 60 s run of passive, pid,\n"
-    "fuzzy_pid and mpc together, and the peak resident memory, each against\n"
-    "its target.\n"
+    "fuzzy_pid and mpc together, the cost of running scripts contained (the Lua\n"
+    "skyhook alone, then the whole scenario, in a sandboxed process against\n"
+    "--trust in this one), and the peak resident memory, each against its\n"
+    "target.\n"
     "\n"
     "  --json          one JSON document: {\"qp\": {\"median_us\", \"max_us\",\n"
     "                  \"iterations_mean\", ...}, \"controllers\": [{\"controller\",\n"
@@ -62,6 +73,18 @@ typedef struct Result {
     char name[64];
     double rtf, step_us;
 } Result;
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 static const int sweep_horizons[] = { 10, 20, 40, 80 };
 #define NSWEEP (int)(sizeof sweep_horizons / sizeof *sweep_horizons)
@@ -92,6 +115,86 @@ static int qp_lane(Sim *sim)
     for (int i = 0; i < sim_nlanes(sim); i++)
         if (sim_lane(sim, i)->ctrl->ops->emit) return i;
     return -1;
+}
+
+/* ---- what the isolation costs ---------------------------------------- */
+
+/* One run of the cost figure: the scenario as it is, or with ctrl alone
+ * for `seconds`. */
+typedef struct CostRun {
+    const char *scenario, *ctrl;
+    double seconds;
+    ScriptOpts opts;
+} CostRun;
+
+static int cost_body(void *ud, void *reply)
+{
+    CostRun *c = ud;
+    Run *r = NULL;
+    char err[512];
+    (void)reply;
+    int rc = run_open(&r, c->scenario, &c->opts, NULL, 0, err, sizeof err);
+    if (!rc && !run_sim(r)) rc = EXIT_INPUT;
+    if (!rc && c->ctrl) {
+        Scenario *s = run_scenario(r);
+        s->ncontrollers = 0;
+        s->duration = c->seconds;
+        rc = scenario_add_controller(s, c->ctrl, err, sizeof err) ? EXIT_INPUT : run_rebuild(r, err, sizeof err);
+    }
+    if (!rc) {
+        run_set_progress(r, 0);
+        rc = run_to_end(r, NULL, NULL);
+    }
+    run_free(r);
+    return rc;
+}
+
+/* CPU time [s] of this process, and of its children that have ended. */
+static double cpu_self_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cpu_children_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_CHILDREN, &ru);
+    return (double)ru.ru_utime.tv_sec + (double)ru.ru_stime.tv_sec +
+           1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+/* Seconds of CPU time (this process and the children it waited for) a run
+ * took: on a shared machine the wall time measures the neighbours. */
+typedef struct CostTime {
+    double trusted, contained;
+} CostTime;
+
+/* The median CPU time of the run with --trust in this process and without
+ * it in a contained one (the supervisor's time included), taken in turns
+ * so that the state of the machine falls on both alike. */
+static int cost_of(CostRun *c, CostTime *out, char *err, size_t errlen)
+{
+    double t[COST_REPEATS], u[COST_REPEATS];
+    ContainLimits lim = { c->opts.max_cpu_s, c->opts.mem_cap };
+    for (int k = 0; k < COST_REPEATS; k++) {
+        ContainEnd end;
+        c->opts.trust = 1;
+        double t0 = cpu_self_s();
+        int rc = cost_body(c, NULL);
+        t[k] = cpu_self_s() - t0;
+        c->opts.trust = 0;
+        fflush(stdout);
+        t0 = cpu_self_s() + cpu_children_s();
+        if (!rc && contain_run(&lim, cost_body, c, NULL, 0, &end)) rc = EXIT_SCRIPT;
+        u[k] = cpu_self_s() + cpu_children_s() - t0;
+        if (!rc) rc = end.status;
+        if (rc) return snprintf(err, errlen, "%s: the cost runs failed (status %d)", c->scenario, rc), rc;
+    }
+    out->trusted = median(t, COST_REPEATS);
+    out->contained = median(u, COST_REPEATS);
+    return 0;
 }
 
 typedef struct BenchArgs {
@@ -168,6 +271,13 @@ int cmd_bench(int argc, char **argv)
     int q = qp_lane(sim);
     if (q >= 0) mpc_stats(sim_lane(sim, q)->ctrl, &qp);
 
+    /* the isolation: a Lua plugin alone, then the whole scenario */
+    if (isatty(STDERR_FILENO)) fprintf(stderr, "\r%70s\rcablab bench: the cost of isolation", "");
+    CostRun plug = { scenario, COST_PLUGIN, COST_PLUGIN_S, opts }, whole = { scenario, NULL, 0, opts };
+    CostTime pc, wc;
+    if ((rc = cost_of(&plug, &pc, err, sizeof err)) || (rc = cost_of(&whole, &wc, err, sizeof err))) goto fail;
+    double plug_step_us = (pc.contained - pc.trusted) / (COST_PLUGIN_S / listed.dt) * 1e6;
+
     if (isatty(STDERR_FILENO)) fprintf(stderr, "\r%70s\r", "");
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
@@ -206,6 +316,16 @@ int cmd_bench(int argc, char **argv)
         }
         json_end(&j);
         json_knum(&j, "four_controller_60s_s", four_s);
+        json_key(&j, "isolation");
+        json_object(&j);
+        json_knum(&j, "plugin_trusted_cpu_s", pc.trusted);
+        json_knum(&j, "plugin_contained_cpu_s", pc.contained);
+        json_knum(&j, "plugin_ratio", pc.contained / pc.trusted);
+        json_knum(&j, "plugin_step_us", plug_step_us);
+        json_knum(&j, "run_trusted_cpu_s", wc.trusted);
+        json_knum(&j, "run_contained_cpu_s", wc.contained);
+        json_knum(&j, "run_ratio", wc.contained / wc.trusted);
+        json_end(&j);
         json_knum(&j, "rss_mb", rss_mb);
         json_key(&j, "targets");
         json_object(&j);
@@ -214,6 +334,7 @@ int cmd_bench(int argc, char **argv)
         json_knum(&j, "qp_max_us", TARGET_QP_MAX_US);
         json_knum(&j, "step_median_us", TARGET_STEP_MEDIAN_US);
         json_knum(&j, "four_controller_60s_s", TARGET_FOUR_S);
+        json_knum(&j, "run_ratio", TARGET_COST_RATIO);
         json_knum(&j, "rss_mb", TARGET_RSS_MB);
         json_end(&j);
         json_end(&j);
@@ -236,6 +357,11 @@ int cmd_bench(int argc, char **argv)
                    sweep_horizons[k], SWEEP_RUN_S, sweep[k].step_us_median, sweep[k].step_us_p99, sweep[k].us_median,
                    sweep[k].us_p99);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
+        printf("isolation, %s alone   CPU %.3f s contained, %.3f s with --trust over %g s: x%.3f, "
+               "%+.2f us per step\n", COST_PLUGIN, pc.contained, pc.trusted, COST_PLUGIN_S,
+               pc.contained / pc.trusted, plug_step_us);
+        printf("isolation, whole run     CPU %.3f s contained, %.3f s with --trust: x%.3f (target < x%.2f)\n",
+               wc.contained, wc.trusted, wc.contained / wc.trusted, TARGET_COST_RATIO);
         printf("peak resident memory     %.1f MB (target < %.0f MB)\n", rss_mb, TARGET_RSS_MB);
     }
     run_free(run);
