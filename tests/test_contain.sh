@@ -12,6 +12,7 @@
 #   - a params table that contains itself loads at once;
 #   - escape sequences in a scenario name or a plugin's file name reach
 #     the terminal escaped;
+#   - --plot and --csv written from a contained run;
 #   - an output that is an input is refused and the input stays, and tune
 #     checks its --out before its search.
 # Each is bounded by generous timeouts and the process's CPU time, never a
@@ -200,6 +201,13 @@ cp "$tmp/mod.lua" "$tmp/mod.orig"
 run_ok "--csv onto a plugin the run loads" 2 "--csv .*mod.lua: that is .*, an input of the run" \
     run "$tmp/input2.lua" --csv "$tmp/mod.lua"
 cmp -s "$tmp/mod.lua" "$tmp/mod.orig" || fail "--csv replaced the plugin"
+
+# --- outputs the parent opens and the contained run fills ---
+if command -v gnuplot >/dev/null; then
+    run_ok "--plot and --csv of a contained run" 0 "" run "$tmp/steps/good.lua" --plot "$tmp/fig.png" --csv "$tmp/fig.csv"
+    head -c 8 "$tmp/fig.png" | grep -q PNG && [ "$(wc -l <"$tmp/fig.csv")" -eq 2001 ] &&
+        echo "ok  the figure and the series are written" || fail "no figure or series from a contained run"
+fi
 
 # --- tune checks its output before the search ---
 if run_ok "tune --out DIR" 2 "cablab tune: .*cannot write here" \

@@ -275,6 +275,7 @@ static int rows(void *ud, Sim *sim)
 #define RUN_MAX_WATCHED 32
 typedef struct OnceReply {
     int keep_csv, keep_out;     /* the output is whole (or a valid part of it): commit it */
+    int keep_plot;              /* the figure was drawn */
     int nfiles;                 /* the files the load read, for --watch */
     char files[RUN_MAX_WATCHED][256];
 } OnceReply;
@@ -289,6 +290,7 @@ typedef struct Once {
     int out_full;
     AFile af;                   /* --csv */
     FILE *csv;
+    Plot *plot;                 /* --plot: gnuplot started by the parent */
 } Once;
 
 /* The bytes a row adds to the output, as --max-output counts them: its
@@ -391,9 +393,9 @@ static int once_body(void *ud, void *reply)
     else report_table(out, sim, sets);
     fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
-    if (a->plot && rc != EXIT_INPUT && plot_run(a->plot, sim, &trace, err, sizeof err)) {
-        fprintf(stderr, "cablab run: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
+    if (o->plot && rc != EXIT_INPUT) {
+        plot_run_draw(o->plot, sim, &trace);
+        r->keep_plot = 1;
     }
     plot_trace_free(&trace);
 done:
@@ -416,8 +418,7 @@ static int once_contained(Once *o, OnceReply *reply)
     for (;;) {
         ContainEnd end;
         char msg[600];
-        fflush(stdout);
-        fflush(stderr);
+        fflush(NULL);     /* gnuplot's commands too: the child's copy of a buffer would send them again */
         memset(reply, 0, sizeof *reply);
         if (contain_run(&lim, once_body, o, reply, sizeof *reply, &end)) {
             perror("cablab run: starting the run's process");
@@ -460,13 +461,24 @@ static int run_once(const RunArgs *a, Watch *w)
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
+    if (a->plot && !(o.plot = plot_open(a->plot, PLOT_RUN_WIDTH, PLOT_RUN_HEIGHT, err, sizeof err))) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        goto done;
+    }
     rc = a->opts.trust ? once_body(&o, &reply) : once_contained(&o, &reply);
+    if (o.plot && !reply.keep_plot) plot_abort(o.plot);
+    else if (o.plot && plot_close(o.plot, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    o.plot = NULL;
+done:
+    if (o.plot) plot_abort(o.plot);
     if (o.csv && !reply.keep_csv) afile_abort(&o.af);
     else if (o.csv && afile_commit(&o.af, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
-done:
     if (a->out && output_close(&o.rows, reply.keep_out, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;

@@ -196,6 +196,16 @@ int plot_close(Plot *p, char *err, size_t errlen)
     return rc;
 }
 
+void plot_abort(Plot *p)
+{
+    fclose(p->in);
+    kill(p->pid, SIGTERM);
+    while (waitpid(p->pid, NULL, 0) < 0 && errno == EINTR) {}
+    sigaction(SIGPIPE, &p->old_pipe, NULL);
+    afile_abort(&p->af);
+    free(p);
+}
+
 void plot_trace_init(PlotTrace *tr, int every, double from)
 {
     memset(tr, 0, sizeof *tr);
@@ -264,13 +274,18 @@ static int is_bar(const MetricsField *f)
 
 int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t errlen)
 {
-    enum { WIDTH = 1200, HEIGHT = 1500 };
+    Plot *p = plot_open(path, PLOT_RUN_WIDTH, PLOT_RUN_HEIGHT, err, errlen);
+    if (!p) return -1;
+    plot_run_draw(p, sim, tr);
+    return plot_close(p, err, errlen);
+}
+
+void plot_run_draw(Plot *p, Sim *sim, const PlotTrace *tr)
+{
     const double top = 0.97, trace_h = 0.21, bars_h = 0.34;   /* of the figure */
     const Scenario *s = sim_scenario(sim);
     char q[2 * SCENARIO_CTRL_NAME + 8], q2[2 * sizeof s->name + 8];
     int nl = sim_nlanes(sim);
-    Plot *p = plot_open(path, WIDTH, HEIGHT, err, errlen);
-    if (!p) return -1;
 
     plot_block_begin(p, "trace");
     for (size_t k = 0; k < tr->n; k++) {
@@ -325,5 +340,5 @@ int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t 
                 plot_colour(i), plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
     plot_cmd(p, "%s", "");
     plot_cmd(p, "unset multiplot");
-    return plot_close(p, err, errlen);
+    fflush(p->in);   /* it may be the contained process that draws, and ends with _exit */
 }

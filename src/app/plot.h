@@ -41,6 +41,10 @@ void plot_block_begin(Plot *p, const char *name);
 void plot_block_row(Plot *p, const double *v, int n);
 void plot_block_end(Plot *p);
 
+/* Stops gnuplot and leaves the file as it was: a figure whose data never
+ * came (its run failed). */
+void plot_abort(Plot *p);
+
 /* Waits for gnuplot and commits the file.  0, or -1 with a message (gnuplot
  * failed, or the file could not be written); the file is then untouched. */
 int plot_close(Plot *p, char *err, size_t errlen);
@@ -56,6 +60,13 @@ const char *plot_colour(int i);
  * a message. */
 typedef struct PlotTrace PlotTrace;
 int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t errlen);
+
+/* The same figure into p, opened by plot_open(path, PLOT_RUN_WIDTH,
+ * PLOT_RUN_HEIGHT) by a process that may start gnuplot, and drawn by one
+ * that may not (a contained run, which inherits p): the caller closes p. */
+#define PLOT_RUN_WIDTH 1200
+#define PLOT_RUN_HEIGHT 1500
+void plot_run_draw(Plot *p, Sim *sim, const PlotTrace *tr);
 
 /* A recorder of every lane's cab accelerations, one sample every `every`
  * steps from time `from` on: the time series the run figure and `cablab psd`
