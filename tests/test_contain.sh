@@ -114,6 +114,19 @@ if run_ok "a loop of pcall(cablab.run) under --max-cpu 2" 3 "CPU time limit of 2
         fail "the CPU-limited loop used $cpu s of CPU"
 fi
 
+# the same with --trust: no contained process, the sandbox's own CPU count
+run_ok "the same with --trust" 3 "CPU time limit of 2 s is used up" run "$tmp/cpu_loop.lua" --max-cpu 2 --trust
+
+# --- a limit a script caught: nothing of the script runs after it ---
+cat >"$tmp/caught.lua" <<'LUA'
+local ok = pcall(cablab.output, { text = ("x"):rep(2^21) })
+print("went on after the limit:", ok)
+LUA
+if run_ok "a caught --max-output" 3 "caught.lua:1: cablab.output: the rows would pass --max-output of 1 MiB" \
+    run "$tmp/caught.lua" --out "$tmp/caught.csv" --max-output 1; then
+    grep -q 'went on' "$tmp/out" && fail "the script went on after its limit: $(cat "$tmp/out")"
+fi
+
 # --- cablab.output past --max-output ---
 cat >"$tmp/flood.lua" <<'LUA'
 local big = ("x"):rep(100000)

@@ -75,8 +75,8 @@ static const char *const allowed[] = {
     "stat", "lstat", "statx", "access", "faccessat", "faccessat2", "readlink", "readlinkat", "getcwd",
     "fcntl", "dup", "mmap", "munmap", "mremap", "mprotect", "brk", "madvise", "futex", "clock_gettime",
     "clock_getres", "gettimeofday", "time", "nanosleep", "clock_nanosleep", "getpid", "gettid", "getrusage",
-    "getrandom", "sched_yield", "prlimit64", "getrlimit", "rt_sigaction", "rt_sigprocmask", "rt_sigreturn",
-    "sigaltstack", "tgkill", "exit", "exit_group", "restart_syscall", "uname", "sysinfo", NULL
+    "getrandom", "sched_yield", "getrlimit", "rt_sigaction", "rt_sigprocmask", "rt_sigreturn",
+    "sigaltstack", "exit", "exit_group", "restart_syscall", "uname", "sysinfo", NULL
 };
 /* What would reach outside the child: refused by killing it. */
 static const char *const fatal[] = {
@@ -113,7 +113,12 @@ static int install_filter(void)
         add_rules(ctx, fatal, SCMP_ACT_KILL_PROCESS))
         goto done;
 #endif
+    /* signals and limits: its own only (abort() signals itself; getrlimit
+     * is prlimit64 on itself without a new limit) */
     if (add_rules(ctx, allowed, SCMP_ACT_ALLOW) ||
+        seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(tgkill), 1, SCMP_A0(SCMP_CMP_EQ, (scmp_datum_t)getpid())) ||
+        seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(prlimit64), 2, SCMP_A0(SCMP_CMP_EQ, 0),
+                         SCMP_A2(SCMP_CMP_EQ, 0)) ||
         seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(ioctl), 1, SCMP_A1(SCMP_CMP_EQ, TCGETS)) ||
         seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(ioctl), 1, SCMP_A1(SCMP_CMP_EQ, TIOCGWINSZ)))
         goto done;

@@ -495,7 +495,7 @@ static double process_cpu_s(void)
 /* The "file:line:" of the Lua code calling the current C function. */
 static const char *caller_where(lua_State *L)
 {
-    luaL_where(L, 1);
+    sandbox_where(L);
     return lua_tostring(L, -1);   /* left on the stack, so it stays alive */
 }
 

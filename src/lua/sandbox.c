@@ -119,6 +119,19 @@ const char *sandbox_fault(lua_State *L)
     return sb->faulted ? sb->fault : NULL;
 }
 
+void sandbox_where(lua_State *L)
+{
+    lua_Debug ar;
+    for (int level = 1; lua_getstack(L, level, &ar); level++) {
+        lua_getinfo(L, "Sl", &ar);
+        if (ar.currentline > 0) {
+            lua_pushfstring(L, "%s:%d: ", ar.short_src, ar.currentline);
+            return;
+        }
+    }
+    lua_pushliteral(L, "");
+}
+
 void sandbox_check(lua_State *L)
 {
     Sandbox *sb = sandbox_of(L);
@@ -169,7 +182,7 @@ void sandbox_charge(lua_State *L, lua_Integer n, const char *what)
         return;
     }
     if (n >= sb->remaining) sb->remaining = 0;
-    luaL_where(L, 1);
+    sandbox_where(L);
     sandbox_limit_error(L, sb, lua_tostring(L, -1), what);
 }
 
@@ -395,7 +408,7 @@ static int safe_close(lua_State *L)
     Sandbox *sb = sandbox_of(L);
     sandbox_charge(L, SANDBOX_COROUTINE_COST, "coroutine.close");
     if (sb->closing >= SANDBOX_MAX_CLOSING) {
-        luaL_where(L, 1);
+        sandbox_where(L);
         lua_pushfstring(L, "%scoroutine.close: nested more than %d deep (a __close handler that closes "
                         "another coroutine, and so on)", lua_tostring(L, -1), SANDBOX_MAX_CLOSING);
         return sandbox_fail(L, lua_tostring(L, -1));

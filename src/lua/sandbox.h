@@ -72,6 +72,12 @@ const char *sandbox_fault(lua_State *L);
  * time, the output size) and raises it. */
 int sandbox_fail(lua_State *L, const char *msg);
 
+/* Pushes "file:line: " of the nearest Lua function on the call stack (""
+ * when there is none): the place to blame for an error raised in C, also
+ * when the script called the C function through pcall or another C
+ * function, where luaL_where(L, 1) gives nothing. */
+void sandbox_where(lua_State *L);
+
 /* Raises the current call's fault, if it has one: the first thing a host
  * function that does real work calls. */
 void sandbox_check(lua_State *L);
