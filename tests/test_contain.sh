@@ -102,16 +102,16 @@ return cablab.controller { step = function(self, s)
 LUA
 cat >"$tmp/cpu_loop.lua" <<'LUA'
 while true do
-  pcall(cablab.run, cablab.scenario { duration = 20, controllers = { "slow.lua" } })
+  pcall(cablab.run, cablab.scenario { duration = 2, settle = 0, controllers = { "slow.lua" } })
 end
 LUA
 if run_ok "a loop of pcall(cablab.run) under --max-cpu 2" 3 "CPU time limit of 2 s is used up" \
     run "$tmp/cpu_loop.lua" --max-cpu 2; then
     # the whole command's CPU time, the contained process included
-    cpu=$( { /usr/bin/env time -f '%U %S' "$cablab" run "$tmp/cpu_loop.lua" --max-cpu 2 >/dev/null 2>/dev/null; } 2>&1 |
-           tail -1 | awk '{print $1 + $2}')
-    awk -v c="$cpu" 'BEGIN { exit !(c < 3.5) }' && echo "ok  it stopped after $cpu s of CPU" ||
-        fail "the CPU-limited loop used $cpu s of CPU"
+    /usr/bin/env time -o "$tmp/cpu" -f '%U %S' "$cablab" run "$tmp/cpu_loop.lua" --max-cpu 2 >/dev/null 2>&1
+    cpu=$(tail -1 "$tmp/cpu" | awk '{print $1 + $2}')
+    awk -v c="$cpu" 'BEGIN { exit !(c > 1.5 && c < 3.5) }' && echo "ok  it stopped after $cpu s of CPU" ||
+        fail "the CPU-limited loop used ${cpu:-?} s of CPU, want 2 to 3"
 fi
 
 # the same with --trust: no contained process, the sandbox's own CPU count
