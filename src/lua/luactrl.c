@@ -186,12 +186,25 @@ static int reset_protected(lua_State *T)
     return 0;
 }
 
+/* The simulated time a reset is published at: before every step, so a
+ * controller that killed its process in a reset fails in the next try
+ * before its reset and from its first step on. */
+#define RESET_T (-1.0)
+
 static void luactrl_reset(Ctrl *c)
 {
     LuaCtrl *lc = c->state;
     if (!lc->T) return;
     const ScriptOpts *o = script_opts(lc->script);
     lua_State *T = lc->T;
+    if (lc->doom_t <= RESET_T) {
+        snprintf(c->err, sizeof c->err, "%s", lc->doom_msg);
+        lua_pushnil(T);
+        fail(c, lc, LUA_OK);                     /* the next step reports it */
+        return;
+    }
+    contain_publish_who(lc->file);
+    contain_publish_step(c->name, RESET_T);
     SandboxBudget saved = sandbox_budget_push(T, o->load_budget, "to reset a controller");
     lua_pushcfunction(T, reset_protected);
     lua_pushlightuserdata(T, lc);
