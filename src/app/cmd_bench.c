@@ -149,20 +149,16 @@ static int cost_body(void *ud, void *reply)
     return rc;
 }
 
-/* CPU time [s] of this process, and of its children that have ended. */
-static double cpu_self_s(void)
+/* CPU time [s] of this process and of its children that have ended. */
+static double cpu_used_s(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double cpu_children_s(void)
-{
-    struct rusage ru;
-    getrusage(RUSAGE_CHILDREN, &ru);
-    return (double)ru.ru_utime.tv_sec + (double)ru.ru_stime.tv_sec +
-           1e-6 * (double)(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    struct rusage self, kids;
+    getrusage(RUSAGE_SELF, &self);
+    getrusage(RUSAGE_CHILDREN, &kids);
+    const struct timeval *tv[] = { &self.ru_utime, &self.ru_stime, &kids.ru_utime, &kids.ru_stime };
+    double s = 0;
+    for (int i = 0; i < 4; i++) s += (double)tv[i]->tv_sec + 1e-6 * (double)tv[i]->tv_usec;
+    return s;
 }
 
 /* Seconds of CPU time (this process and the children it waited for) a run
@@ -181,14 +177,14 @@ static int cost_of(CostRun *c, CostTime *out, char *err, size_t errlen)
     for (int k = 0; k < COST_REPEATS; k++) {
         ContainEnd end;
         c->opts.trust = 1;
-        double t0 = cpu_self_s();
+        double t0 = cpu_used_s();
         int rc = cost_body(c, NULL);
-        t[k] = cpu_self_s() - t0;
+        t[k] = cpu_used_s() - t0;
         c->opts.trust = 0;
         fflush(stdout);
-        t0 = cpu_self_s() + cpu_children_s();
+        t0 = cpu_used_s();
         if (!rc && contain_run(&lim, cost_body, c, NULL, 0, &end)) rc = EXIT_SCRIPT;
-        u[k] = cpu_self_s() + cpu_children_s() - t0;
+        u[k] = cpu_used_s() - t0;
         if (!rc) rc = end.status;
         if (rc) return snprintf(err, errlen, "%s: the cost runs failed (status %d)", c->scenario, rc), rc;
     }
