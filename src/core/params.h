@@ -34,6 +34,25 @@ typedef struct DamperFit {
  * cab controller's horizon of tenths of a second covers at highway speed). */
 #define PARAMS_LOOKAHEAD_MAX 20.0
 
+/* The paper prints the tire fit F = k1 x^2 + k2 x without units; F is in
+ * N, x is read in one of these (docs/model.md, section 6). */
+typedef enum { TIRE_FIT_MM, TIRE_FIT_CM } TireFitUnit;
+
+/* The typical values the paper's gaps were first closed with (docs/model.md,
+ * section 4): the starting point of a calibration and the springs of the
+ * paper's literal reading (lua/vehicles/paper_literal.lua). */
+#define PARAMS_GAP_SUSP_FRONT 300e3    /* N/m: a medium truck's front leaf spring */
+#define PARAMS_GAP_SUSP_REAR 450e3     /* N/m: stiffer at the loaded rear axle */
+#define PARAMS_GAP_MOUNT_FRONT 60e3    /* N/m: cab modes near 1-2.5 Hz */
+#define PARAMS_GAP_MOUNT_REAR 40e3
+
+/* The paper's Table 1 inertias [kg m^2], printed as x- and y-direction;
+ * its equations pair the x values with pitch. */
+#define PARAMS_PAPER_I_FRAME_X 813.0
+#define PARAMS_PAPER_I_FRAME_Y 764.0
+#define PARAMS_PAPER_I_CAB_X 346.0
+#define PARAMS_PAPER_I_CAB_Y 2264.0
+
 typedef struct Params {
     double d1, d2, d3, d4;           /* frame suspension points from frame CoM [m] */
     double b1, b2;                   /* frame-side cab mounts, x from frame CoM [m] */
@@ -45,6 +64,7 @@ typedef struct Params {
     DamperFit susp_front, susp_rear, mount_front, mount_rear;
     double tire_pressure_kpa;
     double tire_alpha[4];            /* k1 = a1 p + a2, k2 = a3 p + a4 (p in kPa) */
+    int tire_fit_unit;               /* TireFitUnit: the length x of the fit is in */
     double s_max;                    /* cab mount travel before the bump stop [m] */
     double lookahead;                /* road look-ahead sensor: reads the road this far ahead
                                       * of the front axle [m]; 0 = the truck has none */
@@ -53,6 +73,9 @@ typedef struct Params {
 } Params;
 
 void params_default(Params *p);
+
+/* Per metre, in the unit the tire fit's x is read in (1000 for mm). */
+double params_tire_unit_per_m(const Params *p);
 
 /* Cross-field checks that a per-field range cannot express; returns NULL or
  * a message naming the field. */
