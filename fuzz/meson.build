@@ -28,10 +28,10 @@ fuzz_core_dep = declare_dependency(link_with : fuzz_core_lib,
   dependencies : [gsl_dep, m_dep])
 fuzz_lua_lib = static_library('fuzz_lua', lua_src,
   c_args : fuzz_lib_args + lua_args,
-  dependencies : [fuzz_core_dep, lua_dep])
+  dependencies : [fuzz_core_dep, lua_dep, seccomp_dep])
 fuzz_lua_dep = declare_dependency(link_with : fuzz_lua_lib,
   include_directories : include_directories('../src/lua'),
-  dependencies : [fuzz_core_dep, lua_dep])
+  dependencies : [fuzz_core_dep, lua_dep, seccomp_dep])
 
 fuzz_targets = {
   'fuzz_set' : fuzz_core_dep,

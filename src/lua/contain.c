@@ -45,6 +45,15 @@
  * simulation (an MPC's matrices), the stack. */
 #define CONTAIN_AS_BASE (1ull << 30)
 
+/* A sanitizer build: its runtime needs more of the system (see below). */
+#if defined(__SANITIZE_ADDRESS__)
+#define CONTAIN_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CONTAIN_SANITIZER 1
+#endif
+#endif
+
 ContainBoard *contain_board;
 
 void contain_publish_deadline(double deadline)
@@ -83,7 +92,7 @@ static const char *const fatal[] = {
     "execve", "execveat", "fork", "vfork", "socket", "socketpair", "connect", "bind", "listen", "accept",
     "accept4", "sendto", "sendmsg", "ptrace", "process_vm_writev", "kill", "tkill", NULL
 };
-#ifdef __SANITIZE_ADDRESS__
+#ifdef CONTAIN_SANITIZER
 /* The sanitizer runtime's leak check stops the world from a traced
  * thread; a sanitizer build is for testing, so it may. */
 static const char *const sanitizer[] = { "clone", "clone3", "ptrace", "prctl", "wait4", "getppid",
@@ -105,7 +114,7 @@ static int install_filter(void)
     int rc = -1;
     if (!ctx) return -1;
     const uint32_t write_flags = O_WRONLY | O_RDWR | O_CREAT | O_TRUNC | O_APPEND | O_TMPFILE;
-#ifdef __SANITIZE_ADDRESS__
+#ifdef CONTAIN_SANITIZER
     if (add_rules(ctx, sanitizer, SCMP_ACT_ALLOW)) goto done;
 #else
     if (seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(openat), 1, SCMP_A2(SCMP_CMP_MASKED_EQ, write_flags, 0)) ||
@@ -143,7 +152,7 @@ int contain_enter(const ContainLimits *lim)
         rlim_t s = (rlim_t)ceil(lim->cpu_s + 2 * CONTAIN_GRACE_S);
         if (set_limit(RLIMIT_CPU, s, s + 1)) return -1;
     }
-#ifndef __SANITIZE_ADDRESS__   /* the sanitizer's shadow memory is terabytes of address space */
+#ifndef CONTAIN_SANITIZER   /* the sanitizer's shadow memory is terabytes of address space */
     if (lim->mem && set_limit(RLIMIT_AS, lim->mem + CONTAIN_AS_BASE, lim->mem + CONTAIN_AS_BASE)) return -1;
 #endif
     if (set_limit(RLIMIT_FSIZE, CONTAIN_MAX_FILE, CONTAIN_MAX_FILE) ||
