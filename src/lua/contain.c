@@ -216,11 +216,16 @@ static void supervise(pid_t pid, const ContainBoard *b, const ContainLimits *lim
         else nanosleep(&(struct timespec){ 0, (long)(SUPERVISE_EVERY_S * 1e9) }, NULL);
     }
     if (pidfd >= 0) close(pidfd);
-    end->lane = atomic_load(&b->lane);
-    end->t = b->t;
-    memcpy(end->who, b->who, sizeof end->who);
-    memcpy(end->ctrl, b->ctrl, sizeof end->ctrl);
-    end->who[sizeof end->who - 1] = end->ctrl[sizeof end->ctrl - 1] = 0;
+    /* the board names a script and a controller only while one of their
+     * calls is under way; between calls they are the last ones, not the
+     * ones to blame */
+    if (atomic_load(&b->deadline) > 0) {
+        end->lane = atomic_load(&b->lane);
+        end->t = b->t;
+        memcpy(end->who, b->who, sizeof end->who);
+        memcpy(end->ctrl, b->ctrl, sizeof end->ctrl);
+        end->who[sizeof end->who - 1] = end->ctrl[sizeof end->ctrl - 1] = 0;
+    }
     if (WIFEXITED(st) && !killed) {
         end->status = WEXITSTATUS(st);
         return;
@@ -263,7 +268,10 @@ int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *repl
 void contain_message(const ContainEnd *end, char *buf, size_t len)
 {
     char raw[600];
-    snprintf(raw, sizeof raw, "%s%s%s%s%s", end->who, *end->who ? ": " : "", end->why,
-             *end->limit ? ": " : "", end->limit);
+    if (*end->who)
+        snprintf(raw, sizeof raw, "%s: %s%s%s", end->who, end->why, *end->limit ? ": " : "", end->limit);
+    else
+        snprintf(raw, sizeof raw, "outside any script's call, the run's process was %s%s%s", end->why,
+                 *end->limit ? ": " : "", end->limit);
     sandbox_escape_text(buf, len, raw);
 }

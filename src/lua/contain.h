@@ -71,9 +71,12 @@ typedef struct ContainEnd {
     int killed;                  /* 1: a signal or the supervisor ended it */
     char why[160];               /* then: "killed by signal 11 (Segmentation fault)", ... */
     char limit[160];             /* the limit it passed, "" when none is known */
-    int lane;                    /* the lane whose controller ran, -1 */
-    double t;                    /* and the simulated time of its step */
-    char who[160], ctrl[64];     /* the last script and controller the board named */
+    /* Where it was, when a script's call was under way ("" and -1 else):
+     * the lane whose controller ran (-1 for none), the simulated time of
+     * its step, the script and the controller. */
+    int lane;
+    double t;
+    char who[160], ctrl[64];
 } ContainEnd;
 
 /* Runs body(ud, reply) in a contained child and waits for it, killing it
@@ -91,8 +94,8 @@ int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *repl
  * its own supervisor, such as a sweep's job).  0, or -1 with errno. */
 int contain_enter(const ContainLimits *lim);
 
-/* "who: why" (or "why" when the board named no script), the limit
- * appended, escaped for a terminal: the message of a child that died. */
+/* "who: why: limit" (who the script whose call was under way), escaped
+ * for a terminal: the message of a child that died. */
 void contain_message(const ContainEnd *end, char *buf, size_t len);
 
 #endif
