@@ -65,6 +65,21 @@ if run_ok "a step that hangs in C" 3 \
     fi
 fi
 
+# the same in a grid: each variant's process supervises the one that runs it
+timeout -s KILL 120 "$cablab" run "$tmp/steps/bad.lua" --jsonl --sweep step_attack.attack=strcmp -j 1 \
+    >"$tmp/grid.jsonl" 2>"$tmp/err"
+python3 - "$tmp/grid.jsonl" "$tmp/good.lanes" <<'PY' && echo "ok  a grid's variant falls back the same way" ||
+import json, sys
+d = json.loads(open(sys.argv[1]).readline())
+lanes = {r["controller"]: r for r in d["run"]["results"]}
+good = [l.split() for l in open(sys.argv[2])]
+assert d["status"] == 3 and lanes["step_attack"]["fallback"], d["status"]
+assert "killed" in lanes["step_attack"]["faults"][0]["message"]
+for name, heave, pitch, roll, _ in good:
+    assert repr(lanes[name]["rms"]["heave"]) == heave or lanes[name]["rms"]["heave"] == float(heave), name
+PY
+    fail "a grid's variant: $(head -c 300 "$tmp/err")"
+
 # --- SIGKILL to the simulation's process mid-run ---
 printf 'return cablab.scenario { duration = 600, controllers = { "passive", "plugins/skyhook.lua" } }\n' \
     >"$tmp/long.lua"

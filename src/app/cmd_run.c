@@ -19,7 +19,6 @@
 
 #include "afile.h"
 #include "cli.h"
-#include "contain.h"
 #include "csv.h"
 #include "output.h"
 #include "plot.h"
@@ -407,41 +406,14 @@ done:
     return cli_checked(rc);
 }
 
-/* The run in a contained process (contain.h).  A process that dies in a
- * controller's step is run again with that controller failing there: the
- * simulation is deterministic, so every other lane's figures come out as
- * they would have, and the dead lane runs passive from then on. */
-static int once_contained(Once *o, OnceReply *reply)
+/* Before a contained run is tried again: the series starts over. */
+static int once_retry(void *ud)
 {
-    ScriptDoom doom[SIM_MAX_LANES];
-    ContainLimits lim = { o->a->opts.max_cpu_s, o->a->opts.mem_cap };
-    for (;;) {
-        ContainEnd end;
-        char msg[600];
-        fflush(NULL);     /* gnuplot's commands too: the child's copy of a buffer would send them again */
-        memset(reply, 0, sizeof *reply);
-        if (contain_run(&lim, once_body, o, reply, sizeof *reply, &end)) {
-            perror("cablab run: starting the run's process");
-            return EXIT_SCRIPT;
-        }
-        if (!end.killed) return end.status;
-        contain_message(&end, msg, sizeof msg);
-        if (end.lane < 0 || !*end.ctrl || o->opts.ndoom == SIM_MAX_LANES) {
-            fprintf(stderr, "cablab run: %s; the run is lost\n", msg);
-            return EXIT_SCRIPT;
-        }
-        ScriptDoom *d = &doom[o->opts.ndoom++];
-        snprintf(d->ctrl, sizeof d->ctrl, "%s", end.ctrl);
-        d->t = end.t;
-        snprintf(d->msg, sizeof d->msg, "%.340s (its process was ended)", msg);
-        o->opts.doom = doom;
-        fprintf(stderr, "cablab run: %s in the step at t = %.3f s; running again with %s passive from then on\n",
-                msg, end.t, end.ctrl);
-        if (o->csv && o->af.kind != AFILE_STDOUT && (ftruncate(fileno(o->csv), 0) || fseek(o->csv, 0, SEEK_SET))) {
-            fprintf(stderr, "cablab run: %s: %s\n", o->a->csv, strerror(errno));
-            return EXIT_INPUT;
-        }
-    }
+    Once *o = ud;
+    if (!o->csv || o->af.kind == AFILE_STDOUT || (ftruncate(fileno(o->csv), 0) == 0 && fseek(o->csv, 0, SEEK_SET) == 0))
+        return 0;
+    fprintf(stderr, "cablab run: %s: %s\n", o->a->csv, strerror(errno));
+    return -1;
 }
 
 /* One run: the outputs checked and opened, the run (contained unless
@@ -465,7 +437,9 @@ static int run_once(const RunArgs *a, Watch *w)
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
-    rc = a->opts.trust ? once_body(&o, &reply) : once_contained(&o, &reply);
+    ScriptDoom doom[SIM_MAX_LANES];
+    rc = a->opts.trust ? once_body(&o, &reply)
+                       : run_contained(&o.opts, doom, once_body, &o, &reply, sizeof reply, once_retry, "cablab run");
     if (o.plot && !reply.keep_plot) plot_abort(o.plot);
     else if (o.plot && plot_close(o.plot, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
@@ -521,29 +495,17 @@ typedef struct SweepRun {
     int worst;          /* the highest exit status of the runs so far */
 } SweepRun;
 
-/* A pool job is a process of its own already (sweep.h), and its pool
- * collects what it writes: it takes the limits and the filter itself
- * (contain.h), with the kernel's CPU limit as the bound on its time. */
-static int contain_job(const RunArgs *a)
-{
-    ContainLimits lim = { a->opts.max_cpu_s, a->opts.mem_cap };
-    if (a->opts.trust || contain_enter(&lim) == 0) return 0;
-    fprintf(stderr, "cablab run: cannot start the sandbox: %s\n", strerror(errno));
-    return -1;
-}
-
 /* Every swept value assigned once, axis by axis, to the scenario as loaded:
  * an unknown key or a value out of range is refused before any run.  A
- * pool job like the runs, so that whatever the scenario prints while it
- * loads stays off the lines. */
-static int sweep_check(void *ud, long job, FILE *out)
+ * pool job like the runs (and contained like them), so that whatever the
+ * scenario prints while it loads stays off the lines. */
+static int sweep_check_body(void *ud, void *reply)
 {
     const RunArgs *a = ((const SweepRun *)ud)->a;
     Script *sc = NULL;
-    (void)job, (void)out;
+    (void)reply;
     Scenario *scn = malloc(sizeof *scn);
     char err[512];
-    if (contain_job(a)) return EXIT_SCRIPT;
     int rc = scn ? run_load(a->scenario, &a->opts, a->sets, a->nsets, &sc, scn, err, sizeof err) : EXIT_SCRIPT;
     if (!scn) snprintf(err, sizeof err, "out of memory");
     if (rc) fprintf(stderr, "cablab run: %s\n", err);
@@ -562,23 +524,42 @@ static int sweep_check(void *ud, long job, FILE *out)
     return rc;
 }
 
-/* One variant, in its own process: its line goes to out. */
-static int sweep_job(void *ud, long i, FILE *out)
+static int sweep_check(void *ud, long job, FILE *out)
 {
-    const SweepRun *sr = ud;
+    ScriptOpts opts = ((const SweepRun *)ud)->a->opts;
+    ScriptDoom doom[SIM_MAX_LANES];
+    (void)job, (void)out;
+    return opts.trust ? sweep_check_body(ud, NULL)
+                      : run_contained(&opts, doom, sweep_check_body, ud, NULL, 0, NULL, "cablab run");
+}
+
+/* One variant of a grid, as its process sees it. */
+typedef struct SweepJob {
+    const SweepRun *sr;
+    long i;
+    FILE *out;
+    ScriptOpts opts;       /* the run's, and the controllers to fail */
+} SweepJob;
+
+/* The variant's run: its line goes to out. */
+static int sweep_job_body(void *ud, void *reply)
+{
+    SweepJob *job = ud;
+    const SweepRun *sr = job->sr;
     const RunArgs *a = sr->a;
-    long v = sr->variants[i];
+    long v = sr->variants[job->i];
+    FILE *out = job->out;
     char *sets[MAX_SETS + SWEEP_MAX_AXES], buf[VARIANT_SETS_MAX], name[VARIANT_SETS_MAX], err[512];
     const char *msg = NULL;
     Run *run = NULL;
     Sim *sim = NULL;
     int rc = EXIT_INPUT;
-    if (contain_job(a)) return EXIT_SCRIPT;
+    (void)reply;
     memcpy(sets, a->sets, (size_t)a->nsets * sizeof *sets);
     sweep_name(&a->sweep, v, 1, name, sizeof name);
     if (sweep_sets(&a->sweep, v, buf, sizeof buf, sets + a->nsets))
         snprintf(err, sizeof err, "the assignments are longer than %d bytes", VARIANT_SETS_MAX), msg = err;
-    else if ((rc = run_open(&run, a->scenario, &a->opts, sets, a->nsets + a->sweep.naxes, err, sizeof err)))
+    else if ((rc = run_open(&run, a->scenario, &job->opts, sets, a->nsets + a->sweep.naxes, err, sizeof err)))
         msg = err;
     else if ((sim = run_sim(run)) && (run_set_progress(run, 0), rc = run_to_end(run, NULL, NULL)))
         msg = sim_error(sim);
@@ -611,6 +592,19 @@ static int sweep_job(void *ud, long i, FILE *out)
     fputc('\n', out);
     run_free(run);
     return rc;
+}
+
+/* One variant, in a process of the pool (sweep.h) that supervises the
+ * contained one that runs it (unless --trust). */
+static int sweep_job(void *ud, long i, FILE *out)
+{
+    SweepJob job = { ud, i, out, ((const SweepRun *)ud)->a->opts };
+    ScriptDoom doom[SIM_MAX_LANES];
+    if (job.opts.trust) return sweep_job_body(&job, NULL);
+    char prefix[VARIANT_SETS_MAX + 16], name[VARIANT_SETS_MAX];
+    sweep_name(&job.sr->a->sweep, job.sr->variants[i], 1, name, sizeof name);
+    snprintf(prefix, sizeof prefix, "cablab run: %s", name);
+    return run_contained(&job.opts, doom, sweep_job_body, &job, NULL, 0, NULL, prefix);
 }
 
 /* A variant's line, in grid order, onto stdout. */

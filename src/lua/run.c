@@ -8,6 +8,8 @@
  */
 #include "run.h"
 
+#include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -339,4 +341,33 @@ const char *run_file(const Run *r, int i)
     if (i == 0) return r->path;
     if (--i < script_nfiles(r->script)) return script_file(r->script, i);
     return r->failed ? script_file(r->failed, i - script_nfiles(r->script)) : NULL;
+}
+
+int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud, void *reply, size_t reply_len,
+                  int (*retry)(void *ud), const char *prefix)
+{
+    ContainLimits lim = { opts->max_cpu_s, opts->mem_cap };
+    for (;;) {
+        ContainEnd end;
+        char msg[600];
+        fflush(NULL);     /* every stream: the child's copy of a buffer would write it again */
+        if (contain_run(&lim, body, ud, reply, reply_len, &end)) {
+            fprintf(stderr, "%s: starting the run's process: %s\n", prefix, strerror(errno));
+            return EXIT_SCRIPT;
+        }
+        if (!end.killed) return end.status;
+        contain_message(&end, msg, sizeof msg);
+        if (end.lane < 0 || !*end.ctrl || opts->ndoom == SIM_MAX_LANES) {
+            fprintf(stderr, "%s: %s; the run is lost\n", prefix, msg);
+            return EXIT_SCRIPT;
+        }
+        ScriptDoom *d = &doom[opts->ndoom++];
+        snprintf(d->ctrl, sizeof d->ctrl, "%s", end.ctrl);
+        d->t = end.t;
+        snprintf(d->msg, sizeof d->msg, "%.340s (its process was ended)", msg);
+        opts->doom = doom;
+        fprintf(stderr, "%s: %s in the step at t = %.3f s; running again with %s passive from then on\n", prefix, msg,
+                end.t, end.ctrl);
+        if (retry && retry(ud)) return EXIT_INPUT;
+    }
 }

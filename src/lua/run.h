@@ -32,6 +32,7 @@
 
 #include <stdio.h>
 
+#include "contain.h"
 #include "script.h"
 #include "sim.h"
 
@@ -105,6 +106,17 @@ int run_rebuild(Run *r, char *err, size_t errlen);
 /* Loads the file again (see above).  Returns EXIT_OK with *what set, or a
  * status with a message, nothing changed. */
 int run_reload(Run *r, RunReload *what, char *err, size_t errlen);
+
+/* Runs body(ud, reply) in a contained process (contain.h) with the limits
+ * of *opts, and waits for it.  A process that dies inside a controller's
+ * step of its top-level simulation is started again with that controller
+ * failing there (added to opts->doom, which then points at doom, room for
+ * SIM_MAX_LANES), after retry(ud) (may be NULL; nonzero gives up with
+ * EXIT_INPUT) has undone what the dead one wrote.  Messages go to stderr
+ * after prefix ("cablab run").  Returns body's status, or EXIT_SCRIPT when
+ * the run was lost (a death elsewhere), with a message. */
+int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud, void *reply, size_t reply_len,
+                  int (*retry)(void *ud), const char *prefix);
 
 /* The files to watch: the scenario, every file its last load read, and
  * those of the last failed reload (fixing one of them recovers). */
