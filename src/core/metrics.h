@@ -18,6 +18,12 @@
 #include "emit.h"
 #include "filter.h"
 
+/* The paper's band of road-induced cab vibration (second-order
+ * Butterworth band-pass, as its validation filters): the rms_band figures,
+ * so that no ranking rests on wheel hop above it. */
+#define METRICS_BAND_LO_HZ 0.5
+#define METRICS_BAND_HI_HZ 15.0
+
 /* Cab axes, in this order in every array below. */
 enum { METRICS_HEAVE, METRICS_PITCH, METRICS_ROLL, METRICS_NAXES };
 #define METRICS_NCORNERS 4   /* cab mounts and tires alike */
@@ -35,6 +41,7 @@ typedef struct MetricsSample {
 
 typedef struct MetricsResult {
     double rms[METRICS_NAXES], peak[METRICS_NAXES];
+    double rms_band[METRICS_NAXES]; /* band-passed 0.5-15 Hz, the paper's band (METRICS_BAND_*) */
     double wrms[METRICS_NAXES];     /* ISO 2631 weighted: heave Wk, pitch and roll We */
     double vdv[METRICS_NAXES];      /* vibration dose value of the weighted signals,
                                      * m/s^1.75 (rad/s^1.75) */
@@ -68,14 +75,24 @@ typedef struct MetricsField {
     int live;                /* also in the TUI's running table */
 } MetricsField;
 
-/* Ends with a row whose key is NULL. */
+/* Ends with a row whose key is NULL.  Its rules, which the writers rely
+ * on and metrics_schema_check states: a (group, key) pair names one row; a
+ * group's rows stand together (a JSON writer opens each group once); the
+ * rows with a reduction have distinct bare keys (the result's
+ * "reduction_pct" object is keyed by the bare key, {"heave": ...}) and a
+ * label (the table rows of merge); no group is called "reduction_pct". */
 extern const MetricsField metrics_fields[];
+
+/* 0 when the table fields (ending with a NULL key) keeps those rules, else
+ * -1 with a message naming the row that breaks one. */
+int metrics_schema_check(const MetricsField *fields, char *err, size_t errlen);
 
 typedef struct Metrics {
     double dt, settle;
-    Filter weight[METRICS_NAXES];
+    Filter weight[METRICS_NAXES], band[METRICS_NAXES];
     long n;
     double sq[METRICS_NAXES], peak[METRICS_NAXES];
+    double bsq[METRICS_NAXES];
     double wsq[METRICS_NAXES], w4[METRICS_NAXES], wpeak[METRICS_NAXES];
     double travel_sq, travel_max;
     int was_on_stop[METRICS_NCORNERS], was_lifted[METRICS_NCORNERS];
