@@ -31,6 +31,7 @@ lua_tests = [
   'test_controllers',
   'test_run',
   'test_hostile',
+  'test_contain_filter',
 ]
 # The timeout is a backstop for a hang, not a bound on speed:
 # test_controllers runs the paper scenarios in full, about 11 s of CPU, ten

@@ -45,7 +45,9 @@
  * simulation (an MPC's matrices), the stack. */
 #define CONTAIN_AS_BASE (1ull << 30)
 
-/* A sanitizer build: its runtime needs more of the system (see below). */
+/* A sanitizer build: its shadow memory is terabytes of address space.
+ * (The child ends with _exit, so the leak check, which would need threads
+ * and ptrace, never runs inside the filter.) */
 #if defined(__SANITIZE_ADDRESS__)
 #define CONTAIN_SANITIZER 1
 #elif defined(__has_feature)
@@ -92,12 +94,6 @@ static const char *const fatal[] = {
     "execve", "execveat", "fork", "vfork", "socket", "socketpair", "connect", "bind", "listen", "accept",
     "accept4", "sendto", "sendmsg", "ptrace", "process_vm_writev", "kill", "tkill", NULL
 };
-#ifdef CONTAIN_SANITIZER
-/* The sanitizer runtime's leak check stops the world from a traced
- * thread; a sanitizer build is for testing, so it may. */
-static const char *const sanitizer[] = { "clone", "clone3", "ptrace", "prctl", "wait4", "getppid",
-                                         "sched_getaffinity", "openat", "open", "mkdir", NULL };
-#endif
 
 static int add_rules(scmp_filter_ctx ctx, const char *const *names, uint32_t action)
 {
@@ -114,14 +110,10 @@ static int install_filter(void)
     int rc = -1;
     if (!ctx) return -1;
     const uint32_t write_flags = O_WRONLY | O_RDWR | O_CREAT | O_TRUNC | O_APPEND | O_TMPFILE;
-#ifdef CONTAIN_SANITIZER
-    if (add_rules(ctx, sanitizer, SCMP_ACT_ALLOW)) goto done;
-#else
     if (seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(openat), 1, SCMP_A2(SCMP_CMP_MASKED_EQ, write_flags, 0)) ||
         seccomp_rule_add(ctx, SCMP_ACT_ALLOW, SCMP_SYS(open), 1, SCMP_A1(SCMP_CMP_MASKED_EQ, write_flags, 0)) ||
         add_rules(ctx, fatal, SCMP_ACT_KILL_PROCESS))
         goto done;
-#endif
     /* signals and limits: its own only (abort() signals itself; getrlimit
      * is prlimit64 on itself without a new limit) */
     if (add_rules(ctx, allowed, SCMP_ACT_ALLOW) ||
