@@ -122,18 +122,6 @@ static int timed_run(Run *r, const char *const *names, int n, double seconds, do
     return rc;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double pairs_median(double v[FAST_PAIRS])
-{
-    qsort(v, FAST_PAIRS, sizeof *v, cmp_double);
-    return v[FAST_PAIRS / 2];
-}
-
 /* Runs the MPC alone FAST_PAIRS times on the old loops and on the fast
  * path in turn; leaves mpc.fast on. */
 static int fast_path(Run *r, FastPath *fp, char *err, size_t errlen)
@@ -151,11 +139,11 @@ static int fast_path(Run *r, FastPath *fp, char *err, size_t errlen)
         v[2 * fast + 1][k / 2] = st.us_median;
         if (fast) ratio[k / 2] = v[0][k / 2] / st.step_us_median;
     }
-    fp->old_step_us = pairs_median(v[0]);
-    fp->old_qp_us = pairs_median(v[1]);
-    fp->step_us = pairs_median(v[2]);
-    fp->qp_us = pairs_median(v[3]);
-    fp->ratio = pairs_median(ratio);
+    fp->old_step_us = median(v[0], FAST_PAIRS);
+    fp->old_qp_us = median(v[1], FAST_PAIRS);
+    fp->step_us = median(v[2], FAST_PAIRS);
+    fp->qp_us = median(v[3], FAST_PAIRS);
+    fp->ratio = median(ratio, FAST_PAIRS);
     return 0;
 }
 
