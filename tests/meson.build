@@ -31,6 +31,7 @@ lua_tests = [
   'test_controllers',
   'test_run',
   'test_hostile',
+  'test_contain_filter',
 ]
 # The timeout is a backstop for a hang, not a bound on speed:
 # test_controllers runs the paper scenarios in full, about 11 s of CPU, ten
@@ -79,6 +80,10 @@ program_tests = [
   # hostile scenarios and plugins: every attack ends within 5 s with exit
   # status 2 or 3 and a message naming the limit
   ['test_hostile_run', 'test_hostile.sh', 'cli', 240, []],
+  # the second layer: a step that hangs in C, the run's process killed,
+  # a caught CPU limit, --max-output, module caches, escaped names,
+  # outputs that are inputs
+  ['test_contain', 'test_contain.sh', 'cli', 240, []],
   # validate and calibrate against the physics (coherence, sensor) and the
   # shipped calibrated set; test_calibrate redoes that set's fit by the
   # plain command, on disjoint roads, and a poor fit (several minutes)

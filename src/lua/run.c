@@ -8,11 +8,15 @@
  */
 #include "run.h"
 
+#include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "contain.h"
+#include "sandbox.h"
 #include "status.h"
 
 /* Progress is worth showing only for runs longer than this [s of wall time]. */
@@ -79,6 +83,8 @@ static Sim *build(const Run *r, const Scenario *scn, Script *s, int *status, cha
     Sim *sim = sim_build(scn, run_make_ctrl, s, status, err, errlen);
     SimLimits lim = run_limits(&r->opts);
     if (sim) sim_set_limits(sim, &lim);
+    /* a contained run's supervisor must know whose step killed it */
+    if (sim && contain_board) sim_publish_lane(sim, &contain_board->lane);
     return sim;
 }
 
@@ -100,6 +106,16 @@ static int load(const Run *r, Script **out, Scenario *scn, char *err, size_t err
     return run_load(r->path, &r->opts, r->sets, r->nsets, out, scn, err, errlen);
 }
 
+/* A message for the user's terminal may quote a script's text or a file's
+ * name: escaped here, whichever part of the load wrote it (escaping is
+ * idempotent, so what was escaped already stays as it is). */
+static void escape_message(char *err, size_t errlen)
+{
+    char raw[1024];
+    snprintf(raw, sizeof raw, "%s", err);
+    sandbox_escape_text(err, errlen, raw);
+}
+
 int run_open(Run **out, const char *path, const ScriptOpts *opts, char *const *sets, int nsets, char *err,
              size_t errlen)
 {
@@ -118,6 +134,7 @@ int run_open(Run **out, const char *path, const ScriptOpts *opts, char *const *s
     if (!rc && !script_is_program(r->script))
         r->sim = build(r, &r->scn, r->script, &rc, err, errlen);
     if (rc) {
+        escape_message(err, errlen);
         run_free(r);
         return rc;
     }
@@ -307,6 +324,7 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen)
     return EXIT_OK;
 
 fail:
+    escape_message(err, errlen);
     for (int i = 0; i < SIM_MAX_LANES; i++) ctrl_free(made[i]);
     script_free(r->failed);
     r->failed = ns;
@@ -323,4 +341,33 @@ const char *run_file(const Run *r, int i)
     if (i == 0) return r->path;
     if (--i < script_nfiles(r->script)) return script_file(r->script, i);
     return r->failed ? script_file(r->failed, i - script_nfiles(r->script)) : NULL;
+}
+
+int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud, void *reply, size_t reply_len,
+                  int (*retry)(void *ud), const char *prefix)
+{
+    ContainLimits lim = { opts->max_cpu_s, opts->mem_cap };
+    for (;;) {
+        ContainEnd end;
+        char msg[600];
+        fflush(NULL);     /* every stream: the child's copy of a buffer would write it again */
+        if (contain_run(&lim, body, ud, reply, reply_len, &end)) {
+            fprintf(stderr, "%s: starting the run's process: %s\n", prefix, strerror(errno));
+            return EXIT_SCRIPT;
+        }
+        if (!end.killed) return end.status;
+        contain_message(&end, msg, sizeof msg);
+        if (end.lane < 0 || !*end.ctrl || opts->ndoom == SIM_MAX_LANES) {
+            fprintf(stderr, "%s: %s; the run is lost\n", prefix, msg);
+            return EXIT_SCRIPT;
+        }
+        ScriptDoom *d = &doom[opts->ndoom++];
+        snprintf(d->ctrl, sizeof d->ctrl, "%s", end.ctrl);
+        d->t = end.t;
+        snprintf(d->msg, sizeof d->msg, "%.340s (its process was ended)", msg);
+        opts->doom = doom;
+        fprintf(stderr, "%s: %s in the step at t = %.3f s; running again with %s passive from then on\n", prefix, msg,
+                end.t, end.ctrl);
+        if (retry && retry(ud)) return EXIT_INPUT;
+    }
 }
