@@ -30,6 +30,7 @@ gsl_dep = dependency('gsl')
 # the NLP solver of `cablab bound` (Debian coinor-libipopt-dev)
 ipopt_dep = dependency('ipopt')
 lua_dep = dependency('lua5.4')
+seccomp_dep = dependency('libseccomp')
 curses_dep = dependency('ncursesw')
 threads_dep = dependency('threads')
 

@@ -9,6 +9,7 @@
  * assignments after the fixed --sets, and its line is the run --json
  * document (report_json_doc) inside the grid and the variant's settings.
  */
+#include <errno.h>
 #include <math.h>
 #include <poll.h>
 #include <stdio.h>
@@ -17,25 +18,29 @@
 #include <unistd.h>
 
 #include "afile.h"
-#include "cli.h"
 #include "boundlane.h"
+#include "cli.h"
 #include "csv.h"
 #include "output.h"
 #include "plot.h"
 #include "report.h"
 #include "run.h"
+#include "sandbox.h"
 #include "sweep.h"
 #include "watch.h"
 
 #define MAX_SETS 64
 /* More processes than this is a typo: each holds a Lua state and a Sim. */
 #define MAX_JOBS 1024
+/* A program's rows are results, not a dump: far more than a study needs,
+ * far less than fills a disk. */
+#define DEFAULT_MAX_OUTPUT_MB 256
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE [--every N | --rate HZ] [--units]]\n"
     "                  [--plot FILE] [--out FILE] [--bound]\n"
     "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M]\n"
-    "                  [--step-ms MS] [--max-cpu S] [--max-sim S]\n"
+    "                  [--step-ms MS] [--max-cpu S] [--max-sim S] [--max-output MB]\n"
     "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
     "                  [-j N] [--set KEY=VALUE]... [--trust] [--budget N] ...\n"
     "\n"
@@ -72,6 +77,9 @@ static const char usage[] =
     "  --max-cpu S     CPU time the whole run may use (default 3600; 0: no limit)\n"
     "  --max-sim S     simulated time a scenario program's cablab.run calls may ask\n"
     "                  for together (default: no limit)\n"
+    "  --max-output MB what a program's cablab.output rows may hold (default 256;\n"
+    "                  0: no limit); past it the program stops (exit 3) and --out\n"
+    "                  keeps the rows before\n"
     "  -h, --help      this text\n"
     "\n"
     "Grids of variants (docs/batch.md), one JSON line per run on stdout:\n"
@@ -98,6 +106,7 @@ typedef struct RunArgs {
     long seeds, shard_k, shard_n;   /* 0: none; shard 1/1 without --shard */
     int jobs;
     double mem_mb, step_ms;         /* into opts after the parse; 0 and -1: not given */
+    double max_output_mb;           /* what a program's cablab.output rows may hold; 0: no limit */
 } RunArgs;
 
 /* With --json (or --csv -), stdout holds one document: scripts print to stderr. */
@@ -154,6 +163,7 @@ static const CliOpt options[] = {
     { "--step-ms", CLI_NUM, .off = offsetof(RunArgs, step_ms), .lo = 0, .hi = 1e6 },
     { "--max-cpu", CLI_NUM, .off = offsetof(RunArgs, opts.max_cpu_s), .lo = 0, .hi = 1e9 },
     { "--max-sim", CLI_NUM, .off = offsetof(RunArgs, opts.max_sim_s), .lo = 0, .hi = 1e12 },
+    { "--max-output", CLI_NUM, .off = offsetof(RunArgs, max_output_mb), .lo = 0, .hi = 1e9 },
     { .kind = CLI_END },
 };
 
@@ -165,6 +175,7 @@ static int parse(int argc, char **argv, RunArgs *a)
     a->shard_k = a->shard_n = 1;
     a->jobs = sweep_cores();
     a->step_ms = -1;
+    a->max_output_mb = DEFAULT_MAX_OUTPUT_MB;
     int rc = cli_parse("run", usage, options, argc, argv, a);
     if (rc) return rc;
     if (a->mem_mb) a->opts.mem_cap = (size_t)a->mem_mb << 20;
@@ -265,31 +276,90 @@ static int rows(void *ud, Sim *sim)
     return r->trace ? plot_trace_row(r->trace, sim) : 0;
 }
 
-/* One run: load, simulate, report; w (may be NULL) is given every file the
- * load read.  Returns the exit status. */
-static int run_once(const RunArgs *a, Watch *w)
+/* What a run's process tells the parent besides its exit status. */
+#define RUN_MAX_WATCHED 32
+typedef struct OnceReply {
+    int keep_csv, keep_out;     /* the output is whole (or a valid part of it): commit it */
+    int keep_plot;              /* the figure was drawn */
+    int nfiles;                 /* the files the load read, for --watch */
+    char files[RUN_MAX_WATCHED][256];
+} OnceReply;
+
+/* One run as its process sees it: the outputs are opened by the parent
+ * before the process starts (it may open no file for writing). */
+typedef struct Once {
+    const RunArgs *a;
+    ScriptOpts opts;            /* a->opts, the rows' sink and the controllers to fail */
+    Output rows;                /* --out */
+    size_t out_bytes;           /* what the rows hold so far, against --max-output */
+    int out_full;
+    AFile af;                   /* --csv */
+    FILE *csv;
+    Plot *plot;                 /* --plot: gnuplot started by the parent */
+} Once;
+
+/* The bytes a row adds to the output, as --max-output counts them: its
+ * keys and values, and room for a number's digits and the separators. */
+#define ROW_CELL_BYTES 32
+
+/* The rows' sink with the size limit: a row that would pass it is refused
+ * whole, so the file ends with a complete row. */
+static int limited_row(void *ud, const ScriptCell *cells, int n, char *err, size_t errlen)
 {
+    Once *o = ud;
+    size_t bytes = 0;
+    for (int i = 0; i < n; i++)
+        bytes += strlen(cells[i].key) + (cells[i].str ? strlen(cells[i].str) : 0) + ROW_CELL_BYTES;
+    if (o->a->max_output_mb > 0 && o->out_bytes + bytes > (size_t)(o->a->max_output_mb * (1 << 20))) {
+        o->out_full = 1;
+        snprintf(err, errlen, "the rows would pass --max-output of %g MiB: %s holds the %ld rows before",
+                 o->a->max_output_mb, o->a->out, o->rows.rows);
+        return SCRIPT_OUTPUT_FULL;
+    }
+    o->out_bytes += bytes;
+    return output_row(&o->rows, cells, n, err, errlen);
+}
+
+/* An output that is one of the run's inputs would replace it: refused. */
+static int output_is_input(const RunArgs *a, const char *input)
+{
+    const char *outs[] = { a->csv, a->out, a->plot };
+    const char *opts[] = { "--csv", "--out", "--plot" };
+    for (int i = 0; i < 3; i++)
+        if (cli_same_file(outs[i], input)) {
+            char esc[1100];
+            sandbox_escape_text(esc, sizeof esc, input);
+            fprintf(stderr, "cablab run: %s %s: that is %s, an input of the run; write the output elsewhere\n",
+                    opts[i], esc, esc);
+            return 1;
+        }
+    return 0;
+}
+
+/* The run itself: load, simulate, report, in the process that may run
+ * untrusted code.  Returns the exit status. */
+static int once_body(void *ud, void *reply)
+{
+    Once *o = ud;
+    OnceReply *r = reply;
+    const RunArgs *a = o->a;
     Run *run = NULL;
-    AFile af;
-    FILE *csv = NULL;
+    FILE *csv = o->csv;
     char err[512];
-    ScriptOpts opts = a->opts;
-    Output rows_out;
     BoundLane *bound = NULL;
     int program = 0;
-    if (a->out && output_open(&rows_out, a->out, err, sizeof err))
-        return fprintf(stderr, "cablab run: %s\n", err), EXIT_INPUT;
-    if (a->out) opts.output = output_row, opts.output_ud = &rows_out;
-    int rc = run_open(&run, a->scenario, &opts, a->sets, a->nsets, err, sizeof err);
-    if (w) {
-        watch_clear(w);
-        watch_add(w, a->scenario);
-        for (int i = 1; run && i < run_nfiles(run); i++) watch_add(w, run_file(run, i));
-    }
+    int rc = run_open(&run, a->scenario, &o->opts, a->sets, a->nsets, err, sizeof err);
+    for (int i = 1; run && i < run_nfiles(run) && r->nfiles < RUN_MAX_WATCHED; i++)
+        snprintf(r->files[r->nfiles++], sizeof r->files[0], "%s", run_file(run, i));
     if (rc) {
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
+    for (int i = 1; i < run_nfiles(run); i++)
+        if (output_is_input(a, run_file(run, i))) {
+            rc = EXIT_INPUT;
+            goto done;
+        }
     Sim *sim = run_sim(run);
     program = !sim;
     if (sim && a->out) {
@@ -317,11 +387,6 @@ static int run_once(const RunArgs *a, Watch *w)
     const Scenario *scn = sim_scenario(sim);
     int every = a->every ? a->every : 1;
     if (a->rate && (rc = rate_every(a->rate, scn->dt, &every))) goto done;
-    if (a->csv && !(csv = afile_open(&af, a->csv, err, sizeof err))) {
-        fprintf(stderr, "cablab run: %s\n", err);
-        rc = EXIT_INPUT;
-        goto done;
-    }
     if (csv) csv_names(csv, sim, 0);
     if (csv && a->units) csv_names(csv, sim, 1);
     PlotTrace trace;
@@ -332,11 +397,8 @@ static int run_once(const RunArgs *a, Watch *w)
     if (stopped) fprintf(stderr, "cablab run: %s\n", stopped);
     if (rc == EXIT_INPUT && a->csv) fprintf(stderr, "cablab run: %s: write error, the run stopped\n", a->csv);
     else if (rc == EXIT_INPUT) fprintf(stderr, "cablab run: out of memory recording the plot\n");
-    if (csv && rc == EXIT_INPUT) afile_abort(&af);
-    else if (csv && afile_commit(&af, err, sizeof err)) {
-        fprintf(stderr, "cablab run: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
-    }
+    r->keep_csv = csv && rc != EXIT_INPUT;
+    if (csv) fflush(csv);
     /* with --csv - the series has stdout, so the report goes to stderr */
     FILE *out = a->csv && strcmp(a->csv, "-") == 0 ? stderr : stdout;
     ReportSets sets = { a->sets, a->nsets };
@@ -345,19 +407,77 @@ static int run_once(const RunArgs *a, Watch *w)
     if (bound && !a->json) bound_lane_print(out, bound);
     fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
-    if (a->plot && rc != EXIT_INPUT && plot_run(a->plot, sim, &trace, err, sizeof err)) {
-        fprintf(stderr, "cablab run: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
+    if (o->plot && rc != EXIT_INPUT) {
+        plot_run_draw(o->plot, sim, &trace);
+        r->keep_plot = 1;
     }
     plot_trace_free(&trace);
 done:
-    /* the rows appear only if the program ran to its end */
-    if (a->out && output_close(&rows_out, !rc && program, err, sizeof err)) {
+    /* the rows appear only if the program ran to its end, or as far as
+     * --max-output let it */
+    r->keep_out = a->out && ((!rc && program) || o->out_full);
+    if (a->out) fflush(o->rows.f);
+    bound_lane_free(bound);
+    run_free(run);
+    return cli_checked(rc);
+}
+
+/* Before a contained run is tried again: the series starts over. */
+static int once_retry(void *ud)
+{
+    Once *o = ud;
+    if (!o->csv || o->af.kind == AFILE_STDOUT || (ftruncate(fileno(o->csv), 0) == 0 && fseek(o->csv, 0, SEEK_SET) == 0))
+        return 0;
+    fprintf(stderr, "cablab run: %s: %s\n", o->a->csv, strerror(errno));
+    return -1;
+}
+
+/* One run: the outputs checked and opened, the run (contained unless
+ * --trust), the outputs committed; w (may be NULL) is given every file the
+ * load read.  Returns the exit status. */
+static int run_once(const RunArgs *a, Watch *w)
+{
+    Once o = { .a = a, .opts = a->opts };
+    OnceReply reply = { 0 };
+    char err[512];
+    int rc = EXIT_INPUT;
+    if (output_is_input(a, a->scenario)) return EXIT_INPUT;
+    if (a->out && output_open(&o.rows, a->out, err, sizeof err))
+        return fprintf(stderr, "cablab run: %s\n", err), EXIT_INPUT;
+    if (a->out) o.opts.output = limited_row, o.opts.output_ud = &o;
+    if (a->csv && !(o.csv = afile_open(&o.af, a->csv, err, sizeof err))) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        goto done;
+    }
+    if (a->plot && !(o.plot = plot_open(a->plot, PLOT_RUN_WIDTH, PLOT_RUN_HEIGHT, err, sizeof err))) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        goto done;
+    }
+    ScriptDoom doom[SIM_MAX_LANES];
+    rc = a->opts.trust ? once_body(&o, &reply)
+                       : run_contained(&o.opts, doom, once_body, &o, &reply, sizeof reply, once_retry, "cablab run");
+    if (o.plot && !reply.keep_plot) plot_abort(o.plot);
+    else if (o.plot && plot_close(o.plot, err, sizeof err)) {
         fprintf(stderr, "cablab run: %s\n", err);
         if (!rc) rc = EXIT_INPUT;
     }
-    bound_lane_free(bound);
-    run_free(run);
+    o.plot = NULL;
+done:
+    if (o.plot) plot_abort(o.plot);
+    if (o.csv && !reply.keep_csv) afile_abort(&o.af);
+    else if (o.csv && afile_commit(&o.af, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    if (a->out && output_close(&o.rows, reply.keep_out, err, sizeof err)) {
+        fprintf(stderr, "cablab run: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    if (w) {
+        watch_clear(w);
+        watch_add(w, a->scenario);
+        for (int i = 0; i < reply.nfiles; i++) watch_add(w, reply.files[i]);
+    }
     return rc;
 }
 
@@ -393,13 +513,13 @@ typedef struct SweepRun {
 
 /* Every swept value assigned once, axis by axis, to the scenario as loaded:
  * an unknown key or a value out of range is refused before any run.  A
- * pool job like the runs, so that whatever the scenario prints while it
- * loads stays off the lines. */
-static int sweep_check(void *ud, long job, FILE *out)
+ * pool job like the runs (and contained like them), so that whatever the
+ * scenario prints while it loads stays off the lines. */
+static int sweep_check_body(void *ud, void *reply)
 {
     const RunArgs *a = ((const SweepRun *)ud)->a;
     Script *sc = NULL;
-    (void)job, (void)out;
+    (void)reply;
     Scenario *scn = malloc(sizeof *scn);
     char err[512];
     int rc = scn ? run_load(a->scenario, &a->opts, a->sets, a->nsets, &sc, scn, err, sizeof err) : EXIT_SCRIPT;
@@ -420,22 +540,42 @@ static int sweep_check(void *ud, long job, FILE *out)
     return rc;
 }
 
-/* One variant, in its own process: its line goes to out. */
-static int sweep_job(void *ud, long i, FILE *out)
+static int sweep_check(void *ud, long job, FILE *out)
 {
-    const SweepRun *sr = ud;
+    ScriptOpts opts = ((const SweepRun *)ud)->a->opts;
+    ScriptDoom doom[SIM_MAX_LANES];
+    (void)job, (void)out;
+    return opts.trust ? sweep_check_body(ud, NULL)
+                      : run_contained(&opts, doom, sweep_check_body, ud, NULL, 0, NULL, "cablab run");
+}
+
+/* One variant of a grid, as its process sees it. */
+typedef struct SweepJob {
+    const SweepRun *sr;
+    long i;
+    FILE *out;
+    ScriptOpts opts;       /* the run's, and the controllers to fail */
+} SweepJob;
+
+/* The variant's run: its line goes to out. */
+static int sweep_job_body(void *ud, void *reply)
+{
+    SweepJob *job = ud;
+    const SweepRun *sr = job->sr;
     const RunArgs *a = sr->a;
-    long v = sr->variants[i];
+    long v = sr->variants[job->i];
+    FILE *out = job->out;
     char *sets[MAX_SETS + SWEEP_MAX_AXES], buf[VARIANT_SETS_MAX], name[VARIANT_SETS_MAX], err[512];
     const char *msg = NULL;
     Run *run = NULL;
     Sim *sim = NULL;
     int rc = EXIT_INPUT;
+    (void)reply;
     memcpy(sets, a->sets, (size_t)a->nsets * sizeof *sets);
     sweep_name(&a->sweep, v, 1, name, sizeof name);
     if (sweep_sets(&a->sweep, v, buf, sizeof buf, sets + a->nsets))
         snprintf(err, sizeof err, "the assignments are longer than %d bytes", VARIANT_SETS_MAX), msg = err;
-    else if ((rc = run_open(&run, a->scenario, &a->opts, sets, a->nsets + a->sweep.naxes, err, sizeof err)))
+    else if ((rc = run_open(&run, a->scenario, &job->opts, sets, a->nsets + a->sweep.naxes, err, sizeof err)))
         msg = err;
     else if ((sim = run_sim(run)) && (run_set_progress(run, 0), rc = run_to_end(run, NULL, NULL)))
         msg = sim_error(sim);
@@ -468,6 +608,19 @@ static int sweep_job(void *ud, long i, FILE *out)
     fputc('\n', out);
     run_free(run);
     return rc;
+}
+
+/* One variant, in a process of the pool (sweep.h) that supervises the
+ * contained one that runs it (unless --trust). */
+static int sweep_job(void *ud, long i, FILE *out)
+{
+    SweepJob job = { ud, i, out, ((const SweepRun *)ud)->a->opts };
+    ScriptDoom doom[SIM_MAX_LANES];
+    if (job.opts.trust) return sweep_job_body(&job, NULL);
+    char prefix[VARIANT_SETS_MAX + 16], name[VARIANT_SETS_MAX];
+    sweep_name(&job.sr->a->sweep, job.sr->variants[i], 1, name, sizeof name);
+    snprintf(prefix, sizeof prefix, "cablab run: %s", name);
+    return run_contained(&job.opts, doom, sweep_job_body, &job, NULL, 0, NULL, prefix);
 }
 
 /* A variant's line, in grid order, onto stdout. */
