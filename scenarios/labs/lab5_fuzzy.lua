@@ -2,7 +2,7 @@
 -- same starting gains K0 (the built-in defaults, docs/controllers.md), so
 -- that the difference is the gain scheduling alone.  Its rule surface is
 -- drawn by  cablab lab 5 --answers --plot lab5_surface.png
---   cablab run scenarios/labs/lab5_fuzzy.lua --set fuzzy_pid.ranges_heave=2,0.2,400,20,4
+--   cablab run scenarios/labs/lab5_fuzzy.lua --set fuzzy_pid.ranges_heave=1,0.1,4000,200,40
 return cablab.scenario {
   name = "Lab 5: fuzzy PID on class A at 10 m/s",
   duration = 15, dt = 0.001, settle = 1,
