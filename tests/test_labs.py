@@ -4,7 +4,8 @@
 Every lab scenario runs headless; `cablab lab N` names a handout and a
 scenario that exist; `cablab lab N --answers` runs every question, each of
 whose numbers the handout asks, and draws the closing figure with --plot;
-the key is computed, so a changed parameter changes it; and the copies
+the key is computed, so a changed parameter changes it; no question's run
+prints the same figures as another's (a question that changes nothing); and the copies
 that labs 3 and 4 ask the student to make run from another directory.
 Usage: test_labs.py CABLAB (run from the source root).
 """
@@ -28,6 +29,37 @@ def check(ok, what):
 
 def cablab(*args, cwd=None):
     return subprocess.run([CABLAB] + list(args), capture_output=True, text=True, cwd=cwd)
+
+
+# What a question's output is judged by: its numbers to 4 digits, without
+# the lines that say what ran (the command, its overrides, the road, the
+# title) or how long it took.
+SAYS_WHAT_RAN = re.compile(r"^(\$ |overrides:|road:|--|cablab |# )|step time")
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def figures(section):
+    lines = section.splitlines()[1:]   # the question's own line
+    out = []
+    for k, line in enumerate(lines):
+        if SAYS_WHAT_RAN.search(line) or (k and lines[k - 1].startswith("$ cablab run")):
+            continue
+        out += ["%.4g" % float(x) for x in NUMBER.findall(line)]
+    return out
+
+
+def same_figures(key):
+    """The pairs of questions of a key (figure excluded) that print the same figures."""
+    seen, same = {}, []
+    for section in re.split(r"^== ", key, flags=re.M)[1:]:
+        question = section.split("\n", 1)[0]
+        if question.startswith("figure"):
+            continue
+        f = tuple(figures(section))
+        if f and f in seen:
+            same.append((question, seen[f]))
+        seen.setdefault(f, question)
+    return same
 
 
 scenarios = sorted(glob.glob("scenarios/labs/lab*.lua"))
@@ -55,6 +87,9 @@ with tempfile.TemporaryDirectory() as tmp:
         missing = [q for q in qs if "**%s**" % q not in text]
         check(not missing, "lab %d: the handout asks every question the key answers (missing %s)" % (n, missing))
         check("--plot" in text.split("**Figure.**")[-1], "lab %d: the handout ends with its --plot figure" % n)
+        same = same_figures(key.stdout)
+        check(not same, "lab %d: every question's run differs from the questions before it (the same figures: %s)"
+              % (n, same))
         n += 1
     check(n - 1 >= 6, "%d labs (at least six)" % (n - 1))
     check(start.returncode == 2, "lab %d does not exist: exit 2" % n)
