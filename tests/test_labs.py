@@ -110,6 +110,15 @@ with tempfile.TemporaryDirectory() as tmp:
     check(len(questions(plain)) == len(questions(heavy)) and plain != heavy, "lab 1 key: same questions, other figures")
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
+    # lab 5.3's tally of the heave inputs over the seven terms: every row is
+    # a whole run, and doubled input ranges put ec on its end terms less often
+    fuzzy = cablab("lab", "5", "--answers").stdout
+    rows = [[float(x) for x in re.findall(r"([\d.]+)%", l)] for l in fuzzy.splitlines() if l.startswith("ec = ")]
+    sums = [sum(r) for r in rows]
+    check(len(rows) == 2 and all(abs(t - 100) < 0.5 for t in sums), "lab 5.3: ec's shares sum to 100 %% in each run %s"
+          % sums)
+    check(len(rows) == 2 and rows[1][0] + rows[1][6] < rows[0][0] + rows[0][6],
+          "lab 5.3: doubled ranges, ec on NB or PB less often (%s)" % [r[0] + r[6] for r in rows])
     shutil.copy("scenarios/labs/lab4_pid.lua", os.path.join(tmp, "mine4.lua"))
     r = cablab("run", "mine4.lua", "--set", "duration=3", "--set", "road.class=B", "--set", "road.speed=5", cwd=tmp)
     check(r.returncode == 0, "lab 4.4: a copy of the scenario runs from another directory %s" % r.stderr[-200:])

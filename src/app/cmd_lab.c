@@ -10,7 +10,8 @@
  * scenario, and its vehicle settings to `modes`), the key follows.  The
  * closing figure of each lab is its last step, drawn when --plot names a
  * file.  Lab 5's rule surface is drawn here, from the fuzzy system of the
- * lab's scenario.
+ * lab's scenario, and here its heave inputs are counted over the terms
+ * during a run (how often the scheduling sees anything but ZE).
  */
 #include <math.h>
 #include <stdio.h>
@@ -43,6 +44,7 @@ typedef struct Lab {
 } Lab;
 
 static int cmd_surface(int argc, char **argv);
+static int cmd_terms(int argc, char **argv);
 
 /* Lab 6's trade between the axes: the MPC tuned on one axis against skyhook. */
 #define TRADE_STEP(axis)                                                                              \
@@ -101,6 +103,9 @@ static const Lab lab_table[] = {
     { "fuzzy PID and its rule surface", "docs/labs/lab5.md", "scenarios/labs/lab5_fuzzy.lua", {
         { "5.1 the gain changes at the term centres (heave)", { "surface", "@S" }, SETS_ALL },
         { "5.2 fuzzy PID against PID from the same K0", { "run", "@S" }, SETS_ALL },
+        { "5.3 where the heave inputs lie among the terms", { "terms", "@S" }, SETS_ALL },
+        { "5.3 the same with the input ranges doubled",
+          { "terms", "@S", "--set", "fuzzy_pid.ranges_heave=2,0.2,400,20,4" }, SETS_ALL },
         { "5.3 the heave output ranges ten times the paper's",
           { "run", "@S", "--set", "fuzzy_pid.ranges_heave=1,0.1,4000,200,40" }, SETS_ALL },
         { "5.4 where in frequency the scheduling acts", { "psd", "@S" }, SETS_ALL },
@@ -136,6 +141,7 @@ static const struct {
 } step_commands[] = {
     { "run", cmd_run }, { "modes", cmd_modes }, { "road", cmd_road }, { "frf", cmd_frf },
     { "psd", cmd_psd }, { "tune", cmd_tune }, { "surface", cmd_surface },
+    { "terms", cmd_terms },
 };
 
 static const char usage[] =
@@ -191,6 +197,10 @@ static int lab_step(const Lab *lab, const Step *st, const char *data, const char
     if (strcmp(argv[0], "surface") == 0) {
         /* not a command of its own: say what is computed */
         printf("# fuzzy inference of the scenario's fuzzy_pid over (e, ec): %s\n", argv[1]);
+    } else if (strcmp(argv[0], "terms") == 0) {
+        printf("# the scenario's fuzzy_pid lane, run: %s", argv[1]);
+        for (int k = 2; k < argc; k++) printf(" %s", argv[k]);
+        printf("\n");
     } else {
         printf("$ cablab");
         for (int k = 0; k < argc; k++) printf(" %s", argv[k]);
@@ -355,4 +365,80 @@ static int cmd_surface(int argc, char **argv)
         return EXIT_INPUT;
     }
     return EXIT_OK;
+}
+
+/* How often the fuzzy PID's heave inputs lie nearest each term, counted
+ * over the steps after settle: what the scheduling gets to act on. */
+typedef struct TermTally {
+    int lane;
+    double settle, range[2];              /* e, ec */
+    long n, nearest[2][FUZZY_NTERMS];
+} TermTally;
+
+static int tally_step(void *ud, Sim *sim)
+{
+    TermTally *t = ud;
+    if (sim_time(sim) < t->settle) return 0;
+    Sensors s;
+    sim_sensors(sim, sim_lane(sim, t->lane), &s);
+    const double x[2] = { -s.cab_vel[FUZZY_HEAVE], -s.cab_acc[FUZZY_HEAVE] };   /* as pid.c forms e, ec */
+    for (int v = 0; v < 2; v++) {
+        /* term centres at (k - 3) range / 3; beyond the range is the end term */
+        double k = fmin(fmax(round(3 * x[v] / t->range[v]), -3), 3) + 3;
+        t->nearest[v][(int)k]++;
+    }
+    t->n++;
+    return 0;
+}
+
+static const CliOpt terms_options[] = {
+    { .kind = CLI_GROUP, .off = 0, .group = cli_scenario_options },
+    { .kind = CLI_END },
+};
+
+static const char terms_usage[] = "usage (a step of cablab lab): terms SCENARIO [--set K=V]...\n";
+
+static int cmd_terms(int argc, char **argv)
+{
+    static const char *const term[FUZZY_NTERMS] = { "NB", "NM", "NS", "ZE", "PS", "PM", "PB" };
+    CliScenario sa = { .path = NULL };
+    char err[512];
+    Run *run = NULL;
+    int rc = cli_parse("lab", terms_usage, terms_options, argc, argv, &sa);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    if ((rc = run_open(&run, sa.path, &opts, sa.sets, sa.nsets, err, sizeof err))) {
+        fprintf(stderr, "cablab lab: %s\n", err);
+        goto done;
+    }
+    Sim *sim = run_sim(run);
+    TermTally t = { .lane = -1 };
+    for (int i = 0; sim && i < sim_nlanes(sim); i++)
+        if (strcmp(sim_lane(sim, i)->ctrl->name, "fuzzy_pid") == 0) t.lane = i;
+    if (t.lane < 0) {
+        fprintf(stderr, "cablab lab: %s runs no fuzzy_pid\n", sa.path);
+        rc = EXIT_INPUT;
+        goto done;
+    }
+    const FuzzyAxisCfg *ax = &((const FuzzyPidCfg *)scenario_ctrl_cfg_const(run_scenario(run), "fuzzy_pid"))
+                                  ->fuzzy.axis[FUZZY_HEAVE];
+    t.settle = run_scenario(run)->settle;
+    t.range[0] = ax->e_range, t.range[1] = ax->ec_range;
+    if ((rc = run_to_end(run, tally_step, &t))) {
+        fprintf(stderr, "cablab lab: %s\n", sim_error(sim));
+        goto done;
+    }
+    printf("share of the %ld steps after settle nearest each term, heave\n%-18s %5s", t.n, "", "range");
+    for (int k = 0; k < FUZZY_NTERMS; k++) printf(" %6s", term[k]);
+    printf("\n");
+    static const char *const input[2] = { "e  = -velocity", "ec = -acceleration" };
+    for (int v = 0; v < 2; v++) {
+        printf("%-18s %5.3g", input[v], t.range[v]);
+        for (int k = 0; k < FUZZY_NTERMS; k++) printf(" %5.1f%%", 100.0 * t.nearest[v][k] / (t.n ? t.n : 1));
+        printf("\n");
+    }
+done:
+    run_free(run);
+    return rc;
 }
