@@ -108,6 +108,9 @@ with tempfile.TemporaryDirectory() as tmp:
         return [l for l in text.splitlines() if not l.startswith("overrides:")]
 
     check(len(questions(plain)) == len(questions(heavy)) and plain != heavy, "lab 1 key: same questions, other figures")
+    light = cablab("lab", "1", "--answers", "--set", "vehicle.cab_mass=1100").stdout
+    check(not same_figures(light), "lab 1 key with a teacher's cab mass: 1.2's own heavier cab still wins (%s)"
+          % same_figures(light))
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
     # lab 5.3's tally of the heave inputs over the seven terms: every row is

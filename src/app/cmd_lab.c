@@ -185,13 +185,16 @@ static int lab_step(const Lab *lab, const Step *st, const char *data, const char
     char paths[STEP_MAX_ARGS][1200];
     char *argv[MAX_ARGV];
     int argc = 0;
-    for (int k = 0; st->args[k]; k++)
-        argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
+    argv[argc++] = (char *)st->args[0];
+    /* the teacher's sets before the question's own, so that the last --set,
+     * the question's, wins: 1.2's heavier cab stays what 1.2 asks */
     for (int k = 0; k < nsets && st->sets != SETS_NONE; k++) {
         if (st->sets == SETS_VEHICLE && strncmp(sets[k], "vehicle.", 8) != 0) continue;
         argv[argc++] = "--set";
         argv[argc++] = sets[k];
     }
+    for (int k = 1; st->args[k]; k++)
+        argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
     argv[argc] = NULL;
     printf("\n== %s\n", st->question);
     if (strcmp(argv[0], "surface") == 0) {
