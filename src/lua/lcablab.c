@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <unistd.h>
 
@@ -448,6 +449,10 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         lua_pop(L, 1);
     }
     if (scenario_check(scn, err, sizeof err)) lcablab_input_error(L, where, "%s", err);
+    /* the name heads the table on the user's terminal */
+    char raw[sizeof scn->name];
+    memcpy(raw, scn->name, sizeof raw);
+    sandbox_escape_text(scn->name, sizeof scn->name, raw);
 }
 
 void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
@@ -480,10 +485,17 @@ void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
     }
 }
 
+static double process_cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* The "file:line:" of the Lua code calling the current C function. */
 static const char *caller_where(lua_State *L)
 {
-    luaL_where(L, 1);
+    sandbox_where(L);
     return lua_tostring(L, -1);   /* left on the stack, so it stays alive */
 }
 
@@ -623,6 +635,7 @@ static int l_run(lua_State *L)
     Scenario scn;
     char err[MSG_LEN];
     int status;
+    sandbox_check(L);
     luaL_checktype(L, 1, LUA_TTABLE);
     lua_settop(L, 1);
     const char *where = lcablab_scenario_where(L, 1);
@@ -648,8 +661,15 @@ static int l_run(lua_State *L)
     run_depth++;                 /* neither call raises, so the count comes back down */
     *box = sim_build(&scn, run_make, &ctx, &status, err, sizeof err);
     if (*box) {
+        /* the CPU limit is the whole process's: a program that runs one
+         * simulation after another (and catches each error) meets it too */
         const ScriptOpts *o = script_opts(s);
-        SimLimits lim = { o->step_limit_s, o->max_cpu_s };
+        SimLimits lim = { o->step_limit_s, o->max_cpu_s > 0 ? o->max_cpu_s - process_cpu_s() : 0 };
+        if (o->max_cpu_s > 0 && lim.cpu_s <= 0) {
+            run_depth--;
+            snprintf(err, sizeof err, "%scablab.run: the CPU time limit of %g s is used up", where, o->max_cpu_s);
+            return sandbox_fail(L, err);
+        }
         sim_set_limits(*box, &lim);
     }
     int diverged = *box && sim_run(*box, NULL, NULL);
@@ -657,6 +677,15 @@ static int l_run(lua_State *L)
     if (!*box) {
         if (status == EXIT_INPUT) lcablab_input_error(L, where, "%s", err);
         return luaL_error(L, "%s", err);
+    }
+    if (diverged && sim_status(*box) == EXIT_SCRIPT) {      /* a limit: it ends the program */
+        const ScriptOpts *o = script_opts(s);
+        if (o->max_cpu_s > 0 && process_cpu_s() >= o->max_cpu_s)
+            snprintf(err, sizeof err, "%scablab.run: the CPU time limit of %g s is used up (this run stopped at "
+                     "t = %.3f s)", where, o->max_cpu_s, sim_time(*box));
+        else
+            snprintf(err, sizeof err, "%scablab.run: %s", where, sim_error(*box));
+        return sandbox_fail(L, err);
     }
     if (diverged) return luaL_error(L, "cablab.run: %s", sim_error(*box));
     Emit e = { L, le_open, le_close, le_num, le_str, le_bool };
@@ -906,6 +935,7 @@ static int l_output(lua_State *L)
     ScriptCell cells[OUTPUT_MAX_CELLS];
     char err[MSG_LEN];
     int n = 0;
+    sandbox_check(L);
     luaL_checktype(L, 1, LUA_TTABLE);
     lua_settop(L, 1);
     const ScriptOpts *o = script_opts(script_of(L));
@@ -932,7 +962,13 @@ static int l_output(lua_State *L)
     }
     if (!n) return luaL_error(L, "cablab.output: an empty row");
     qsort(cells, (size_t)n, sizeof *cells, cell_cmp);   /* pairs() has no order; columns need one */
-    if (o->output(o->output_ud, cells, n, err, sizeof err)) return luaL_error(L, "cablab.output: %s", err);
+    int rc = o->output(o->output_ud, cells, n, err, sizeof err);
+    if (rc == SCRIPT_OUTPUT_FULL) {
+        char msg[MSG_LEN + 64];
+        snprintf(msg, sizeof msg, "%scablab.output: %s", caller_where(L), err);
+        return sandbox_fail(L, msg);
+    }
+    if (rc) return luaL_error(L, "cablab.output: %s", err);
     return 0;
 }
 
