@@ -197,18 +197,13 @@ static int lab_step(const Lab *lab, const Step *st, const char *data, const char
         argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
     argv[argc] = NULL;
     printf("\n== %s\n", st->question);
-    if (strcmp(argv[0], "surface") == 0) {
-        /* not a command of its own: say what is computed */
-        printf("# fuzzy inference of the scenario's fuzzy_pid over (e, ec): %s\n", argv[1]);
-    } else if (strcmp(argv[0], "terms") == 0) {
-        printf("# the scenario's fuzzy_pid lane, run: %s", argv[1]);
-        for (int k = 2; k < argc; k++) printf(" %s", argv[k]);
-        printf("\n");
-    } else {
-        printf("$ cablab");
-        for (int k = 0; k < argc; k++) printf(" %s", argv[k]);
-        printf("\n");
-    }
+    /* surface and terms are no commands of their own: say what they compute */
+    const char *what = strcmp(argv[0], "surface") == 0 ? "# fuzzy inference of the scenario's fuzzy_pid over (e, ec):"
+                       : strcmp(argv[0], "terms") == 0 ? "# the scenario's fuzzy_pid lane, counted over its terms:"
+                                                       : NULL;
+    printf("%s", what ? what : "$ cablab");
+    for (int k = what ? 1 : 0; k < argc; k++) printf(" %s", argv[k]);
+    printf("\n");
     fflush(stdout);
     for (size_t c = 0; c < sizeof step_commands / sizeof step_commands[0]; c++)
         if (strcmp(argv[0], step_commands[c].name) == 0) {
