@@ -4,7 +4,8 @@
 Every lab scenario runs headless; `cablab lab N` names a handout and a
 scenario that exist; `cablab lab N --answers` runs every question, each of
 whose numbers the handout asks, and draws the closing figure with --plot;
-the key is computed, so a changed parameter changes it; and the copies
+the key is computed, so a changed parameter changes it; no question's run
+prints the same figures as another's (a question that changes nothing); and the copies
 that labs 3 and 4 ask the student to make run from another directory.
 Usage: test_labs.py CABLAB (run from the source root).
 """
@@ -28,6 +29,37 @@ def check(ok, what):
 
 def cablab(*args, cwd=None):
     return subprocess.run([CABLAB] + list(args), capture_output=True, text=True, cwd=cwd)
+
+
+# What a question's output is judged by: its numbers to 4 digits, without
+# the lines that say what ran (the command, its overrides, the road, the
+# title) or how long it took.
+SAYS_WHAT_RAN = re.compile(r"^(\$ |overrides:|road:|--|cablab |# )|step time")
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def figures(section):
+    lines = section.splitlines()[1:]   # the question's own line
+    out = []
+    for k, line in enumerate(lines):
+        if SAYS_WHAT_RAN.search(line) or (k and lines[k - 1].startswith("$ cablab run")):
+            continue
+        out += ["%.4g" % float(x) for x in NUMBER.findall(line)]
+    return out
+
+
+def same_figures(key):
+    """The pairs of questions of a key (figure excluded) that print the same figures."""
+    seen, same = {}, []
+    for section in re.split(r"^== ", key, flags=re.M)[1:]:
+        question = section.split("\n", 1)[0]
+        if question.startswith("figure"):
+            continue
+        f = tuple(figures(section))
+        if f and f in seen:
+            same.append((question, seen[f]))
+        seen.setdefault(f, question)
+    return same
 
 
 scenarios = sorted(glob.glob("scenarios/labs/lab*.lua"))
@@ -55,6 +87,9 @@ with tempfile.TemporaryDirectory() as tmp:
         missing = [q for q in qs if "**%s**" % q not in text]
         check(not missing, "lab %d: the handout asks every question the key answers (missing %s)" % (n, missing))
         check("--plot" in text.split("**Figure.**")[-1], "lab %d: the handout ends with its --plot figure" % n)
+        same = same_figures(key.stdout)
+        check(not same, "lab %d: every question's run differs from the questions before it (the same figures: %s)"
+              % (n, same))
         n += 1
     check(n - 1 >= 6, "%d labs (at least six)" % (n - 1))
     check(start.returncode == 2, "lab %d does not exist: exit 2" % n)
@@ -73,8 +108,20 @@ with tempfile.TemporaryDirectory() as tmp:
         return [l for l in text.splitlines() if not l.startswith("overrides:")]
 
     check(len(questions(plain)) == len(questions(heavy)) and plain != heavy, "lab 1 key: same questions, other figures")
+    light = cablab("lab", "1", "--answers", "--set", "vehicle.cab_mass=1100").stdout
+    check(not same_figures(light), "lab 1 key with a teacher's cab mass: 1.2's own heavier cab still wins (%s)"
+          % same_figures(light))
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
+    # lab 5.3's tally of the heave inputs over the seven terms: every row is
+    # a whole run, and doubled input ranges put ec on its end terms less often
+    fuzzy = cablab("lab", "5", "--answers").stdout
+    rows = [[float(x) for x in re.findall(r"([\d.]+)%", l)] for l in fuzzy.splitlines() if l.startswith("ec = ")]
+    sums = [sum(r) for r in rows]
+    check(len(rows) == 2 and all(abs(t - 100) < 0.5 for t in sums), "lab 5.3: ec's shares sum to 100 %% in each run %s"
+          % sums)
+    check(len(rows) == 2 and rows[1][0] + rows[1][6] < rows[0][0] + rows[0][6],
+          "lab 5.3: doubled ranges, ec on NB or PB less often (%s)" % [r[0] + r[6] for r in rows])
     shutil.copy("scenarios/labs/lab4_pid.lua", os.path.join(tmp, "mine4.lua"))
     r = cablab("run", "mine4.lua", "--set", "duration=3", "--set", "road.class=B", "--set", "road.speed=5", cwd=tmp)
     check(r.returncode == 0, "lab 4.4: a copy of the scenario runs from another directory %s" % r.stderr[-200:])

@@ -10,7 +10,8 @@
  * scenario, and its vehicle settings to `modes`), the key follows.  The
  * closing figure of each lab is its last step, drawn when --plot names a
  * file.  Lab 5's rule surface is drawn here, from the fuzzy system of the
- * lab's scenario.
+ * lab's scenario, and here its heave inputs are counted over the terms
+ * during a run (how often the scheduling sees anything but ZE).
  */
 #include <math.h>
 #include <stdio.h>
@@ -43,6 +44,7 @@ typedef struct Lab {
 } Lab;
 
 static int cmd_surface(int argc, char **argv);
+static int cmd_terms(int argc, char **argv);
 
 /* Lab 6's trade between the axes: the MPC tuned on one axis against skyhook. */
 #define TRADE_STEP(axis)                                                                              \
@@ -64,9 +66,13 @@ static const Lab lab_table[] = {
       "scenarios/labs/lab2_roads.lua", {
         { "2.1 the spatial PSD of a class B road against its line",
           { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "1", "--psd" }, SETS_NONE },
+        { "2.1 the same road class, another seed: the scatter of the estimate",
+          { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "2", "--psd" }, SETS_NONE },
         { "2.2 the passive ride at 10 m/s", { "run", "@S" }, SETS_ALL },
         { "2.3 at 20 m/s", { "run", "@S", "--set", "road.speed=20" }, SETS_ALL },
         { "2.4 right track independent of the left", { "run", "@S", "--set", "road.coherence=independent" },
+          SETS_ALL },
+        { "2.4 coherence falling with wavelength", { "run", "@S", "--set", "road.coherence=wavelength" },
           SETS_ALL },
         { "2.5 where in frequency the cab moves", { "psd", "@S" }, SETS_ALL },
         { "figure: the road against the ISO classes",
@@ -79,8 +85,8 @@ static const Lab lab_table[] = {
           SETS_NONE },
         { "3.3 an ideal active force instead of the damper",
           { "run", "@S", "--set", "actuator.mode=active", "--set", "actuator.f_max=2000" }, SETS_ALL },
-        { "3.4 a damper with a wider band",
-          { "run", "@S", "--set", "actuator.soft=0.05", "--set", "actuator.hard=5" }, SETS_ALL },
+        { "3.4 a wider band at the soft end alone", { "run", "@S", "--set", "actuator.soft=0.05" }, SETS_ALL },
+        { "3.4 a wider band at the hard end alone", { "run", "@S", "--set", "actuator.hard=5" }, SETS_ALL },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
     } },
     { "PID tuning by hand and by cablab tune", "docs/labs/lab4.md", "scenarios/labs/lab4_pid.lua", {
@@ -97,8 +103,11 @@ static const Lab lab_table[] = {
     { "fuzzy PID and its rule surface", "docs/labs/lab5.md", "scenarios/labs/lab5_fuzzy.lua", {
         { "5.1 the gain changes at the term centres (heave)", { "surface", "@S" }, SETS_ALL },
         { "5.2 fuzzy PID against PID from the same K0", { "run", "@S" }, SETS_ALL },
-        { "5.3 the heave input ranges doubled",
-          { "run", "@S", "--set", "fuzzy_pid.ranges_heave=2,0.2,400,20,4" }, SETS_ALL },
+        { "5.3 where the heave inputs lie among the terms", { "terms", "@S" }, SETS_ALL },
+        { "5.3 the same with the input ranges doubled",
+          { "terms", "@S", "--set", "fuzzy_pid.ranges_heave=2,0.2,400,20,4" }, SETS_ALL },
+        { "5.3 the heave output ranges ten times the paper's",
+          { "run", "@S", "--set", "fuzzy_pid.ranges_heave=1,0.1,4000,200,40" }, SETS_ALL },
         { "5.4 where in frequency the scheduling acts", { "psd", "@S" }, SETS_ALL },
         { "figure: the rule surfaces dKp, dKi, dKd of heave", { "surface", "@S", "--plot", "@P" }, SETS_ALL },
     } },
@@ -107,9 +116,9 @@ static const Lab lab_table[] = {
         { "6.2 a shorter horizon", { "run", "@S", "--set", "mpc.horizon=10" }, SETS_ALL },
         { "6.3 the band known at the first step only", { "run", "@S", "--set", "mpc.band_horizon=false" },
           SETS_ALL },
-        { "6.4 no weight on cab velocity", { "run", "@S", "--set", "mpc.q_vel=0,0,0" }, SETS_ALL },
-        { "6.5 a tight travel limit, softened", { "run", "@S", "--set", "vehicle.mount_travel_max=0.004" },
-          SETS_ALL },
+        { "6.4 a weight on cab velocity too", { "run", "@S", "--set", "mpc.q_vel=50,50,50" }, SETS_ALL },
+        { "6.5 a travel limit every controller reaches, softened in the MPC",
+          { "run", "@S", "--set", "vehicle.mount_travel_max=0.003" }, SETS_ALL },
         { "6.6 tuned for heave alone, re-solved every 1 ms", { TRADE_STEP("heave") }, SETS_ALL },
         { "6.7 tuned for roll alone", { TRADE_STEP("roll") }, SETS_ALL },
         { "6.8 the first move asked for as it is", { "run", "@S", "--set", "mpc.edge_request=false" }, SETS_ALL },
@@ -132,6 +141,7 @@ static const struct {
 } step_commands[] = {
     { "run", cmd_run }, { "modes", cmd_modes }, { "road", cmd_road }, { "frf", cmd_frf },
     { "psd", cmd_psd }, { "tune", cmd_tune }, { "surface", cmd_surface },
+    { "terms", cmd_terms },
 };
 
 static const char usage[] =
@@ -175,23 +185,25 @@ static int lab_step(const Lab *lab, const Step *st, const char *data, const char
     char paths[STEP_MAX_ARGS][1200];
     char *argv[MAX_ARGV];
     int argc = 0;
-    for (int k = 0; st->args[k]; k++)
-        argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
+    argv[argc++] = (char *)st->args[0];
+    /* the teacher's sets before the question's own, so that the last --set,
+     * the question's, wins: 1.2's heavier cab stays what 1.2 asks */
     for (int k = 0; k < nsets && st->sets != SETS_NONE; k++) {
         if (st->sets == SETS_VEHICLE && strncmp(sets[k], "vehicle.", 8) != 0) continue;
         argv[argc++] = "--set";
         argv[argc++] = sets[k];
     }
+    for (int k = 1; st->args[k]; k++)
+        argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
     argv[argc] = NULL;
     printf("\n== %s\n", st->question);
-    if (strcmp(argv[0], "surface") == 0) {
-        /* not a command of its own: say what is computed */
-        printf("# fuzzy inference of the scenario's fuzzy_pid over (e, ec): %s\n", argv[1]);
-    } else {
-        printf("$ cablab");
-        for (int k = 0; k < argc; k++) printf(" %s", argv[k]);
-        printf("\n");
-    }
+    /* surface and terms are no commands of their own: say what they compute */
+    const char *what = strcmp(argv[0], "surface") == 0 ? "# fuzzy inference of the scenario's fuzzy_pid over (e, ec):"
+                       : strcmp(argv[0], "terms") == 0 ? "# the scenario's fuzzy_pid lane, counted over its terms:"
+                                                       : NULL;
+    printf("%s", what ? what : "$ cablab");
+    for (int k = what ? 1 : 0; k < argc; k++) printf(" %s", argv[k]);
+    printf("\n");
     fflush(stdout);
     for (size_t c = 0; c < sizeof step_commands / sizeof step_commands[0]; c++)
         if (strcmp(argv[0], step_commands[c].name) == 0) {
@@ -351,4 +363,80 @@ static int cmd_surface(int argc, char **argv)
         return EXIT_INPUT;
     }
     return EXIT_OK;
+}
+
+/* How often the fuzzy PID's heave inputs lie nearest each term, counted
+ * over the steps after settle: what the scheduling gets to act on. */
+typedef struct TermTally {
+    int lane;
+    double settle, range[2];              /* e, ec */
+    long n, nearest[2][FUZZY_NTERMS];
+} TermTally;
+
+static int tally_step(void *ud, Sim *sim)
+{
+    TermTally *t = ud;
+    if (sim_time(sim) < t->settle) return 0;
+    Sensors s;
+    sim_sensors(sim, sim_lane(sim, t->lane), &s);
+    const double x[2] = { -s.cab_vel[FUZZY_HEAVE], -s.cab_acc[FUZZY_HEAVE] };   /* as pid.c forms e, ec */
+    for (int v = 0; v < 2; v++) {
+        /* term centres at (k - 3) range / 3; beyond the range is the end term */
+        double k = fmin(fmax(round(3 * x[v] / t->range[v]), -3), 3) + 3;
+        t->nearest[v][(int)k]++;
+    }
+    t->n++;
+    return 0;
+}
+
+static const CliOpt terms_options[] = {
+    { .kind = CLI_GROUP, .off = 0, .group = cli_scenario_options },
+    { .kind = CLI_END },
+};
+
+static const char terms_usage[] = "usage (a step of cablab lab): terms SCENARIO [--set K=V]...\n";
+
+static int cmd_terms(int argc, char **argv)
+{
+    static const char *const term[FUZZY_NTERMS] = { "NB", "NM", "NS", "ZE", "PS", "PM", "PB" };
+    CliScenario sa = { .path = NULL };
+    char err[512];
+    Run *run = NULL;
+    int rc = cli_parse("lab", terms_usage, terms_options, argc, argv, &sa);
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    if ((rc = run_open(&run, sa.path, &opts, sa.sets, sa.nsets, err, sizeof err))) {
+        fprintf(stderr, "cablab lab: %s\n", err);
+        goto done;
+    }
+    Sim *sim = run_sim(run);
+    TermTally t = { .lane = -1 };
+    for (int i = 0; sim && i < sim_nlanes(sim); i++)
+        if (strcmp(sim_lane(sim, i)->ctrl->name, "fuzzy_pid") == 0) t.lane = i;
+    if (t.lane < 0) {
+        fprintf(stderr, "cablab lab: %s runs no fuzzy_pid\n", sa.path);
+        rc = EXIT_INPUT;
+        goto done;
+    }
+    const FuzzyAxisCfg *ax = &((const FuzzyPidCfg *)scenario_ctrl_cfg_const(run_scenario(run), "fuzzy_pid"))
+                                  ->fuzzy.axis[FUZZY_HEAVE];
+    t.settle = run_scenario(run)->settle;
+    t.range[0] = ax->e_range, t.range[1] = ax->ec_range;
+    if ((rc = run_to_end(run, tally_step, &t))) {
+        fprintf(stderr, "cablab lab: %s\n", sim_error(sim));
+        goto done;
+    }
+    printf("share of the %ld steps after settle nearest each term, heave\n%-18s %5s", t.n, "", "range");
+    for (int k = 0; k < FUZZY_NTERMS; k++) printf(" %6s", term[k]);
+    printf("\n");
+    static const char *const input[2] = { "e  = -velocity", "ec = -acceleration" };
+    for (int v = 0; v < 2; v++) {
+        printf("%-18s %5.3g", input[v], t.range[v]);
+        for (int k = 0; k < FUZZY_NTERMS; k++) printf(" %5.1f%%", 100.0 * t.nearest[v][k] / (t.n ? t.n : 1));
+        printf("\n");
+    }
+done:
+    run_free(run);
+    return rc;
 }
