@@ -152,6 +152,7 @@ study_tests = [
   'test_validation',
   'test_road_kind',
   'test_output_rows',
+  'test_plot_text',
 ]
 foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
