@@ -161,6 +161,7 @@ study_tests = [
   'test_bound',
   'test_road_kind',
   'test_output_rows',
+  'test_plot_text',
 ]
 foreach t : study_tests
   exe = executable(t, t + '.c', 'testutil.c', dependencies : [study_dep])
