@@ -59,6 +59,10 @@ check "the second long run writes" wait_writing
 kill -KILL "$pid"; wait "$pid" 2>/dev/null
 after=$(sha256sum "$dir/out.csv" | cut -d' ' -f1)
 check "SIGKILL leaves the previous complete out.csv" "[ '$before' = '$after' ]"
+# the supervised child of a contained run dies with its parent (its death
+# signal), so nothing keeps simulating, and writing, after a SIGKILL
+sleep 1
+check "SIGKILL leaves no run behind" "! pgrep -f -- '--csv $dir/out.csv' >/dev/null"
 if [ -z "$named" ]; then
   check "SIGKILL leaves no temporary file ($(entries))" "[ \"\$(ls -A '$dir')\" = out.csv ]"
 else

@@ -25,6 +25,7 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -238,6 +239,7 @@ int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *repl
     memset(b, 0, size);
     atomic_store(&b->lane, -1);
     void *shared_reply = b + 1;
+    pid_t parent = getpid();
     pid_t pid = fork();
     if (pid < 0) {
         munmap(b, size);
@@ -246,6 +248,9 @@ int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *repl
     if (pid == 0) {
         contain_board = b;
         int rc = EXIT_SCRIPT;
+        /* a run outlives no supervisor: killed or interrupted, the parent
+         * takes its child with it (and one that died before this line) */
+        if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(EXIT_SCRIPT);
         if (contain_enter(lim)) fprintf(stderr, "cablab: cannot start the sandbox: %s\n", strerror(errno));
         else rc = body(ud, shared_reply);
         fflush(NULL);
