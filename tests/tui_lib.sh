@@ -90,6 +90,17 @@ wait_gone() {
     return 1
 }
 
+# until_true SECONDS COMMAND...: until the command succeeds; 1 on timeout.
+until_true() {
+    n=$(( $1 * 10 )); shift
+    while [ "$n" -gt 0 ]; do
+        "$@" && return 0
+        sleep 0.1
+        n=$((n - 1))
+    done
+    return 1
+}
+
 # The simulated time on the status line ("t 12.34 s").
 sim_t() { screen | head -1 | sed -n 's/.* t \([0-9.]*\) s .*/\1/p'; }
 # 0 if $1 < $2 (numbers).

@@ -162,6 +162,10 @@ int session_export(Session *s, char *msg, size_t len)
     snprintf(name, sizeof name, "%s.csv", stamp);
     for (int k = 2; access(name, F_OK) == 0 && k < EXPORTS_PER_SECOND; k++)
         snprintf(name, sizeof name, "%s-%d.csv", stamp, k);
+    if (access(name, F_OK) == 0) {
+        snprintf(msg, len, "export failed: %d exports this second already; press e again", EXPORTS_PER_SECOND);
+        return -1;
+    }
     AFile af;
     FILE *f = afile_open(&af, name, err, sizeof err);
     if (!f) {
