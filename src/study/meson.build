@@ -13,6 +13,7 @@ study_src = files(
   'validation.c',
   'calib.c',
   'modelsel.c',
+  'grade.c',
 )
 
 study_lib = static_library('cablab_study', study_src,
