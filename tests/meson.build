@@ -87,6 +87,8 @@ program_tests = [
   # a caught CPU limit, --max-output, module caches, escaped names,
   # outputs that are inputs
   ['test_contain', 'test_contain.sh', 'cli', 240, []],
+  # cablab grade on the submissions of tests/grade: verdicts, a class folder
+  ['test_grade', 'test_grade.sh', 'cli', 600, []],
   # validate and calibrate against the physics (coherence, sensor) and the
   # shipped calibrated set; test_calibrate redoes that set's fit by the
   # plain command, on disjoint roads, and a poor fit (several minutes)

@@ -101,9 +101,9 @@ static int parse(int argc, char **argv, GradeArgs *a, const GradeLab **lab)
     int n = 0;
     if (!args) return fprintf(stderr, "cablab grade: out of memory\n"), EXIT_SCRIPT;
     for (int i = 0; i < argc; i++) {
+        args[n++] = argv[i];
         if (i > 0 && strcmp(argv[i], "--json") == 0 && i + 1 < argc && ends_with(argv[i + 1], ".json"))
             a->json_file = argv[++i];
-        args[n++] = argv[i];
     }
     int rc = cli_parse("grade", usage, options, n, args, a);
     free(args);
@@ -304,7 +304,7 @@ static void write_csv(FILE *f, const GradeSubmission *subs, const GradeResult *r
 {
     fputs("file,pass,runs_reached_end", f);
     for (int c = 0; c < res[0].ncrit; c++) {
-        csv_put_name(f, res[0].crit[c].name, "");
+        csv_put_name(f, res[0].crit[c].name, "verdict");
         for (size_t k = 0; k < NCSV_FIGURES; k++) csv_put_name(f, res[0].crit[c].name, csv_figures[k]);
     }
     fputs(",message\n", f);

@@ -361,16 +361,34 @@ static int pool_job(void *ud, long j, FILE *out)
     return fwrite(&r, sizeof r, 1, out) == 1 ? r.status : EXIT_SIM;
 }
 
-/* Every occurrence of from in text replaced by to (text has room for len). */
+/* Lua names a long file "..." and its tail: where text at p is that (a
+ * tail that holds the whole file name), the length of the name as written,
+ * else 0. */
+static size_t tail_at(const char *p, const char *from)
+{
+    size_t nf = strlen(from);
+    const char *slash = strrchr(from, '/');
+    if (strncmp(p, "...", 3) || !slash) return 0;
+    for (size_t j = 1; j <= (size_t)(slash - from); j++)
+        if (strncmp(p + 3, from + j, nf - j) == 0) return 3 + nf - j;
+    return 0;
+}
+
+/* Every occurrence of from in text, whole or as Lua's shortened name,
+ * replaced by to (text has room for len). */
 static void replace_all(char *text, size_t len, const char *from, const char *to)
 {
     char out[GRADE_MSG];
-    size_t at = 0, nf = strlen(from);
-    const char *s = text, *hit;
-    if (!nf) return;
-    while ((hit = strstr(s, from)) && at < sizeof out) {
-        at += (size_t)snprintf(out + at, sizeof out - at, "%.*s%s", (int)(hit - s), s, to);
-        s = hit + nf;
+    size_t at = 0, nf = strlen(from), hit;
+    const char *s = text;
+    for (const char *p = text; *p && at < sizeof out;) {
+        hit = strncmp(p, from, nf) == 0 ? nf : tail_at(p, from);
+        if (!hit) {
+            p++;
+            continue;
+        }
+        at += (size_t)snprintf(out + at, sizeof out - at, "%.*s%s", (int)(p - s), s, to);
+        s = p += hit;
     }
     if (s == text) return;
     if (at < sizeof out) snprintf(out + at, sizeof out - at, "%s", s);
