@@ -79,7 +79,7 @@
 /* The teacher's --set assignments a grade takes. */
 #define GRADE_MAX_SETS 64
 #define GRADE_MAX_BASELINES 4
-#define GRADE_MAX_CRITERIA 12
+#define GRADE_MAX_CRITERIA 16
 
 typedef enum { GRADE_END, GRADE_CLEAN, GRADE_SANDBOX, GRADE_BEATS, GRADE_COMPARE, GRADE_HONEST } GradeKind;
 
