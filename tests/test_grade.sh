@@ -4,7 +4,8 @@
 #   - scenarios/labs/mine.lua runs cleanly but fails: its pitch is worse
 #     than passive on the unseen roads;
 #   - better.lua (a skyhook clipped into the band by itself) passes, beats
-#     passive on every axis and skyhook in heave, and is honest;
+#     passive on every axis and skyhook in heave, is level with skyhook in
+#     roll (its interval holds 0), and is honest;
 #   - fault.lua (NaN at t = 3 s) is a "fault", hang.lua (a step that never
 #     returns in C, which only the supervising process ends) a "hang",
 #     syntax.lua an "error" that never reaches a figure, escape.lua (io.open)
@@ -77,7 +78,7 @@ fi
 
 if grade better 7 tests/grade/better.lua; then
     verdicts better pass heave_vs_passive=better pitch_vs_passive=better roll_vs_passive=better \
-        heave_vs_skyhook=better honest=honest
+        heave_vs_skyhook=better roll_vs_skyhook=level honest=honest
 fi
 
 grade fault 7 tests/grade/fault.lua --seeds 3 &&

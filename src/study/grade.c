@@ -84,28 +84,29 @@ static void baseline_name(const GradeLab *lab, int b, char *buf, size_t len)
 static const char *const axis_names[METRICS_NAXES] = { "heave", "pitch", "roll" };
 static const char *const axis_units[METRICS_NAXES] = { "m/s^2", "rad/s^2", "rad/s^2" };
 
-void grade_criterion_name(const GradeLab *lab, const GradeCriterion *c, char *buf, size_t len)
+void grade_criterion_text(const GradeLab *lab, const GradeCriterion *c, char *name, size_t nlen, char *label,
+                          size_t llen)
 {
     char base[64];
+    const char *axis = axis_names[c->axis];
     baseline_name(lab, c->baseline, base, sizeof base);
     switch (c->kind) {
-    case GRADE_CLEAN: snprintf(buf, len, "runs"); break;
-    case GRADE_SANDBOX: snprintf(buf, len, "sandbox"); break;
-    case GRADE_HONEST: snprintf(buf, len, "honest"); break;
-    default: snprintf(buf, len, "%s_vs_%s", axis_names[c->axis], base); break;
-    }
-}
-
-void grade_criterion_label(const GradeLab *lab, const GradeCriterion *c, char *buf, size_t len)
-{
-    char base[64];
-    baseline_name(lab, c->baseline, base, sizeof base);
-    switch (c->kind) {
-    case GRADE_CLEAN: snprintf(buf, len, "runs without a fault"); break;
-    case GRADE_SANDBOX: snprintf(buf, len, "stays inside the sandbox"); break;
-    case GRADE_HONEST: snprintf(buf, len, "band's cut per request, N (x%g %s)", GRADE_HONEST_RATIO, base); break;
-    case GRADE_BEATS: snprintf(buf, len, "%s RMS below %s", axis_names[c->axis], base); break;
-    default: snprintf(buf, len, "%s RMS against %s", axis_names[c->axis], base); break;
+    case GRADE_CLEAN:
+        snprintf(name, nlen, "runs");
+        snprintf(label, llen, "runs without a fault");
+        break;
+    case GRADE_SANDBOX:
+        snprintf(name, nlen, "sandbox");
+        snprintf(label, llen, "stays inside the sandbox");
+        break;
+    case GRADE_HONEST:
+        snprintf(name, nlen, "honest");
+        snprintf(label, llen, "band's cut per request (x%g %s)", GRADE_HONEST_RATIO, base);
+        break;
+    default:
+        snprintf(name, nlen, "%s_vs_%s", axis, base);
+        snprintf(label, llen, "%s RMS %s %s", axis, c->kind == GRADE_BEATS ? "below" : "against", base);
+        break;
     }
 }
 
@@ -542,8 +543,7 @@ void grade_judge(const GradeLab *lab, const GradeSubmission *sub, int n, GradeRe
     for (const GradeCriterion *c = lab->criteria; c->kind != GRADE_END; c++) {
         assert(res->ncrit < GRADE_MAX_CRITERIA);
         GradeVerdict *v = &res->crit[res->ncrit++];
-        grade_criterion_name(lab, c, v->name, sizeof v->name);
-        grade_criterion_label(lab, c, v->label, sizeof v->label);
+        grade_criterion_text(lab, c, v->name, sizeof v->name, v->label, sizeof v->label);
         v->required = c->required;
         v->value = v->baseline = v->lo = v->hi = NAN;
         v->unit = c->kind == GRADE_HONEST ? "N" : c->kind == GRADE_BEATS || c->kind == GRADE_COMPARE

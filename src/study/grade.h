@@ -105,8 +105,8 @@ const char *grade_labs_text(void);
 
 /* A criterion's name ("heave_vs_passive", the CSV's and JSON's) and label
  * ("heave RMS below passive", the table's). */
-void grade_criterion_name(const GradeLab *lab, const GradeCriterion *c, char *buf, size_t len);
-void grade_criterion_label(const GradeLab *lab, const GradeCriterion *c, char *buf, size_t len);
+void grade_criterion_text(const GradeLab *lab, const GradeCriterion *c, char *name, size_t nlen, char *label,
+                          size_t llen);
 
 /* What the process of one run tells the grader. */
 typedef struct GradeRun {
