@@ -107,6 +107,7 @@ timeout -s KILL 300 "$cablab" grade 7 "$tmp/class" -j 2 --seeds 3 --csv "$tmp/cl
     >"$tmp/class.out" 2>"$tmp/class.err" </dev/null
 rc=$?
 if [ "$rc" -ne 0 ]; then fail "the class: exit $rc: $(head -c 400 "$tmp/class.err")"
+elif grep -qE 'Sanitizer|runtime error' "$tmp/class.err"; then fail "the class: sanitizer: $(head -c 600 "$tmp/class.err")"
 else
     python3 - "$tmp/class.csv" "$tmp/class.json" "$tmp/class.out" <<'PY' && echo "ok  the class: five rows of CSV and JSON, the verdicts of each file" || fail "the class's CSV or JSON (above)"
 import csv, json, sys
