@@ -19,6 +19,7 @@ user=cablab-u$$
 home=$(mktemp -d /tmp/cablab-home-XXXXXX)
 cleanup() { userdel "$user" 2>/dev/null; rm -rf "$home"; }
 trap cleanup EXIT
+trap 'exit 1' INT TERM
 useradd -d "$home" -s /bin/bash "$user" || { echo "FAIL: useradd"; exit 1; }
 chown "$user:" "$home"
 as_user() { runuser -u "$user" -- env -i HOME="$home" PATH="$home/.local/bin:/usr/bin:/bin" \
@@ -63,7 +64,7 @@ chown -R "$user:" "$home/away"
 for where in away cablab; do
   while IFS= read -r ex; do
     [ -n "$ex" ] || continue
-    check "in ~/$where: $ex" as_user "cd ~/$where && $ex >/dev/null"
+    check "in ~/$where: $ex" as_user "cd ~/$where && { $ex ; } >/dev/null"
     for f in $(grep -oE -- '--plot [^ ]+' <<<"$ex" | cut -d' ' -f2); do
       check "in ~/$where: it drew $f" test -s "$home/$where/$f"
     done
