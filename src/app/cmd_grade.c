@@ -110,10 +110,11 @@ static int parse(int argc, char **argv, GradeArgs *a, const GradeLab **lab)
     if (rc) return rc;
     a->o.sets = a->sets, a->o.nsets = a->nsets;
     if (!a->target) return cli_fail("grade", "which lab and which submission? e.g. cablab grade 7 mine.lua");
-    char *end;
+    char *end, labs[64];
     long l = strtol(a->lab_text, &end, 10);
+    grade_labs_text(labs, sizeof labs);
     if (end == a->lab_text || *end || l < 1 || l > 99 || !(*lab = grade_lab((int)l)))
-        return cli_fail("grade", "lab \"%s\": the labs with a rubric are %s", a->lab_text, grade_labs_text());
+        return cli_fail("grade", "lab \"%s\": the labs with a rubric are %s", a->lab_text, labs);
     if (a->json && !a->json_file && a->csv && strcmp(a->csv, "-") == 0)
         return cli_fail("grade", "--json and --csv - both want stdout: give one of them a file");
     return 0;

@@ -49,13 +49,12 @@ const GradeLab *grade_lab(int n)
     return NULL;
 }
 
-const char *grade_labs_text(void)
+void grade_labs_text(char *buf, size_t len)
 {
-    static char text[64];     /* written once, the same text every time */
     size_t at = 0;
-    for (size_t i = 0; i < NLABS && at < sizeof text; i++)
-        at += (size_t)snprintf(text + at, sizeof text - at, "%s%d", i ? ", " : "", rubrics[i].lab);
-    return text;
+    *buf = 0;
+    for (size_t i = 0; i < NLABS && at < len; i++)
+        at += (size_t)snprintf(buf + at, len - at, "%s%d", i ? ", " : "", rubrics[i].lab);
 }
 
 static int nbaselines(const GradeLab *lab)
@@ -241,7 +240,8 @@ static int job_run(GradeJob *job, GradeRun *r, const char *prefix)
 int grade_check(const GradeLab *lab, const GradeOpts *o, char *err, size_t errlen)
 {
     for (int i = 0; i < o->nsets; i++)
-        if (strncmp(o->sets[i], "controllers=", 12) == 0 || strncmp(o->sets[i], SWEEP_SEED_KEY "=", 10) == 0) {
+        if (strncmp(o->sets[i], "controllers=", sizeof "controllers=" - 1) == 0 ||
+            strncmp(o->sets[i], SWEEP_SEED_KEY "=", sizeof SWEEP_SEED_KEY) == 0) {
             snprintf(err, errlen, "--set %s: the grader sets the controllers and the road seeds itself", o->sets[i]);
             return EXIT_INPUT;
         }

@@ -100,8 +100,8 @@ typedef struct GradeLab {
 
 /* The rubric of lab n, NULL when lab n grades no submission. */
 const GradeLab *grade_lab(int n);
-/* "3, 6, 7": the labs that have one, for messages. */
-const char *grade_labs_text(void);
+/* "3, 6, 7" into buf: the labs that have one, for messages. */
+void grade_labs_text(char *buf, size_t len);
 
 /* A criterion's name ("heave_vs_passive", the CSV's and JSON's) and label
  * ("heave RMS below passive", the table's). */
@@ -143,7 +143,7 @@ typedef struct GradeOpts {
 } GradeOpts;
 
 /* Defaults: seeds GRADE_DEFAULT_SEEDS, jobs the cores, a run's CPU time
- * 600 s, what a submission prints dropped. */
+ * 300 s, what a submission prints dropped. */
 void grade_opts_default(GradeOpts *o);
 
 /* The lab's scenario with its baselines and the teacher's sets loaded and
