@@ -142,6 +142,11 @@ test('test_labs', python3, args : [files('test_labs.py'), cablab_exe],
 test('test_install', find_program('test_install.sh'),
   args : [meson.project_source_root(), meson.project_build_root()],
   depends : cablab_exe, timeout : 120, suite : 'cli')
+# The README's install into ~/.local as a user with no root (made by the
+# test), then every example of the man page; its own suite, as the
+# sanitizer run leaves it out (it tests the recipe; it builds a copy).
+test('test_install_user', find_program('test_install_user.sh'), args : [meson.project_source_root()],
+  timeout : 900, suite : 'install')
 # docs/lua-api.md: every example runs, every schema field is documented.
 test('test_lua_api', python3, args : [files('test_lua_api.py'), cablab_exe],
   depends : cablab_exe, timeout : 180, workdir : meson.project_source_root(), suite : 'plots',

@@ -43,7 +43,7 @@ else
 fi
 expect 2 "--param pid.kp takes 3 numbers" -- tune scenarios/paper_class_a.lua --controller pid --param pid.kp=6000,1500
 expect 2 "--csv needs a value" -- run scenarios/paper_class_a.lua --csv
-expect 2 "--set skyhook.c_skyy: unknown parameter of plugins/skyhook.lua (did you mean c_sky?)" -- \
+expect 2 "--set skyhook.c_skyy: unknown parameter of $(pwd -P)/plugins/skyhook.lua (did you mean c_sky?)" -- \
     run scenarios/paper_class_a.lua --set skyhook.c_skyy=1
 expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3
 expect 2 "unknown option" -- run scenarios/paper_class_a.lua --jsn

@@ -10,12 +10,18 @@
 In docs/cli.md, `cablab --help` is the fenced block that starts with
 "$ cablab --help", and each command's help is the first fenced block under
 its "### cablab COMMAND" heading.
+
+--check also holds the man page, docs/cablab.1, against the program: its
+COMMANDS section has an entry for each command of `cablab --help` and for
+nothing else, and it names every long option of `cablab run --help` (the
+command most of its readers come for).
 """
 import re
 import subprocess
 import sys
 
 DOC = "docs/cli.md"
+MAN = "docs/cablab.1"
 
 
 def help_of(cablab, *args):
@@ -34,6 +40,21 @@ def commands(top):
         elif on and not line.strip():
             break
     return names
+
+
+def man_problems(cablab, top):
+    """What docs/cablab.1 misses or has too many, as lines to print."""
+    man = open(MAN, encoding="utf-8").read()
+    section = re.search(r"^\.SH COMMANDS\n(.*?)^\.SH ", man, re.S | re.M).group(1)
+    # an entry is the line after .TP: ".BI run \" SCENARIO\"", ".B modes"
+    entries = re.findall(r"^\.TP\n\.B[IR]? +([a-z]+)", section, re.M)
+    listed = commands(top)
+    out = ["FAIL: %s has no entry for the command %s" % (MAN, c) for c in listed if c not in entries]
+    out += ["FAIL: %s has an entry for %s, which is no command" % (MAN, c) for c in entries if c not in listed]
+    flat = man.replace("\\-", "-")
+    opts = sorted(set(re.findall(r"--[a-z][a-z-]*", help_of(cablab, "run"))))
+    out += ["FAIL: %s does not name run's option %s" % (MAN, o) for o in opts if o not in flat]
+    return out
 
 
 def block_after(text, heading):
@@ -77,7 +98,9 @@ def main():
         print("FAIL: docs/cli.md does not hold the current --help of %s" % ("cablab" if name == "top" else "cablab " + name))
     if not bad:
         print("ok: docs/cli.md holds the --help of cablab and of its %d commands" % (len(wanted) - 1))
-    return 1 if bad else 0
+    man = man_problems(cablab, top)
+    print("\n".join(man) if man else "ok: %s has every command and every option of run" % MAN)
+    return 1 if bad or man else 0
 
 
 if __name__ == "__main__":

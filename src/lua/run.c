@@ -67,9 +67,7 @@ const char *run_default_scenario(void)
     static char path[1100];
     ScriptOpts o;
     script_opts_default(&o);
-    if (access(RUN_DEFAULT_SCENARIO, R_OK) == 0 || !o.data_dir) return RUN_DEFAULT_SCENARIO;
-    snprintf(path, sizeof path, "%s/%s", o.data_dir, RUN_DEFAULT_SCENARIO);
-    return path;
+    return script_find_scenario(RUN_DEFAULT_SCENARIO, o.data_dir, path, sizeof path);
 }
 
 SimLimits run_limits(const ScriptOpts *opts)

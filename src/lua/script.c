@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <lauxlib.h>
@@ -53,6 +54,7 @@ struct Script {
     int status;            /* of the last failure */
     double sim_s;          /* simulated time the state's cablab.run/road calls asked for */
     char dir[SCRIPT_PATH]; /* folder of the scenario file, "" for the current dir */
+    char tree[SCRIPT_PATH];/* the scenario's tree (see find_tree), "" when it has none */
     int nfiles;
     char files[SCRIPT_MAX_FILES][SCRIPT_PATH];
 };
@@ -238,20 +240,52 @@ static void push_env(Script *s, lua_State *L, int modules)
     lua_setfield(L, -2, "require");
 }
 
+/* The folders of a tree (the data dir, or the tree a scenario lies in)
+ * that plugins and modules come from; each holds everything below it. */
+static const char *const tree_subs[] = { "plugins", "lua", "scenarios" };
+#define NSUBS (int)(sizeof tree_subs / sizeof tree_subs[0])
+/* A scenario lies at most this deep in its tree: scenarios/labs/x.lua. */
+#define TREE_MAX_UP 2
+
+/* The scenario's tree: the nearest of its folder and the folders above it
+ * (at most TREE_MAX_UP up) that has one of tree_subs, so that a scenario
+ * names "plugins/skyhook.lua" as its tree lays it out, wherever the
+ * command runs from; "" when there is none. */
+static void find_tree(Script *s)
+{
+    char dir[SCRIPT_PATH], sub[SCRIPT_PATH + 16];
+    s->tree[0] = 0;
+    if (!realpath(*s->dir ? s->dir : ".", dir)) return;
+    for (int up = 0; up <= TREE_MAX_UP; up++) {
+        for (int i = 0; i < NSUBS; i++) {
+            struct stat st;
+            snprintf(sub, sizeof sub, "%s/%s", strcmp(dir, "/") ? dir : "", tree_subs[i]);
+            if (stat(sub, &st) == 0 && S_ISDIR(st.st_mode)) {
+                snprintf(s->tree, sizeof s->tree, "%s", dir);
+                return;
+            }
+        }
+        char *slash = strrchr(dir, '/');
+        if (!slash || slash == dir) return;
+        *slash = 0;
+    }
+}
+
 /* The directories a sandboxed script may load files from: the scenario's
- * folder and the data dir's plugins/, lua/ and scenarios/ (each with
- * everything below it). */
+ * folder, and plugins/, lua/ and scenarios/ of its tree and of the data
+ * dir (each with everything below it). */
 static int confined_path(const Script *s, const char *path, char *real, size_t len)
 {
-    const char *data = s->opts.data_dir;
-    char sub[3][SCRIPT_PATH];
-    static const char *const subs[] = { "plugins", "lua", "scenarios" };
-    const char *roots[4] = { s->dir };
-    for (int i = 0; i < 3 && data; i++) {
-        snprintf(sub[i], sizeof sub[i], "%s/%s", data, subs[i]);
-        roots[i + 1] = sub[i];
-    }
-    return sandbox_path_inside(path, roots, 4, real, len);
+    const char *bases[2] = { s->tree, s->opts.data_dir };
+    char sub[2][NSUBS][SCRIPT_PATH + 16];
+    const char *roots[1 + 2 * NSUBS] = { s->dir };
+    int n = 1;
+    for (int b = 0; b < 2; b++)
+        for (int i = 0; i < NSUBS && bases[b] && *bases[b]; i++) {
+            snprintf(sub[b][i], sizeof sub[b][i], "%s/%s", bases[b], tree_subs[i]);
+            roots[n++] = sub[b][i];
+        }
+    return sandbox_path_inside(path, roots, n, real, len);
 }
 
 /* Loads path into a new environment and pushes the function; a file that
@@ -269,8 +303,9 @@ static void load_file(Script *s, lua_State *L, const char *path, int modules)
         if (rc < 0) lcablab_input_error(L, "", "%s: cannot open (%s)", path, strerror(errno));
         if (rc > 0)
             lcablab_input_error(L, "", "%s: outside the folders a sandboxed script may load files from "
-                                "(the scenario's folder, and plugins/, lua/ and scenarios/ of %s); "
-                                "run with --trust to allow it", path, s->opts.data_dir ? s->opts.data_dir : "the data dir");
+                                "(the scenario's folder, and plugins/, lua/ and scenarios/ of %s%s%s); "
+                                "run with --trust to allow it", path, *s->tree ? s->tree : "", *s->tree ? " and of " : "",
+                                s->opts.data_dir ? s->opts.data_dir : "the data dir");
         open_path = real;
     }
     push_env(s, L, modules);
@@ -289,28 +324,42 @@ static void load_file(Script *s, lua_State *L, const char *path, int modules)
 
 static int readable(const char *path) { return access(path, R_OK) == 0; }
 
-/* Where plugins and modules are looked for, in this order: one list for
- * both, so a scenario copied out of the tree still finds what it used
- * (its gains modules in scenarios/, its plugins in plugins/). */
-enum { AT_SCENARIO, AT_CWD, AT_DATA };
-static const struct { int base; const char *sub; } search_path[] = {
-    { AT_SCENARIO, "" }, { AT_CWD, "" }, { AT_CWD, "plugins/" }, { AT_CWD, "lua/" },
-    { AT_DATA, "" }, { AT_DATA, "plugins/" }, { AT_DATA, "lua/" }, { AT_DATA, "scenarios/" },
-};
-#define SEARCH_WHERE "beside the scenario, in the current dir or the data dir, or in their plugins/, lua/ " \
-                     "or scenarios/"
+const char *script_find_scenario(const char *path, const char *data_dir, char *buf, size_t len)
+{
+    if (path[0] == '/' || readable(path) || !data_dir) return path;
+    int n = snprintf(buf, len, "%s/%s", data_dir, path);
+    return n > 0 && (size_t)n < len && readable(buf) ? buf : path;
+}
 
-/* The first readable rel on the search path into path; 0, or -1 if none. */
+/* Where plugins and modules are looked for, in this order: beside the
+ * scenario, then in its tree, then in the data dir, each as rel itself
+ * ("plugins/skyhook.lua") and under each of tree_subs ("skyhook.lua").
+ * Never the working directory: what a scenario loads does not depend on
+ * where the command runs.  Sandboxed, a candidate outside the folders
+ * confined_path allows is passed over, so the search and the sandbox
+ * never disagree. */
+#define SEARCH_WHERE "beside the scenario, or in plugins/, lua/ or scenarios/ of the scenario's tree " \
+                     "or of the data dir"
+
+/* The first readable rel on the search path that the sandbox allows into
+ * path; else the first readable one, which load_file then refuses and
+ * says why; 0, or -1 if none is readable. */
 static int search_file(const Script *s, const char *rel, char *path, size_t len)
 {
-    for (size_t i = 0; i < sizeof search_path / sizeof search_path[0]; i++) {
-        const char *base = search_path[i].base == AT_SCENARIO ? s->dir
-                         : search_path[i].base == AT_DATA ? s->opts.data_dir : "";
-        if (!base || (search_path[i].base != AT_CWD && !*base)) continue;
-        int n = snprintf(path, len, "%s%s%s%s", base, *base ? "/" : "", search_path[i].sub, rel);
-        if (n >= 0 && (size_t)n < len && readable(path)) return 0;
+    const char *bases[3] = { *s->dir ? s->dir : ".", s->tree, s->opts.data_dir };
+    char real[SCRIPT_PATH], refused[SCRIPT_PATH] = "";
+    for (int b = 0; b < 3; b++) {
+        if (!bases[b] || !*bases[b]) continue;
+        for (int i = -1; i < (b ? NSUBS : 0); i++) {
+            int n = snprintf(path, len, "%s/%s%s%s", bases[b], i < 0 ? "" : tree_subs[i], i < 0 ? "" : "/", rel);
+            if (n < 0 || (size_t)n >= len || !readable(path)) continue;
+            if (s->opts.trust || confined_path(s, path, real, sizeof real) == 0) return 0;
+            if (!*refused) snprintf(refused, sizeof refused, "%s", path);
+        }
     }
-    return -1;
+    if (!*refused) return -1;
+    snprintf(path, len, "%s", refused);
+    return 0;
 }
 
 /* Raises "a cycle" when name is among the depth modules being loaded,
@@ -472,11 +521,14 @@ static int load_protected(lua_State *L)
 int script_load_scenario(Script *s, const char *path, Scenario *scn, char *err, size_t errlen)
 {
     Scenario tmp;
+    char shipped[SCRIPT_PATH];
+    path = script_find_scenario(path, s->opts.data_dir, shipped, sizeof shipped);
     LoadCtx c = { s, path, &tmp };
     const char *slash = strrchr(path, '/');
     scenario_default(&tmp);
     snprintf(tmp.file, sizeof tmp.file, "%s", path);
-    snprintf(s->dir, sizeof s->dir, "%.*s", slash ? (int)(slash - path) : 0, path);
+    snprintf(s->dir, sizeof s->dir, "%.*s", slash ? (slash == path ? 1 : (int)(slash - path)) : 0, path);
+    find_tree(s);
     s->nfiles = 0;
     s->program = s->ran = 0;
     int rc = protect(s, s->L, load_protected, &c, 0, "to load a file", path, err, errlen);

@@ -80,6 +80,12 @@ typedef struct ScriptOpts {
  * controller step, an hour of CPU time per run. */
 void script_opts_default(ScriptOpts *o);
 
+/* Where the scenario file path names: path itself when it is absolute or
+ * readable from here, else the shipped file data_dir/path when that is
+ * readable ("scenarios/paper_class_a.lua" from any directory, in buf of
+ * len bytes), else path (whose open then fails and says so). */
+const char *script_find_scenario(const char *path, const char *data_dir, char *buf, size_t len);
+
 typedef struct Script Script;
 
 /* NULL with a message when the state cannot be made (out of memory). */
