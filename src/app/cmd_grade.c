@@ -400,6 +400,10 @@ int cmd_grade(int argc, char **argv)
     int n = 0;
     int rc = parse(argc, argv, &a, &lab);
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    /* a relative path not found here names the shipped one, as run's
+     * scenario does: `cablab grade 7 scenarios/labs/mine.lua` anywhere */
+    char shipped[4096];
+    a.target = script_find_scenario(a.target, a.o.script.data_dir, shipped, sizeof shipped);
     struct stat st;
     int folder = stat(a.target, &st) == 0 && S_ISDIR(st.st_mode);
     if (!(rc = submissions(a.target, &subs, &n, &names))) {
