@@ -1,7 +1,8 @@
 # The Lua scripting layer: scenarios, the cablab module, Lua controllers,
 # the sandbox.  Thin over the core; the app and the TUI use script.h.
 lua_src = files(
-  'sandbox.c',
+  'sandbox_budget.c',
+  'sandbox_env.c',
   'contain.c',
   'lcablab.c',
   'luactrl.c',

@@ -9,7 +9,7 @@
  * (a FIFO would hang the open), must be a regular file (a device such as
  * /dev/zero would be read for ever) and has a bounded size.
  */
-#include "sandbox.h"
+#include "sandbox_io.h"
 
 #include <errno.h>
 #include <fcntl.h>

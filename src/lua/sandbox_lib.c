@@ -10,12 +10,14 @@
  * __len metamethod is asked for once and used for both the charge and
  * the work: a __len that answers 1 and then math.maxinteger gains nothing.
  */
-#include "sandbox.h"
+#include "sandbox_lib.h"
 
 #include <math.h>
 #include <string.h>
 
 #include <lauxlib.h>
+
+#include "sandbox_budget.h"
 
 /* the number of elements from f to e, saturated */
 static lua_Integer span(lua_Integer f, lua_Integer e)

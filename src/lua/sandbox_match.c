@@ -15,12 +15,14 @@
  * a naive search of a 4 MB needle in an 8 MB text is quadratic.
  */
 #define _GNU_SOURCE   /* memmem */
-#include "sandbox.h"
+#include "sandbox_match.h"
 
 #include <ctype.h>
 #include <string.h>
 
 #include <lauxlib.h>
+
+#include "sandbox_budget.h"
 
 #define MATCH_CAP_UNFINISHED (-1)
 #define MATCH_CAP_POSITION (-2)
