@@ -3,37 +3,37 @@
  * the model's parameters, equilibrium, modes, linear matrices and roads.
  *
  * Scenario tables are checked against the core's field tables
- * (scenario_section_at), the same ones `--set` uses, so a name or a range
- * means the same thing from Lua and from the command line.  Bad values are
- * raised as input errors (exit status 2) carrying the line of the
- * cablab.scenario call; everything else a script does wrong is a plain Lua
- * error (status 3).
+ * (scenario_section_at, through lfields.h), the same ones `--set` uses.
+ * Bad values are raised as input errors (exit status 2) carrying the line
+ * of the cablab.scenario call; everything else a script does wrong is a
+ * plain Lua error (status 3).  cablab.run is the run of runbuild.h, the
+ * one `cablab run` does.
  */
-#include <ctype.h>
+#include "lcablab.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-#include <unistd.h>
 
 #include <lauxlib.h>
 
 #include "emit.h"
+#include "lfields.h"
 #include "linear.h"
-#include "lualayer.h"
+#include "loader.h"
+#include "luactrl.h"
 #include "metrics.h"
 #include "mpc.h"
 #include "road.h"
+#include "runbuild.h"
 #include "sandbox.h"
+#include "script_state.h"
 #include "sim.h"
+#include "status.h"
+#include "vehicle_set.h"
 
-#define INPUT_ERROR_MT "cablab.InputError"
-/* Weak-keyed registry sets of the tables cablab.scenario and
- * cablab.controller made (the value is the call site / true). */
-static const char scenario_marks = 0, controller_marks = 0;
 
 /* A message longer than this is cut; messages are one line anyway. */
 #define MSG_LEN 512
@@ -44,314 +44,6 @@ static const char scenario_marks = 0, controller_marks = 0;
 /* cablab.road refuses to build more samples than this (80 MB of numbers). */
 #define ROAD_MAX_SAMPLES 2000000
 
-/* ---- input errors --------------------------------------------------- */
-
-static int input_error_tostring(lua_State *L)
-{
-    lua_rawgeti(L, 1, 1);
-    return 1;
-}
-
-/* Longest source line the key search reads; longer ones are skipped. */
-#define KEY_LINE_MAX 1024
-
-/* Where `text` assigns `key` ("key =", not "key ==" nor "other_key ="),
- * or NULL. */
-static const char *find_assign(const char *text, const char *key, size_t klen)
-{
-    for (const char *p = strstr(text, key); p; p = strstr(p + 1, key)) {
-        int starts = p == text || !(isalnum((unsigned char)p[-1]) || p[-1] == '_');
-        const char *q = p + klen;
-        while (*q == ' ' || *q == '\t') q++;
-        if (starts && q[0] == '=' && q[1] != '=') return p;
-    }
-    return NULL;
-}
-
-/* The source file of a "file:N:" where, opened to read its lines: only a
- * file this Script loaded itself (a chunk name is the script's to choose:
- * "=/dev/zero", "@/etc/passwd"), and then only as a regular file, without
- * blocking and of bounded size.  NULL when it is none of those. */
-static FILE *open_loaded_source(lua_State *L, const char *file)
-{
-    Script *s = script_of(L);
-    const char *why;
-    for (int i = 0; i < script_nfiles(s); i++) {
-        if (strcmp(script_file(s, i), file) != 0) continue;
-        int fd = sandbox_open_source(file, 0, &why);
-        FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
-        if (fd >= 0 && !f) close(fd);
-        return f;
-    }
-    return NULL;
-}
-
-/* A table constructor keeps no line numbers, so an error about field
- * "road.speed" found through "file:12:" (where cablab.scenario was called)
- * is moved to the line that writes it: from line 12 on, the first place
- * assigning "road", then from there the first assigning "speed".  When the
- * file cannot be read or a key is not found as written, where stays.  At
- * most SANDBOX_MAX_SOURCE bytes are read (the file may grow meanwhile). */
-static void refine_where(lua_State *L, const char *where, const char *path, char *out, size_t len)
-{
-    char file[256], line[KEY_LINE_MAX];
-    snprintf(out, len, "%s", where);
-    /* where is "file:N:" or "file:N: " */
-    const char *end = where + strlen(where);
-    while (end > where && end[-1] == ' ') end--;
-    if (end == where || end[-1] != ':') return;
-    const char *num = end - 1;
-    while (num > where && num[-1] >= '0' && num[-1] <= '9') num--;
-    if (num == end - 1 || num == where || num[-1] != ':' || (size_t)(num - 1 - where) >= sizeof file) return;
-    memcpy(file, where, (size_t)(num - 1 - where));
-    file[num - 1 - where] = 0;
-    long from = strtol(num, NULL, 10), lineno = 0, found = 0;
-    size_t read = 0;
-    FILE *f = open_loaded_source(L, file);
-    if (!f) return;
-    const char *key = path, *pos = NULL;   /* pos: where in `line` the search goes on */
-    while (*key) {
-        const char *dot = strchr(key, '.');
-        size_t klen = dot ? (size_t)(dot - key) : strlen(key);
-        char k[64];
-        if (klen == 0 || klen >= sizeof k) break;
-        memcpy(k, key, klen);
-        k[klen] = 0;
-        const char *hit = NULL;
-        while (!(hit = pos ? find_assign(pos, k, klen) : NULL)) {
-            if (read > SANDBOX_MAX_SOURCE || !fgets(line, sizeof line, f)) break;
-            read += strlen(line);
-            pos = ++lineno >= from ? line : NULL;
-        }
-        if (!hit) {
-            found = 0;
-            break;
-        }
-        found = lineno;
-        pos = hit + klen;
-        key = dot ? dot + 1 : key + klen;
-    }
-    fclose(f);
-    if (found && !*key) snprintf(out, len, "%s:%ld: ", file, found);
-}
-
-/* The field path an input message is about: "road.speed: ..." or
- * "unknown field road.spede ...". */
-static int message_path(const char *msg, char *path, size_t len)
-{
-    static const char unknown[] = "unknown field ";
-    const char *p = strncmp(msg, unknown, sizeof unknown - 1) == 0 ? msg + sizeof unknown - 1 : msg;
-    size_t n = strspn(p, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.");
-    if (n == 0 || n >= len || (p == msg && p[n] != ':')) return 0;
-    memcpy(path, p, n);
-    path[n] = 0;
-    return 1;
-}
-
-int lcablab_input_error(lua_State *L, const char *where, const char *fmt, ...)
-{
-    char msg[MSG_LEN], body[MSG_LEN], path[128], at[300];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    if (message_path(body, path, sizeof path)) {
-        refine_where(L, where, path, at, sizeof at);
-        where = at;
-    }
-    size_t wl = strlen(where);
-    /* luaL_where ends with a space already */
-    /* where is a file:line, short next to the message */
-    snprintf(msg, sizeof msg, "%.200s%s%.*s", where, wl && where[wl - 1] != ' ' ? " " : "",
-             (int)sizeof msg - 202, body);
-    lua_createtable(L, 1, 0);
-    lua_pushstring(L, msg);
-    lua_rawseti(L, -2, 1);
-    luaL_setmetatable(L, INPUT_ERROR_MT);
-    return lua_error(L);
-}
-
-int lcablab_input_message(lua_State *L, int idx)
-{
-    idx = lua_absindex(L, idx);
-    if (lua_type(L, idx) != LUA_TTABLE || !lua_getmetatable(L, idx)) return 0;
-    luaL_getmetatable(L, INPUT_ERROR_MT);
-    int same = lua_rawequal(L, -1, -2);
-    lua_pop(L, 2);
-    if (!same) return 0;
-    lua_rawgeti(L, idx, 1);
-    return 1;
-}
-
-/* ---- suggestions ------------------------------------------------------ */
-
-/* Edit distance, capped: names are short, so the O(nm) table is fine. */
-
-/* ---- tables to structs ------------------------------------------------ */
-
-static int is_marked(lua_State *L, const void *key, int idx)
-{
-    idx = lua_absindex(L, idx);
-    if (lua_rawgetp(L, LUA_REGISTRYINDEX, key) != LUA_TTABLE) {
-        lua_pop(L, 1);
-        return 0;
-    }
-    lua_pushvalue(L, idx);
-    lua_rawget(L, -2);
-    lua_remove(L, -2);
-    return 1;  /* leaves the mark (or nil) */
-}
-
-/* marks the table at idx with the value on top (popped) */
-static void mark(lua_State *L, const void *key, int idx)
-{
-    idx = lua_absindex(L, idx);
-    if (lua_rawgetp(L, LUA_REGISTRYINDEX, key) != LUA_TTABLE) {
-        lua_pop(L, 1);
-        lua_newtable(L);
-        lua_newtable(L);
-        lua_pushliteral(L, "k");
-        lua_setfield(L, -2, "__mode");
-        lua_setmetatable(L, -2);
-        lua_pushvalue(L, -1);
-        lua_rawsetp(L, LUA_REGISTRYINDEX, key);
-    }
-    lua_insert(L, -2);        /* value, marks -> marks, value */
-    lua_pushvalue(L, idx);
-    lua_insert(L, -2);        /* marks, t, value */
-    lua_rawset(L, -3);
-    lua_pop(L, 1);
-}
-
-const char *lcablab_scenario_where(lua_State *L, int idx)
-{
-    if (!is_marked(L, &scenario_marks, idx)) return NULL;
-    const char *where = lua_tostring(L, -1);
-    lua_pop(L, 1);   /* the string stays alive in the marks table */
-    return where;
-}
-
-int lcablab_is_controller(lua_State *L, int idx)
-{
-    if (!is_marked(L, &controller_marks, idx)) return 0;
-    int yes = lua_toboolean(L, -1);
-    lua_pop(L, 1);
-    return yes;
-}
-
-int lcablab_ctrl_stem(const char *name, char *stem, size_t len)
-{
-    size_t n = strlen(name);
-    if (n < 5 || strcmp(name + n - 4, ".lua") != 0) return -1;
-    const char *base = strrchr(name, '/');
-    base = base ? base + 1 : name;
-    size_t sn = (size_t)(name + n - 4 - base);
-    if (sn == 0 || sn >= len) return -1;
-    memcpy(stem, base, sn);
-    stem[sn] = 0;
-    return 0;
-}
-
-/* A rule table (FIELD_ENUMS) given as a list of names, or as a list of
- * rows of names, becomes the space-separated text the core parses. */
-static void join_names(lua_State *L, int v, const Field *f, const char *prefix, const char *where, char *buf,
-                       size_t len)
-{
-    size_t used = 0;
-    buf[0] = 0;
-    for (lua_Integer i = 1; i <= (lua_Integer)lua_rawlen(L, v); i++) {
-        int row = lua_rawgeti(L, v, i) == LUA_TTABLE;
-        lua_Integer n = row ? (lua_Integer)lua_rawlen(L, -1) : 1;
-        for (lua_Integer j = 1; j <= n; j++) {
-            if (row) lua_rawgeti(L, -1, j);
-            if (lua_type(L, -1) != LUA_TSTRING)
-                lcablab_input_error(L, where, "%s%s: expects %d names, got a %s at [%d]", prefix, f->name, f->n,
-                                    luaL_typename(L, -1), (int)i);
-            int w = snprintf(buf + used, len - used, "%s%s", used ? " " : "", lua_tostring(L, -1));
-            if (w < 0 || (size_t)w >= len - used)
-                lcablab_input_error(L, where, "%s%s: too many names", prefix, f->name);
-            used += (size_t)w;
-            if (row) lua_pop(L, 1);
-        }
-        lua_pop(L, 1);
-    }
-}
-
-static void set_field(lua_State *L, const Field *f, void *base, int v, const char *prefix,
-                      const char *where)
-{
-    char err[MSG_LEN], kind[128];
-    int rc;
-    switch (lua_type(L, v)) {
-    case LUA_TNUMBER:
-        rc = field_set_num(f, base, lua_tonumber(L, v), prefix, err, sizeof err);
-        break;
-    case LUA_TSTRING:
-        rc = field_set_str(f, base, lua_tostring(L, v), prefix, err, sizeof err);
-        break;
-    case LUA_TBOOLEAN:
-        if (f->kind != FIELD_BOOL) goto mismatch;
-        rc = field_set_num(f, base, lua_toboolean(L, v), prefix, err, sizeof err);
-        break;
-    case LUA_TTABLE: {
-        double vec[MAX_VEC];
-        char names[NAMES_LEN];
-        lua_Integer n = (lua_Integer)lua_rawlen(L, v);
-        if (f->kind == FIELD_ENUMS) {
-            join_names(L, lua_absindex(L, v), f, prefix, where, names, sizeof names);
-            rc = field_set_str(f, base, names, prefix, err, sizeof err);
-            break;
-        }
-        if (f->kind != FIELD_VEC) goto mismatch;
-        if (n > MAX_VEC) n = MAX_VEC + 1;   /* field_set_vec then names the count */
-        for (lua_Integer i = 1; i <= n && i <= MAX_VEC; i++) {
-            if (lua_rawgeti(L, v, i) != LUA_TNUMBER)
-                lcablab_input_error(L, where, "%s%s: expects %s, got a %s at [%d]", prefix, f->name,
-                                    field_kind_name(f, kind, sizeof kind), luaL_typename(L, -1), (int)i);
-            vec[i - 1] = lua_tonumber(L, -1);
-            lua_pop(L, 1);
-        }
-        rc = field_set_vec(f, base, vec, (int)n, prefix, err, sizeof err);
-        break;
-    }
-    default:
-        goto mismatch;
-    }
-    if (rc) lcablab_input_error(L, where, "%s", err);
-    return;
-mismatch:
-    lcablab_input_error(L, where, "%s%s: expects %s, got %s", prefix, f->name,
-                        field_kind_name(f, kind, sizeof kind), luaL_typename(L, v));
-}
-
-/* Sets every key of the table at idx on the struct at base; keys listed in
- * skip are the caller's and pass. */
-static void fill_fields(lua_State *L, int idx, const Field *fields, void *base, const char *prefix,
-                        const char *where, const char *const *skip)
-{
-    idx = lua_absindex(L, idx);
-    for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
-        if (lua_type(L, -2) != LUA_TSTRING)
-            lcablab_input_error(L, where, "%s: unexpected list entry (fields are name = value)",
-                                *prefix ? prefix : "scenario");
-        const char *key = lua_tostring(L, -2);
-        int skipped = 0;
-        for (int i = 0; skip && skip[i] && !skipped; i++) skipped = strcmp(skip[i], key) == 0;
-        if (skipped) continue;
-        const Field *f = field_find(fields, key);
-        if (!f) {
-            FieldSuggest sg = { key, NULL, 0 };
-            for (const Field *c = fields; c->name; c++) field_suggest(&sg, c->name);
-            lcablab_input_error(L, where, "unknown field %s%s%s%s%s%s", prefix, key,
-                                sg.best ? " (did you mean " : "", sg.best ? prefix : "", sg.best ? sg.best : "",
-                                sg.best ? "?)" : "");
-        }
-        set_field(L, f, base, -1, prefix, where);
-    }
-}
-
-/* The controllers list, and the stems of its .lua entries for the keys
- * that carry plugin parameters. */
 static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *where)
 {
     char err[MSG_LEN];
@@ -360,14 +52,14 @@ static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *w
         return;
     }
     if (!lua_istable(L, -1))
-        lcablab_input_error(L, where, "controllers: expects a list of names, got %s", luaL_typename(L, -1));
+        lfields_input_error(L, where, "controllers: expects a list of names, got %s", luaL_typename(L, -1));
     scn->ncontrollers = 0;
     lua_Integer n = (lua_Integer)lua_rawlen(L, -1);
     for (lua_Integer i = 1; i <= n; i++) {
         if (lua_rawgeti(L, -1, i) != LUA_TSTRING)
-            lcablab_input_error(L, where, "controllers[%d]: expects a name, got %s", (int)i, luaL_typename(L, -1));
+            lfields_input_error(L, where, "controllers[%d]: expects a name, got %s", (int)i, luaL_typename(L, -1));
         if (scenario_add_controller(scn, lua_tostring(L, -1), err, sizeof err))
-            lcablab_input_error(L, where, "%s", err);
+            lfields_input_error(L, where, "%s", err);
         lua_pop(L, 1);
     }
     lua_pop(L, 1);
@@ -377,7 +69,7 @@ static int is_plugin_key(const Scenario *scn, const char *key)
 {
     char stem[SCENARIO_CTRL_NAME];
     for (int i = 0; i < scn->ncontrollers; i++)
-        if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0 && strcmp(stem, key) == 0)
+        if (lfields_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0 && strcmp(stem, key) == 0)
             return 1;
     return 0;
 }
@@ -393,24 +85,10 @@ static void unknown_top_key(lua_State *L, const Scenario *scn, const char *key, 
     }
     field_suggest(&sg, "controllers");
     for (int i = 0; i < scn->ncontrollers; i++)
-        if (lcablab_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0) field_suggest(&sg, stem);
+        if (lfields_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0) field_suggest(&sg, stem);
     /* the suggestion may point into stem, so the message is made here */
-    lcablab_input_error(L, where, "unknown field %s%s%s%s", key, sg.best ? " (did you mean " : "",
+    lfields_input_error(L, where, "unknown field %s%s%s%s", key, sg.best ? " (did you mean " : "",
                         sg.best ? sg.best : "", sg.best ? "?)" : "");
-}
-
-void lcablab_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, void *meta_base, const char *where)
-{
-    static const char *const not_params[] = { VEHICLE_SET_META, NULL };
-    idx = lua_absindex(L, idx);
-    fill_fields(L, idx, params_fields, p, "vehicle.", where, not_params);
-    if (lua_getfield(L, idx, VEHICLE_SET_META) != LUA_TNIL && meta) {
-        if (!lua_istable(L, -1))
-            lcablab_input_error(L, where, "vehicle.%s: expects a table of fields, got %s", VEHICLE_SET_META,
-                                luaL_typename(L, -1));
-        fill_fields(L, -1, meta, meta_base, "vehicle." VEHICLE_SET_META ".", where, NULL);
-    }
-    lua_pop(L, 1);
 }
 
 void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where)
@@ -422,81 +100,61 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
     /* every key must be a field, a section, the list or a plugin's parameters */
     for (lua_pushnil(L); lua_next(L, idx); lua_pop(L, 1)) {
         if (lua_type(L, -2) != LUA_TSTRING)
-            lcablab_input_error(L, where, "scenario: unexpected list entry (fields are name = value)");
+            lfields_input_error(L, where, "scenario: unexpected list entry (fields are name = value)");
         const char *key = lua_tostring(L, -2);
         const ScenarioSection *sec = scenario_section(key);
         int vehicle = sec && sec->fields == params_fields;
         if (vehicle && lua_type(L, -1) == LUA_TSTRING) {   /* vehicle = "NAME": a named set */
-            script_push_vehicle_set(L, lua_tostring(L, -1), where);
+            loader_push_vehicle_set(L, lua_tostring(L, -1), where);
             lua_replace(L, -2);
         }
         if (sec && *sec->name) {
             if (!lua_istable(L, -1))
-                lcablab_input_error(L, where, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
+                lfields_input_error(L, where, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
             snprintf(prefix, sizeof prefix, "%s.", key);
-            if (vehicle) lcablab_to_vehicle(L, -1, &scn->vehicle, NULL, NULL, where);
-            else fill_fields(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);
+            if (vehicle) lfields_to_vehicle(L, -1, &scn->vehicle, NULL, NULL, where);
+            else lfields_fill(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);
         } else if (is_plugin_key(scn, key)) {
             if (!lua_istable(L, -1))
-                lcablab_input_error(L, where, "%s: expects a table of plugin parameters, got %s", key,
+                lfields_input_error(L, where, "%s: expects a table of plugin parameters, got %s", key,
                                     luaL_typename(L, -1));
         } else if (strcmp(key, "controllers") != 0 && !field_find(scenario_section("")->fields, key)) {
             unknown_top_key(L, scn, key, where);
         }
     }
     for (const Field *f = scenario_section("")->fields; f->name; f++) {
-        if (lua_getfield(L, idx, f->name) != LUA_TNIL) set_field(L, f, scn, -1, "", where);
+        if (lua_getfield(L, idx, f->name) != LUA_TNIL) lfields_set(L, f, scn, -1, "", where);
         lua_pop(L, 1);
     }
-    if (scenario_check(scn, err, sizeof err)) lcablab_input_error(L, where, "%s", err);
+    if (scenario_check(scn, err, sizeof err)) lfields_input_error(L, where, "%s", err);
     /* the name heads the table on the user's terminal */
     char raw[sizeof scn->name];
     memcpy(raw, scn->name, sizeof raw);
     sandbox_escape_text(scn->name, sizeof scn->name, raw);
 }
 
-void lcablab_push_fields(lua_State *L, const Field *fields, const void *base)
+
+/* Raises an error naming the script and line that called the running C
+ * function (lfields_where: the nearest Lua caller, also through pcall,
+ * where luaL_error's luaL_where names nothing). */
+static int module_error(lua_State *L, const char *fmt, ...)
 {
-    lua_newtable(L);
-    for (const Field *f = fields; f->name; f++) {
-        const char *p = (const char *)base + f->offset;
-        switch (f->kind) {
-        case FIELD_NUM: lua_pushnumber(L, *(const double *)p); break;
-        case FIELD_INT: lua_pushinteger(L, *(const int *)p); break;
-        case FIELD_BOOL: lua_pushboolean(L, *(const int *)p); break;
-        case FIELD_ENUM: lua_pushstring(L, f->choices[*(const int *)p]); break;
-        case FIELD_STR: lua_pushstring(L, p); break;
-        case FIELD_VEC:
-            lua_createtable(L, f->n, 0);
-            for (int i = 0; i < f->n; i++) {
-                lua_pushnumber(L, ((const double *)p)[i]);
-                lua_rawseti(L, -2, i + 1);
-            }
-            break;
-        case FIELD_ENUMS:
-            lua_createtable(L, f->n, 0);
-            for (int i = 0; i < f->n; i++) {
-                lua_pushstring(L, f->choices[((const signed char *)p)[i]]);
-                lua_rawseti(L, -2, i + 1);
-            }
-            break;
-        }
-        lua_setfield(L, -2, f->name);
-    }
+    char msg[MSG_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    lfields_where(L);
+    lua_pushstring(L, msg);
+    lua_concat(L, 2);
+    return lua_error(L);
 }
 
-static double process_cpu_s(void)
+/* luaL_checktype for a table, its error naming the caller's line. */
+static void check_table(lua_State *L, int idx, const char *what)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* The "file:line:" of the Lua code calling the current C function. */
-static const char *caller_where(lua_State *L)
-{
-    sandbox_where(L);
-    return lua_tostring(L, -1);   /* left on the stack, so it stays alive */
+    if (!lua_istable(L, idx))
+        module_error(L, "%s: expects a table, got %s", what, luaL_typename(L, idx));
 }
 
 /* ---- cablab.scenario / cablab.controller ------------------------------ */
@@ -504,13 +162,12 @@ static const char *caller_where(lua_State *L)
 static int l_scenario(lua_State *L)
 {
     Scenario scn;
-    luaL_checktype(L, 1, LUA_TTABLE);
+    check_table(L, 1, "cablab.scenario");
     lua_settop(L, 1);
-    const char *where = caller_where(L);
+    const char *where = lfields_where(L);
     scenario_default(&scn);
     lcablab_to_scenario(L, 1, &scn, where);
-    lua_pushvalue(L, 2);
-    mark(L, &scenario_marks, 1);
+    lfields_mark_scenario(L, 1, where);
     lua_settop(L, 1);
     return 1;
 }
@@ -521,17 +178,16 @@ static int l_controller(lua_State *L)
         { "step", LUA_TFUNCTION, 1 }, { "init", LUA_TFUNCTION, 0 }, { "reset", LUA_TFUNCTION, 0 },
         { "params", LUA_TTABLE, 0 }, { "name", LUA_TSTRING, 0 },
     };
-    luaL_checktype(L, 1, LUA_TTABLE);
+    check_table(L, 1, "cablab.controller");
     lua_settop(L, 1);
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
         int t = lua_getfield(L, 1, keys[i].key);
         if (t != keys[i].type && (keys[i].required || t != LUA_TNIL))
-            luaL_error(L, "cablab.controller: %s must be a %s, got %s", keys[i].key,
+            module_error(L, "cablab.controller: %s must be a %s, got %s", keys[i].key,
                        lua_typename(L, keys[i].type), luaL_typename(L, -1));
         lua_pop(L, 1);
     }
-    lua_pushboolean(L, 1);
-    mark(L, &controller_marks, 1);
+    lfields_mark_controller(L, 1);
     lua_settop(L, 1);
     return 1;
 }
@@ -609,7 +265,7 @@ static int sim_box_gc(lua_State *L)
 static void check_sim_time(lua_State *L, Script *s, double seconds, const char *what, const char *where)
 {
     if (script_charge_sim(s, seconds))
-        lcablab_input_error(L, where, "%s: %g s more of simulation is over this session's limit of %g s", what,
+        lfields_input_error(L, where, "%s: %g s more of simulation is over this session's limit of %g s", what,
                             seconds, script_opts(s)->max_sim_s);
 }
 
@@ -618,37 +274,40 @@ typedef struct RunCtx {
     lua_State *L;
 } RunCtx;
 
-/* sim_build's maker: plugins take their parameters from the scenario table
- * at index 1. */
+/* The maker of the run's controllers: loader_ctrl_new, as for the file's
+ * own run, with the plugin parameters of the scenario table at index 1;
+ * the controllers stay inside the state (luactrl_retain). */
 static Ctrl *run_make(void *ud, const Scenario *scn, const Model *m, const char *name, int *status, char *err,
                       size_t errlen)
 {
     RunCtx *c = ud;
-    return script_ctrl_new(c->s, c->L, 1, scn, m, name, status, err, errlen);
+    return loader_ctrl_new(c->s, c->L, 1, scn, m, name, status, err, errlen);
 }
 
 /* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
- * passive = <the same table>, ... }: the same records as run --json. */
+ * passive = <the same table>, ... }: the same records as run --json, from
+ * the same run (runbuild.h). */
 static int l_run(lua_State *L)
 {
     Script *s = script_of(L);
+    const ScriptOpts *o = script_opts(s);
     Scenario scn;
     char err[MSG_LEN];
     int status;
     sandbox_check(L);
-    luaL_checktype(L, 1, LUA_TTABLE);
+    check_table(L, 1, "cablab.run");
     lua_settop(L, 1);
-    const char *where = lcablab_scenario_where(L, 1);
-    if (!where) where = caller_where(L);
+    const char *where = lfields_scenario_where(L, 1);
+    if (!where) where = lfields_where(L);
     scenario_default(&scn);
     lcablab_to_scenario(L, 1, &scn, where);
     check_sim_time(L, s, scn.duration, "cablab.run", where);
     if (luactrl_in_step())
-        return luaL_error(L, "cablab.run: not inside a controller's step (a step runs at the simulation "
-                          "rate; run studies from a scenario program)");
+        return module_error(L, "cablab.run: not inside a controller's step (a step runs at the simulation "
+                            "rate; run studies from a scenario program)");
     if (run_depth >= RUN_MAX_DEPTH)
-        return luaL_error(L, "cablab.run: runs nested %d deep (a controller whose init runs a scenario "
-                          "listing itself?)", run_depth);
+        return module_error(L, "cablab.run: runs nested %d deep (a controller whose init runs a scenario "
+                            "listing itself?)", run_depth);
     script_note_run(s);
 
     Sim **box = lua_newuserdatauv(L, sizeof *box, 0);   /* frees the sim on any error */
@@ -659,35 +318,17 @@ static int l_run(lua_State *L)
     lua_setmetatable(L, -2);
     RunCtx ctx = { s, L };
     run_depth++;                 /* neither call raises, so the count comes back down */
-    *box = sim_build(&scn, run_make, &ctx, &status, err, sizeof err);
-    if (*box) {
-        /* the CPU limit is the whole process's: a program that runs one
-         * simulation after another (and catches each error) meets it too */
-        const ScriptOpts *o = script_opts(s);
-        SimLimits lim = { o->step_limit_s, o->max_cpu_s > 0 ? o->max_cpu_s - process_cpu_s() : 0 };
-        if (o->max_cpu_s > 0 && lim.cpu_s <= 0) {
-            run_depth--;
-            snprintf(err, sizeof err, "%scablab.run: the CPU time limit of %g s is used up", where, o->max_cpu_s);
-            return sandbox_fail(L, err);
-        }
-        sim_set_limits(*box, &lim);
-    }
-    int diverged = *box && sim_run(*box, NULL, NULL);
+    *box = run_build(&scn, o, RUN_PROGRAM, run_make, &ctx, &status, err, sizeof err);
+    int rc = *box ? run_steps(*box, o, NULL, NULL, err, sizeof err) : status;
     run_depth--;
-    if (!*box) {
-        if (status == EXIT_INPUT) lcablab_input_error(L, where, "%s", err);
-        return luaL_error(L, "%s", err);
+    if (!*box && rc == EXIT_INPUT) lfields_input_error(L, where, "%s", err);
+    if (!*box) return module_error(L, "%s", err);
+    if (rc == EXIT_SCRIPT) {      /* a limit: it ends the program */
+        char msg[MSG_LEN + 300];
+        snprintf(msg, sizeof msg, "%scablab.run: %s", where, err);
+        return sandbox_fail(L, msg);
     }
-    if (diverged && sim_status(*box) == EXIT_SCRIPT) {      /* a limit: it ends the program */
-        const ScriptOpts *o = script_opts(s);
-        if (o->max_cpu_s > 0 && process_cpu_s() >= o->max_cpu_s)
-            snprintf(err, sizeof err, "%scablab.run: the CPU time limit of %g s is used up (this run stopped at "
-                     "t = %.3f s)", where, o->max_cpu_s, sim_time(*box));
-        else
-            snprintf(err, sizeof err, "%scablab.run: %s", where, sim_error(*box));
-        return sandbox_fail(L, err);
-    }
-    if (diverged) return luaL_error(L, "cablab.run: %s", sim_error(*box));
+    if (rc) return module_error(L, "cablab.run: %s", err);
     Emit e = { L, le_open, le_close, le_num, le_str, le_bool };
     lua_createtable(L, sim_nlanes(*box), sim_nlanes(*box));
     for (int i = 0; i < sim_nlanes(*box); i++) {
@@ -707,11 +348,11 @@ static void read_vehicle(lua_State *L, int idx, Params *p)
 {
     params_default(p);
     if (lua_isnoneornil(L, idx)) return;
-    luaL_checktype(L, idx, LUA_TTABLE);
-    const char *where = caller_where(L);
-    fill_fields(L, idx, params_fields, p, "vehicle.", where, NULL);
+    check_table(L, idx, "vehicle");
+    const char *where = lfields_where(L);
+    lfields_fill(L, idx, params_fields, p, "vehicle.", where, NULL);
     const char *msg = params_check(p);
-    if (msg) lcablab_input_error(L, where, "%s", msg);
+    if (msg) lfields_input_error(L, where, "%s", msg);
 }
 
 static void make_model(lua_State *L, int idx, Model *m)
@@ -719,7 +360,7 @@ static void make_model(lua_State *L, int idx, Model *m)
     Params p;
     char err[MSG_LEN];
     read_vehicle(L, idx, &p);
-    if (model_init(m, &p, err, sizeof err)) lcablab_input_error(L, caller_where(L), "%s", err);
+    if (model_init(m, &p, err, sizeof err)) lfields_input_error(L, lfields_where(L), "%s", err);
 }
 
 static void push_vec(lua_State *L, const double *v, int n)
@@ -735,7 +376,7 @@ static int l_params(lua_State *L)
 {
     Params p;
     read_vehicle(L, 1, &p);
-    lcablab_push_fields(L, params_fields, &p);
+    lfields_push(L, params_fields, &p);
     return 1;
 }
 
@@ -770,7 +411,7 @@ static void make_linear(lua_State *L, int idx, Linear *lin)
 {
     Model m;
     make_model(L, idx, &m);
-    if (linear_new(lin, &m)) luaL_error(L, "out of memory");
+    if (linear_new(lin, &m)) module_error(L, "out of memory");
 }
 
 /* cablab.modes(vehicle) -> { {freq_hz =, damping_ratio =, dominant =, shape = {10}}, ... } */
@@ -781,7 +422,7 @@ static int l_modes(lua_State *L)
     make_linear(L, 1, &lin);
     int rc = linear_modes(&lin, modes);
     linear_free(&lin);
-    if (rc) return luaL_error(L, "cablab.modes: the eigenvalue solver failed");
+    if (rc) return module_error(L, "cablab.modes: the eigenvalue solver failed");
     lua_createtable(L, NQ, 0);
     for (int k = 0; k < NQ; k++) {
         lua_createtable(L, 0, 4);
@@ -838,14 +479,14 @@ static int l_lqr(lua_State *L)
     double K[NMOUNT][NX];
     char err[MSG_LEN];
     lua_settop(L, 2);
-    const char *where = caller_where(L);
+    const char *where = lfields_where(L);
     make_model(L, 1, &m);
     mpc_cfg_default(&c);
     if (!lua_isnil(L, 2)) {
-        luaL_checktype(L, 2, LUA_TTABLE);
-        fill_fields(L, 2, mpc_fields, &c, "lqr.", where, NULL);
+        check_table(L, 2, "cablab.lqr");
+        lfields_fill(L, 2, mpc_fields, &c, "lqr.", where, NULL);
     }
-    if (mpc_lqr_gain(&c, &m, K, err, sizeof err)) lcablab_input_error(L, where, "%s", err);
+    if (mpc_lqr_gain(&c, &m, K, err, sizeof err)) lfields_input_error(L, where, "%s", err);
     lua_createtable(L, NMOUNT, 0);
     for (int i = 0; i < NMOUNT; i++) {
         push_vec(L, K[i], NX);
@@ -866,7 +507,7 @@ static double opt_number(lua_State *L, int idx, const char *key, double def, con
 {
     int t = lua_getfield(L, idx, key);
     if (t != LUA_TNIL && t != LUA_TNUMBER)
-        lcablab_input_error(L, where, "%s: expects a number, got %s", key, luaL_typename(L, -1));
+        lfields_input_error(L, where, "%s: expects a number, got %s", key, luaL_typename(L, -1));
     double v = t == LUA_TNUMBER ? lua_tonumber(L, -1) : def;
     lua_pop(L, 1);
     return v;
@@ -880,15 +521,15 @@ static int l_road(lua_State *L)
     RoadCfg rc;
     Params p;
     char err[MSG_LEN];
-    luaL_checktype(L, 1, LUA_TTABLE);
+    check_table(L, 1, "cablab.road");
     lua_settop(L, 1);
-    const char *where = caller_where(L);
+    const char *where = lfields_where(L);
     double duration = opt_number(L, 1, "duration", 10, where), dt = opt_number(L, 1, "dt", 0.001, where);
     if (!(duration > 0) || !(dt > 0) || duration / dt > ROAD_MAX_SAMPLES)
-        lcablab_input_error(L, where, "cablab.road: duration/dt must give 1 to %d samples", ROAD_MAX_SAMPLES);
+        lfields_input_error(L, where, "cablab.road: duration/dt must give 1 to %d samples", ROAD_MAX_SAMPLES);
     check_sim_time(L, script_of(L), duration, "cablab.road", where);
     road_cfg_default(&rc);
-    fill_fields(L, 1, road_fields, &rc, "road.", where, skip);
+    lfields_fill(L, 1, road_fields, &rc, "road.", where, skip);
     params_default(&p);
     Road **box = lua_newuserdatauv(L, sizeof *box, 0);
     *box = NULL;
@@ -896,7 +537,7 @@ static int l_road(lua_State *L)
     lua_pushcfunction(L, road_box_gc);
     lua_setfield(L, -2, "__gc");
     lua_setmetatable(L, -2);
-    if (!(*box = road_new(&rc, &p, dt, err, sizeof err))) lcablab_input_error(L, where, "%s", err);
+    if (!(*box = road_new(&rc, &p, dt, err, sizeof err))) lfields_input_error(L, where, "%s", err);
     long n = lround(duration / dt) + 1;
     lua_newtable(L);
     int out = lua_gettop(L);
@@ -936,17 +577,17 @@ static int l_output(lua_State *L)
     char err[MSG_LEN];
     int n = 0;
     sandbox_check(L);
-    luaL_checktype(L, 1, LUA_TTABLE);
+    check_table(L, 1, "cablab.output");
     lua_settop(L, 1);
     const ScriptOpts *o = script_opts(script_of(L));
     if (!o->output)
-        lcablab_input_error(L, caller_where(L), "cablab.output: no file to write to: pass --out FILE (.csv or .jsonl) to "
+        lfields_input_error(L, lfields_where(L), "cablab.output: no file to write to: pass --out FILE (.csv or .jsonl) to "
                             "cablab run");
     for (lua_pushnil(L); lua_next(L, 1); lua_pop(L, 1)) {
         if (lua_type(L, -2) != LUA_TSTRING || !*lua_tostring(L, -2))
-            return luaL_error(L, "cablab.output: a row's keys are column names, got %s",
+            return module_error(L, "cablab.output: a row's keys are column names, got %s",
                               lua_type(L, -2) == LUA_TSTRING ? "\"\"" : luaL_typename(L, -2));
-        if (n == OUTPUT_MAX_CELLS) return luaL_error(L, "cablab.output: more than %d columns", n);
+        if (n == OUTPUT_MAX_CELLS) return module_error(L, "cablab.output: more than %d columns", n);
         /* the table holds the key and value strings while the sink runs */
         ScriptCell *c = &cells[n++];
         c->key = lua_tostring(L, -2);
@@ -956,19 +597,19 @@ static int l_output(lua_State *L)
         case LUA_TBOOLEAN: c->type = 'b', c->num = lua_toboolean(L, -1); break;
         case LUA_TSTRING: c->type = 's', c->str = lua_tostring(L, -1); break;
         default:
-            return luaL_error(L, "cablab.output: %s is a %s: a row holds numbers, strings and booleans", c->key,
+            return module_error(L, "cablab.output: %s is a %s: a row holds numbers, strings and booleans", c->key,
                               luaL_typename(L, -1));
         }
     }
-    if (!n) return luaL_error(L, "cablab.output: an empty row");
+    if (!n) return module_error(L, "cablab.output: an empty row");
     qsort(cells, (size_t)n, sizeof *cells, cell_cmp);   /* pairs() has no order; columns need one */
     int rc = o->output(o->output_ud, cells, n, err, sizeof err);
     if (rc == SCRIPT_OUTPUT_FULL) {
         char msg[MSG_LEN + 64];
-        snprintf(msg, sizeof msg, "%scablab.output: %s", caller_where(L), err);
+        snprintf(msg, sizeof msg, "%scablab.output: %s", lfields_where(L), err);
         return sandbox_fail(L, msg);
     }
-    if (rc) return luaL_error(L, "cablab.output: %s", err);
+    if (rc) return module_error(L, "cablab.output: %s", err);
     return 0;
 }
 
@@ -988,10 +629,6 @@ int luaopen_cablab(lua_State *L)
         { "linear", l_linear }, { "lqr", l_lqr }, { "road", l_road }, { "output", l_output },
         { "has_output", l_has_output }, { NULL, NULL },
     };
-    luaL_newmetatable(L, INPUT_ERROR_MT);
-    lua_pushcfunction(L, input_error_tostring);
-    lua_setfield(L, -2, "__tostring");
-    lua_pop(L, 1);
     luaL_newlib(L, funcs);
     lua_pushliteral(L, CABLAB_VERSION);
     lua_setfield(L, -2, "version");

@@ -11,6 +11,8 @@
  * step return -1 with a message naming the file; the controller then lets
  * go of its Lua objects, the runner falls back to passive.
  */
+#include "luactrl.h"
+
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -20,8 +22,10 @@
 #include <lauxlib.h>
 
 #include "contain.h"
-#include "lualayer.h"
+#include "lfields.h"
+#include "scenario.h"
 #include "sandbox.h"
+#include "script_state.h"
 
 /* Slots of the holder table that keeps a controller's Lua objects alive
  * under one registry reference. */
@@ -116,7 +120,7 @@ static void fail(Ctrl *c, LuaCtrl *lc, int status)
         ;
     else if (lua_type(lc->T, -1) == LUA_TSTRING)
         snprintf(c->err, sizeof c->err, "%s", lua_tostring(lc->T, -1));
-    else if (lcablab_input_message(lc->T, -1)) {      /* a bad scenario made inside the step */
+    else if (lfields_input_message(lc->T, -1)) {      /* a bad scenario made inside the step */
         snprintf(c->err, sizeof c->err, "%s", lua_tostring(lc->T, -1));
         lua_pop(lc->T, 1);
     }

@@ -1,16 +1,24 @@
 # The Lua scripting layer: scenarios, the cablab module, Lua controllers,
-# the sandbox.  Thin over the core; the app and the TUI use script.h.
+# the sandbox.  Thin over the core; the app and the TUI use script.h and
+# run.h (the public faces; the other headers are the layer's own).  Listed
+# from the bottom up: a file calls and includes only files listed before it
+# (tests/test_layers.py holds the layer to it).
 lua_src = files(
-  'sandbox_budget.c',
-  'sandbox_env.c',
-  'contain.c',
-  'lcablab.c',
-  'luactrl.c',
-  'script.c',
-  'run.c',
-  'sandbox_io.c',
-  'sandbox_lib.c',
-  'sandbox_match.c',
+  'sandbox_io.c',      # source files, text for people
+  'contain.c',         # the contained run's process
+  'sandbox_budget.c',  # allocator, instruction budget, limits
+  'sandbox_lib.c',     # charged string and table functions
+  'sandbox_match.c',   # charged pattern matching
+  'sandbox_env.c',     # the environment of a sandboxed chunk
+  'script_opts.c',     # a session's options
+  'script_state.c',    # the Script behind a lua_State
+  'lfields.c',         # tables to structs, input errors
+  'luactrl.c',         # a Lua controller behind CtrlOps
+  'loader.c',          # files, require, plugins, vehicle sets
+  'runbuild.c',        # a Scenario into a Sim, run
+  'lcablab.c',         # the cablab module
+  'script.c',          # public: script.h
+  'run.c',             # public: run.h
 )
 
 # The data (scenarios/, plugins/, lua/): where `meson install` puts them,

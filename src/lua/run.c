@@ -2,8 +2,8 @@
  * run.c -- see run.h.
  *
  * load() is the one place a file becomes a Scenario (a fresh Script, the
- * file, the `--set` overrides); sim_build is the one place a Scenario
- * becomes lanes.  run_reload classifies the change first, builds what the
+ * file, the `--set` overrides); run_build (runbuild.h) is the one place a
+ * Scenario becomes a Sim.  run_reload classifies the change first, builds what the
  * new version needs, and commits only after the last step that can fail.
  */
 #include "run.h"
@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "contain.h"
+#include "runbuild.h"
 #include "sandbox.h"
 #include "status.h"
 
@@ -72,20 +73,10 @@ const char *run_default_scenario(void)
     return path;
 }
 
-SimLimits run_limits(const ScriptOpts *opts)
-{
-    return (SimLimits){ opts->step_limit_s, opts->max_cpu_s };
-}
-
-/* sim_build, and the run's limits on what it may spend. */
+/* The file's own run (runbuild.h), its controllers made by run_make_ctrl. */
 static Sim *build(const Run *r, const Scenario *scn, Script *s, int *status, char *err, size_t errlen)
 {
-    Sim *sim = sim_build(scn, run_make_ctrl, s, status, err, errlen);
-    SimLimits lim = run_limits(&r->opts);
-    if (sim) sim_set_limits(sim, &lim);
-    /* a contained run's supervisor must know whose step killed it */
-    if (sim && contain_board) sim_publish_lane(sim, &contain_board->lane);
-    return sim;
+    return run_build(scn, &r->opts, RUN_TOP, run_make_ctrl, s, status, err, errlen);
 }
 
 int run_load(const char *path, const ScriptOpts *opts, char *const *sets, int nsets, Script **out,
@@ -196,9 +187,10 @@ int run_to_end(Run *r, RunRow row, void *ud)
     const Scenario *s = sim_scenario(r->sim);
     Progress p = { row, ud, !r->quiet && isatty(STDERR_FILENO), 0, 0, (long)(s->duration / s->dt + 0.5), wall_s(),
                    0 };
-    int rc = sim_run(r->sim, observe, &p);
+    char err[512];   /* sim_error says it too, where the callers read it */
+    int rc = run_steps(r->sim, &r->opts, observe, &p, err, sizeof err);
     if (p.shown) fprintf(stderr, "\r%60s\r", "");
-    return rc < 0 ? sim_status(r->sim) : rc > 0 ? EXIT_INPUT : EXIT_OK;
+    return rc;
 }
 
 int run_rebuild(Run *r, char *err, size_t errlen)

@@ -33,6 +33,7 @@
 #include <stdio.h>
 
 #include "contain.h"
+#include "runbuild.h"
 #include "script.h"
 #include "sim.h"
 
@@ -60,9 +61,6 @@ typedef enum {
 /* RUN_DEFAULT_SCENARIO here, else in the data dir the program was built
  * with: so `cablab` and `cablab bench` work from any directory. */
 const char *run_default_scenario(void);
-
-/* The limits of opts (ScriptOpts.step_limit_s, max_cpu_s) for a Sim. */
-SimLimits run_limits(const ScriptOpts *opts);
 
 /* sim_build's maker for the controllers of a Script (built-ins and its
  * plugins): ud is the Script. */

@@ -163,3 +163,13 @@ size_t sandbox_escape_text(char *dst, size_t len, const char *src)
     dst[out] = 0;
     return out;
 }
+
+void sandbox_put_line(FILE *f, const char *line)
+{
+    size_t n = strlen(line);
+    char *esc = isatty(fileno(f)) ? malloc(4 * n + 1) : NULL;   /* an escape is at most 4 bytes a byte */
+    if (esc) sandbox_escape_text(esc, 4 * n + 1, line);
+    fputs(esc ? esc : line, f);
+    fputc('\n', f);
+    free(esc);
+}

@@ -10,6 +10,7 @@
 #define CABLAB_SANDBOX_IO_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include <lua.h>
 
@@ -43,5 +44,10 @@ int sandbox_path_inside(const char *path, const char *const *roots, int n, char 
  * \t become "\27", C1 controls (U+0080..U+009F) "\u{9B}", and bytes that are
  * not UTF-8 "\255".  Returns the length written. */
 size_t sandbox_escape_text(char *dst, size_t len, const char *src);
+
+/* Writes a line a script printed to f, its control bytes escaped when f is
+ * a terminal (an escape sequence in a script's output must not drive the
+ * user's terminal); a file or pipe gets the bytes as they are. */
+void sandbox_put_line(FILE *f, const char *line);
 
 #endif
