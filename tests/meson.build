@@ -123,6 +123,10 @@ test('test_help_docs', find_program('python3'),
 
 # Figures (gnuplot), frequency responses and labs, through the real program.
 python3 = find_program('python3')
+# The sources keep the layers their meson.build files state, and no two
+# units (a file with its header) depend on each other, by an include or a
+# call, round a circle.
+test('test_layers', python3, args : [files('test_layers.py'), meson.project_source_root() / 'src'], suite : 'lua')
 # --plot on run, road, frf, psd and merge: PNG and SVG of the right size, not
 # blank, one trace colour per controller.
 test('test_plots', python3, args : [files('test_plots.py'), cablab_exe],

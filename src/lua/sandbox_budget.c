@@ -19,7 +19,6 @@
 #include <lauxlib.h>
 #include <lualib.h>
 
-#include "contain.h"
 
 /* The time a call may take, per instruction of its budget: several times
  * what the VM needs for plain code, so only work hidden inside library
@@ -215,7 +214,7 @@ SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per)
     sb->remaining = sb->budget = n;
     sb->per = per;
     sb->deadline = saved.started + call_time_s(sb);
-    contain_publish_deadline(sb->deadline);
+    if (sb->on_deadline) sb->on_deadline(sb->deadline);
     return saved;
 }
 
@@ -230,7 +229,7 @@ void sandbox_budget_pop(lua_State *L, SandboxBudget saved)
     sb->faulted = saved.faulted;
     /* the outer call's clock does not run while the inner one works */
     sb->deadline = saved.deadline + (now_s() - saved.started);
-    contain_publish_deadline(sb->deadline);
+    if (sb->on_deadline) sb->on_deadline(sb->deadline);
 }
 
 int sandbox_call_real(lua_State *L)

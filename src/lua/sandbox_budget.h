@@ -34,6 +34,10 @@ typedef struct Sandbox {
     int faulted;           /* the current call ran into a limit: fault holds the message */
     char fault[320];
     int closing;           /* coroutine.close calls nested inside each other */
+    /* Told each call's deadline as it starts and as an inner call hands
+     * back (may be NULL): a watchdog outside the state (contain.h) kills
+     * a call that overstays it in C, where no hook can stop it. */
+    void (*on_deadline)(double deadline);
 } Sandbox;
 
 /* A budget saved by sandbox_budget_push, to be handed back to _pop. */

@@ -15,6 +15,7 @@
 
 #include <lauxlib.h>
 
+#include "contain.h"
 #include "lcablab.h"
 #include "lfields.h"
 #include "loader.h"
@@ -49,6 +50,7 @@ Script *script_new(const ScriptOpts *o, char *err, size_t errlen)
     snprintf(s->data_dir, sizeof s->data_dir, "%s", o->data_dir ? o->data_dir : "");
     s->opts.data_dir = *s->data_dir ? s->data_dir : NULL;
     s->sb.cap = o->mem_cap;
+    s->sb.on_deadline = contain_publish_deadline;
     s->refs = 1;
     s->scn_ref = LUA_NOREF;
     if (!(s->L = sandbox_state_new(&s->sb))) goto fail;
