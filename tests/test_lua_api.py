@@ -6,9 +6,15 @@ with `cablab run` there; it must exit 0.  A block whose first line is
 `-- file: NAME.lua` is only saved under NAME.lua, for the blocks after it
 (a controller and the scenario that uses it); one whose first line is
 `-- args: ...` is run with those arguments after the file.  Every name of the
-module (as the module itself lists them) must appear in an example.  Usage: test_lua_api.py CABLAB (run from
+module (as the module itself lists them) must appear in an example.
+
+And cablab.run is `cablab run`'s run: one scenario, with a plugin's
+parameters and a lane that faults half-way, run by `cablab run --json` and
+by a program calling cablab.run, gives the same figures to the last digit
+JSON prints, and the same fault.  Usage: test_lua_api.py CABLAB (run from
 the source root).
 """
+import json
 import os
 import re
 import subprocess
@@ -60,6 +66,69 @@ with tempfile.TemporaryDirectory() as tmp:
         r = subprocess.run([CABLAB, "run", path] + args, capture_output=True, text=True, cwd=tmp)
         first = b.strip().splitlines()[0][:60]
         check(r.returncode == 0, "example %d (%s) exits %d %s" % (i, first, r.returncode, r.stderr[-400:]))
+
+# The same scenario, as a file and inside a program: every figure of every
+# lane the same, the faulted lane's fallback and message too.
+SAME = """cablab.scenario { duration = 1, settle = 0.1,
+  controllers = { "passive", "skyhook.lua", "nan_at_5s.lua" },
+  skyhook = { c_sky = 5000 }, nan_at_5s = { t_fail = 0.4 } }"""
+PROGRAM = """local r = cablab.run(%s)
+local function walk(prefix, t)
+  local keys = {}
+  for k in pairs(t) do keys[#keys + 1] = k end
+  table.sort(keys)
+  for _, k in ipairs(keys) do
+    local v = t[k]
+    if type(v) == "table" then walk(prefix .. k .. ".", v)
+    elseif type(v) == "number" then print(prefix .. k .. " " .. string.format("%%.10g", v))
+    else print(prefix .. k .. " " .. tostring(v)) end
+  end
+end
+for i, lane in ipairs(r) do walk(lane.controller .. ".", lane) end
+""" % SAME
+
+
+def flatten(prefix, v, out):
+    if isinstance(v, dict):
+        for k in v:
+            flatten(prefix + k + ".", v[k], out)
+    elif isinstance(v, list):
+        for i, x in enumerate(v, 1):
+            flatten(prefix + str(i) + ".", x, out)
+    elif isinstance(v, bool):
+        out[prefix[:-1]] = "true" if v else "false"
+    elif isinstance(v, (int, float)):
+        out[prefix[:-1]] = "%.10g" % v
+    else:
+        out[prefix[:-1]] = str(v)
+    return out
+
+
+# step_time_us is the one figure that is measured, not computed
+MEASURED = ".step_time_us."
+with tempfile.TemporaryDirectory() as tmp:
+    open(os.path.join(tmp, "same.lua"), "w").write("return " + SAME + "\n")
+    open(os.path.join(tmp, "same_program.lua"), "w").write(PROGRAM)
+    cli = subprocess.run([CABLAB, "run", "same.lua", "--json"], capture_output=True, text=True, cwd=tmp)
+    prog = subprocess.run([CABLAB, "run", "same_program.lua"], capture_output=True, text=True, cwd=tmp)
+try:
+    doc = json.loads(cli.stdout)
+except ValueError:
+    doc = {"results": []}
+want = {}
+for lane in doc["results"]:
+    flatten(lane["controller"] + ".", lane, want)
+got = dict(l.split(" ", 1) for l in prog.stdout.splitlines() if " " in l)
+check(prog.returncode == 0 and len(doc["results"]) == 3,
+      "the scenario runs as a file (exit %d, %d lanes) and in a program (exit %d) %s" %
+      (cli.returncode, len(doc["results"]), prog.returncode, prog.stderr[-300:]))
+compared = [k for k in want if MEASURED not in "." + k]
+differ = [k for k in compared if got.get(k) != want[k]]
+check(len(compared) > 100 and not differ, "cablab.run and run --json agree on %d figures%s" %
+      (len(compared), "" if not differ else ": " + "; ".join("%s %s vs %s" % (k, got.get(k), want[k])
+                                                              for k in differ[:5])))
+check(want.get("nan_at_5s.fallback") == "true" and "t = 0.400" in want.get("nan_at_5s.faults.1.message", ""),
+      "the faulted lane is among them: %s" % want.get("nan_at_5s.faults.1.message"))
 
 print("test_lua_api: %s (%d failed checks)" % ("passed" if not failed else "FAILED", failed))
 sys.exit(1 if failed else 0)

@@ -72,6 +72,19 @@ int main(void)
            "listed twice", NULL);
     expect("settle.lua", "return cablab.scenario { duration = 1, settle = 2 }\n", 2, "settle", NULL);
     expect("number.lua", "return 42\n", 2, "returned number", NULL);
+    /* an error a C function of the module raises names the script and the
+     * line that called it, from Lua's debug information, also when the call
+     * went through pcall (where luaL_error's position names nothing) */
+    expect("ctrlerr.lua", "local x = 1\nlocal ok, e = pcall(cablab.controller, {})\nerror(e, 0)\n", 3,
+           "ctrlerr.lua:2: cablab.controller: step must be a function, got nil", NULL);
+    expect("runerr.lua", "local ok, e = pcall(cablab.run, 42)\nerror(e, 0)\n", 3,
+           "runerr.lua:1: cablab.run: expects a table, got number", NULL);
+    /* a bad field of cablab.scenario{} in a module, called through a C
+     * function (pcall) from a function of the module: the module's line */
+    tl_write("badmod.lua", "local M = {}\nfunction M.make()\n  return cablab.scenario {\n"
+             "    road = { speed = -3 } }\nend\nreturn M\n");
+    expect("usemod.lua", "local m = require 'badmod'\nlocal ok, e = pcall(m.make)\nerror(e, 0)\n", 2,
+           "badmod.lua:4: road.speed: -3 is out of range", NULL);
     expect("error.lua", "local t = nil\nlocal x = t.field\n", 3, "error.lua:2:", "attempt to index");
     expect("plain_bad.lua", "return { road = { speed = 99 } }\n", 2, "plain_bad.lua: road.speed", NULL);
 
