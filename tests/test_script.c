@@ -86,7 +86,9 @@ int main(void)
     expect("usemod.lua", "local m = require 'badmod'\nlocal ok, e = pcall(m.make)\nerror(e, 0)\n", 2,
            "badmod.lua:4: road.speed: -3 is out of range", NULL);
     expect("error.lua", "local t = nil\nlocal x = t.field\n", 3, "error.lua:2:", "attempt to index");
-    expect("plain_bad.lua", "return { road = { speed = 99 } }\n", 2, "plain_bad.lua: road.speed", NULL);
+    /* a plain table has no call to name: the field's own line, from the top */
+    expect("plain_bad.lua", "return {\n  duration = 3,\n  road = { speed = 99 } }\n", 2, "plain_bad.lua:3: road.speed",
+           NULL);
 
     /* plugin parameters: from the scenario, from --set, checked against the plugin */
     rc = script_load_scenario(s, tl_write("params.lua",

@@ -52,14 +52,14 @@ static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *w
         return;
     }
     if (!lua_istable(L, -1))
-        lfields_input_error(L, where, "controllers: expects a list of names, got %s", luaL_typename(L, -1));
+        lfields_field_error(L, where, "controllers", "controllers: expects a list of names, got %s", luaL_typename(L, -1));
     scn->ncontrollers = 0;
     lua_Integer n = (lua_Integer)lua_rawlen(L, -1);
     for (lua_Integer i = 1; i <= n; i++) {
         if (lua_rawgeti(L, -1, i) != LUA_TSTRING)
-            lfields_input_error(L, where, "controllers[%d]: expects a name, got %s", (int)i, luaL_typename(L, -1));
+            lfields_field_error(L, where, "controllers", "controllers[%d]: expects a name, got %s", (int)i, luaL_typename(L, -1));
         if (scenario_add_controller(scn, lua_tostring(L, -1), err, sizeof err))
-            lfields_input_error(L, where, "%s", err);
+            lfields_field_error(L, where, "controllers", "%s", err);
         lua_pop(L, 1);
     }
     lua_pop(L, 1);
@@ -87,7 +87,7 @@ static void unknown_top_key(lua_State *L, const Scenario *scn, const char *key, 
     for (int i = 0; i < scn->ncontrollers; i++)
         if (lfields_ctrl_stem(scn->controllers[i], stem, sizeof stem) == 0) field_suggest(&sg, stem);
     /* the suggestion may point into stem, so the message is made here */
-    lfields_input_error(L, where, "unknown field %s%s%s%s", key, sg.best ? " (did you mean " : "",
+    lfields_field_error(L, where, key, "unknown field %s%s%s%s", key, sg.best ? " (did you mean " : "",
                         sg.best ? sg.best : "", sg.best ? "?)" : "");
 }
 
@@ -110,13 +110,13 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         }
         if (sec && *sec->name) {
             if (!lua_istable(L, -1))
-                lfields_input_error(L, where, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
+                lfields_field_error(L, where, key, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
             snprintf(prefix, sizeof prefix, "%s.", key);
             if (vehicle) lfields_to_vehicle(L, -1, &scn->vehicle, NULL, NULL, where);
             else lfields_fill(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);
         } else if (is_plugin_key(scn, key)) {
             if (!lua_istable(L, -1))
-                lfields_input_error(L, where, "%s: expects a table of plugin parameters, got %s", key,
+                lfields_field_error(L, where, key, "%s: expects a table of plugin parameters, got %s", key,
                                     luaL_typename(L, -1));
         } else if (strcmp(key, "controllers") != 0 && !field_find(scenario_section("")->fields, key)) {
             unknown_top_key(L, scn, key, where);
@@ -507,7 +507,7 @@ static double opt_number(lua_State *L, int idx, const char *key, double def, con
 {
     int t = lua_getfield(L, idx, key);
     if (t != LUA_TNIL && t != LUA_TNUMBER)
-        lfields_input_error(L, where, "%s: expects a number, got %s", key, luaL_typename(L, -1));
+        lfields_field_error(L, where, key, "%s: expects a number, got %s", key, luaL_typename(L, -1));
     double v = t == LUA_TNUMBER ? lua_tonumber(L, -1) : def;
     lua_pop(L, 1);
     return v;

@@ -88,25 +88,28 @@ static FILE *open_loaded_source(lua_State *L, const char *file)
 }
 
 /* A table constructor keeps no line numbers, so an error about field
- * "road.speed" found through "file:12:" (where cablab.scenario was called)
- * is moved to the line that writes it: from line 12 on, the first place
- * assigning "road", then from there the first assigning "speed".  When the
- * file cannot be read or a key is not found as written, where stays.  At
- * most SANDBOX_MAX_SOURCE bytes are read (the file may grow meanwhile). */
+ * "road.speed" of a table whose place is "file:12:" (where cablab.scenario
+ * was called, from lua_getinfo) is moved to the line that writes it: from
+ * line 12 on (from the top for a place "file:", a table the file returned
+ * as it is), the first place assigning "road", then from there the first
+ * assigning "speed".  When the file cannot be read or a key is not found
+ * as written, where stays.  At most SANDBOX_MAX_SOURCE bytes are read (the
+ * file may grow meanwhile). */
 static void refine_where(lua_State *L, const char *where, const char *path, char *out, size_t len)
 {
     char file[256], line[KEY_LINE_MAX];
     snprintf(out, len, "%s", where);
-    /* where is "file:N:" or "file:N: " */
+    /* where is "file:N:", "file:N: " or "file:" */
     const char *end = where + strlen(where);
     while (end > where && end[-1] == ' ') end--;
     if (end == where || end[-1] != ':') return;
-    const char *num = end - 1;
+    const char *num = end - 1, *colon = end - 1;
     while (num > where && num[-1] >= '0' && num[-1] <= '9') num--;
-    if (num == end - 1 || num == where || num[-1] != ':' || (size_t)(num - 1 - where) >= sizeof file) return;
-    memcpy(file, where, (size_t)(num - 1 - where));
-    file[num - 1 - where] = 0;
-    long from = strtol(num, NULL, 10), lineno = 0, found = 0;
+    if (num < colon && num > where && num[-1] == ':') colon = num - 1;
+    long from = colon < end - 1 ? strtol(num, NULL, 10) : 1, lineno = 0, found = 0;
+    if (colon == where || (size_t)(colon - where) >= sizeof file) return;
+    memcpy(file, where, (size_t)(colon - where));
+    file[colon - where] = 0;
     size_t read = 0;
     FILE *f = open_loaded_source(L, file);
     if (!f) return;
@@ -136,33 +139,13 @@ static void refine_where(lua_State *L, const char *where, const char *path, char
     if (found && !*key) snprintf(out, len, "%s:%ld: ", file, found);
 }
 
-/* The field path an input message is about: "road.speed: ..." or
- * "unknown field road.spede ...". */
-static int message_path(const char *msg, char *path, size_t len)
+/* Raises "<where> <body>" as an input error. */
+static int raise_input(lua_State *L, const char *where, const char *body)
 {
-    static const char unknown[] = "unknown field ";
-    const char *p = strncmp(msg, unknown, sizeof unknown - 1) == 0 ? msg + sizeof unknown - 1 : msg;
-    size_t n = strspn(p, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.");
-    if (n == 0 || n >= len || (p == msg && p[n] != ':')) return 0;
-    memcpy(path, p, n);
-    path[n] = 0;
-    return 1;
-}
-
-int lfields_input_error(lua_State *L, const char *where, const char *fmt, ...)
-{
-    char msg[MSG_LEN], body[MSG_LEN], path[128], at[300];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(body, sizeof body, fmt, ap);
-    va_end(ap);
-    if (message_path(body, path, sizeof path)) {
-        refine_where(L, where, path, at, sizeof at);
-        where = at;
-    }
+    char msg[MSG_LEN];
     size_t wl = strlen(where);
-    /* luaL_where ends with a space already */
-    /* where is a file:line, short next to the message */
+    /* where is a file:line, short next to the message; lfields_where's
+     * ends with a space already */
     snprintf(msg, sizeof msg, "%.200s%s%.*s", where, wl && where[wl - 1] != ' ' ? " " : "",
              (int)sizeof msg - 202, body);
     lua_createtable(L, 1, 0);
@@ -170,6 +153,27 @@ int lfields_input_error(lua_State *L, const char *where, const char *fmt, ...)
     lua_rawseti(L, -2, 1);
     luaL_setmetatable(L, INPUT_ERROR_MT);
     return lua_error(L);
+}
+
+int lfields_input_error(lua_State *L, const char *where, const char *fmt, ...)
+{
+    char body[MSG_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(body, sizeof body, fmt, ap);
+    va_end(ap);
+    return raise_input(L, where, body);
+}
+
+int lfields_field_error(lua_State *L, const char *where, const char *path, const char *fmt, ...)
+{
+    char body[MSG_LEN], at[300];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(body, sizeof body, fmt, ap);
+    va_end(ap);
+    refine_where(L, where, path, at, sizeof at);
+    return raise_input(L, at, body);
 }
 
 int lfields_input_message(lua_State *L, int idx)
@@ -264,7 +268,7 @@ int lfields_ctrl_stem(const char *name, char *stem, size_t len)
 
 /* A rule table (FIELD_ENUMS) given as a list of names, or as a list of
  * rows of names, becomes the space-separated text the core parses. */
-static void join_names(lua_State *L, int v, const Field *f, const char *prefix, const char *where, char *buf,
+static void join_names(lua_State *L, int v, const Field *f, const char *path, const char *where, char *buf,
                        size_t len)
 {
     size_t used = 0;
@@ -275,11 +279,11 @@ static void join_names(lua_State *L, int v, const Field *f, const char *prefix, 
         for (lua_Integer j = 1; j <= n; j++) {
             if (row) lua_rawgeti(L, -1, j);
             if (lua_type(L, -1) != LUA_TSTRING)
-                lfields_input_error(L, where, "%s%s: expects %d names, got a %s at [%d]", prefix, f->name, f->n,
+                lfields_field_error(L, where, path, "%s: expects %d names, got a %s at [%d]", path, f->n,
                                     luaL_typename(L, -1), (int)i);
             int w = snprintf(buf + used, len - used, "%s%s", used ? " " : "", lua_tostring(L, -1));
             if (w < 0 || (size_t)w >= len - used)
-                lfields_input_error(L, where, "%s%s: too many names", prefix, f->name);
+                lfields_field_error(L, where, path, "%s: too many names", path);
             used += (size_t)w;
             if (row) lua_pop(L, 1);
         }
@@ -289,8 +293,9 @@ static void join_names(lua_State *L, int v, const Field *f, const char *prefix, 
 
 void lfields_set(lua_State *L, const Field *f, void *base, int v, const char *prefix, const char *where)
 {
-    char err[MSG_LEN], kind[128];
+    char err[MSG_LEN], kind[128], path[128];
     int rc;
+    snprintf(path, sizeof path, "%s%s", prefix, f->name);
     switch (lua_type(L, v)) {
     case LUA_TNUMBER:
         rc = field_set_num(f, base, lua_tonumber(L, v), prefix, err, sizeof err);
@@ -307,7 +312,7 @@ void lfields_set(lua_State *L, const Field *f, void *base, int v, const char *pr
         char names[NAMES_LEN];
         lua_Integer n = (lua_Integer)lua_rawlen(L, v);
         if (f->kind == FIELD_ENUMS) {
-            join_names(L, lua_absindex(L, v), f, prefix, where, names, sizeof names);
+            join_names(L, lua_absindex(L, v), f, path, where, names, sizeof names);
             rc = field_set_str(f, base, names, prefix, err, sizeof err);
             break;
         }
@@ -315,7 +320,7 @@ void lfields_set(lua_State *L, const Field *f, void *base, int v, const char *pr
         if (n > MAX_VEC) n = MAX_VEC + 1;   /* field_set_vec then names the count */
         for (lua_Integer i = 1; i <= n && i <= MAX_VEC; i++) {
             if (lua_rawgeti(L, v, i) != LUA_TNUMBER)
-                lfields_input_error(L, where, "%s%s: expects %s, got a %s at [%d]", prefix, f->name,
+                lfields_field_error(L, where, path, "%s: expects %s, got a %s at [%d]", path,
                                     field_kind_name(f, kind, sizeof kind), luaL_typename(L, -1), (int)i);
             vec[i - 1] = lua_tonumber(L, -1);
             lua_pop(L, 1);
@@ -326,10 +331,10 @@ void lfields_set(lua_State *L, const Field *f, void *base, int v, const char *pr
     default:
         goto mismatch;
     }
-    if (rc) lfields_input_error(L, where, "%s", err);
+    if (rc) lfields_field_error(L, where, path, "%s", err);
     return;
 mismatch:
-    lfields_input_error(L, where, "%s%s: expects %s, got %s", prefix, f->name,
+    lfields_field_error(L, where, path, "%s: expects %s, got %s", path,
                         field_kind_name(f, kind, sizeof kind), luaL_typename(L, v));
 }
 
@@ -349,9 +354,10 @@ void lfields_fill(lua_State *L, int idx, const Field *fields, void *base, const 
         if (!f) {
             FieldSuggest sg = { key, NULL, 0 };
             for (const Field *c = fields; c->name; c++) field_suggest(&sg, c->name);
-            lfields_input_error(L, where, "unknown field %s%s%s%s%s%s", prefix, key,
-                                sg.best ? " (did you mean " : "", sg.best ? prefix : "", sg.best ? sg.best : "",
-                                sg.best ? "?)" : "");
+            char path[128];
+            snprintf(path, sizeof path, "%s%s", prefix, key);
+            lfields_field_error(L, where, path, "unknown field %s%s%s%s%s", path, sg.best ? " (did you mean " : "",
+                                sg.best ? prefix : "", sg.best ? sg.best : "", sg.best ? "?)" : "");
         }
         lfields_set(L, f, base, -1, prefix, where);
     }
@@ -367,7 +373,7 @@ void lfields_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, voi
     lfields_fill(L, idx, params_fields, p, "vehicle.", where, not_params);
     if (lua_getfield(L, idx, VEHICLE_SET_META) != LUA_TNIL && meta) {
         if (!lua_istable(L, -1))
-            lfields_input_error(L, where, "vehicle.%s: expects a table of fields, got %s", VEHICLE_SET_META,
+            lfields_field_error(L, where, "vehicle." VEHICLE_SET_META, "vehicle.%s: expects a table of fields, got %s", VEHICLE_SET_META,
                                 luaL_typename(L, -1));
         lfields_fill(L, -1, meta, meta_base, "vehicle." VEHICLE_SET_META ".", where, NULL);
     }

@@ -23,12 +23,14 @@
 void lfields_open(lua_State *L);
 
 /* Raises an input error: the message is "<where> <formatted text>", where
- * is a "file:line:" prefix or another place to blame ("--set"; may be "").
- * An error about a field ("road.speed: ...", "unknown field road.spede")
- * whose where is the "file:N:" of a file the Script loaded is moved to the
- * line, from N on, that writes the field: a table constructor keeps no
- * line numbers of its own. */
+ * is a "file:line:" prefix (lfields_where) or another place to blame
+ * ("--set"; may be ""). */
 int lfields_input_error(lua_State *L, const char *where, const char *fmt, ...);
+/* The same about the field at path ("road.speed") of a table whose place
+ * is where: when where is the "file:N:" (or "file:") of a file the Script
+ * loaded, the message names the line, from N on, that writes the field (a
+ * table constructor keeps no line numbers of its own); else where. */
+int lfields_field_error(lua_State *L, const char *where, const char *path, const char *fmt, ...);
 /* 1 if the value at idx is an input error; its message is then pushed. */
 int lfields_input_message(lua_State *L, int idx);
 

@@ -338,6 +338,8 @@ static void merge_params(lua_State *L, const CtrlCtx *c, int self)
     if (c->tbl && lua_getfield(L, c->tbl, c->stem) == LUA_TTABLE)
         for (lua_pushnil(L); lua_next(L, -2); lua_pop(L, 1)) {
             const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
+            char path[SCENARIO_CTRL_NAME + 128];
+            snprintf(path, sizeof path, "%s.%s", c->stem, key);
             lua_pushvalue(L, -2);
             int t = lua_rawget(L, params);
             lua_pop(L, 1);
@@ -345,16 +347,15 @@ static void merge_params(lua_State *L, const CtrlCtx *c, int self)
                 FieldSuggest sg = { key, NULL, 0 };
                 for (lua_pushnil(L); lua_next(L, params); lua_pop(L, 1))
                     if (lua_type(L, -2) == LUA_TSTRING) field_suggest(&sg, lua_tostring(L, -2));
-                lfields_input_error(L, param_where(L, c->stem, key, w), "%s.%s: unknown parameter of %s%s%s%s",
-                                    c->stem, key, c->path,
+                lfields_field_error(L, param_where(L, c->stem, key, w), path, "%s: unknown parameter of %s%s%s%s",
+                                    path, c->path,
                                     sg.best ? " (did you mean " : "", sg.best ? sg.best : "", sg.best ? "?)" : "");
             }
             if (t != lua_type(L, -1))
-                lfields_input_error(L, param_where(L, c->stem, key, w), "%s.%s: expects a %s, got %s", c->stem,
-                                    key, lua_typename(L, t),
-                                    luaL_typename(L, -1));
+                lfields_field_error(L, param_where(L, c->stem, key, w), path, "%s: expects a %s, got %s", path,
+                                    lua_typename(L, t), luaL_typename(L, -1));
             if (t == LUA_TNUMBER && !isfinite(lua_tonumber(L, -1)))     /* 1e999 reads as inf */
-                lfields_input_error(L, w, "%s.%s: must be a finite number", c->stem, key);
+                lfields_field_error(L, w, path, "%s: must be a finite number", path);
             lua_pushvalue(L, -2);
             lua_pushvalue(L, -2);
             lua_rawset(L, params);
