@@ -34,7 +34,6 @@
 #include "status.h"
 #include "vehicle_set.h"
 
-
 /* A message longer than this is cut; messages are one line anyway. */
 #define MSG_LEN 512
 /* Longest vector field (params: 4); anything longer is a user error. */
@@ -132,7 +131,6 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
     memcpy(raw, scn->name, sizeof raw);
     sandbox_escape_text(scn->name, sizeof scn->name, raw);
 }
-
 
 /* Raises an error naming the script and line that called the running C
  * function (lfields_where: the nearest Lua caller, also through pcall,

@@ -188,7 +188,6 @@ int lfields_input_message(lua_State *L, int idx)
     return 1;
 }
 
-
 /* ---- tables to structs ------------------------------------------------ */
 
 static int is_marked(lua_State *L, const void *key, int idx)
@@ -380,7 +379,6 @@ void lfields_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, voi
     lua_pop(L, 1);
 }
 
-
 void lfields_push(lua_State *L, const Field *fields, const void *base)
 {
     lua_newtable(L);
@@ -410,7 +408,6 @@ void lfields_push(lua_State *L, const Field *fields, const void *base)
         lua_setfield(L, -2, f->name);
     }
 }
-
 
 const char *lfields_where(lua_State *L)
 {

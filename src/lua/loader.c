@@ -283,7 +283,6 @@ static int loader_require(lua_State *L)
     return luaL_error(L, "require \"%s\": no %s " SEARCH_WHERE, name, rel);
 }
 
-
 /* Where a .lua controller name is looked for, in order. */
 static int find_plugin(const Script *s, const char *name, char *path, size_t len)
 {

@@ -19,7 +19,6 @@
 #include <lauxlib.h>
 #include <lualib.h>
 
-
 /* The time a call may take, per instruction of its budget: several times
  * what the VM needs for plain code, so only work hidden inside library
  * calls (string.rep, table.concat of huge strings) runs into it. */

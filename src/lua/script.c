@@ -24,7 +24,6 @@
 #include "script_state.h"
 #include "status.h"
 
-
 int script_status(const Script *s) { return s->status; }
 int script_nfiles(const Script *s) { return s->nfiles; }
 const char *script_file(const Script *s, int i) { return i >= 0 && i < s->nfiles ? s->files[i] : NULL; }
@@ -121,7 +120,6 @@ Ctrl *script_make_ctrl(Script *s, const Scenario *scn, const Model *m, const cha
     return c;
 }
 
-
 int script_set_text(Script *s, Scenario *scn, const char *assignment, char *err, size_t errlen)
 {
     char stem[SCENARIO_CTRL_NAME], section[SCENARIO_CTRL_NAME], msg[512];
@@ -140,7 +138,6 @@ int script_set_text(Script *s, Scenario *scn, const char *assignment, char *err,
     s->status = EXIT_INPUT;
     return EXIT_INPUT;
 }
-
 
 typedef struct VehicleCtx {
     const char *name;
