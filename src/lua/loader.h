@@ -37,6 +37,12 @@ int loader_protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, 
  * (sandbox_escape_text), newlines and tabs as spaces. */
 void loader_copy_line(char *dst, size_t len, const char *src);
 
+/* Sets s->tree from s->dir: the nearest of the scenario's folder and the
+ * folders above it (at most two up) that has plugins/, lua/ or scenarios/,
+ * so that a scenario names "plugins/skyhook.lua" as its tree lays it out,
+ * wherever the command runs from; "" when there is none. */
+void loader_find_tree(Script *s);
+
 /* Loads path into a new environment whose require uses the module table
  * at modules (0: a new one) and pushes the function.  The first file of a
  * load is the scenario the user named, which defines the folder a

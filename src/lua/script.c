@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <lauxlib.h>
 
@@ -94,14 +95,24 @@ static int load_protected(lua_State *L)
     return 0;
 }
 
+const char *script_find_scenario(const char *path, const char *data_dir, char *buf, size_t len)
+{
+    if (path[0] == '/' || access(path, R_OK) == 0 || !data_dir) return path;
+    int n = snprintf(buf, len, "%s/%s", data_dir, path);
+    return n > 0 && (size_t)n < len && access(buf, R_OK) == 0 ? buf : path;
+}
+
 int script_load_scenario(Script *s, const char *path, Scenario *scn, char *err, size_t errlen)
 {
     Scenario tmp;
+    char shipped[SCRIPT_PATH];
+    path = script_find_scenario(path, s->opts.data_dir, shipped, sizeof shipped);
     LoadCtx c = { s, path, &tmp };
     const char *slash = strrchr(path, '/');
     scenario_default(&tmp);
     snprintf(tmp.file, sizeof tmp.file, "%s", path);
-    snprintf(s->dir, sizeof s->dir, "%.*s", slash ? (int)(slash - path) : 0, path);
+    snprintf(s->dir, sizeof s->dir, "%.*s", slash ? (slash == path ? 1 : (int)(slash - path)) : 0, path);
+    loader_find_tree(s);
     s->nfiles = 0;
     s->program = s->ran = 0;
     int rc = loader_protect(s, s->L, load_protected, &c, 0, "to load a file", path, err, errlen);

@@ -33,6 +33,7 @@ typedef struct Script {
     int status;            /* of the last failure */
     double sim_s;          /* simulated time the state's cablab.run/road calls asked for */
     char dir[SCRIPT_PATH]; /* folder of the scenario file, "" for the current dir */
+    char tree[SCRIPT_PATH];/* the scenario's tree (loader_find_tree), "" when it has none */
     int nfiles;
     char files[SCRIPT_MAX_FILES][SCRIPT_PATH];
 } Script;
