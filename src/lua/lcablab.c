@@ -32,14 +32,9 @@
 #include "script_state.h"
 #include "sim.h"
 #include "status.h"
-#include "vehicle_set.h"
 
 /* A message longer than this is cut; messages are one line anyway. */
 #define MSG_LEN 512
-/* Longest vector field (params: 4); anything longer is a user error. */
-#define MAX_VEC 16
-/* Room for a rule table's names (7 x 7 short terms). */
-#define NAMES_LEN 2048
 /* cablab.road refuses to build more samples than this (80 MB of numbers). */
 #define ROAD_MAX_SAMPLES 2000000
 
@@ -51,12 +46,14 @@ static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *w
         return;
     }
     if (!lua_istable(L, -1))
-        lfields_field_error(L, where, "controllers", "controllers: expects a list of names, got %s", luaL_typename(L, -1));
+        lfields_field_error(L, where, "controllers", "controllers: expects a list of names, got %s",
+                            luaL_typename(L, -1));
     scn->ncontrollers = 0;
     lua_Integer n = (lua_Integer)lua_rawlen(L, -1);
     for (lua_Integer i = 1; i <= n; i++) {
         if (lua_rawgeti(L, -1, i) != LUA_TSTRING)
-            lfields_field_error(L, where, "controllers", "controllers[%d]: expects a name, got %s", (int)i, luaL_typename(L, -1));
+            lfields_field_error(L, where, "controllers", "controllers[%d]: expects a name, got %s", (int)i,
+                                luaL_typename(L, -1));
         if (scenario_add_controller(scn, lua_tostring(L, -1), err, sizeof err))
             lfields_field_error(L, where, "controllers", "%s", err);
         lua_pop(L, 1);
@@ -109,7 +106,8 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         }
         if (sec && *sec->name) {
             if (!lua_istable(L, -1))
-                lfields_field_error(L, where, key, "%s: expects a table of fields, got %s", key, luaL_typename(L, -1));
+                lfields_field_error(L, where, key, "%s: expects a table of fields, got %s", key,
+                                    luaL_typename(L, -1));
             snprintf(prefix, sizeof prefix, "%s.", key);
             if (vehicle) lfields_to_vehicle(L, -1, &scn->vehicle, NULL, NULL, where);
             else lfields_fill(L, -1, sec->fields, (char *)scn + sec->offset, prefix, where, NULL);

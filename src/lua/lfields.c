@@ -372,8 +372,8 @@ void lfields_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, voi
     lfields_fill(L, idx, params_fields, p, "vehicle.", where, not_params);
     if (lua_getfield(L, idx, VEHICLE_SET_META) != LUA_TNIL && meta) {
         if (!lua_istable(L, -1))
-            lfields_field_error(L, where, "vehicle." VEHICLE_SET_META, "vehicle.%s: expects a table of fields, got %s", VEHICLE_SET_META,
-                                luaL_typename(L, -1));
+            lfields_field_error(L, where, "vehicle." VEHICLE_SET_META, "vehicle.%s: expects a table of fields, got %s",
+                                VEHICLE_SET_META, luaL_typename(L, -1));
         lfields_fill(L, -1, meta, meta_base, "vehicle." VEHICLE_SET_META ".", where, NULL);
     }
     lua_pop(L, 1);
