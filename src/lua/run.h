@@ -3,7 +3,8 @@
  *
  * `cablab run`, `tune`, `bench`, the TUI and the tests open a scenario here,
  * step it, read its results and, for hot reload, load it again.  A Run owns
- * the Script the file was loaded in and the Sim built from it (sim_build).
+ * the Script the file was loaded in and the Sim built from it (run_build,
+ * runbuild.h: the run a program's cablab.run does too).
  *
  * Reload is a transaction: the file is loaded into a fresh Script and
  * everything the new version needs (the truck, controllers) is built off to
