@@ -4,8 +4,10 @@
 Every lab scenario runs headless; `cablab lab N` names a handout and a
 scenario that exist; `cablab lab N --answers` runs every question, each of
 whose numbers the handout asks, and draws the closing figure with --plot;
-the key is computed, so a changed parameter changes it; no question's run
-prints the same figures as another's (a question that changes nothing); and the copies
+every question of a key has its expected answer and its why; a question
+that changes another (its baseline) prints other figures than it, and no
+two questions print the same figures (a question that changes nothing);
+the key is computed, so a changed parameter changes it; and the copies
 that labs 3 and 4 ask the student to make run from another directory.
 Usage: test_labs.py CABLAB (run from the source root).
 """
@@ -38,14 +40,51 @@ SAYS_WHAT_RAN = re.compile(r"^(\$ |overrides:|road:|--|cablab |# )|step time")
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 
+KEY_LINE = re.compile(r"^(baseline|expected|why):", re.M)
+
+
+def split_key(section):
+    """A question's section: what its command printed, and its key (from the first key line on)."""
+    m = KEY_LINE.search(section)
+    return (section[:m.start()], section[m.start():]) if m else (section, "")
+
+
 def figures(section):
-    lines = section.splitlines()[1:]   # the question's own line
+    lines = split_key(section)[0].splitlines()[1:]   # the question's own line
     out = []
     for k, line in enumerate(lines):
         if SAYS_WHAT_RAN.search(line) or (k and lines[k - 1].startswith("$ cablab run")):
             continue
         out += ["%.4g" % float(x) for x in NUMBER.findall(line)]
     return out
+
+
+def sections(key):
+    """(heading, section) of every question of a key but the figure."""
+    out = []
+    for section in re.split(r"^== ", key, flags=re.M)[1:]:
+        heading = section.split("\n", 1)[0]
+        if not heading.startswith("figure"):
+            out.append((heading, section))
+    return out
+
+
+def key_faults(key):
+    """The questions without an expected answer or a why, and those whose run prints the figures of its baseline."""
+    faults = []
+    heads = sections(key)
+    for heading, section in heads:
+        part = split_key(section)[1]
+        if not re.search(r"^expected: \S", part, re.M) or not re.search(r"^why: +\S", part, re.M):
+            faults.append("%s: no expected/why" % heading)
+        m = re.search(r"^baseline: (.+)$", part, re.M)
+        if m:
+            base = [sec for h, sec in heads if h.startswith(m.group(1))]
+            if not base:
+                faults.append("%s: its baseline %s is not in the key" % (heading, m.group(1)))
+            elif figures(base[0]) == figures(section):
+                faults.append("%s: the same figures as its baseline %s" % (heading, m.group(1)))
+    return faults
 
 
 def same_figures(key):
@@ -87,6 +126,11 @@ with tempfile.TemporaryDirectory() as tmp:
         missing = [q for q in qs if "**%s**" % q not in text]
         check(not missing, "lab %d: the handout asks every question the key answers (missing %s)" % (n, missing))
         check("--plot" in text.split("**Figure.**")[-1], "lab %d: the handout ends with its --plot figure" % n)
+        faults = key_faults(key.stdout)
+        check(not faults, "lab %d: every question has its expected answer and why, and differs from its baseline %s"
+              % (n, faults))
+        nbase = len(re.findall(r"^baseline: ", key.stdout, re.M))
+        check(nbase >= 1, "lab %d: %d questions compared with a baseline" % (n, nbase))
         same = same_figures(key.stdout)
         check(not same, "lab %d: every question's run differs from the questions before it (the same figures: %s)"
               % (n, same))
@@ -103,14 +147,18 @@ with tempfile.TemporaryDirectory() as tmp:
 
     check(heave_mode(heavy) < heave_mode(plain), "lab 1 key: a heavier cab lowers the heave mode (%.3f -> %.3f Hz)"
           % (heave_mode(plain), heave_mode(heavy)))
-    # the run tables list the overrides they ran with: not a question of their own
+    # the headings and the run tables list the overrides they ran with: not a question of their own
     def questions(text):
-        return [l for l in text.splitlines() if not l.startswith("overrides:")]
+        return [re.sub(r" \(.*\)$", "", l) for l in text.splitlines() if l.startswith("== ")]
 
     check(len(questions(plain)) == len(questions(heavy)) and plain != heavy, "lab 1 key: same questions, other figures")
-    light = cablab("lab", "1", "--answers", "--set", "vehicle.cab_mass=1100").stdout
-    check(not same_figures(light), "lab 1 key with a teacher's cab mass: 1.2's own heavier cab still wins (%s)"
-          % same_figures(light))
+    for mass in ("1100", "1200"):
+        light = cablab("lab", "1", "--answers", "--set", "vehicle.cab_mass=" + mass).stdout
+        check(not same_figures(light) and not key_faults(light),
+              "lab 1 key with a teacher's cab of %s kg: 1.2's cab is heavier still (%s %s)"
+              % (mass, same_figures(light), key_faults(light)))
+        check("(vehicle.cab_mass=%s, vehicle.cab_mass=%g)" % (mass, 1.2 * float(mass)) in light,
+              "lab 1 key: 1.2's heading says what ran, the teacher's cab and its own")
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
     # lab 5.3's tally of the heave inputs over the seven terms: every row is

@@ -4,7 +4,7 @@
 --   cablab run scenarios/labs/lab1_passive.lua
 --   cablab frf scenarios/labs/lab1_passive.lua --plot lab1_frf.png
 return cablab.scenario {
-  name = "Lab 1: the passive truck, class A at 10 m/s",
+  name = "Lab 1: the passive truck",
   duration = 20, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
   controllers = { "passive" },

@@ -3,7 +3,7 @@
 --   cablab run scenarios/labs/lab2_roads.lua --set road.speed=20
 --   cablab psd scenarios/labs/lab2_roads.lua --set road.coherence=independent
 return cablab.scenario {
-  name = "Lab 2: class B road at 10 m/s",
+  name = "Lab 2: the passive truck on ISO 8608 roads",
   duration = 30, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "B", speed = 10, seed = 1, coherence = "pade" },
   controllers = { "passive" },

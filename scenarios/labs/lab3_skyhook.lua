@@ -2,7 +2,7 @@
 --   cablab run scenarios/labs/lab3_skyhook.lua
 --   cablab run scenarios/labs/lab3_skyhook.lua --set actuator.mode=active --set actuator.f_max=2000
 return cablab.scenario {
-  name = "Lab 3: skyhook on class A at 10 m/s",
+  name = "Lab 3: skyhook and the semi-active band",
   duration = 20, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },

@@ -4,7 +4,7 @@
 --   cablab run scenarios/labs/lab4_pid.lua --set pid.kp=6000,1500,3000
 --   cablab tune scenarios/labs/lab4_pid.lua --controller pid --set duration=5 --evaluations 20
 return cablab.scenario {
-  name = "Lab 4: PID on class A at 10 m/s",
+  name = "Lab 4: PID by hand and by cablab tune",
   duration = 15, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },

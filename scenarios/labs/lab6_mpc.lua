@@ -3,7 +3,7 @@
 --   cablab run scenarios/labs/lab6_mpc.lua --set mpc.horizon=10
 --   cablab run scenarios/labs/lab6_mpc.lua --set mpc.band_horizon=false
 return cablab.scenario {
-  name = "Lab 6: MPC on class A at 10 m/s",
+  name = "Lab 6: MPC against skyhook",
   duration = 10, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },

@@ -1,147 +1,46 @@
 /*
  * cmd_lab.c -- `cablab lab N`: where a lab starts, and its answer key.
  *
- * A lab is a list of steps, each a question of the handout and the cablab
- * command that answers it.  `cablab lab N` prints the handout, the scenario
- * and the first commands; `--answers` runs every step in this process,
- * through the same command functions a user calls, and prints what they
- * print.  So the key is computed, never stored: after a teacher changes the
- * lab's scenario, or passes --set (given to every step that runs the lab's
- * scenario, and its vehicle settings to `modes`), the key follows.  The
- * closing figure of each lab is its last step, drawn when --plot names a
- * file.  Lab 5's rule surface is drawn here, from the fuzzy system of the
- * lab's scenario, and here its heave inputs are counted over the terms
- * during a run (how often the scheduling sees anything but ZE).
+ * The labs are the table of lab_table.c.  `cablab lab N` prints the
+ * handout, the scenario and the first commands; `--answers` runs every
+ * step in this process, through the same command functions a user calls,
+ * prints what they print, and then the step's key: the expected answer
+ * and why, from the numbers of the run (its --json document, run first
+ * where the command has one) and of its baseline's run.  So the key is
+ * computed, never stored: after a teacher changes the lab's scenario, or
+ * passes --set (given to every step that runs the lab's scenario, and its
+ * vehicle settings to `modes`), the key follows.  The closing figure of
+ * each lab is its last step, drawn when --plot names a file.  Lab 5's rule
+ * surface is drawn here, from the fuzzy system of the lab's scenario, and
+ * here its heave inputs are counted over the terms during a run (how often
+ * the scheduling sees anything but ZE).
  */
+#include <assert.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "fuzzy.h"
+#include "lab.h"
 #include "pid.h"
 #include "plot.h"
 #include "run.h"
 
-/* Which of the teacher's --set a step takes. */
-typedef enum { SETS_NONE, SETS_ALL, SETS_VEHICLE } SetsUse;
-
-#define STEP_MAX_ARGS 24   /* lab 6's tune steps: 22 words and the NULL */
-#define LAB_MAX_STEPS 9
-
-/* In args: "@S" is the lab's scenario, "@D/..." a path in the data dir,
- * "@P" the --plot file. */
-typedef struct Step {
-    const char *question;
-    const char *args[STEP_MAX_ARGS];   /* the command and its arguments, NULL-ended */
-    SetsUse sets;
-} Step;
-
-typedef struct Lab {
-    const char *title, *handout, *scenario;
-    Step steps[LAB_MAX_STEPS];         /* the last one with "@P" is the figure */
-} Lab;
-
 static int cmd_surface(int argc, char **argv);
 static int cmd_terms(int argc, char **argv);
 
-/* Lab 6's trade between the axes: the MPC tuned on one axis against skyhook. */
-#define TRADE_STEP(axis)                                                                              \
-    "tune", "@S", "--controller", "mpc", "--reference", "plugins/skyhook.lua", "--axes", axis,      \
-        "--objective", "max", "--param", "mpc.q_acc", "--param", "mpc.q_vel=50,50,50", "--param", \
-        "mpc.r", "--set", "duration=5", "--set", "mpc.resolve=0.001", "--evaluations", "30"
-
-static const Lab lab_table[] = {
-    { "the passive truck, its modes and frequency response", "docs/labs/lab1.md",
-      "scenarios/labs/lab1_passive.lua", {
-        { "1.1 the ten modes", { "modes" }, SETS_VEHICLE },
-        { "1.2 a heavier cab", { "modes", "--set", "vehicle.cab_mass=1200" }, SETS_VEHICLE },
-        { "1.3 responses to all four wheels in phase", { "frf" }, SETS_VEHICLE },
-        { "1.4 the same at the scenario's speed, rear wheels delayed", { "frf", "@S" }, SETS_ALL },
-        { "1.5 the passive ride on class A", { "run", "@S" }, SETS_ALL },
-        { "figure: frequency responses", { "frf", "@S", "--plot", "@P" }, SETS_ALL },
-    } },
-    { "ISO 8608 roads, PSD, speed and the left/right coherence", "docs/labs/lab2.md",
-      "scenarios/labs/lab2_roads.lua", {
-        { "2.1 the spatial PSD of a class B road against its line",
-          { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "1", "--psd" }, SETS_NONE },
-        { "2.1 the same road class, another seed: the scatter of the estimate",
-          { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "2", "--psd" }, SETS_NONE },
-        { "2.2 the passive ride at 10 m/s", { "run", "@S" }, SETS_ALL },
-        { "2.3 at 20 m/s", { "run", "@S", "--set", "road.speed=20" }, SETS_ALL },
-        { "2.4 right track independent of the left", { "run", "@S", "--set", "road.coherence=independent" },
-          SETS_ALL },
-        { "2.4 coherence falling with wavelength", { "run", "@S", "--set", "road.coherence=wavelength" },
-          SETS_ALL },
-        { "2.5 where in frequency the cab moves", { "psd", "@S" }, SETS_ALL },
-        { "figure: the road against the ISO classes",
-          { "road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "1", "--plot", "@P" },
-          SETS_NONE },
-    } },
-    { "skyhook and the semi-active band", "docs/labs/lab3.md", "scenarios/labs/lab3_skyhook.lua", {
-        { "3.1 passive against the clipped skyhook", { "run", "@S" }, SETS_ALL },
-        { "3.2 the skyhook gain swept, with the clipped fraction", { "run", "@D/lua/lab_skyhook_sweep.lua" },
-          SETS_NONE },
-        { "3.3 an ideal active force instead of the damper",
-          { "run", "@S", "--set", "actuator.mode=active", "--set", "actuator.f_max=2000" }, SETS_ALL },
-        { "3.4 a wider band at the soft end alone", { "run", "@S", "--set", "actuator.soft=0.05" }, SETS_ALL },
-        { "3.4 a wider band at the hard end alone", { "run", "@S", "--set", "actuator.hard=5" }, SETS_ALL },
-        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
-    } },
-    { "PID tuning by hand and by cablab tune", "docs/labs/lab4.md", "scenarios/labs/lab4_pid.lua", {
-        { "4.1 the gains of the scenario", { "run", "@S" }, SETS_ALL },
-        { "4.2 by hand: the built-in starting gains", { "run", "@S", "--set", "pid.kp=6000,1500,3000", "--set",
-                                                        "pid.kd=50,10,20" }, SETS_ALL },
-        { "4.3 by the optimiser (worst axis, 20 short runs)",
-          { "tune", "@S", "--controller", "pid", "--objective", "max", "--set", "duration=5", "--evaluations",
-            "20" }, SETS_ALL },
-        { "4.4 the same gains on a rougher road, slower",
-          { "run", "@S", "--set", "road.class=B", "--set", "road.speed=5" }, SETS_ALL },
-        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
-    } },
-    { "fuzzy PID and its rule surface", "docs/labs/lab5.md", "scenarios/labs/lab5_fuzzy.lua", {
-        { "5.1 the gain changes at the term centres (heave)", { "surface", "@S" }, SETS_ALL },
-        { "5.2 fuzzy PID against PID from the same K0", { "run", "@S" }, SETS_ALL },
-        { "5.3 where the heave inputs lie among the terms", { "terms", "@S" }, SETS_ALL },
-        { "5.3 the same with the input ranges doubled",
-          { "terms", "@S", "--set", "fuzzy_pid.ranges_heave=2,0.2,400,20,4" }, SETS_ALL },
-        { "5.3 the heave output ranges ten times the paper's",
-          { "run", "@S", "--set", "fuzzy_pid.ranges_heave=1,0.1,4000,200,40" }, SETS_ALL },
-        { "5.4 where in frequency the scheduling acts", { "psd", "@S" }, SETS_ALL },
-        { "figure: the rule surfaces dKp, dKi, dKd of heave", { "surface", "@S", "--plot", "@P" }, SETS_ALL },
-    } },
-    { "MPC weights, horizon and constraints", "docs/labs/lab6.md", "scenarios/labs/lab6_mpc.lua", {
-        { "6.1 MPC against skyhook", { "run", "@S" }, SETS_ALL },
-        { "6.2 a shorter horizon", { "run", "@S", "--set", "mpc.horizon=10" }, SETS_ALL },
-        { "6.3 the band known at the first step only", { "run", "@S", "--set", "mpc.band_horizon=false" },
-          SETS_ALL },
-        { "6.4 a weight on cab velocity too", { "run", "@S", "--set", "mpc.q_vel=50,50,50" }, SETS_ALL },
-        { "6.5 a travel limit every controller reaches, softened in the MPC",
-          { "run", "@S", "--set", "vehicle.mount_travel_max=0.003" }, SETS_ALL },
-        { "6.6 tuned for heave alone, re-solved every 1 ms", { TRADE_STEP("heave") }, SETS_ALL },
-        { "6.7 tuned for roll alone", { TRADE_STEP("roll") }, SETS_ALL },
-        { "6.8 the first move asked for as it is", { "run", "@S", "--set", "mpc.edge_request=false" }, SETS_ALL },
-        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
-    } },
-    { "your own controller in Lua", "docs/labs/lab7.md", "scenarios/labs/lab7_own.lua", {
-        { "7.1 mine.lua against skyhook", { "run", "@S" }, SETS_ALL },
-        { "7.2 twice the gain", { "run", "@S", "--set", "mine.gain=8000" }, SETS_ALL },
-        { "7.3 its gain by the optimiser",
-          { "tune", "@S", "--controller", "mine.lua", "--param", "mine.gain=4000", "--set", "duration=5",
-            "--evaluations", "12" }, SETS_ALL },
-        { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, SETS_ALL },
-    } },
-};
-#define NLABS (int)(sizeof lab_table / sizeof lab_table[0])
-
+/* The commands a step may run; json: it has a --json document. */
 static const struct {
     const char *name;
     int (*run)(int argc, char **argv);
+    int json;
 } step_commands[] = {
-    { "run", cmd_run }, { "modes", cmd_modes }, { "road", cmd_road }, { "frf", cmd_frf },
-    { "psd", cmd_psd }, { "tune", cmd_tune }, { "surface", cmd_surface },
-    { "terms", cmd_terms },
+    { "run", cmd_run, 1 },   { "modes", cmd_modes, 1 }, { "road", cmd_road, 0 },         { "frf", cmd_frf, 1 },
+    { "psd", cmd_psd, 0 },   { "tune", cmd_tune, 0 },   { "surface", cmd_surface, 0 }, { "terms", cmd_terms, 0 },
 };
 
 static const char usage[] =
@@ -149,54 +48,272 @@ static const char usage[] =
     "\n"
     "Lab N of the course (1-7): prints its handout, its scenario and the\n"
     "commands to start with.  --answers runs every question's command and\n"
-    "prints the answer key, computed by the program now: change the lab's\n"
-    "scenario, or pass --set (to every question that runs the scenario; its\n"
-    "vehicle.* settings also to `modes`), and the key follows.  --plot FILE\n"
-    "also draws the lab's closing figure (.png, .svg or .pdf).\n"
+    "prints the answer key, computed by the program now: each question's\n"
+    "output, then its expected answer and why, from the numbers of the run.\n"
+    "Change the lab's scenario, or pass --set (to every question that runs\n"
+    "the scenario; its vehicle.* settings also to `modes`), and the key\n"
+    "follows.  --plot FILE also draws the lab's closing figure (.png, .svg\n"
+    "or .pdf).\n"
     "\n"
     "  --answers       compute and print the answer key\n"
     "  --plot FILE     with --answers: the figure the student should have made\n"
     "  --set K=V       a scenario override for the key, e.g. vehicle.cab_mass=1100\n"
     "  -h, --help      this text\n";
 
-/* Expands one argument of a step; buf holds the result when it is a path. */
-static const char *expand(const char *arg, const Lab *lab, const char *data, const char *plot, char *buf,
-                          size_t len)
+/* ---- what the keys read ------------------------------------------------- */
+
+/* Width of the key's lines, and the indent of their continuations. */
+#define KEY_WIDTH 100
+#define KEY_INDENT 10
+
+static void key_line(const char *label, const char *fmt, va_list ap)
 {
-    if (strcmp(arg, "@S") == 0) snprintf(buf, len, "%s/%s", data, lab->scenario);
-    else if (strncmp(arg, "@D/", 3) == 0) snprintf(buf, len, "%s/%s", data, arg + 3);
-    else if (strcmp(arg, "@P") == 0) return plot;
-    else return arg;
-    return buf;
+    char text[4096];
+    vsnprintf(text, sizeof text, fmt, ap);
+    int col = printf("%-*s", KEY_INDENT, label);
+    for (const char *w = text; *w;) {
+        size_t n = strcspn(w, " ");
+        if (col > KEY_INDENT && col + (int)n + 1 > KEY_WIDTH) col = printf("\n%*s", KEY_INDENT, "") - 1;
+        else if (col > KEY_INDENT) col += printf(" ");
+        col += printf("%.*s", (int)n, w);
+        w += n + strspn(w + n, " ");
+    }
+    printf("\n");
 }
 
-static int is_figure(const Step *st)
+void lab_expect(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    key_line("expected:", fmt, ap);
+    va_end(ap);
+}
+
+void lab_why(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    key_line("why:", fmt, ap);
+    va_end(ap);
+}
+
+const Jv *lab_lane(const LabRun *r, const char *ctrl)
+{
+    const Jv *res = jv_get(&r->json, "results");
+    for (int i = 0; res && res->t == JV_ARR && i < res->n; i++) {
+        const char *name = jv_str(&res->items[i], "controller");
+        if (name && strcmp(name, ctrl) == 0) return &res->items[i];
+    }
+    return NULL;
+}
+
+double lab_num(const LabRun *r, const char *ctrl, const char *path)
+{
+    const Jv *v = r ? lab_lane(r, ctrl) : NULL;
+    char key[64];
+    for (const char *p = path; v && *p;) {
+        size_t n = strcspn(p, ".");
+        snprintf(key, sizeof key, "%.*s", (int)n, p);
+        v = jv_get(v, key);
+        p += n + (p[n] == '.');
+    }
+    return v && (v->t == JV_NUM || v->t == JV_BOOL) ? v->num : NAN;
+}
+
+double lab_text_num(const char *text, const char *after, const char **end)
+{
+    const char *at = text ? strstr(text, after) : NULL;
+    char *e = NULL;
+    double x = at ? strtod(at + strlen(after), &e) : NAN;
+    if (at && e == at + strlen(after)) x = NAN;
+    if (end) *end = at && !isnan(x) ? e : NULL;
+    return x;
+}
+
+/* ---- running a step ------------------------------------------------------- */
+
+/* The whole of file f as a string (its owner frees it); NULL when out of memory. */
+static char *slurp(FILE *f)
+{
+    long n = ftell(f);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    rewind(f);
+    if (s) s[fread(s, 1, (size_t)n, f)] = '\0';
+    return s;
+}
+
+/* Runs fn with stdout and stderr each into a temporary file, whose text is
+ * then *out and *err (the caller's to free).  The status of fn, or
+ * EXIT_INPUT with a message when the files could not be made. */
+static int capture(int (*fn)(int, char **), int argc, char **argv, char **out, char **err)
+{
+    FILE *f[2] = { tmpfile(), tmpfile() };
+    int saved[2] = { -1, -1 }, rc = EXIT_INPUT;
+    *out = *err = NULL;
+    fflush(stdout);
+    fflush(stderr);
+    for (int k = 0; k < 2; k++)
+        if (!f[k] || (saved[k] = dup(k + 1)) < 0 || dup2(fileno(f[k]), k + 1) < 0) goto restore;
+    rc = fn(argc, argv);
+restore:
+    fflush(stdout);
+    fflush(stderr);
+    for (int k = 0; k < 2; k++)
+        if (saved[k] >= 0) {
+            dup2(saved[k], k + 1);
+            close(saved[k]);
+        }
+    if (f[0] && f[1] && saved[1] >= 0) {
+        fseek(f[0], 0, SEEK_END);
+        fseek(f[1], 0, SEEK_END);
+        *out = slurp(f[0]);
+        *err = slurp(f[1]);
+    }
+    if (!*out || !*err) {
+        fprintf(stderr, "cablab lab: no room for a question's output (a temporary file or memory)\n");
+        rc = EXIT_INPUT;
+    }
+    for (int k = 0; k < 2; k++)
+        if (f[k]) fclose(f[k]);
+    return rc;
+}
+
+static int is_figure(const LabStep *st)
 {
     for (int k = 0; st->args[k]; k++)
         if (strcmp(st->args[k], "@P") == 0) return 1;
     return 0;
 }
 
-/* Runs one step with the teacher's sets; prints the command first. */
-static int lab_step(const Lab *lab, const Step *st, const char *data, const char *plot, char *const *sets,
-                    int nsets)
+/* What a step's arguments expand from. */
+typedef struct StepEnv {
+    const Lab *lab;
+    const char *data, *plot;
+    char *const *sets;       /* the teacher's */
+    int nsets;
+    const LabRun *runs;      /* the steps before */
+} StepEnv;
+
+static void add_arg(LabRun *r, int *argc, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* Appends one argument to r->argv (a copy). */
+static void add_arg(LabRun *r, int *argc, const char *fmt, ...)
 {
-    enum { MAX_ARGV = STEP_MAX_ARGS + 2 * CLI_MAX_SETS + 1 };
-    char paths[STEP_MAX_ARGS][1200];
-    char *argv[MAX_ARGV];
-    int argc = 0;
-    argv[argc++] = (char *)st->args[0];
-    /* the teacher's sets before the question's own, so that the last --set,
-     * the question's, wins: 1.2's heavier cab stays what 1.2 asks */
-    for (int k = 0; k < nsets && st->sets != SETS_NONE; k++) {
-        if (st->sets == SETS_VEHICLE && strncmp(sets[k], "vehicle.", 8) != 0) continue;
-        argv[argc++] = "--set";
-        argv[argc++] = sets[k];
+    char buf[1200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    r->argv[(*argc)++] = strdup(buf);
+}
+
+/* "KEY=@xF": F times KEY's value in the lab's scenario with the teacher's
+ * sets.  0, or a status with a message. */
+static int scale_arg(const StepEnv *e, const char *arg, LabRun *r, int *argc)
+{
+    char key[128], path[1200], err[512];
+    const char *at = strstr(arg, "=@x");
+    snprintf(key, sizeof key, "%.*s", (int)(at - arg), arg);
+    snprintf(path, sizeof path, "%s/%s", e->data, e->lab->scenario);
+    Scenario scn;
+    Script *script = NULL;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    int rc = run_load(path, &opts, e->sets, e->nsets, &script, &scn, err, sizeof err);
+    script_free(script);
+    const char *dot = strchr(key, '.');
+    char name[64];
+    snprintf(name, sizeof name, "%.*s", dot ? (int)(dot - key) : 0, key);
+    const ScenarioSection *sec = scenario_section(name);
+    const Field *fd = sec ? field_find(sec->fields, dot ? dot + 1 : key) : NULL;
+    double v = fd && !rc ? field_get_num(fd, (const char *)&scn + sec->offset) : NAN;
+    if (rc || isnan(v)) {
+        fprintf(stderr, "cablab lab: %s: %s\n", arg, rc ? err : "no such number in the scenario");
+        return rc ? rc : EXIT_INPUT;
     }
-    for (int k = 1; st->args[k]; k++)
-        argv[argc++] = (char *)expand(st->args[k], lab, data, plot, paths[k], sizeof paths[k]);
-    argv[argc] = NULL;
-    printf("\n== %s\n", st->question);
+    add_arg(r, argc, "%s=%.6g", key, v * atof(at + 3));
+    return 0;
+}
+
+/* "@TN": what step N's tune printed, "  NAME = { a, b },", as --set pairs
+ * of the tuned controller's section. */
+static void tuned_args(const StepEnv *e, int n, LabRun *r, int *argc)
+{
+    const LabRun *t = &e->runs[n - 1];
+    const char *ctrl = "";
+    for (int k = 0; t->argv[k] && t->argv[k + 1]; k++)
+        if (strcmp(t->argv[k], "--controller") == 0) ctrl = t->argv[k + 1];
+    const char *base = strrchr(ctrl, '/') ? strrchr(ctrl, '/') + 1 : ctrl;
+    int len = (int)strcspn(base, ".");
+    for (const char *l = t->out; l && *l; l += strcspn(l, "\n") + (l[strcspn(l, "\n")] == '\n')) {
+        char name[64], vals[512];
+        if (sscanf(l, " %63[a-z_0-9] = { %511[^}] }", name, vals) != 2 &&
+            sscanf(l, " %63[a-z_0-9] = %511[^,\n]", name, vals) != 2)
+            continue;
+        for (char *c = vals; *c; c++)
+            if (*c == ' ') memmove(c, c + 1, strlen(c)), c--;
+        add_arg(r, argc, "--set");
+        add_arg(r, argc, "%.*s.%s=%s", len, base, name, vals);
+    }
+}
+
+/* Expands step st into r->argv.  0, or a status with a message. */
+static int step_argv(const StepEnv *e, const LabStep *st, LabRun *r)
+{
+    enum { MAX_ARGV = LAB_STEP_MAX_ARGS + 2 * CLI_MAX_SETS + 2 };
+    int argc = 0, rc = 0;
+    r->argv = calloc(MAX_ARGV, sizeof(char *));
+    if (!r->argv) return EXIT_INPUT;
+    add_arg(r, &argc, "%s", st->args[0]);
+    /* the teacher's sets before the question's own, so that the last --set,
+     * the question's, wins */
+    for (int k = 0; k < e->nsets && st->sets != LAB_SETS_NONE; k++) {
+        if (st->sets == LAB_SETS_VEHICLE && strncmp(e->sets[k], "vehicle.", 8) != 0) continue;
+        add_arg(r, &argc, "--set");
+        add_arg(r, &argc, "%s", e->sets[k]);
+    }
+    for (int k = 1; st->args[k] && !rc && argc < MAX_ARGV - 2 * 8; k++) {
+        const char *a = st->args[k];
+        if (strcmp(a, "@S") == 0) add_arg(r, &argc, "%s/%s", e->data, e->lab->scenario);
+        else if (strncmp(a, "@D/", 3) == 0) add_arg(r, &argc, "%s/%s", e->data, a + 3);
+        else if (strcmp(a, "@P") == 0) add_arg(r, &argc, "%s", e->plot);
+        else if (strncmp(a, "@T", 2) == 0) tuned_args(e, atoi(a + 2), r, &argc);
+        else if (strstr(a, "=@x")) rc = scale_arg(e, a, r, &argc);
+        else add_arg(r, &argc, "%s", a);
+    }
+    for (int k = 0; k < argc; k++)
+        if (!r->argv[k]) rc = EXIT_INPUT;
+    return rc;
+}
+
+/* The lab's scenario with the step's --set values, for its key. */
+static void step_scenario(const StepEnv *e, LabRun *r)
+{
+    char *sets[CLI_MAX_SETS + 8], path[1200], err[512];
+    int n = 0;
+    for (int k = 0; r->argv[k] && r->argv[k + 1] && n < CLI_MAX_SETS + 8; k++)
+        if (strcmp(r->argv[k], "--set") == 0) sets[n++] = r->argv[k + 1];
+    snprintf(path, sizeof path, "%s/%s", e->data, e->lab->scenario);
+    Script *script = NULL;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    r->has_scn = run_load(path, &opts, sets, n, &script, &r->scn, err, sizeof err) == 0;
+    script_free(script);
+}
+
+/* Runs one step: its heading (the question and every --set it runs with),
+ * the command, what it prints, and its key.  Returns the command's status. */
+static int lab_step(const StepEnv *e, const LabStep *st, LabRun *r)
+{
+    int rc = step_argv(e, st, r), argc = 0;
+    if (rc) return rc;
+    char **argv = r->argv;
+    while (argv[argc]) argc++;
+    int nsets = 0;
+    printf("\n== %s", st->question);
+    for (int k = 0; k + 1 < argc; k++)
+        if (strcmp(argv[k], "--set") == 0) printf("%s%s", nsets++ ? ", " : " (", argv[k + 1]);
+    printf("%s\n", nsets ? ")" : "");
     /* surface and terms are no commands of their own: say what they compute */
     const char *what = strcmp(argv[0], "surface") == 0 ? "# fuzzy inference of the scenario's fuzzy_pid over (e, ec):"
                        : strcmp(argv[0], "terms") == 0 ? "# the scenario's fuzzy_pid lane, counted over its terms:"
@@ -204,14 +321,35 @@ static int lab_step(const Lab *lab, const Step *st, const char *data, const char
     printf("%s", what ? what : "$ cablab");
     for (int k = what ? 1 : 0; k < argc; k++) printf(" %s", argv[k]);
     printf("\n");
-    fflush(stdout);
-    for (size_t c = 0; c < sizeof step_commands / sizeof step_commands[0]; c++)
-        if (strcmp(argv[0], step_commands[c].name) == 0) {
-            int rc = step_commands[c].run(argc, argv);
-            fflush(stdout);
-            return rc;
+    size_t c = 0;
+    while (c < sizeof step_commands / sizeof step_commands[0] && strcmp(argv[0], step_commands[c].name)) c++;
+    assert(c < sizeof step_commands / sizeof step_commands[0]);
+    int (*fn)(int, char **) = step_commands[c].run;
+    if (st->key && step_commands[c].json && !st->text) {
+        char *out, *err;
+        argv[argc] = "--json";
+        rc = capture(fn, argc + 1, argv, &out, &err);
+        argv[argc] = NULL;
+        if (!rc && jv_read(out, &r->json)) {
+            fprintf(stderr, "cablab lab: %s --json printed no JSON document\n", argv[0]);
+            rc = EXIT_INPUT;
         }
-    return EXIT_INPUT;
+        if (rc) fputs(err ? err : "", stderr);
+        free(out);
+        free(err);
+        if (rc) return rc;
+    }
+    rc = capture(fn, argc, argv, &r->out, &r->err);
+    fputs(r->out ? r->out : "", stdout);
+    fputs(r->err ? r->err : "", stderr);
+    fflush(stdout);
+    if (rc || !st->key) return rc;
+    if (st->sets != LAB_SETS_NONE) step_scenario(e, r);
+    LabKey k = { r, st->base ? &e->runs[st->base - 1] : NULL, e->runs };
+    if (st->base) printf("baseline: %s\n", e->lab->steps[st->base - 1].question);
+    st->key(&k);
+    fflush(stdout);
+    return 0;
 }
 
 typedef struct LabArgs {
@@ -222,12 +360,24 @@ typedef struct LabArgs {
 } LabArgs;
 
 static const CliOpt options[] = {
-    { "N", CLI_WHOLE, .off = offsetof(LabArgs, n), .lo = 1, .hi = NLABS },
+    { "N", CLI_WHOLE, .off = offsetof(LabArgs, n), .lo = 1, .hi = 99 },
     { "--answers", CLI_FLAG, .off = offsetof(LabArgs, answers) },
     { "--plot", CLI_STR, .off = offsetof(LabArgs, plot) },
     { "--set", CLI_LIST, .off = offsetof(LabArgs, sets), .max = CLI_MAX_SETS, .count = offsetof(LabArgs, nsets) },
     { .kind = CLI_END },
 };
+
+static void free_runs(LabRun *runs)
+{
+    for (int k = 0; k < LAB_MAX_STEPS; k++) {
+        LabRun *r = &runs[k];
+        for (int j = 0; r->argv && r->argv[j]; j++) free(r->argv[j]);
+        free(r->argv);
+        free(r->out);
+        free(r->err);
+        jv_free(&r->json);
+    }
+}
 
 int cmd_lab(int argc, char **argv)
 {
@@ -235,7 +385,7 @@ int cmd_lab(int argc, char **argv)
     char err[256];
     int rc = cli_parse("lab", usage, options, argc, argv, &a);
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
-    if (!a.n) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", NLABS);
+    if (a.n < 1 || a.n > lab_count) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", lab_count);
     if (a.plot && !a.answers) return cli_fail("lab", "--plot draws the answer key's figure: give --answers too");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("lab", "%s", err);
 
@@ -243,7 +393,6 @@ int cmd_lab(int argc, char **argv)
     ScriptOpts o;
     script_opts_default(&o);
     const char *data = o.data_dir ? o.data_dir : ".";
-    char buf[1200];
     printf("Lab %d: %s\n", a.n, lab->title);
     printf("handout:   %s/%s\n", data, lab->handout);
     printf("scenario:  %s/%s\n", data, lab->scenario);
@@ -251,25 +400,33 @@ int cmd_lab(int argc, char **argv)
         printf("\nstart with:\n");
         for (int k = 0; k < 2 && lab->steps[k].question; k++) {
             printf("  cablab");
-            for (int j = 0; lab->steps[k].args[j]; j++)
-                printf(" %s", expand(lab->steps[k].args[j], lab, data, "FILE.png", buf, sizeof buf));
+            for (int j = 0; lab->steps[k].args[j]; j++) {
+                const char *arg = lab->steps[k].args[j];
+                if (strcmp(arg, "@S") == 0) printf(" %s/%s", data, lab->scenario);
+                else if (strncmp(arg, "@D/", 3) == 0) printf(" %s/%s", data, arg + 3);
+                else printf(" %s", arg);
+            }
             printf("    # %s\n", lab->steps[k].question);
         }
         printf("\nthe answer key, computed now: cablab lab %d --answers [--plot FILE.png]\n", a.n);
         return EXIT_OK;
     }
+    LabRun runs[LAB_MAX_STEPS];
+    memset(runs, 0, sizeof runs);
+    StepEnv env = { lab, data, a.plot, a.sets, a.nsets, runs };
     for (int k = 0; k < LAB_MAX_STEPS && lab->steps[k].question; k++) {
-        const Step *st = &lab->steps[k];
+        const LabStep *st = &lab->steps[k];
         if (is_figure(st) && !a.plot) {
             printf("\n== %s: cablab lab %d --answers --plot FILE.png draws it\n", st->question, a.n);
             continue;
         }
-        if ((rc = lab_step(lab, st, data, a.plot, a.sets, a.nsets))) {
+        if ((rc = lab_step(&env, st, &runs[k]))) {
             fprintf(stderr, "cablab lab: question \"%s\" failed with exit status %d\n", st->question, rc);
-            return rc;
+            break;
         }
     }
-    return EXIT_OK;
+    free_runs(runs);
+    return rc;
 }
 
 /* Grid points per input of the drawn surface: 12 k + 1 lands on every

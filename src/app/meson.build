@@ -18,6 +18,8 @@ app_src = files(
   'cmd_frf.c',
   'cmd_psd.c',
   'cmd_lab.c',
+  'lab_table.c',
+  'lab_linear.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [study_dep, tui_dep, threads_dep],
