@@ -393,8 +393,13 @@ static void key_coherence(const LabKey *k)
     LabRide l0 = ride(b, v, c0, LAB_FOLLOW_ALL, v), l1 = ride(r, v, c1, LAB_FOLLOW_ALL, v);
     static const char *const name[3] = { "pade", "independent", "wavelength" };
     char ch[512], cor0[160], cor1[160];
-    lab_expect("%s: %s.  The linear truck: heave x%.2f, pitch x%.2f, roll x%.2f.", name[c1],
-               rms_changes(ch, sizeof ch, b, "passive", r, "passive"), l1.rms[0] / l0.rms[0],
+    int most = 0;
+    for (int a = 1; a < 3; a++)
+        if (fabs(log(axis_rms(r, "passive", a) / axis_rms(b, "passive", a))) >
+            fabs(log(axis_rms(r, "passive", most) / axis_rms(b, "passive", most))))
+            most = a;
+    lab_expect("%s changes most.  %s: %s.  The linear truck: heave x%.2f, pitch x%.2f, roll x%.2f.",
+               axis_name[most], name[c1], rms_changes(ch, sizeof ch, b, "passive", r, "passive"), l1.rms[0] / l0.rms[0],
                l1.rms[1] / l0.rms[1], l1.rms[2] / l0.rms[2]);
     lab_why("heave is driven by the sum of the tracks, roll by their difference: in a band where their "
             "velocities correlate by rho, heave gets (1 + rho)/2 of the input power and roll (1 - rho)/2.  "
