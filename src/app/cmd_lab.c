@@ -11,9 +11,7 @@
  * passes --set (given to every step that runs the lab's scenario, and its
  * vehicle settings to `modes`), the key follows.  The closing figure of
  * each lab is its last step, drawn when --plot names a file.  Lab 5's rule
- * surface is drawn here, from the fuzzy system of the lab's scenario, and
- * here its heave inputs are counted over the terms during a run (how often
- * the scheduling sees anything but ZE).
+ * surface is drawn here, from the fuzzy system of the lab's scenario.
  */
 #include <assert.h>
 #include <math.h>
@@ -31,7 +29,6 @@
 #include "run.h"
 
 static int cmd_surface(int argc, char **argv);
-static int cmd_terms(int argc, char **argv);
 
 /* The commands a step may run; json: it has a --json document. */
 static const struct {
@@ -40,7 +37,7 @@ static const struct {
     int json;
 } step_commands[] = {
     { "run", cmd_run, 1 },   { "modes", cmd_modes, 1 }, { "road", cmd_road, 0 },         { "frf", cmd_frf, 1 },
-    { "psd", cmd_psd, 0 },   { "tune", cmd_tune, 0 },   { "surface", cmd_surface, 0 }, { "terms", cmd_terms, 0 },
+    { "psd", cmd_psd, 0 },   { "tune", cmd_tune, 0 },   { "surface", cmd_surface, 0 }, { "terms", lab_cmd_terms, 0 },
 };
 
 static const char usage[] =
@@ -520,80 +517,4 @@ static int cmd_surface(int argc, char **argv)
         return EXIT_INPUT;
     }
     return EXIT_OK;
-}
-
-/* How often the fuzzy PID's heave inputs lie nearest each term, counted
- * over the steps after settle: what the scheduling gets to act on. */
-typedef struct TermTally {
-    int lane;
-    double settle, range[2];              /* e, ec */
-    long n, nearest[2][FUZZY_NTERMS];
-} TermTally;
-
-static int tally_step(void *ud, Sim *sim)
-{
-    TermTally *t = ud;
-    if (sim_time(sim) < t->settle) return 0;
-    Sensors s;
-    sim_sensors(sim, sim_lane(sim, t->lane), &s);
-    const double x[2] = { -s.cab_vel[FUZZY_HEAVE], -s.cab_acc[FUZZY_HEAVE] };   /* as pid.c forms e, ec */
-    for (int v = 0; v < 2; v++) {
-        /* term centres at (k - 3) range / 3; beyond the range is the end term */
-        double k = fmin(fmax(round(3 * x[v] / t->range[v]), -3), 3) + 3;
-        t->nearest[v][(int)k]++;
-    }
-    t->n++;
-    return 0;
-}
-
-static const CliOpt terms_options[] = {
-    { .kind = CLI_GROUP, .off = 0, .group = cli_scenario_options },
-    { .kind = CLI_END },
-};
-
-static const char terms_usage[] = "usage (a step of cablab lab): terms SCENARIO [--set K=V]...\n";
-
-static int cmd_terms(int argc, char **argv)
-{
-    static const char *const term[FUZZY_NTERMS] = { "NB", "NM", "NS", "ZE", "PS", "PM", "PB" };
-    CliScenario sa = { .path = NULL };
-    char err[512];
-    Run *run = NULL;
-    int rc = cli_parse("lab", terms_usage, terms_options, argc, argv, &sa);
-    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
-    ScriptOpts opts;
-    script_opts_default(&opts);
-    if ((rc = run_open(&run, sa.path, &opts, sa.sets, sa.nsets, err, sizeof err))) {
-        fprintf(stderr, "cablab lab: %s\n", err);
-        goto done;
-    }
-    Sim *sim = run_sim(run);
-    TermTally t = { .lane = -1 };
-    for (int i = 0; sim && i < sim_nlanes(sim); i++)
-        if (strcmp(sim_lane(sim, i)->ctrl->name, "fuzzy_pid") == 0) t.lane = i;
-    if (t.lane < 0) {
-        fprintf(stderr, "cablab lab: %s runs no fuzzy_pid\n", sa.path);
-        rc = EXIT_INPUT;
-        goto done;
-    }
-    const FuzzyAxisCfg *ax = &((const FuzzyPidCfg *)scenario_ctrl_cfg_const(run_scenario(run), "fuzzy_pid"))
-                                  ->fuzzy.axis[FUZZY_HEAVE];
-    t.settle = run_scenario(run)->settle;
-    t.range[0] = ax->e_range, t.range[1] = ax->ec_range;
-    if ((rc = run_to_end(run, tally_step, &t))) {
-        fprintf(stderr, "cablab lab: %s\n", sim_error(sim));
-        goto done;
-    }
-    printf("share of the %ld steps after settle nearest each term, heave\n%-18s %5s", t.n, "", "range");
-    for (int k = 0; k < FUZZY_NTERMS; k++) printf(" %6s", term[k]);
-    printf("\n");
-    static const char *const input[2] = { "e  = -velocity", "ec = -acceleration" };
-    for (int v = 0; v < 2; v++) {
-        printf("%-18s %5.3g", input[v], t.range[v]);
-        for (int k = 0; k < FUZZY_NTERMS; k++) printf(" %5.1f%%", 100.0 * t.nearest[v][k] / (t.n ? t.n : 1));
-        printf("\n");
-    }
-done:
-    run_free(run);
-    return rc;
 }

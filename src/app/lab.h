@@ -7,7 +7,8 @@
  * answer is ("expected:") and why ("why:"), both from the numbers the
  * command printed, so the key follows the scenario and never goes stale.
  * cmd_lab.c runs the steps (the engine); lab_table.c holds the table and
- * its keys; lab_linear.c the linearised ride the lab 2 keys compare with.
+ * its keys; lab_linear.c the linearised ride the lab 2 keys compare with;
+ * lab_terms.c lab 5.3's count of the fuzzy inputs over the terms.
  *
  * Contract: everything here is read-only after the program starts; the
  * LabRuns a key reads belong to the engine, which frees them after the
@@ -79,6 +80,11 @@ double lab_num(const LabRun *r, const char *ctrl, const char *path);
 /* The number that follows the first occurrence of `after` in text, NAN
  * when there is none; *end (may be NULL) is where it ended. */
 double lab_text_num(const char *text, const char *after, const char **end);
+
+/* Lab 5.3's step `terms SCENARIO [--set K=V]...`: the shares of the run's
+ * steps whose fuzzy_pid heave inputs lie nearest each term (lab_terms.c).
+ * An exit status; a message on stderr when it fails. */
+int lab_cmd_terms(int argc, char **argv);
 
 /* The linearised truck's cab RMS on the scenario's ISO 8608 road (lab_linear.c). */
 typedef struct LabRide {

@@ -20,6 +20,7 @@ app_src = files(
   'cmd_lab.c',
   'lab_table.c',
   'lab_linear.c',
+  'lab_terms.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [study_dep, tui_dep, threads_dep],
