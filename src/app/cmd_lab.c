@@ -191,33 +191,47 @@ typedef struct StepEnv {
     const LabRun *runs;      /* the steps before */
 } StepEnv;
 
+/* Room in a step's argv: its own words, the teacher's sets, what "@TN"
+ * adds (a tuned controller's few vectors), --json and the NULL. */
+#define STEP_ARGV (LAB_STEP_MAX_ARGS + 2 * CLI_MAX_SETS + 2 * 8 + 2)
+
 static void add_arg(LabRun *r, int *argc, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
-/* Appends one argument to r->argv (a copy). */
+/* Appends one argument to r->argv (a copy; NULL when out of memory, which
+ * step_argv checks). */
 static void add_arg(LabRun *r, int *argc, const char *fmt, ...)
 {
     char buf[1200];
     va_list ap;
+    assert(*argc < STEP_ARGV - 2);
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
     va_end(ap);
     r->argv[(*argc)++] = strdup(buf);
 }
 
+/* The lab's scenario with the assignments sets.  0, or a status with a message. */
+static int load_lab(const StepEnv *e, char *const *sets, int nsets, Scenario *scn, char *err, size_t errlen)
+{
+    char path[1200];
+    Script *script = NULL;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    snprintf(path, sizeof path, "%s/%s", e->data, e->lab->scenario);
+    int rc = run_load(path, &opts, sets, nsets, &script, scn, err, errlen);
+    script_free(script);
+    return rc;
+}
+
 /* "KEY=@xF": F times KEY's value in the lab's scenario with the teacher's
  * sets.  0, or a status with a message. */
 static int scale_arg(const StepEnv *e, const char *arg, LabRun *r, int *argc)
 {
-    char key[128], path[1200], err[512];
+    char key[128], err[512];
     const char *at = strstr(arg, "=@x");
     snprintf(key, sizeof key, "%.*s", (int)(at - arg), arg);
-    snprintf(path, sizeof path, "%s/%s", e->data, e->lab->scenario);
     Scenario scn;
-    Script *script = NULL;
-    ScriptOpts opts;
-    script_opts_default(&opts);
-    int rc = run_load(path, &opts, e->sets, e->nsets, &script, &scn, err, sizeof err);
-    script_free(script);
+    int rc = load_lab(e, e->sets, e->nsets, &scn, err, sizeof err);
     const char *dot = strchr(key, '.');
     char name[64];
     snprintf(name, sizeof name, "%.*s", dot ? (int)(dot - key) : 0, key);
@@ -236,6 +250,7 @@ static int scale_arg(const StepEnv *e, const char *arg, LabRun *r, int *argc)
  * of the tuned controller's section. */
 static void tuned_args(const StepEnv *e, int n, LabRun *r, int *argc)
 {
+    assert(n >= 1 && n <= LAB_MAX_STEPS && e->runs[n - 1].out);   /* a tune that ran before */
     const LabRun *t = &e->runs[n - 1];
     const char *ctrl = "";
     for (int k = 0; t->argv[k] && t->argv[k + 1]; k++)
@@ -257,9 +272,8 @@ static void tuned_args(const StepEnv *e, int n, LabRun *r, int *argc)
 /* Expands step st into r->argv.  0, or a status with a message. */
 static int step_argv(const StepEnv *e, const LabStep *st, LabRun *r)
 {
-    enum { MAX_ARGV = LAB_STEP_MAX_ARGS + 2 * CLI_MAX_SETS + 2 };
     int argc = 0, rc = 0;
-    r->argv = calloc(MAX_ARGV, sizeof(char *));
+    r->argv = calloc(STEP_ARGV, sizeof(char *));
     if (!r->argv) return EXIT_INPUT;
     add_arg(r, &argc, "%s", st->args[0]);
     /* the teacher's sets before the question's own, so that the last --set,
@@ -269,7 +283,7 @@ static int step_argv(const StepEnv *e, const LabStep *st, LabRun *r)
         add_arg(r, &argc, "--set");
         add_arg(r, &argc, "%s", e->sets[k]);
     }
-    for (int k = 1; st->args[k] && !rc && argc < MAX_ARGV - 2 * 8; k++) {
+    for (int k = 1; st->args[k] && !rc; k++) {
         const char *a = st->args[k];
         if (strcmp(a, "@S") == 0) add_arg(r, &argc, "%s/%s", e->data, e->lab->scenario);
         else if (strncmp(a, "@D/", 3) == 0) add_arg(r, &argc, "%s/%s", e->data, a + 3);
@@ -283,19 +297,16 @@ static int step_argv(const StepEnv *e, const LabStep *st, LabRun *r)
     return rc;
 }
 
-/* The lab's scenario with the step's --set values, for its key. */
+/* The lab's scenario with the step's --set values, for its key (which
+ * prints NAN for what it cannot read when this fails). */
 static void step_scenario(const StepEnv *e, LabRun *r)
 {
-    char *sets[CLI_MAX_SETS + 8], path[1200], err[512];
+    char *sets[STEP_ARGV / 2], err[512];
     int n = 0;
-    for (int k = 0; r->argv[k] && r->argv[k + 1] && n < CLI_MAX_SETS + 8; k++)
+    for (int k = 0; r->argv[k] && r->argv[k + 1]; k++)
         if (strcmp(r->argv[k], "--set") == 0) sets[n++] = r->argv[k + 1];
-    snprintf(path, sizeof path, "%s/%s", e->data, e->lab->scenario);
-    Script *script = NULL;
-    ScriptOpts opts;
-    script_opts_default(&opts);
-    r->has_scn = run_load(path, &opts, sets, n, &script, &r->scn, err, sizeof err) == 0;
-    script_free(script);
+    r->has_scn = load_lab(e, sets, n, &r->scn, err, sizeof err) == 0;
+    if (!r->has_scn) fprintf(stderr, "cablab lab: the key reads the scenario: %s\n", err);
 }
 
 /* Runs one step: its heading (the question and every --set it runs with),
@@ -357,7 +368,7 @@ typedef struct LabArgs {
 } LabArgs;
 
 static const CliOpt options[] = {
-    { "N", CLI_WHOLE, .off = offsetof(LabArgs, n), .lo = 1, .hi = 99 },
+    { "N", CLI_WHOLE, .off = offsetof(LabArgs, n), .lo = 1, .hi = LAB_COUNT },
     { "--answers", CLI_FLAG, .off = offsetof(LabArgs, answers) },
     { "--plot", CLI_STR, .off = offsetof(LabArgs, plot) },
     { "--set", CLI_LIST, .off = offsetof(LabArgs, sets), .max = CLI_MAX_SETS, .count = offsetof(LabArgs, nsets) },
@@ -382,7 +393,7 @@ int cmd_lab(int argc, char **argv)
     char err[256];
     int rc = cli_parse("lab", usage, options, argc, argv, &a);
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
-    if (a.n < 1 || a.n > lab_count) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", lab_count);
+    if (!a.n) return cli_fail("lab", "which lab? 1-%d, e.g. cablab lab 1", LAB_COUNT);
     if (a.plot && !a.answers) return cli_fail("lab", "--plot draws the answer key's figure: give --answers too");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("lab", "%s", err);
 

@@ -62,8 +62,9 @@ typedef struct Lab {
     LabStep steps[LAB_MAX_STEPS];          /* the last one with "@P" is the figure */
 } Lab;
 
-extern const Lab lab_table[];
-extern const int lab_count;
+/* The labs of the course, lab N at N - 1 (its size checked where the table is). */
+#define LAB_COUNT 7
+extern const Lab lab_table[LAB_COUNT];
 
 /* The key's lines: "expected: ..." and "why: ...", wrapped to the terminal
  * width the rest of the key keeps. */

@@ -555,10 +555,14 @@ static void key_hard_end(const LabKey *k)
                fabs(ds) > fabs(dh) ? "soft" : "hard", axis_name[as], ds, axis_name[ah], dh,
                k->run->scn.actuator.hard, rms_changes(ch, sizeof ch, k->base, "skyhook", k->run, "skyhook"),
                lab_num(k->base, "skyhook", "clip_fraction"), lab_num(k->run, "skyhook", "clip_fraction"));
-    lab_why("the clipped fraction says where the requests lie: %.3f of them outside the band at the base, "
-            "%.3f with the wider soft end, %.3f with the wider hard end; an end helps by what it unclips.",
-            lab_num(k->base, "skyhook", "clip_fraction"), lab_num(soft, "skyhook", "clip_fraction"),
-            lab_num(k->run, "skyhook", "clip_fraction"));
+    double c0 = lab_num(k->base, "skyhook", "clip_fraction"), cs = lab_num(soft, "skyhook", "clip_fraction"),
+           chd = lab_num(k->run, "skyhook", "clip_fraction");
+    lab_why("the clipped fraction says where the requests lie: %.3f of the steps clipped with the scenario's "
+            "band; the wider soft end takes %.3f of them out of clipping, the wider hard end %.3f.  More of "
+            "the skyhook's requests fall %s (%s), so that end is the one to widen.", c0, c0 - cs, c0 - chd,
+            c0 - cs > c0 - chd ? "below the softest force the damper can give" : "beyond its hardest force",
+            c0 - cs > c0 - chd ? "when the mount moves against the cab's velocity the skyhook asks for nearly "
+                                 "nothing" : "the skyhook asks for more than the hard end when the cab moves fast");
 }
 
 /* ---- lab 4 ---------------------------------------------------------------- */
@@ -576,10 +580,11 @@ static void key_pid_file(const LabKey *k)
 
 static void key_pid_builtin(const LabKey *k)
 {
-    char ch[512], below[64];
-    int n = axes_below(below, sizeof below, k->base, "pid", k->run, "pid");
-    lab_expect("%s: the file's gains beat the built-in ones on %s (%d of 3).  The built-in gains: %s.",
-               n == 3 ? "yes" : "no", below, n, rms_changes(ch, sizeof ch, k->run, "passive", k->run, "pid"));
+    char ch[512], below[64], above[64];
+    axes_below(below, sizeof below, k->base, "pid", k->run, "pid");
+    axes_below(above, sizeof above, k->run, "pid", k->base, "pid");
+    lab_expect("the built-in gains: %s.  Against the file's gains they are worse on %s and better on %s.",
+               rms_changes(ch, sizeof ch, k->run, "passive", k->run, "pid"), below, above);
     lab_why("each loop's gains act on their own axis (kp[1] and kd[1] on pitch, ...), through the allocation "
             "to the four mounts; the built-in pitch kp %.4g against the file's %.4g leaves pitch %+.0f%% "
             "against passive instead of %+.0f%%.",
@@ -599,9 +604,18 @@ static void key_tune_pid(const LabKey *k)
     for (int a = 0; a < 3 && np == 3 && nd == 3; a++)
         snprintf(ch + strlen(ch), sizeof ch - strlen(ch), "%s%s kp x%.2g, kd x%.2g", a ? "; " : "", axis_name[a],
                  kp[a] / g->kp[a], kd[a] / g->kd[a]);
+    static const char *const gain[6] = { "heave kp", "pitch kp", "roll kp", "heave kd", "pitch kd", "roll kd" };
+    int up = 0, down = 0;
+    double x[6];
+    for (int a = 0; a < 3; a++) x[a] = kp[a] / g->kp[a], x[3 + a] = kd[a] / g->kd[a];
+    for (int i = 1; i < 6; i++) {
+        if (x[i] > x[up]) up = i;
+        if (x[i] < x[down]) down = i;
+    }
     lab_expect("J %.4f at the start (the built-in gains) -> %.4f tuned; per axis rms/passive heave %.3f, pitch "
-               "%.3f, roll %.3f.  The gains against the start: %s.", t.j0, t.j, t.rms[0] / t.ref[0],
-               t.rms[1] / t.ref[1], t.rms[2] / t.ref[2], ch);
+               "%.3f, roll %.3f.  The gains against the start: %s.  Up most: %s (x%.2g); down most: %s "
+               "(x%.2g).", t.j0, t.j, t.rms[0] / t.ref[0], t.rms[1] / t.ref[1], t.rms[2] / t.ref[2], ch, gain[up],
+               x[up], gain[down], x[down]);
     lab_why("e = -velocity, so kp is a skyhook damping of the axis: more of it brakes the cab's motion until "
             "the band clips it; ec = -acceleration, so kd adds apparent inertia, which lowers the mode's "
             "frequency but fights the semi-active band at every sign change; the optimiser drives down what "
@@ -698,10 +712,11 @@ static void key_fuzzy(const LabKey *k)
     const FuzzyPidCfg *f = scenario_ctrl_cfg_const(&k->run->scn, "fuzzy_pid");
     double dkp = f->fuzzy.axis[0].out_range[0], k0 = f->pid.kp[0];
     double d = pct(axis_rms(k->run, "fuzzy_pid", 0), axis_rms(k->run, "pid", 0));
-    lab_expect("fuzzy PID against PID, heave %+.2f%%, pitch %+.2f%%, roll %+.2f%%: %s.", d,
+    lab_expect("%s: fuzzy PID against PID, heave %+.2f%% (%.4f against %.4f m/s^2), pitch %+.2f%%, roll "
+               "%+.2f%%, within the %.1f%% that dKp can reach.", fabs(d) < 100 * dkp / k0 ? "yes" : "no", d,
+               axis_rms(k->run, "fuzzy_pid", 0), axis_rms(k->run, "pid", 0),
                pct(axis_rms(k->run, "fuzzy_pid", 1), axis_rms(k->run, "pid", 1)),
-               pct(axis_rms(k->run, "fuzzy_pid", 2), axis_rms(k->run, "pid", 2)),
-               fabs(d) < 1 ? "nearly the same" : d < 0 ? "the fuzzy PID is better" : "the fuzzy PID is worse");
+               pct(axis_rms(k->run, "fuzzy_pid", 2), axis_rms(k->run, "pid", 2)), 100 * dkp / k0);
     lab_why("dKp spans +-%.0f against K0's heave kp of %.0f: at most %.1f%% of the gain, so the scheduling "
             "can change the force by a few percent at most.", dkp, k0, 100 * dkp / k0);
 }
@@ -788,8 +803,13 @@ static void key_mpc(const LabKey *k)
                n == 3 ? "yes" : "not on every axis", below, n,
                rms_changes(ch, sizeof ch, k->run, "skyhook", k->run, "mpc"), lab_num(k->run, "mpc", "step_time_us.mean"),
                lab_num(k->run, "skyhook", "step_time_us.mean"));
-    lab_why("the MPC weighs the three axes by its q_acc and predicts the band over its horizon; where its "
-            "weights put less on an axis than the skyhook's damping does, it leaves that axis worse.");
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    lab_why("the MPC minimises the cab accelerations weighted by q_acc %.3g, %.3g, %.3g (heave, pitch, roll) "
+            "over %d steps of %.0f ms, the band known at every step; an axis its weights care less for than "
+            "the skyhook's damping does is left worse.  Solving a QP every %.0f ms costs %.0f times the "
+            "skyhook's step.", m->q_acc[0], m->q_acc[1], m->q_acc[2], m->horizon, 1e3 * m->ts,
+            1e3 * (m->resolve > 0 ? m->resolve : m->ts), lab_num(k->run, "mpc", "step_time_us.mean") /
+            lab_num(k->run, "skyhook", "step_time_us.mean"));
 }
 
 /* Against the baseline, lane mpc: what moved, and the step time. */
@@ -812,8 +832,10 @@ static void key_horizon(const LabKey *k)
     char why[512];
     snprintf(why, sizeof why, "%d steps of %.0f ms see %.0f ms ahead, %.2f of the cab heave period (%.2f s at "
              "%.2f Hz): the prediction ends before the motion it acts on turns, and the terminal weight has "
-             "to stand in for the rest; half the steps, about half the time per step.", m->horizon,
-             1e3 * m->ts, 1e3 * m->horizon * m->ts, m->horizon * m->ts * f, 1 / f, f);
+             "to stand in for the rest.  A QP of x%.2f the steps costs x%.2f the time per step.", m->horizon,
+             1e3 * m->ts, 1e3 * m->horizon * m->ts, m->horizon * m->ts * f, 1 / f, f,
+             (double)m->horizon / ((const MpcCfg *)scenario_ctrl_cfg_const(&k->base->scn, "mpc"))->horizon,
+             lab_num(k->run, "mpc", "step_time_us.mean") / lab_num(k->base, "mpc", "step_time_us.mean"));
     key_mpc_change(k, why);
 }
 
@@ -895,9 +917,9 @@ static void key_mine(const LabKey *k)
                "mine"), rms_changes(sk, sizeof sk, k->run, "passive", k->run, "skyhook"));
     double h = pct(axis_rms(k->run, "mine", 0), axis_rms(k->run, "passive", 0));
     lab_why("mine.lua asks all four mounts for one force against the cab's heave velocity, -gain v/4, less "
-            "the passive force: it puts a heave skyhook in place of the passive damping, so pitch and roll "
-            "lose theirs (pitch %+.0f%%, roll %+.0f%%), and heave is %s passive (%+.0f%%), where the skyhook "
-            "of the scenario, on every mount's own velocity, gets %+.0f%%.",
+            "the passive force: it puts a heave skyhook in place of the mounts' passive damping, so pitch "
+            "is left undamped (%+.0f%%) and roll %+.0f%%, and heave is %s passive (%+.0f%%), where the "
+            "skyhook of the scenario, on every mount's own velocity, gets %+.0f%%.",
             pct(axis_rms(k->run, "mine", 1), axis_rms(k->run, "passive", 1)),
             pct(axis_rms(k->run, "mine", 2), axis_rms(k->run, "passive", 2)), h < 0 ? "below" : "above", h,
             pct(axis_rms(k->run, "skyhook", 0), axis_rms(k->run, "passive", 0)));
@@ -916,9 +938,12 @@ static void key_mine_gain(const LabKey *k)
 static void key_tune_mine(const LabKey *k)
 {
     Tuned t = tuned(k->run);
-    lab_expect("gain %.0f (from 4000): J %.4f -> %.4f.", lab_text_num(k->run->out, "gain = ", NULL), t.j0, t.j);
-    lab_why("a Lua parameter is tuned like a built-in gain, in log space from its start value; J counts the "
-            "mean over the axes, and heave is the only one the gain moves.");
+    lab_expect("gain %.0f (from 4000): J %.4f -> %.4f; heave x%.3f, pitch x%.3f, roll x%.3f of passive.",
+               lab_text_num(k->run->out, "gain = ", NULL), t.j0, t.j, t.rms[0] / t.ref[0], t.rms[1] / t.ref[1],
+               t.rms[2] / t.ref[2]);
+    lab_why("a Lua parameter is tuned like a built-in gain, in log space from its start value.  J is the mean "
+            "of the three ratios: the gain buys heave (x%.3f) and roll at pitch's cost (x%.3f), since mine.lua "
+            "damps heave only.", t.rms[0] / t.ref[0], t.rms[1] / t.ref[1]);
 }
 
 /* ---- the table ------------------------------------------------------------- */
@@ -1028,4 +1053,4 @@ const Lab lab_table[] = {
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, LAB_SETS_ALL, 0, NULL, 0 },
     } },
 };
-const int lab_count = (int)(sizeof lab_table / sizeof lab_table[0]);
+_Static_assert(sizeof lab_table / sizeof lab_table[0] == LAB_COUNT, "LAB_COUNT is the number of labs");
