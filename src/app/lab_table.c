@@ -10,6 +10,7 @@
  * Runs are read from their --json documents; tune, road and the lab's own
  * steps have none, and their keys read the lines they print.
  */
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -821,7 +822,9 @@ static void key_mpc_change(const LabKey *k, const char *why)
     lab_expect("the MPC %s; better on %s, worse on %s; step time %.0f -> %.0f us.",
                rms_changes(ch, sizeof ch, k->base, "mpc", k->run, "mpc"), down, up,
                lab_num(k->base, "mpc", "step_time_us.mean"), lab_num(k->run, "mpc", "step_time_us.mean"));
-    lab_why("%s", why);
+    lab_why("%s  (The MPC's clipped fraction %.3f -> %.3f, its travel max %.2f -> %.2f mm.)", why,
+            lab_num(k->base, "mpc", "clip_fraction"), lab_num(k->run, "mpc", "clip_fraction"),
+            lab_num(k->base, "mpc", "mount_travel_max_mm"), lab_num(k->run, "mpc", "mount_travel_max_mm"));
 }
 
 static void key_horizon(const LabKey *k)
@@ -839,18 +842,30 @@ static void key_horizon(const LabKey *k)
     key_mpc_change(k, why);
 }
 
-static void key_band_horizon(const LabKey *k)
-{
-    key_mpc_change(k, "unconstrained after the first step, the MPC plans forces the damper cannot give later "
-                      "(pushing, or beyond the hard end), and its first move is chosen for that plan: it acts "
-                      "as if it were active, and the band then clips what it asked for.");
-}
+/* Why an MPC setting of lab 6 moves the ride, by the setting a step changes. */
+static const struct {
+    const char *set, *why;
+} mpc_why[] = {
+    { "mpc.band_horizon=", "unconstrained after the first step, the MPC plans forces the damper cannot give "
+                           "later (pushing, or beyond the hard end), and its first move is chosen for that "
+                           "plan: it acts as if it were active, and the band then clips what it asked for." },
+    { "mpc.q_vel=", "a weight on acceleration alone lets velocity drift; the cab's displacement and velocity "
+                    "are what make the next seconds' accelerations, so weighing velocity damps the mode itself, "
+                    "like the skyhook, at the price of the faster accelerations." },
+    { "mpc.edge_request=", "the request is held for the step: a mount whose velocity crosses zero during it "
+                           "sees the band move, and a request beyond the edge stays at the edge's new place, "
+                           "where one at the old edge falls inside the band, a different force." },
+};
 
-static void key_q_vel(const LabKey *k)
+/* 6.3, 6.4, 6.8: what the step's setting changed, and why (mpc_why). */
+static void key_mpc_setting(const LabKey *k)
 {
-    key_mpc_change(k, "a weight on acceleration alone lets velocity drift; the cab's displacement and velocity "
-                      "are what make the next seconds' accelerations, so weighing velocity damps the mode "
-                      "itself, like the skyhook, at the price of the faster accelerations.");
+    const char *why = NULL;
+    for (int i = 0; k->run->argv[i]; i++)
+        for (size_t w = 0; w < sizeof mpc_why / sizeof mpc_why[0]; w++)
+            if (strncmp(k->run->argv[i], mpc_why[w].set, strlen(mpc_why[w].set)) == 0) why = mpc_why[w].why;
+    assert(why);   /* a step of the table sets one of them */
+    key_mpc_change(k, why);
 }
 
 static void key_travel(const LabKey *k)
@@ -899,13 +914,6 @@ static void key_tune_trade(const LabKey *k)
     lab_why("heave is the mounts' sum, roll left against right: a mount that brakes heave while the cab rolls "
             "pushes the roll on, and the same four semi-active forces, each only braking its own mount, "
             "cannot do both at once.");
-}
-
-static void key_edge(const LabKey *k)
-{
-    key_mpc_change(k, "the request is held for the step: a mount whose velocity crosses zero during it sees "
-                      "the band move, and a request beyond the edge stays at the edge's new place, where one "
-                      "at the old edge falls inside the band, a different force.");
 }
 
 /* ---- lab 7 ---------------------------------------------------------------- */
@@ -1032,16 +1040,16 @@ const Lab lab_table[] = {
         { "6.1 MPC against skyhook", { "run", "@S" }, LAB_SETS_ALL, 0, key_mpc, 0 },
         { "6.2 a shorter horizon", { "run", "@S", "--set", "mpc.horizon=10" }, LAB_SETS_ALL, 1, key_horizon, 0 },
         { "6.3 the band known at the first step only", { "run", "@S", "--set", "mpc.band_horizon=false" },
-          LAB_SETS_ALL, 1, key_band_horizon, 0 },
+          LAB_SETS_ALL, 1, key_mpc_setting, 0 },
         { "6.4 a weight on cab velocity too", { "run", "@S", "--set", "mpc.q_vel=50,50,50" }, LAB_SETS_ALL, 1,
-          key_q_vel, 0 },
+          key_mpc_setting, 0 },
         { "6.5 a travel limit every controller reaches, softened in the MPC",
           { "run", "@S", "--set", "vehicle.mount_travel_max=0.003" }, LAB_SETS_ALL, 1, key_travel, 0 },
         { "6.6 tuned for heave alone, re-solved every 1 ms", { TRADE_STEP("heave") }, LAB_SETS_ALL, 0,
           key_tune_axis, 0 },
         { "6.7 tuned for roll alone", { TRADE_STEP("roll") }, LAB_SETS_ALL, 6, key_tune_trade, 0 },
         { "6.8 the first move asked for as it is", { "run", "@S", "--set", "mpc.edge_request=false" },
-          LAB_SETS_ALL, 1, key_edge, 0 },
+          LAB_SETS_ALL, 1, key_mpc_setting, 0 },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, LAB_SETS_ALL, 0, NULL, 0 },
     } },
     { "your own controller in Lua", "docs/labs/lab7.md", "scenarios/labs/lab7_own.lua", {
