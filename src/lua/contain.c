@@ -10,7 +10,9 @@
  *
  * The supervisor polls: the child's pidfd wakes it the moment the child
  * ends, and between ends it looks at the board and the child's CPU clock
- * every SUPERVISE_EVERY_S, which costs nothing next to a run.
+ * every SUPERVISE_EVERY_S, which costs nothing next to a run.  One round
+ * of it is contain_poll, so a parent with work of its own (the TUI) runs
+ * the same supervisor from its own loop.
  */
 #define _GNU_SOURCE     /* O_TMPFILE, strsignal */
 #include "contain.h"
@@ -81,14 +83,16 @@ void contain_publish_step(const char *ctrl, double t)
 
 /* ---- the child's side ---------------------------------------------------- */
 
-/* What a run needs, beyond openat (read only) and ioctl (terminal queries). */
+/* What a run needs, beyond openat (read only) and ioctl (terminal queries);
+ * poll, for a child that waits on a descriptor it inherited (the TUI's
+ * simulation on its command pipe). */
 static const char *const allowed[] = {
     "read", "readv", "pread64", "write", "writev", "pwrite64", "lseek", "close", "fstat", "newfstatat",
     "stat", "lstat", "statx", "access", "faccessat", "faccessat2", "readlink", "readlinkat", "getcwd",
     "fcntl", "dup", "mmap", "munmap", "mremap", "mprotect", "brk", "madvise", "futex", "clock_gettime",
     "clock_getres", "gettimeofday", "time", "nanosleep", "clock_nanosleep", "getpid", "gettid", "getrusage",
     "getrandom", "sched_yield", "getrlimit", "rt_sigaction", "rt_sigprocmask", "rt_sigreturn",
-    "sigaltstack", "exit", "exit_group", "restart_syscall", "uname", "sysinfo", NULL
+    "sigaltstack", "exit", "exit_group", "restart_syscall", "uname", "sysinfo", "poll", "ppoll", NULL
 };
 /* What would reach outside the child: refused by killing it. */
 static const char *const fatal[] = {
@@ -183,35 +187,13 @@ static void signal_limit(int sig, const ContainLimits *lim, ContainEnd *end)
         snprintf(end->limit, sizeof end->limit, "a crash in the C code a script called (a stack overflow?)");
 }
 
-static void supervise(pid_t pid, const ContainBoard *b, const ContainLimits *lim, ContainEnd *end)
+/* Where the child was when it ended: the board names a script and a
+ * controller only while one of their calls is under way; between calls
+ * they are the last ones, not the ones to blame. */
+static void take_board(ContainChild *c)
 {
-    clockid_t cpu;
-    int have_cpu = clock_getcpuclockid(pid, &cpu) == 0;
-    int pidfd = (int)syscall(SYS_pidfd_open, pid, 0);
-    int st = 0, killed = 0;
-    for (;;) {
-        pid_t r = waitpid(pid, &st, WNOHANG);
-        if (r == pid || (r < 0 && errno != EINTR)) break;
-        double dl = atomic_load_explicit(&b->deadline, memory_order_relaxed);
-        if (!killed && dl > 0 && mono_s() > dl + CONTAIN_GRACE_S) {
-            snprintf(end->why, sizeof end->why, "killed");
-            snprintf(end->limit, sizeof end->limit, "still running %.1f s past the time limit of its call",
-                     CONTAIN_GRACE_S);
-            killed = kill(pid, SIGKILL) == 0;
-        }
-        if (!killed && have_cpu && lim->cpu_s > 0 && cpu_of(cpu) > lim->cpu_s + CONTAIN_GRACE_S) {
-            snprintf(end->why, sizeof end->why, "killed");
-            snprintf(end->limit, sizeof end->limit, "its CPU time limit of %g s is used up", lim->cpu_s);
-            killed = kill(pid, SIGKILL) == 0;
-        }
-        struct pollfd p = { pidfd, POLLIN, 0 };
-        if (pidfd >= 0) poll(&p, 1, (int)(SUPERVISE_EVERY_S * 1e3));
-        else nanosleep(&(struct timespec){ 0, (long)(SUPERVISE_EVERY_S * 1e9) }, NULL);
-    }
-    if (pidfd >= 0) close(pidfd);
-    /* the board names a script and a controller only while one of their
-     * calls is under way; between calls they are the last ones, not the
-     * ones to blame */
+    const ContainBoard *b = c->board;
+    ContainEnd *end = &c->end;
     if (atomic_load(&b->deadline) > 0) {
         end->lane = atomic_load(&b->lane);
         end->t = b->t;
@@ -219,30 +201,60 @@ static void supervise(pid_t pid, const ContainBoard *b, const ContainLimits *lim
         memcpy(end->ctrl, b->ctrl, sizeof end->ctrl);
         end->who[sizeof end->who - 1] = end->ctrl[sizeof end->ctrl - 1] = 0;
     }
-    if (WIFEXITED(st) && !killed) {
+}
+
+int contain_poll(ContainChild *c)
+{
+    ContainEnd *end = &c->end;
+    if (!c->pid) return 1;
+    int st = 0;
+    pid_t r = waitpid(c->pid, &st, WNOHANG);
+    if (r == 0 || (r < 0 && errno == EINTR)) {
+        if (c->killed || c->trusted) return 0;
+        double dl = atomic_load_explicit(&c->board->deadline, memory_order_relaxed);
+        if (dl > 0 && mono_s() > dl + CONTAIN_GRACE_S) {
+            snprintf(end->why, sizeof end->why, "killed");
+            snprintf(end->limit, sizeof end->limit, "still running %.1f s past the time limit of its call",
+                     CONTAIN_GRACE_S);
+            c->killed = kill(c->pid, SIGKILL) == 0;
+        } else if (c->have_cpu && c->lim.cpu_s > 0 && cpu_of(c->cpu) > c->lim.cpu_s + CONTAIN_GRACE_S) {
+            snprintf(end->why, sizeof end->why, "killed");
+            snprintf(end->limit, sizeof end->limit, "its CPU time limit of %g s is used up", c->lim.cpu_s);
+            c->killed = kill(c->pid, SIGKILL) == 0;
+        }
+        return 0;
+    }
+    c->pid = 0;
+    take_board(c);
+    if (WIFEXITED(st) && !c->killed) {
         end->status = WEXITSTATUS(st);
-        return;
+        return 1;
     }
     end->killed = 1;
     end->status = EXIT_SCRIPT;
-    if (!killed && WIFSIGNALED(st)) signal_limit(WTERMSIG(st), lim, end);
+    if (!c->killed && WIFSIGNALED(st)) signal_limit(WTERMSIG(st), &c->lim, end);
+    return 1;
 }
 
-int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *reply, size_t reply_len,
-                ContainEnd *end)
+int contain_spawn(ContainChild *c, const ContainLimits *lim, ContainBody body, void *ud, size_t shared_len)
 {
-    memset(end, 0, sizeof *end);
-    end->lane = -1;
-    size_t size = sizeof(ContainBoard) + reply_len;
-    ContainBoard *b = mmap(NULL, size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    memset(c, 0, sizeof *c);
+    c->pidfd = -1;
+    if (lim) c->lim = *lim;
+    c->trusted = !lim;
+    c->end.lane = -1;
+    c->size = sizeof(ContainBoard) + shared_len;
+    ContainBoard *b = mmap(NULL, c->size, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (b == MAP_FAILED) return -1;
-    memset(b, 0, size);
+    memset(b, 0, c->size);
     atomic_store(&b->lane, -1);
-    void *shared_reply = b + 1;
+    c->board = b;
+    c->shared = b + 1;
     pid_t parent = getpid();
     pid_t pid = fork();
     if (pid < 0) {
-        munmap(b, size);
+        munmap(b, c->size);
+        c->board = NULL;
         return -1;
     }
     if (pid == 0) {
@@ -251,14 +263,45 @@ int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *repl
         /* a run outlives no supervisor: killed or interrupted, the parent
          * takes its child with it (and one that died before this line) */
         if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent) _exit(EXIT_SCRIPT);
-        if (contain_enter(lim)) fprintf(stderr, "cablab: cannot start the sandbox: %s\n", strerror(errno));
-        else rc = body(ud, shared_reply);
+        if (lim && contain_enter(lim))
+            fprintf(stderr, "cablab: cannot start the sandbox: %s\n", strerror(errno));
+        else rc = body(ud, c->shared);
         fflush(NULL);
         _exit(rc);     /* the parent's atexit handlers are the parent's */
     }
-    supervise(pid, b, lim, end);
-    if (reply_len) memcpy(reply, shared_reply, reply_len);
-    munmap(b, size);
+    c->pid = pid;
+    c->have_cpu = clock_getcpuclockid(pid, &c->cpu) == 0;
+    c->pidfd = (int)syscall(SYS_pidfd_open, pid, 0);
+    return 0;
+}
+
+void contain_release(ContainChild *c)
+{
+    if (c->pid) {
+        kill(c->pid, SIGKILL);
+        while (waitpid(c->pid, NULL, 0) < 0 && errno == EINTR) continue;
+        c->pid = 0;
+    }
+    if (c->pidfd >= 0) close(c->pidfd);
+    c->pidfd = -1;
+    if (c->board) munmap(c->board, c->size);
+    c->board = NULL;
+    c->shared = NULL;
+}
+
+int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *reply, size_t reply_len,
+                ContainEnd *end)
+{
+    ContainChild c;
+    if (contain_spawn(&c, lim, body, ud, reply_len)) return -1;
+    while (!contain_poll(&c)) {
+        struct pollfd p = { c.pidfd, POLLIN, 0 };
+        if (c.pidfd >= 0) poll(&p, 1, (int)(SUPERVISE_EVERY_S * 1e3));
+        else nanosleep(&(struct timespec){ 0, (long)(SUPERVISE_EVERY_S * 1e9) }, NULL);
+    }
+    *end = c.end;
+    if (reply_len) memcpy(reply, c.shared, reply_len);
+    contain_release(&c);
     return 0;
 }
 

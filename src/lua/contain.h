@@ -24,8 +24,13 @@
  * the per-step cost stays in the noise (docs/security.md).  When the child
  * dies, the board says whom to blame.
  *
+ * A child can also run on beside its parent (the TUI's simulation):
+ * contain_spawn starts it and returns, and the parent calls contain_poll
+ * between its own work to do what contain_run's supervisor does.
+ *
  * Thread rules: contain_run blocks the calling thread until the child has
- * ended; contain_board is the child's own, written only by its one thread.
+ * ended; a ContainChild belongs to the thread that spawned it;
+ * contain_board is the child's own, written only by its one thread.
  */
 #ifndef CABLAB_CONTAIN_H
 #define CABLAB_CONTAIN_H
@@ -89,6 +94,42 @@ typedef struct ContainEnd {
 typedef int (*ContainBody)(void *ud, void *reply);
 int contain_run(const ContainLimits *lim, ContainBody body, void *ud, void *reply, size_t reply_len,
                 ContainEnd *end);
+
+/* A child that runs beside its parent. */
+typedef struct ContainChild {
+    pid_t pid;                   /* 0 once reaped */
+    int pidfd;                   /* readable when the child has ended; -1 where the kernel has none */
+    ContainBoard *board;         /* shared with the child, followed by the caller's bytes */
+    void *shared;                /* the caller's shared_len bytes, zeroed before the fork */
+    size_t size;                 /* of the whole mapping */
+    ContainLimits lim;
+    int trusted;                 /* spawned without limits */
+    clockid_t cpu;               /* the child's CPU clock, when have_cpu */
+    int have_cpu;
+    int killed;                  /* the supervisor has killed it (end.why says why) */
+    ContainEnd end;              /* how it ended, once contain_poll said so */
+} ContainChild;
+
+/* Starts body(ud, c->shared) in a contained child and returns at once; the
+ * child's exit status is body's return value.  lim NULL: the scripts are
+ * trusted (--trust), so no rlimits, no filter and no clock: the child is
+ * only another process, whose crash or hang is not its parent's.  c->shared is shared memory,
+ * mapped before the fork, that both sides may read and write while the
+ * child runs (the caller's protocol; the parent must treat what the child
+ * wrote as untrusted).  The caller flushes its streams first.  Returns 0,
+ * or -1 (errno) with nothing left behind. */
+int contain_spawn(ContainChild *c, const ContainLimits *lim, ContainBody body, void *ud, size_t shared_len);
+
+/* One round of supervision, never blocking: kills a child past a limit,
+ * and reaps one that has ended.  1 when it has ended (c->end filled, and
+ * filled once: later calls return 1 and change nothing), 0 while it runs.
+ * Call it at least every few tens of milliseconds, or when c->pidfd is
+ * readable. */
+int contain_poll(ContainChild *c);
+
+/* Kills the child if it still runs, reaps it and unmaps the shared memory.
+ * Safe on a child contain_spawn did not start (all zero) and twice. */
+void contain_release(ContainChild *c);
 
 /* Applies the limits and the filter to this process (a child that has
  * its own supervisor, such as a sweep's job).  0, or -1 with errno. */
