@@ -1,8 +1,8 @@
 #!/bin/sh
 # test_tui_small.sh -- the default 80 x 24 terminal: the legend still names
-# every controller on the heave chart, the key line fits with restart and
-# export in it, the help overlay has a frame, and two exports in the same
-# second never replace each other.
+# every controller on the heave chart, the key line fits with every key in
+# it (abbreviated), the help overlay has a frame, and two exports in the
+# same second never replace each other.
 #
 # usage: test_tui_small.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
 
@@ -14,7 +14,7 @@ sed 's/"passive", "pid"/"passive", "mpc", "pid"/' "$TMP/four.lua" > "$TMP/five.l
 start_tui 80 24 five.lua
 need "starts at 80 x 24" wait_for "cab roll acceleration" 10
 check "the legend names the controllers" wait_for "heave acceleration.*passive.*skyhook" 2
-check "the key line has restart and export" wait_for "r:restart e:export" 2
+check "the key line has every key" wait_for "^ \\?:help q:quit spc:pause \\+-:x cC:road \\[\\]:m/s bB:bump 1-9:on r:rst e:csv y:lock" 2
 # Every second of the next minute already has its export, so both exports
 # below collide whatever the clock does (a test that pressed e twice and
 # hoped for one second failed on a slow machine).

@@ -116,12 +116,13 @@ static double nice_ceil(double v)
     return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * p;
 }
 
-void chart_scale_update(ChartScale *s, const Hist *h, Sim *sim, int axis, double wall_dt)
+void chart_scale_update(ChartScale *s, const Snap *snap, int axis, double wall_dt)
 {
+    const Hist *h = &snap->hist;
     if (s->locked) return;
     double peak = 0;
     for (int l = 0; l < h->nlanes; l++) {
-        if (!sim_lane(sim, l)->enabled) continue;
+        if (!snap->lane[l].enabled) continue;
         for (int k = 0; k < h->count; k++) {
             double v = fabs(hist_v(h, l, axis, k));
             if (v > peak) peak = v;    /* NAN compares false */
@@ -165,15 +166,16 @@ static void plot_lane(ChartCanvas *c, const ChartScale *s, const Hist *h, int la
     }
 }
 
-static void plot_traces(ChartCanvas *c, const ChartScale *s, const Hist *h, Sim *sim, int axis)
+static void plot_traces(ChartCanvas *c, const ChartScale *s, const Snap *snap, int axis)
 {
+    const Hist *h = &snap->hist;
     double t0, t1;
     chart_window(h, &t0, &t1);
     memset(c->dots, 0, (size_t)c->w * (size_t)c->h);
     memset(c->ink, 0, (size_t)c->w * (size_t)c->h);
     double xs = (xres(c) - 1) / (t1 - t0), ys = (yres(c) - 1) / (2 * s->half);
     for (int l = 0; l < h->nlanes; l++)
-        if (sim_lane(sim, l)->enabled) plot_lane(c, s, h, l, axis, t0, xs, ys);
+        if (snap->lane[l].enabled) plot_lane(c, s, h, l, axis, t0, xs, ys);
 }
 
 static void put_canvas(const ChartCanvas *c, int top, int left)
@@ -195,8 +197,8 @@ static void put_canvas(const ChartCanvas *c, int top, int left)
         }
 }
 
-void chart_draw(ChartCanvas *c, const ChartScale *s, const Hist *h, Sim *sim, int axis,
-                const char *title, int top, int rows, int cols)
+void chart_draw(ChartCanvas *c, const ChartScale *s, const Snap *snap, int axis, const char *title, int top,
+                int rows, int cols)
 {
     int pw = cols - CHART_LABEL_W, ph = rows - 1;
     mvhline(top, 0, c->ascii ? '-' : ACS_HLINE, cols);
@@ -206,7 +208,7 @@ void chart_draw(ChartCanvas *c, const ChartScale *s, const Hist *h, Sim *sim, in
     if (ph >= 3) mvprintw(top + 1 + ph / 2, 0, "%*d", CHART_LABEL_W - 2, 0);
     mvprintw(top + ph, 0, "%+*.3g", CHART_LABEL_W - 2, -s->half);
     if (chart_canvas_resize(c, pw, ph, c->ascii)) return;
-    plot_traces(c, s, h, sim, axis);
+    plot_traces(c, s, snap, axis);
     put_canvas(c, top + 1, CHART_LABEL_W);
 }
 

@@ -18,7 +18,7 @@
 
 #include <curses.h>
 
-#include "hist.h"
+#include "snap.h"
 
 typedef struct ChartCanvas {
     int w, h;               /* cells */
@@ -48,14 +48,14 @@ void chart_canvas_free(ChartCanvas *c);
  * or the first ones while the history is shorter. */
 void chart_window(const Hist *h, double *t0, double *t1);
 
-/* Moves an auto scale after wall_dt seconds towards the peak of axis
- * in the window (enabled lanes only). */
-void chart_scale_update(ChartScale *s, const Hist *h, Sim *sim, int axis, double wall_dt);
+/* Moves an auto scale after wall_dt seconds towards the peak of axis in
+ * the window of snap's traces (enabled lanes only). */
+void chart_scale_update(ChartScale *s, const Snap *snap, int axis, double wall_dt);
 
 /* Draws the chart of axis into rows top..top+rows-1 of stdscr: a title
  * row, then the plot with its y labels.  Needs rows >= 3. */
-void chart_draw(ChartCanvas *c, const ChartScale *s, const Hist *h, Sim *sim, int axis,
-                const char *title, int top, int rows, int cols);
+void chart_draw(ChartCanvas *c, const ChartScale *s, const Snap *snap, int axis, const char *title, int top,
+                int rows, int cols);
 
 /* Columns taken by the y labels left of the plot (the time axis lines up). */
 #define CHART_LABEL_W 8

@@ -3,12 +3,8 @@
  */
 #include "hist.h"
 
-#include "csv.h"
-
 #include <math.h>
 #include <string.h>
-
-static const char *const axis_names[METRICS_NAXES] = { "heave", "pitch", "roll" };
 
 void hist_reset(Hist *h, double t)
 {
@@ -51,22 +47,3 @@ static int slot_of(const Hist *h, int k) { return (h->head - h->count + k + HIST
 double hist_t(const Hist *h, int k) { return h->t[slot_of(h, k)]; }
 
 double hist_v(const Hist *h, int lane, int axis, int k) { return h->v[lane][axis][slot_of(h, k)]; }
-
-int hist_write_csv(const Hist *h, Sim *sim, FILE *f)
-{
-    fprintf(f, "t");
-    for (int l = 0; l < h->nlanes; l++)
-        for (int a = 0; a < METRICS_NAXES; a++) csv_put_name(f, sim_lane(sim, l)->ctrl->name, axis_names[a]);
-    fprintf(f, "\n");
-    for (int k = 0; k < h->count; k++) {
-        fprintf(f, "%.3f", hist_t(h, k));
-        for (int l = 0; l < h->nlanes; l++)
-            for (int a = 0; a < METRICS_NAXES; a++) {
-                double v = hist_v(h, l, a, k);
-                if (isnan(v)) fprintf(f, ",");
-                else fprintf(f, ",%.6g", v);
-            }
-        fprintf(f, "\n");
-    }
-    return ferror(f) ? -1 : 0;
-}

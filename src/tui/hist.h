@@ -12,8 +12,6 @@
 #ifndef CABLAB_HIST_H
 #define CABLAB_HIST_H
 
-#include <stdio.h>
-
 #include "metrics.h"
 #include "sim.h"
 
@@ -45,10 +43,5 @@ void hist_add(Hist *h, Sim *sim, double t);
  * was off. */
 double hist_t(const Hist *h, int k);
 double hist_v(const Hist *h, int lane, int axis, int k);
-
-/* Writes the held points as CSV to f: header t then lane_axis columns
- * ("passive_heave"), empty fields where a lane was off.  Returns 0 or -1
- * on a write error. */
-int hist_write_csv(const Hist *h, Sim *sim, FILE *f);
 
 #endif

@@ -11,13 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <unistd.h>
-
-#include "afile.h"
 #include "status.h"
-
-/* More exports than this in one second overwrite the last name. */
-#define EXPORTS_PER_SECOND 100
 
 /* Lua's print goes to the bottom line: stdout is the screen. */
 static void catch_print(void *ud, const char *line)
@@ -127,21 +121,26 @@ int session_set_class(Session *s, int cls)
 {
     if (cls < 0 || cls >= ROAD_NCLASS || road_set_gq(sim_road(s->sim), road_class_gq(cls))) return -1;
     s->cls = cls;
+    sim_metrics_restart(s->sim);
     return 0;
 }
 
 int session_set_speed(Session *s, double u)
 {
     u = fmax(SESSION_SPEED_MIN, fmin(SESSION_SPEED_MAX, u));
+    if (u == s->speed) return 0;
     if (road_set_speed(sim_road(s->sim), u)) return -1;
     s->speed = u;
+    sim_metrics_restart(s->sim);
     return 0;
 }
 
 int session_bump(Session *s, int side)
 {
     const RoadCfg *rc = &run_scenario(s->run)->road;
-    return road_add_bump(sim_road(s->sim), rc->height, rc->length, side, 0);
+    if (road_add_bump(sim_road(s->sim), rc->height, rc->length, side, 0)) return -1;
+    sim_metrics_restart(s->sim);
+    return 0;
 }
 
 const char *session_road_label(const Session *s, char *buf, size_t len)
@@ -151,36 +150,4 @@ const char *session_road_label(const Session *s, char *buf, size_t len)
     else if (gq == 0) snprintf(buf, len, "%s", road_kind_of(&run_scenario(s->run)->road)->name);
     else snprintf(buf, len, "Gq %.3g", gq);
     return buf;
-}
-
-int session_export(Session *s, char *msg, size_t len)
-{
-    char stamp[48], name[64], err[256];
-    time_t now = time(NULL);
-    strftime(stamp, sizeof stamp, "cablab-export-%Y%m%d-%H%M%S", localtime(&now));
-    /* two exports in one second get -2, -3, ...: an export never replaces one */
-    snprintf(name, sizeof name, "%s.csv", stamp);
-    for (int k = 2; access(name, F_OK) == 0 && k < EXPORTS_PER_SECOND; k++)
-        snprintf(name, sizeof name, "%s-%d.csv", stamp, k);
-    if (access(name, F_OK) == 0) {
-        snprintf(msg, len, "export failed: %d exports this second already; press e again", EXPORTS_PER_SECOND);
-        return -1;
-    }
-    AFile af;
-    FILE *f = afile_open(&af, name, err, sizeof err);
-    if (!f) {
-        snprintf(msg, len, "export failed: %s", err);
-        return -1;
-    }
-    if (hist_write_csv(&s->hist, s->sim, f)) {
-        afile_abort(&af);
-        snprintf(msg, len, "export failed: %s: write error", name);
-        return -1;
-    }
-    if (afile_commit(&af, err, sizeof err)) {
-        snprintf(msg, len, "export failed: %s", err);
-        return -1;
-    }
-    snprintf(msg, len, "exported %d rows to %s", s->hist.count, name);
-    return 0;
 }

@@ -2,7 +2,8 @@
  * session.h -- what the TUI runs: a scenario file, its simulation, the
  * recent traces, the live road settings and the state of hot reload.
  *
- * The scenario runs through the run pipeline (run.h), whose reload is a
+ * It lives in the TUI's simulation child (worker.h).  The scenario runs
+ * through the run pipeline (run.h), whose reload is a
  * transaction: a version that does not load changes nothing, and one that
  * changes nothing keeps every lane as it was.  The session adds what only
  * the screen needs: the traces, the live road settings of the keys, and
@@ -58,17 +59,14 @@ int session_watch(Session *s, Watch *w);
  * cleared; the live class and speed stay.  -1 on failure. */
 int session_restart(Session *s);
 
-/* Live road changes.  Each returns 0, or -1 when the road refused it. */
+/* Live road changes.  Each returns 0, or -1 when the road refused it.
+ * A change restarts every lane's metrics, as a reload that changes
+ * something does: a figure never mixes two roads. */
 int session_set_class(Session *s, int cls);
 int session_set_speed(Session *s, double u);
 int session_bump(Session *s, int side);
 
 /* "A", "B", ... or "bump" or "Gq 2e-05", for the status line. */
 const char *session_road_label(const Session *s, char *buf, size_t len);
-
-/* Writes the traces on screen to cablab-export-<time>.csv in the current
- * directory, atomically.  Returns 0 and the file name in msg, or -1 and
- * the error in msg. */
-int session_export(Session *s, char *msg, size_t len);
 
 #endif

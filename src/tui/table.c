@@ -5,11 +5,13 @@
 
 #include <curses.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "chart.h"
 
-/* Width of the row labels ("pitch rad/s^2" and a gap). */
+/* Width of the row labels ("pitch rad/s^2" and a gap); the header's
+ * "RMS from t=123.4 s" widens it. */
 #define LABEL_W 15
 /* A cell needs "0.123 -45%*"; wider columns are kept for longer names. */
 #define CELL_MIN 12
@@ -18,74 +20,76 @@
 /* The lane with the lowest value of f among enabled lanes with samples;
  * -1 where nothing moves (every value round-off), since a best of nothing
  * is no result. */
-static int best_lane(Sim *sim, const MetricsResult *r, const MetricsField *f)
+static int best_lane(const Snap *s, const MetricsField *f)
 {
     int best = -1;
     double hi = 0;
-    for (int l = 0; l < sim_nlanes(sim); l++) {
-        if (!sim_lane(sim, l)->enabled || r[l].n == 0) continue;
-        hi = fmax(hi, metrics_value(f, &r[l]));
-        if (best < 0 || metrics_value(f, &r[l]) < metrics_value(f, &r[best])) best = l;
+    for (int l = 0; l < s->nlanes; l++) {
+        const MetricsResult *r = &s->lane[l].rms;
+        if (!s->lane[l].enabled || r->n == 0) continue;
+        hi = fmax(hi, metrics_value(f, r));
+        if (best < 0 || metrics_value(f, r) < metrics_value(f, &s->lane[best].rms)) best = l;
     }
     return hi > METRICS_ROUND_OFF ? best : -1;
 }
 
 /* Three significant digits in fixed notation, so a column's values line
  * up and keep their trailing zeros ("0.240", "0.0934", "12.3"). */
-static int format_rms(char *buf, size_t len, double v)
+static void format_rms(char *buf, size_t len, double v)
 {
-    int decimals = v > 0 ? 2 - (int)floor(log10(v)) : 3;
+    int decimals = v > 0 && isfinite(v) ? 2 - (int)floor(log10(v)) : 3;
     if (decimals < 0) decimals = 0;
     if (decimals > 6) decimals = 6;
-    return snprintf(buf, len, "%.*f", decimals, v);
+    snprintf(buf, len, "%.*f", decimals, v);
 }
 
-void table_draw(Sim *sim, int top, int cols)
+void table_draw(const Snap *s, int top, int cols)
 {
-    int n = sim_nlanes(sim);
-    MetricsResult r[SIM_MAX_LANES];
-    for (int l = 0; l < n; l++) metrics_result(&sim_lane(sim, l)->metrics, &r[l]);
-    int cw = n ? (cols - LABEL_W) / n : CELL_MAX;
+    int n = s->nlanes;
+    double since = 0;
+    for (int l = 0; l < n; l++) since = fmax(since, s->lane[l].since);
+    /* after a reload or a road key the figures count from it; whole
+     * seconds past 1000 s keep the header inside the 20 columns that an
+     * 80-column screen has beside five cells */
+    char head[40] = "RMS";
+    if (since > 0 && since < 1000) snprintf(head, sizeof head, "RMS from t=%.1f s", since);
+    else if (since > 0) snprintf(head, sizeof head, "RMS from t=%.0f s", since);
+    int lw = (int)strlen(head) + 2 > LABEL_W ? (int)strlen(head) + 2 : LABEL_W;
+    int cw = n ? (cols - lw) / n : CELL_MAX;
     if (cw > CELL_MAX) cw = CELL_MAX;
     if (cw < CELL_MIN) cw = CELL_MIN;     /* the last columns fall off a narrow screen */
-    int ref = sim_passive_lane(sim);
-    double since = 0;
-    for (int l = 0; l < n; l++) since = fmax(since, sim_lane(sim, l)->since);
-
-    /* after a reload that changed something the figures count from it */
-    if (since > 0) mvprintw(top, 1, "RMS from %.1fs", since);
-    else mvprintw(top, 1, "RMS");
+    int ref = s->passive;
+    mvprintw(top, 1, "%s", head);
     for (int l = 0; l < n; l++) {
-        const Lane *lane = sim_lane(sim, l);
-        int x = LABEL_W + l * cw;
+        const SnapLane *lane = &s->lane[l];
+        int x = lw + l * cw;
         if (x + CELL_MIN > cols) break;
         attr_set(lane->enabled ? chart_lane_attr(l) : A_DIM, 0, NULL);
-        mvprintw(top, x, "%d %-*.*s", l + 1, cw - 3, cw - 3, lane->ctrl->name);
+        mvprintw(top, x, "%d %-*.*s", l + 1, cw - 3, cw - 3, lane->name);
         attr_set(A_NORMAL, 0, NULL);
     }
     int y = top;
     for (const MetricsField *f = metrics_fields; f->key; f++) {
         if (!f->live) continue;
-        int best = best_lane(sim, r, f);
+        int best = best_lane(s, f);
         mvprintw(++y, 1, "%-5s %s", f->key, f->unit);
         for (int l = 0; l < n; l++) {
-            int x = LABEL_W + l * cw;
+            const MetricsResult *r = &s->lane[l].rms;
+            int x = lw + l * cw;
             if (x + CELL_MIN > cols) break;
             char cell[32];
-            if (r[l].n == 0) {
+            if (r->n == 0) {
                 snprintf(cell, sizeof cell, "-");    /* still settling */
             } else {
-                double v = metrics_value(f, &r[l]);
-                int len = format_rms(cell, sizeof cell, v);
-                double red = ref >= 0 && l != ref && r[ref].n ? metrics_reduction_pct(v, metrics_value(f, &r[ref])) : NAN;
-                if (isfinite(red)) {
-                    char change[16];
-                    metrics_change_text(change, sizeof change, red);
-                    len += snprintf(cell + len, sizeof cell - (size_t)len, " %s", change);
-                }
-                if (l == best) snprintf(cell + len, sizeof cell - (size_t)len, "*");
+                double v = metrics_value(f, r);
+                const MetricsResult *p = ref >= 0 ? &s->lane[ref].rms : NULL;
+                double red = p && l != ref && p->n ? metrics_reduction_pct(v, metrics_value(f, p)) : NAN;
+                char num[24], change[16] = "";
+                format_rms(num, sizeof num, v);
+                if (isfinite(red)) metrics_change_text(change, sizeof change, red);
+                snprintf(cell, sizeof cell, "%s%s%s%s", num, *change ? " " : "", change, l == best ? "*" : "");
             }
-            attr_set(!sim_lane(sim, l)->enabled ? A_DIM : l == best ? A_BOLD : A_NORMAL, 0, NULL);
+            attr_set(!s->lane[l].enabled ? A_DIM : l == best ? A_BOLD : A_NORMAL, 0, NULL);
             mvprintw(y, x, "%-.*s", cw - 1, cell);
             attr_set(A_NORMAL, 0, NULL);
         }

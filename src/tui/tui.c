@@ -1,22 +1,26 @@
 /*
- * tui.c -- options, the terminal, and the main thread: keys, signals and
- * frames.
+ * tui.c -- options, the terminal, and the screen's loop: keys, signals,
+ * the file watch and frames.
  *
- * The simulation runs on its own thread (worker.h), so whatever a script
- * does, this thread goes on reading keys, handling signals and drawing.
- * Each time round it
- *   1. draws a frame when one is due (at most FPS_MAX a second, and only
- *      when something changed): it takes the session's mutex for at most
- *      LOCK_WAIT_S, composes the frame, releases it and only then sends
- *      the frame to the terminal; when the worker keeps the mutex because
- *      a script has not returned for STUCK_S, it rewrites the status line
- *      to say so instead;
- *   2. sleeps in poll(2) on the keyboard and the signal pipe until the
- *      next frame is due.
- * Keys that change the simulation are sent to the worker; pause and the
+ * The simulation runs in a child process (worker.h, child.h), so whatever a
+ * script does, this process goes on reading keys, handling signals and
+ * drawing; it never waits for the child.  Each time round it
+ *   1. supervises the child (child_poll): one past its limits is killed,
+ *      one that ended is noted with how;
+ *   2. reloads, once the watched files have been quiet for DEBOUNCE_S: a
+ *      command to a live child, a fresh child in place of a dead or stuck
+ *      one;
+ *   3. draws a frame when one is due (at most FPS_MAX a second, and only
+ *      when something changed) from the latest snapshot; while the child
+ *      is gone, or busy with one thing for STUCK_S, the status line says
+ *      so over the last snapshot;
+ *   4. sleeps in poll(2) on the keyboard, the signal pipe, the file watch
+ *      and the child's end until the next frame is due.
+ * Keys that change the simulation are sent to the child; pause and the
  * speed factor are kept here (the screen shows them at once) and passed
- * on.  q, SIGINT, SIGTERM and SIGHUP, and the terminal going away (hang-up
- * or end of input), end the loop; see tui_main for leaving a stuck worker.
+ * on; r starts a fresh child when the one there is dead or stuck.  q,
+ * SIGINT, SIGTERM and SIGHUP, and the terminal going away (hang-up or end
+ * of input), end the loop.
  */
 #include "tui.h"
 
@@ -35,24 +39,25 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "child.h"
+#include "export.h"
+#include "run.h"
 #include "script.h"
-#include "session.h"
 #include "status.h"
 #include "view.h"
 #include "watch.h"
-#include "worker.h"
 
 /* Frames a second: smooth to the eye, a small share of the CPU. */
 #define FPS_MAX 30.0
-/* The longest a frame waits for the worker to let go of the session: a
- * frame's time, so keys are read at least that often. */
-#define LOCK_WAIT_S (1 / FPS_MAX)
-/* A worker busy this long with one batch, reload or command is stuck in a
+/* A child busy this long with one batch, reload or command is stuck in a
  * script, and the status line says so. */
 #define STUCK_S 0.5
-/* After q or a signal, how long the worker gets to close the session
- * (finalizers run then) before the process leaves without it. */
+/* After q or a signal, how long the child gets to close the session
+ * (trusted finalizers run then) before it is killed. */
 #define QUIT_WAIT_S 0.3
+/* Editors save in several writes; a save is over when the files have been
+ * quiet this long (well inside the half second a reload may take). */
+#define DEBOUNCE_S 0.1
 /* Rounds in a row with readable input and no key that mean the input has
  * ended (one such round can be the tail of an escape sequence). */
 #define EMPTY_READS_MAX 3
@@ -70,18 +75,21 @@ static const double factors[] = { 0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 0 };
 #define FACTOR_DEFAULT 3     /* real time */
 
 typedef struct Tui {
-    Session session;         /* the worker's; read here only under its mutex */
+    const char *path;        /* the scenario file */
+    ScriptOpts opts;
+    Child child;
+    Watch *watch;
+    Snap snaps[2];           /* the one shown and the one read into */
+    Snap *snap;              /* the one shown: the latest read whole */
     View view;
-    Worker worker;
     int factor_idx;
     int dirty;               /* redraw at the next frame */
-    int stuck;               /* the last frame said "not responding" */
+    int alerted;             /* the last frame had an alert (it may change every frame) */
     int quit;
     int empty_reads;         /* rounds in a row the keyboard was readable but gave no key */
-    double last_frame;       /* when the last whole frame was drawn */
-    /* lane names as of the last whole frame, for the "not responding" line */
-    char names[SIM_MAX_LANES][64];
-    int nnames;
+    double last_frame;       /* when the last frame was drawn */
+    double reload_due;       /* when to reload, 0 for no change pending */
+    unsigned note_gen, print_gen;   /* of the child's note and print line last shown */
     /* rate measurement */
     double rate_since, rate_sim0;
     int rate_frames;
@@ -105,6 +113,9 @@ static int catch_signals(void)
     if (pipe(signal_pipe)) return -1;
     for (int i = 0; i < 2; i++) fcntl(signal_pipe[i], F_SETFL, O_NONBLOCK);
     struct sigaction sa = { .sa_handler = on_signal };
+    /* the child may die with commands on their way: a write to its pipe
+     * then fails (EPIPE) instead of ending the screen */
+    signal(SIGPIPE, SIG_IGN);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
@@ -125,32 +136,73 @@ static void usage(FILE *f)
     for (int i = 0; view_keys[i][0]; i++) fprintf(f, "  %-7s %s\n", view_keys[i][0], view_keys[i][1]);
 }
 
-static void set_run(Tui *t) { worker_set_run(&t->worker, t->view.paused, factors[t->factor_idx]); }
+static void send_run(Tui *t) { child_send(&t->child, WORKER_RUN, t->view.paused, factors[t->factor_idx]); }
 
-static void key(Tui *t, int ch)
+static void note(Tui *t, const char *msg, double now)
 {
-    Worker *w = &t->worker;
+    snprintf(t->view.note, sizeof t->view.note, "%s", msg);
+    t->view.note_until = now + NOTE_S;
+}
+
+/* The child's task when it has been at it for STUCK_S, else WORKER_IDLE. */
+static WorkerTask stuck(const Tui *t, double now, int *lane, double *for_s)
+{
+    double since;
+    WorkerTask task = child_task(&t->child, lane, &since);
+    *for_s = now - since;
+    return *for_s >= STUCK_S ? task : WORKER_IDLE;
+}
+
+/* A fresh child in place of the one there (killed at once if it still
+ * runs): the file as it is on disk, the road the keys had set. */
+static void fresh_child(Tui *t, double now)
+{
+    child_stop(&t->child, 0);
+    WorkerStart ws = { .path = t->path, .opts = t->opts, .paused = t->view.paused,
+                       .factor = factors[t->factor_idx], .keep_road = 1, .cls = t->snap->cls,
+                       .speed = t->snap->speed };
+    char msg[sizeof t->view.note];
+    if (child_start(&t->child, &ws)) {
+        snprintf(msg, sizeof msg, "cannot start the simulation: %s", strerror(errno));
+        note(t, msg, now);
+    }
+    t->note_gen = t->print_gen = 0;
+}
+
+static void key(Tui *t, int ch, double now)
+{
+    Child *c = &t->child;
+    int lane;
+    double for_s;
     switch (ch) {
     case ' ':
         t->view.paused = !t->view.paused;
-        set_run(t);
+        send_run(t);
         break;
     case '+': case '=':
         if (t->factor_idx < NFACTORS - 1) t->factor_idx++;
-        set_run(t);
+        send_run(t);
         break;
     case '-': case '_':
         if (t->factor_idx > 0) t->factor_idx--;
-        set_run(t);
+        send_run(t);
         break;
-    case 'c': worker_send(w, WORKER_CLASS_UP, 0); break;
-    case 'C': worker_send(w, WORKER_CLASS_DOWN, 0); break;
-    case ']': worker_send(w, WORKER_SPEED_UP, 0); break;
-    case '[': worker_send(w, WORKER_SPEED_DOWN, 0); break;
-    case 'b': worker_send(w, WORKER_BUMP_BOTH, 0); break;
-    case 'B': worker_send(w, WORKER_BUMP_LEFT, 0); break;
-    case 'r': worker_send(w, WORKER_RESTART, 0); break;
-    case 'e': worker_send(w, WORKER_EXPORT, 0); break;
+    case 'c': child_send(c, WORKER_CLASS_UP, 0, 0); break;
+    case 'C': child_send(c, WORKER_CLASS_DOWN, 0, 0); break;
+    case ']': child_send(c, WORKER_SPEED_UP, 0, 0); break;
+    case '[': child_send(c, WORKER_SPEED_DOWN, 0, 0); break;
+    case 'b': child_send(c, WORKER_BUMP_BOTH, 0, 0); break;
+    case 'B': child_send(c, WORKER_BUMP_LEFT, 0, 0); break;
+    case 'r':
+        if (c->live && stuck(t, now, &lane, &for_s) == WORKER_IDLE) child_send(c, WORKER_RESTART, 0, 0);
+        else fresh_child(t, now);
+        break;
+    case 'e': {
+        char msg[sizeof t->view.note];
+        export_traces(t->snap, msg, sizeof msg);
+        note(t, msg, now);
+        break;
+    }
     case 'y': {
         int lock = !t->view.scale[0].locked;
         for (int a = 0; a < METRICS_NAXES; a++) t->view.scale[a].locked = lock;
@@ -160,42 +212,37 @@ static void key(Tui *t, int ch)
     case 27: t->view.help = 0; break;        /* Escape */
     case 'q': case 'Q': t->quit = 1; break;
     default:
-        if (ch >= '1' && ch <= '9') worker_send(w, WORKER_TOGGLE_LANE, ch - '1');
+        if (ch >= '1' && ch <= '9') child_send(c, WORKER_TOGGLE_LANE, ch - '1', 0);
         break;                               /* KEY_RESIZE and the rest: just redraw */
     }
     t->dirty = 1;
 }
 
-static void note(Tui *t, const char *msg, double now)
+/* Takes the child's latest snapshot and what it had to say.  1 when
+ * there is a new one. */
+static int take_snapshot(Tui *t, double now)
 {
-    snprintf(t->view.note, sizeof t->view.note, "%s", msg);
-    t->view.note_until = now + NOTE_S;
-}
-
-/* What the worker and the scripts had to say since the last frame (mu held). */
-static void take_notes(Tui *t, double now)
-{
-    Worker *w = &t->worker;
-    Session *s = &t->session;
-    if (w->note_new) note(t, w->note, now);
-    w->note_new = 0;
-    if (s->printed_new) {
-        char msg[sizeof t->view.note];
-        snprintf(msg, sizeof msg, "print: %.240s", s->printed);
+    Snap *next = t->snap == &t->snaps[0] ? &t->snaps[1] : &t->snaps[0];
+    if (child_snap(&t->child, next) || next->gen == t->snap->gen) return 0;
+    t->snap = next;
+    char msg[sizeof t->view.note];
+    if (next->note_gen != t->note_gen) note(t, next->note, now);
+    if (next->print_gen != t->print_gen) {
+        snprintf(msg, sizeof msg, "print: %.240s", next->printed);
         note(t, msg, now);
-        s->printed_new = 0;
     }
-    t->nnames = sim_nlanes(s->sim);
-    for (int l = 0; l < t->nnames; l++) snprintf(t->names[l], sizeof t->names[l], "%s", sim_lane(s->sim, l)->ctrl->name);
+    t->note_gen = next->note_gen;
+    t->print_gen = next->print_gen;
+    return 1;
 }
 
-/* The fps and the simulated speed reached (mu held). */
+/* The fps and the simulated speed reached. */
 static void measure(Tui *t, double now)
 {
     t->rate_frames++;
-    double span = now - t->rate_since;
+    double span = now - t->rate_since, sim_t = t->snap->stepped;
+    if (sim_t < t->rate_sim0) t->rate_sim0 = 0;     /* a fresh child counts from 0 */
     if (span < RATE_WINDOW_S) return;
-    double sim_t = t->worker.sim_stepped;
     t->view.fps = t->rate_frames / span;
     t->view.achieved = (sim_t - t->rate_sim0) / span;
     t->rate_frames = 0;
@@ -203,42 +250,59 @@ static void measure(Tui *t, double now)
     t->rate_sim0 = sim_t;
 }
 
-/* "simulation not responding: lane 2 hang, step, for 3.1 s" */
-static void describe_stuck(const Tui *t, WorkerTask task, int lane, double for_s, char *buf, size_t len)
+/* The status line's alert, if any: the child is gone, or stuck in one
+ * thing ("simulation not responding: lane 2 hang, step, for 3.1 s"). */
+static void set_alert(Tui *t, double now)
 {
     static const char *const what[] = {
-        [WORKER_IDLE] = "", [WORKER_STEP] = "step", [WORKER_RELOAD] = "reload",
-        [WORKER_RESTARTING] = "restart", [WORKER_EXPORTING] = "export", [WORKER_CLOSING] = "closing",
+        [WORKER_IDLE] = "", [WORKER_LOADING] = "loading", [WORKER_STEPPING] = "step",
+        [WORKER_RELOADING] = "reload", [WORKER_RESTARTING] = "restart", [WORKER_CLOSING] = "closing",
     };
-    char who[96] = "";
-    if (lane >= 0 && lane < t->nnames) snprintf(who, sizeof who, "lane %d %s, ", lane + 1, t->names[lane]);
-    else if (lane >= 0) snprintf(who, sizeof who, "lane %d, ", lane + 1);
-    snprintf(buf, len, "simulation not responding: %s%s, for %.1f s", who, what[task], for_s);
+    View *v = &t->view;
+    const Snap *s = t->snap;
+    int lane;
+    double for_s;
+    WorkerTask task = stuck(t, now, &lane, &for_s);
+    v->alert[0] = 0;
+    v->alert_keys = NULL;
+    if (!t->child.live) {
+        snprintf(v->alert, sizeof v->alert, "%s; r starts a fresh one", t->child.death);
+        v->alert_keys = "r restart  ? help  q quit  (the other keys need a running simulation)";
+    } else if (task != WORKER_IDLE) {
+        char who[96] = "";
+        if (lane >= 0 && lane < s->nlanes) snprintf(who, sizeof who, "lane %d %s, ", lane + 1, s->lane[lane].name);
+        else if (lane >= 0) snprintf(who, sizeof who, "lane %d, ", lane + 1);
+        snprintf(v->alert, sizeof v->alert, "simulation not responding: %s%s, for %.1f s", who, what[task], for_s);
+        v->alert_keys = "q quit  r kill it and start afresh  (the other keys wait for the simulation)";
+    }
 }
 
 static void frame(Tui *t, double now)
 {
-    Worker *w = &t->worker;
     t->view.factor = factors[t->factor_idx];
-    if (worker_lock(w, LOCK_WAIT_S) == 0) {
-        take_notes(t, now);
-        view_draw(&t->view, &t->session, now - t->last_frame, now);
-        measure(t, now);
-        worker_unlock(w);
-        refresh();           /* a slow terminal holds up this thread only */
-        t->last_frame = now;
-        t->dirty = t->stuck = 0;
-        return;
-    }
-    int lane;
-    double since;
-    WorkerTask task = worker_busy(w, &lane, &since);
-    if (task == WORKER_IDLE || now - since < STUCK_S) return;   /* a short wait: the last frame stays */
-    char msg[sizeof t->view.note];
-    describe_stuck(t, task, lane, now - since, msg, sizeof msg);
-    view_draw_stuck(&t->view, msg);
+    set_alert(t, now);
+    view_draw(&t->view, t->snap, now - t->last_frame, now);
+    measure(t, now);
     refresh();
-    t->stuck = 1;
+    t->last_frame = now;
+    t->alerted = t->view.alert[0] != 0;
+    t->dirty = 0;
+}
+
+/* Reloads once the files have been quiet for DEBOUNCE_S: the child does
+ * it, keeping what did not change; a child that is gone or stuck is
+ * replaced by a fresh one, which loads the file as it is now. */
+static void watch_files(Tui *t, double now)
+{
+    int lane;
+    double for_s;
+    child_watch(&t->child, t->watch, t->path);
+    if (watch_check(t->watch)) t->reload_due = now + DEBOUNCE_S;
+    if (t->reload_due <= 0 || now < t->reload_due) return;
+    t->reload_due = 0;
+    if (t->child.live && stuck(t, now, &lane, &for_s) == WORKER_IDLE) child_send(&t->child, WORKER_RELOAD, 0, 0);
+    else fresh_child(t, now);
+    t->dirty = 1;
 }
 
 /* Waits for a key, a signal or the next frame.  Notices the terminal
@@ -247,9 +311,14 @@ static void frame(Tui *t, double now)
  * read error, which getch reports as no key) several rounds in a row. */
 static void wait_input(Tui *t, double until)
 {
-    struct pollfd fds[2] = { { .fd = 0, .events = POLLIN }, { .fd = signal_pipe[0], .events = POLLIN } };
+    struct pollfd fds[4] = { { .fd = 0, .events = POLLIN }, { .fd = signal_pipe[0], .events = POLLIN },
+                             { .fd = watch_fd(t->watch), .events = POLLIN },
+                             { .fd = child_fd(&t->child), .events = POLLIN } };
+    if (t->reload_due > 0 && t->reload_due < until) until = t->reload_due;
     int timeout = (int)ceil(fmax(0, until - worker_now()) * 1e3);
-    int n = poll(fds, 2, timeout);     /* EINTR (a resize) is just a wake-up */
+    int wt = watch_timeout_ms(t->watch);
+    if (wt >= 0 && wt < timeout) timeout = wt;
+    int n = poll(fds, 4, timeout);     /* EINTR (a resize) is just a wake-up; fd -1 is skipped */
     char buf[16];
     while (read(signal_pipe[0], buf, sizeof buf) > 0) continue;
     if (n > 0 && (fds[0].revents & (POLLHUP | POLLERR | POLLNVAL))) {
@@ -257,7 +326,7 @@ static void wait_input(Tui *t, double until)
         return;
     }
     int ch, keys = 0;
-    for (; (ch = getch()) != ERR; keys++) key(t, ch);
+    for (; (ch = getch()) != ERR; keys++) key(t, ch, worker_now());
     t->empty_reads = n > 0 && (fds[0].revents & POLLIN) && !keys ? t->empty_reads + 1 : 0;
     if (t->empty_reads >= EMPTY_READS_MAX) t->quit = 1;
 }
@@ -269,9 +338,11 @@ static void run(Tui *t)
     t->dirty = 1;
     while (!t->quit && !got_signal) {
         double now = worker_now();
+        if (child_poll(&t->child, t->snap->t)) t->dirty = 1;
+        watch_files(t, now);
         if (now >= next_frame) {
-            if (worker_changed(&t->worker)) t->dirty = 1;
-            if (t->dirty || t->stuck || now - t->last_frame >= IDLE_REDRAW_S) frame(t, now);
+            if (take_snapshot(t, now)) t->dirty = 1;
+            if (t->dirty || t->alerted || now - t->last_frame >= IDLE_REDRAW_S) frame(t, now);
             next_frame = now + 1 / FPS_MAX;
         }
         wait_input(t, next_frame);
@@ -340,57 +411,48 @@ static int screen_start(void)
 
 int tui_main(int argc, char **argv)
 {
-    static Tui t;            /* large (the traces); one per process */
-    const char *path;
+    static Tui t;            /* large (the snapshots); one per process */
     int ascii = 0;
-    ScriptOpts opts;
-    script_opts_default(&opts);
-    int rc = parse_args(argc, argv, &path, &ascii, &opts);
+    script_opts_default(&t.opts);
+    int rc = parse_args(argc, argv, &t.path, &ascii, &t.opts);
     if (rc >= 0) return rc;
     setlocale(LC_ALL, "");
     if (strcmp(nl_langinfo(CODESET), "UTF-8") != 0) ascii = 1;
-    char err[512];
-    /* the scenario loads here, before the worker exists: until the screen
-     * starts, the signals' default actions end a load that hangs */
-    rc = session_open(&t.session, path, &opts, err, sizeof err);
-    if (rc) {
-        fprintf(stderr, "cablab tui: %s\n", err);
-        return rc;
-    }
-    Watch *watch = watch_new();
-    const char *why = !watch || session_watch(&t.session, watch) ? "out of memory"
-                      : catch_signals() ? strerror(errno) : NULL;
-    if (why) {
-        fprintf(stderr, "cablab tui: %s\n", why);
-        session_close(&t.session);
-        watch_free(watch);
-        return EXIT_INPUT;
-    }
     t.factor_idx = FACTOR_DEFAULT;
     t.view.ascii = ascii;
-    if (screen_start()) {
+    t.view.path = t.path;
+    t.snap = &t.snaps[0];
+    char err[600];
+    /* the first load, before the screen starts: its error goes to stderr,
+     * and until then the signals' default actions end a load that hangs
+     * (the child dies with this process) */
+    WorkerStart ws = { .path = t.path, .opts = t.opts, .factor = factors[t.factor_idx] };
+    t.watch = watch_new();
+    if (!t.watch || child_start(&t.child, &ws)) {
+        fprintf(stderr, "cablab tui: cannot start the simulation: %s\n", strerror(t.watch ? errno : ENOMEM));
+        watch_free(t.watch);
+        return EXIT_SCRIPT;
+    }
+    rc = child_wait_loaded(&t.child, err, sizeof err);
+    const char *why = rc ? err : catch_signals() ? strerror(errno) : NULL;
+    if (!why && screen_start()) {
         const char *term = getenv("TERM");
-        fprintf(stderr, "cablab tui: TERM=%s: not a terminal type this system knows (try TERM=xterm-256color)\n",
-                term && *term ? term : "(unset)");
-        session_close(&t.session);
-        watch_free(watch);
-        return EXIT_INPUT;
+        snprintf(err, sizeof err, "TERM=%s: not a terminal type this system knows (try TERM=xterm-256color)",
+                 term && *term ? term : "(unset)");
+        why = err;
     }
-    if (worker_start(&t.worker, &t.session, watch, 0, factors[t.factor_idx]) == 0) run(&t);
-    else rc = EXIT_SCRIPT;   /* no thread: a limit of this machine */
+    if (why) {
+        fprintf(stderr, "cablab tui: %s\n", why);
+        child_stop(&t.child, 0);
+        watch_free(t.watch);
+        return rc ? rc : EXIT_INPUT;
+    }
+    take_snapshot(&t, worker_now());
+    child_watch(&t.child, t.watch, t.path);
+    run(&t);
     endwin();
-    if (rc) fprintf(stderr, "cablab tui: cannot start the simulation thread\n");
-    if (worker_stop(&t.worker, QUIT_WAIT_S)) {
-        /* The worker is inside a script that does not return: joining it
-         * would hang, and freeing the session would pull its memory from
-         * under it.  Leaving it running is safe: the terminal is restored,
-         * and the worker writes no file at this point (an export in
-         * progress goes to a temporary file that is renamed only when
-         * complete).  _exit, not exit: stdio's exit-time flush could wait
-         * for a lock the worker holds. */
-        _exit(rc);
-    }
+    child_stop(&t.child, QUIT_WAIT_S);
     view_free(&t.view);
-    watch_free(watch);
-    return rc;
+    watch_free(t.watch);
+    return EXIT_OK;
 }

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <string.h>
+#include <time.h>
 
 #include "table.h"
 
@@ -38,17 +39,24 @@ static const char *basename_of(const char *path)
     return slash ? slash + 1 : path;
 }
 
-static void draw_status(const View *v, Session *s, int cols)
+static void draw_status(const View *v, const Snap *s, int cols)
 {
     char road[32], factor[32];
+    if (v->alert[0]) {
+        attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
+        mvprintw(0, 1, "%.*s", cols - 2, v->alert);
+        attr_set(A_NORMAL, 0, NULL);
+        return;
+    }
     if (v->factor <= 0) snprintf(factor, sizeof factor, "max x%.0f", v->achieved);
     else if (!v->paused && !s->diverged && v->achieved < 0.9 * v->factor) snprintf(factor, sizeof factor, "x%g (x%.2g)", v->factor, v->achieved);
     else snprintf(factor, sizeof factor, "x%g", v->factor);
     attr_set(A_BOLD, 0, NULL);
     mvprintw(0, 1, "cablab");
     attr_set(A_NORMAL, 0, NULL);
-    printw("  %s  road %s  %.1f m/s  t %.2f s  %s  %.0f fps", basename_of(s->path),
-           session_road_label(s, road, sizeof road), s->speed, sim_time(s->sim), factor, v->fps);
+    snprintf(road, sizeof road, "%s", s->road);
+    printw("  %s  road %s  %.1f m/s  t %.2f s  %s  %.0f fps", basename_of(v->path), road, s->speed, s->t, factor,
+           v->fps);
     if (s->diverged) {
         /* stays until r: a stopped run must not look like a slow one */
         attr_set(chart_lane_attr(1) | A_REVERSE | A_BOLD, 0, NULL);
@@ -60,8 +68,10 @@ static void draw_status(const View *v, Session *s, int cols)
         attr_set(A_NORMAL, 0, NULL);
     }
     char state[64] = "";
+    time_t at = (time_t)s->reload_at;
+    const struct tm *tm = at ? localtime(&at) : NULL;
     if (s->reload_failed) snprintf(state, sizeof state, "reload failed");
-    else if (s->reload_at) strftime(state, sizeof state, "reloaded %H:%M:%S", localtime(&s->reload_at));
+    else if (tm) strftime(state, sizeof state, "reloaded %H:%M:%S", tm);
     int x = cols - (int)strlen(state) - 1;
     if (state[0] && x > getcurx(stdscr)) {
         attr_set(s->reload_failed ? chart_lane_attr(1) | A_BOLD : A_NORMAL, 0, NULL);
@@ -71,63 +81,54 @@ static void draw_status(const View *v, Session *s, int cols)
 }
 
 /* Lane names in their colours, right-aligned on row y after column from. */
-static void draw_legend(const View *v, Sim *sim, int y, int from, int cols)
+static void draw_legend(const View *v, const Snap *s, int y, int from, int cols)
 {
     char item[SIM_MAX_LANES][80];
-    int len = 0, n = sim_nlanes(sim);
+    int len = 0, n = s->nlanes;
     for (int l = 0; l < n; l++) {
-        const Lane *lane = sim_lane(sim, l);
+        const SnapLane *lane = &s->lane[l];
         char glyph[2] = { v->ascii ? chart_lane_glyph(l) : 0, 0 };   /* ASCII: " *1:passive " */
-        len += snprintf(item[l], sizeof item[l], " %s%d:%s%s ", glyph, l + 1,
-                        lane->ctrl->name, lane->enabled ? "" : "(off)");
+        len += snprintf(item[l], sizeof item[l], " %s%d:%s%s ", glyph, l + 1, lane->name,
+                        lane->enabled ? "" : "(off)");
     }
     int x = cols - len - 1;
     if (x < from) {
         /* an 80-column screen: the names alone (the table's header numbers them) */
         len = 0;
         for (int l = 0; l < n; l++)
-            len += snprintf(item[l], sizeof item[l], " %s%s ", sim_lane(sim, l)->ctrl->name,
-                            sim_lane(sim, l)->enabled ? "" : "(off)");
+            len += snprintf(item[l], sizeof item[l], " %s%s ", s->lane[l].name, s->lane[l].enabled ? "" : "(off)");
         x = cols - len - 1;
     }
     if (x < from) return;     /* no room at all: the table's header names them too */
     for (int l = 0; l < n; l++) {
-        attr_set(sim_lane(sim, l)->enabled ? chart_lane_attr(l) | A_BOLD : A_DIM, 0, NULL);
+        attr_set(s->lane[l].enabled ? chart_lane_attr(l) | A_BOLD : A_DIM, 0, NULL);
         mvprintw(y, x, "%s", item[l]);
         x += (int)strlen(item[l]);
         attr_set(A_NORMAL, 0, NULL);
     }
 }
 
-/* The latest controller fault of any lane, or NULL. */
-static const SimFault *last_fault(Sim *sim)
+static void draw_bottom(const View *v, const Snap *s, int y, int cols, double now)
 {
-    const SimFault *f = NULL;
-    for (int l = 0; l < sim_nlanes(sim); l++) {
-        const Lane *lane = sim_lane(sim, l);
-        if (lane->nfaults && (!f || lane->faults[lane->nfaults - 1].t >= f->t)) f = &lane->faults[lane->nfaults - 1];
-    }
-    return f;
-}
-
-static void draw_bottom(const View *v, Session *s, int y, int cols, double now)
-{
-    const SimFault *fault = last_fault(s->sim);
-    if (s->reload_failed) {
+    if (v->alert[0] && v->alert_keys) {
+        attr_set(A_DIM, 0, NULL);
+        mvprintw(y, 1, "%.*s", cols - 2, v->alert_keys);
+    } else if (s->reload_failed) {
         attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
         mvprintw(y, 1, "error: %.*s", cols - 9, s->message);
-    } else if (fault && now >= v->note_until) {
+    } else if (s->fault[0] && now >= v->note_until) {
         /* a controller on passive fallback stays announced */
         attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
-        mvprintw(y, 1, "fault: %.*s", cols - 9, fault->msg);
+        mvprintw(y, 1, "fault: %.*s", cols - 9, s->fault);
     } else if (now < v->note_until) {
         attr_set(A_BOLD, 0, NULL);
         mvprintw(y, 1, "%.*s", cols - 2, v->note);
     } else {
-        /* the short form fits the 78 columns of an 80-column terminal */
-        static const char hints[] =
-            "? help  q quit  space pause  +/- speed  c/C road  [ ] m/s  b bump  1-9 on/off  r restart  e export  y lock";
-        static const char hints_short[] = "?:help q:quit spc:pause +/-:speed c/C:road b:bump 1-9:lanes r:restart e:export";
+        /* every key; the short form fits the 78 columns of an 80-column
+         * terminal (the help spells each one out) */
+        static const char hints[] = "? help  q quit  space pause  +/- speed  c/C road  [ ] m/s  b/B bump  "
+                                    "1-9 on/off  r restart  e export  y lock";
+        static const char hints_short[] = "?:help q:quit spc:pause +-:x cC:road []:m/s bB:bump 1-9:on r:rst e:csv y:lock";
         attr_set(A_DIM, 0, NULL);
         mvprintw(y, 1, "%.*s", cols - 2, cols - 2 >= (int)strlen(hints) ? hints : hints_short);
     }
@@ -166,13 +167,10 @@ static void draw_too_small(int rows, int cols)
     mvprintw(rows / 2, x, "%.*s", cols, msg);
 }
 
-void view_draw(View *v, Session *s, double wall_dt, double now)
+void view_draw(View *v, const Snap *s, double wall_dt, double now)
 {
     int rows = LINES, cols = COLS;
     erase();
-    v->rows = rows;
-    v->cols = cols;
-    v->stuck_help = 0;
     if (rows < VIEW_MIN_ROWS || cols < VIEW_MIN_COLS) {
         draw_too_small(rows, cols);
         return;
@@ -182,38 +180,15 @@ void view_draw(View *v, Session *s, double wall_dt, double now)
     for (int a = 0; a < METRICS_NAXES; a++) {
         int h = avail / METRICS_NAXES + (a < avail % METRICS_NAXES);
         v->canvas[a].ascii = v->ascii;
-        chart_scale_update(&v->scale[a], &s->hist, s->sim, a, wall_dt);
-        chart_draw(&v->canvas[a], &v->scale[a], &s->hist, s->sim, a, chart_titles[a], top, h, cols);
-        if (a == 0) draw_legend(v, s->sim, top, (int)strlen(chart_titles[0]) + 4, cols);
+        chart_scale_update(&v->scale[a], s, a, wall_dt);
+        chart_draw(&v->canvas[a], &v->scale[a], s, a, chart_titles[a], top, h, cols);
+        if (a == 0) draw_legend(v, s, top, (int)strlen(chart_titles[0]) + 4, cols);
         top += h;
     }
     chart_draw_time_axis(&s->hist, top, cols, v->ascii);
-    table_draw(s->sim, top + 2, cols);
+    table_draw(s, top + 2, cols);
     draw_bottom(v, s, rows - 1, cols, now);
     if (v->help) draw_help(rows, cols);
-}
-
-void view_draw_stuck(View *v, const char *msg)
-{
-    int rows = LINES, cols = COLS;
-    /* the last frame is left as it was, unless it no longer fits the
-     * terminal or the help it showed was closed */
-    if (rows != v->rows || cols != v->cols || (v->stuck_help && !v->help)) erase();
-    v->rows = rows;
-    v->cols = cols;
-    v->stuck_help = v->help;
-    move(0, 0);
-    clrtoeol();
-    attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
-    mvprintw(0, 1, "%.*s", cols - 2, msg);
-    if (rows > 1) {
-        move(rows - 1, 0);
-        clrtoeol();
-        attr_set(A_DIM, 0, NULL);
-        mvprintw(rows - 1, 1, "%.*s", cols - 2, "q quit  (the other keys wait for the simulation)");
-    }
-    attr_set(A_NORMAL, 0, NULL);
-    if (v->help && rows >= VIEW_MIN_ROWS && cols >= VIEW_MIN_COLS) draw_help(rows, cols);
 }
 
 void view_free(View *v)

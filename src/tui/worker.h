@@ -1,110 +1,101 @@
 /*
- * worker.h -- the thread that runs the simulation for the TUI.
+ * worker.h -- the TUI's simulation child: the process that owns the
+ * session and runs every line of Lua.
  *
- * Everything that runs Lua or touches the Sim (stepping, reloading,
- * restarting, the live road keys, exporting, closing the session) happens
- * on this thread, so a script that never returns freezes the simulation
- * and nothing else: the main thread goes on reading keys, handling
- * signals and drawing.
+ * The screen (tui.c) starts it through child.h as a contained process
+ * (contain.h): without --trust it has the rlimits and the system call
+ * filter of `cablab run`'s child, and the screen supervises it as
+ * contain_run would.  A script that hangs or crashes takes this process
+ * with it and nothing else: the screen goes on reading keys and drawing
+ * the last snapshot, and starts a fresh worker when asked.
  *
- * The Session is shared through one mutex.  The worker holds it while it
- * steps a short batch (WORKER_BATCH_S of wall time) or runs a command or
- * a reload, and releases it between batches; when the drawing thread is
- * waiting for it, the worker hands it over before its next batch.  The
- * drawing thread takes it with a timeout (worker_lock) and, when the
- * worker has been busy too long, asks worker_busy() what it is stuck in.
+ * Between the two is a WorkerShared in shared memory, mapped before the
+ * fork.  The worker publishes there what it is doing (task and since when,
+ * for the "not responding" line), the result of its first load, the files
+ * its last load read (the screen watches them: inotify is not for a
+ * filtered process) and the snapshots of the frames (snap.h).  It reads
+ * its commands from a pipe: WorkerMsg records, each written whole (smaller
+ * than PIPE_BUF), so the screen writes them without blocking and never
+ * waits for a worker that does not read.  The end of the pipe (the screen
+ * closed it, or died) ends the worker.
  *
- * Commands from keys go into a small queue under a second mutex that is
- * never held for longer than a copy, so sending one never blocks on a
- * stuck worker.  All asynchronous signals are blocked in the worker, so
- * they reach the main thread.
+ * Thread rules: the worker is its process's only thread.  The screen
+ * writes nothing in WorkerShared and treats all of it as untrusted.
  */
 #ifndef CABLAB_WORKER_H
 #define CABLAB_WORKER_H
 
-#include <pthread.h>
 #include <stdatomic.h>
 
-#include "session.h"
-#include "watch.h"
+#include "script.h"
+#include "snap.h"
 
-/* Wall time of one batch of steps between releases of the mutex: short
- * enough that a frame never waits for long, long enough that locking
- * costs nothing next to the steps. */
+/* Wall time of one batch of steps between looks at the command pipe:
+ * short enough that a key is answered within a frame. */
 #define WORKER_BATCH_S 0.004
-#define WORKER_QUEUE 32
+/* The files of a load the screen watches; a load reads a handful. */
+#define WORKER_MAX_FILES 64
+#define WORKER_PATH 1024
 
 typedef enum WorkerCmd {
+    WORKER_RUN,                  /* arg: paused; x: the speed factor, <= 0 as fast as possible */
     WORKER_CLASS_UP, WORKER_CLASS_DOWN,
     WORKER_SPEED_UP, WORKER_SPEED_DOWN,
     WORKER_BUMP_BOTH, WORKER_BUMP_LEFT,
-    WORKER_TOGGLE_LANE,          /* the lane in arg */
+    WORKER_TOGGLE_LANE,          /* arg: the lane */
     WORKER_RESTART,
-    WORKER_EXPORT,
+    WORKER_RELOAD,               /* the watched files changed and are quiet again */
 } WorkerCmd;
+
+typedef struct WorkerMsg {
+    int cmd, arg;
+    double x;
+} WorkerMsg;
 
 /* What the worker is doing, for the "not responding" line. */
 typedef enum WorkerTask {
-    WORKER_IDLE, WORKER_STEP, WORKER_RELOAD, WORKER_RESTARTING, WORKER_EXPORTING, WORKER_CLOSING,
+    WORKER_IDLE, WORKER_LOADING, WORKER_STEPPING, WORKER_RELOADING, WORKER_RESTARTING, WORKER_CLOSING,
 } WorkerTask;
 
-typedef struct Worker {
-    Session *session;            /* under mu */
-    Watch *watch;                /* the worker's alone once it runs */
-    pthread_t thread;
-    int started;
+/* How its first load went. */
+typedef enum WorkerState { WORKER_STARTING, WORKER_READY, WORKER_FAILED } WorkerState;
 
-    pthread_mutex_t mu;          /* the session and the fields marked "under mu" */
-    pthread_cond_t handed;       /* the drawer is done with mu */
-    atomic_int draw_waiting;     /* the drawer wants mu: hand it over */
-    char note[256];              /* under mu: an export's file, a divergence */
-    int note_new;                /* under mu: note not yet shown */
-    double sim_stepped;          /* under mu: simulated seconds stepped, never reset */
-    atomic_int changed;          /* something to redraw since worker_changed() */
+/* The files the last load read (run_nfiles), for the screen's watch. */
+typedef struct WorkerFiles {
+    int n;
+    char path[WORKER_MAX_FILES][WORKER_PATH];
+} WorkerFiles;
 
-    pthread_mutex_t qmu;         /* the fields below; held only to copy them */
-    pthread_cond_t done_cv;
-    struct { WorkerCmd cmd; int arg; } queue[WORKER_QUEUE];
-    int qhead, qlen;
-    int paused;
-    double factor;               /* speed factor, <= 0: as fast as possible */
-    int done;                    /* the thread has closed the session and ends */
-
-    atomic_int stop;
-    int wake[2];                 /* a pipe: a byte wakes the worker's poll */
-
+typedef struct WorkerShared {
+    atomic_int state;            /* a WorkerState */
     atomic_int task;             /* a WorkerTask */
-    atomic_int lane;             /* the lane whose controller runs, or -1 */
     _Atomic double since;        /* monotonic time the task began */
-} Worker;
+    int load_status;             /* WORKER_FAILED: the exit status (status.h) */
+    char load_error[512];        /* and the message */
+    atomic_uint files_seq;       /* seqlock.h, over files */
+    WorkerFiles files;
+    SnapBox snaps;
+} WorkerShared;
+
+/* What a worker starts from (copied into the child by the fork). */
+typedef struct WorkerStart {
+    const char *path;            /* the scenario file */
+    ScriptOpts opts;
+    int cmd_fd;                  /* the read end of the command pipe */
+    int paused;
+    double factor;
+    /* A fresh worker that replaces one keeps the road the keys had set:
+     * keep_road 1, and the class (-1: the scenario's G_q) and speed. */
+    int keep_road, cls;
+    double speed;
+} WorkerStart;
 
 double worker_now(void);
 
-/* Starts the thread on an open session and its watch; both belong to the
- * worker from then on (the session is closed by worker_stop).  Called
- * with the signals the main thread handles not yet blocked anywhere.
- * Returns 0 or -1. */
-int worker_start(Worker *w, Session *s, Watch *watch, int paused, double factor);
-
-/* Queues a command; dropped when the queue is full (a stuck worker). */
-void worker_send(Worker *w, WorkerCmd cmd, int arg);
-void worker_set_run(Worker *w, int paused, double factor);
-
-/* Takes mu for reading the session, waiting at most timeout_s.  0 when
- * held (then worker_unlock), -1 when the worker kept it. */
-int worker_lock(Worker *w, double timeout_s);
-void worker_unlock(Worker *w);
-
-/* 1 if there is something new to draw since the last call. */
-int worker_changed(Worker *w);
-
-/* What the worker is busy with, since when and in which lane (-1: none);
- * safe to call without mu. */
-WorkerTask worker_busy(Worker *w, int *lane, double *since);
-
-/* Asks the worker to close the session and end, and waits up to
- * timeout_s.  0 when it has ended, -1 when it is stuck (it is then left
- * running; see tui.c for why exiting under it is safe). */
-int worker_stop(Worker *w, double timeout_s);
+/* The worker's whole life, as a ContainBody: ud is a WorkerStart, shared a
+ * zeroed WorkerShared.  Loads the scenario, then steps, publishes and
+ * obeys commands until the pipe ends.  Returns the exit status: 0, or that
+ * of a first load that failed (also in load_status). */
+int worker_main(void *ud, void *shared);
 
 #endif
