@@ -1,6 +1,6 @@
 #!/bin/sh
 # test_tui.sh -- the TUI seen through tmux: layout, live traces, every key
-# and a clean quit.
+# (a road key restarts the running RMS) and a clean quit.
 #
 # usage: test_tui.sh SOURCE_ROOT COMMAND...   (COMMAND runs the TUI, e.g.
 # "build/src/app/cablab tui").  The scenario (four controllers, one of
@@ -68,6 +68,22 @@ keys c
 check "road class up ($road -> $next)" wait_for " road $next "
 keys C
 check "road class down" wait_for " road $road "
+
+# A road key restarts the running RMS, and the table's header says from
+# when.  Paused, so that no step counts after the restart: every cell is
+# "-" (settling) and the header's time is the one on the status line.
+check "RMS figures again after the settling time (c and C restarted them)" wait_for '^ heave m/s\^2 +[0-9]+\.[0-9]+' 5
+keys Space
+need "paused for the RMS restart" wait_for "PAUSED"
+tp=$(sim_t)
+keys c
+check "c: the header says the RMS counts from t=$tp s" wait_for "^ RMS from t=[0-9]+\.[0-9] s +1 passive" 3
+from=$(screen | sed -n 's/^ RMS from t=\([0-9.]*\) s .*/\1/p')
+check "c: from t=$from s, the time of the key ($tp s)" \
+    awk -v a="$from" -v b="$tp" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 0.051) }'
+check "c: every RMS figure starts again" wait_for '^ heave m/s\^2 +- +- +- +-$' 2
+keys C Space
+check "run again after the RMS restart" wait_gone "PAUSED"
 
 v=$(screen | head -1 | sed -n 's/.* \([0-9.]*\) m\/s .*/\1/p')
 keys ]

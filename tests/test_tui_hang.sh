@@ -45,9 +45,6 @@ SHOW_S=5
 now() { date +%s.%N; }
 # within START SECONDS: 0 if less than SECONDS have passed since START.
 within() { awk -v a="$1" -v b="$(now)" -v s="$2" 'BEGIN { exit !(b - a < s) }'; }
-# The TUI's pid: the child of the shell tmux started in the pane (env
-# execs the TUI).
-tui_pid() { pgrep -P "$($T display -p -t tui '#{pane_pid}')" | head -1; }
 # alive PID: 0 while PID runs.  A zombie has ended: when the shell that
 # waits for it dies with the pane, reaping it is up to init, in its time.
 alive() {
@@ -122,10 +119,12 @@ check "slow reload: and says it reloaded" wait_for "reloaded [0-9:]+" "$SHOW_S"
 slow 30
 need "slow reload: stuck again" wait_for "simulation not responding: reload, for" 3
 pid=$(tui_pid)
-kids=$(pgrep -P "$pid"); kids="$kids $(for k in $kids; do pgrep -P "$k"; done)"
+# the simulation child, the shell of os.execute and its sleep
+descendants() { for k in $(pgrep -P "$1"); do echo "$k"; descendants "$k"; done; }
+kids=$(descendants "$pid")
 keys q
 check "slow reload: q ends the process within $END_S s" gone "$pid" "$END_S"
-kill $kids 2>/dev/null       # the sleep the scenario started outlives the TUI
+kill $kids 2>/dev/null       # the sleep the scenario started outlives the TUI and its child
 
 # Closing the terminal: the pane goes, with no process left spinning.
 start_hung "closed pane"

@@ -1,8 +1,9 @@
 #!/bin/sh
 # test_tui_leak.sh -- 100 hot reloads of a scenario whose every load leaves
 # failed inner runs holding Lua controllers (each holds a megabyte): the
-# TUI's resident memory stays under 100 MB.  Before, each reload kept its
-# whole Lua state alive and the TUI grew by tens of MB a reload.
+# resident memory of the TUI's simulation child, where the reloads run,
+# stays under 100 MB.  Before, each reload kept its whole Lua state alive
+# and the process grew by tens of MB a reload.
 #
 # usage: test_tui_leak.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
 
@@ -30,15 +31,14 @@ return cablab.scenario { name = "leak", duration = 3600, controllers = { "passiv
 LUA
     mv "$TMP/.leak.new" "$TMP/leak.lua"
 }
-tui_pid() { pgrep -P "$($T display -p -t tui '#{pane_pid}')" | head -1; }
 rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 under() { [ -n "$1" ] && [ "$1" -lt "$2" ]; }
 
 scenario 0
 start_tui 100 40 leak.lua
 need "starts" wait_for "cab roll acceleration" 10
-pid=$(tui_pid)
-need "the TUI's pid ($pid)" [ -n "$pid" ]
+pid=$(sim_pids)
+need "one simulation child ($pid)" [ "$(echo "$pid" | grep -c .)" -eq 1 ]
 first=$(rss_kb "$pid")
 i=1
 while [ "$i" -le "$RELOADS" ]; do

@@ -66,6 +66,12 @@ start_tui() {
 }
 
 screen() { $T capture-pane -p -t tui 2>/dev/null; }
+# The TUI's pid: the child of the shell tmux started in the pane (env
+# execs the TUI).
+tui_pid() { pgrep -P "$($T display -p -t tui '#{pane_pid}')" | head -1; }
+# The pids of the TUI's children (one line each): its simulation child is
+# the only one it starts (docs/tui.md).
+sim_pids() { pgrep -P "$(tui_pid)"; }
 keys() { $T send-keys -t tui "$@"; }
 
 # wait_for PATTERN [SECONDS]: until the screen matches (grep -E); 1 on timeout.

@@ -61,8 +61,9 @@ static void describe_end(Child *c, double t_last)
     } else if (!e->killed) {
         snprintf(raw, sizeof raw, "simulation child exited with status %d at t=%.2f s", e->status, t_last);
     } else {
-        snprintf(raw, sizeof raw, "simulation child %s%s%s%s%s at t=%.2f s", e->why, *e->limit ? ": " : "",
-                 e->limit, *e->who ? " in " : "", e->who, e->lane >= 0 ? e->t : t_last);
+        /* when and where first: the status line may cut the rest */
+        snprintf(raw, sizeof raw, "simulation child %s at t=%.2f s%s%s%s%s", e->why, e->lane >= 0 ? e->t : t_last,
+                 *e->who ? " in " : "", e->who, *e->limit ? ": " : "", e->limit);
     }
     sandbox_escape_text(c->death, sizeof c->death, raw);
 }

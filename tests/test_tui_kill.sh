@@ -1,0 +1,87 @@
+#!/bin/sh
+# test_tui_kill.sh -- the TUI's simulation child dies and the screen
+# stays: killed from outside with SIGKILL mid-session, the status line
+# says so with the simulated time, the keys still answer (the help opens
+# and closes), r starts a fresh child whose simulated time moves again,
+# and q exits with 0.  Then a step that hangs in C, where no instruction
+# budget reaches: the supervisor kills the child 1 s past the call's time
+# limit and the status line names the script.  The child is the TUI's only
+# child process, and the contained one: seccomp filter mode 2 in
+# /proc/PID/status (0 with --trust, where it is only a process).
+#
+# usage: test_tui_kill.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
+
+. "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
+
+four_lanes "$SRC"
+seccomp() { awk '/^Seccomp:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
+one() { [ -n "$1" ] && [ "$(echo "$1" | grep -c .)" -eq 1 ]; }
+# until_t T SECONDS: the status line shows a simulated time past T
+until_t() {
+    n=$(( $2 * 10 ))
+    while [ "$n" -gt 0 ]; do
+        t=$(sim_t)
+        [ -n "$t" ] && less "$1" "$t" && return 0
+        sleep 0.1; n=$((n - 1))
+    done
+    return 1
+}
+
+start_tui 100 40 four.lua
+need "starts" wait_for "cab roll acceleration" 10
+need "runs to 1 s" until_t 1 10
+child=$(sim_pids)
+need "one simulation child ($child)" one "$child"
+check "the child runs under the seccomp filter (mode $(seccomp "$child"))" [ "$(seccomp "$child")" = 2 ]
+kill -KILL "$child"
+check "the status line says the child was killed, and when" \
+    wait_for "^ simulation child killed by signal 9 \(Killed\) at t=[0-9]+\.[0-9]+ s; r starts a fresh one" 5
+check "the charts of the last snapshot stay" wait_for "cab roll acceleration" 2
+check "the bottom line says which keys work" wait_for "^ r restart  \? help  q quit" 2
+check "the dead child is reaped" until_true 3 sh -c "[ -z \"\$(pgrep -P $(tui_pid))\" ]"
+keys ?
+check "the help opens" wait_for "cablab keys" 3
+keys Escape
+check "and closes" wait_gone "cablab keys" 3
+sleep 1
+check "a second later the loss is still shown (nothing restarts by itself)" wait_for "^ simulation child killed" 1
+keys r
+check "r: the status line is back" wait_for "^ cablab  four.lua  road A" 10
+fresh=$(sim_pids)
+check "r: one fresh child ($fresh, the old one $child)" sh -c "[ -n '$fresh' ] && [ \"\$(echo '$fresh' | grep -c .)\" -eq 1 ] && [ '$fresh' != '$child' ]"
+t1=$(sim_t)
+check "r: simulated time advances again (past $t1 s)" until_t "${t1:-0}" 10
+keys q
+check "q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
+
+# A step that hangs in C: 16 MiB string comparisons between two ticks of
+# the hook.  The call's time limit is 2 s; the supervisor kills 1 s later.
+mkdir -p "$TMP/hostile"
+cp "$SRC/tests/hostile/plugins/step_attack.lua" "$TMP/hostile/"
+cat > "$TMP/attack.lua" <<'LUA'
+return cablab.scenario {
+  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
+  controllers = { "passive", "hostile/step_attack.lua" },
+  step_attack = { attack = "strcmp" },
+}
+LUA
+start_tui 100 40 attack.lua
+need "a hanging step: starts" wait_for "cab roll acceleration|not responding" 10
+check "a hanging step: first not responding, with the lane" wait_for "simulation not responding: lane 2 step_attack, step" 5
+check "a hanging step: then killed, naming the limit and the script" \
+    wait_for "^ simulation child killed at t=0\.00 s in hostile/step_attack\.lua: still running 1\.0 s past the" 15
+keys ?
+check "a hanging step: the help opens" wait_for "cablab keys" 3
+keys q
+check "a hanging step: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
+
+# --trust: still a child process, without the filter
+start_tui 100 40 --trust four.lua
+need "--trust: starts" wait_for "cab roll acceleration" 10
+child=$(sim_pids)
+check "--trust: one child ($child), without the filter (mode $(seccomp "$child"))" \
+    sh -c "[ -n '$child' ] && [ \"\$(awk '/^Seccomp:/ { print \$2 }' /proc/$child/status)\" = 0 ]"
+keys q
+check "--trust: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
+
+finish
