@@ -16,16 +16,7 @@
 four_lanes "$SRC"
 seccomp() { awk '/^Seccomp:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 one() { [ -n "$1" ] && [ "$(echo "$1" | grep -c .)" -eq 1 ]; }
-# until_t T SECONDS: the status line shows a simulated time past T
-until_t() {
-    n=$(( $2 * 10 ))
-    while [ "$n" -gt 0 ]; do
-        t=$(sim_t)
-        [ -n "$t" ] && less "$1" "$t" && return 0
-        sleep 0.1; n=$((n - 1))
-    done
-    return 1
-}
+no_child() { [ -z "$(sim_pids)" ]; }
 
 start_tui 100 40 four.lua
 need "starts" wait_for "cab roll acceleration" 10
@@ -38,7 +29,7 @@ check "the status line says the child was killed, and when" \
     wait_for "^ simulation child killed by signal 9 \(Killed\) at t=[0-9]+\.[0-9]+ s; r starts a fresh one" 5
 check "the charts of the last snapshot stay" wait_for "cab roll acceleration" 2
 check "the bottom line says which keys work" wait_for "^ r restart  \? help  q quit" 2
-check "the dead child is reaped" until_true 3 sh -c "[ -z \"\$(pgrep -P $(tui_pid))\" ]"
+check "the dead child is reaped" until_true 3 no_child
 keys ?
 check "the help opens" wait_for "cablab keys" 3
 keys Escape
@@ -48,7 +39,8 @@ check "a second later the loss is still shown (nothing restarts by itself)" wait
 keys r
 check "r: the status line is back" wait_for "^ cablab  four.lua  road A" 10
 fresh=$(sim_pids)
-check "r: one fresh child ($fresh, the old one $child)" sh -c "[ -n '$fresh' ] && [ \"\$(echo '$fresh' | grep -c .)\" -eq 1 ] && [ '$fresh' != '$child' ]"
+check "r: one fresh child ($fresh, the old one $child)" one "$fresh"
+check "r: a new process" [ "$fresh" != "$child" ]
 t1=$(sim_t)
 check "r: simulated time advances again (past $t1 s)" until_t "${t1:-0}" 10
 keys q
@@ -79,8 +71,8 @@ check "a hanging step: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 start_tui 100 40 --trust four.lua
 need "--trust: starts" wait_for "cab roll acceleration" 10
 child=$(sim_pids)
-check "--trust: one child ($child), without the filter (mode $(seccomp "$child"))" \
-    sh -c "[ -n '$child' ] && [ \"\$(awk '/^Seccomp:/ { print \$2 }' /proc/$child/status)\" = 0 ]"
+need "--trust: one child ($child)" one "$child"
+check "--trust: the child runs without the filter (mode $(seccomp "$child"))" [ "$(seccomp "$child")" = 0 ]
 keys q
 check "--trust: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 

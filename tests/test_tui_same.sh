@@ -18,16 +18,6 @@ return cablab.scenario {
 }
 LUA
 save_again() { cp "$TMP/same.lua" "$TMP/.same.new" && mv "$TMP/.same.new" "$TMP/same.lua"; }
-# until the simulated time passes $1
-until_t() {
-    n=200
-    while [ "$n" -gt 0 ]; do
-        t=$(sim_t)
-        [ -n "$t" ] && less "$1" "$t" && return 0
-        sleep 0.1; n=$((n - 1))
-    done
-    return 1
-}
 # rms ROW COLUMN: a number of the RMS table on the screen (column 1 passive)
 rms() { screen | grep -E "^ *$1 " | head -1 | tr ' ' '\n' | grep -E '^[0-9]+\.[0-9]+$' | sed -n "$2p"; }
 near() { awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 0.01 * b) }'; }

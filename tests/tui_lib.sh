@@ -111,6 +111,18 @@ until_true() {
 sim_t() { screen | head -1 | sed -n 's/.* t \([0-9.]*\) s .*/\1/p'; }
 # 0 if $1 < $2 (numbers).
 less() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
+# until_t T [SECONDS]: until the status line shows a simulated time past T
+# (default 20 s); 1 on timeout.
+until_t() {
+    n=$(( ${2:-20} * 10 ))
+    while [ "$n" -gt 0 ]; do
+        t=$(sim_t)
+        [ -n "$t" ] && less "$1" "$t" && return 0
+        sleep 0.1
+        n=$((n - 1))
+    done
+    return 1
+}
 
 # wait_exit [SECONDS]: until the TUI has exited; prints its EXIT= line.
 wait_exit() {
