@@ -61,7 +61,7 @@ start_tui 100 40 attack.lua
 need "a hanging step: starts" wait_for "cab roll acceleration|not responding" 10
 check "a hanging step: first not responding, with the lane" wait_for "simulation not responding: lane 2 step_attack, step" 5
 check "a hanging step: then killed, naming the limit and the script" \
-    wait_for "^ simulation child killed at t=0\.00 s in hostile/step_attack\.lua: still running 1\.0 s past the" 15
+    wait_for "^ simulation child killed at t=0\.00 s in [./]*hostile/step_attack\.lua: still running 1\.0 s past the" 15
 keys ?
 check "a hanging step: the help opens" wait_for "cablab keys" 3
 keys q
