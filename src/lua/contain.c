@@ -277,6 +277,7 @@ int contain_spawn(ContainChild *c, const ContainLimits *lim, ContainBody body, v
 
 void contain_release(ContainChild *c)
 {
+    if (!c->board) return;       /* never started, or released already */
     if (c->pid) {
         kill(c->pid, SIGKILL);
         while (waitpid(c->pid, NULL, 0) < 0 && errno == EINTR) continue;
@@ -284,7 +285,7 @@ void contain_release(ContainChild *c)
     }
     if (c->pidfd >= 0) close(c->pidfd);
     c->pidfd = -1;
-    if (c->board) munmap(c->board, c->size);
+    munmap(c->board, c->size);
     c->board = NULL;
     c->shared = NULL;
 }

@@ -113,10 +113,10 @@ typedef struct ContainChild {
 /* Starts body(ud, c->shared) in a contained child and returns at once; the
  * child's exit status is body's return value.  lim NULL: the scripts are
  * trusted (--trust), so no rlimits, no filter and no clock: the child is
- * only another process, whose crash or hang is not its parent's.  c->shared is shared memory,
- * mapped before the fork, that both sides may read and write while the
- * child runs (the caller's protocol; the parent must treat what the child
- * wrote as untrusted).  The caller flushes its streams first.  Returns 0,
+ * only another process, whose crash or hang is not its parent's.
+ * c->shared is shared memory, mapped before the fork, that both sides may
+ * read and write while the child runs (the caller's protocol; the parent
+ * must treat what the child wrote as untrusted).  The caller flushes its streams first.  Returns 0,
  * or -1 (errno) with nothing left behind. */
 int contain_spawn(ContainChild *c, const ContainLimits *lim, ContainBody body, void *ud, size_t shared_len);
 
@@ -128,7 +128,8 @@ int contain_spawn(ContainChild *c, const ContainLimits *lim, ContainBody body, v
 int contain_poll(ContainChild *c);
 
 /* Kills the child if it still runs, reaps it and unmaps the shared memory.
- * Safe on a child contain_spawn did not start (all zero) and twice. */
+ * Does nothing on a ContainChild that is all zero, that contain_spawn
+ * failed to start, or that was released already. */
 void contain_release(ContainChild *c);
 
 /* Applies the limits and the filter to this process (a child that has

@@ -41,7 +41,7 @@ static const char *basename_of(const char *path)
 
 static void draw_status(const View *v, const Snap *s, int cols)
 {
-    char road[32], factor[32];
+    char factor[32];
     if (v->alert[0]) {
         attr_set(chart_lane_attr(1) | A_BOLD, 0, NULL);
         mvprintw(0, 1, "%.*s", cols - 2, v->alert);
@@ -54,9 +54,8 @@ static void draw_status(const View *v, const Snap *s, int cols)
     attr_set(A_BOLD, 0, NULL);
     mvprintw(0, 1, "cablab");
     attr_set(A_NORMAL, 0, NULL);
-    snprintf(road, sizeof road, "%s", s->road);
-    printw("  %s  road %s  %.1f m/s  t %.2f s  %s  %.0f fps", basename_of(v->path), road, s->speed, s->t, factor,
-           v->fps);
+    printw("  %s  road %s  %.1f m/s  t %.2f s  %s  %.0f fps", basename_of(v->path), s->road, s->speed, s->t,
+           factor, v->fps);
     if (s->diverged) {
         /* stays until r: a stopped run must not look like a slow one */
         attr_set(chart_lane_attr(1) | A_REVERSE | A_BOLD, 0, NULL);
