@@ -50,8 +50,11 @@ void script_retain(Script *s) { s->refs++; }
 void script_release(Script *s)
 {
     if (!s || --s->refs > 0) return;
-    /* finalizers a script left behind run here, under a budget too */
-    sandbox_budget_push(s->L, s->opts.load_budget, "to close");
+    /* finalizers a script left behind run here, under a budget too; then
+     * the deadline is the caller's again (a long-lived contained process
+     * would otherwise be killed for a call that ended) */
+    SandboxBudget saved = sandbox_budget_push(s->L, s->opts.load_budget, "to close");
     lua_close(s->L);
+    if (s->sb.on_deadline) s->sb.on_deadline(saved.deadline);
     free(s);
 }

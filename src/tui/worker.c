@@ -76,11 +76,6 @@ double worker_now(void)
 
 static void set_task(Worker *w, WorkerTask task)
 {
-    /* between two pieces of work no script's call is under way, whatever
-     * the board was last told (closing a Script sets a deadline for its
-     * finalizers that nothing takes back): the supervisor must not kill
-     * an idle worker for it */
-    if (task == WORKER_IDLE) contain_publish_deadline(HUGE_VAL);
     atomic_store(&w->sh->since, worker_now());
     atomic_store(&w->sh->task, (int)task);
 }
