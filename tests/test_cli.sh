@@ -58,7 +58,25 @@ expect 2 "--speed: -3" -- validate --measured docs/examples/measured_20kmh.csv -
 expect 2 "--gq G or --ruler-mm D" -- validate --measured docs/examples/measured_20kmh.csv --speed 20
 expect 2 "--gq G or --ruler-mm D" -- \
     validate --measured docs/examples/measured_20kmh.csv --speed 20 --gq 20e-6 --ruler-mm 3
-expect 2 "unknown command" -- frobnicate
+expect 2 "unknown command \"frobnicate\" (try" -- frobnicate
+# the nearest names of the one command table and each option table
+expect 2 "unknown command \"rn\"; did you mean run?" -- rn
+expect 2 "unknown command \"Merge\"; did you mean merge?" -- Merge
+expect 2 "unknown option \"--jsn\"; did you mean --json?" -- run scenarios/paper_class_a.lua --jsn
+expect 2 "unknown option \"--sed\"; did you mean --set?" -- run scenarios/paper_class_a.lua --sed 2
+# a message names only what is missing
+expect 2 "road: nothing to write: add --csv FILE, --psd or --plot FILE" -- road --class B --speed 5 --duration 60
+expect 2 "road: add --duration T" -- road --class B --speed 5 --psd
+expect 2 "road: add --speed U (the vehicle's speed, m/s) and --duration T" -- road --class B --psd
+expect 2 "tune: which controller (--controller NAME)?" -- tune scenarios/paper_class_a.lua
+# one check of a controller's name, wherever one is taken
+expect 2 "tune: --controller: unknown controller \"PID\"; did you mean pid?" -- \
+    tune scenarios/paper_class_a.lua --controller PID
+expect 2 "tune: --reference: unknown controller \"Passive\"; did you mean passive?" -- \
+    tune scenarios/paper_class_a.lua --controller pid --reference Passive
+expect 2 "run: controllers: unknown controller \"MPC\"; did you mean mpc?" -- \
+    run scenarios/paper_class_a.lua --set controllers=passive,MPC
+expect 2 "tune: passive has no gains to tune" -- tune scenarios/paper_class_a.lua --controller passive
 
 # Every command reads its options through one parser (src/app/cli.c): a
 # value option given last, a number out of range or not one, a fraction

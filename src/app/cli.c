@@ -20,7 +20,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
+
+#include "fields.h"
 
 int cli_fail(const char *cmd, const char *fmt, ...)
 {
@@ -53,6 +56,29 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
     return 0;
 }
 
+void cli_near_add(CliNear *near, const char *candidate)
+{
+    FieldSuggest one = { near->name, NULL, 0 };   /* its distance, if a typo's */
+    if (strcasecmp(near->name, candidate) == 0) one.best = candidate;   /* --JSON: the closest there is */
+    else field_suggest(&one, candidate);
+    if (!one.best || (near->n && one.dist > near->dist)) return;
+    if (!near->n || one.dist < near->dist) near->n = 0, near->dist = one.dist;
+    for (int i = 0; i < near->n; i++)
+        if (strcmp(near->best[i], candidate) == 0) return;   /* a name met twice (a group's) */
+    if (near->n < CLI_NEAR_MAX) near->best[near->n++] = candidate;
+}
+
+const char *cli_near_text(const CliNear *near, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < near->n && used < len; i++)
+        used += (size_t)snprintf(buf + used, len - used, "%s%s", i == 0 ? "; did you mean " : i == near->n - 1 ? " or " : ", ",
+                                 near->best[i]);
+    if (near->n && used < len) snprintf(buf + used, len - used, "?");
+    return buf;
+}
+
 int cli_is_help(const char *arg) { return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0; }
 
 const CliOpt cli_scenario_options[] = {
@@ -80,6 +106,14 @@ static const CliOpt *find(const CliOpt *table, char **base, const char *arg)
         if (o->kind != CLI_GROUP && (is_option(arg) ? strcmp(o->name, arg) == 0 : o->name[0] != '-')) return o;
     }
     return NULL;
+}
+
+/* Every option of table and its groups, as candidates for what was typed. */
+static void near_options(const CliOpt *table, CliNear *near)
+{
+    for (const CliOpt *o = table; o->kind != CLI_END; o++)
+        if (o->kind == CLI_GROUP) near_options(o->group, near);
+        else if (o->name[0] == '-') cli_near_add(near, o->name);
 }
 
 /* The values an option takes after it. */
@@ -133,7 +167,13 @@ int cli_parse(const char *cmd, const char *usage, const CliOpt *table, int argc,
         }
         const CliOpt *o = find(table, &level, a);
         int option = is_option(a), rc;
-        if (!o) return cli_fail(cmd, "%s \"%s\"", option ? "unknown option" : "unexpected argument", a);
+        if (!o && option) {
+            CliNear near = { a, { NULL }, 0, 0 };
+            char hint[128];
+            near_options(table, &near);
+            return cli_fail(cmd, "unknown option \"%s\"%s", a, cli_near_text(&near, hint, sizeof hint));
+        }
+        if (!o) return cli_fail(cmd, "unexpected argument \"%s\"", a);
         int n = option ? nvalues(o) : 0;
         if (argc - 1 - i < n)
             return n > 1 ? cli_fail(cmd, "%s needs %d values", a, n) : cli_fail(cmd, "%s needs a value", a);

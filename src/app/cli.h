@@ -20,6 +20,24 @@ int cli_fail(const char *cmd, const char *fmt, ...) __attribute__((format(printf
  * returns -1. */
 int cli_number(const char *cmd, const char *flag, const char *text, double lo, double hi, double *v);
 
+/* The names closest to a misspelt one, for "did you mean": feed every
+ * candidate to cli_near_add, then cli_near_text.  Candidates are kept, not
+ * copied: they must outlive the CliNear.  Close means the same letters in
+ * another case, or a typo's few letters (field_suggest's rule); every
+ * candidate as close as the closest is kept, up to CLI_NEAR_MAX ("--seed
+ * or --set"). */
+#define CLI_NEAR_MAX 3
+typedef struct CliNear {
+    const char *name;                  /* what was typed */
+    const char *best[CLI_NEAR_MAX];
+    int n, dist;
+} CliNear;
+void cli_near_add(CliNear *near, const char *candidate);
+
+/* "; did you mean run?" ("; did you mean --seed or --set?"), or "" when
+ * nothing was close; in buf, which it returns. */
+const char *cli_near_text(const CliNear *near, char *buf, size_t len);
+
 /* 1 if argv[i] is "--help" or "-h". */
 int cli_is_help(const char *arg);
 

@@ -239,8 +239,12 @@ int cmd_road(int argc, char **argv)
     a.scn.settle = 0;
     int status = cli_parse("road", usage, options, argc, argv, &a);
     if (status) return status == CLI_HELPED ? EXIT_OK : status;
-    if (!a.have_speed || !a.have_duration || !(a.csv || a.psd || a.plot))
-        return cli_fail("road", "--speed, --duration and one of --csv, --psd or --plot are required");
+    if (!a.have_speed || !a.have_duration)
+        return cli_fail("road", "add %s%s%s", a.have_speed ? "" : "--speed U (the vehicle's speed, m/s)",
+                        a.have_speed || a.have_duration ? "" : " and ",
+                        a.have_duration ? "" : "--duration T (the record's length, s)");
+    if (!(a.csv || a.psd || a.plot))
+        return cli_fail("road", "nothing to write: add --csv FILE, --psd or --plot FILE");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("road", "%s", err);
     int psd_asked = a.psd;   /* --plot alone draws the estimate without printing it */
     a.psd |= a.plot != NULL;

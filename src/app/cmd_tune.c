@@ -213,6 +213,7 @@ static int set_references(Tune *t, const char *list)
     for (char *s; (s = strsep(&rest, ","));) {
         if (!*s) return cli_fail("tune", "--reference \"%s\": an empty name (give A,B,... with one comma between)", list);
         if (t->nref == MAX_REFS) return cli_fail("tune", "--reference \"%s\": at most %d controllers", list, MAX_REFS);
+        if (scenario_ctrl_check(s, t->err, sizeof t->err)) return cli_fail("tune", "--reference: %s", t->err);
         if (strcmp(s, "passive") == 0) t->passive = t->nref;
         t->ref[t->nref++] = s;
     }
@@ -513,7 +514,10 @@ int cmd_tune(int argc, char **argv)
     script_opts_default(&opts);
     if ((rc = cli_parse("tune", usage, options, argc, argv, &t))) return rc == CLI_HELPED ? EXIT_OK : rc;
     t.nfig = t.iso ? NFIG : METRICS_NAXES;
-    if (!t.scenario || !t.name) return cli_fail("tune", "a scenario and --controller are required");
+    if (!t.scenario || !t.name)
+        return cli_fail("tune", "which %s? e.g. cablab tune scenarios/paper_class_a.lua --controller pid",
+                        t.scenario ? "controller (--controller NAME)" : t.name ? "scenario" : "scenario and controller");
+    if (scenario_ctrl_check(t.name, t.err, sizeof t.err)) return cli_fail("tune", "--controller: %s", t.err);
     if ((rc = set_references(&t, t.reference))) return rc;
     /* the output first: a search of minutes must not end in "cannot write here" */
     AFile af;
@@ -538,7 +542,9 @@ int cmd_tune(int argc, char **argv)
     /* without --param, the controller's own defaults */
     const Builtin *b = t.nparams ? NULL : builtin_find(t.name);
     if (!t.nparams && !(b && b->tunable && b->tunable[0])) {
-        rc = cli_fail("tune", "name the parameters of %s with --param", t.name);
+        rc = b ? cli_fail("tune", "%s has no gains to tune", t.name)
+               : cli_fail("tune", "name the parameters of %s and their start values with --param, "
+                          "e.g. --param skyhook.c_sky=5000", t.name);
         goto done;
     }
     for (int i = 0; i < t.nparams; i++)

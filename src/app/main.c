@@ -64,7 +64,11 @@ static int dispatch(int argc, char **argv)
     }
     for (size_t i = 0; i < NCOMMANDS; i++)
         if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "cablab: unknown command \"%s\" (try `cablab --help`)\n", argv[1]);
+    CliNear near = { argv[1], { NULL }, 0, 0 };
+    char hint[128];
+    for (size_t i = 0; i < NCOMMANDS; i++) cli_near_add(&near, commands[i].name);
+    fprintf(stderr, "cablab: unknown command \"%s\"%s (try `cablab --help`)\n", argv[1],
+            cli_near_text(&near, hint, sizeof hint));
     return EXIT_INPUT;
 }
 

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
 
 void scenario_default(Scenario *s)
 {
@@ -81,12 +82,27 @@ const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name)
 
 void *scenario_ctrl_cfg(Scenario *s, const char *name) { return (void *)scenario_ctrl_cfg_const(s, name); }
 
+int scenario_ctrl_check(const char *name, char *err, size_t errlen)
+{
+    size_t n = strlen(name), k = strlen(".lua");
+    if (builtin_find(name) || (n > k && strcmp(name + n - k, ".lua") == 0)) return 0;
+    FieldSuggest sg = { name, NULL, 0 };
+    for (const Builtin *b = builtin_ctrls; b->name; b++)
+        if (strcasecmp(b->name, name) == 0) sg.best = b->name, sg.dist = 0;   /* PID: pid, the closest */
+        else field_suggest(&sg, b->name);
+    snprintf(err, errlen, "unknown controller \"%.60s\"%s%s%s (built in: %s; or a plugin's .lua file)", name,
+             sg.best ? "; did you mean " : "", sg.best ? sg.best : "", sg.best ? "?" : "", builtin_names());
+    return -1;
+}
+
 Ctrl *scenario_ctrl_new(const Scenario *s, const char *name, const Model *m, char *err, size_t errlen)
 {
     const Builtin *b = builtin_find(name);
+    char why[256];
     if (!b) {
-        snprintf(err, errlen, "controllers: \"%.60s\" is neither a built-in controller (%s) nor a .lua file",
-                 name, builtin_names());
+        if (scenario_ctrl_check(name, why, sizeof why) == 0)
+            snprintf(why, sizeof why, "\"%.60s\" is a plugin, not a built-in controller", name);
+        snprintf(err, errlen, "controllers: %s", why);
         return NULL;
     }
     return builtin_make(b, scenario_ctrl_cfg_const(s, name), m, &s->actuator, s->dt, err, errlen);

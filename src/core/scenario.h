@@ -62,9 +62,16 @@ const ScenarioSection *scenario_section(const char *name);
 void *scenario_ctrl_cfg(Scenario *s, const char *name);
 const void *scenario_ctrl_cfg_const(const Scenario *s, const char *name);
 
+/* 0 when name can be a controller: a built-in one, or a plugin's .lua
+ * file (whether it exists, loading it tells).  Else -1 with "unknown
+ * controller "PID"; did you mean pid? (built in: ...)" in err: the one check
+ * of a name, for every command that takes one. */
+int scenario_ctrl_check(const char *name, char *err, size_t errlen);
+
 /* Makes the built-in controller `name` with s's settings, actuators and
  * step for a truck m, its fingerprint set (builtin_make).  NULL with a
- * message when the name is unknown or its settings are inconsistent. */
+ * message when the name is unknown (scenario_ctrl_check's, after
+ * "controllers: ") or its settings are inconsistent. */
 Ctrl *scenario_ctrl_new(const Scenario *s, const char *name, const Model *m, char *err, size_t errlen);
 
 /* Applies one `path=value` assignment ("road.speed=12", "duration=60").
