@@ -178,6 +178,9 @@ test('test_bound_roads', executable('test_bound_roads', 'test_bound_roads.c', 't
 test('test_schema_rules', executable('test_schema_rules', 'test_schema_rules.c', 'testutil.c',
     include_directories : include_directories('../src/tui'), dependencies : [study_dep]),
   suite : 'study')
+# merge's table: 100 columns with nine controllers, units, an interval's digits
+test('test_merge_table', python3, args : [files('test_merge_table.py'), cablab_exe],
+  depends : cablab_exe, workdir : meson.project_source_root(), timeout : 120, suite : 'study')
 # merge refuses /dev/zero and lines beyond its limit in bounded memory
 test('test_merge_limits', python3, args : [files('test_merge_limits.py'), cablab_exe],
   depends : cablab_exe, timeout : 120, suite : 'study')

@@ -46,13 +46,13 @@ int main(void)
     for (const MetricsField *f = metrics_fields; f->key; f++) live += f->live;
     CHECK(live == TABLE_ROWS - 1, "%d live figures for the TUI's %d rows", live, TABLE_ROWS - 1);
 
-    /* merge's paired columns: the heads differ */
+    /* merge's rows: the labels differ */
     Merge m;
     merge_init(&m, NULL, 0);
     for (int a = 0; a < m.nfig; a++)
         for (int b = 0; b < a; b++)
-            CHECK(strcmp(m.fig[a].head, m.fig[b].head) != 0, "merge heads \"%s\" of %s.%s and %s.%s differ",
-                  m.fig[a].head, m.fig[a].f->group, m.fig[a].f->key, m.fig[b].f->group, m.fig[b].f->key);
+            CHECK(strcmp(m.fig[a].f->label, m.fig[b].f->label) != 0, "merge rows \"%s\" of %s.%s and %s.%s differ",
+                  m.fig[a].f->label, m.fig[a].f->group, m.fig[a].f->key, m.fig[b].f->group, m.fig[b].f->key);
     merge_free(&m);
     return tu_done("test_schema_rules");
 }

@@ -212,70 +212,140 @@ static void write_csv(const Merge *m, FILE *out)
     free(ps);
 }
 
-/* "0.1725±0.0030" or "0.1725" with one seed; "-37.0±1.2%" or "-37%". */
-static void cell_text(char *buf, size_t len, const char *fmt, MergeStat v, MergeStat red, int is_ref)
+/* ---- the table ------------------------------------------------------------ */
+
+/* The table's width, a terminal's and a page's: a point's controllers, and
+ * its pairs, go in as many blocks of columns as it takes. */
+#define TABLE_COLUMNS 100
+/* The row labels' column: metrics_fields' labels with their units. */
+#define LABEL_WIDTH 20
+/* Decimals at most: an interval below half the last of them prints as
+ * "±<1e-6", not as a row of zeros. */
+#define MAX_DECIMALS 6
+
+/* "0.23±0.11": the interval to two significant digits and the mean to the
+ * same decimal, "+" before a positive one when sign; fmt alone (the
+ * schema's) without an interval; "±0" for none at all (equal seeds), and
+ * "±<1e-6" for one too small to print. */
+static int interval_text(char *buf, size_t len, const char *fmt, double mean, double ci, int sign)
 {
-    char num[32];
-    snprintf(num, sizeof num, fmt, v.mean);
-    int k = isfinite(v.ci) ? snprintf(buf, len, "%s±%.4f", num, v.ci) : snprintf(buf, len, "%s", num);
-    if (is_ref || !isfinite(red.mean) || k < 0 || (size_t)k >= len) return;
-    if (isfinite(red.ci)) snprintf(buf + k, len - (size_t)k, " %+.1f±%.1f%%", -red.mean, red.ci);
-    else snprintf(buf + k, len - (size_t)k, " %+.0f%%", -red.mean);
+    if (!isfinite(ci)) {
+        char f[16];
+        snprintf(f, sizeof f, "%s%s", sign ? "%+" : "%", fmt + 1);
+        return snprintf(buf, len, f, mean);
+    }
+    int d = ci > 0 ? 1 - (int)floor(log10(ci)) : MAX_DECIMALS;
+    d = d < 0 ? 0 : d > MAX_DECIMALS ? MAX_DECIMALS : d;
+    if (ci == 0) return snprintf(buf, len, sign ? "%+.*f±0" : "%.*f±0", MAX_DECIMALS, mean);
+    if (ci < 0.5 * pow(10, -MAX_DECIMALS))
+        return snprintf(buf, len, sign ? "%+.*f±<1e-%d" : "%.*f±<1e-%d", MAX_DECIMALS, mean, MAX_DECIMALS);
+    return snprintf(buf, len, sign ? "%+.*f±%.*f" : "%.*f±%.*f", d, mean, d, ci);
 }
 
-/* The column width of a table cell, in characters ("±" counts one). */
-#define CELL_WIDTH 26
-
-static void put_cell(FILE *out, const char *text)
+/* A controller's cell: "0.197±0.010 -14.5±8.4%", the change against
+ * passive (minus is better) unless it is passive. */
+static void cell_text(char *buf, size_t len, const char *fmt, MergeStat v, MergeStat red, int is_ref)
 {
-    int chars = 0;
-    for (const char *p = text; *p; p++) chars += ((unsigned char)*p & 0xC0) != 0x80;
-    fprintf(out, "  %s%*s", text, chars < CELL_WIDTH ? CELL_WIDTH - chars : 0, "");
+    int k = interval_text(buf, len, fmt, v.mean, v.ci, 0);
+    if (is_ref || !isfinite(red.mean) || k < 0 || (size_t)k + 2 >= len) return;
+    buf[k++] = ' ';
+    k += interval_text(buf + k, len - (size_t)k, isfinite(red.ci) ? "%.1f" : "%.0f", -red.mean, red.ci, 1);
+    if ((size_t)k < len) snprintf(buf + k, len - (size_t)k, "%%");
+}
+
+/* Characters of text, "±" counting one. */
+static int chars(const char *text)
+{
+    int n = 0;
+    for (const char *p = text; *p; p++) n += ((unsigned char)*p & 0xC0) != 0x80;
+    return n;
+}
+
+static void put_cell(FILE *out, const char *text, int width)
+{
+    int n = chars(text);
+    fprintf(out, "  %s%*s", text, n < width ? width - n : 0, "");
+}
+
+#define CELL_MAX 96
+/* The cells of one block of a point: [figure][column]. */
+typedef char Cells[MERGE_MAX_FIGURES][SIM_MAX_LANES * SIM_MAX_LANES][CELL_MAX];
+
+/* Rows of figures (their labels carry their units), columns headed by
+ * head[0..ncol-1], as many to a block as TABLE_COLUMNS holds. */
+static void put_blocks(const Merge *m, FILE *out, char (*head)[CELL_MAX], int ncol, Cells cells)
+{
+    int width = 0;
+    for (int c = 0; c < ncol; c++) {
+        width = chars(head[c]) > width ? chars(head[c]) : width;
+        for (int f = 0; f < m->nfig; f++) width = chars(cells[f][c]) > width ? chars(cells[f][c]) : width;
+    }
+    int room = TABLE_COLUMNS - LABEL_WIDTH - 2;
+    if (width > room) width = room;      /* a name that long is cut, in the header only */
+    int per = (TABLE_COLUMNS - LABEL_WIDTH) / (2 + width);
+    int nblocks = (ncol + per - 1) / per;
+    per = (ncol + nblocks - 1) / nblocks;    /* blocks of even size: 2 + 2, not 3 + 1 */
+    for (int c0 = 0; c0 < ncol; c0 += per) {
+        int c1 = c0 + per < ncol ? c0 + per : ncol;
+        if (c0) fputc('\n', out);
+        fprintf(out, "%-*s", LABEL_WIDTH, "");
+        for (int c = c0; c < c1; c++) fprintf(out, "  %-*.*s", c == c1 - 1 ? 0 : width, width, head[c]);
+        fputc('\n', out);
+        for (int f = 0; f < m->nfig; f++) {
+            fprintf(out, "%-*s", LABEL_WIDTH, m->fig[f].f->label);
+            for (int c = c0; c < c1; c++) put_cell(out, cells[f][c], c == c1 - 1 ? 0 : width);
+            fputc('\n', out);
+        }
+    }
 }
 
 static void write_table(const Merge *m, FILE *out)
 {
     MergePoint *ps = malloc(sizeof *ps);
-    if (!ps) return;
-    fprintf(out, "%s", m->scenario);
-    for (int i = 0; i < m->sets.n; i++) fprintf(out, " --set %s", m->sets.items[i].str ? m->sets.items[i].str : "");
+    Cells *cells = malloc(sizeof *cells);
+    char (*head)[CELL_MAX] = malloc(SIM_MAX_LANES * SIM_MAX_LANES * sizeof *head);
+    if (!ps || !cells || !head) goto done;
+    /* the command line the grid came from, wrapped between its words */
+    int col = fprintf(out, "%s", m->scenario);
+    for (int i = 0; i < m->sets.n; i++) {
+        const char *set = m->sets.items[i].str ? m->sets.items[i].str : "";
+        int n = (int)strlen(" --set ") + chars(set);
+        if (col + n > TABLE_COLUMNS) col = fprintf(out, "\n ") - 1;
+        col += fprintf(out, " --set %s", set);
+    }
     fprintf(out, "\n%ld runs: %ld points", m->grid.size, sweep_npoints(&m->grid));
     if (m->grid.seed_axis >= 0) fprintf(out, " x %ld seeds (mean ±95%% interval)", m->grid.axes[m->grid.seed_axis].n);
     fputc('\n', out);
     for (long p = 0; p < sweep_npoints(&m->grid); p++) {
-        char name[NAME_MAX_LEN], cell[96];
+        char name[NAME_MAX_LEN];
         merge_point_stats(m, p, ps);
         if (ps->first < 0) continue;
         sweep_name(&m->grid, ps->first, 0, name, sizeof name);
         fprintf(out, "\n%s", name);
         if (ps->used != ps->seeds) fprintf(out, "  (%d of %d runs usable)", ps->used, ps->seeds);
-        fprintf(out, "\n%-20s", "");
-        for (int c = 0; c < ps->nctrl; c++) put_cell(out, ps->ctrl[c]);
         fputc('\n', out);
-        for (int f = 0; f < m->nfig; f++) {
-            fprintf(out, "%-20s", m->fig[f].f->label);
-            for (int c = 0; c < ps->nctrl; c++) {
-                cell_text(cell, sizeof cell, m->fig[f].f->fmt, ps->val[c][f], ps->red[c][f],
+        for (int c = 0; c < ps->nctrl; c++) {
+            snprintf(head[c], CELL_MAX, "%s", ps->ctrl[c]);
+            for (int f = 0; f < m->nfig; f++)
+                cell_text((*cells)[f][c], CELL_MAX, m->fig[f].f->fmt, ps->val[c][f], ps->red[c][f],
                           !strcmp(ps->ctrl[c], "passive"));
-                put_cell(out, cell);
-            }
-            fputc('\n', out);
         }
+        put_blocks(m, out, head, ps->nctrl, *cells);
         if (ps->used < 2 || !ps->npair) continue;
-        fprintf(out, "paired on the same %d seeds: A - B, * the interval excludes 0\n%-20s", ps->used, "");
-        for (int f = 0; f < m->nfig; f++) fprintf(out, "  %-17s", m->fig[f].head);
-        fputc('\n', out);
+        fprintf(out, "\npaired on the same %d seeds: A - B in the row's unit, * the interval excludes 0\n", ps->used);
         for (int q = 0; q < ps->npair; q++) {
-            snprintf(cell, sizeof cell, "%s - %s", ps->ctrl[ps->pa[q]], ps->ctrl[ps->pb[q]]);
-            fprintf(out, "%-20.20s", cell);
+            snprintf(head[q], CELL_MAX, "%s - %s", ps->ctrl[ps->pa[q]], ps->ctrl[ps->pb[q]]);
             for (int f = 0; f < m->nfig; f++) {
                 MergeStat d = ps->diff[q][f];
-                snprintf(cell, sizeof cell, "%+.4f±%.4f%s", d.mean, d.ci, merge_significant(d) ? "*" : "");
-                fprintf(out, "  %-17s", cell);
+                int k = interval_text((*cells)[f][q], CELL_MAX, m->fig[f].f->fmt, d.mean, d.ci, 1);
+                if (merge_significant(d) && k > 0 && k + 1 < CELL_MAX) strcpy((*cells)[f][q] + k, "*");
             }
-            fputc('\n', out);
         }
+        put_blocks(m, out, head, ps->npair, *cells);
     }
+done:
+    free(head);
+    free(cells);
     free(ps);
 }
 

@@ -23,11 +23,7 @@ void merge_init(Merge *m, char **files, int nfiles)
     m->nfiles = nfiles;
     sweep_init(&m->grid);
     for (const MetricsField *f = metrics_fields; f->key && m->nfig < MERGE_MAX_FIGURES; f++)
-        if (f->reduction) {
-            m->fig[m->nfig].f = f;
-            snprintf(m->fig[m->nfig].head, sizeof m->fig[m->nfig].head, "%.*s", MERGE_HEAD_CHARS, f->label);
-            m->nfig++;
-        }
+        if (f->reduction) m->fig[m->nfig++].f = f;
 }
 
 void merge_free(Merge *m)

@@ -37,13 +37,8 @@
 /* Room for a variant's name (sweep_name of a grid of long values). */
 #define NAME_MAX_LEN 16384
 
-/* A figure's short column name, its label's first characters ("heave rms",
- * "roll  We"): the paired table's columns are this wide. */
-#define MERGE_HEAD_CHARS 9
-
 typedef struct MergeFigure {
     const MetricsField *f;
-    char head[MERGE_HEAD_CHARS + 1];
 } MergeFigure;
 
 /* One variant of the grid as read. */
