@@ -181,6 +181,9 @@ test('test_schema_rules', executable('test_schema_rules', 'test_schema_rules.c',
 # merge's table: 100 columns with nine controllers, units, an interval's digits
 test('test_merge_table', python3, args : [files('test_merge_table.py'), cablab_exe],
   depends : cablab_exe, workdir : meson.project_source_root(), timeout : 120, suite : 'study')
+# the progress line on a pseudo-terminal, and nothing through a pipe
+test('test_progress', python3, args : [files('test_progress.py'), cablab_exe],
+  depends : cablab_exe, workdir : meson.project_source_root(), timeout : 180, suite : 'cli')
 # merge refuses /dev/zero and lines beyond its limit in bounded memory
 test('test_merge_limits', python3, args : [files('test_merge_limits.py'), cablab_exe],
   depends : cablab_exe, timeout : 120, suite : 'study')

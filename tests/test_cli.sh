@@ -64,6 +64,7 @@ expect 2 "unknown command \"rn\"; did you mean run?" -- rn
 expect 2 "unknown command \"Merge\"; did you mean merge?" -- Merge
 expect 2 "unknown option \"--jsn\"; did you mean --json?" -- run scenarios/paper_class_a.lua --jsn
 expect 2 "unknown option \"--sed\"; did you mean --set?" -- run scenarios/paper_class_a.lua --sed 2
+expect 2 "unknown option \"--ref\"; did you mean --reference?" -- tune scenarios/paper_class_a.lua --ref pid
 # a message names only what is missing
 expect 2 "road: nothing to write: add --csv FILE, --psd or --plot FILE" -- road --class B --speed 5 --duration 60
 expect 2 "road: add --duration T" -- road --class B --speed 5 --psd

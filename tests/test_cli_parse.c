@@ -171,6 +171,8 @@ static const struct {
     { "unknown option \"--FLAG\"; did you mean --flag?", { "--FLAG" } },
     { "unknown option \"--st\"; did you mean --set or --str?", { "--st", "k=v" } },
     { "unknown option \"--bogus\" (try", { "--bogus" } },
+    { "unknown option \"--whol\"; did you mean --whole?", { "--whol", "3" } },
+    { "unknown option \"--tru\"; did you mean --trust?", { "--tru" } },
     { "unknown option \"-x\"", { "s.lua", "-x", "1" } },
     { "one scenario at a time (got \"a.lua\" and \"b.lua\")", { "a.lua", "--flag", "b.lua" } },
     { "at most 2 --list options", { "--list", "a", "--list", "b", "--list", "c" } },

@@ -56,10 +56,16 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
     return 0;
 }
 
+/* What was typed is the start of a name at least this long ("--ref" for
+ * --reference, "calib" for calibrate): as close as a slip of one letter. */
+#define NEAR_PREFIX 4
+
 void cli_near_add(CliNear *near, const char *candidate)
 {
     FieldSuggest one = { near->name, NULL, 0 };   /* its distance, if a typo's */
+    size_t n = strlen(near->name);
     if (strcasecmp(near->name, candidate) == 0) one.best = candidate;   /* --JSON: the closest there is */
+    else if (n >= NEAR_PREFIX && strncmp(near->name, candidate, n) == 0) one.best = candidate, one.dist = 1;
     else field_suggest(&one, candidate);
     if (!one.best || (near->n && one.dist > near->dist)) return;
     if (!near->n || one.dist < near->dist) near->n = 0, near->dist = one.dist;

@@ -23,7 +23,8 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
 /* The names closest to a misspelt one, for "did you mean": feed every
  * candidate to cli_near_add, then cli_near_text.  Candidates are kept, not
  * copied: they must outlive the CliNear.  Close means the same letters in
- * another case, or a typo's few letters (field_suggest's rule); every
+ * another case, the start of the name ("--ref" for --reference), or a
+ * typo's few letters (field_suggest's rule); every
  * candidate as close as the closest is kept, up to CLI_NEAR_MAX ("--seed
  * or --set"). */
 #define CLI_NEAR_MAX 3

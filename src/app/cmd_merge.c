@@ -461,14 +461,19 @@ int cmd_merge(int argc, char **argv)
     Merge *m = &a.m;
     char err[512];
     merge_init(m, argv + 1, 0);     /* holds nothing to free until a file is read */
-    int rc = cli_parse("merge", usage, options, argc, argv, &a);
+    int status = 0, rc = cli_parse("merge", usage, options, argc, argv, &a);
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
     if (!m->nfiles) return cli_fail("merge", "which files? e.g. cablab merge shard-*.jsonl");
     if (a.json && a.csv) return cli_fail("merge", "--json or --csv, not both");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("merge", "%s", err);
     rc = EXIT_INPUT;
-    for (int fi = 0; fi < m->nfiles; fi++)
-        if (merge_read_file(m, fi)) goto done;
+    Progress progress;
+    progress_begin(&progress, "merge", "line");
+    m->progress = &progress;
+    for (int fi = 0; fi < m->nfiles && !status; fi++) status = merge_read_file(m, fi);
+    if (!status) progress_end(&progress);     /* after a message, no tally */
+    m->progress = NULL;
+    if (status) goto done;
     if (!m->var) {
         fprintf(stderr, "cablab merge: no lines in %s%s\n", m->files[0], m->nfiles > 1 ? " and the others" : "");
         goto done;

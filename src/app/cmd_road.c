@@ -10,11 +10,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "afile.h"
 #include "cli.h"
 #include "plot.h"
+#include "progress.h"
 #include "psd.h"
 #include "road.h"
 
@@ -42,6 +42,11 @@ static const char usage[] =
     "  -h, --help       this text\n";
 
 #define PSD_SEGMENT_M 200.0   /* Welch segment length: resolves 0.005 cycles/m */
+/* A progress line for a record of more than a million samples (some
+ * seconds of CSV), counted every 65536 of them: the clock is read far
+ * less often than a sample is written. */
+#define PROGRESS_MIN_SAMPLES 1000000
+#define PROGRESS_SAMPLES 65536
 
 /* The largest CSV road writes.  A slip in --duration or --dt (a day at
  * 10 us is over half a terabyte) would otherwise fill the disk, for hours,
@@ -259,7 +264,8 @@ int cmd_road(int argc, char **argv)
     AFile af;
     FILE *f = NULL;
     Spatial sp = { 0 };
-    int rc_exit = EXIT_OK, tty = isatty(STDERR_FILENO);
+    int rc_exit = EXIT_OK;
+    Progress progress;
     if (a.psd && !q1) {
         fprintf(stderr, "cablab road: out of memory\n");
         rc_exit = EXIT_INPUT;
@@ -272,16 +278,17 @@ int cmd_road(int argc, char **argv)
     }
     afile_install_signal_cleanup();
     if (f) fputs("t,q1,q2,q3,q4\n", f);
+    progress_begin(&progress, "road", "sample");
     for (size_t i = 0; i < n; i++) {
         double q[4];
         road_heights(road, q);
         if (f) fprintf(f, "%.6f,%.9g,%.9g,%.9g,%.9g\n", (double)i * a.scn.dt, q[0], q[1], q[2], q[3]);
         if (q1) q1[i] = q[0];
         road_advance(road);
-        if (tty && i % 200000 == 0 && n > 1000000)
-            fprintf(stderr, "\rcablab road: %3.0f%%", 100.0 * (double)i / (double)n);
+        if (i % PROGRESS_SAMPLES == 0 && n > PROGRESS_MIN_SAMPLES) progress_update(&progress, (long)i, (long)n, NULL);
     }
-    if (tty && n > 1000000) fprintf(stderr, "\r                  \r");
+    if (n > PROGRESS_MIN_SAMPLES) progress_update(&progress, (long)n, (long)n, NULL);
+    progress_end(&progress);
     if (f && afile_commit(&af, err, sizeof err)) {
         fprintf(stderr, "cablab road: %s\n", err);
         rc_exit = EXIT_INPUT;

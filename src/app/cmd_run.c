@@ -506,8 +506,6 @@ typedef struct SweepRun {
     const RunArgs *a;
     char id[17];
     long *variants;     /* those of this shard, in grid order */
-    long n, done;       /* runs of this shard, and how many have ended */
-    int tty;            /* stderr is a terminal: one line counts the runs */
     int worst;          /* the highest exit status of the runs so far */
 } SweepRun;
 
@@ -635,7 +633,6 @@ static int sweep_done(void *ud, long i, int status, const char *out, size_t len)
     }
     fwrite(out, 1, len, stdout);
     if (status > sr->worst) sr->worst = status;
-    if (sr->tty) fprintf(stderr, "\rcablab run: %ld of %ld runs done ", ++sr->done, sr->n);
     return ferror(stdout) ? -1 : 0;
 }
 
@@ -650,7 +647,7 @@ static int sweep_checked(void *ud, long job, int status, const char *out, size_t
 static int run_sweep(const RunArgs *a)
 {
     SweepRun sr = { .a = a };
-    if (sweep_pool(1, 1, sweep_check, sweep_checked, &sr)) {
+    if (sweep_pool(1, 1, sweep_check, sweep_checked, &sr, NULL)) {
         perror("cablab run: checking the sweep");
         return EXIT_SIM;
     }
@@ -658,16 +655,16 @@ static int run_sweep(const RunArgs *a)
     if (!(sr.variants = calloc((size_t)(a->sweep.size / a->shard_n + 1), sizeof(long))))
         return fprintf(stderr, "cablab run: out of memory\n"), EXIT_SCRIPT;
     sweep_id(&a->sweep, a->scenario, a->sets, a->nsets, sr.id);
-    long n = 0;
+    long n = 0;     /* runs of this shard */
     for (long v = 0; v < a->sweep.size; v++)
         if (sweep_in_shard(v, a->shard_k, a->shard_n)) sr.variants[n++] = v;
-    sr.n = n;
-    sr.tty = isatty(STDERR_FILENO);
-    if (sweep_pool(a->jobs, n, sweep_job, sweep_done, &sr) && !ferror(stdout)) {
+    Progress progress;
+    progress_begin(&progress, "run", "run");
+    if (sweep_pool(a->jobs, n, sweep_job, sweep_done, &sr, &progress) && !ferror(stdout)) {
         perror("cablab run: starting a run");
         sr.worst = EXIT_SIM;
     }
-    if (sr.tty) fprintf(stderr, "\r%60s\r", "");
+    progress_end(&progress);
     free(sr.variants);
     return sr.worst;
 }

@@ -33,7 +33,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #include <time.h>
 
 #include "afile.h"
@@ -133,7 +132,7 @@ typedef struct Tune {
     int evals, max_evals;
     int seeds, seed0;            /* --seeds, and the first road's seed */
     int worst;                 /* objective: 1 max of the ratios, 0 their mean */
-    int tty;                   /* stderr is a terminal: progress overwrites one line */
+    Progress progress;         /* the search's evaluations, on a terminal */
     double best;
     double best_x[MAX_PARAMS];   /* the parameters of the best J seen */
     char err[512];
@@ -369,10 +368,10 @@ static double objective(const gsl_vector *x, void *ctx)
         t->best = j;
         for (int i = 0; i < t->np; i++) t->best_x[i] = t->p[i].value;
         memcpy(t->best_fig, fig, sizeof t->best_fig);
-        /* a progress line on a terminal, one line per improvement elsewhere */
-        fprintf(stderr, "%scablab tune: %3d/%d  J = %.4f  (heave %.4f, pitch %.4f, roll %.4f)%s", t->tty ? "\r" : "",
-                t->evals, t->max_evals, j, fig[0], fig[1], fig[2], t->tty ? "   " : "\n");
     }
+    char best[64];
+    snprintf(best, sizeof best, "best J = %.4f", t->best);
+    progress_update(&t->progress, t->evals, t->max_evals, best);
     return j;
 }
 
@@ -427,7 +426,11 @@ static int simulate_ahead(Tune *t, const gsl_vector *x, const gsl_vector *step, 
         for (int i = 0; i < t->np; i++)
             t->ahead[k].x[i] = gsl_vector_get(x, (size_t)i) + (k == i + 1 ? gsl_vector_get(step, (size_t)i) : 0);
     t->err[0] = '\0';
-    if (sweep_pool(jobs, t->nruns + t->nahead, batch_job, batch_done, t) && !t->err[0])
+    Progress progress;
+    progress_begin(&progress, "tune", "simulation");
+    int rc = sweep_pool(jobs, t->nruns + t->nahead, batch_job, batch_done, t, &progress);
+    progress_end(&progress);
+    if (rc && !t->err[0])
         snprintf(t->err, sizeof t->err, "starting the simulations: %s", strerror(errno));
     return t->err[0] ? -1 : 0;
 }
@@ -505,7 +508,6 @@ int cmd_tune(int argc, char **argv)
     ScriptOpts opts;
 
     memset(&t, 0, sizeof t);
-    t.tty = isatty(STDERR_FILENO);
     t.max_evals = 80;
     t.seeds = 1;
     t.reference = "passive";
@@ -570,8 +572,10 @@ int cmd_tune(int argc, char **argv)
     set_base(&t);
     fprintf(stderr, "cablab tune: J = %s over %s of %s%s%s\n", t.worst ? "the largest" : "the mean", t.axes_text, t.jdef,
             t.nfig > METRICS_NAXES ? " " : "", t.nfig > METRICS_NAXES ? ISO_TEXT : "");
+    progress_begin(&t.progress, "tune", "evaluation");
     j0 = objective(x, &t);
     if (j0 >= FAILED_J) {
+        progress_end(&t.progress);
         fprintf(stderr, "cablab tune: the starting point does not run: %s\n", t.err);
         rc = EXIT_INPUT;
         goto done_min;
@@ -579,7 +583,7 @@ int cmd_tune(int argc, char **argv)
     gsl_multimin_fminimizer_set(mm, &fn, x, step);
     while (t.evals < t.max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
         if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
-    if (t.tty) fputc('\n', stderr);
+    progress_end(&t.progress);
     for (int a = 0; a < t.nfig; a++) {
         char ratio[32] = "not in J: no motion";
         if (counts(&t, a)) snprintf(ratio, sizeof ratio, "x%.3f", t.best_fig[a] / t.base[a]);

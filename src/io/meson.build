@@ -1,11 +1,13 @@
 # File and stream I/O shared by the program and the TUI: the JSON writer
-# and reader, the CSV reader, atomic file writes and file watches.  Below the core in
+# and reader, the CSV reader, atomic file writes, file watches and the
+# progress line of long commands.  Below the core in
 # the layering: it knows nothing of trucks, and the core does not use it.
 io_src = files(
   'afile.c',
   'csv.c',
   'json.c',
   'jsonread.c',
+  'progress.c',
   'watch.c',
 )
 

@@ -7,6 +7,7 @@
 
 #include <gsl/gsl_cdf.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,20 @@
 #define CONFIDENCE_TAIL 0.975
 /* A message names at most this many variants, then says how many more. */
 #define MAX_NAMED 8
+
+/* "cablab merge: what" on stderr, over the progress line; returns -1. */
+static int say(const Merge *m, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int say(const Merge *m, const char *fmt, ...)
+{
+    va_list ap;
+    if (m->progress) progress_clear(m->progress);
+    va_start(ap, fmt);
+    fputs("cablab merge: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return -1;
+}
 
 void merge_init(Merge *m, char **files, int nfiles)
 {
@@ -46,7 +61,7 @@ static int take_grid(Merge *m, const Jv *g, const char *where)
     const char *id = jv_str(g, "id"), *scn = jv_str(g, "scenario");
     char err[512];
     if (!id || !scn || !axes || axes->t != JV_ARR || !sets || sets->t != JV_ARR)
-        return fprintf(stderr, "cablab merge: %s: the grid lacks its id, scenario, sets or axes\n", where), -1;
+        return say(m, "%s: the grid lacks its id, scenario, sets or axes", where);
     for (int a = 0; a < axes->n; a++) {
         const Jv *vals = jv_get(&axes->items[a], "values");
         const char *key = jv_str(&axes->items[a], "key");
@@ -55,18 +70,18 @@ static int take_grid(Merge *m, const Jv *g, const char *where)
         for (int i = 0; texts && i < vals->n; i++) ok &= (texts[i] = vals->items[i].str) != NULL;
         if (!texts || !ok) {
             free(texts);
-            return fprintf(stderr, "cablab merge: %s: axis %d of the grid is not a key and values\n", where, a + 1), -1;
+            return say(m, "%s: axis %d of the grid is not a key and values", where, a + 1);
         }
         ok = sweep_add_values(&m->grid, key, texts, vals->n, err, sizeof err) == 0;
         free(texts);
-        if (!ok) return fprintf(stderr, "cablab merge: %s: %s\n", where, err), -1;
+        if (!ok) return say(m, "%s: %s", where, err);
     }
     snprintf(m->id, sizeof m->id, "%s", id);
     m->scenario = strdup(scn);
     m->sets = *sets;
     memset((Jv *)sets, 0, sizeof *sets);     /* moved into m */
     m->var = calloc((size_t)m->grid.size, sizeof *m->var);
-    if (!m->var || !m->scenario) return fprintf(stderr, "cablab merge: out of memory\n"), -1;
+    if (!m->var || !m->scenario) return say(m, "out of memory");
     return 0;
 }
 
@@ -99,14 +114,14 @@ int merge_line(Merge *m, int fi, int ln, const char *text)
     Jv doc;
     int rc = -1;
     if (jv_read(text, &doc) || doc.t != JV_OBJ) {
-        fprintf(stderr, "cablab merge: %s: not a JSON line of `cablab run --jsonl`\n", where);
+        say(m, "%s: not a JSON line of `cablab run --jsonl`", where);
         goto done;
     }
     const Jv *grid = jv_get(&doc, "grid"), *variant = jv_get(&doc, "variant");
     const char *id = jv_str(grid, "id");
     double index = jv_num(variant, "index");
     if (!id || !variant) {
-        fprintf(stderr, "cablab merge: %s: a line without its grid and variant (not from `run --jsonl`)\n", where);
+        say(m, "%s: a line without its grid and variant (not from `run --jsonl`)", where);
         goto done;
     }
     if (!m->var) {
@@ -114,12 +129,12 @@ int merge_line(Merge *m, int fi, int ln, const char *text)
         m->grid_file = fi, m->grid_line = ln;
     }
     if (strcmp(id, m->id)) {
-        fprintf(stderr, "cablab merge: %s is from another grid (id %s) than %s:%d (id %s): merge the files of "
-                        "one study\n", where, id, m->files[m->grid_file], m->grid_line, m->id);
+        say(m, "%s is from another grid (id %s) than %s:%d (id %s): merge the files of one study", where, id,
+            m->files[m->grid_file], m->grid_line, m->id);
         goto done;
     }
     if (!(index >= 0 && index < (double)m->grid.size && index == floor(index))) {
-        fprintf(stderr, "cablab merge: %s: variant index %g is not in the grid of %ld\n", where, index, m->grid.size);
+        say(m, "%s: variant index %g is not in the grid of %ld", where, index, m->grid.size);
         goto done;
     }
     MergeVariant *vr = &m->var[(long)index];
@@ -133,7 +148,7 @@ int merge_line(Merge *m, int fi, int ln, const char *text)
     const Jv *run = jv_get(&doc, "run");
     vr->has_run = run != NULL;
     rc = take_results(m, vr, jv_get(run, "results"));
-    if (rc) fprintf(stderr, "cablab merge: out of memory\n");
+    if (rc) say(m, "out of memory");
 done:
     jv_free(&doc);
     return rc;
@@ -173,7 +188,7 @@ int merge_read_file(Merge *m, int fi)
 {
     const char *name = m->files[fi];
     FILE *f = strcmp(name, "-") ? fopen(name, "r") : stdin;
-    if (!f) return fprintf(stderr, "cablab merge: %s: cannot open\n", name), -1;
+    if (!f) return say(m, "%s: cannot open", name);
     char *line = NULL;
     size_t cap = 0;
     long len;
@@ -181,15 +196,16 @@ int merge_read_file(Merge *m, int fi)
     while (!rc && (len = read_line(f, &line, &cap)) != LINE_END) {
         ln++;
         if (len == LINE_LONG)
-            rc = -1, fprintf(stderr, "cablab merge: %s:%d: a line longer than %d MiB (or no memory for it): not a "
-                                     "JSON line of `cablab run --jsonl`\n", name, ln, MERGE_MAX_LINE >> 20);
+            rc = say(m, "%s:%d: a line longer than %d MiB (or no memory for it): not a JSON line of "
+                     "`cablab run --jsonl`", name, ln, MERGE_MAX_LINE >> 20);
         else if (len == LINE_NUL)
-            rc = -1, fprintf(stderr, "cablab merge: %s:%d: a NUL byte: not a JSON line of `cablab run --jsonl`\n",
-                             name, ln);
+            rc = say(m, "%s:%d: a NUL byte: not a JSON line of `cablab run --jsonl`", name, ln);
         else if (line[strspn(line, " \t\r")])
             rc = merge_line(m, fi, ln, line);
+        /* each line a variant: the grid's size is the total once one is read */
+        if (m->progress && !rc) progress_update(m->progress, ++m->lines, m->var ? m->grid.size : 0, NULL);
     }
-    if (!rc && ferror(f)) rc = -1, fprintf(stderr, "cablab merge: %s: read error\n", name);
+    if (!rc && ferror(f)) rc = say(m, "%s: read error", name);
     free(line);
     if (f != stdin) fclose(f);
     return rc;

@@ -13,7 +13,7 @@
  * which removes the road's variance that both share.
  *
  * Errors: the reading functions print one line "cablab merge: FILE:LINE:
- * what" on stderr and return -1; the Merge then holds what was read so far
+ * what" on stderr (over the progress line, if there is one) and return -1; the Merge then holds what was read so far
  * and must still be freed.  Threads: a Merge belongs to one thread; the
  * functions keep no state of their own (merge_stat calls GSL's t quantile,
  * which is pure).
@@ -25,6 +25,7 @@
 
 #include "jsonread.h"
 #include "metrics.h"
+#include "progress.h"
 #include "sim.h"
 #include "sweep.h"
 
@@ -63,6 +64,8 @@ typedef struct Merge {
     MergeVariant *var;      /* grid.size of them once the first line is read; NULL before */
     char **files;           /* the files' names, for messages (not owned) */
     int nfiles;
+    Progress *progress;     /* counts the lines read, NULL: none (not owned) */
+    long lines;             /* lines read from all the files */
 } Merge;
 
 /* A mean over seeds. */

@@ -368,7 +368,7 @@ typedef struct Finished {
     size_t len;
 } Finished;
 
-int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud)
+int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud, Progress *progress)
 {
     if (jobs < 1) jobs = 1;
     if (jobs > n) jobs = (int)(n > 0 ? n : 1);
@@ -380,7 +380,7 @@ int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud)
     Finished *fin = NULL;
     size_t nfin = 0, capfin = 0;
     int rc = 0, running = 0;
-    long next = 0, emitted = 0;     /* the next job to start, the next to hand back */
+    long next = 0, emitted = 0, finished = 0;   /* the next job to start, to hand back; those ended */
     if (!slots || !pfd || !map) rc = -1;
     while (!rc && emitted < n) {
         for (int s = 0; !rc && next < n && running < jobs; s++)
@@ -390,6 +390,7 @@ int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud)
             }
         for (size_t f = 0; !rc && f < nfin;)
             if (fin[f].job == emitted) {
+                if (progress) progress_clear(progress);   /* done may write on the terminal */
                 rc = done(ud, emitted++, fin[f].status, fin[f].buf ? fin[f].buf : "", fin[f].len);
                 free(fin[f].buf);
                 fin[f] = fin[--nfin];
@@ -419,6 +420,7 @@ int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud)
                 fin[nfin++] = (Finished){ sl->job, sl->status, sl->buf, sl->len };
                 *sl = (Slot){ 0 };
                 running--;
+                if (progress) progress_update(progress, ++finished, n, NULL);
             }
         }
     }

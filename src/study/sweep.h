@@ -28,6 +28,7 @@
 #include <stdio.h>
 
 #include "json.h"
+#include "progress.h"
 
 #define SWEEP_MAX_AXES 16
 /* Beyond this many variants a grid is a typing mistake rather than a study
@@ -104,9 +105,11 @@ typedef int (*PoolJob)(void *ud, long job, FILE *out);
  * stops the pool (jobs running are waited for). */
 typedef int (*PoolDone)(void *ud, long job, int status, const char *out, size_t len);
 
-/* Runs jobs 0 .. n-1, at most `jobs` at a time.  Returns 0, the first
+/* Runs jobs 0 .. n-1, at most `jobs` at a time.  progress, when not NULL
+ * (begun and ended by the caller), counts the jobs as they finish, in
+ * whatever order, and is cleared before each done.  Returns 0, the first
  * nonzero return of done, or -1 when no process or pipe could be made
  * (errno says why). */
-int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud);
+int sweep_pool(int jobs, long n, PoolJob job, PoolDone done, void *ud, Progress *progress);
 
 #endif
