@@ -31,7 +31,7 @@ expect 2 "cannot resolve" -- run "$tmp/coarse.lua"
 expect 2 "road.nope: unknown setting" -- run scenarios/paper_class_a.lua --set road.nope=1
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set road.speeed=1
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set rood.speed=1
-expect 2 "no section \"rod\"" -- fields rod
+expect 2 "no section \"rod\"; did you mean road?" -- fields rod
 scenario prog 'cablab.run(cablab.scenario { duration = 1.5 })'
 expect 2 "is a program (it runs cablab.run itself): --json and --csv apply to a scenario table" -- \
     run "$tmp/prog.lua" --json
@@ -78,6 +78,11 @@ expect 2 "tune: --reference: unknown controller \"Passive\"; did you mean passiv
 expect 2 "run: controllers: unknown controller \"MPC\"; did you mean mpc?" -- \
     run scenarios/paper_class_a.lua --set controllers=passive,MPC
 expect 2 "tune: passive has no gains to tune" -- tune scenarios/paper_class_a.lua --controller passive
+expect 2 "validate: add --speed KMH" -- validate --measured docs/examples/measured_20kmh.csv --gq 20e-6
+expect 2 "validate: add --measured FILE or --measured-rms R" -- validate --speed 20 --gq 20e-6
+expect 2 "validate: --measured FILE or --measured-rms R, not both" -- \
+    validate --measured docs/examples/measured_20kmh.csv --measured-rms 0.2 --speed 20 --gq 20e-6
+expect 2 "fuzzy: --eval: \"hev\" is not an axis (heave, pitch or roll)" -- fuzzy --eval hev 0.1 0
 
 # Every command reads its options through one parser (src/app/cli.c): a
 # value option given last, a number out of range or not one, a fraction

@@ -145,7 +145,7 @@ expect "lies outside the cab" -- "${cal[@]}" --point 20:0.26 --sensor 0,2
 expect "lies outside the cab" -- validate --measured-rms 0.26 --speed 20 --ruler-mm 3 --sensor 1.5,0
 expect "not X,Y" -- validate --measured-rms 0.26 --speed 20 --ruler-mm 3 --sensor 0.5
 expect "--measured-rms: -0.26" -- validate --measured-rms -0.26 --speed 20 --ruler-mm 3
-expect "one of --measured FILE and --measured-rms R" -- validate --measured $rec --measured-rms 0.2 --speed 20 --ruler-mm 3
+expect "--measured FILE or --measured-rms R, not both" -- validate --measured $rec --measured-rms 0.2 --speed 20 --ruler-mm 3
 expect "--coherence: " -- validate --measured-rms 0.26 --speed 20 --ruler-mm 3 --coherence sideways
 expect "--seeds: " -- validate --measured-rms 0.26 --speed 20 --ruler-mm 3 --seeds 0
 expect "vehicle \"nosuch\"" -- validate --measured-rms 0.26 --speed 20 --ruler-mm 3 --vehicle nosuch

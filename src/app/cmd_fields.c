@@ -47,7 +47,13 @@ int cmd_fields(int argc, char **argv)
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
     /* the top-level fields are the section without a name */
     const char *only = a.section && strcmp(a.section, "top") == 0 ? "" : a.section;
-    if (only && !scenario_section(only)) return cli_fail("fields", "no section \"%s\"", only);
+    if (only && !scenario_section(only)) {
+        CliNear near = { only, { NULL }, 0, 0 };
+        const ScenarioSection *sec;
+        char hint[128];
+        for (int i = 0; (sec = scenario_section_at(i)); i++) cli_near_add(&near, *sec->name ? sec->name : "top");
+        return cli_fail("fields", "no section \"%s\"%s", only, cli_near_text(&near, hint, sizeof hint));
+    }
     Json j;
     if (a.json) {
         json_init(&j, stdout);

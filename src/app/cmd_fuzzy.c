@@ -91,7 +91,7 @@ int cmd_fuzzy(int argc, char **argv)
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
     if (!a.out && !a.eval_axis) return cli_fail("fuzzy", "--export-fll FILE or --eval AXIS E EC is needed");
     if (a.eval_axis && axis_index(a.eval_axis) < 0)
-        return cli_fail("fuzzy", "--eval: the axis is heave, pitch or roll");
+        return cli_fail("fuzzy", "--eval: \"%s\" is not an axis (heave, pitch or roll)", a.eval_axis);
 
     if (a.scenario) {
         ScriptOpts opts;

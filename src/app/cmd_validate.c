@@ -134,8 +134,10 @@ static int parse(int argc, char **argv, ValArgs *a)
     snprintf(a->scn.name, sizeof a->scn.name, "validation");
     int rc = cli_parse("validate", usage, options, argc, argv, a);
     if (rc) return rc;
-    if (!a->measured == !(a->measured_rms > 0) || !(a->speed_kmh > 0))
-        return cli_fail("validate", "give --speed and one of --measured FILE and --measured-rms R");
+    if (!a->measured == !(a->measured_rms > 0))
+        return a->measured ? cli_fail("validate", "--measured FILE or --measured-rms R, not both")
+                           : cli_fail("validate", "add --measured FILE or --measured-rms R");
+    if (!(a->speed_kmh > 0)) return cli_fail("validate", "add --speed KMH (the test speed in km/h)");
     if (a->measured_rms > 0 && (a->column || a->fs > 0))
         return cli_fail("validate", "--column and --fs describe a --measured FILE, not --measured-rms");
     a->vehicle = a->o.vehicle;
