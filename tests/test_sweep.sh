@@ -118,6 +118,16 @@ assert c["mpc"]["rms"]["heave"]["n"] == 2 and c["mpc"]["rms"]["heave"]["ci95"] >
 assert c["mpc"]["reduction_pct"]["heave"]["mean"] > 0
 assert [(q["a"], q["b"]) for q in p["paired"]] == [("mpc", "skyhook")]
 EOF
+# the table: 100 columns at most, a paired block per point, every row its unit
+python3 - "$tmp/serial.txt" <<'EOF' && echo "ok  merge's table: 100 columns, 4 paired blocks, units" || fail "merge's table"
+import re, sys
+lines = open(sys.argv[1], encoding="utf-8").read().splitlines()
+assert max(len(l) for l in lines) <= 100, max(lines, key=len)
+assert sum(l.startswith("paired on the same 2 seeds") for l in lines) == 4
+rows = [l for l in lines if "±" in l and not l.startswith(("4", "8"))]
+assert rows and all(re.match(r"\S.{0,18}\s(m|rad)/s\^[0-9.]+\s", l) for l in rows), rows
+assert not any(re.search(r"±0\.0+(?![0-9])", l) for l in rows), rows
+EOF
 
 # ---- merge refuses what is not the whole grid ------------------------------
 # shard 2 of 3 holds variants 1, 4 and 7: v = ((speed * 2) + horizon) * 2 + seed
