@@ -1,7 +1,8 @@
 /* test_merge.c -- the merge engine on hand-made `run --jsonl` lines: the
  * mean and the 95 % Student-t interval over seeds, the paired differences
  * that remove the road's variance, grid order whatever the line order,
- * and the variants named when missing, doubled or from another grid. */
+ * and the variants named when missing, doubled or from another grid;
+ * the lines a file's reading counts on its progress. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,8 +134,34 @@ static void test_refused(void)
     merge_free(&m);
 }
 
+/* A file read counts its lines on the progress, against the grid's size
+ * once the first line has given it; a refused line is not counted. */
+static void test_progress(void)
+{
+    char path[] = "/tmp/cablab-test_merge-XXXXXX", buf[2048];
+    int fd = mkstemp(path);
+    FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    CHECK(f != NULL, "a temporary file");
+    if (!f) return;
+    for (long v = 0; v < 3; v++) fprintf(f, "%s\n%s", line(buf, sizeof buf, "g1", v, 2, 1, 1.5), v == 1 ? "\n" : "");
+    fputs("junk\n", f);
+    fclose(f);
+    char *names[] = { path };
+    Merge m;
+    Progress p;
+    merge_init(&m, names, 1);
+    progress_begin(&p, "merge", "line");
+    m.progress = &p;
+    CHECK(merge_read_file(&m, 0) == -1, "the junk line is refused");
+    CHECK(p.done == 4 && p.n == 6, "4 lines counted before it (a blank one too) of 6 variants: %ld of %ld", p.done,
+          p.n);
+    merge_free(&m);
+    remove(path);
+}
+
 int main(void)
 {
+    test_progress();
     test_plain_stat();
     test_stats();
     test_order();
