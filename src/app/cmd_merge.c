@@ -13,6 +13,7 @@
  * order of the files and lines, so a sharded study merges to the same
  * bytes as the whole one.
  */
+#include <assert.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -224,21 +225,19 @@ static void write_csv(const Merge *m, FILE *out)
 #define MAX_DECIMALS 6
 
 /* "0.23±0.11": the interval to two significant digits and the mean to the
- * same decimal, "+" before a positive one when sign; fmt alone (the
- * schema's) without an interval; "±0" for none at all (equal seeds), and
- * "±<1e-6" for one too small to print. */
+ * same decimal, "+" before a positive one when sign; the mean as fmt (the
+ * schema's) without an interval, or with "±0" for none at all (equal
+ * seeds); "±<1e-6" for one too small to print. */
 static int interval_text(char *buf, size_t len, const char *fmt, double mean, double ci, int sign)
 {
-    if (!isfinite(ci)) {
-        char f[16];
-        snprintf(f, sizeof f, "%s%s", sign ? "%+" : "%", fmt + 1);
-        return snprintf(buf, len, f, mean);
-    }
-    int d = ci > 0 ? 1 - (int)floor(log10(ci)) : MAX_DECIMALS;
-    d = d < 0 ? 0 : d > MAX_DECIMALS ? MAX_DECIMALS : d;
-    if (ci == 0) return snprintf(buf, len, sign ? "%+.*f±0" : "%.*f±0", MAX_DECIMALS, mean);
-    if (ci < 0.5 * pow(10, -MAX_DECIMALS))
-        return snprintf(buf, len, sign ? "%+.*f±<1e-%d" : "%.*f±<1e-%d", MAX_DECIMALS, mean, MAX_DECIMALS);
+    assert(fmt[0] == '%');
+    char f[16];
+    snprintf(f, sizeof f, "%s%s%s", sign ? "%+" : "%", fmt + 1, ci == 0 ? "±0" : "");
+    if (!isfinite(ci) || ci == 0) return snprintf(buf, len, f, mean);
+    int tiny = ci < 0.5 * pow(10, -MAX_DECIMALS), d = tiny ? MAX_DECIMALS : 1 - (int)floor(log10(ci));
+    d = d < 0 ? 0 : d;
+    if (fabs(mean) < 0.5 * pow(10, -d)) mean = 0;     /* "+0.0", not "-0.0" */
+    if (tiny) return snprintf(buf, len, sign ? "%+.*f±<1e-%d" : "%.*f±<1e-%d", d, mean, MAX_DECIMALS);
     return snprintf(buf, len, sign ? "%+.*f±%.*f" : "%.*f±%.*f", d, mean, d, ci);
 }
 
@@ -275,6 +274,7 @@ typedef char Cells[MERGE_MAX_FIGURES][SIM_MAX_LANES * SIM_MAX_LANES][CELL_MAX];
  * head[0..ncol-1], as many to a block as TABLE_COLUMNS holds. */
 static void put_blocks(const Merge *m, FILE *out, char (*head)[CELL_MAX], int ncol, Cells cells)
 {
+    assert(ncol > 0);
     int width = 0;
     for (int c = 0; c < ncol; c++) {
         width = chars(head[c]) > width ? chars(head[c]) : width;
