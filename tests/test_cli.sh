@@ -31,7 +31,7 @@ expect 2 "cannot resolve" -- run "$tmp/coarse.lua"
 expect 2 "road.nope: unknown setting" -- run scenarios/paper_class_a.lua --set road.nope=1
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set road.speeed=1
 expect 2 "did you mean road.speed?" -- run scenarios/paper_class_a.lua --set rood.speed=1
-expect 2 "no section \"rod\"" -- fields rod
+expect 2 "no section \"rod\"; did you mean road?" -- fields rod
 scenario prog 'cablab.run(cablab.scenario { duration = 1.5 })'
 expect 2 "is a program (it runs cablab.run itself): --json and --csv apply to a scenario table" -- \
     run "$tmp/prog.lua" --json
@@ -58,7 +58,31 @@ expect 2 "--speed: -3" -- validate --measured docs/examples/measured_20kmh.csv -
 expect 2 "--gq G or --ruler-mm D" -- validate --measured docs/examples/measured_20kmh.csv --speed 20
 expect 2 "--gq G or --ruler-mm D" -- \
     validate --measured docs/examples/measured_20kmh.csv --speed 20 --gq 20e-6 --ruler-mm 3
-expect 2 "unknown command" -- frobnicate
+expect 2 "unknown command \"frobnicate\" (try" -- frobnicate
+# the nearest names of the one command table and each option table
+expect 2 "unknown command \"rn\"; did you mean run?" -- rn
+expect 2 "unknown command \"Merge\"; did you mean merge?" -- Merge
+expect 2 "unknown option \"--jsn\"; did you mean --json?" -- run scenarios/paper_class_a.lua --jsn
+expect 2 "unknown option \"--sed\"; did you mean --set?" -- run scenarios/paper_class_a.lua --sed 2
+expect 2 "unknown option \"--ref\"; did you mean --reference?" -- tune scenarios/paper_class_a.lua --ref pid
+# a message names only what is missing
+expect 2 "road: nothing to write: add --csv FILE, --psd or --plot FILE" -- road --class B --speed 5 --duration 60
+expect 2 "road: add --duration T" -- road --class B --speed 5 --psd
+expect 2 "road: add --speed U (the vehicle's speed, m/s) and --duration T" -- road --class B --psd
+expect 2 "tune: which controller (--controller NAME)?" -- tune scenarios/paper_class_a.lua
+# one check of a controller's name, wherever one is taken
+expect 2 "tune: --controller: unknown controller \"PID\"; did you mean pid?" -- \
+    tune scenarios/paper_class_a.lua --controller PID
+expect 2 "tune: --reference: unknown controller \"Passive\"; did you mean passive?" -- \
+    tune scenarios/paper_class_a.lua --controller pid --reference Passive
+expect 2 "run: controllers: unknown controller \"MPC\"; did you mean mpc?" -- \
+    run scenarios/paper_class_a.lua --set controllers=passive,MPC
+expect 2 "tune: passive has no gains to tune" -- tune scenarios/paper_class_a.lua --controller passive
+expect 2 "validate: add --speed KMH" -- validate --measured docs/examples/measured_20kmh.csv --gq 20e-6
+expect 2 "validate: add --measured FILE or --measured-rms R" -- validate --speed 20 --gq 20e-6
+expect 2 "validate: --measured FILE or --measured-rms R, not both" -- \
+    validate --measured docs/examples/measured_20kmh.csv --measured-rms 0.2 --speed 20 --gq 20e-6
+expect 2 "fuzzy: --eval: \"hev\" is not an axis (heave, pitch or roll)" -- fuzzy --eval hev 0.1 0
 
 # Every command reads its options through one parser (src/app/cli.c): a
 # value option given last, a number out of range or not one, a fraction
