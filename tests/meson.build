@@ -173,6 +173,10 @@ endforeach
 test('test_bound_roads', executable('test_bound_roads', 'test_bound_roads.c', 'testutil.c',
     dependencies : [study_dep]),
   timeout : 300, workdir : meson.project_source_root(), suite : 'study')
+# The MPC's shared linearisations ride as every-solve ones on the paper
+# scenarios in full (about 5 s of CPU).
+test('test_mpc_ride', executable('test_mpc_ride', 'test_mpc_ride.c', 'testutil.c', dependencies : [study_dep]),
+  timeout : 300, workdir : meson.project_source_root(), suite : 'study')
 # The metrics schema's rules, and the TUI's and merge's that lean on them
 # (table.h for its row count alone).
 test('test_schema_rules', executable('test_schema_rules', 'test_schema_rules.c', 'testutil.c',

@@ -2,7 +2,9 @@
  * test_mpc.c -- the MPC against theory: without active constraints its
  * first move is the LQR move (the Riccati terminal cost makes the finite
  * horizon exact), and in semi-active mode its forces stay in the band;
- * its fast path asks for the old path's forces, bit for bit.
+ * its fast path asks for the old path's forces, bit for bit; re-solves
+ * that share a linearisation of the plan ask for nearly the forces of
+ * re-solves that each linearise, on the same states.
  */
 #include <math.h>
 #include <stdio.h>
@@ -389,18 +391,95 @@ static void fast_against_old(const MpcCfg *cfg, const char *what)
     sim_free(sim);
 }
 
+/* The paper scenarios' MPC: N = 15 stages of 4 ms re-solved every 1 ms,
+ * rear preview, ISO weights. */
+static void paper_cfg(MpcCfg *c)
+{
+    mpc_cfg_default(c);
+    c->horizon = 15, c->ts = 0.004, c->resolve = 0.001, c->preview = 1;
+    const double q_acc[3] = { 1.4112, 0.31101, 19.749 }, q_vel[3] = { 89.508, 2.9661, 4.3027 },
+                 q_iso[3] = { 0.38171, 0.050311, 7.3554 };
+    memcpy(c->q_acc, q_acc, sizeof q_acc), memcpy(c->q_vel, q_vel, sizeof q_vel);
+    memcpy(c->q_iso, q_iso, sizeof q_iso);
+    c->r = 0.16229;
+}
+
 static void test_fast_path(void)
 {
     MpcCfg c;
-    mpc_cfg_default(&c);
-    c.horizon = 15, c.ts = 0.004, c.resolve = 0.001, c.preview = 1;
-    const double q_acc[3] = { 1.4112, 0.31101, 19.749 }, q_vel[3] = { 89.508, 2.9661, 4.3027 },
-                 q_iso[3] = { 0.38171, 0.050311, 7.3554 };
-    memcpy(c.q_acc, q_acc, sizeof q_acc), memcpy(c.q_vel, q_vel, sizeof q_vel), memcpy(c.q_iso, q_iso, sizeof q_iso);
-    c.r = 0.16229;
+    paper_cfg(&c);
     fast_against_old(&c, "paper ltv");
     c.model = MPC_MODEL_LTI, c.preview = 0, c.tire_rows = 1;
     fast_against_old(&c, "lti, tire rows");
+}
+
+/* Re-solves that share the plan's linearisation (mpc.relinearise, the
+ * default: up to ts / resolve = 4 of them) against re-solves that each
+ * linearise (relinearise = 1), on the same states: a class A run driven by
+ * the every-solve MPC, whose sensors are given to the sharing one too, so
+ * that both solve the same problems but for the linearisation.  After the
+ * start's transient their first moves must agree within 2.5 % of the
+ * force's RMS (RMS of the difference: 2.1 % measured, 3.0 % when the shared
+ * re-solves leave the defects out) and 6 % of the largest force at the
+ * worst step (4.5 %; 6.6 % without the defects), and most re-solves must
+ * have shared. */
+#define SHARED_FROM 1000   /* steps: the start's transient (a plan built from passive) apart */
+static void test_shared_linearisation(void)
+{
+    Scenario s;
+    char err[256];
+    MpcCfg c;
+    scenario_default(&s);
+    s.duration = 4;
+    s.dt = 0.001;
+    paper_cfg(&c);
+    Sim *sim = sim_new(&s, err, sizeof err);
+    CHECK(sim != NULL, "sim: %s", err);
+    if (!sim) return;
+    c.relinearise = 1;
+    Ctrl *every = mpc_new(&c, sim_model(sim), &s.actuator, s.dt, err, sizeof err);
+    CHECK(every != NULL, "every-solve mpc built: %s", err);
+    c.relinearise = 0;
+    Ctrl *shared = mpc_new(&c, sim_model(sim), &s.actuator, s.dt, err, sizeof err);
+    CHECK(shared != NULL, "sharing mpc built: %s", err);
+    if (!every || !shared) {
+        ctrl_free(every), ctrl_free(shared), sim_free(sim);
+        return;
+    }
+    sim_add_lane(sim, every);
+    double d2 = 0, f2 = 0, worst = 0, size = 0;
+    long steps = 0;
+    for (; steps < 4000; steps++) {
+        Sensors se;
+        double u[NMOUNT];
+        sim_sensors(sim, sim_lane(sim, 0), &se);
+        CHECK(shared->ops->step(shared, &se, u) == 0, "step %ld: the sharing mpc steps", steps);
+        CHECK(sim_step(sim) == 0, "step %ld: %s", steps, sim_error(sim));
+        const double *ref = sim_lane(sim, 0)->u_req;
+        for (int i = 0; i < NMOUNT && steps >= SHARED_FROM; i++) {
+            d2 += (u[i] - ref[i]) * (u[i] - ref[i]);
+            f2 += ref[i] * ref[i];
+            worst = fmax(worst, fabs(u[i] - ref[i]));
+            size = fmax(size, fabs(ref[i]));
+        }
+    }
+    MpcStats se, ss;
+    mpc_stats(every, &se);
+    mpc_stats(shared, &ss);
+    double rel = sqrt(d2 / f2);
+    printf("  shared linearisation: %ld of %ld solves linearised (every solve: %ld); first moves differ by %.2g "
+           "of their RMS, worst %.0f N of %.0f N\n", ss.linearisations, ss.solves + ss.cold_solves,
+           se.linearisations, rel, worst, size);
+    CHECK(se.linearisations == se.solves + se.cold_solves, "relinearise = 1 linearises every solve (%ld of %ld)",
+          se.linearisations, se.solves + se.cold_solves);
+    CHECK(ss.linearisations < (ss.solves + ss.cold_solves) / 2, "most re-solves share a linearisation (%ld "
+          "linearisations, %ld solves)", ss.linearisations, ss.solves + ss.cold_solves);
+    CHECK(size > 100, "the MPC acts (largest request %.0f N)", size);
+    CHECK(rel < 0.025, "shared and every-solve first moves within 2.5 %% RMS (%.3g)", rel);
+    CHECK(worst < 0.06 * size, "shared and every-solve first moves within 6 %% of the largest (%.0f N of %.0f N)",
+          worst, size);
+    ctrl_free(shared);
+    sim_free(sim);
 }
 
 int main(void)
@@ -415,5 +494,6 @@ int main(void)
     test_semi_active_band(&m);
     test_ltv_prediction(&m);
     test_fast_path();
+    test_shared_linearisation();
     return tu_done("test_mpc");
 }

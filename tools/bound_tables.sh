@@ -14,12 +14,18 @@
 #                                       # (the bump's 5 s run stays whole)
 #   OUT=DIR KEEP=1 ...                  # reuse the JSON already in DIR
 #                                       # (its axes-alone solves included)
+#   CABLAB=build/src/app/cablab-copy ...
+#                                       # a copy of the program, so that a
+#                                       # rebuild meanwhile does not change it
+#                                       # (beside the original: it finds
+#                                       # plugins/ from there)
 #
 # Nothing here knows which truck: the scenarios decide, so the tables follow
 # a change of the default vehicle by running this again.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cablab=./build/src/app/cablab
+cablab=${CABLAB:-./build/src/app/cablab}
+[ -x "$cablab" ] || { echo "bound_tables.sh: build first (ninja -C build)" >&2; exit 2; }
 iter=${ITER:-300}
 out=${OUT:-$(mktemp -d)}
 ctrls=controllers=passive,pid,fuzzy_pid,mpc,plugins/skyhook.lua,plugins/lqr.lua

@@ -8,14 +8,17 @@
  *                            time (wall time), iterations, from an MPC run
  *   MPC step by horizon      median and 99th percentile of a whole MPC
  *                            sample and of its QP, N = 10, 20, 40, 80
- *   MPC fast path            the step median of mpc.fast against the old
- *                            loops (mpc.fast=false), in the same run
+ *   MPC old path             the step median and mean as shipped against the
+ *                            old path (mpc.fast=false, every re-solve
+ *                            linearised), in the same run, and the fast
+ *                            loops alone
  *   four controllers, 60 s   passive, pid, fuzzy_pid, mpc in lockstep
  *   isolation                a Lua skyhook alone and the whole scenario,
  *                            untrusted in a contained process (contain.h)
  *                            against --trust in this one: the ratio
  *   resident memory          peak RSS of this process
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,9 +41,9 @@
 #define TARGET_QP_MAX_US 500.0
 #define TARGET_STEP_MEDIAN_US 150.0   /* a whole MPC sample at N = 20 */
 #define SWEEP_RUN_S 5.0               /* simulated seconds per horizon of the sweep */
-/* The old path against the fast one: pairs of runs in turn, so that a
- * neighbour's load on a shared machine falls on both; the median pair. */
-#define FAST_PAIRS 3
+/* The old path against today's: rounds of runs in turn, so that a
+ * neighbour's load on a shared machine falls on each; the median round. */
+#define FAST_ROUNDS 3
 #define TARGET_FAST_RATIO 2.0
 #define TARGET_FOUR_S 2.0
 #define TARGET_RSS_MB 50.0
@@ -56,8 +59,8 @@ static const char usage[] =
     "each controller of the scenario (default scenarios/paper_class_a.lua), the\n"
     "MPC's QP solve time (median, 99th percentile and max of the warm-started\n"
     "solves, wall time) and iterations, the time of a whole MPC sample and of\n"
-    "its QP at horizons 10, 20, 40 and 80, the sample on the MPC's fast path\n"
-    "against its old loops (mpc.fast=false) and their ratio, a 60 s run of\n"
+    "its QP at horizons 10, 20, 40 and 80, the sample as shipped against the\n"
+    "MPC's old path (mpc.fast=false mpc.relinearise=1) and their ratio, a 60 s run of\n"
     "passive, pid, fuzzy_pid and mpc together, the cost of running scripts\n"
     "contained (the Lua skyhook alone, then the whole scenario, in a sandboxed\n"
     "process against --trust in this one), and the peak resident memory, each\n"
@@ -95,10 +98,15 @@ static double median(double *v, int n)
 
 static const int sweep_horizons[] = { 10, 20, 40, 80 };
 
-/* The MPC's step on its old loops and on the fast path, medians over the
- * pairs of runs. */
+/* The MPC's step on its old path and on today's, medians over the rounds:
+ * old is mpc.fast=false with every re-solve linearised (mpc.relinearise=1),
+ * loops the fast loops alone (relinearise=1), and the shipped path the
+ * scenario's own settings, which share a linearisation between re-solves. */
 typedef struct FastPath {
-    double old_step_us, step_us, old_qp_us, qp_us, ratio;
+    double old_step_us, loops_step_us, step_us;   /* step medians */
+    double old_mean_us, mean_us;                  /* step means: a shared linearisation makes the
+                                                   * samples of a model step unequal */
+    double old_qp_us, qp_us, qp_p99_us, ratio, mean_ratio;
 } FastPath;
 #define NSWEEP (int)(sizeof sweep_horizons / sizeof *sweep_horizons)
 
@@ -122,28 +130,48 @@ static int timed_run(Run *r, const char *const *names, int n, double seconds, do
     return rc;
 }
 
-/* Runs the MPC alone FAST_PAIRS times on the old loops and on the fast
- * path in turn; leaves mpc.fast on. */
-static int fast_path(Run *r, FastPath *fp, char *err, size_t errlen)
+/* The variants of FastPath, in the order each round runs them. */
+enum { FP_OLD, FP_LOOPS, FP_SHIPPED, FP_N };
+
+/* Runs the MPC alone FAST_ROUNDS times on each variant in turn, so that a
+ * neighbour's load falls on all; puts the scenario's own mpc.fast and
+ * mpc.relinearise back. */
+static int fast_path(Run *r, const MpcCfg *mpc, FastPath *fp, char *err, size_t errlen)
 {
     const char *only_mpc[] = { "mpc" };
-    double v[4][FAST_PAIRS], ratio[FAST_PAIRS], wall;
-    for (int k = 0; k < 2 * FAST_PAIRS; k++) {
-        int fast = k % 2, rc;
+    double med[FP_N][FAST_ROUNDS], mean[FP_N][FAST_ROUNDS], qp[2][FAST_ROUNDS], ratio[2][FAST_ROUNDS], wall;
+    char shipped[2][48];
+    snprintf(shipped[0], sizeof shipped[0], "mpc.fast=%s", mpc->fast ? "true" : "false");
+    snprintf(shipped[1], sizeof shipped[1], "mpc.relinearise=%d", mpc->relinearise);
+    const char *sets[FP_N][2] = { { "mpc.fast=false", "mpc.relinearise=1" },
+                                  { "mpc.fast=true", "mpc.relinearise=1" },
+                                  { shipped[0], shipped[1] } };
+    for (int k = 0; k < FP_N * FAST_ROUNDS; k++) {
+        int v = k % FP_N, round = k / FP_N, rc;
         MpcStats st;
-        if (scenario_set_text(run_scenario(r), fast ? "mpc.fast=true" : "mpc.fast=false", err, errlen))
-            return EXIT_INPUT;
+        for (int i = 0; i < 2; i++)
+            if (scenario_set_text(run_scenario(r), sets[v][i], err, errlen)) return EXIT_INPUT;
         if ((rc = timed_run(r, only_mpc, 1, SWEEP_RUN_S, &wall, err, errlen))) return rc;
         mpc_stats(sim_lane(run_sim(r), 0)->ctrl, &st);
-        v[2 * fast][k / 2] = st.step_us_median;
-        v[2 * fast + 1][k / 2] = st.us_median;
-        if (fast) ratio[k / 2] = v[0][k / 2] / st.step_us_median;
+        med[v][round] = st.step_us_median;
+        mean[v][round] = st.step_us_mean;
+        if (v == FP_OLD) qp[0][round] = st.us_median;
+        if (v == FP_SHIPPED) {
+            qp[1][round] = st.us_median;
+            fp->qp_p99_us = fmax(fp->qp_p99_us, st.us_p99);
+            ratio[0][round] = med[FP_OLD][round] / st.step_us_median;
+            ratio[1][round] = mean[FP_OLD][round] / st.step_us_mean;
+        }
     }
-    fp->old_step_us = median(v[0], FAST_PAIRS);
-    fp->old_qp_us = median(v[1], FAST_PAIRS);
-    fp->step_us = median(v[2], FAST_PAIRS);
-    fp->qp_us = median(v[3], FAST_PAIRS);
-    fp->ratio = median(ratio, FAST_PAIRS);
+    fp->old_step_us = median(med[FP_OLD], FAST_ROUNDS);
+    fp->loops_step_us = median(med[FP_LOOPS], FAST_ROUNDS);
+    fp->step_us = median(med[FP_SHIPPED], FAST_ROUNDS);
+    fp->old_mean_us = median(mean[FP_OLD], FAST_ROUNDS);
+    fp->mean_us = median(mean[FP_SHIPPED], FAST_ROUNDS);
+    fp->old_qp_us = median(qp[0], FAST_ROUNDS);
+    fp->qp_us = median(qp[1], FAST_ROUNDS);
+    fp->ratio = median(ratio[0], FAST_ROUNDS);
+    fp->mean_ratio = median(ratio[1], FAST_ROUNDS);
     return 0;
 }
 
@@ -297,7 +325,7 @@ int cmd_bench(int argc, char **argv)
         if ((rc = timed_run(run, only_mpc, 1, SWEEP_RUN_S, &wall, err, sizeof err))) goto fail;
         mpc_stats(sim_lane(run_sim(run), 0)->ctrl, &sweep[k]);
     }
-    if (mpc && (rc = fast_path(run, &fp, err, sizeof err))) goto fail;
+    if (mpc && (rc = fast_path(run, mpc, &fp, err, sizeof err))) goto fail;
     /* every built-in together; the QP figures are those of its MPC */
     const char *all[BUILTIN_MAX];
     int nall = 0;
@@ -355,10 +383,15 @@ int cmd_bench(int argc, char **argv)
             json_key(&j, "fast_path");
             json_object(&j);
             json_knum(&j, "old_step_median_us", fp.old_step_us);
+            json_knum(&j, "loops_step_median_us", fp.loops_step_us);
             json_knum(&j, "step_median_us", fp.step_us);
+            json_knum(&j, "old_step_mean_us", fp.old_mean_us);
+            json_knum(&j, "step_mean_us", fp.mean_us);
             json_knum(&j, "old_qp_median_us", fp.old_qp_us);
             json_knum(&j, "qp_median_us", fp.qp_us);
+            json_knum(&j, "qp_p99_us", fp.qp_p99_us);
             json_knum(&j, "step_ratio", fp.ratio);
+            json_knum(&j, "step_mean_ratio", fp.mean_ratio);
             json_end(&j);
         }
         json_knum(&j, "four_controller_60s_s", four_s);
@@ -404,9 +437,12 @@ int cmd_bench(int argc, char **argv)
                    sweep_horizons[k], SWEEP_RUN_S, sweep[k].step_us_median, sweep[k].step_us_p99, sweep[k].us_median,
                    sweep[k].us_p99);
         if (mpc)
-            printf("MPC fast path, N = %-3d  step median %.1f us against %.1f us on the old loops (mpc.fast=false):\n"
-                   "                         x%.2f (target >= %.0f); QP median %.1f us against %.1f us\n",
-                   mpc->horizon, fp.step_us, fp.old_step_us, fp.ratio, TARGET_FAST_RATIO, fp.qp_us, fp.old_qp_us);
+            printf("MPC speed-up, N = %-3d   step median %.1f us shipped against %.1f us on the old path (mpc.fast=false,\n"
+                   "                         mpc.relinearise=1): x%.2f (target >= %.0f); the fast loops alone %.1f us;\n"
+                   "                         step mean %.1f us against %.1f us: x%.2f; QP median %.1f us against %.1f us,\n"
+                   "                         QP p99 %.1f us (target < %.0f)\n",
+                   mpc->horizon, fp.step_us, fp.old_step_us, fp.ratio, TARGET_FAST_RATIO, fp.loops_step_us,
+                   fp.mean_us, fp.old_mean_us, fp.mean_ratio, fp.qp_us, fp.old_qp_us, fp.qp_p99_us, TARGET_QP_P99_US);
         printf("four controllers, 60 s   %.2f s (target < %.0f s)\n", four_s, TARGET_FOUR_S);
         printf("isolation, %s alone   CPU %.3f s contained, %.3f s with --trust over %g s: x%.3f, "
                "%+.2f us per step\n", COST_PLUGIN, pc.contained, pc.trusted, COST_PLUGIN_S,

@@ -14,6 +14,13 @@
  * add zeros left out of the offset and defect maps, every sum in the old
  * order, so the forces are the old path's to the bit; the old loops stay
  * for cablab bench to measure against.
+ *
+ * Re-solving faster than the model step (resolve < ts), the re-solves of
+ * one step may share the LTV plan's linearisation (mpc.relinearise): its
+ * two rollouts and the defects' products, most of a sample's cost outside
+ * the QP, are then made once for up to ts / resolve solves, as long as the
+ * last linearisations moved little (relin_span).  relinearise = 1 is the
+ * old path's every-solve linearisation.
  */
 #include "mpc.h"
 
@@ -45,6 +52,16 @@
  * a solve. */
 #define QP_CHECK_EVERY 64
 #define NF_MAX (NY * FILTER_MAX_STATES)   /* ISO filter states of the three axes */
+/* A linearisation of the LTV plan is kept for the re-solves of a model step
+ * while its share of the gradient moves by less than this fraction of the
+ * gradient's largest entry over that span (and its share of the travel
+ * offsets by less than this fraction of the travel limit).  On the default
+ * truck's random roads the share moves by 2 % (median; 4 % at the 90th
+ * percentile) over the four re-solves of a 4 ms step; on the paper's truck
+ * read literally, whose tires lift off, by 50 %, so there nearly every
+ * re-solve relinearises; at 0.05 the bump's pitch RMS moved by 0.9 %
+ * against relinearising every solve, at 0.1 by 0.3 % (docs/controllers.md). */
+#define RELIN_TOL 0.1
 _Static_assert(NWHEEL == 4 && NMOUNT == 4, "the fast stage's inputs are four columns (mpc_gemv4c)");
 
 /* The linear model and its output rows; the stacked predictions Sx, Su, Sw
@@ -125,14 +142,20 @@ typedef struct Mpc {
     int hist_dup;                    /* a position was stored not beyond the one before it */
     long hint[2];                    /* fast path: where the rear and front searches of stage 0 ended */
     float *times, *step_times;
-    long ntimes, solves, colds, fallbacks, capped;
-    double it_sum, t_sum, t_max, t_cold;
+    long ntimes, solves, colds, fallbacks, capped, lins;
+    double it_sum, t_sum, t_max, t_cold, t_step_sum;
     Qp *qp;
     Build *b;                        /* the linear model, for the plan's defects */
     MpcLtv *ltv;                     /* the side table (also measures the LTI prediction's error) */
     int use_ltv;                     /* mpc.model = "ltv" */
     double *Ge;                      /* nu x N NX: gradient per unit defect of x_1..x_N */
     double *W, *Xl, *Xn, *E;         /* road w_0..w_N-1; LTI and LTV plan x_0..x_N; defects x_1..x_N */
+    double *gdef, *odef;             /* the defects' share of the gradient (nu) and of the travel and
+                                      * tire-load offsets (2 nu), kept for the re-solves that reuse them */
+    double *gprev, *oprev;           /* gdef and odef of the linearisation before */
+    int relin, lin_age, lin_span;    /* re-solves a linearisation may serve, since the last one, and
+                                      * how many the present one serves */
+    int have_lin;                    /* gprev and oprev hold a linearisation of this plan */
     PredErr pe;
     Iso iso;
     double xf[NF_MAX];               /* the ISO filters' state, run on the measured accelerations */
@@ -150,7 +173,7 @@ void mpc_cfg_default(MpcCfg *c)
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .edge_request = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
-        .max_iter = 200, .model = MPC_MODEL_LTV, .fast = MPC_GEMV_NATIVE,
+        .max_iter = 200, .model = MPC_MODEL_LTV, .relinearise = 0, .fast = MPC_GEMV_NATIVE,
     };
 }
 
@@ -183,6 +206,8 @@ const Field mpc_fields[] = {
     { "max_iter", FIELD_INT, offsetof(MpcCfg, max_iter), 1, 1, 100000, NULL, "", "QP active-set changes per solve" },
     { "model", FIELD_ENUM, offsetof(MpcCfg, model), 1, 0, 0, model_names, "",
       "prediction: lti (one linearisation) or ltv (along the last plan, real dampers and tires)" },
+    { "relinearise", FIELD_INT, offsetof(MpcCfg, relinearise), 1, 0, 100, NULL, "solves",
+      "re-solves sharing one linearisation of the ltv plan, at most ts/resolve (0: ts/resolve; 1: every one)" },
     FLAG("fast", fast, "the same figures, sooner: products four rows at a time, zero columns left out"),
     { 0 }
 };
@@ -731,6 +756,7 @@ static void record_time(Mpc *p, double t, double t_step, int iters, int warm)
     p->solves++;
     p->it_sum += iters;
     p->t_sum += t;
+    p->t_step_sum += t_step;
     if (t > p->t_max) p->t_max = t;
     if (p->ntimes < MAX_TIMES) p->step_times[p->ntimes] = (float)t_step, p->times[p->ntimes++] = (float)t;
 }
@@ -780,9 +806,9 @@ static void mount_rows(const Mpc *p, const double C[NMOUNT][NX], const double *x
  * with the real dampers and tires (Xn), and its defects E against the
  * linear model's prediction of the same plan.  E moves the gradient, the
  * travel and tire-load offsets, and the band follows Xn's mount velocities. */
-static void plan_defects(Mpc *p, double *tof, double *fof)
+static void plan_defects(Mpc *p)
 {
-    const int N = p->N;
+    const int N = p->N, nu = p->nu;
     const Build *b = p->b;
     memcpy(p->Xl, p->z, NX * sizeof *p->Xl);
     memcpy(p->Xn, p->z, NX * sizeof *p->Xn);
@@ -790,14 +816,37 @@ static void plan_defects(Mpc *p, double *tof, double *fof)
     for (int k = 0; k < N; k++)
         mpc_ltv_step(p->ltv, p->Xn + NX * k, p->U + NMOUNT * k, p->W + NWHEEL * k, p->Xn + NX * (k + 1), NULL);
     for (int j = 0; j < N * NX; j++) p->E[j] = p->Xn[NX + j] - p->Xl[NX + j];
-    if (p->cfg.fast) packed_apply(&p->ge_pk, p->E, p->g, 1);
-    else matvec(p->Ge, p->nu, N * NX, N * NX, p->E, p->g, 1);
+    if (p->cfg.fast) packed_apply(&p->ge_pk, p->E, p->gdef, 0);
+    else matvec(p->Ge, nu, N * NX, N * NX, p->E, p->gdef, 0);
     for (int k = 1; k <= N; k++) {
         const double *e = p->E + NX * (k - 1);
-        mount_rows(p, b->Ct, e, tof + NMOUNT * (k - 1), 1);
-        if (p->cfg.tire_rows) mount_rows(p, b->Cf, e, fof + NMOUNT * (k - 1), 1);
+        mount_rows(p, b->Ct, e, p->odef + NMOUNT * (k - 1), 0);
+        if (p->cfg.tire_rows) mount_rows(p, b->Cf, e, p->odef + nu + NMOUNT * (k - 1), 0);
     }
     for (int k = 0; k < N; k++) mount_rows(p, b->Cv, p->Xn + NX * k, p->vpred + NMOUNT * k, 0);
+}
+
+/* How many re-solves the linearisation just made may serve: all that
+ * relinearise allows while the last ones moved the defects' share of the
+ * gradient and of the travel offsets little, else one.  Each is measured
+ * by its change since the linearisation before, per re-solve, times the
+ * span it would be kept for, against RELIN_TOL of the gradient's largest
+ * entry and of the travel limit. */
+static void relin_span(Mpc *p)
+{
+    const int nu = p->nu;
+    double dg = 0, dt = 0, gmax = 0;
+    for (int r = 0; r < nu; r++) {
+        dg = fmax(dg, fabs(p->gdef[r] - p->gprev[r]));
+        dt = fmax(dt, fabs(p->odef[r] - p->oprev[r]));
+        gmax = fmax(gmax, fabs(p->g[r] + p->gdef[r]));
+    }
+    const double per = (double)p->relin / (double)(p->lin_age > 0 ? p->lin_age : 1);
+    p->lin_span = p->have_lin && dg * per <= RELIN_TOL * gmax && dt * per <= RELIN_TOL * p->s_max_mm ? p->relin : 1;
+    memcpy(p->gprev, p->gdef, (size_t)nu * sizeof *p->gprev);
+    memcpy(p->oprev, p->odef, (size_t)nu * sizeof *p->oprev);
+    p->have_lin = 1;
+    p->lin_age = 0;
 }
 
 /* Stores this solve's state, forecast, road, applied force and measured
@@ -911,7 +960,15 @@ static void solve(Mpc *p, const Sensors *s)
     /* the last plan, moved on by a step, is where this one starts from */
     if (p->have_plan && p->shift) memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
     if (p->use_ltv) {
-        plan_defects(p, tof, fof);
+        /* within a model step the re-solves may share one linearisation:
+         * its defects, and the band's predicted velocities */
+        if (!p->have_plan || ++p->lin_age >= p->lin_span) {
+            plan_defects(p);
+            relin_span(p);
+            p->lins++;
+        }
+        for (int r = 0; r < nu; r++) p->g[r] += p->gdef[r], tof[r] += p->odef[r];
+        for (int r = 0; r < nu && p->cfg.tire_rows; r++) fof[r] += p->odef[nu + r];
     } else {
         /* predicted mount velocities: free response plus the last plan */
         memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
@@ -959,7 +1016,7 @@ static void solve(Mpc *p, const Sensors *s)
         /* passive for this sample: the total force is the damper's own */
         p->fallbacks++;
         for (int i = 0; i < NMOUNT; i++) p->u_model[i] = s->mount_passive[i] - p->c_lin[i] * s->mount_vel[i];
-        p->have_plan = 0;
+        p->have_plan = p->have_lin = 0;
         memset(p->U, 0, (size_t)n * sizeof *p->U);
     }
 }
@@ -1010,6 +1067,8 @@ static void mpc_reset(Ctrl *c)
     p->hint[0] = p->hint[1] = 0;
     p->pos = 0;
     p->pe.made = 0;
+    p->lin_age = 0;
+    p->have_lin = 0;
     memset(p->u_model, 0, sizeof p->u_model);
     memset(p->xf, 0, sizeof p->xf);
     memset(p->U, 0, (size_t)p->n * sizeof *p->U);   /* the LTV plan starts passive */
@@ -1027,6 +1086,7 @@ static void mpc_free(Ctrl *c)
     if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw), free(p->b->P);
     free(p->Gf);
     free(p->b), free(p->ltv), free(p->Ge), free(p->W), free(p->Xl), free(p->Xn), free(p->E);
+    free(p->gdef), free(p->odef), free(p->gprev), free(p->oprev);
     free(p->pe.x), free(p->pe.w), free(p->pe.road), free(p->pe.u), free(p->pe.acc);
     packed_free(&p->off_pk), packed_free(&p->voff_pk), packed_free(&p->ge_pk);
     free(p);
@@ -1053,6 +1113,7 @@ static void mpc_emit(Ctrl *c, Emit *e)
     e->num(e, "solves", (double)st.solves);
     e->num(e, "fallbacks", (double)st.fallbacks);
     e->num(e, "capped", (double)st.capped);
+    e->num(e, "linearisations", (double)st.linearisations);
     e->num(e, "median_us", st.us_median);
     e->num(e, "p99_us", st.us_p99);
     e->num(e, "max_us", st.us_max);
@@ -1062,6 +1123,7 @@ static void mpc_emit(Ctrl *c, Emit *e)
     e->str(e, "model", model_names[p->cfg.model]);
     e->num(e, "step_median_us", st.step_us_median);
     e->num(e, "step_p99_us", st.step_us_p99);
+    e->num(e, "step_mean_us", st.step_us_mean);
     static const char *const axis[3] = { "heave", "pitch", "roll" };
     const double *rms[5] = { st.pred_err_rms[0][MPC_MODEL_LTI], st.pred_err_rms[0][MPC_MODEL_LTV],
                              st.pred_err_rms[1][MPC_MODEL_LTI], st.pred_err_rms[1][MPC_MODEL_LTV], st.acc_rms };
@@ -1095,8 +1157,10 @@ int mpc_stats(const Ctrl *c, MpcStats *st)
     st->cold_us_max = 1e6 * p->t_cold;
     st->fallbacks = p->fallbacks;
     st->capped = p->capped;
+    st->linearisations = p->lins;
     if (!p->solves) return 0;
     st->us_mean = 1e6 * p->t_sum / (double)p->solves;
+    st->step_us_mean = 1e6 * p->t_step_sum / (double)p->solves;
     st->us_max = 1e6 * p->t_max;
     st->iterations_mean = p->it_sum / (double)p->solves;
     for (int r = 0; r < 3 && p->pe.count; r++) {
@@ -1141,6 +1205,15 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     }
     /* the last plan moves on by one model step per solve only when the two agree */
     p->shift = fabs(period - c->ts) <= 1e-9 * c->ts;
+    /* a linearisation serves the re-solves of one model step at most: the
+     * plan's stages do not move between them */
+    const int per_step = (int)lround(c->ts / period);
+    p->relin = c->relinearise ? c->relinearise : per_step;
+    if (p->relin > per_step) {
+        snprintf(err, errlen, "mpc.relinearise: %d re-solves span more than one model step (mpc.ts / mpc.resolve "
+                 "= %d)", c->relinearise, per_step);
+        goto fail;
+    }
     if (iso_build(&p->iso, c)) {
         snprintf(err, errlen, "mpc.q_iso: at mpc.ts = %g s the ISO 2631 weighting does not fit below the "
                  "Nyquist frequency; shorten mpc.ts", c->ts);
@@ -1195,7 +1268,8 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
         ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
         ALLOC(p->W, NWHEEL * N) || ALLOC(p->Xl, NX * (N + 1)) || ALLOC(p->Xn, NX * (N + 1)) ||
-        ALLOC(p->E, NX * N) || ALLOC(p->pe.x, (N + 1) * NX) || ALLOC(p->pe.w, (N + 1) * N * NWHEEL) ||
+        ALLOC(p->E, NX * N) || ALLOC(p->gdef, nu) || ALLOC(p->odef, 2 * nu) || ALLOC(p->gprev, nu) ||
+        ALLOC(p->oprev, nu) || ALLOC(p->pe.x, (N + 1) * NX) || ALLOC(p->pe.w, (N + 1) * N * NWHEEL) ||
         ALLOC(p->pe.road, (N + 1) * NWHEEL) || ALLOC(p->pe.u, (N + 1) * NMOUNT) || ALLOC(p->pe.acc, (N + 1) * NY) ||
         ALLOC(p->ltv, 1) || !(p->qp = qp_new(n, p->m)))
         goto oom;

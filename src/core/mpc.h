@@ -64,6 +64,9 @@ typedef struct MpcCfg {
     double rho_tire;        /* penalty per kN of dynamic tire load beyond the static load */
     int max_iter;           /* QP active-set changes before giving up */
     int model;              /* MPC_MODEL_LTI or MPC_MODEL_LTV (mpc_ltv.h) */
+    int relinearise;        /* re-solves that share one linearisation of the LTV plan (its
+                             * defects and the band's predicted velocities), at most ts / resolve;
+                             * 0: ts / resolve, once a model step; 1: every re-solve (the old path) */
     int fast;               /* the same arithmetic, reorganised: products four rows at a time,
                              * zero columns left out (the same bits; off: the old loops, which
                              * cablab bench measures against); on by default where the build
@@ -81,10 +84,11 @@ enum { MPC_MODEL_LTI = 0, MPC_MODEL_LTV = 1 };
 typedef struct MpcStats {
     long solves, cold_solves, fallbacks;
     long capped;             /* solves stopped by max_iter (their first move still in the band) */
+    long linearisations;     /* of the LTV plan: as many as solves unless re-solves share them */
     double us_median, us_p99, us_max, us_mean;
     double iterations_mean;
     double cold_us_max;
-    double step_us_median, step_us_p99;
+    double step_us_median, step_us_p99, step_us_mean;
     /* RMS over the horizon of predicted minus measured cab heave, pitch,
      * roll acceleration, replayed on the run's trajectory under the forces
      * the dampers gave: [0] under the MPC's road forecast, [1] under the
