@@ -17,7 +17,9 @@
  * (model = "lti") or, by default, the linear time-varying model of
  * mpc_ltv.h along the last plan (model = "ltv"): the plan's state
  * trajectory is predicted with the real dampers and tires, and the QP's
- * sensitivities are the linearisation's (docs/controllers.md).
+ * sensitivities are the linearisation's (docs/controllers.md).  Re-solving
+ * faster than ts, the re-solves of one model step share that
+ * linearisation while it moves little (relinearise).
  *
  * With q_iso the cost also weights the cab accelerations through the ISO
  * 2631-1 filters the results report (Wk heave, We pitch and roll), whose
