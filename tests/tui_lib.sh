@@ -66,6 +66,12 @@ start_tui() {
 }
 
 screen() { $T capture-pane -p -t tui 2>/dev/null; }
+# The TUI's pid: the child of the shell tmux started in the pane (env
+# execs the TUI).
+tui_pid() { pgrep -P "$($T display -p -t tui '#{pane_pid}')" | head -1; }
+# The pids of the TUI's children (one line each): its simulation child is
+# the only one it starts (docs/tui.md).
+sim_pids() { pgrep -P "$(tui_pid)"; }
 keys() { $T send-keys -t tui "$@"; }
 
 # wait_for PATTERN [SECONDS]: until the screen matches (grep -E); 1 on timeout.
@@ -105,6 +111,18 @@ until_true() {
 sim_t() { screen | head -1 | sed -n 's/.* t \([0-9.]*\) s .*/\1/p'; }
 # 0 if $1 < $2 (numbers).
 less() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a + 0 < b + 0) }'; }
+# until_t T [SECONDS]: until the status line shows a simulated time past T
+# (default 20 s); 1 on timeout.
+until_t() {
+    n=$(( ${2:-20} * 10 ))
+    while [ "$n" -gt 0 ]; do
+        t=$(sim_t)
+        [ -n "$t" ] && less "$1" "$t" && return 0
+        sleep 0.1
+        n=$((n - 1))
+    done
+    return 1
+}
 
 # wait_exit [SECONDS]: until the TUI has exited; prints its EXIT= line.
 wait_exit() {
