@@ -43,7 +43,7 @@ endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
 # tmux is missing).
-tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same', 'test_tui_hang', 'test_tui_leak', 'test_tui_small']
+tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same', 'test_tui_hang', 'test_tui_leak', 'test_tui_small', 'test_tui_kill']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_exe, 'tui'],
@@ -123,6 +123,10 @@ test('test_help_docs', find_program('python3'),
 
 # Figures (gnuplot), frequency responses and labs, through the real program.
 python3 = find_program('python3')
+# The sources keep the layers their meson.build files state, and no two
+# units (a file with its header) depend on each other, by an include or a
+# call, round a circle.
+test('test_layers', python3, args : [files('test_layers.py'), meson.project_source_root() / 'src'], suite : 'lua')
 # --plot on run, road, frf, psd and merge: PNG and SVG of the right size, not
 # blank, one trace colour per controller.
 test('test_plots', python3, args : [files('test_plots.py'), cablab_exe],
@@ -178,11 +182,21 @@ endforeach
 test('test_bound_roads', executable('test_bound_roads', 'test_bound_roads.c', 'testutil.c',
     dependencies : [study_dep]),
   timeout : 300, workdir : meson.project_source_root(), suite : 'study')
+# The MPC's shared linearisations ride as every-solve ones on the paper
+# scenarios in full (about 5 s of CPU).
+test('test_mpc_ride', executable('test_mpc_ride', 'test_mpc_ride.c', 'testutil.c', dependencies : [study_dep]),
+  timeout : 300, workdir : meson.project_source_root(), suite : 'study')
 # The metrics schema's rules, and the TUI's and merge's that lean on them
 # (table.h for its row count alone).
 test('test_schema_rules', executable('test_schema_rules', 'test_schema_rules.c', 'testutil.c',
     include_directories : include_directories('../src/tui'), dependencies : [study_dep]),
   suite : 'study')
+# merge's table: 100 columns with nine controllers, units, an interval's digits
+test('test_merge_table', python3, args : [files('test_merge_table.py'), cablab_exe],
+  depends : cablab_exe, workdir : meson.project_source_root(), timeout : 120, suite : 'study')
+# the progress line on a pseudo-terminal, and nothing through a pipe
+test('test_progress', python3, args : [files('test_progress.py'), cablab_exe],
+  depends : cablab_exe, workdir : meson.project_source_root(), timeout : 180, suite : 'cli')
 # merge refuses /dev/zero and lines beyond its limit in bounded memory
 test('test_merge_limits', python3, args : [files('test_merge_limits.py'), cablab_exe],
   depends : cablab_exe, timeout : 120, suite : 'study')

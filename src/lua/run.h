@@ -3,7 +3,8 @@
  *
  * `cablab run`, `tune`, `bench`, the TUI and the tests open a scenario here,
  * step it, read its results and, for hot reload, load it again.  A Run owns
- * the Script the file was loaded in and the Sim built from it (sim_build).
+ * the Script the file was loaded in and the Sim built from it (run_build,
+ * runbuild.h: the run a program's cablab.run does too).
  *
  * Reload is a transaction: the file is loaded into a fresh Script and
  * everything the new version needs (the truck, controllers) is built off to
@@ -33,6 +34,7 @@
 #include <stdio.h>
 
 #include "contain.h"
+#include "runbuild.h"
 #include "script.h"
 #include "sim.h"
 
@@ -60,9 +62,6 @@ typedef enum {
 /* RUN_DEFAULT_SCENARIO here, else in the data dir the program was built
  * with: so `cablab` and `cablab bench` work from any directory. */
 const char *run_default_scenario(void);
-
-/* The limits of opts (ScriptOpts.step_limit_s, max_cpu_s) for a Sim. */
-SimLimits run_limits(const ScriptOpts *opts);
 
 /* sim_build's maker for the controllers of a Script (built-ins and its
  * plugins): ud is the Script. */

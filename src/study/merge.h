@@ -13,7 +13,7 @@
  * which removes the road's variance that both share.
  *
  * Errors: the reading functions print one line "cablab merge: FILE:LINE:
- * what" on stderr and return -1; the Merge then holds what was read so far
+ * what" on stderr (over the progress line, if there is one) and return -1; the Merge then holds what was read so far
  * and must still be freed.  Threads: a Merge belongs to one thread; the
  * functions keep no state of their own (merge_stat calls GSL's t quantile,
  * which is pure).
@@ -25,6 +25,7 @@
 
 #include "jsonread.h"
 #include "metrics.h"
+#include "progress.h"
 #include "sim.h"
 #include "sweep.h"
 
@@ -37,13 +38,8 @@
 /* Room for a variant's name (sweep_name of a grid of long values). */
 #define NAME_MAX_LEN 16384
 
-/* A figure's short column name, its label's first characters ("heave rms",
- * "roll  We"): the paired table's columns are this wide. */
-#define MERGE_HEAD_CHARS 9
-
 typedef struct MergeFigure {
     const MetricsField *f;
-    char head[MERGE_HEAD_CHARS + 1];
 } MergeFigure;
 
 /* One variant of the grid as read. */
@@ -68,6 +64,8 @@ typedef struct Merge {
     MergeVariant *var;      /* grid.size of them once the first line is read; NULL before */
     char **files;           /* the files' names, for messages (not owned) */
     int nfiles;
+    Progress *progress;     /* counts the lines read, NULL: none (not owned) */
+    long lines;             /* lines read from all the files */
 } Merge;
 
 /* A mean over seeds. */
