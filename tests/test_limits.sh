@@ -90,6 +90,27 @@ return cablab.scenario { duration = 3600, controllers = { "passive", "pid", "fuz
 LUA
 expect "a run over its CPU limit" 3 "CPU time limit of 1 s is used up" -- run "$TMP/long.lua" --max-cpu 1
 
+# A program's cablab.run is charged to the run's limits (--max-sim,
+# --max-cpu), not to the 2 s clock of the program's own Lua call: sixteen
+# runs that take longer than that together must end normally.  The CPU
+# time shows that the wall time did pass the call's 2 s.
+cat > "$TMP/many.lua" <<'LUA'
+for i = 1, 16 do
+  cablab.run { duration = 30, settle = 0, road = { kind = "iso8608", class = "A", speed = 10, seed = i },
+               controllers = { "passive", "mpc" } }
+end
+LUA
+/usr/bin/time -f "%U %S" -o "$TMP/cpu" timeout -s KILL 300 "$CABLAB" run "$TMP/many.lua" >"$TMP/out" 2>"$TMP/err"
+rc=$?
+took=$(tail -n 1 "$TMP/cpu" | awk '{ printf "%.2f", $1 + $2 }')
+if [ "$rc" -ne 0 ]; then
+    echo "FAIL: a program's long runs: exit $rc: $(head -c 400 "$TMP/err")"; FAILS=$((FAILS + 1))
+elif awk -v t="$took" 'BEGIN { exit !(t < 2.1) }'; then
+    echo "FAIL: a program's long runs took only $took s of CPU: raise their count to show the clock"; FAILS=$((FAILS + 1))
+else
+    echo "ok: a program's runs took $took s of CPU, past the 2 s of its Lua call, and it ended normally"
+fi
+
 # On a terminal, neither a script's print nor its error message may pass an
 # escape sequence through (script(1) gives the run a pseudo-terminal).
 printf 'print("a\\27[31mred")\nerror("x\\27[2Jy")\n' > "$TMP/esc.lua"

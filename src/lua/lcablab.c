@@ -313,9 +313,11 @@ static int l_run(lua_State *L)
     lua_setfield(L, -2, "__gc");
     lua_setmetatable(L, -2);
     RunCtx ctx = { s, L };
-    run_depth++;                 /* neither call raises, so the count comes back down */
+    run_depth++;                 /* neither call raises, so the count and the clock come back */
+    double left = sandbox_clock_stop(L);
     *box = run_build(&scn, o, RUN_PROGRAM, run_make, &ctx, &status, err, sizeof err);
     int rc = *box ? run_steps(*box, o, NULL, NULL, err, sizeof err) : status;
+    sandbox_clock_go(L, left);
     run_depth--;
     if (!*box && rc == EXIT_INPUT) lfields_input_error(L, where, "%s", err);
     if (!*box) return module_error(L, "%s", err);

@@ -231,6 +231,24 @@ void sandbox_budget_pop(lua_State *L, SandboxBudget saved)
     if (sb->on_deadline) sb->on_deadline(sb->deadline);
 }
 
+double sandbox_clock_stop(lua_State *L)
+{
+    Sandbox *sb;
+    lua_getallocf(L, (void **)&sb);
+    double left = sb->deadline - now_s();
+    sb->deadline = HUGE_VAL;
+    if (sb->on_deadline) sb->on_deadline(sb->deadline);
+    return left;
+}
+
+void sandbox_clock_go(lua_State *L, double left)
+{
+    Sandbox *sb;
+    lua_getallocf(L, (void **)&sb);
+    sb->deadline = now_s() + left;
+    if (sb->on_deadline) sb->on_deadline(sb->deadline);
+}
+
 int sandbox_call_real(lua_State *L)
 {
     /* called in this frame, not through lua_call: its errors then name the

@@ -62,6 +62,14 @@ void sandbox_errmem_message(lua_State *L, const char *name, char *buf, size_t le
 SandboxBudget sandbox_budget_push(lua_State *L, long n, const char *per);
 void sandbox_budget_pop(lua_State *L, SandboxBudget saved);
 
+/* Stops the current call's clock while C work it asked for runs (a
+ * program's cablab.run: that simulation is charged to the run's own
+ * limits, --max-sim and --max-cpu, and is no Lua the clock must bound);
+ * returns the time the call had left, to hand to sandbox_clock_go.
+ * Inner calls (a Lua controller's step) still get their own deadlines. */
+double sandbox_clock_stop(lua_State *L);
+void sandbox_clock_go(lua_State *L, double left);
+
 /* The message of the limit the current call ran into, or NULL.  A limit
  * is sticky: every further instruction and every charged or host call of
  * the call fails with it, on whatever coroutine, so a pcall that caught it
