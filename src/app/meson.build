@@ -19,6 +19,9 @@ app_src = files(
   'cmd_psd.c',
   'cmd_lab.c',
   'cmd_grade.c',
+  'lab_table.c',
+  'lab_linear.c',
+  'lab_terms.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [study_dep, tui_dep, threads_dep],
