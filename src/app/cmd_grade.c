@@ -329,14 +329,6 @@ static void write_csv(FILE *f, const GradeSubmission *subs, const GradeResult *r
 
 /* ---- the command --------------------------------------------------------- */
 
-/* "12 of 50 runs done" over itself, on a terminal. */
-static void progress(void *ud, long done, long total)
-{
-    (void)ud;
-    fprintf(stderr, "\rcablab grade: %ld of %ld runs done ", done, total);
-    if (done == total) fprintf(stderr, "\r%50s\r", "");
-}
-
 /* An output that is a submission would replace it. */
 static int output_is_input(const GradeArgs *a, const GradeSubmission *subs, int n)
 {
@@ -370,8 +362,12 @@ static int grade(const GradeLab *lab, GradeArgs *a, GradeSubmission *subs, int n
     if (a->json_file && !(json = afile_open(&json_af, a->json_file, err, sizeof err))) goto failed;
     if ((rc = grade_check(lab, &a->o, err, sizeof err))) goto failed;
     if ((rc = grade_stage(lab, &a->o, subs, n, root, err, sizeof err))) goto failed;
-    if (isatty(STDERR_FILENO)) a->o.progress = progress;
-    if ((rc = grade_all(lab, &a->o, subs, n, err, sizeof err))) goto failed;
+    Progress progress;
+    progress_begin(&progress, "grade", "run");
+    a->o.progress = &progress;
+    rc = grade_all(lab, &a->o, subs, n, err, sizeof err);
+    progress_end(&progress);
+    if (rc) goto failed;
     for (int i = 0; i < n; i++) grade_judge(lab, &subs[i], a->o.seeds, &res[i]);
     if (a->json && !a->json_file) write_json(stdout, lab, a, subs, res, n, folder);
     else if (folder) write_class(stdout, lab, a, subs, res, n);

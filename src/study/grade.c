@@ -344,7 +344,6 @@ typedef struct Pool {
     const GradeLab *lab;
     const GradeOpts *o;
     GradeSubmission *subs;
-    long total, done;
 } Pool;
 
 /* Job j is submission j / seeds on seed j % seeds. */
@@ -415,20 +414,19 @@ static int pool_done(void *ud, long j, int status, const char *out, size_t len)
     replace_all(r->msg, sizeof r->msg, staged, s->file);
     snprintf(staged, sizeof staged, "%s/" STAGED_LAB, s->stage);
     replace_all(r->msg, sizeof r->msg, staged, p->lab->scenario);
-    if (p->o->progress) p->o->progress(p->o->progress_ud, ++p->done, p->total);
     return 0;
 }
 
 int grade_all(const GradeLab *lab, const GradeOpts *o, GradeSubmission *subs, int n, char *err, size_t errlen)
 {
     assert(o->seeds >= 1 && o->jobs >= 1);
-    Pool p = { lab, o, subs, (long)n * o->seeds, 0 };
+    Pool p = { lab, o, subs };
     for (int i = 0; i < n; i++)
         if (!(subs[i].runs = calloc((size_t)o->seeds, sizeof *subs[i].runs))) {
             snprintf(err, errlen, "out of memory");
             return EXIT_SCRIPT;
         }
-    if (sweep_pool(o->jobs, p.total, pool_job, pool_done, &p)) {
+    if (sweep_pool(o->jobs, (long)n * o->seeds, pool_job, pool_done, &p, o->progress)) {
         snprintf(err, errlen, "starting the runs: %s", strerror(errno));
         return EXIT_SIM;
     }

@@ -57,6 +57,7 @@
 #include <stddef.h>
 
 #include "metrics.h"
+#include "progress.h"
 #include "script.h"
 #include "sim.h"
 
@@ -137,9 +138,7 @@ typedef struct GradeOpts {
     char *const *sets;     /* at most GRADE_MAX_SETS */
     int nsets;
     int seeds, jobs;
-    /* Called in the parent after each run (may be NULL): done of total. */
-    void (*progress)(void *ud, long done, long total);
-    void *progress_ud;
+    Progress *progress;    /* counts the runs (sweep_pool), begun and ended by the caller; may be NULL */
 } GradeOpts;
 
 /* Defaults: seeds GRADE_DEFAULT_SEEDS, jobs the cores, a run's CPU time
