@@ -53,6 +53,19 @@ int cli_number(const char *cmd, const char *flag, const char *text, double lo, d
     return 0;
 }
 
+int cli_window(const char *cmd, const char *flag, const char *text, double *t0, double *t1)
+{
+    const char *colon = strchr(text, ':');
+    char a[64];
+    if (!colon || (size_t)(colon - text) >= sizeof a)
+        return cli_fail(cmd, "%s \"%s\": T0:T1 in seconds, e.g. 2:6", flag, text);
+    memcpy(a, text, (size_t)(colon - text));
+    a[colon - text] = 0;
+    if (cli_number(cmd, flag, a, 0, 1e9, t0) || cli_number(cmd, flag, colon + 1, 0, 1e9, t1)) return EXIT_INPUT;
+    if (!(*t1 > *t0)) return cli_fail(cmd, "%s %s: T1 must come after T0", flag, text);
+    return 0;
+}
+
 int cli_is_help(const char *arg) { return strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0; }
 
 const CliOpt cli_scenario_options[] = {

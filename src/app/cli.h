@@ -20,6 +20,10 @@ int cli_fail(const char *cmd, const char *fmt, ...) __attribute__((format(printf
  * returns -1. */
 int cli_number(const char *cmd, const char *flag, const char *text, double lo, double hi, double *v);
 
+/* Parses "T0:T1" (seconds, T0 < T1) into *t0 and *t1; on failure reports
+ * "FLAG ..." and returns EXIT_INPUT. */
+int cli_window(const char *cmd, const char *flag, const char *text, double *t0, double *t1);
+
 /* 1 if argv[i] is "--help" or "-h". */
 int cli_is_help(const char *arg);
 

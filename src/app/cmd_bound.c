@@ -61,15 +61,8 @@ typedef struct BoundArgs {
 static int window_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
     BoundArgs *a = at;
-    char *colon = strchr(vals[0], ':'), t0[64];
     (void)opt;
-    if (!colon || (size_t)(colon - vals[0]) >= sizeof t0)
-        return cli_fail(cmd, "--window \"%s\": T0:T1 in seconds, e.g. 2:6", vals[0]);
-    memcpy(t0, vals[0], (size_t)(colon - vals[0]));
-    t0[colon - vals[0]] = 0;
-    if (cli_number(cmd, "--window", t0, 0, 1e9, &a->t0) || cli_number(cmd, "--window", colon + 1, 0, 1e9, &a->t1))
-        return EXIT_INPUT;
-    if (!(a->t1 > a->t0)) return cli_fail(cmd, "--window %s: T1 must come after T0", vals[0]);
+    if (cli_window(cmd, "--window", vals[0], &a->t0, &a->t1)) return EXIT_INPUT;
     a->has_window = 1;
     return 0;
 }
@@ -137,7 +130,7 @@ int cmd_bound(int argc, char **argv)
     Sim *sim = run_sim(run);
     PlotTrace trace;
     const Scenario *scn = sim_scenario(sim);
-    plot_trace_init(&trace, (int)(scn->duration / scn->dt / 6000) + 1, 0);
+    plot_trace_init(&trace, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, 0, 0);
     rc = run_to_end(run, a.plot ? plot_trace_row : NULL, &trace);
     const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
     if (stopped) fprintf(stderr, "cablab bound: %s\n", stopped);
@@ -149,7 +142,9 @@ int cmd_bound(int argc, char **argv)
         bound_lane_print(stdout, bl);
     }
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
-    if (a.plot && !rc && plot_run(a.plot, sim, &trace, err, sizeof err)) {
+    char title[1024];
+    PlotView view = { plot_title(title, sizeof title, scn->name, a.sets, a.nsets), scn->settle, 0, scn->duration };
+    if (a.plot && !rc && plot_run(a.plot, sim, &trace, &view, err, sizeof err)) {
         fprintf(stderr, "cablab bound: %s\n", err);
         rc = EXIT_INPUT;
     }

@@ -45,8 +45,8 @@ static const char usage[] =
     "  --json          {\"freq_hz\": [...], \"responses\": [{\"input\", \"output\", \"unit\",\n"
     "                  \"mag\", \"phase_deg\", \"peak_hz\"}]}\n"
     "  --csv FILE      freq_hz, then INPUT:OUTPUT_mag and INPUT:OUTPUT_phase_deg\n"
-    "  --plot FILE     magnitude and phase of the cab accelerations, mount travel\n"
-    "                  and tire load (.png, .svg or .pdf; gnuplot)\n"
+    "  --plot FILE     magnitude and (unwrapped) phase of the cab accelerations,\n"
+    "                  mount travel and tire load (.png, .svg or .pdf, 16:9; gnuplot)\n"
     "  --fmin F        lowest frequency [Hz] (default 0.1)\n"
     "  --fmax F        highest frequency [Hz] (default 60)\n"
     "  --points N      frequencies, log-spaced (default 400)\n"
@@ -167,76 +167,149 @@ static int write_csv(const Frf *r, const char *path)
     return EXIT_OK;
 }
 
-/* The gnuplot column (from 1, frequency first) of output o's magnitude for
- * input i; its phase is the next one. */
-static int column(int o, int i)
+/* Line widths of q1..q4 and "all", drawn in that order: a wide line under a
+ * narrower one, so inputs that give the same response (left and right of a
+ * symmetric truck) show as bands of two colours rather than hiding. */
+static const double input_width[FRF_NIN] = { 8, 5.5, 3.5, 1.5, 2 };
+
+/* 1 when inputs i and j give output o the same magnitude everywhere. */
+static int same_response(const Frf *r, int o, int i, int j)
 {
-    return 2 + 2 * (o * FRF_NIN + i);
+    for (size_t k = 0; k < r->n; k++)
+        if (fabs(r->mag[o][i][k] - r->mag[o][j][k]) > 1e-9 * fmax(r->mag[o][i][k], FRF_NO_RESPONSE)) return 0;
+    return 1;
 }
 
-/* Magnitude (log-log) on the left, phase on the right, one row per output
- * in rows[]; one colour per input, and beside each cab acceleration the
- * "all" input's ISO 2631 weighted response, dashed. */
-static int write_plot(const Frf *r, const char *path, const char *name)
+/* The column header of output o: what it is, its unit, and which inputs
+ * coincide or give nothing (so the panel says why a colour is missing). */
+static void panel_title(const Frf *r, int o, double floor_mag, char *buf, size_t len)
 {
-    static const int rows[] = { FRF_HEAVE_ACC, FRF_PITCH_ACC, FRF_ROLL_ACC, FRF_TRAVEL1, FRF_TIRE1 };
-    enum { NROWS = sizeof rows / sizeof rows[0], NCOL = 1 + 2 * FRF_NOUT * FRF_NIN, WIDTH = 1200, HEIGHT = 1500 };
-    char err[512], text[300], q[320];
-    Plot *p = plot_open(path, WIDTH, HEIGHT, err, sizeof err);
-    if (!p) goto fail;
-    plot_block_begin(p, "frf");
-    for (size_t k = 0; k < r->n; k++) {
-        double row[NCOL];
-        row[0] = r->f[k];
-        for (int o = 0; o < FRF_NOUT; o++)
-            for (int i = 0; i < FRF_NIN; i++) {
-                row[column(o, i) - 1] = r->mag[o][i][k];
-                row[column(o, i)] = r->phase[o][i][k];   /* the next column */
-            }
-        plot_block_row(p, row, NCOL);
-    }
-    plot_block_end(p);
-    if (r->delay > 0)
-        snprintf(text, sizeof text, "Frequency response of the linearised truck: %s (rear wheels %.3f s behind)",
-                 name, r->delay);
-    else
-        snprintf(text, sizeof text, "Frequency response of the linearised truck: %s (all four wheels in phase)",
-                 name);
-    plot_cmd(p, "set multiplot layout %d,2 title %s", NROWS, plot_quote(text, q, sizeof q));
-    plot_cmd(p, "set logscale x; set xlabel 'frequency [Hz]'; set key top right font ',8' samplen 2");
-    for (int k = 0; k < NROWS; k++) {
-        int o = rows[k];
-        snprintf(text, sizeof text, "%s [%s]", frf_outputs[o].what, frf_outputs[o].unit);
-        /* from the largest response down FRF_PLOT_DECADES: an input that
-         * cannot move this output (roll from the in-phase shake) is round-off,
-         * 1e-14, and would otherwise squash the rest into the top band */
+    static const char *const what[] = {
+        [FRF_HEAVE_ACC] = "cab heave acc.", [FRF_PITCH_ACC] = "cab pitch acc.", [FRF_ROLL_ACC] = "cab roll acc.",
+        [FRF_TRAVEL1] = "mount 1 travel", [FRF_TIRE1] = "tire 1 load",
+    };
+    char unit[32];
+    size_t k = (size_t)snprintf(buf, len, "%s\n[%s]\n", what[o], plot_unit(frf_outputs[o].unit, unit, sizeof unit));
+    const char *sep = "";
+    for (int i = 0; i < FRF_NIN && k < len; i++) {
         double top = 0;
-        for (int i = 0; i < FRF_NIN; i++)
-            for (size_t k = 0; k < r->n; k++) top = fmax(top, r->mag[o][i][k]);
-        double floor_mag = top * pow(10, -FRF_PLOT_DECADES);
-        plot_cmd(p, "set logscale y; set format y '%%g'; set yrange [%g:%g]; set ylabel %s", floor_mag, top * 2,
-                 plot_quote(text, q, sizeof q));
-        plot_text(p, "plot ");
-        for (int i = 0; i < FRF_NIN; i++)
-            plot_text(p, "%s$frf using 1:%d with lines lw %d lc rgb '%s' title '%s'", i ? ", " : "",
-                      column(o, i), i == FRF_ALL ? 2 : 1, plot_colour(i), frf_inputs[i]);
-        if (o <= FRF_ROLL_ACC)
-            plot_text(p, ", $frf using 1:%d with lines dt 2 lc rgb '%s' title 'all, %s'",
-                      column(o + FRF_HEAVE_WK - FRF_HEAVE_ACC, FRF_ALL), plot_colour(FRF_ALL),
-                      o == FRF_HEAVE_ACC ? "Wk" : "We");
-        plot_cmd(p, "%s", "");
-        plot_cmd(p, "unset logscale y; set format y '%%g'; set yrange [-180:180]; set ytics 90;"
-                    " set ylabel 'phase [deg]'");
-        plot_text(p, "plot ");
-        for (int i = 0; i < FRF_NIN; i++)
-            /* the phase of a response under the floor is the phase of round-off */
-            plot_text(p, "%s$frf using 1:($%d > %g ? $%d : NaN) with lines lw %d lc rgb '%s' notitle",
-                      i ? ", " : "", column(o, i), floor_mag, column(o, i) + 1, i == FRF_ALL ? 2 : 1,
-                      plot_colour(i));
-        plot_cmd(p, "%s", "");
-        plot_cmd(p, "set ytics autofreq");
+        for (size_t f = 0; f < r->n; f++) top = fmax(top, r->mag[o][i][f]);
+        int twin = -1;
+        for (int j = 0; j < i && twin < 0; j++)
+            if (same_response(r, o, j, i)) twin = j;
+        if (top < floor_mag) k += (size_t)snprintf(buf + k, len - k, "%s%s: none", sep, frf_inputs[i]), sep = "  ";
+        else if (twin >= 0) k += (size_t)snprintf(buf + k, len - k, "%s%s=%s", sep, frf_inputs[twin], frf_inputs[i]), sep = "  ";
     }
+}
+
+/* The outputs drawn, a column each: magnitude (log-log) above, unwrapped
+ * phase below; one colour per input, the legend above them all, and
+ * beside each cab acceleration the "all" input's ISO 2631 weighted
+ * response, dashed.  A response under the figure's floor (FRF_PLOT_DECADES
+ * below the output's largest) is round-off and is not drawn. */
+static int write_plot(const Frf *r, const char *path, const char *name, char *const *sets, int nsets)
+{
+    static const int cols[] = { FRF_HEAVE_ACC, FRF_PITCH_ACC, FRF_ROLL_ACC, FRF_TRAVEL1, FRF_TIRE1 };
+    enum { NCOLS = sizeof cols / sizeof cols[0] };
+    const double left = 0.085, right = 0.99, gap = 0.06, top = 0.72, mid = 0.45, bottom = 0.11;
+    char err[512], text[1100], q[2300];
+    double *ph = malloc(r->n * sizeof *ph);
+    Plot *p = ph ? plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err) : NULL;
+    if (!p) {
+        if (!ph) snprintf(err, sizeof err, "--plot: out of memory");
+        free(ph);
+        goto fail;
+    }
+    double floor_mag[NCOLS];
+    for (int c = 0; c < NCOLS; c++) {
+        double m = 0;
+        for (int i = 0; i < FRF_NIN; i++)
+            for (size_t k = 0; k < r->n; k++) m = fmax(m, r->mag[cols[c]][i][k]);
+        floor_mag[c] = m * pow(10, -FRF_PLOT_DECADES);
+    }
+    /* per column and input: magnitude, and the phase unwrapped where the
+     * magnitude is above the floor (NaN elsewhere) */
+    plot_block_begin(p, "frf");
+    double *row = malloc((1 + 2 * NCOLS * FRF_NIN + NCOLS) * r->n * sizeof *row);
+    if (!row) {
+        plot_abort(p);
+        free(ph);
+        snprintf(err, sizeof err, "--plot: out of memory");
+        goto fail;
+    }
+    enum { W = 1 + 2 * NCOLS * FRF_NIN + NCOLS };   /* the weighted "all" of each column last */
+    for (size_t k = 0; k < r->n; k++) row[k * W] = r->f[k];
+    for (int c = 0; c < NCOLS; c++) {
+        int o = cols[c];
+        for (int i = 0; i < FRF_NIN; i++) {
+            for (size_t k = 0; k < r->n; k++) ph[k] = r->mag[o][i][k] > floor_mag[c] ? r->phase[o][i][k] : NAN;
+            plot_unwrap_deg(ph, r->n);
+            for (size_t k = 0; k < r->n; k++) {
+                row[k * W + 1 + 2 * (c * FRF_NIN + i)] = r->mag[o][i][k];
+                row[k * W + 2 + 2 * (c * FRF_NIN + i)] = ph[k];
+            }
+        }
+        for (size_t k = 0; k < r->n; k++)
+            row[k * W + 1 + 2 * NCOLS * FRF_NIN + c] = o <= FRF_ROLL_ACC ? r->mag[o + FRF_HEAVE_WK][FRF_ALL][k] : NAN;
+    }
+    for (size_t k = 0; k < r->n; k++) plot_block_row(p, row + k * W, W);
+    plot_block_end(p);
+
+    int k = snprintf(text, sizeof text, "Frequency response: ");
+    plot_title(text + k, sizeof text - (size_t)k, name, sets, nsets);
+    k = (int)strlen(text);
+    if (r->delay > 0) snprintf(text + k, sizeof text - (size_t)k, " · rear wheels %.3f s behind", r->delay);
+    else snprintf(text + k, sizeof text - (size_t)k, " · all four wheels in phase");
+    plot_cmd(p, "set multiplot title %s", plot_quote(text, q, sizeof q));
+    plot_cmd(p, "set logscale x; set format x '%%g'; set xrange [%g:%g]", r->f[0], r->f[r->n - 1]);
+    plot_cmd(p, "unset key; set label 1 'frequency [Hz]' at screen %g, screen 0.04 center", (left + right) / 2);
+    /* the inputs' line styles, and the weighted "all" dashed after them */
+    char style[FRF_NIN + 1][96];
+    for (int i = 0; i < FRF_NIN; i++)
+        snprintf(style[i], sizeof style[i], "lw %g lc rgb '%s'", input_width[i], plot_colour(i));
+    snprintf(style[FRF_NIN], sizeof style[FRF_NIN], "dt 2 lw 2 lc rgb '%s'", plot_colour(FRF_ALL));
+    double w = (right - left + gap) / NCOLS;
+    for (int c = 0; c < NCOLS; c++) {
+        int o = cols[c];
+        double x0 = left + c * w, x1 = x0 + w - gap;
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t f = 0; f < r->n; f++)
+            for (int i = 0; i < FRF_NIN; i++) {
+                double v = row[f * W + 2 + 2 * (c * FRF_NIN + i)];
+                if (isfinite(v)) lo = fmin(lo, v), hi = fmax(hi, v);
+            }
+        panel_title(r, o, floor_mag[c], text, sizeof text);
+        plot_frame(p, x0, x1, mid, top);
+        plot_cmd(p, "set title %s; set format x ''", plot_quote(text, q, sizeof q));
+        plot_cmd(p, "set logscale y; set format y '1e%%T'; set yrange [%g:%g]; set ytics autofreq", floor_mag[c],
+                 floor_mag[c] * pow(10, FRF_PLOT_DECADES) * 2);
+        plot_cmd(p, c ? "unset ylabel" : "set ylabel '|H|'");
+        plot_text(p, "plot ");
+        for (int i = 0; i < FRF_NIN; i++)
+            plot_text(p, "%s$frf using 1:%d with lines %s notitle", i ? ", " : "", 2 + 2 * (c * FRF_NIN + i), style[i]);
+        if (o <= FRF_ROLL_ACC) plot_text(p, ", $frf using 1:%d with lines %s notitle", 2 + 2 * NCOLS * FRF_NIN + c, style[FRF_NIN]);
+        plot_cmd(p, "%s", "");
+        /* the phase: 90 degree ticks while they fit, coarser when it turns far */
+        double span = hi > lo ? hi - lo : 360;
+        plot_frame(p, x0, x1, bottom, mid - 0.03);
+        plot_cmd(p, "unset title; set format x '%%g'; unset logscale y; set format y '%%g'");
+        plot_cmd(p, "set yrange [%g:%g]; set ytics %d", hi > lo ? 90 * floor(lo / 90) : -180,
+                 hi > lo ? 90 * ceil(hi / 90) : 180, span <= 360 ? 90 : span <= 720 ? 180 : 360 * (int)ceil(span / 1440));
+        plot_cmd(p, c ? "unset ylabel" : "set ylabel 'phase [deg]'");
+        plot_text(p, "plot ");
+        for (int i = 0; i < FRF_NIN; i++)
+            plot_text(p, "%s$frf using 1:%d with lines %s notitle", i ? ", " : "", 3 + 2 * (c * FRF_NIN + i), style[i]);
+        plot_cmd(p, "%s", "");
+    }
+    const char *titles[FRF_NIN + 1] = { [FRF_NIN] = "all, Wk/We weighted" }, *styles[FRF_NIN + 1];
+    for (int i = 0; i <= FRF_NIN; i++) {
+        if (i < FRF_NIN) titles[i] = frf_inputs[i];
+        styles[i] = style[i];
+    }
+    plot_legend(p, FRF_NIN + 1, titles, styles);
     plot_cmd(p, "unset multiplot");
+    free(row);
+    free(ph);
     if (plot_close(p, err, sizeof err)) goto fail;
     return EXIT_OK;
 fail:
@@ -317,7 +390,7 @@ int cmd_frf(int argc, char **argv)
     rc = frf_compute(&r, &scn, sa->path != NULL, a.fmin, a.fmax, err, sizeof err);
     if (rc) fprintf(stderr, "cablab frf: %s\n", err);
     if (!rc && a.csv) rc = write_csv(&r, a.csv);
-    if (!rc && a.plot) rc = write_plot(&r, a.plot, sa->path ? scn.name : "default truck");
+    if (!rc && a.plot) rc = write_plot(&r, a.plot, sa->path ? scn.name : "default truck", sa->sets, sa->nsets);
     if (!rc) {
         if (a.json) write_json(&r);
         else write_table(&r);

@@ -37,7 +37,8 @@ static const char usage[] =
     "\n"
     "  --json          {\"freq_hz\": [...], \"units\": {...}, \"results\": [{\"controller\",\n"
     "                  \"heave\": [...], \"pitch\": [...], \"roll\": [...]}]}\n"
-    "  --plot FILE     the three spectra, one colour per controller (.png, .svg, .pdf)\n"
+    "  --plot FILE     the three spectra side by side, one colour per controller\n"
+    "                  (.png, .svg or .pdf, 16:9; gnuplot)\n"
     "  --fmax F        highest frequency reported [Hz] (default 30)\n"
     "  --set K=V       override a scenario field, e.g. road.speed=15\n"
     "  --trust         full Lua libraries for the scenario (docs/security.md)\n"
@@ -135,37 +136,66 @@ static void write_json(const Spectra *s, Sim *sim)
     fputc('\n', stdout);
 }
 
-static int write_plot(const Spectra *s, Sim *sim, const char *path, char *err, size_t errlen)
+/* One panel per cab axis side by side, log-log, one colour per controller
+ * and the legend above them; an axis no controller moves (roll on a bump
+ * across both tracks) is said to be still rather than drawn as round-off. */
+static int write_plot(const Spectra *s, Sim *sim, const char *path, char *const *sets, int nsets, char *err,
+                      size_t errlen)
 {
-    static const char *const title[3] = {
-        "cab heave acceleration PSD [(m/s²)²/Hz]", "cab pitch acceleration PSD [(rad/s²)²/Hz]",
-        "cab roll acceleration PSD [(rad/s²)²/Hz]",
-    };
-    enum { WIDTH = 1000, HEIGHT = 1300 };
-    char q[320], text[300];
-    Plot *p = plot_open(path, WIDTH, HEIGHT, err, errlen);
+    enum { NAX = 3 };
+    const double left = 0.06, right = 0.985, gap = 0.06, top = 0.78, bottom = 0.14;
+    char q[1100], text[1024], unit[32];
+    Plot *p = plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, errlen);
     if (!p) return -1;
     plot_block_begin(p, "psd");
     for (size_t k = 1; k < s->nbins; k++) {   /* bin 0 (DC) has no place on a log axis */
         double row[1 + 3 * SIM_MAX_LANES];
         row[0] = s->f[k];
         for (int i = 0; i < s->nlanes; i++)
-            for (int a = 0; a < 3; a++) row[1 + 3 * i + a] = s->p[i][a][k];
+            for (int a = 0; a < NAX; a++) row[1 + 3 * i + a] = s->p[i][a][k];
         plot_block_row(p, row, 1 + 3 * s->nlanes);
     }
     plot_block_end(p);
-    snprintf(text, sizeof text, "Welch PSD of the cab accelerations: %s", sim_scenario(sim)->name);
-    plot_cmd(p, "set multiplot layout 3,1 title %s", plot_quote(text, q, sizeof q));
-    plot_cmd(p, "set logscale xy; set format y '%%g'; set xlabel 'frequency [Hz]'; set key top right");
-    plot_cmd(p, "set autoscale xfix");
-    for (int a = 0; a < 3; a++) {
-        plot_cmd(p, "set ylabel %s", plot_quote(title[a], q, sizeof q));
+    /* the RMS each panel stands for, for the still test */
+    double rms[NAX], largest = 0;
+    for (int a = 0; a < NAX; a++) {
+        rms[a] = 0;
+        for (int i = 0; i < s->nlanes; i++) rms[a] = fmax(rms[a], band_rms(s, i, a, 0, INFINITY));
+        largest = fmax(largest, rms[a]);
+    }
+    const Scenario *scn = sim_scenario(sim);
+    plot_title(text, sizeof text, scn->name, sets, nsets);
+    plot_cmd(p, "set multiplot title %s", plot_quote(text, q, sizeof q));
+    plot_cmd(p, "set logscale xy; set format y '1e%%T'; set format x '%%g'; set xlabel 'frequency [Hz]'");
+    plot_cmd(p, "set autoscale xfix; set mxtics 10");
+    plot_cmd(p, "unset key");
+    const char *names[SIM_MAX_LANES], *styles[SIM_MAX_LANES];
+    char style[SIM_MAX_LANES][64];
+    for (int i = 0; i < s->nlanes; i++) {
+        names[i] = sim_lane(sim, i)->ctrl->name;
+        /* the first drawn widest: a spectrum equal to a later one shows as its border */
+        snprintf(style[i], sizeof style[i], "lw %g lc rgb '%s'", 2 + 0.6 * (s->nlanes - 1 - i), plot_colour(i));
+        styles[i] = style[i];
+    }
+    double w = (right - left + gap) / NAX;
+    for (int a = 0; a < NAX; a++) {
+        plot_frame(p, left + a * w, left + (a + 1) * w - gap, bottom, top);
+        snprintf(text, sizeof text, "%s PSD [(%s)²/Hz]", a == 0 ? "heave" : a == 1 ? "pitch" : "roll",
+                 plot_unit(plot_axis_unit(a), unit, sizeof unit));
+        plot_cmd(p, "set title %s", plot_quote(text, q, sizeof q));
+        int still = plot_still(0, rms[a], largest);
+        if (still) {
+            plot_cmd(p, "set yrange [1e-12:1e-6]; unset ytics; set label 1 'no motion' at graph 0.5, graph 0.5 center");
+        } else {
+            plot_cmd(p, "set autoscale y; set ytics; unset label 1");
+        }
         plot_text(p, "plot ");
         for (int i = 0; i < s->nlanes; i++)
-            plot_text(p, "%s$psd using 1:%d with lines lw 1.5 lc rgb '%s' title %s", i ? ", " : "", 2 + 3 * i + a,
-                      plot_colour(i), plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
+            plot_text(p, "%s$psd using 1:%s%d%s with lines %s notitle", i ? ", " : "", still ? "(NaN*$" : "", 2 + 3 * i + a,
+                      still ? ")" : "", style[i]);
         plot_cmd(p, "%s", "");
     }
+    plot_legend(p, s->nlanes, names, styles);
     plot_cmd(p, "unset multiplot");
     return plot_close(p, err, errlen);
 }
@@ -214,7 +244,7 @@ int cmd_psd(int argc, char **argv)
         return rc;
     }
     const Scenario *scn = sim_scenario(sim);
-    plot_trace_init(&tr, 1, scn->settle);
+    plot_trace_init(&tr, 1, scn->settle, 0);
     rc = run_to_end(run, plot_trace_row, &tr);
     if (rc == EXIT_SIM || rc == EXIT_SCRIPT) fprintf(stderr, "cablab psd: %s\n", sim_error(sim));
     else if (rc) fprintf(stderr, "cablab psd: out of memory recording the run\n");
@@ -226,7 +256,7 @@ int cmd_psd(int argc, char **argv)
         fprintf(stderr, "cablab psd: out of memory\n");
         rc = EXIT_SIM;
     } else {
-        if (a.plot && write_plot(&s, sim, a.plot, err, sizeof err)) {
+        if (a.plot && write_plot(&s, sim, a.plot, sa->sets, sa->nsets, err, sizeof err)) {
             fprintf(stderr, "cablab psd: %s\n", err);
             rc = EXIT_INPUT;
         } else if (a.json) {

@@ -38,7 +38,7 @@
 
 static const char usage[] =
     "usage: cablab run SCENARIO [--json] [--csv FILE [--every N | --rate HZ] [--units]]\n"
-    "                  [--plot FILE] [--out FILE] [--bound]\n"
+    "                  [--plot FILE [--window T0:T1]] [--out FILE] [--bound]\n"
     "                  [--set KEY=VALUE]... [--watch] [--trust] [--budget N] [--mem-mb M]\n"
     "                  [--step-ms MS] [--max-cpu S] [--max-sim S] [--max-output MB]\n"
     "       cablab run SCENARIO --jsonl [--sweep KEY=LIST]... [--seeds N] [--shard K/N]\n"
@@ -57,8 +57,11 @@ static const char usage[] =
     "  --rate HZ       a CSV row HZ times a simulated second: 1/dt divided by a\n"
     "                  whole number (100 with dt = 0.001 s is --every 10)\n"
     "  --units         a second CSV row under the header: the unit of each column\n"
-    "  --plot FILE     draw cab heave, pitch and roll acceleration over time and\n"
-    "                  the RMS bars of every controller (.png, .svg or .pdf; gnuplot)\n"
+    "  --plot FILE     draw cab heave, pitch and roll acceleration over time, one\n"
+    "                  panel per controller and axis, and the RMS bars of every\n"
+    "                  controller (.png, .svg or .pdf, 16:9; gnuplot)\n"
+    "  --window T0:T1  the figure's traces from T0 to T1 seconds only (the bars\n"
+    "                  stay the whole run's)\n"
     "  --bound         add the lane \"bound\": the clairvoyant semi-active optimum on\n"
     "                  this road, replayed (cablab bound, with its defaults), and\n"
     "                  each controller's share of the possible reduction\n"
@@ -98,6 +101,7 @@ static const char usage[] =
 typedef struct RunArgs {
     const char *scenario, *csv, *plot, *out;
     int json, watch, every, jsonl, units, bound;
+    double window[2];   /* --window [s]; equal: the whole run */
     double rate;    /* --rate [Hz], 0: none; its --every is known with dt */
     char *sets[MAX_SETS];
     int nsets;
@@ -131,6 +135,13 @@ static int shard_opt(const char *cmd, const CliOpt *opt, char *const *vals, void
     return sweep_shard(vals[0], &a->shard_k, &a->shard_n, err, sizeof err) ? cli_fail(cmd, "%s", err) : 0;
 }
 
+static int window_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
+{
+    RunArgs *a = at;
+    (void)opt;
+    return cli_window(cmd, "--window", vals[0], &a->window[0], &a->window[1]);
+}
+
 /* --out FILE: its name says the format, checked before anything runs. */
 static int out_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
@@ -153,6 +164,7 @@ static const CliOpt options[] = {
     { "--csv", CLI_STR, .off = offsetof(RunArgs, csv) },
     { "--out", CLI_CALL, .call = out_opt },
     { "--plot", CLI_STR, .off = offsetof(RunArgs, plot) },
+    { "--window", CLI_CALL, .call = window_opt },
     { "--every", CLI_INT, .off = offsetof(RunArgs, every), .lo = 1, .hi = 1e9 },
     { "--rate", CLI_NUM, .off = offsetof(RunArgs, rate), .lo = 1e-9, .hi = 1e12 },
     { "--units", CLI_FLAG, .off = offsetof(RunArgs, units) },
@@ -184,6 +196,7 @@ static int parse(int argc, char **argv, RunArgs *a)
     char err[512];
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
     if (a->plot && plot_check_path(a->plot, err, sizeof err)) return cli_fail("run", "%s", err);
+    if (a->window[1] > a->window[0] && !a->plot) return cli_fail("run", "--window shapes the figure: give --plot too");
     if ((a->every || a->rate || a->units) && !a->csv)
         return cli_fail("run", "--every, --rate and --units shape the --csv rows: give --csv too");
     if (a->every && a->rate) return cli_fail("run", "--every N or --rate HZ: one of them");
@@ -250,9 +263,6 @@ typedef struct Rows {
     PlotTrace *trace;
 } Rows;
 
-/* The points of a time trace in the figure: more than its width in pixels
- * shows no more, fewer loses the shape of a 3 Hz oscillation over 30 s. */
-#define PLOT_TRACE_POINTS 6000
 
 /* One CSV row per step; a write error stops the run. */
 static int csv_row(FILE *f, Sim *sim)
@@ -336,6 +346,16 @@ static int output_is_input(const RunArgs *a, const char *input)
     return 0;
 }
 
+/* The run figure: titled with what ran, over the --window if one was given. */
+static void draw_run(Plot *p, Sim *sim, const PlotTrace *tr, const RunArgs *a, const Scenario *scn)
+{
+    char title[1024];
+    PlotView v = { plot_title(title, sizeof title, scn->name, a->sets, a->nsets), scn->settle,
+                   a->window[1] > a->window[0] ? a->window[0] : 0,
+                   a->window[1] > a->window[0] ? fmin(a->window[1], scn->duration) : scn->duration };
+    plot_run_draw(p, sim, tr, &v);
+}
+
 /* The run itself: load, simulate, report, in the process that may run
  * untrusted code.  Returns the exit status. */
 static int once_body(void *ud, void *reply)
@@ -390,7 +410,14 @@ static int once_body(void *ud, void *reply)
     if (csv) csv_names(csv, sim, 0);
     if (csv && a->units) csv_names(csv, sim, 1);
     PlotTrace trace;
-    plot_trace_init(&trace, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, 0);
+    const double *w = a->window;
+    if (w[1] > w[0] && w[0] >= scn->duration) {
+        fprintf(stderr, "cablab run: --window %g:%g: the run lasts %g s\n", w[0], w[1], scn->duration);
+        rc = EXIT_INPUT;
+        goto done;
+    }
+    double shown = w[1] > w[0] ? fmin(w[1], scn->duration) - w[0] : scn->duration;
+    plot_trace_init(&trace, (int)(shown / scn->dt / PLOT_TRACE_POINTS) + 1, w[0], w[1]);
     Rows sink = { csv, every, 0, a->plot ? &trace : NULL };
     rc = run_to_end(run, csv || a->plot ? rows : NULL, &sink);
     const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
@@ -408,7 +435,7 @@ static int once_body(void *ud, void *reply)
     fflush(out);
     if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
     if (o->plot && rc != EXIT_INPUT) {
-        plot_run_draw(o->plot, sim, &trace);
+        draw_run(o->plot, sim, &trace, a, scn);
         r->keep_plot = 1;
     }
     plot_trace_free(&trace);
@@ -449,7 +476,7 @@ static int run_once(const RunArgs *a, Watch *w)
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
-    if (a->plot && !(o.plot = plot_open(a->plot, PLOT_RUN_WIDTH, PLOT_RUN_HEIGHT, err, sizeof err))) {
+    if (a->plot && !(o.plot = plot_open(a->plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
         fprintf(stderr, "cablab run: %s\n", err);
         goto done;
     }
