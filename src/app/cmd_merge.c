@@ -281,12 +281,12 @@ static void write_table(const Merge *m, FILE *out)
 
 /* ---- the figure ----------------------------------------------------------- */
 
-/* The reduction of the RMS figures (heave, pitch, roll) of every
- * controller at every point, the means and intervals of the table
- * (merge_point_stats), one panel per axis. */
+/* The change of the RMS figures (heave, pitch, roll) of every controller
+ * against passive at every point, with the sign of the table (negative:
+ * better) and its means and intervals (merge_point_stats), one panel per
+ * axis side by side under one legend. */
 static int write_plot(const Merge *m, const char *path, char *err, size_t errlen)
 {
-    enum { WIDTH = 1000, HEIGHT = 1200 };
     const char *names[SIM_MAX_LANES];
     int fig[3], nax = 0, axis, numeric = merge_numeric_axis(m, &axis), nc = merge_controllers(m, names);
     long np = sweep_npoints(&m->grid);
@@ -300,14 +300,14 @@ static int write_plot(const Merge *m, const char *path, char *err, size_t errlen
      * one another */
     double dx = numeric ? 0.02 * (hi - lo) : 0.08;
     MergePoint *ps = malloc(sizeof *ps);
-    Plot *pl = ps ? plot_open(path, WIDTH, HEIGHT, err, errlen) : NULL;
+    Plot *pl = ps ? plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, errlen) : NULL;
     if (!pl) {
         if (!ps) snprintf(err, errlen, "--plot: out of memory");
         free(ps);
         return -1;
     }
-    /* one row per point: x, then per controller and axis the mean and the
-     * half-width of its interval (NaN where it has none) */
+    /* one row per point: x, then per controller and axis the mean change
+     * and the half-width of its interval (NaN where it has none) */
     plot_block_begin(pl, "red");
     for (long p = 0; p < np; p++) {
         double row[1 + SIM_MAX_LANES * 3 * 2];
@@ -318,7 +318,7 @@ static int write_plot(const Merge *m, const char *path, char *err, size_t errlen
             while (c < ps->nctrl && strcmp(ps->ctrl[c], names[k])) c++;
             for (int a = 0; a < nax; a++) {
                 MergeStat s = c < ps->nctrl ? ps->red[c][fig[a]] : (MergeStat){ NAN, NAN, 0 };
-                row[1 + 2 * (k * nax + a)] = s.mean;
+                row[1 + 2 * (k * nax + a)] = -s.mean;   /* a reduction is a change below zero */
                 row[2 + 2 * (k * nax + a)] = s.ci;
             }
         }
@@ -328,23 +328,29 @@ static int write_plot(const Merge *m, const char *path, char *err, size_t errlen
     free(ps);
 
     char title[1024], q[2 * NAME_MAX_LEN + 8];
-    int k = snprintf(title, sizeof title, "%s: reduction of cab RMS acceleration against passive", m->scenario);
+    /* what ran under the panels, the comparison above them */
+    char *sets[64];
+    int ns = 0;
+    for (int i = 0; i < m->sets.n && ns < (int)(sizeof sets / sizeof sets[0]); i++)
+        if (m->sets.items[i].str) sets[ns++] = m->sets.items[i].str;
+    plot_cmd(pl, "set label 1 %s at screen 0.5, screen 0.03 center",
+             plot_quote(plot_title(title, sizeof title, m->scenario, sets, ns), q, sizeof q));
+    int k = snprintf(title, sizeof title, "Cab RMS acceleration against passive");
     for (int a = 0, first = 1; a < m->grid.naxes && k > 0 && (size_t)k < sizeof title; a++)
         if (a != m->grid.seed_axis)
-            k += snprintf(title + k, sizeof title - (size_t)k, "%s%s", first ? ", sweep " : " x ", m->grid.axes[a].key),
+            k += snprintf(title + k, sizeof title - (size_t)k, "%s%s", first ? " · sweep " : " x ", m->grid.axes[a].key),
                 first = 0;
     if (m->grid.seed_axis >= 0 && k > 0 && (size_t)k < sizeof title)
-        snprintf(title + k, sizeof title - (size_t)k, "; mean and 95 %% interval over %ld seeds",
+        snprintf(title + k, sizeof title - (size_t)k, " · mean and 95 %% interval of %ld seeds",
                  m->grid.axes[m->grid.seed_axis].n);
-    plot_cmd(pl, "set multiplot layout 3,1 title %s", plot_quote(title, q, sizeof q));
-    plot_cmd(pl, "set key outside right top vertical; set rmargin 18");
-    plot_cmd(pl, "set xzeroaxis lt 1 lc rgb '#808080'");
+    plot_cmd(pl, "set multiplot title %s", plot_quote(title, q, sizeof q));
+    plot_cmd(pl, "unset key; set xzeroaxis lt 1 lw 1.5 lc rgb '#808080'");
     if (numeric) {
-        plot_cmd(pl, "set xlabel %s", plot_quote(m->grid.axes[axis].key, q, sizeof q));
+        plot_cmd(pl, "set xlabel %s", plot_quote(plot_setting_label(m->grid.axes[axis].key, title, sizeof title), q, sizeof q));
         /* a margin of the spread's tenth, or of 1 when there is one value */
         plot_cmd(pl, "set xrange [%.10g:%.10g]", lo - 5 * dx - (hi == lo), hi + 5 * dx + (hi == lo));
     } else {
-        plot_cmd(pl, "set xlabel 'grid point'; set xrange [-0.5:%ld.5]; set xtics rotate by -20", np - 1);
+        plot_cmd(pl, "set xlabel 'grid point'; set xrange [-0.5:%ld.5]; set xtics rotate by -30", np - 1);
         plot_text(pl, "set xtics (");
         for (long p = 0; p < np; p++) {
             char name[NAME_MAX_LEN];
@@ -353,16 +359,26 @@ static int write_plot(const Merge *m, const char *path, char *err, size_t errlen
         }
         plot_cmd(pl, ")");
     }
+    const double left = 0.08, right = 0.985, gap = 0.06, top = 0.8, bottom = 0.2;
+    double w = (right - left + gap) / (nax ? nax : 1);
+    char style[SIM_MAX_LANES][64];
+    const char *styles[SIM_MAX_LANES];
+    for (int c = 0; c < nc; c++) {
+        snprintf(style[c], sizeof style[c], "lw 2 lc rgb '%s'", plot_colour(c));
+        styles[c] = style[c];
+    }
     for (int a = 0; a < nax; a++) {
-        snprintf(title, sizeof title, "%s RMS reduction [%%]", m->fig[fig[a]].f->key);
-        plot_cmd(pl, "set ylabel %s", plot_quote(title, q, sizeof q));
+        plot_frame(pl, left + a * w, left + (a + 1) * w - gap, bottom, top);
+        snprintf(title, sizeof title, "%s RMS", m->fig[fig[a]].f->key);
+        plot_cmd(pl, "set title %s", plot_quote(title, q, sizeof q));
+        plot_cmd(pl, a ? "unset ylabel" : "set ylabel 'change [%%] (below 0: better)'");
         plot_text(pl, "plot ");
         for (int c = 0; c < nc; c++)
-            plot_text(pl, "%s$red using ($1%+g):%d:%d with yerrorlines lw 1.5 pt 7 ps 0.8 lc rgb '%s' title %s",
-                      c ? ", " : "", (c - (nc - 1) / 2.0) * dx, 2 + 2 * (c * nax + a), 3 + 2 * (c * nax + a),
-                      plot_colour(c), a ? "''" : plot_quote(names[c], q, sizeof q));
+            plot_text(pl, "%s$red using ($1%+g):%d:%d with yerrorlines %s pt 7 ps 0.8 notitle", c ? ", " : "",
+                      (c - (nc - 1) / 2.0) * dx, 2 + 2 * (c * nax + a), 3 + 2 * (c * nax + a), styles[c]);
         plot_cmd(pl, "%s", "");
     }
+    plot_legend(pl, nc, names, styles);
     plot_cmd(pl, "unset multiplot");
     return plot_close(pl, err, errlen);
 }

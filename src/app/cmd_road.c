@@ -37,7 +37,7 @@ static const char usage[] =
     "  --csv FILE       output file, written atomically\n"
     "  --psd            also print the spatial PSD of track 1 (Welch) against G_q(n)\n"
     "  --plot FILE      draw that PSD against the ISO 8608 class lines, log-log, the\n"
-    "                   road's class band shaded (.png, .svg or .pdf; gnuplot)\n"
+    "                   road's class band shaded (.png, .svg or .pdf, 16:9; gnuplot)\n"
     "  (one of --csv, --psd and --plot is needed)\n"
     "  -h, --help       this text\n";
 
@@ -147,34 +147,39 @@ static void print_psd(const Spatial *s, double gq, double n0, double n_max)
 static int plot_psd(const Spatial *s, const char *path, double gq, double n0, double n_min, double n_max,
                     double speed)
 {
-    enum { WIDTH = 1000, HEIGHT = 700 };
-    char err[512];
-    Plot *p = plot_open(path, WIDTH, HEIGHT, err, sizeof err);
+    char err[512], style[3][64];
+    Plot *p = plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err);
     if (!p) goto fail;
     int cls = (int)lround(log(gq / road_class_gq(0)) / log(4));
     cls = cls < 0 ? 0 : cls >= ROAD_NCLASSES ? ROAD_NCLASSES - 1 : cls;
     plot_block_begin(p, "est");
     for (size_t i = 1; i < s->nb; i++) plot_block_row(p, (double[]){ s->n[i], s->g[i] }, 2);
     plot_block_end(p);
-    plot_cmd(p, "set logscale xy; set format y '%%g'; set xrange [%g:%g]", n_min, n_max * 2);
+    plot_cmd(p, "set multiplot title 'Road profile PSD, track 1 (Welch, at %g m/s), against the ISO 8608 classes'", speed);
+    plot_frame(p, 0.1, 0.97, 0.13, 0.84);
+    plot_cmd(p, "set logscale xy; set format y '1e%%T'; set format x '%%g'; set xrange [%g:%g]", n_min, n_max * 2);
     plot_cmd(p, "set yrange [%g:%g]", road_class_gq(0) * pow(n_max * 2 / n0, -2) / ROAD_CLASS_HALF_WIDTH,
              road_class_gq(ROAD_NCLASSES - 1) * pow(n_min / n0, -2));
-    plot_cmd(p, "set xlabel 'spatial frequency n [cycles/m]'; set ylabel 'G_q(n) [m³]'");
-    plot_cmd(p, "set title 'Road profile spatial PSD (track 1, Welch, %g m/s) against the ISO 8608 classes'", speed);
-    plot_cmd(p, "set key bottom left");
+    plot_cmd(p, "set xlabel 'spatial frequency n [cycles/m]'; set ylabel 'G_q(n) [m³]'; unset key");
     plot_cmd(p, "iso(g, n) = g * (n / %g)**-2", n0);
     for (int c = 0; c < ROAD_NCLASSES; c++)
-        plot_cmd(p, "set label %d '%c' at %g, %g center font ',9' tc rgb '#606060'", c + 1, 'A' + c, n_min * 1.3,
-                 road_class_gq(c) * pow(n_min * 1.3 / n0, -2) * 1.3);
+        plot_cmd(p, "set label %d '%c' at %g, %g center tc rgb '#505050'", c + 1, 'A' + c, n_min * 1.3,
+                 road_class_gq(c) * pow(n_min * 1.3 / n0, -2) * 1.4);
     plot_text(p, "plot '+' using 1:(iso(%g, $1)):(iso(%g, $1)) with filledcurves fs transparent solid 0.25 "
-                 "noborder lc rgb '%s' title 'class %c band',",
-              road_class_gq(cls) / ROAD_CLASS_HALF_WIDTH, road_class_gq(cls) * ROAD_CLASS_HALF_WIDTH,
-              plot_colour(1), 'A' + cls);
-    plot_text(p, " for [c=0:%d] iso(%g * 4**c, x) with lines lc rgb '#a0a0a0' notitle,", ROAD_NCLASSES - 1,
-              road_class_gq(0));
-    plot_text(p, " iso(%g, x) with lines dt 2 lw 2 lc rgb '%s' title 'G_q(n_0) = %.3g m³ (set)',", gq,
-              plot_colour(1), gq);
-    plot_cmd(p, " $est using 1:2 with lines lw 1.5 lc rgb '%s' title 'estimate'", plot_colour(0));
+                 "noborder lc rgb '%s',",
+              road_class_gq(cls) / ROAD_CLASS_HALF_WIDTH, road_class_gq(cls) * ROAD_CLASS_HALF_WIDTH, plot_colour(1));
+    plot_text(p, " for [c=0:%d] iso(%g * 4**c, x) with lines lc rgb '#a0a0a0',", ROAD_NCLASSES - 1, road_class_gq(0));
+    plot_text(p, " iso(%g, x) with lines dt 2 lw 2 lc rgb '%s',", gq, plot_colour(1));
+    plot_cmd(p, " $est using 1:2 with lines lw 1.5 lc rgb '%s'", plot_colour(0));
+    /* the band's sample: its colour at the band's transparency (ARGB) */
+    snprintf(style[0], sizeof style[0], "lw 12 lc rgb '#bf%s'", plot_colour(1) + 1);
+    snprintf(style[1], sizeof style[1], "dt 2 lw 2 lc rgb '%s'", plot_colour(1));
+    snprintf(style[2], sizeof style[2], "lw 1.5 lc rgb '%s'", plot_colour(0));
+    char band[32], set[64];
+    snprintf(band, sizeof band, "class %c band", 'A' + cls);
+    snprintf(set, sizeof set, "G_q(n_0) = %.3g m³ (set)", gq);
+    plot_legend(p, 3, (const char *const[]){ band, set, "estimate" }, (const char *const[]){ style[0], style[1], style[2] });
+    plot_cmd(p, "unset multiplot");
     if (plot_close(p, err, sizeof err)) goto fail;
     return EXIT_OK;
 fail:

@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include "afile.h"
+#include "scenario.h"
 
 extern char **environ;
 
@@ -275,6 +276,19 @@ const char *plot_unit(const char *unit, char *buf, size_t len)
     return buf;
 }
 
+const char *plot_setting_label(const char *path, char *buf, size_t len)
+{
+    const char *dot = strrchr(path, '.');
+    char section[64] = "";
+    if (dot && (size_t)(dot - path) < sizeof section) memcpy(section, path, (size_t)(dot - path)), section[dot - path] = 0;
+    const ScenarioSection *sec = scenario_section(section);
+    const Field *f = sec ? field_find(sec->fields, dot ? dot + 1 : path) : NULL;
+    char unit[32];
+    if (f && f->unit && *f->unit) snprintf(buf, len, "%s [%s]", path, plot_unit(f->unit, unit, sizeof unit));
+    else snprintf(buf, len, "%s", path);
+    return buf;
+}
+
 /* The axis keys of the metrics schema, in the order of METRICS_HEAVE... */
 static const char *const axis_key[METRICS_NAXES] = { "heave", "pitch", "roll" };
 
@@ -286,30 +300,40 @@ const char *plot_axis_unit(int axis)
     return "";
 }
 
-/* Of the figure's width, what a character of its text takes, roughly (a
- * sans-serif average of 0.55 em), and a legend's line sample. */
-#define CHAR_WIDTH (0.55 * PLOT_FONT_PT * PLOT_PX_PER_IN / 72.0 / PLOT_WIDTH)
+/* Of the figure's width, what a character of its text takes at most, near
+ * enough (DejaVu Sans, gnuplot's sans, takes 0.64 em for a digit), and a
+ * legend's line sample. */
+#define CHAR_WIDTH (0.68 * PLOT_FONT_PT * PLOT_PX_PER_IN / 72.0 / PLOT_WIDTH)
 #define SAMPLE_WIDTH 0.03
 /* The labels and arrows of the legend: numbers no panel uses. */
 #define LEGEND_ID 300
 
+/* Characters of UTF-8 text: its bytes but the continuation bytes. */
+static size_t text_chars(const char *s)
+{
+    size_t n = 0;
+    for (; *s; s++) n += ((unsigned char)*s & 0xc0) != 0x80;
+    return n;
+}
+
 void plot_legend(Plot *p, int n, const char *const *titles, const char *const *styles)
 {
     char q[2 * SCENARIO_CTRL_NAME + 8];
-    const double y = 0.905, gap = 0.025;
+    const double y = 0.905, gap = 0.04;
     /* placed entry by entry: gnuplot's own key wraps to the width of a panel */
     double width = 0;
-    for (int i = 0; i < n; i++) width += SAMPLE_WIDTH + (strlen(titles[i]) + 1) * CHAR_WIDTH + (i ? gap : 0);
+    for (int i = 0; i < n; i++) width += SAMPLE_WIDTH + (text_chars(titles[i]) + 1) * CHAR_WIDTH + (i ? gap : 0);
     double x = 0.5 - width / 2;
     plot_frame(p, 0.02, 0.98, 0.885, 0.925);
     plot_cmd(p, "unset border; unset tics; unset grid; unset title; unset xlabel; unset ylabel; unset label;"
-                " unset arrow; unset logscale; unset colorbox; unset key; set xrange [0:1]; set yrange [0:1]");
+                " unset arrow; unset logscale; unset colorbox; unset key; unset xzeroaxis; unset yzeroaxis;"
+                " set xrange [0:1]; set yrange [0:1]");
     for (int i = 0; i < n; i++) {
         plot_cmd(p, "set arrow %d from screen %g, screen %g to screen %g, screen %g nohead %s", LEGEND_ID + i, x, y,
                  x + SAMPLE_WIDTH, y, styles[i]);
         plot_cmd(p, "set label %d %s at screen %g, screen %g left", LEGEND_ID + i,
                  plot_quote(titles[i], q, sizeof q), x + SAMPLE_WIDTH + CHAR_WIDTH, y);
-        x += SAMPLE_WIDTH + (strlen(titles[i]) + 1) * CHAR_WIDTH + gap;
+        x += SAMPLE_WIDTH + (text_chars(titles[i]) + 1) * CHAR_WIDTH + gap;
     }
     plot_cmd(p, "plot NaN notitle");
 }

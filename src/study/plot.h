@@ -66,6 +66,11 @@ const char *plot_title(char *buf, size_t len, const char *name, char *const *set
 /* A unit as a figure writes it: "m/s^2" as "m/s²".  Returns buf. */
 const char *plot_unit(const char *unit, char *buf, size_t len);
 
+/* A --set path as an axis title, with its unit from the scenario's field
+ * tables: "road.speed [m/s]" (the path alone when it has none).  Returns
+ * buf.  Reads the tables: the thread rule of scenario_section. */
+const char *plot_setting_label(const char *path, char *buf, size_t len);
+
 /* The unit of a cab axis (METRICS_HEAVE...), from the metrics schema. */
 const char *plot_axis_unit(int axis);
 
