@@ -289,6 +289,57 @@ static const CliOpt surface_options[] = {
 
 static const char surface_usage[] = "usage (a step of cablab lab): surface SCENARIO [--plot FILE] [--set K=V]...\n";
 
+/* Lab 5's figure: the heave rule surfaces over the grid (plot_surface), and
+ * the (e, ec) a run of the scenario gives its fuzzy PID, as pid.c forms
+ * them, after the settle time; without a fuzzy_pid lane, the surfaces
+ * alone. */
+static int surface_figure(const CliScenario *sa, const Scenario *scn, const FuzzyCfg *c, const char *path)
+{
+    static const char *const unit[FUZZY_NOUT] = { "N s/m", "N/m", "N s^2/m" };   /* heave's K0, pid.h */
+    const FuzzyAxisCfg *ax = &c->axis[FUZZY_HEAVE];
+    double e[SURFACE_POINTS], ec[SURFACE_POINTS], d[FUZZY_NOUT][SURFACE_POINTS * SURFACE_POINTS], out[FUZZY_NOUT];
+    for (int i = 0; i < SURFACE_POINTS; i++) {
+        e[i] = ax->e_range * (2.0 * i / (SURFACE_POINTS - 1) - 1);
+        ec[i] = ax->ec_range * (2.0 * i / (SURFACE_POINTS - 1) - 1);
+    }
+    for (int i = 0; i < SURFACE_POINTS; i++)
+        for (int j = 0; j < SURFACE_POINTS; j++) {
+            fuzzy_infer(c, FUZZY_HEAVE, e[i], ec[j], out);
+            for (int o = 0; o < FUZZY_NOUT; o++) d[o][i * SURFACE_POINTS + j] = out[o];
+        }
+    char err[512], title[1024], name[256];
+    Run *run = NULL;
+    PlotTrace tr;
+    ScriptOpts opts;
+    script_opts_default(&opts);
+    plot_trace_init(&tr, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, scn->settle, 0);
+    int rc = run_open(&run, sa->path, &opts, sa->sets, sa->nsets, err, sizeof err), lane = -1;
+    Sim *sim = rc ? NULL : run_sim(run);
+    for (int i = 0; sim && i < sim_nlanes(sim); i++)
+        if (strcmp(sim_lane(sim, i)->ctrl->name, "fuzzy_pid") == 0) lane = i;
+    if (!rc && lane >= 0 && (rc = run_to_end(run, plot_trace_row, &tr))) snprintf(err, sizeof err, "%s", sim_error(sim));
+    double *ve = NULL, *vec = NULL;
+    if (!rc && lane >= 0 && tr.n && (!(ve = malloc(tr.n * sizeof *ve)) || !(vec = malloc(tr.n * sizeof *vec)))) {
+        snprintf(err, sizeof err, "out of memory");
+        rc = EXIT_INPUT;
+    }
+    for (size_t k = 0; ve && vec && k < tr.n; k++) ve[k] = -tr.vel[lane][k], vec[k] = -tr.acc[lane][FUZZY_HEAVE][k];
+    snprintf(name, sizeof name, "Fuzzy PID rule surfaces of heave: %s", scn->name);
+    PlotSurface ps = {
+        .title = plot_title(title, sizeof title, name, sa->sets, sa->nsets), .n = SURFACE_POINTS, .e = e, .ec = ec,
+        .d = { d[0], d[1], d[2] }, .unit = { unit[0], unit[1], unit[2] },
+        .e_label = "e = -heave velocity [m/s]", .ec_label = "ec = -heave acceleration [m/s²]",
+        .nvisit = ve && vec ? tr.n : 0, .ve = ve, .vec = vec,
+    };
+    if (!rc && plot_surface(path, &ps, err, sizeof err)) rc = EXIT_INPUT;
+    if (rc) fprintf(stderr, "cablab lab: %s\n", err);
+    free(ve);
+    free(vec);
+    plot_trace_free(&tr);
+    run_free(run);
+    return rc;
+}
+
 /* The fuzzy PID's gain changes over (e, ec) for cab heave, from the
  * scenario's fuzzy system (direct inference, as the LUT is tested against
  * it). */
@@ -333,36 +384,7 @@ static int cmd_surface(int argc, char **argv)
         }
         return EXIT_OK;
     }
-    Plot *p = plot_open(a.plot, 1500, 520, err, sizeof err);
-    if (!p) {
-        fprintf(stderr, "cablab lab: %s\n", err);
-        return EXIT_INPUT;
-    }
-    plot_block_begin(p, "surface");
-    for (int i = 0; i < SURFACE_POINTS; i++) {
-        double e = ax->e_range * (2.0 * i / (SURFACE_POINTS - 1) - 1);
-        for (int j = 0; j < SURFACE_POINTS; j++) {
-            double ec = ax->ec_range * (2.0 * j / (SURFACE_POINTS - 1) - 1);
-            fuzzy_infer(c, FUZZY_HEAVE, e, ec, d);
-            plot_block_row(p, (double[]){ e, ec, d[0], d[1], d[2] }, 2 + FUZZY_NOUT);
-        }
-        plot_cmd(p, "%s", "");   /* a blank line ends a grid row for splot */
-    }
-    plot_block_end(p);
-    plot_cmd(p, "set multiplot layout 1,%d title 'Fuzzy PID rule surfaces, cab heave (Mamdani, centroid)'",
-             FUZZY_NOUT);
-    plot_cmd(p, "set pm3d; set palette defined (0 '%s', 1 '#ffffff', 2 '%s'); set view 60,35", plot_colour(0),
-             plot_colour(1));
-    plot_cmd(p, "set xlabel 'e = -heave velocity [m/s]'; set ylabel 'ec = -heave acc. [m/s²]'");
-    static const char *const out_title[FUZZY_NOUT] = { "dKp", "dKi", "dKd" };
-    for (int k = 0; k < FUZZY_NOUT; k++)
-        plot_cmd(p, "set title '%s'; splot $surface using 1:2:%d with pm3d notitle", out_title[k], 3 + k);
-    plot_cmd(p, "unset multiplot");
-    if (plot_close(p, err, sizeof err)) {
-        fprintf(stderr, "cablab lab: %s\n", err);
-        return EXIT_INPUT;
-    }
-    return EXIT_OK;
+    return surface_figure(sa, &scn, c, a.plot);
 }
 
 /* How often the fuzzy PID's heave inputs lie nearest each term, counted

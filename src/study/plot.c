@@ -641,11 +641,15 @@ int plot_surface(const char *path, const PlotSurface *s, char *err, size_t errle
             for (int i = 0; i < s->n; i++) plot_block_row(p, (double[]){ s->e[i], s->ec[j], s->d[o][i * s->n + j] }, 3);
         plot_block_end(p);
     }
-    double re = 0, rec = 0;
+    /* the inputs as the rules see them: beyond a range is its end term */
+    double re = 0, rec = 0, emax = s->e[s->n - 1], ecmax = s->ec[s->n - 1];
+    size_t beyond = 0;
     plot_block_begin(p, "visit");
     for (size_t k = 0; k < s->nvisit; k++) {
-        plot_block_row(p, (double[]){ s->ve[k], s->vec[k] }, 2);
-        re += s->ve[k] * s->ve[k], rec += s->vec[k] * s->vec[k];
+        double e = fmin(fmax(s->ve[k], -emax), emax), ec = fmin(fmax(s->vec[k], -ecmax), ecmax);
+        beyond += e != s->ve[k] || ec != s->vec[k];
+        plot_block_row(p, (double[]){ e, ec }, 2);
+        re += e * e, rec += ec * ec;
     }
     plot_block_end(p);
     if (s->nvisit) re = sqrt(re / s->nvisit), rec = sqrt(rec / s->nvisit);
@@ -661,10 +665,11 @@ int plot_surface(const char *path, const PlotSurface *s, char *err, size_t errle
     plot_cmd(p, "set xlabel %s offset 0,0.3", plot_quote(s->e_label, q, sizeof q));
     plot_cmd(p, "set colorbox vertical user size 0.012, 0.56");
     if (s->nvisit)
-        plot_cmd(p, "set label 4 '%zu steps of the run: dots; dashed: ±RMS of e and ec' at screen 0.5, screen 0.04 "
-                    "center", s->nvisit);
-    /* three maps side by side, each with its colour bar and its unit */
-    const double left = 0.075, pitch = 0.318, width = 0.2, top = 0.83, bottom = 0.2;
+        plot_cmd(p, "set label 4 'dots: (e, ec) at %zu steps of the run, %.0f %% of them beyond a range and drawn at "
+                    "its edge; dashed: ±RMS' at screen 0.5, screen 0.04 center", s->nvisit, 100.0 * beyond / s->nvisit);
+    /* three maps side by side, each with its colour bar and its unit; the
+     * first alone carries the ec axis's title and numbers */
+    const double left = 0.1, pitch = 0.31, width = 0.19, top = 0.83, bottom = 0.2;
     for (int o = 0; o < 3; o++) {
         double x0 = left + o * pitch;
         double m = 0;
@@ -675,8 +680,8 @@ int plot_surface(const char *path, const PlotSurface *s, char *err, size_t errle
         snprintf(text, sizeof text, "%s [%s]", out_name[o], plot_unit(s->unit[o], unit, sizeof unit));
         plot_cmd(p, "set cblabel %s offset 0.5,0; set title %s", plot_quote(text, q, sizeof q),
                  plot_quote(out_name[o], q2, sizeof q2));
-        if (o == 0) plot_cmd(p, "set ylabel %s offset 0.5,0", plot_quote(s->ec_label, q, sizeof q));
-        else plot_cmd(p, "unset ylabel");
+        if (o == 0) plot_cmd(p, "set ylabel %s", plot_quote(s->ec_label, q, sizeof q));
+        else plot_cmd(p, "unset ylabel; set format y ''");
         plot_text(p, "plot $map%d using 1:2:3 with image notitle", o);
         if (s->nvisit)
             plot_text(p, ", $visit using 1:2 with dots lc rgb '#000000' notitle, "
