@@ -121,5 +121,6 @@ int cmd_fields(int argc, char **argv);
 int cmd_frf(int argc, char **argv);
 int cmd_psd(int argc, char **argv);
 int cmd_lab(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
 
 #endif

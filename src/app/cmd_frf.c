@@ -280,7 +280,7 @@ static int write_plot(const Frf *r, const char *path, const char *name, char *co
             }
         panel_title(r, o, floor_mag[c], text, sizeof text);
         plot_frame(p, x0, x1, mid, top);
-        plot_cmd(p, "set title %s; set format x ''", plot_quote(text, q, sizeof q));
+        plot_cmd(p, "set title %s; set format x ''", plot_quote_lines(text, q, sizeof q));
         plot_cmd(p, "set logscale y; set format y '1e%%T'; set yrange [%g:%g]; set ytics autofreq", floor_mag[c],
                  floor_mag[c] * pow(10, FRF_PLOT_DECADES) * 2);
         plot_cmd(p, c ? "unset ylabel" : "set ylabel '|H|'");

@@ -35,6 +35,7 @@ static const Command commands[] = {
     { "psd", cmd_psd, "Welch PSD of every controller's cab accelerations on one road" },
     { "frf", cmd_frf, "frequency responses of the linearised truck, road to cab" },
     { "lab", cmd_lab, "where a lab starts, and its answer key computed now" },
+    { "plot", cmd_plot, "the figure of a CSV time series: the TUI's export or run --csv" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

@@ -18,6 +18,7 @@ app_src = files(
   'cmd_frf.c',
   'cmd_psd.c',
   'cmd_lab.c',
+  'cmd_plot.c',
 )
 cablab_exe = executable('cablab', app_src,
   dependencies : [study_dep, tui_dep, threads_dep],

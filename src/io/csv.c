@@ -303,6 +303,96 @@ void csv_free(CsvSeries *s)
 #define CSV_SPECIAL ",\"\r\n"
 
 /* s inside the quotes of a cell: a quote inside is doubled. */
+void csv_table_free(CsvTable *t)
+{
+    free(t->name);
+    free(t->unit);
+    free(t->v);
+    memset(t, 0, sizeof *t);
+    t->tcol = -1;
+}
+
+/* One line of the table: the units row (only right under the header) or a
+ * data row appended to out. */
+static int table_row(Reader *r, CsvTable *out, size_t *cap, int first)
+{
+    char a[SHOWN_CHARS + 1];
+    double v;
+    if (r->nfield != out->ncol) return fail(r, "%d fields where the header has %d", r->nfield, out->ncol);
+    if (first && out->tcol >= 0 && parse_number(r, r->field[out->tcol], &v)) {
+        for (int i = 0; i < out->ncol; i++) snprintf(out->unit[i], CSV_MAX_NAME, "%s", r->field[i]);
+        return 0;
+    }
+    if ((out->n + 1) * (size_t)out->ncol > CSV_MAX_CELLS) return fail(r, "more than %d values", CSV_MAX_CELLS);
+    if (out->n == *cap) {
+        size_t want = *cap ? *cap * 2 : FIRST_CAPACITY;
+        double *nv = realloc(out->v, want * (size_t)out->ncol * sizeof *nv);
+        if (!nv) return fail(r, "out of memory");
+        out->v = nv;
+        *cap = want;
+    }
+    double *row = out->v + out->n * (size_t)out->ncol;
+    for (int i = 0; i < out->ncol; i++) {
+        if (is_blank(r->field[i]) && i != out->tcol) row[i] = NAN;
+        else if (parse_number(r, r->field[i], &row[i]))
+            return fail(r, "column %d: \"%s\" is not a number", i + 1, shown(r->field[i], a, sizeof a));
+    }
+    if (out->tcol >= 0 && out->n > 0 && !(row[out->tcol] > row[out->tcol - (long)out->ncol]))
+        return fail(r, "column %d: time %g does not come after %g", out->tcol + 1, row[out->tcol],
+                    row[out->tcol - (long)out->ncol]);
+    out->n++;
+    return 0;
+}
+
+int csv_read_table(FILE *f, CsvTable *out, char *err, size_t errlen)
+{
+    Reader *r = calloc(1, sizeof *r);
+    size_t cap = 0;
+    int rc = -1, got;
+    memset(out, 0, sizeof *out);
+    out->tcol = -1;
+    if (!r) {
+        snprintf(err, errlen, "0: out of memory");
+        return -1;
+    }
+    r->f = f, r->err = err, r->errlen = errlen;
+    while ((got = read_line(r)) == 1 && is_blank(r->buf)) {}
+    if (got < 0) goto done;
+    if (got == 0) {
+        r->line += !r->line;
+        fail(r, "the file is empty: expected a header row such as t,az");
+        goto done;
+    }
+    r->sep = separator_of(r->buf);
+    if (split(r)) goto done;
+    out->ncol = r->nfield;
+    out->name = calloc((size_t)out->ncol, sizeof *out->name);
+    out->unit = calloc((size_t)out->ncol, sizeof *out->unit);
+    if (!out->name || !out->unit) {
+        fail(r, "out of memory");
+        goto done;
+    }
+    for (int i = 0; i < out->ncol; i++) {
+        snprintf(out->name[i], CSV_MAX_NAME, "%s", r->field[i]);
+        if (out->tcol < 0 && is_time_name(r->field[i])) out->tcol = i;
+    }
+    for (int first = 1; (got = read_line(r)) == 1;)
+        if (!is_blank(r->buf)) {
+            if (split(r) || table_row(r, out, &cap, first)) goto done;
+            first = 0;
+        }
+    if (got < 0) goto done;
+    if (out->n == 0) {
+        fail(r, "a header but no data rows");
+        goto done;
+    }
+    rc = 0;
+done:
+    if (rc) csv_table_free(out);
+    free(r);
+    return rc;
+}
+
 static void put_quoted(FILE *f, const char *s)
 {
     for (const char *p = s; *p; p++) {

@@ -53,6 +53,31 @@ int csv_read(FILE *f, const char *column, CsvSeries *out, char *err, size_t errl
 /* Frees the arrays and empties *s; safe on an empty or freed series. */
 void csv_free(CsvSeries *s);
 
+/* At most this many values in a table (csv_read_table): a run --csv of
+ * five controllers at 1 kHz for over six minutes, 128 MB. */
+#define CSV_MAX_CELLS 16000000
+
+/* Every column of a file: the header's names, a row of units when one
+ * stands right under the header (a row whose time cell is not a number,
+ * as run --csv --units writes it), and the data rows, row after row. */
+typedef struct CsvTable {
+    int ncol, tcol;                    /* columns; the time column, -1 when none */
+    char (*name)[CSV_MAX_NAME];        /* ncol each */
+    char (*unit)[CSV_MAX_NAME];        /* ncol each, "" when the file has no units row */
+    size_t n;                          /* data rows */
+    double *v;                         /* n x ncol; an empty cell is NAN (a missing value) */
+} CsvTable;
+
+/* Reads f to its end as csv_read does (its variants and bounds, and
+ * CSV_MAX_CELLS), every column; cells must be numbers or empty, and the time
+ * column, when there is one, must increase.  Returns 0 with *out filled (at
+ * least one row; free it with csv_table_free), or -1 with *out empty and
+ * "LINE: message" in err. */
+int csv_read_table(FILE *f, CsvTable *out, char *err, size_t errlen);
+
+/* Frees the arrays and empties *t; safe on an empty or freed table. */
+void csv_table_free(CsvTable *t);
+
 /* Writes the header cell ",NAME_SUFFIX" of a CSV this program writes,
  * quoted (quotes doubled) when a controller's name would break the row. */
 void csv_put_name(FILE *f, const char *name, const char *suffix);

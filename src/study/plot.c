@@ -173,19 +173,22 @@ void plot_cmd(Plot *p, const char *fmt, ...)
     plot_text(p, "\n");
 }
 
-const char *plot_quote(const char *s, char *buf, size_t buflen)
+/* s as one gnuplot string; a line end is a space, or with breaks a line
+ * break of the text. */
+static const char *quote(const char *s, char *buf, size_t buflen, int breaks)
 {
     static const char line_end[] = "'.\"\\n\".'";   /* a line break joined in: '...'."\n".'...' */
     size_t k = 0, n = sizeof line_end - 1;
     if (buflen < 3) return "''";
     buf[k++] = '\'';
-    for (; *s && k + 3 + n < buflen; s++) {
-        if (*s == '\n') {
+    for (; *s && k + 3 + (breaks ? n : 0) < buflen; s++) {
+        if (*s == '\n' && breaks) {
             memcpy(buf + k, line_end, n);
             k += n;
             continue;
         }
-        char c = *s == '\r' ? ' ' : *s;
+        /* a line end would end the command */
+        char c = *s == '\n' || *s == '\r' ? ' ' : *s;
         if (c == '\'') buf[k++] = '\'';
         buf[k++] = c;
     }
@@ -193,6 +196,10 @@ const char *plot_quote(const char *s, char *buf, size_t buflen)
     buf[k] = 0;
     return buf;
 }
+
+const char *plot_quote(const char *s, char *buf, size_t buflen) { return quote(s, buf, buflen, 0); }
+
+const char *plot_quote_lines(const char *s, char *buf, size_t buflen) { return quote(s, buf, buflen, 1); }
 
 void plot_block_begin(Plot *p, const char *name)
 {
@@ -549,16 +556,18 @@ static void draw_traces(Plot *p, const PlotTrace *tr, const char *const *names, 
                          v->settle);
             else
                 plot_cmd(p, "unset label 1");
+            if (a == 2 && i == nl - 1)   /* with the last panel: a label is drawn by the plots after it */
+                plot_cmd(p, "set label 2 'time [s]%s' at screen %g, screen %g center",
+                         ref >= 0 ? "   (grey: passive, behind)" : "", (TRACES_LEFT + TRACES_RIGHT) / 2, bottom - 0.06);
             plot_text(p, "plot ");
             if (ref >= 0 && ref != i)
                 plot_text(p, "$trace using 1:%d with lines lw 1 lc rgb '%s', ", 2 + 3 * ref + a, PLOT_REFERENCE);
             plot_cmd(p, "$trace using 1:%d with lines lw 1 lc rgb '%s'", 2 + 3 * i + a, plot_colour(i));
         }
     }
-    plot_cmd(p, "unset arrow 1; unset label 1; unset title; unset ylabel; set format x '%%g'; set format y '%%g'");
+    plot_cmd(p, "unset arrow 1; unset label 1; unset label 2; unset title; unset ylabel; set format x '%%g';"
+                " set format y '%%g'");
     plot_cmd(p, "unset label %d", STILL_LABEL);
-    plot_cmd(p, "set label 2 'time [s]%s' at screen %g, screen %g center", ref >= 0 ? "   (grey: passive, behind)" : "",
-             (TRACES_LEFT + TRACES_RIGHT) / 2, bottom - 0.052);
 }
 
 static void draw_bars(Plot *p, const char *const *names, const MetricsResult *r, int nl, double settle)

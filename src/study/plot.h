@@ -54,10 +54,12 @@ Plot *plot_open(const char *path, int width, int height, char *err, size_t errle
 void plot_cmd(Plot *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 void plot_text(Plot *p, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* s as a gnuplot string: single-quoted, quotes doubled, so any controller
- * name is only text; a line end in s is a line break of the text ('a'."\n".'b').
- * Returns buf. */
+/* s as a gnuplot string literal: single-quoted, quotes doubled, so any
+ * controller name is only text; a line end is a space.  Returns buf. */
 const char *plot_quote(const char *s, char *buf, size_t buflen);
+/* The same with each line end of s a line break of the text: two literals
+ * joined, 'a'."\n".'b'.  For the figures' own titles. */
+const char *plot_quote_lines(const char *s, char *buf, size_t buflen);
 
 /* What ran, for a figure's title: name, then each --set override as given,
  * "5 cm bump at 15 m/s · road.speed=20".  Truncated to len.  Returns buf. */
