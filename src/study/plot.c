@@ -342,7 +342,7 @@ void plot_legend(Plot *p, int n, const char *const *titles, const char *const *s
                  plot_quote(titles[i], q, sizeof q), x + SAMPLE_WIDTH + CHAR_WIDTH, y);
         x += SAMPLE_WIDTH + (text_chars(titles[i]) + 1) * CHAR_WIDTH + gap;
     }
-    plot_cmd(p, "plot NaN notitle");
+    plot_cmd(p, "plot NaN notitle lc rgb '#ffffff'");
 }
 
 void plot_frame(Plot *p, double x0, double x1, double y0, double y1)
