@@ -227,7 +227,7 @@ static int draw(const char *path, const MselCfg *cfg, const MselRow *rows, int n
     int rc = EXIT_OK, shown = 0;
     char name[128], q[256];
     ValRms c[NCURVE];
-    Plot *p = plot_open(path, 900, 560, err, errlen);
+    Plot *p = plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, errlen);
     if (!p) return EXIT_INPUT;
     /* the literal reading: the first candidate, the paper's table as printed */
     for (int k = 0; k < n && rc == EXIT_OK; k++) {
@@ -254,7 +254,7 @@ static int draw(const char *path, const MselCfg *cfg, const MselRow *rows, int n
     plot_block_end(p);
     plot_cmd(p, "set title 'Passive truck against the road test: band-passed (0.5-15 Hz) cab floor RMS'");
     plot_cmd(p, "set xlabel 'speed [km/h]'; set ylabel 'RMS vertical acceleration [m/s^2]'");
-    plot_cmd(p, "set key inside left top font ',8' samplen 2 spacing 0.9; set grid; set xrange [0:90]; set yrange [0:*]");
+    plot_cmd(p, "set key outside right top vertical samplen 2; set grid; set xrange [0:90]; set yrange [0:*]");
     plot_text(p, "plot ");
     if (chosen >= 0)
         plot_text(p, "$c%d using 1:3:4 with filledcurves lc rgb '#c8d8f0' title 'chosen, spread of %d roads', ",

@@ -357,6 +357,17 @@ int plot_still(double lo, double hi, double largest)
     return !(m >= PLOT_STILL) || m < PLOT_STILL_REL * largest;
 }
 
+/* Tick labels a small panel has room for, along x and y */
+#define PANEL_XTICS 3
+#define PANEL_YTICS 3
+
+/* A step of 1, 2 or 5 times a power of ten that cuts span into about n. */
+static double tic_step(double span, int n)
+{
+    double raw = span / n, mag = pow(10, floor(log10(raw))), f = raw / mag;
+    return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
+}
+
 /* The label plot_yrange writes "no motion" with: a number no caller's
  * labels reach. */
 #define STILL_LABEL 99
@@ -366,13 +377,16 @@ int plot_still(double lo, double hi, double largest)
 int plot_yrange(Plot *p, double lo, double hi, double largest)
 {
     if (plot_still(lo, hi, largest)) {
-        plot_cmd(p, "set yrange [%g:%g]", -STILL_RANGE * PLOT_STILL, STILL_RANGE * PLOT_STILL);
+        plot_cmd(p, "set yrange [%g:%g]; set ytics (0)", -STILL_RANGE * PLOT_STILL, STILL_RANGE * PLOT_STILL);
         plot_cmd(p, "set label %d 'no motion' at graph 0.5, graph 0.5 center front tc rgb '#505050'", STILL_LABEL);
         return 1;
     }
     /* a constant is drawn a tenth of its value from the edges */
     double pad = hi - lo > 1e-9 * fmax(fabs(lo), fabs(hi)) ? 0.06 * (hi - lo) : 0.1 * fmax(fabs(lo), fabs(hi));
-    plot_cmd(p, "set yrange [%.7g:%.7g]", lo - pad, hi + pad);
+    double y0 = lo - pad, y1 = hi + pad, step = tic_step(y1 - y0, PANEL_YTICS);
+    /* no number at the panel's edges, where it would meet the next panel's */
+    plot_cmd(p, "set yrange [%.7g:%.7g]; set ytics %.7g, %.7g, %.7g", y0, y1, ceil((y0 + 0.2 * step) / step) * step,
+             step, y1 - 0.2 * step);
     plot_cmd(p, "unset label %d", STILL_LABEL);
     return 0;
 }
@@ -476,17 +490,6 @@ static int is_bar(const MetricsField *f)
 #define BARS_TOP 0.27
 #define BARS_BOTTOM 0.10
 #define PANEL_GAP 0.012
-/* Tick labels a small panel has room for, along x and y */
-#define PANEL_XTICS 3
-#define PANEL_YTICS 3
-
-/* A step of 1, 2 or 5 times a power of ten that cuts span into about n. */
-static double tic_step(double span, int n)
-{
-    double raw = span / n, mag = pow(10, floor(log10(raw))), f = raw / mag;
-    return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
-}
-
 /* The lane drawn grey behind the others, for comparison: passive. */
 static int reference_lane(const PlotTrace *tr, const char *const *names)
 {
@@ -530,10 +533,7 @@ static void draw_traces(Plot *p, const PlotTrace *tr, const char *const *names, 
     plot_cmd(p, "unset key; set xrange [%.7g:%.7g]; set xtics %.7g, %.7g, %.7g; set format y '%%g'", t0, t1,
              ceil(t0 / xstep - 1e-9) * xstep, xstep, t1 - 0.3 * xstep);
     for (int a = 0; a < 3; a++) {
-        if (plot_yrange(p, lo[a] <= hi[a] ? lo[a] : 0, lo[a] <= hi[a] ? hi[a] : 0, largest))
-            plot_cmd(p, "set ytics (0)");
-        else
-            plot_cmd(p, "set ytics %g", tic_step(hi[a] - lo[a], PANEL_YTICS));
+        plot_yrange(p, lo[a] <= hi[a] ? lo[a] : 0, lo[a] <= hi[a] ? hi[a] : 0, largest);
         for (int i = 0; i < nl; i++) {
             plot_frame(p, TRACES_LEFT + i * w, TRACES_LEFT + (i + 1) * w - PANEL_GAP, TRACES_TOP - (a + 1) * h + PANEL_GAP,
                        TRACES_TOP - a * h);

@@ -99,10 +99,11 @@ void plot_frame(Plot *p, double x0, double x1, double y0, double y1);
 #define PLOT_STILL_REL 1e-6
 int plot_still(double lo, double hi, double largest);
 
-/* The y range of the next panel: [lo, hi] with a margin, or, when
- * plot_still, a fixed +-10 PLOT_STILL about zero and "no motion" written in
- * the panel (the label is the panel's: unset by the next plot_yrange).
- * Returns plot_still. */
+/* The y range and tics of the next panel: [lo, hi] with a margin and a few
+ * tics clear of its edges, or, when plot_still, a fixed +-10 PLOT_STILL
+ * about zero, the tic 0 alone and "no motion" written in the panel (the
+ * label is the panel's: unset by the next plot_yrange).  Returns
+ * plot_still. */
 int plot_yrange(Plot *p, double lo, double hi, double largest);
 
 /* Phase in degrees made continuous along n frequencies: a step of more
