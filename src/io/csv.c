@@ -243,30 +243,41 @@ static int read_row(Reader *r, int tcol, int *vcol, CsvSeries *out, size_t *cap)
     return 0;
 }
 
-int csv_read(FILE *f, const char *column, CsvSeries *out, char *err, size_t errlen)
+/* A reader of f (two line buffers and their field pointers, some 12 KB:
+ * on the heap rather than on a stack whose size the caller chose) at its
+ * header line, split.  NULL when out of memory (err says so); *header is 0
+ * when the file has none or it cannot be split (err says why). */
+static Reader *reader_at_header(FILE *f, char *err, size_t errlen, int *header)
 {
-    /* two line buffers and their field pointers, some 12 KB: on the heap
-     * rather than on a stack whose size the caller chose */
     Reader *r = calloc(1, sizeof *r);
-    size_t cap = 0;
-    int tcol = -1, vcol = -1, rc = -1, got;
-    long blank = 0;   /* first blank line after the header, 0 if none */
-
-    memset(out, 0, sizeof *out);
+    int got;
+    *header = 0;
     if (!r) {
         snprintf(err, errlen, "0: out of memory");
-        return -1;
+        return NULL;
     }
     r->f = f, r->err = err, r->errlen = errlen;
     while ((got = read_line(r)) == 1 && is_blank(r->buf)) {}
-    if (got < 0) goto done;
     if (got == 0) {
         r->line += !r->line;
         fail(r, "the file is empty: expected a header row such as t,az");
-        goto done;
     }
+    if (got != 1) return r;
     r->sep = separator_of(r->buf);
-    if (split(r) || read_header(r, column, out, &tcol, &vcol)) goto done;
+    *header = split(r) == 0;
+    return r;
+}
+
+int csv_read(FILE *f, const char *column, CsvSeries *out, char *err, size_t errlen)
+{
+    size_t cap = 0;
+    int tcol = -1, vcol = -1, rc = -1, got, header;
+    long blank = 0;   /* first blank line after the header, 0 if none */
+
+    memset(out, 0, sizeof *out);
+    Reader *r = reader_at_header(f, err, errlen, &header);
+    if (!r) return -1;
+    if (!header || read_header(r, column, out, &tcol, &vcol)) goto done;
     while ((got = read_line(r)) == 1) {
         if (is_blank(r->buf)) {
             if (!blank) blank = r->line;
@@ -346,25 +357,13 @@ static int table_row(Reader *r, CsvTable *out, size_t *cap, int first)
 
 int csv_read_table(FILE *f, CsvTable *out, char *err, size_t errlen)
 {
-    Reader *r = calloc(1, sizeof *r);
     size_t cap = 0;
-    int rc = -1, got;
+    int rc = -1, got, header;
     memset(out, 0, sizeof *out);
     out->tcol = -1;
-    if (!r) {
-        snprintf(err, errlen, "0: out of memory");
-        return -1;
-    }
-    r->f = f, r->err = err, r->errlen = errlen;
-    while ((got = read_line(r)) == 1 && is_blank(r->buf)) {}
-    if (got < 0) goto done;
-    if (got == 0) {
-        r->line += !r->line;
-        fail(r, "the file is empty: expected a header row such as t,az");
-        goto done;
-    }
-    r->sep = separator_of(r->buf);
-    if (split(r)) goto done;
+    Reader *r = reader_at_header(f, err, errlen, &header);
+    if (!r) return -1;
+    if (!header) goto done;
     out->ncol = r->nfield;
     out->name = calloc((size_t)out->ncol, sizeof *out->name);
     out->unit = calloc((size_t)out->ncol, sizeof *out->unit);
