@@ -8,6 +8,7 @@ study_src = files(
   'merge.c',
   'output.c',
   'plot.c',
+  'plotfig.c',
   'report.c',
   'sweep.c',
   'validation.c',

@@ -13,7 +13,12 @@
  * the file is then left untouched).  While a Plot is open SIGPIPE is
  * ignored process-wide (a gnuplot that died must not kill cablab), so one
  * thread draws at a time; the commands are written to gnuplot unchecked
- * and their failure shows at plot_close.
+ * and their failure shows at plot_close.  plot_setting_label reads the
+ * scenario's field tables: scenario_section's thread rule.
+ *
+ * The figures are laid out for a slide (below): panels at fixed fractions
+ * of the figure, one legend outside them, units on every axis, titles that
+ * say what ran, and no panel scaled onto round-off.
  */
 #ifndef CABLAB_PLOT_H
 #define CABLAB_PLOT_H
@@ -73,7 +78,9 @@ const char *plot_unit(const char *unit, char *buf, size_t len);
  * buf.  Reads the tables: the thread rule of scenario_section. */
 const char *plot_setting_label(const char *path, char *buf, size_t len);
 
-/* The unit of a cab axis (METRICS_HEAVE...), from the metrics schema. */
+/* The name ("heave", "pitch", "roll") and unit of a cab axis
+ * (METRICS_HEAVE...), from the metrics schema. */
+const char *plot_axis_name(int axis);
 const char *plot_axis_unit(int axis);
 
 /* An inline data block $name: begin, rows of n numbers (non-finite ones
@@ -105,11 +112,19 @@ int plot_still(double lo, double hi, double largest);
  * label is the panel's: unset by the next plot_yrange).  Returns
  * plot_still. */
 int plot_yrange(Plot *p, double lo, double hi, double largest);
+#define PLOT_STILL_LABEL 99   /* the label's number: no other label of a panel takes it */
+
+/* A step of 1, 2 or 5 times a power of ten that cuts span into about n. */
+double plot_tic_step(double span, int n);
 
 /* Phase in degrees made continuous along n frequencies: a step of more
  * than 180 degrees between neighbours is taken the short way round, across
  * NaN gaps too, so a figure shows no wrap-around lines. */
 void plot_unwrap_deg(double *deg, size_t n);
+
+/* Hands gnuplot (and the script) what was written so far: before a
+ * process that drew ends with _exit. */
+void plot_flush(Plot *p);
 
 /* Stops gnuplot and leaves the file as it was: a figure whose data never
  * came (its run failed). */
@@ -175,9 +190,13 @@ void plot_run_draw(Plot *p, Sim *sim, const PlotTrace *tr, const PlotView *v);
 int plot_run(const char *path, Sim *sim, const PlotTrace *tr, const PlotView *v, char *err, size_t errlen);
 
 /* The fuzzy PID's gain changes of one axis over its inputs (e, ec) on a
- * grid, and where a run put the inputs: a map per output, coloured by the
- * change, its unit on the colour bar, with the visited (e, ec) as dots and
- * their RMS as a cross. */
+ * grid, and where a run put the inputs: three maps side by side, coloured
+ * by the change on a scale symmetric about 0, each colour bar titled with
+ * the output and its unit; the visited (e, ec) as dots, clamped to the
+ * grid's ranges as the rules clamp them (the share beyond is written under
+ * the maps), and the box of their RMS about 0.  The grid is uniform, e and
+ * ec increasing from -range to +range; n > 1.  Into a file of its own: 0,
+ * or -1 with a message (the file untouched). */
 typedef struct PlotSurface {
     const char *title;
     int n;                         /* grid points per input */
