@@ -266,7 +266,9 @@ with tempfile.TemporaryDirectory() as tmp:
     data = open(pdf, "rb").read() if rc == 0 else b""
     box = re.search(rb"/MediaBox \[\s*0 0 ([\d.]+) ([\d.]+)\s*\]", data)
     size = (float(box.group(1)), float(box.group(2))) if box else None
-    font = [float(m) for l in gp if l.startswith("set terminal") for m in re.findall(r"font 'sans,([\d.]+)'", l)]
+    # pdfcairo draws text at half its size unless told otherwise
+    font = [float(m) * (1 if "fontscale 1" in l else 0.5) for l in gp if l.startswith("set terminal")
+            for m in re.findall(r"font 'sans,([\d.]+)'", l)]
     check(data[:5] == b"%PDF-" and size and abs(size[0] - 720) < 1 and abs(size[1] - 405) < 1 and font and font[0] >= 10,
           "frf --plot .pdf is a slide: 10 x 5.625 in (%s pt), text %s pt" % (size, font))
     bad = os.path.join(tmp, "x.jpg")

@@ -57,12 +57,14 @@ typedef struct Terminal {
 } Terminal;
 
 /* The cairo terminals set text in points of 1/72 inch of a figure whose
- * pixels they take for 1/72 inch too; pdfcairo sizes are in inches.  The
- * PNG's and SVG's font is the PDF's scaled by PLOT_PX_PER_IN / 72. */
+ * pixels they take for 1/72 inch too; pdfcairo sizes are in inches, and
+ * its fonts would be drawn at half their size (its default fontscale 0.5)
+ * and its lines a point wide where the PNG's are a pixel (72/160 = 0.45).
+ * The PNG's and SVG's font is the PDF's scaled by PLOT_PX_PER_IN / 72. */
 static const Terminal terminals[] = {
     { ".png", "set terminal pngcairo size %g,%g noenhanced font 'sans,%.3g'" },
     { ".svg", "set terminal svg size %g,%g noenhanced font 'sans,%.3g' background '#ffffff'" },
-    { ".pdf", "set terminal pdfcairo size %gin,%gin noenhanced font 'sans,%.3g'" },
+    { ".pdf", "set terminal pdfcairo size %gin,%gin noenhanced font 'sans,%.3g' fontscale 1 linewidth 0.45" },
 };
 
 static const Terminal *terminal_for(const char *path)
