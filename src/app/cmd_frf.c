@@ -181,7 +181,9 @@ static int same_response(const Frf *r, int o, int i, int j)
 }
 
 /* The column header of output o: what it is, its unit, and which inputs
- * coincide or give nothing (so the panel says why a colour is missing). */
+ * coincide ("q1=q2", one colour hides another) or give nothing ("all=0",
+ * round-off under the floor, not drawn), so the panel says why a colour is
+ * missing. */
 static void panel_title(const Frf *r, int o, double floor_mag, char *buf, size_t len)
 {
     static const char *const what[] = {
@@ -197,8 +199,8 @@ static void panel_title(const Frf *r, int o, double floor_mag, char *buf, size_t
         int twin = -1;
         for (int j = 0; j < i && twin < 0; j++)
             if (same_response(r, o, j, i)) twin = j;
-        if (top < floor_mag) k += (size_t)snprintf(buf + k, len - k, "%s%s: none", sep, frf_inputs[i]), sep = "  ";
-        else if (twin >= 0) k += (size_t)snprintf(buf + k, len - k, "%s%s=%s", sep, frf_inputs[twin], frf_inputs[i]), sep = "  ";
+        if (top < floor_mag) k += (size_t)snprintf(buf + k, len - k, "%s%s=0", sep, frf_inputs[i]), sep = " ";
+        else if (twin >= 0) k += (size_t)snprintf(buf + k, len - k, "%s%s=%s", sep, frf_inputs[twin], frf_inputs[i]), sep = " ";
     }
 }
 
