@@ -252,9 +252,11 @@ static int draw(const char *path, const MselCfg *cfg, const MselRow *rows, int n
     plot_block_begin(p, "measured");
     for (int i = 0; i < cfg->npts; i++) plot_block_row(p, (double[]){ cfg->pts[i].kmh, cfg->pts[i].rms }, 2);
     plot_block_end(p);
-    plot_cmd(p, "set title 'Passive truck against the road test: band-passed (0.5-15 Hz) cab floor RMS'");
-    plot_cmd(p, "set xlabel 'speed [km/h]'; set ylabel 'RMS vertical acceleration [m/s^2]'");
-    plot_cmd(p, "set key outside right top vertical samplen 2; set grid; set xrange [0:90]; set yrange [0:*]");
+    /* the legend beside the axes, the title over the whole figure */
+    plot_cmd(p, "set label 1 'Passive truck against the road test: band-passed (0.5-15 Hz) cab floor RMS' "
+                "at screen 0.5, screen 0.95 center; set tmargin at screen 0.88");
+    plot_cmd(p, "set xlabel 'speed [km/h]'; set ylabel 'RMS vertical acceleration [m/s²]'");
+    plot_cmd(p, "set key outside right top vertical samplen 2 width -12; set grid; set xrange [0:90]; set yrange [0:*]");
     plot_text(p, "plot ");
     if (chosen >= 0)
         plot_text(p, "$c%d using 1:3:4 with filledcurves lc rgb '#c8d8f0' title 'chosen, spread of %d roads', ",
