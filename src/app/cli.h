@@ -20,6 +20,10 @@ int cli_fail(const char *cmd, const char *fmt, ...) __attribute__((format(printf
  * returns -1. */
 int cli_number(const char *cmd, const char *flag, const char *text, double lo, double hi, double *v);
 
+/* Parses "T0:T1" (seconds, T0 < T1) into *t0 and *t1; on failure reports
+ * "FLAG ..." and returns EXIT_INPUT. */
+int cli_window(const char *cmd, const char *flag, const char *text, double *t0, double *t1);
+
 /* The names closest to a misspelt one, for "did you mean": feed every
  * candidate to cli_near_add, then cli_near_text.  Candidates are kept, not
  * copied: they must outlive the CliNear.  Close means the same letters in
@@ -137,5 +141,6 @@ int cmd_frf(int argc, char **argv);
 int cmd_psd(int argc, char **argv);
 int cmd_lab(int argc, char **argv);
 int cmd_grade(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
 
 #endif

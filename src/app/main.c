@@ -36,6 +36,7 @@ static const Command commands[] = {
     { "frf", cmd_frf, "frequency responses of the linearised truck, road to cab" },
     { "lab", cmd_lab, "where a lab starts, and its answer key computed now" },
     { "grade", cmd_grade, "a student's controller on a lab's rubric, on roads it has not seen" },
+    { "plot", cmd_plot, "the figure of a CSV time series: the TUI's export or run --csv" },
 };
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 

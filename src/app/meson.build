@@ -19,6 +19,7 @@ app_src = files(
   'cmd_psd.c',
   'cmd_lab.c',
   'cmd_grade.c',
+  'cmd_plot.c',
   'lab_table.c',
   'lab_linear.c',
   'lab_terms.c',

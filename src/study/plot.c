@@ -1,14 +1,21 @@
 /*
- * plot.c -- the gnuplot driver and the figure of `cablab run --plot`.
+ * plot.c -- the gnuplot driver, and what every figure's panels share:
+ * titles, units, the legend, frames, y ranges that refuse round-off.
  *
  * gnuplot is spawned (posix_spawnp, no shell) with a pipe on its stdin and
  * the atomic output file on its stdout; the image only replaces the target
  * when gnuplot exited cleanly.  Data go inline as datablocks ($name << EOD)
- * so that nothing else is written to disk.  Text is "noenhanced": a
- * controller called fuzzy_pid must not turn into a subscript.
+ * so that nothing else is written to disk (but the script, when asked for).
+ * Text is "noenhanced": a controller called fuzzy_pid must not turn into a
+ * subscript.  Panels are placed at fixed fractions of the figure rather than
+ * by gnuplot's layout, so a row of small multiples shares its scale and its
+ * edges, and the one legend sits outside every panel.  The figures drawn by
+ * more than one command are in plotfig.c.
  */
 #include "plot.h"
 
+#include <assert.h>
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -21,12 +28,14 @@
 #include <unistd.h>
 
 #include "afile.h"
+#include "scenario.h"
 
 extern char **environ;
 
 struct Plot {
     AFile af;
     FILE *in;            /* gnuplot's stdin */
+    FILE *script;        /* PLOT_SCRIPT_ENV's copy, or NULL */
     pid_t pid;
     struct sigaction old_pipe;
 };
@@ -44,15 +53,18 @@ const char *plot_colour(int i)
 }
 
 typedef struct Terminal {
-    const char *ext, *fmt;   /* fmt takes width and height */
+    const char *ext, *fmt;   /* fmt takes width, height and the font size */
 } Terminal;
 
-/* pdfcairo sizes are in inches: 100 pixels to the inch keeps text the
- * same size relative to the figure as in the PNG. */
+/* The cairo terminals set text in points of 1/72 inch of a figure whose
+ * pixels they take for 1/72 inch too; pdfcairo sizes are in inches, and
+ * its fonts would be drawn at half their size (its default fontscale 0.5)
+ * and its lines a point wide where the PNG's are a pixel (72/160 = 0.45).
+ * The PNG's and SVG's font is the PDF's scaled by PLOT_PX_PER_IN / 72. */
 static const Terminal terminals[] = {
-    { ".png", "set terminal pngcairo size %d,%d noenhanced font 'sans,10'" },
-    { ".svg", "set terminal svg size %d,%d noenhanced font 'sans,10' background '#ffffff'" },
-    { ".pdf", "set terminal pdfcairo size %d/100.,%d/100. noenhanced font 'sans,7'" },
+    { ".png", "set terminal pngcairo size %g,%g noenhanced font 'sans,%.3g'" },
+    { ".svg", "set terminal svg size %g,%g noenhanced font 'sans,%.3g' background '#ffffff'" },
+    { ".pdf", "set terminal pdfcairo size %gin,%gin noenhanced font 'sans,%.3g' fontscale 1 linewidth 0.45" },
 };
 
 static const Terminal *terminal_for(const char *path)
@@ -116,9 +128,18 @@ Plot *plot_open(const char *path, int width, int height, char *err, size_t errle
     /* gnuplot dying mid-figure must be an error message, not SIGPIPE */
     struct sigaction ign = { .sa_handler = SIG_IGN };
     sigaction(SIGPIPE, &ign, &p->old_pipe);
+    const char *script = getenv(PLOT_SCRIPT_ENV);
+    if (script && *script && !(p->script = fopen(script, "w")))
+        fprintf(stderr, "cablab: %s=%s: %s (the figure is drawn without it)\n", PLOT_SCRIPT_ENV, script,
+                strerror(errno));
+    int pdf = strcmp(term->ext, ".pdf") == 0;
+    double scale = pdf ? 1.0 / PLOT_PX_PER_IN : 1, font = PLOT_FONT_PT * (pdf ? 1 : PLOT_PX_PER_IN / 72.0);
     plot_cmd(p, "set encoding utf8");
-    plot_cmd(p, term->fmt, width, height);
-    plot_cmd(p, "set grid lc rgb '#d0d0d0'");
+    plot_cmd(p, term->fmt, width * scale, height * scale, font);
+    plot_cmd(p, "set grid lc rgb '#d8d8d8'");
+    /* a contained run draws in a child: nothing may sit in the buffers twice */
+    fflush(p->in);
+    if (p->script) fflush(p->script);
     return p;
 fail:
     close(fds[0]);
@@ -127,11 +148,21 @@ fail:
     return NULL;
 }
 
+/* Everything gnuplot is sent goes through here, and to the script. */
+static void put(Plot *p, const char *fmt, va_list ap)
+{
+    va_list copy;
+    va_copy(copy, ap);
+    vfprintf(p->in, fmt, ap);
+    if (p->script) vfprintf(p->script, fmt, copy);
+    va_end(copy);
+}
+
 void plot_text(Plot *p, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vfprintf(p->in, fmt, ap);
+    put(p, fmt, ap);
     va_end(ap);
 }
 
@@ -139,18 +170,26 @@ void plot_cmd(Plot *p, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vfprintf(p->in, fmt, ap);
+    put(p, fmt, ap);
     va_end(ap);
-    fputc('\n', p->in);
+    plot_text(p, "\n");
 }
 
-const char *plot_quote(const char *s, char *buf, size_t buflen)
+/* s as one gnuplot string; a line end is a space, or with breaks a line
+ * break of the text. */
+static const char *quote(const char *s, char *buf, size_t buflen, int breaks)
 {
-    size_t k = 0;
+    static const char line_end[] = "'.\"\\n\".'";   /* a line break joined in: '...'."\n".'...' */
+    size_t k = 0, n = sizeof line_end - 1;
     if (buflen < 3) return "''";
     buf[k++] = '\'';
-    for (; *s && k + 3 < buflen; s++) {
-        /* a line end would end the command: it becomes a space */
+    for (; *s && k + 3 + (breaks ? n : 0) < buflen; s++) {
+        if (*s == '\n' && breaks) {
+            memcpy(buf + k, line_end, n);
+            k += n;
+            continue;
+        }
+        /* a line end would end the command */
         char c = *s == '\n' || *s == '\r' ? ' ' : *s;
         if (c == '\'') buf[k++] = '\'';
         buf[k++] = c;
@@ -160,27 +199,45 @@ const char *plot_quote(const char *s, char *buf, size_t buflen)
     return buf;
 }
 
+const char *plot_quote(const char *s, char *buf, size_t buflen) { return quote(s, buf, buflen, 0); }
+
+const char *plot_quote_lines(const char *s, char *buf, size_t buflen) { return quote(s, buf, buflen, 1); }
+
 void plot_block_begin(Plot *p, const char *name)
 {
-    fprintf(p->in, "$%s << EOD\n", name);
+    plot_cmd(p, "$%s << EOD", name);
 }
 
 void plot_block_row(Plot *p, const double *v, int n)
 {
     for (int i = 0; i < n; i++) {
-        if (isfinite(v[i])) fprintf(p->in, i ? " %.7g" : "%.7g", v[i]);
-        else fputs(i ? " NaN" : "NaN", p->in);
+        if (isfinite(v[i])) plot_text(p, i ? " %.7g" : "%.7g", v[i]);
+        else plot_text(p, i ? " NaN" : "NaN");
     }
-    fputc('\n', p->in);
+    plot_text(p, "\n");
 }
 
 void plot_block_end(Plot *p)
 {
-    fputs("EOD\n", p->in);
+    plot_cmd(p, "EOD");
+}
+
+/* The script is a copy for reading: its write errors are not the figure's. */
+static void close_script(Plot *p)
+{
+    if (p->script) fclose(p->script);
+    p->script = NULL;
+}
+
+void plot_flush(Plot *p)
+{
+    fflush(p->in);
+    if (p->script) fflush(p->script);
 }
 
 int plot_close(Plot *p, char *err, size_t errlen)
 {
+    close_script(p);
     int status = 0, bad_pipe = fclose(p->in) != 0;
     while (waitpid(p->pid, &status, 0) < 0 && errno == EINTR) {}
     sigaction(SIGPIPE, &p->old_pipe, NULL);
@@ -198,6 +255,7 @@ int plot_close(Plot *p, char *err, size_t errlen)
 
 void plot_abort(Plot *p)
 {
+    close_script(p);
     fclose(p->in);
     kill(p->pid, SIGTERM);
     while (waitpid(p->pid, NULL, 0) < 0 && errno == EINTR) {}
@@ -206,139 +264,154 @@ void plot_abort(Plot *p)
     free(p);
 }
 
-void plot_trace_init(PlotTrace *tr, int every, double from)
+const char *plot_title(char *buf, size_t len, const char *name, char *const *sets, int nsets)
 {
-    memset(tr, 0, sizeof *tr);
-    tr->every = every > 0 ? every : 1;
-    tr->from = from;
+    assert(len > 0);
+    size_t k = (size_t)snprintf(buf, len, "%s", name);
+    for (int i = 0; i < nsets && k < len; i++) k += (size_t)snprintf(buf + k, len - k, " · %s", sets[i]);
+    return buf;
 }
 
-void plot_trace_free(PlotTrace *tr)
+const char *plot_unit(const char *unit, char *buf, size_t len)
 {
-    free(tr->t);
-    for (int i = 0; i < SIM_MAX_LANES; i++)
-        for (int a = 0; a < 3; a++) free(tr->acc[i][a]);
-    memset(tr, 0, sizeof *tr);
-}
-
-static int trace_grow(PlotTrace *tr)
-{
-    size_t cap = tr->cap ? 2 * tr->cap : 4096;
-    double *t = realloc(tr->t, cap * sizeof *t);
-    if (!t) return -1;
-    tr->t = t;
-    for (int i = 0; i < tr->nlanes; i++)
-        for (int a = 0; a < 3; a++) {
-            double *v = realloc(tr->acc[i][a], cap * sizeof *v);
-            if (!v) return -1;
-            tr->acc[i][a] = v;
+    static const struct { const char *ascii, *shown; } powers[] = { { "^2", "²" }, { "^3", "³" } };
+    size_t k = 0;
+    assert(len > 0);
+    while (*unit && k + 4 < len) {
+        size_t i = 0;
+        while (i < sizeof powers / sizeof powers[0] && strncmp(unit, powers[i].ascii, 2) != 0) i++;
+        if (i < sizeof powers / sizeof powers[0] && !isdigit((unsigned char)unit[2])) {
+            k += (size_t)snprintf(buf + k, len - k, "%s", powers[i].shown);
+            unit += 2;
+        } else {
+            buf[k++] = *unit++;
         }
-    tr->cap = cap;
+    }
+    buf[k] = 0;
+    return buf;
+}
+
+const char *plot_setting_label(const char *path, char *buf, size_t len)
+{
+    const char *dot = strrchr(path, '.');
+    char section[64] = "";
+    if (dot && (size_t)(dot - path) < sizeof section) memcpy(section, path, (size_t)(dot - path)), section[dot - path] = 0;
+    const ScenarioSection *sec = scenario_section(section);
+    const Field *f = sec ? field_find(sec->fields, dot ? dot + 1 : path) : NULL;
+    char unit[32];
+    if (f && f->unit && *f->unit) snprintf(buf, len, "%s [%s]", path, plot_unit(f->unit, unit, sizeof unit));
+    else snprintf(buf, len, "%s", path);
+    return buf;
+}
+
+/* The axis keys of the metrics schema, in the order of METRICS_HEAVE... */
+static const char *const axis_key[METRICS_NAXES] = { "heave", "pitch", "roll" };
+
+const char *plot_axis_name(int axis)
+{
+    assert(axis >= 0 && axis < METRICS_NAXES);
+    return axis_key[axis];
+}
+
+const char *plot_axis_unit(int axis)
+{
+    assert(axis >= 0 && axis < METRICS_NAXES);
+    for (const MetricsField *f = metrics_fields; f->key; f++)
+        if (f->group && strcmp(f->group, "rms") == 0 && strcmp(f->key, axis_key[axis]) == 0) return f->unit;
+    return "";
+}
+
+/* Of the figure's width, what a character of its text takes at most, near
+ * enough (DejaVu Sans, gnuplot's sans, takes 0.64 em for a digit), and a
+ * legend's line sample. */
+#define CHAR_WIDTH (0.68 * PLOT_FONT_PT * PLOT_PX_PER_IN / 72.0 / PLOT_WIDTH)
+#define SAMPLE_WIDTH 0.03
+/* The labels and arrows of the legend: numbers no panel uses. */
+#define LEGEND_ID 300
+
+/* Characters of UTF-8 text: its bytes but the continuation bytes. */
+static size_t text_chars(const char *s)
+{
+    size_t n = 0;
+    for (; *s; s++) n += ((unsigned char)*s & 0xc0) != 0x80;
+    return n;
+}
+
+void plot_legend(Plot *p, int n, const char *const *titles, const char *const *styles)
+{
+    char q[2 * SCENARIO_CTRL_NAME + 8];
+    const double y = 0.905, gap = 0.04;
+    /* placed entry by entry: gnuplot's own key wraps to the width of a panel */
+    double width = 0;
+    for (int i = 0; i < n; i++) width += SAMPLE_WIDTH + (text_chars(titles[i]) + 1) * CHAR_WIDTH + (i ? gap : 0);
+    double x = 0.5 - width / 2;
+    plot_frame(p, 0.02, 0.98, 0.885, 0.925);
+    plot_cmd(p, "unset border; unset tics; unset grid; unset title; unset xlabel; unset ylabel; unset label;"
+                " unset arrow; unset logscale; unset colorbox; unset key; unset xzeroaxis; unset yzeroaxis;"
+                " set xrange [0:1]; set yrange [0:1]");
+    for (int i = 0; i < n; i++) {
+        plot_cmd(p, "set arrow %d from screen %g, screen %g to screen %g, screen %g nohead %s", LEGEND_ID + i, x, y,
+                 x + SAMPLE_WIDTH, y, styles[i]);
+        plot_cmd(p, "set label %d %s at screen %g, screen %g left", LEGEND_ID + i,
+                 plot_quote(titles[i], q, sizeof q), x + SAMPLE_WIDTH + CHAR_WIDTH, y);
+        x += SAMPLE_WIDTH + (text_chars(titles[i]) + 1) * CHAR_WIDTH + gap;
+    }
+    plot_cmd(p, "plot NaN notitle lc rgb '#ffffff'");
+}
+
+void plot_frame(Plot *p, double x0, double x1, double y0, double y1)
+{
+    plot_cmd(p, "set lmargin at screen %g; set rmargin at screen %g; set bmargin at screen %g;"
+                " set tmargin at screen %g", x0, x1, y0, y1);
+}
+
+int plot_still(double lo, double hi, double largest)
+{
+    double m = fmax(fabs(lo), fabs(hi));
+    return !(m >= PLOT_STILL) || m < PLOT_STILL_REL * largest;
+}
+
+/* Tick labels a small panel has room for, up its y axis */
+#define PANEL_YTICS 3
+
+double plot_tic_step(double span, int n)
+{
+    double raw = span / n, mag = pow(10, floor(log10(raw))), f = raw / mag;
+    return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
+}
+
+/* The fixed half-range of a still panel, in PLOT_STILL */
+#define STILL_RANGE 10
+
+int plot_yrange(Plot *p, double lo, double hi, double largest)
+{
+    if (plot_still(lo, hi, largest)) {
+        plot_cmd(p, "set yrange [%g:%g]; set ytics (0)", -STILL_RANGE * PLOT_STILL, STILL_RANGE * PLOT_STILL);
+        plot_cmd(p, "set label %d 'no motion' at graph 0.5, graph 0.5 center front tc rgb '#505050'", PLOT_STILL_LABEL);
+        return 1;
+    }
+    /* a constant is drawn a tenth of its value from the edges */
+    double pad = hi - lo > 1e-9 * fmax(fabs(lo), fabs(hi)) ? 0.06 * (hi - lo) : 0.1 * fmax(fabs(lo), fabs(hi));
+    double y0 = lo - pad, y1 = hi + pad, step = plot_tic_step(y1 - y0, PANEL_YTICS);
+    /* no number at the panel's edges, where it would meet the next panel's */
+    plot_cmd(p, "set yrange [%.7g:%.7g]; set ytics %.7g, %.7g, %.7g", y0, y1, ceil((y0 + 0.2 * step) / step) * step,
+             step, y1 - 0.2 * step);
+    plot_cmd(p, "unset label %d", PLOT_STILL_LABEL);
     return 0;
 }
 
-int plot_trace_row(void *ud, Sim *sim)
+void plot_unwrap_deg(double *deg, size_t n)
 {
-    PlotTrace *tr = ud;
-    /* a sample is on the settle boundary when within half a step of it,
-     * as metrics_add counts it */
-    if (sim_time(sim) < tr->from - 0.5 * sim_scenario(sim)->dt || tr->steps++ % tr->every) return 0;
-    if (!tr->nlanes) tr->nlanes = sim_nlanes(sim);
-    if (tr->n == tr->cap && trace_grow(tr)) return -1;
-    tr->t[tr->n] = sim_time(sim);
-    for (int i = 0; i < tr->nlanes; i++) {
-        const Lane *l = sim_lane(sim, i);
-        for (int a = 0; a < 3; a++) tr->acc[i][a][tr->n] = l->xdot[NQ + Q_ZC + a];
+    double off = 0, prev = NAN;
+    for (size_t k = 0; k < n; k++) {
+        if (!isfinite(deg[k])) continue;
+        double x = deg[k] + off;
+        if (isfinite(prev)) {
+            double turns = round((x - prev) / 360);
+            off -= 360 * turns;
+            x -= 360 * turns;
+        }
+        deg[k] = prev = x;
     }
-    tr->n++;
-    return 0;
 }
 
-/* The axes in the order of the cab rows of the state (Q_ZC, Q_THC, Q_PHC). */
-static const char *const axis_title[3] = {
-    "cab heave acceleration [m/s²]", "cab pitch acceleration [rad/s²]", "cab roll acceleration [rad/s²]",
-};
-
-/* 1 when f is a bar of the run figure: an RMS, or an ISO 2631 weighted RMS
- * (the iso2631 rows in an RMS unit; VDV and crest factor are other
- * quantities). */
-static int is_bar(const MetricsField *f)
-{
-    if (!f->group) return 0;
-    if (strcmp(f->group, "rms") == 0) return 1;
-    if (strcmp(f->group, "iso2631") != 0) return 0;
-    for (const MetricsField *g = metrics_fields; g->key; g++)
-        if (g->group && strcmp(g->group, "rms") == 0 && strcmp(g->unit, f->unit) == 0) return 1;
-    return 0;
-}
-
-int plot_run(const char *path, Sim *sim, const PlotTrace *tr, char *err, size_t errlen)
-{
-    Plot *p = plot_open(path, PLOT_RUN_WIDTH, PLOT_RUN_HEIGHT, err, errlen);
-    if (!p) return -1;
-    plot_run_draw(p, sim, tr);
-    return plot_close(p, err, errlen);
-}
-
-void plot_run_draw(Plot *p, Sim *sim, const PlotTrace *tr)
-{
-    const double top = 0.97, trace_h = 0.21, bars_h = 0.34;   /* of the figure */
-    const Scenario *s = sim_scenario(sim);
-    char q[2 * SCENARIO_CTRL_NAME + 8], q2[2 * sizeof s->name + 8];
-    int nl = sim_nlanes(sim);
-
-    plot_block_begin(p, "trace");
-    for (size_t k = 0; k < tr->n; k++) {
-        double row[1 + 3 * SIM_MAX_LANES];
-        row[0] = tr->t[k];
-        for (int i = 0; i < tr->nlanes; i++)
-            for (int a = 0; a < 3; a++) row[1 + 3 * i + a] = tr->acc[i][a][k];
-        plot_block_row(p, row, 1 + 3 * tr->nlanes);
-    }
-    plot_block_end(p);
-
-    /* bars: one row per figure, one column per lane, from each lane's result */
-    MetricsResult r[SIM_MAX_LANES];
-    for (int i = 0; i < nl; i++) metrics_result(&sim_lane(sim, i)->metrics, &r[i]);
-    plot_block_begin(p, "bars");
-    for (const MetricsField *f = metrics_fields; f->key; f++) {
-        if (!is_bar(f)) continue;
-        plot_text(p, "\"%s %s\"", strcmp(f->group, "rms") == 0 ? "rms" : "weighted", f->key);
-        for (int i = 0; i < nl; i++) plot_text(p, " %.7g", metrics_value(f, &r[i]));
-        plot_cmd(p, "%s", "");
-    }
-    plot_block_end(p);
-
-    plot_cmd(p, "set multiplot title %s", plot_quote(s->name, q2, sizeof q2));
-    plot_cmd(p, "set tmargin 1.5; set bmargin 3.5");
-    plot_cmd(p, "set key outside right top vertical");
-    plot_cmd(p, "set lmargin 12; set rmargin 18");
-    for (int a = 0; a < 3; a++) {
-        plot_cmd(p, "set origin 0,%g; set size 1,%g", top - (a + 1) * trace_h, trace_h);
-        plot_cmd(p, "set ylabel %s", plot_quote(axis_title[a], q, sizeof q));
-        plot_cmd(p, "set xlabel 'time [s]'");
-        plot_cmd(p, "set arrow 1 from first %g, graph 0 to first %g, graph 1 nohead dt 2 lc rgb '#808080'",
-                 s->settle, s->settle);
-        plot_text(p, "plot ");
-        for (int i = 0; i < tr->nlanes; i++)
-            plot_text(p, "%s$trace using 1:%d with lines lw 1 lc rgb '%s' title %s", i ? ", " : "",
-                    2 + 3 * i + a, plot_colour(i),
-                    a ? "''" : plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
-        plot_cmd(p, "%s", "");
-    }
-    plot_cmd(p, "unset arrow 1");
-    plot_cmd(p, "set origin 0,0; set size 1,%g", bars_h);
-    plot_cmd(p, "set title 'RMS and ISO 2631 weighted RMS (Wk heave, We pitch and roll), after %g s settling'",
-             s->settle);
-    plot_cmd(p, "set ylabel 'm/s² (heave), rad/s² (pitch, roll)'; unset xlabel");
-    plot_cmd(p, "set style data histograms; set style histogram clustered gap 1");
-    plot_cmd(p, "set style fill solid 0.85 border -1; set boxwidth 0.9; set yrange [0:*]");
-    plot_cmd(p, "set xtics scale 0");
-    plot_text(p, "plot ");
-    for (int i = 0; i < nl; i++)
-        plot_text(p, "%s$bars using %d%s lc rgb '%s' title %s", i ? ", " : "", 2 + i, i ? "" : ":xtic(1)",
-                plot_colour(i), plot_quote(sim_lane(sim, i)->ctrl->name, q, sizeof q));
-    plot_cmd(p, "%s", "");
-    plot_cmd(p, "unset multiplot");
-    fflush(p->in);   /* it may be the contained process that draws, and ends with _exit */
-}
