@@ -78,9 +78,13 @@ need "paused for the RMS restart" wait_for "PAUSED"
 tp=$(sim_t)
 keys c
 check "c: the header says the RMS counts from t=$tp s" wait_for "^ RMS from t=[0-9]+\.[0-9] s +1 passive" 3
-from=$(screen | sed -n 's/^ RMS from t=\([0-9.]*\) s .*/\1/p')
-check "c: from t=$from s, the time of the key ($tp s)" \
+# the header of an earlier restart may still be on screen until the
+# simulation's next snapshot arrives: wait for the new one
+from_key() {
+    from=$(screen | sed -n 's/^ RMS from t=\([0-9.]*\) s .*/\1/p')
     awk -v a="$from" -v b="$tp" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 0.051) }'
+}
+check "c: from the time of the key ($tp s)" until_true 3 from_key
 check "c: every RMS figure starts again" wait_for '^ heave m/s\^2 +- +- +- +-$' 2
 keys C Space
 check "run again after the RMS restart" wait_gone "PAUSED"
