@@ -133,4 +133,10 @@ double merge_point_x(const Merge *m, int axis, long p);
  * (room for SIM_MAX_LANES, owned by m).  Returns their number. */
 int merge_controllers(const Merge *m, const char **names);
 
+/* Draws the grid's figure into path (.png, .svg, .pdf; merge_plot.c): the
+ * change of each controller's cab heave, pitch and roll RMS against
+ * passive [%] at each point, bars the 95 % interval over seeds.  0, or -1
+ * with the message in err (the file then does not exist). */
+int merge_plot(const Merge *m, const char *path, char *err, size_t errlen);
+
 #endif

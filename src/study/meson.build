@@ -6,6 +6,7 @@ study_src = files(
   'bound.c',
   'boundlane.c',
   'merge.c',
+  'merge_plot.c',
   'output.c',
   'plot.c',
   'plotfig.c',
