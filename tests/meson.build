@@ -43,7 +43,7 @@ endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
 # tmux is missing).
-tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same', 'test_tui_hang', 'test_tui_leak', 'test_tui_small', 'test_tui_kill']
+tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same', 'test_tui_hang', 'test_tui_leak', 'test_tui_small', 'test_tui_kill', 'test_tui_replay']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_exe, 'tui'],

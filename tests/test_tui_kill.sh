@@ -3,9 +3,15 @@
 # stays: killed from outside with SIGKILL mid-session, the status line
 # says so with the simulated time, the keys still answer (the help opens
 # and closes), r starts a fresh child whose simulated time moves again,
-# and q exits with 0.  Then a step that hangs in C, where no instruction
-# budget reaches: the supervisor kills the child 1 s past the call's time
-# limit and the status line names the script.  The child is the TUI's only
+# and q exits with 0.  The controllers there are built-in ones: a kill
+# that lands inside a Lua plugin's step is replayed without that plugin
+# (tests/test_tui_replay.sh), one outside any step is what this checks.
+# Then a step that hangs in C from the first step on, where no
+# instruction budget reaches: the supervisor kills the child 1 s past the
+# call's time limit, and a fresh one runs with that lane passive from
+# t = 0, the fault naming the limit and the script.  A save that makes a
+# plugin's init hang the same way is a death outside any step: the status
+# line names the script.  The child is the TUI's only
 # child process, and the contained one: seccomp filter mode 2 in
 # /proc/PID/status (0 with --trust, where it is only a process).
 #
@@ -14,11 +20,17 @@
 . "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
 
 four_lanes "$SRC"
+cat > "$TMP/builtin.lua" <<'LUA'
+return cablab.scenario {
+  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
+  controllers = { "passive", "pid", "fuzzy_pid" },
+}
+LUA
 seccomp() { awk '/^Seccomp:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 one() { [ -n "$1" ] && [ "$(echo "$1" | grep -c .)" -eq 1 ]; }
 no_child() { [ -z "$(sim_pids)" ]; }
 
-start_tui 100 40 four.lua
+start_tui 100 40 builtin.lua
 need "starts" wait_for "cab roll acceleration" 10
 need "runs to 1 s" until_t 1 10
 child=$(sim_pids)
@@ -37,7 +49,7 @@ check "and closes" wait_gone "cablab keys" 3
 sleep 1
 check "a second later the loss is still shown (nothing restarts by itself)" wait_for "^ simulation child killed" 1
 keys r
-check "r: the status line is back" wait_for "^ cablab  four.lua  road A" 10
+check "r: the status line is back" wait_for "^ cablab  builtin.lua  road A" 10
 fresh=$(sim_pids)
 check "r: one fresh child ($fresh, the old one $child)" one "$fresh"
 check "r: a new process" [ "$fresh" != "$child" ]
@@ -60,10 +72,31 @@ LUA
 start_tui 100 40 attack.lua
 need "a hanging step: starts" wait_for "cab roll acceleration|not responding" 10
 check "a hanging step: first not responding, with the lane" wait_for "simulation not responding: lane 2 step_attack, step" 5
-check "a hanging step: then killed, naming the limit and the script" \
-    wait_for "^ simulation child killed at t=0\.00 s in [./]*hostile/step_attack\.lua: still running 1\.0 s past the" 15
+check "a hanging step: then killed and run again, the lane's fault naming the limit and the script" \
+    wait_for "^ fault: step_attack: [./]*hostile/step_attack\.lua: killed: still running 1\.0 s past the" 15
+check "a hanging step: the run goes on" until_t 0.5 10
 keys ?
 check "a hanging step: the help opens" wait_for "cablab keys" 3
+keys Escape
+cat > "$TMP/hostile/init_hang.lua" <<'LUA'
+return cablab.controller {
+  name = "init_hang",
+  init = function(self)
+    local s = ("\0"):rep(2^24)
+    while true do local _ = s < s or s < s or s < s or s < s end
+  end,
+  step = function(self) return 0, 0, 0, 0 end,
+}
+LUA
+cat > "$TMP/attack.lua.new" <<'LUA'
+return cablab.scenario {
+  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
+  controllers = { "passive", "hostile/init_hang.lua" },
+}
+LUA
+mv "$TMP/attack.lua.new" "$TMP/attack.lua"
+check "a hanging init after a save: killed, the status line names the limit and the script" \
+    wait_for "^ simulation child killed at t=[0-9.]+ s in [./]*hostile/init_hang\.lua: still running 1\.0 s past the" 15
 keys q
 check "a hanging step: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 

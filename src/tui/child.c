@@ -9,8 +9,10 @@
  */
 #include "child.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <poll.h>
 #include <stdio.h>
 #include <string.h>
@@ -94,6 +96,20 @@ int child_wait_loaded(Child *c, char *err, size_t errlen)
     else snprintf(err, errlen, "%s", c->death);
     int status = c->sh->load_status;
     return failed && (status == EXIT_INPUT || status == EXIT_SCRIPT) ? status : EXIT_SCRIPT;
+}
+
+int child_journal(const Child *c, WorkerJournal *out)
+{
+    assert(c->sh && !c->live);       /* a live child may still be writing it */
+    *out = c->sh->journal;
+    if (out->n < 0 || out->n > WORKER_JOURNAL || out->cls < -1 || out->cls >= ROAD_NCLASS || !isfinite(out->speed))
+        return -1;
+    for (int i = 0; i < out->n; i++) {
+        const WorkerEntry *e = &out->e[i];
+        int journaled = (e->cmd >= WORKER_CLASS_UP && e->cmd <= WORKER_TOGGLE_LANE) || e->cmd == WORKER_RELOAD;
+        if (!journaled || e->step < (i ? e[-1].step : 0)) return -1;
+    }
+    return 0;
 }
 
 int child_fd(const Child *c) { return c->live ? c->proc.pidfd : -1; }

@@ -40,6 +40,11 @@ int child_wait_loaded(Child *c, char *err, size_t errlen);
  * inside a controller's step (the last snapshot's). */
 int child_poll(Child *c, double t_last);
 
+/* The journal of a child that has ended (worker.h), checked: 0, or -1
+ * when it cannot be replayed (it overflowed, or holds what no worker
+ * writes). */
+int child_journal(const Child *c, WorkerJournal *out);
+
 /* The descriptor that becomes readable when the child ends, or -1. */
 int child_fd(const Child *c);
 

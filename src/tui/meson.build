@@ -3,6 +3,7 @@
 tui_src = files(
   'chart.c',
   'child.c',
+  'errlog.c',
   'export.c',
   'hist.c',
   'seqlock.c',

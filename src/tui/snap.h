@@ -25,6 +25,7 @@
 typedef struct SnapLane {
     char name[64];               /* the controller's name, escaped */
     int enabled;
+    int fallback;                /* it faulted: passive from then on */
     double since;                /* its metrics count from since + the settle time [s] */
     MetricsResult rms;
 } SnapLane;
@@ -36,6 +37,7 @@ typedef struct Snap {
     double speed;                /* vehicle speed [m/s] */
     int cls;                     /* the ISO class the keys move, -1: the scenario's own G_q */
     char road[32];               /* "A", "bump", "Gq 2e-05" */
+    int replaying;               /* the child is replaying its predecessor's run (worker.h) */
     int nlanes, passive;         /* passive: the reference lane, -1 for none */
     SnapLane lane[SIM_MAX_LANES];
     int diverged;                /* the run stands still until a restart */

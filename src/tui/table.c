@@ -65,7 +65,11 @@ void table_draw(const Snap *s, int top, int cols)
         int x = lw + l * cw;
         if (x + CELL_MIN > cols) break;
         attr_set(lane->enabled ? chart_lane_attr(l) : A_DIM, 0, NULL);
-        mvprintw(top, x, "%d %-*.*s", l + 1, cw - 3, cw - 3, lane->name);
+        /* a lane that fell back to passive is marked, as in `cablab run`'s
+         * table: its figures are not all its controller's */
+        char name[CELL_MAX + 8];
+        snprintf(name, sizeof name, "%.*s%s", lane->fallback ? cw - 5 : cw - 3, lane->name, lane->fallback ? " !" : "");
+        mvprintw(top, x, "%d %-*.*s", l + 1, cw - 3, cw - 3, name);
         attr_set(A_NORMAL, 0, NULL);
     }
     int y = top;

@@ -5,7 +5,8 @@
  * with the change against the lane named "passive" in percent (negative
  * is better).  The lowest value of each row among the enabled lanes is
  * bold and starred.  A switched-off lane keeps its column, dimmed, with
- * the values it had reached.  When the figures count from a change (a
+ * the values it had reached; one whose controller faulted and fell back
+ * to passive has a "!" after its name.  When the figures count from a change (a
  * reload, a road key) rather than from the start, the header says from
  * when: "RMS from t=12.3 s".
  */

@@ -18,7 +18,18 @@
  *      and the child's end until the next frame is due.
  * Keys that change the simulation are sent to the child; pause and the
  * speed factor are kept here (the screen shows them at once) and passed
- * on; r starts a fresh child when the one there is dead or stuck.  q,
+ * on; r starts a fresh child when the one there is dead or stuck.
+ *
+ * A child killed inside a controller's step is replaced at once by one
+ * that replays its journal (worker.h) with that controller failing at
+ * the time of that step, as `cablab run` tries again (run_contained): the
+ * other lanes go on as if nothing happened, that one runs passive from
+ * there.  Once per controller, so a plugin that kills every fresh child
+ * ends as any other death.  r and a save clear those dooms: they start a
+ * fresh child from t = 0 (the plugin may have been fixed).  What the
+ * children write to stderr is kept (errlog.h): the newest line goes on the
+ * status line when one dies, all of it to the real stderr once the
+ * terminal is restored.  q,
  * SIGINT, SIGTERM and SIGHUP, and the terminal going away (hang-up or end
  * of input), end the loop.
  */
@@ -26,6 +37,7 @@
 
 #include <curses.h>
 #include <errno.h>
+#include <float.h>
 #include <fcntl.h>
 #include <langinfo.h>
 #include <locale.h>
@@ -40,6 +52,7 @@
 #include <unistd.h>
 
 #include "child.h"
+#include "errlog.h"
 #include "export.h"
 #include "run.h"
 #include "script.h"
@@ -78,7 +91,15 @@ typedef struct Tui {
     const char *path;        /* the scenario file */
     ScriptOpts opts;
     Child child;
+    ErrLog errlog;           /* the children's stderr */
+    char words[256];         /* the newest line a child that died wrote there, escaped */
     Watch *watch;
+    /* the controllers that killed a child, failing in its successors, and
+     * the journal of the last one that died in one's step */
+    ScriptDoom doom[SIM_MAX_LANES];
+    int ndoom;
+    WorkerJournal journal;
+    double replay_to;        /* > 0 while a fresh child replays to there [s] */
     Snap snaps[2];           /* the one shown and the one read into */
     Snap *snap;              /* the one shown: the latest read whole */
     View view;
@@ -153,20 +174,76 @@ static WorkerTask stuck(const Tui *t, double now, int *lane, double *for_s)
     return *for_s >= STUCK_S ? task : WORKER_IDLE;
 }
 
-/* A fresh child in place of the one there (killed at once if it still
- * runs): the file as it is on disk, the road the keys had set. */
-static void fresh_child(Tui *t, double now)
+/* Starts a child from *ws with the dooms, its stderr into the log. */
+static int start_child(Tui *t, WorkerStart *ws)
+{
+    ws->err_fd = errlog_fd(&t->errlog);
+    ws->opts.doom = t->ndoom ? t->doom : NULL;
+    ws->opts.ndoom = t->ndoom;
+    errlog_mark(&t->errlog);
+    t->note_gen = t->print_gen = 0;
+    return child_start(&t->child, ws);
+}
+
+/* Starts *ws in place of the child there (killed at once if it still
+ * runs), or says why it could not. */
+static void restart_child(Tui *t, WorkerStart *ws, double now)
 {
     child_stop(&t->child, 0);
+    if (start_child(t, ws)) {
+        char msg[sizeof t->view.note];
+        snprintf(msg, sizeof msg, "cannot start the simulation: %s", strerror(errno));
+        note(t, msg, now);
+        t->replay_to = 0;
+    }
+}
+
+/* A fresh child from t = 0, without dooms: the file as it is on disk, the
+ * road the keys had set. */
+static void fresh_child(Tui *t, double now)
+{
     WorkerStart ws = { .path = t->path, .opts = t->opts, .paused = t->view.paused,
                        .factor = factors[t->factor_idx], .keep_road = 1, .cls = t->snap->cls,
                        .speed = t->snap->speed };
-    char msg[sizeof t->view.note];
-    if (child_start(&t->child, &ws)) {
-        snprintf(msg, sizeof msg, "cannot start the simulation: %s", strerror(errno));
-        note(t, msg, now);
-    }
-    t->note_gen = t->print_gen = 0;
+    t->ndoom = 0;
+    t->replay_to = 0;
+    restart_child(t, &ws, now);
+}
+
+/* The child has died.  Inside a controller's step, and that controller is
+ * not failing already: a fresh child replays the run to there with it
+ * failing from then on. */
+static void replay_without(Tui *t, double now)
+{
+    const ContainEnd *e = &t->child.proc.end;
+    if (!e->killed || e->lane < 0 || !*e->ctrl || t->ndoom == SIM_MAX_LANES) return;
+    for (int i = 0; i < t->ndoom; i++)
+        if (strcmp(t->doom[i].ctrl, e->ctrl) == 0) return;    /* it killed its replay too */
+    if (child_journal(&t->child, &t->journal)) return;
+    char msg[600];
+    ScriptDoom *d = &t->doom[t->ndoom++];
+    contain_message(e, msg, sizeof msg);
+    snprintf(d->ctrl, sizeof d->ctrl, "%s", e->ctrl);
+    d->t = e->t;
+    snprintf(d->msg, sizeof d->msg, "%.340s (its process was ended)", msg);
+    WorkerStart ws = { .path = t->path, .opts = t->opts, .paused = t->view.paused,
+                       .factor = factors[t->factor_idx], .keep_road = 1, .cls = t->journal.cls,
+                       .speed = t->journal.speed, .replay = &t->journal, .replay_to = e->t };
+    t->replay_to = fmax(e->t, DBL_MIN);       /* a doom in a reset is at t = -1: the replay is still on */
+    restart_child(t, &ws, now);
+}
+
+/* One round of supervision: a child that has just died is noted with its
+ * last words on stderr, and replayed without its killer if it has one. */
+static void supervise(Tui *t, double now)
+{
+    errlog_drain(&t->errlog);
+    if (!child_poll(&t->child, t->snap->t)) return;
+    errlog_drain(&t->errlog);
+    errlog_last(&t->errlog, t->words, sizeof t->words);
+    t->replay_to = 0;
+    replay_without(t, now);
+    t->dirty = 1;
 }
 
 static void key(Tui *t, int ch, double now)
@@ -194,7 +271,7 @@ static void key(Tui *t, int ch, double now)
     case 'b': child_send(c, WORKER_BUMP_BOTH, 0, 0); break;
     case 'B': child_send(c, WORKER_BUMP_LEFT, 0, 0); break;
     case 'r':
-        if (c->live && stuck(t, now, &lane, &for_s) == WORKER_IDLE) child_send(c, WORKER_RESTART, 0, 0);
+        if (c->live && !t->ndoom && stuck(t, now, &lane, &for_s) == WORKER_IDLE) child_send(c, WORKER_RESTART, 0, 0);
         else fresh_child(t, now);
         break;
     case 'e': {
@@ -225,6 +302,7 @@ static int take_snapshot(Tui *t, double now)
     Snap *next = t->snap == &t->snaps[0] ? &t->snaps[1] : &t->snaps[0];
     if (child_snap(&t->child, next) || next->gen == t->snap->gen) return 0;
     t->snap = next;
+    if (next->gen && !next->replaying) t->replay_to = 0;   /* gen 0: the new child has published nothing yet */
     char msg[sizeof t->view.note];
     if (next->note_gen != t->note_gen) note(t, next->note, now);
     if (next->print_gen != t->print_gen) {
@@ -266,8 +344,13 @@ static void set_alert(Tui *t, double now)
     v->alert[0] = 0;
     v->alert_keys = NULL;
     if (!t->child.live) {
-        snprintf(v->alert, sizeof v->alert, "%s; r starts a fresh one", t->child.death);
+        snprintf(v->alert, sizeof v->alert, "%.380s%s%.200s; r starts a fresh one", t->child.death, *t->words ? "; stderr: " : "",
+                 t->words);
         v->alert_keys = "r restart  ? help  q quit  (the other keys need a running simulation)";
+    } else if (t->replay_to > 0) {
+        const ScriptDoom *d = &t->doom[t->ndoom - 1];
+        snprintf(v->alert, sizeof v->alert, "replaying to t=%.2f s with %s passive from there: %s", fmax(d->t, 0),
+                 d->ctrl, d->msg);
     } else if (task != WORKER_IDLE) {
         char who[96] = "";
         if (lane >= 0 && lane < s->nlanes) snprintf(who, sizeof who, "lane %d %s, ", lane + 1, s->lane[lane].name);
@@ -300,7 +383,8 @@ static void watch_files(Tui *t, double now)
     if (watch_check(t->watch)) t->reload_due = now + DEBOUNCE_S;
     if (t->reload_due <= 0 || now < t->reload_due) return;
     t->reload_due = 0;
-    if (t->child.live && stuck(t, now, &lane, &for_s) == WORKER_IDLE) child_send(&t->child, WORKER_RELOAD, 0, 0);
+    if (t->child.live && !t->ndoom && stuck(t, now, &lane, &for_s) == WORKER_IDLE)
+        child_send(&t->child, WORKER_RELOAD, 0, 0);
     else fresh_child(t, now);
     t->dirty = 1;
 }
@@ -338,7 +422,7 @@ static void run(Tui *t)
     t->dirty = 1;
     while (!t->quit && !got_signal) {
         double now = worker_now();
-        if (child_poll(&t->child, t->snap->t)) t->dirty = 1;
+        supervise(t, now);
         watch_files(t, now);
         if (now >= next_frame) {
             if (take_snapshot(t, now)) t->dirty = 1;
@@ -428,8 +512,10 @@ int tui_main(int argc, char **argv)
      * (the child dies with this process) */
     WorkerStart ws = { .path = t.path, .opts = t.opts, .factor = factors[t.factor_idx] };
     t.watch = watch_new();
-    if (!t.watch || child_start(&t.child, &ws)) {
+    errlog_open(&t.errlog);      /* without a pipe the children's stderr is /dev/null, as it was */
+    if (!t.watch || start_child(&t, &ws)) {
         fprintf(stderr, "cablab tui: cannot start the simulation: %s\n", strerror(t.watch ? errno : ENOMEM));
+        errlog_close(&t.errlog);
         watch_free(t.watch);
         return EXIT_SCRIPT;
     }
@@ -444,15 +530,20 @@ int tui_main(int argc, char **argv)
     if (why) {
         fprintf(stderr, "cablab tui: %s\n", why);
         child_stop(&t.child, 0);
-        watch_free(t.watch);
-        return rc ? rc : EXIT_INPUT;
+        rc = rc ? rc : EXIT_INPUT;
+    } else {
+        take_snapshot(&t, worker_now());
+        child_watch(&t.child, t.watch, t.path);
+        run(&t);
+        endwin();
+        child_stop(&t.child, QUIT_WAIT_S);
+        rc = EXIT_OK;
     }
-    take_snapshot(&t, worker_now());
-    child_watch(&t.child, t.watch, t.path);
-    run(&t);
-    endwin();
-    child_stop(&t.child, QUIT_WAIT_S);
+    /* the terminal is the user's again: what the children said, marked as theirs */
+    errlog_drain(&t.errlog);
+    errlog_dump(&t.errlog, stderr, "cablab tui: simulation child: ");
+    errlog_close(&t.errlog);
     view_free(&t.view);
     watch_free(t.watch);
-    return EXIT_OK;
+    return rc;
 }

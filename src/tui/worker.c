@@ -17,12 +17,18 @@
  * that the screen can say what a worker that does not answer is stuck in;
  * the lane whose controller runs is on the contained process's board
  * (contain.h), where the run pipeline puts it.
+ *
+ * Every command that changes the simulation goes into the journal with
+ * the steps done since t = 0 (worker.h); a worker that replays one takes
+ * no command from the pipe until the replay is over, so that what it
+ * journals again is the same list.
  */
 #include "worker.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <poll.h>
 #include <stdio.h>
 #include <string.h>
@@ -55,6 +61,10 @@ typedef struct Worker {
     int paused;
     double factor;
     double stepped;              /* simulated seconds stepped, never reset */
+    long long steps;             /* steps since t = 0, for the journal */
+    const WorkerJournal *replay; /* the journal being replayed, NULL when live */
+    int next;                    /* its next entry */
+    double replay_to;            /* the replay lasts until this simulated time [s] */
     unsigned gen, note_gen, print_gen;
     char note[256];
     int changed;                 /* something to publish */
@@ -86,17 +96,49 @@ static void note(Worker *w, const char *msg)
     w->note_gen++;
 }
 
-/* The screen's terminal and descriptors are not the worker's: its output
- * goes nowhere (stdin, stdout and stderr become /dev/null, opened for
- * reading as the filter allows, so writes fail) and it keeps only fd. */
-static void drop_descriptors(int fd)
+/* The screen's terminal and descriptors are not the worker's: it keeps
+ * only fd, stdin and stdout become /dev/null (opened for reading as the
+ * filter allows, so writes fail) and stderr err, the screen's pipe (or
+ * /dev/null too when err is -1).  The filter allows dup, not dup2: each
+ * dup takes the lowest free descriptor, 0, 1, then 2. */
+static void drop_descriptors(int fd, int err)
 {
-    int null = open("/dev/null", O_RDONLY);
     for (int i = 0; i < CLOSE_FDS_BELOW; i++)
-        if (i != fd && i != null) close(i);
+        if (i != fd && i != err) close(i);
+    int null = open("/dev/null", O_RDONLY);
     if (null < 0) return;
-    for (int i = 0; i < 3; i++) dup(null);    /* the lowest free: 0, 1, 2 */
-    close(null);
+    dup(null);
+    dup(err >= 0 ? err : null);
+    if (err >= 0) close(err);
+}
+
+/* ---- the journal (worker.h) ---------------------------------------------- */
+
+static void journal_add(Worker *w, WorkerCmd cmd, int arg)
+{
+    WorkerJournal *j = &w->sh->journal;
+    if (j->n < 0) return;
+    if (j->n == WORKER_JOURNAL) {
+        j->n = -1;
+        return;
+    }
+    j->e[j->n] = (WorkerEntry){ (int)cmd, arg, w->steps };
+    atomic_thread_fence(memory_order_release);    /* a worker that dies here leaves the count as it was */
+    j->n++;
+}
+
+/* The simulation is at t = 0: a journal begins, from the road the keys
+ * set and the lanes switched off. */
+static void journal_begin(Worker *w)
+{
+    WorkerJournal *j = &w->sh->journal;
+    Session *s = &w->session;
+    j->n = 0;
+    j->cls = s->cls;
+    j->speed = s->speed;
+    w->steps = 0;
+    for (int l = 0; l < sim_nlanes(s->sim); l++)
+        if (!sim_lane(s->sim, l)->enabled) journal_add(w, WORKER_TOGGLE_LANE, l);
 }
 
 static void publish_files(Worker *w)
@@ -122,6 +164,7 @@ static void publish(Worker *w)
     p->speed = s->speed;
     p->cls = s->cls;
     session_road_label(s, p->road, sizeof p->road);
+    p->replaying = w->replay != NULL;
     p->nlanes = sim_nlanes(sim);
     p->passive = sim_passive_lane(sim);
     const SimFault *fault = NULL;
@@ -130,6 +173,7 @@ static void publish(Worker *w)
         SnapLane *sl = &p->lane[l];
         snprintf(sl->name, sizeof sl->name, "%s", lane->ctrl->name);
         sl->enabled = lane->enabled;
+        sl->fallback = lane->fallback;
         sl->since = lane->since;
         metrics_result(&lane->metrics, &sl->rms);
         if (lane->nfaults && (!fault || lane->faults[lane->nfaults - 1].t >= fault->t))
@@ -167,7 +211,11 @@ static int class_step(const Session *s, int dir)
 static void reload(Worker *w)
 {
     set_task(w, WORKER_RELOADING);
-    session_reload(&w->session);
+    /* a reload that failed changed nothing: no entry */
+    if (session_reload(&w->session) == 0) {
+        if (w->session.reloaded == RUN_RELOAD_RESTARTED) journal_begin(w);
+        else journal_add(w, WORKER_RELOAD, 0);
+    }
     /* what this load read, whether or not it succeeded: a file that an
      * error came from must be watched so that fixing it recovers */
     publish_files(w);
@@ -192,11 +240,17 @@ static void command(Worker *w, const WorkerMsg *m)
         break;
     case WORKER_RESTART:
         set_task(w, WORKER_RESTARTING);
-        if (session_restart(s)) note(w, sim_error(s->sim));
-        else w->debt = 0;
+        if (session_restart(s)) {
+            note(w, sim_error(s->sim));
+            w->sh->journal.n = -1;      /* half restarted: nothing to replay from */
+        } else {
+            w->debt = 0;
+            journal_begin(w);
+        }
         break;
     case WORKER_RELOAD: reload(w); break;
     }
+    if (m->cmd >= WORKER_CLASS_UP && m->cmd <= WORKER_TOGGLE_LANE) journal_add(w, (WorkerCmd)m->cmd, m->arg);
     w->changed = w->urgent = 1;
     set_task(w, WORKER_IDLE);
 }
@@ -214,16 +268,37 @@ static int take_commands(Worker *w)
     }
 }
 
+/* Applies the journal's entries due before the next step.  1 while the
+ * replay goes on; at its end the worker is live, owing nothing. */
+static int replay_step(Worker *w)
+{
+    const WorkerJournal *j = w->replay;
+    Session *s = &w->session;
+    int applied = 0;
+    for (; w->next < j->n && j->e[w->next].step <= w->steps; applied = 1) {
+        const WorkerEntry *e = &j->e[w->next++];
+        command(w, &(WorkerMsg){ e->cmd, e->arg, 0 });
+    }
+    if (applied) set_task(w, WORKER_STEPPING);
+    if (!s->diverged && (w->next < j->n || sim_time(s->sim) < w->replay_to)) return 1;
+    w->replay = NULL;
+    w->debt = 0;
+    w->urgent = 1;
+    return 0;
+}
+
 /* Steps what the wall clock asks, for at most WORKER_BATCH_S.  1 when
- * steps are still owed (or the factor is "max"): the next round comes at
- * once. */
+ * steps are still owed (or the factor is "max", or a replay runs): the
+ * next round comes at once. */
 static int step_batch(Worker *w)
 {
     Session *s = &w->session;
     double now = worker_now(), dt = sim_scenario(s->sim)->dt;
-    int running = !w->paused && !s->diverged;
+    /* a replay runs as fast as it can, paused or not */
+    double factor = w->replay ? 0 : w->factor;
+    int running = (w->replay || !w->paused) && !s->diverged;
     /* no debt across a pause: only time spent running is owed */
-    if (running && w->was_running && w->factor > 0) w->debt += (now - w->last) * w->factor;
+    if (running && w->was_running && factor > 0) w->debt += (now - w->last) * factor;
     w->last = now;
     w->was_running = running;
     if (!running) {
@@ -233,22 +308,24 @@ static int step_batch(Worker *w)
     }
     int owed = 0;
     set_task(w, WORKER_STEPPING);
-    while (w->factor <= 0 || w->debt >= dt) {
+    while (factor <= 0 || w->debt >= dt) {
         if (worker_now() - now > WORKER_BATCH_S) {
             owed = 1;
             break;
         }
+        if (w->replay && !replay_step(w)) break;
         if (session_step(s)) {          /* the session stays diverged until a restart */
             note(w, sim_error(s->sim));
             w->urgent = 1;
             break;
         }
-        if (w->factor > 0) w->debt -= dt;
+        if (factor > 0) w->debt -= dt;
         w->stepped += dt;
+        w->steps++;
         w->changed = 1;
     }
     set_task(w, WORKER_IDLE);
-    if (!owed || w->factor <= 0) {
+    if (!owed || factor <= 0) {
         w->behind_since = -1;
         return owed;
     }
@@ -288,6 +365,9 @@ static int open_session(Worker *w, const WorkerStart *ws)
         if (ws->cls >= 0 && ws->cls != w->session.cls) session_set_class(&w->session, ws->cls);
         session_set_speed(&w->session, ws->speed);
     }
+    journal_begin(w);
+    w->replay = ws->replay;
+    w->replay_to = ws->replay_to;
     publish_files(w);
     publish(w);
     set_task(w, WORKER_IDLE);
@@ -304,12 +384,13 @@ int worker_main(void *ud, void *shared)
     w.paused = ws->paused;
     w.factor = ws->factor;
     w.behind_since = -1;
-    drop_descriptors(w.fd);
+    drop_descriptors(w.fd, ws->err_fd);
     fcntl(w.fd, F_SETFL, O_NONBLOCK);
     int rc = open_session(&w, ws);
     if (rc) return rc;
     w.last = worker_now();
-    while (take_commands(&w) == 0) {
+    /* the commands that come during a replay wait in the pipe */
+    while (w.replay || take_commands(&w) == 0) {
         int owed = step_batch(&w);
         double now = worker_now();
         if (w.urgent || (w.changed && now - w.published >= PUBLISH_S)) publish(&w);

@@ -13,11 +13,24 @@
  * fork.  The worker publishes there what it is doing (task and since when,
  * for the "not responding" line), the result of its first load, the files
  * its last load read (the screen watches them: inotify is not for a
- * filtered process) and the snapshots of the frames (snap.h).  It reads
+ * filtered process), the snapshots of the frames (snap.h) and the journal
+ * of the commands that changed the simulation (below).  It reads
  * its commands from a pipe: WorkerMsg records, each written whole (smaller
  * than PIPE_BUF), so the screen writes them without blocking and never
  * waits for a worker that does not read.  The end of the pipe (the screen
- * closed it, or died) ends the worker.
+ * closed it, or died) ends the worker.  Its stderr is a pipe the screen
+ * reads (errlog.h); its stdin and stdout are /dev/null.
+ *
+ * The simulation is deterministic, so the journal is enough to bring a
+ * fresh worker to where one that died was: the commands that changed the
+ * simulation since it was last at t = 0 (its start, a restart, a reload
+ * that started it again), each with the number of steps before it, and
+ * the road the keys had set at t = 0.  A worker started with a journal
+ * (WorkerStart.replay) applies those commands at their steps, stepping as
+ * fast as it can and reading no command, until it is past replay_to; then
+ * it goes on as any other, the commands that came meanwhile first.  The
+ * screen does that when a worker died inside a controller's step, with
+ * that controller failing there (ScriptDoom), as `cablab run` does.
  *
  * Thread rules: the worker is its process's only thread.  The screen
  * writes nothing in WorkerShared and treats all of it as untrusted.
@@ -52,6 +65,22 @@ typedef struct WorkerMsg {
     double x;
 } WorkerMsg;
 
+/* Journal entries: a few a second of key presses for as long as the run
+ * was not restarted; one that needs more is not replayed. */
+#define WORKER_JOURNAL 512
+
+typedef struct WorkerEntry {
+    int cmd, arg;                /* a WorkerCmd that changes the simulation, and its argument */
+    long long step;              /* the steps since t = 0 before it */
+} WorkerEntry;
+
+typedef struct WorkerJournal {
+    int n;                       /* entries; -1 when more came than fit (no replay then) */
+    int cls;                     /* the road at t = 0: the class (-1: the scenario's G_q) */
+    double speed;                /* and the speed [m/s] */
+    WorkerEntry e[WORKER_JOURNAL];
+} WorkerJournal;
+
 /* What the worker is doing, for the "not responding" line. */
 typedef enum WorkerTask {
     WORKER_IDLE, WORKER_LOADING, WORKER_STEPPING, WORKER_RELOADING, WORKER_RESTARTING, WORKER_CLOSING,
@@ -74,6 +103,9 @@ typedef struct WorkerShared {
     char load_error[512];        /* and the message */
     atomic_uint files_seq;       /* seqlock.h, over files */
     WorkerFiles files;
+    /* Written by the worker alone, each entry before the count; read by
+     * the screen once the worker has ended. */
+    WorkerJournal journal;
     SnapBox snaps;
 } WorkerShared;
 
@@ -82,12 +114,18 @@ typedef struct WorkerStart {
     const char *path;            /* the scenario file */
     ScriptOpts opts;
     int cmd_fd;                  /* the read end of the command pipe */
+    int err_fd;                  /* becomes its stderr (a pipe the screen reads); -1: /dev/null */
     int paused;
     double factor;
     /* A fresh worker that replaces one keeps the road the keys had set:
      * keep_road 1, and the class (-1: the scenario's G_q) and speed. */
     int keep_road, cls;
     double speed;
+    /* NULL, or the journal of the worker this one replaces (above), the
+     * road at its t = 0 in keep_road, cls and speed, and the simulated
+     * time to replay to [s]. */
+    const WorkerJournal *replay;
+    double replay_to;
 } WorkerStart;
 
 double worker_now(void);
