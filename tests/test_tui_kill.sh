@@ -20,12 +20,7 @@
 . "$(dirname "$0")/tui_lib.sh"   # reads SOURCE_ROOT COMMAND... from the arguments
 
 four_lanes "$SRC"
-cat > "$TMP/builtin.lua" <<'LUA'
-return cablab.scenario {
-  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
-  controllers = { "passive", "pid", "fuzzy_pid" },
-}
-LUA
+scenario_on_a builtin.lua passive pid fuzzy_pid
 seccomp() { awk '/^Seccomp:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 one() { [ -n "$1" ] && [ "$(echo "$1" | grep -c .)" -eq 1 ]; }
 no_child() { [ -z "$(sim_pids)" ]; }
@@ -88,12 +83,7 @@ return cablab.controller {
   step = function(self) return 0, 0, 0, 0 end,
 }
 LUA
-cat > "$TMP/attack.lua.new" <<'LUA'
-return cablab.scenario {
-  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
-  controllers = { "passive", "hostile/init_hang.lua" },
-}
-LUA
+scenario_on_a attack.lua.new passive hostile/init_hang.lua
 mv "$TMP/attack.lua.new" "$TMP/attack.lua"
 check "a hanging init after a save: killed, the status line names the limit and the script" \
     wait_for "^ simulation child killed at t=[0-9.]+ s in [./]*hostile/init_hang\.lua: still running 1\.0 s past the" 15

@@ -43,12 +43,7 @@ return cablab.controller {
   end,
 }
 LUA
-cat > "$TMP/crash.lua" <<'LUA'
-return cablab.scenario {
-  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
-  controllers = { "passive", "late.lua", "plugins/skyhook.lua" },
-}
-LUA
+scenario_on_a crash.lua passive late.lua plugins/skyhook.lua
 fault='fault: late: \./late\.lua: killed: still running 1\.0 s past the time limit of its call \(its process was ended\); passive from t = 2\.00[0-9] s'
 
 start_tui 200 40 crash.lua
@@ -98,12 +93,7 @@ return cablab.controller {
   end,
 }
 LUA
-cat > "$TMP/exit.lua" <<'LUA'
-return cablab.scenario {
-  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },
-  controllers = { "passive", "bye.lua" },
-}
-LUA
+scenario_on_a exit.lua passive bye.lua
 start_tui 100 40 --trust exit.lua "2>stderr.txt"
 need "stderr: starts" wait_for "cab roll acceleration" 10
 check "stderr: the status line gives the child's newest line" \

@@ -49,6 +49,15 @@ return cablab.scenario {
 LUA
 }
 
+# scenario_on_a FILE CONTROLLER...: writes $TMP/FILE, a scenario of those
+# controllers on the class A road of four.lua.
+scenario_on_a() {
+    f=$1; shift
+    list=$(printf '"%s", ' "$@")
+    printf 'return cablab.scenario {\n  road = { kind = "iso8608", class = "A", speed = 10, seed = 1 },\n  controllers = { %s },\n}\n' \
+        "${list%, }" > "$TMP/$f"
+}
+
 # need WHAT COMMAND...: like check, but nothing after it makes sense without it.
 need() {
     check "$@"
