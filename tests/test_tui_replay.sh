@@ -13,10 +13,11 @@
 # r clears that: a fresh child from t = 0 runs the plugin again, which
 # hangs again and is replayed again.
 #
-# Then a trusted plugin that writes to stderr (an escape sequence and a
-# NUL among it) and exits: the status line gives its newest line, nothing
-# is replayed (it was not killed), and after q the real stderr has every
-# line, escaped and marked as the child's.
+# Then a trusted plugin that floods its stderr (5000 lines), writes three
+# more (an escape sequence and a NUL among them) and exits: the status
+# line gives its newest line, nothing is replayed (it was not killed), and
+# after q the real stderr has the last 4 KiB of it, the lines dropped
+# before counted exactly, each line escaped and marked as the child's.
 #
 # usage: test_tui_replay.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
 
@@ -85,6 +86,7 @@ return cablab.controller {
   name = "bye",
   step = function(self, s)
     if s.t > 1 then
+      io.stderr:write(("flood\n"):rep(5000))
       io.stderr:write("bye: first line\n\27[31mred\0nul\n")
       io.stderr:write("bye: the plugin leaves at t > 1 s\n")
       os.exit(7)
@@ -108,6 +110,16 @@ check "stderr: the real stderr has the child's lines, marked" \
 check "stderr: escaped (the escape sequence, the NUL)" \
     grep -qF 'cablab tui: simulation child: \27[31mred\0nul' "$err"
 check "stderr: no raw control byte" [ "$(tr -d '\n' < "$err" | tr -d '[:print:]' | wc -c)" -eq 0 ]
-check "stderr: in order, three lines" [ "$(grep -c '^cablab tui: simulation child: ' "$err")" -eq 3 ]
+cat > "$TMP/last3" <<'EOF'
+cablab tui: simulation child: bye: first line
+cablab tui: simulation child: \27[31mred\0nul
+cablab tui: simulation child: bye: the plugin leaves at t > 1 s
+EOF
+tail -3 "$err" > "$TMP/tail3"
+check "stderr: the newest three lines last, in order" cmp -s "$TMP/last3" "$TMP/tail3"
+dropped=$(sed -n 's/^cablab tui: simulation child: (\([0-9]*\) earlier lines dropped)$/\1/p' "$err")
+kept=$(grep -c '^cablab tui: simulation child: flood$' "$err")
+check "stderr: the flood bounded ($kept lines kept of 5000)" [ "$kept" -gt 0 -a "$kept" -lt 700 ]
+check "stderr: the rest counted ($dropped dropped)" [ "$((${dropped:-0} + kept))" -eq 5000 ]
 
 finish

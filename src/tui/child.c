@@ -5,7 +5,8 @@
  * CPU time of --max-cpu, the Lua cap plus the simulation's address space)
  * unless the scripts are trusted, and supervised by contain_poll from the
  * screen's own loop.  Everything it writes in shared memory is read as
- * untrusted: through snap_read's checks, or ended and escaped here.
+ * untrusted: through snap_read's checks, or ended and escaped here, or
+ * checked here entry by entry (the journal).
  */
 #include "child.h"
 

@@ -6,7 +6,8 @@
  * script does, this process goes on reading keys, handling signals and
  * drawing; it never waits for the child.  Each time round it
  *   1. supervises the child (child_poll): one past its limits is killed,
- *      one that ended is noted with how;
+ *      one that ended is noted with how (and replayed, below); drains
+ *      the children's stderr;
  *   2. reloads, once the watched files have been quiet for DEBOUNCE_S: a
  *      command to a live child, a fresh child in place of a dead or stuck
  *      one;

@@ -50,7 +50,7 @@
 #define PUBLISH_S 0.02
 /* Commands taken from the pipe in one read. */
 #define READ_MSGS 32
-/* Descriptors below this are closed at start, all but the pipe: the
+/* Descriptors below this are closed at start, all but the two pipes: the
  * worker needs none of the screen's (the terminal, the file watch). */
 #define CLOSE_FDS_BELOW 1024
 

@@ -50,6 +50,9 @@
 #define WORKER_MAX_FILES 64
 #define WORKER_PATH 1024
 
+/* CLASS_UP to TOGGLE_LANE change the simulation and go into the journal
+ * as they are, RELOAD when it succeeded without starting the run again
+ * (RESTART and such a reload begin a new journal). */
 typedef enum WorkerCmd {
     WORKER_RUN,                  /* arg: paused; x: the speed factor, <= 0 as fast as possible */
     WORKER_CLASS_UP, WORKER_CLASS_DOWN,
