@@ -3,15 +3,15 @@
 # with it, and what the child says on its stderr.
 #
 # A step that hangs in C once t passes 2 s (string comparisons no
-# instruction budget sees), beside passive and skyhook lanes, after keys
-# that changed the road: the supervisor kills the child, and without any
-# key a fresh one replays the run to there, the keys included, with that
-# controller failing, so its lane shows the fault (passive from t =
-# 2.00x s, "!" in the table) and the run goes on: the road is the one the
-# keys set, the simulated time passes the crash, the figures move, the
-# keys work again.
-# r clears that: a fresh child from t = 0 runs the plugin again, which
-# hangs again and is replayed again.
+# instruction budget sees), beside passive and skyhook lanes: the
+# supervisor kills the child, and without any key a fresh one replays the
+# run to there with that controller failing, so its lane shows the fault
+# (passive from t = 2.00x s, "!" in the table) and the run goes on: the
+# simulated time passes the crash, the figures move, and paused, every
+# lane's figures are those of `cablab run` of the same length (which
+# tries again with the lane passive from the same step); the keys work
+# again.  r clears the doom: a fresh child from t = 0 runs the plugin
+# again; a road key then, before the hang, is replayed at its time.
 #
 # Then a trusted plugin that floods its stderr (5000 lines), writes three
 # more (an escape sequence and a NUL among them) and exits: the status
@@ -27,6 +27,7 @@ seccomp() { awk '/^Seccomp:/ { print $2 }' "/proc/$1/status" 2>/dev/null; }
 one() { [ -n "$1" ] && [ "$(echo "$1" | grep -c .)" -eq 1 ]; }
 heave_row() { screen | grep '^ heave'; }
 no_alert() { screen | head -1 | grep -q '^ cablab  crash.lua'; }
+near() { awk -v a="$1" -v b="$2" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(b > 0 && d <= 0.01 * b) }'; }
 
 mkdir -p "$TMP/plugins"
 cp "$SRC/plugins/skyhook.lua" "$TMP/plugins/"
@@ -40,7 +41,8 @@ return cablab.controller {
       local x = ("\0"):rep(2^24)
       while true do local _ = x < x or x < x or x < x or x < x end
     end
-    return 0, 0, 0, 0
+    local u = -4000 * s.cab_vel.heave     -- a figure of its own until then
+    return u, u, u, u
   end,
 }
 LUA
@@ -51,15 +53,9 @@ start_tui 200 40 crash.lua
 need "starts" wait_for "cab roll acceleration" 10
 first=$(sim_pids)
 need "one simulation child ($first)" one "$first"
-keys Space c ']'
-check "the keys change the road (class B, 11 m/s)" wait_for "road B  11\.0 m/s" 5
-t0=$(sim_t)
-need "and that before the hang (t = $t0 s)" less "${t0:-9}" 2
-keys Space
 check "the hang is seen" wait_for "simulation not responding: lane 2 late, step" 10
 need "replayed without the plugin: the lane's fault, passive from the crash" wait_for "$fault" 30
 check "the table marks the lane" wait_for "2 late !" 2
-check "the replay applied the keys at their time: the road is still B at 11 m/s" wait_for "road B  11\.0 m/s" 5
 second=$(sim_pids)
 check "a fresh child ($second, the first $first)" [ "$second" != "$first" ]
 check "one child, contained (seccomp mode $(seccomp "$second"))" [ "$(seccomp "$second")" = 2 ]
@@ -69,14 +65,35 @@ row=$(heave_row)
 t1=$(sim_t)
 check "and further" until_t "$(awk -v t="${t1:-0}" 'BEGIN { print t + 1 }')" 30
 check "the figures move on (was: $row)" [ "$(heave_row)" != "$row" ]
+keys Space
+sleep 0.5
+t=$(sim_t)
+screen > "$TMP/screen"
+need "paused at a time ($t)" [ -n "$t" ]
+${TUI% tui} run "$TMP/crash.lua" --set duration="$t" > "$TMP/headless" 2>/dev/null
+for row in heave pitch; do
+    for col in 1 2 3; do
+        tui=$(grep -E "^ *$row " "$TMP/screen" | head -1 | tr ' ' '\n' | grep -E '^[0-9]+\.[0-9]+$' | sed -n "${col}p")
+        ref=$(grep -E "^$row rms" "$TMP/headless" | tr ' ' '\n' | grep -E '^[0-9]+\.[0-9]+$' | sed -n "${col}p")
+        check "$row RMS of lane $col at t = $t s: TUI $tui, cablab run $ref (1 %)" near "$tui" "$ref"
+    done
+done
+keys Space ']'
+check "the keys work again (] to 11 m/s)" wait_for "road A  11\.0 m/s" 5
 check "the lane is still marked" wait_for "2 late !" 1
-keys ']'
-check "the keys work again (] to 12 m/s)" wait_for "road B  12\.0 m/s" 5
 keys r
-check "r: the dooms are cleared, the plugin runs again" wait_gone "2 late !" 10
+check "r: the dooms are cleared" wait_gone "2 late !" 10
 check "r: back from t = 0" wait_for " t 0\.[0-9]+ s " 10
+keys Space c
+check "r: a key changes the road (class B)" wait_for "road B  11\.0 m/s" 5
+t0=$(sim_t)
+need "and that before the hang (t = $t0 s)" less "${t0:-9}" 2
+from=$(screen | grep -o 'RMS from t=[0-9.]* s')
+keys Space
 check "r: the plugin runs past 2 s again, and hangs" wait_for "simulation not responding: lane 2 late, step" 15
-check "r: it hangs again and is replayed again" wait_for "$fault" 40
+check "r: it is replayed again" wait_for "$fault" 40
+check "the replay applied the key at its time: the road is still B" wait_for "road B  11\.0 m/s" 5
+check "with the figures counting from the key, as before (${from:-no header})" wait_for "${from:-no header}" 2
 keys q
 check "q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 
