@@ -3,6 +3,14 @@
  * machine, measured, not assumed.
  *
  *   model steps per second   one passive truck, RK4 at dt
+ *   model, old path          the same truck with the work the step did
+ *                            before the element forces were shared (the
+ *                            metrics' and the next sensors' passes over
+ *                            the elements, a sensor view for the passive
+ *                            lane) done again after each step, against the
+ *                            shipped step in the same rounds, CPU time; and
+ *                            that work timed alone, whose share of the old
+ *                            step predicts the ratio
  *   real-time factor         simulated / wall time, one controller per run
  *   MPC QP                   median, 99th percentile and max warm solve
  *                            time (wall time), iterations, from an MPC run
@@ -19,6 +27,7 @@
  *   resident memory          peak RSS of this process
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,7 +38,9 @@
 #include "builtin.h"
 #include "cli.h"
 #include "contain.h"
+#include "element.h"
 #include "json.h"
+#include "model.h"
 #include "mpc.h"
 #include "report.h"
 #include "run.h"
@@ -47,6 +58,11 @@
 #define TARGET_FAST_RATIO 2.0
 #define TARGET_FOUR_S 2.0
 #define TARGET_RSS_MB 50.0
+/* The model's old path against today's: rounds of a passive run each, long
+ * enough (100 000 steps) that a round is tenths of a second of CPU. */
+#define MODEL_ROUNDS 5
+#define MODEL_RUN_S 100.0
+#define MODEL_REPEAT_CALLS 200000     /* timings of the repeated work alone */
 #define COST_PLUGIN "plugins/skyhook.lua"
 #define COST_PLUGIN_S 60.0            /* simulated seconds of the plugin alone */
 #define COST_REPEATS 3                /* runs of each kind; the median is kept */
@@ -55,9 +71,10 @@
 static const char usage[] =
     "usage: cablab bench [--json] [--scenario FILE]\n"
     "\n"
-    "Measures on this machine: model steps per second, the real-time factor of\n"
-    "each controller of the scenario (default scenarios/paper_class_a.lua), the\n"
-    "MPC's QP solve time (median, 99th percentile and max of the warm-started\n"
+    "Measures on this machine: model steps per second (and against the old path,\n"
+    "which evaluated the element forces three times a step), the real-time\n"
+    "factor of each controller of the scenario (default scenarios/paper_class_a.lua),\n"
+    "the MPC's QP solve time (median, 99th percentile and max of the warm-started\n"
     "solves, wall time) and iterations, the time of a whole MPC sample and of\n"
     "its QP at horizons 10, 20, 40 and 80, the sample as shipped against the\n"
     "MPC's old path (mpc.fast=false mpc.relinearise=1) and their ratio, a 60 s run of\n"
@@ -110,6 +127,25 @@ typedef struct FastPath {
 } FastPath;
 #define NSWEEP (int)(sizeof sweep_horizons / sizeof *sweep_horizons)
 
+/* The passive truck's step as shipped and on the old path, CPU time. */
+typedef struct ModelPath {
+    double step_ns, old_step_ns;   /* a lane-step, medians over the rounds */
+    double repeat_ns;              /* the old path's repeated work alone */
+    double ratio;                  /* median of old / shipped over the rounds */
+    double share;                  /* repeat_ns / old_step_ns */
+    double predicted;              /* the ratio that share predicts, 1 / (1 - share) */
+} ModelPath;
+
+/* ModelPath's JSON object ("model_path"): its fields as named there. */
+static const struct {
+    const char *key;
+    size_t off;
+} model_path_json[] = {
+    { "step_ns", offsetof(ModelPath, step_ns) },        { "old_step_ns", offsetof(ModelPath, old_step_ns) },
+    { "repeat_ns", offsetof(ModelPath, repeat_ns) },    { "steps_ratio", offsetof(ModelPath, ratio) },
+    { "repeat_share", offsetof(ModelPath, share) },     { "predicted_ratio", offsetof(ModelPath, predicted) },
+};
+
 /* Runs the scenario for `seconds` with the given controllers; wall time out. */
 static int timed_run(Run *r, const char *const *names, int n, double seconds, double *wall, char *err,
                      size_t errlen)
@@ -128,6 +164,86 @@ static int timed_run(Run *r, const char *const *names, int n, double seconds, do
     *wall = wall_s() - t0;
     if (rc) snprintf(err, errlen, "%s", sim_error(run_sim(r)));
     return rc;
+}
+
+/* CPU time of this thread [s]: a neighbour's load on a shared machine
+ * does not count, as the wall time would. */
+static double thread_cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* What keeps the repeated work from being optimised away. */
+static volatile double model_sink;
+
+/* The work each lane-step did on the old path beyond today's, on lane 0:
+ * the metrics' pass over the element deflections, and the next step's
+ * sensor view (which passive got too) with its two passes (travel, rate)
+ * and four mount dampers.  Today all of it reads Lane.forces, which the
+ * step's one model_deriv filled. */
+static int old_path_row(void *ud, Sim *sim)
+{
+    (void)ud;
+    const Model *m = sim_model(sim);
+    const Lane *l = sim_lane(sim, 0);
+    static const double no_road[NWHEEL];
+    double defl[NELEM], rate[NELEM], sum = 0;
+    Sensors s;
+    sim_sensors(sim, l, &s);
+    model_deflections(m, l->x, s.road, defl);           /* feed_metrics */
+    sum += defl[E_MOUNT];
+    model_deflections(m, l->x, s.road, defl);           /* sim_sensors: travel */
+    model_deflections(m, l->x + NQ, no_road, rate);     /* sim_sensors: rate */
+    for (int i = 0; i < NMOUNT; i++) sum += defl[E_MOUNT + i] + damper_force(&m->damper[E_MOUNT + i], rate[E_MOUNT + i]);
+    model_sink = sum + s.band_hi[0];
+    return 0;
+}
+
+/* The shipped path's row: a call that does nothing, so that both paths
+ * pay for the call of a row. */
+static int shipped_row(void *ud, Sim *sim)
+{
+    (void)ud;
+    (void)sim;
+    return 0;
+}
+
+/* The passive truck on both paths, MODEL_ROUNDS rounds in turn, then the
+ * repeated work alone on the last state. */
+static int model_path(Run *r, ModelPath *mp, char *err, size_t errlen)
+{
+    const char *passive[] = { "passive" };
+    RunRow rows[2] = { shipped_row, old_path_row };
+    double ns[2][MODEL_ROUNDS], ratio[MODEL_ROUNDS];
+    Scenario *scn = run_scenario(r);
+    double steps = MODEL_RUN_S / scn->dt;
+    for (int k = 0; k < 2 * MODEL_ROUNDS; k++) {
+        int old = k % 2, rc;
+        if (isatty(STDERR_FILENO))
+            fprintf(stderr, "\rcablab bench: %g s of passive, the %s path          ", MODEL_RUN_S, old ? "old" : "shipped");
+        scn->ncontrollers = 0;
+        scn->duration = MODEL_RUN_S;
+        if (scenario_add_controller(scn, passive[0], err, errlen)) return EXIT_INPUT;
+        if ((rc = run_rebuild(r, err, errlen))) return rc;
+        run_set_progress(r, 0);
+        double t0 = thread_cpu_s();
+        rc = run_to_end(r, rows[old], NULL);
+        ns[old][k / 2] = (thread_cpu_s() - t0) / steps * 1e9;
+        run_set_progress(r, 1);
+        if (rc) return snprintf(err, errlen, "%s", sim_error(run_sim(r))), rc;
+        if (old) ratio[k / 2] = ns[1][k / 2] / ns[0][k / 2];
+    }
+    double t0 = thread_cpu_s();
+    for (int i = 0; i < MODEL_REPEAT_CALLS; i++) old_path_row(NULL, run_sim(r));
+    mp->repeat_ns = (thread_cpu_s() - t0) / MODEL_REPEAT_CALLS * 1e9;
+    mp->step_ns = median(ns[0], MODEL_ROUNDS);
+    mp->old_step_ns = median(ns[1], MODEL_ROUNDS);
+    mp->ratio = median(ratio, MODEL_ROUNDS);
+    mp->share = mp->repeat_ns / mp->old_step_ns;
+    mp->predicted = 1.0 / (1.0 - mp->share);
+    return 0;
 }
 
 /* The variants of FastPath, in the order each round runs them. */
@@ -280,6 +396,7 @@ int cmd_bench(int argc, char **argv)
     Result res[SCENARIO_MAX_CTRL];
     MpcStats qp = { 0 }, sweep[NSWEEP];
     FastPath fp = { 0 };
+    ModelPath mp;
     double wall, four_s = 0, steps_per_s = 0;
 
     if ((rc = cli_parse("bench", usage, options, argc, argv, &a))) return rc == CLI_HELPED ? EXIT_OK : rc;
@@ -299,6 +416,7 @@ int cmd_bench(int argc, char **argv)
     const char *passive[] = { "passive" };
     if ((rc = timed_run(run, passive, 1, BENCH_RUN_S, &wall, err, sizeof err))) goto fail;
     steps_per_s = BENCH_RUN_S / listed.dt / wall;
+    if ((rc = model_path(run, &mp, err, sizeof err))) goto fail;
 
     for (int i = 0; i < listed.ncontrollers; i++) {
         const char *name[] = { listed.controllers[i] };
@@ -356,6 +474,11 @@ int cmd_bench(int argc, char **argv)
         json_kstr(&j, "cablab", CABLAB_VERSION);
         json_kstr(&j, "scenario", scenario);
         json_knum(&j, "model_steps_per_s", steps_per_s);
+        json_key(&j, "model_path");
+        json_object(&j);
+        for (size_t i = 0; i < sizeof model_path_json / sizeof *model_path_json; i++)
+            json_knum(&j, model_path_json[i].key, *(const double *)((const char *)&mp + model_path_json[i].off));
+        json_end(&j);
         if (q >= 0) sim_lane(sim, q)->ctrl->ops->emit(sim_lane(sim, q)->ctrl, &e);
         json_key(&j, "controllers");
         json_array(&j);
@@ -423,6 +546,11 @@ int cmd_bench(int argc, char **argv)
         printf("cablab bench on %s\n\n", scenario);
         printf("model                    %.0f steps/s (dt %g s: x%.0f real time)\n", steps_per_s, listed.dt,
                steps_per_s * listed.dt);
+        printf("model, old path          %.0f ns a lane-step shipped, %.0f ns with the old path's repeated\n"
+               "                         evaluations (the metrics' and the next sensors' passes over the\n"
+               "                         elements, a sensor view for passive), CPU time: steps/s x%.3f;\n"
+               "                         that work alone %.0f ns, %.1f %% of the old step: predicts x%.3f\n",
+               mp.step_ns, mp.old_step_ns, mp.ratio, mp.repeat_ns, 100 * mp.share, mp.predicted);
         for (int i = 0; i < nres; i++)
             printf("%-24s x%-8.1f real time, %.2f us per step\n", res[i].name, res[i].rtf, res[i].step_us);
         printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us (target < %.0f),\n"
