@@ -120,7 +120,7 @@ static const struct { const char *file, *text, *want; double t_fault; } broken[]
                   "  while s.t >= 0.5 do end\n  return 0, 0, 0, 0 end }\n",
       "instruction budget exceeded (2000000 per call", 0.5 },
     { "hog.lua", "return cablab.controller{ init = function(self) self.t = {} end, step = function(self, s)\n"
-                 "  while s.t >= 0.5 do self.t[#self.t + 1] = string.rep('x', 10000) .. #self.t end\n  return 0, 0, 0, 0 end }\n",
+                 "  while s.t >= 0.5 do self.t[#self.t + 1] = string.rep('x', 1 << 20) .. #self.t end\n  return 0, 0, 0, 0 end }\n",
       "hog.lua: memory limit exceeded (32 MiB", 0.5 },
 };
 #define NBROKEN (int)(sizeof broken / sizeof broken[0])
