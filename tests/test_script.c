@@ -89,6 +89,19 @@ int main(void)
     /* a plain table has no call to name: the field's own line, from the top */
     expect("plain_bad.lua", "return {\n  duration = 3,\n  road = { speed = 99 } }\n", 2, "plain_bad.lua:3: road.speed",
            NULL);
+    /* the line comes from Lua's line events, not from the text: a comment
+     * that reads like the field, a value a helper writes over, a table a
+     * loop fills, a field a module's function writes */
+    expect("comment.lua", "-- road = { speed = 5 } is what most use\nreturn {\n  road = {\n    class = 'A',\n"
+           "    speed = -3 } }\n", 2, "comment.lua:5: road.speed", NULL);
+    expect("helper.lua", "local base = { class = 'A', speed = 10 }\nlocal function slow(r)\n  r.speed = -1\n"
+           "  return r\nend\nreturn { road = slow(base) }\n", 2, "helper.lua:3: road.speed: -1", NULL);
+    expect("loop.lua", "local v = {}\nfor _, k in ipairs { 'cab_mass', 'frame_mass' } do\n  v[k] = 2000\nend\n"
+           "v.cab_masss = 1\nreturn { vehicle = v }\n", 2, "loop.lua:5: unknown field vehicle.cab_masss", NULL);
+    tl_write("roadmod.lua", "local M = {}\nfunction M.road(v)\n  local r = { class = 'B' }\n  r.speed = v\n"
+             "  return r\nend\nreturn M\n");
+    expect("usemod2.lua", "local m = require 'roadmod'\nreturn cablab.scenario {\n  road = m.road(-2),\n}\n", 2,
+           "roadmod.lua:4: road.speed: -2", NULL);
 
     /* plugin parameters: from the scenario, from --set, checked against the plugin */
     rc = script_load_scenario(s, tl_write("params.lua",

@@ -21,6 +21,7 @@
 
 #include "emit.h"
 #include "lfields.h"
+#include "linemap.h"
 #include "linear.h"
 #include "loader.h"
 #include "luactrl.h"
@@ -45,6 +46,7 @@ static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *w
         lua_pop(L, 1);
         return;
     }
+    linemap_at(L, idx, "controllers", "controllers");
     if (!lua_istable(L, -1))
         lfields_field_error(L, where, "controllers", "controllers: expects a list of names, got %s",
                             luaL_typename(L, -1));
@@ -98,6 +100,7 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         if (lua_type(L, -2) != LUA_TSTRING)
             lfields_input_error(L, where, "scenario: unexpected list entry (fields are name = value)");
         const char *key = lua_tostring(L, -2);
+        linemap_at(L, idx, key, key);
         const ScenarioSection *sec = scenario_section(key);
         int vehicle = sec && sec->fields == params_fields;
         if (vehicle && lua_type(L, -1) == LUA_TSTRING) {   /* vehicle = "NAME": a named set */
@@ -120,7 +123,10 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         }
     }
     for (const Field *f = scenario_section("")->fields; f->name; f++) {
-        if (lua_getfield(L, idx, f->name) != LUA_TNIL) lfields_set(L, f, scn, -1, "", where);
+        if (lua_getfield(L, idx, f->name) != LUA_TNIL) {
+            linemap_at(L, idx, f->name, f->name);
+            lfields_set(L, f, scn, -1, "", where);
+        }
         lua_pop(L, 1);
     }
     if (scenario_check(scn, err, sizeof err)) lfields_input_error(L, where, "%s", err);

@@ -12,15 +12,14 @@
  */
 #include "lfields.h"
 
-#include <ctype.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <lauxlib.h>
 
+#include "linemap.h"
 #include "sandbox.h"
 #include "script_state.h"
 #include "vehicle_set.h"
@@ -53,90 +52,13 @@ void lfields_open(lua_State *L)
     lua_pop(L, 1);
 }
 
-/* Longest source line the key search reads; longer ones are skipped. */
-#define KEY_LINE_MAX 1024
-
-/* Where `text` assigns `key` ("key =", not "key ==" nor "other_key ="),
- * or NULL. */
-static const char *find_assign(const char *text, const char *key, size_t klen)
+/* Where the field named path was written, when the record of the load
+ * has it (linemap.h); else where, the line of the call.  A place "--set"
+ * is the command line's, whatever a file wrote there. */
+static const char *field_where(lua_State *L, const char *where, const char *path)
 {
-    for (const char *p = strstr(text, key); p; p = strstr(p + 1, key)) {
-        int starts = p == text || !(isalnum((unsigned char)p[-1]) || p[-1] == '_');
-        const char *q = p + klen;
-        while (*q == ' ' || *q == '\t') q++;
-        if (starts && q[0] == '=' && q[1] != '=') return p;
-    }
-    return NULL;
-}
-
-/* The source file of a "file:N:" where, opened to read its lines: only a
- * file this Script loaded itself (a chunk name is the script's to choose:
- * "=/dev/zero", "@/etc/passwd"), and then only as a regular file, without
- * blocking and of bounded size.  NULL when it is none of those. */
-static FILE *open_loaded_source(lua_State *L, const char *file)
-{
-    Script *s = script_of(L);
-    const char *why;
-    for (int i = 0; i < s->nfiles; i++) {
-        if (strcmp(s->files[i], file) != 0) continue;
-        int fd = sandbox_open_source(file, 0, &why);
-        FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
-        if (fd >= 0 && !f) close(fd);
-        return f;
-    }
-    return NULL;
-}
-
-/* A table constructor keeps no line numbers, so an error about field
- * "road.speed" of a table whose place is "file:12:" (where cablab.scenario
- * was called, from lua_getinfo) is moved to the line that writes it: from
- * line 12 on (from the top for a place "file:", a table the file returned
- * as it is), the first place assigning "road", then from there the first
- * assigning "speed".  When the file cannot be read or a key is not found
- * as written, where stays.  At most SANDBOX_MAX_SOURCE bytes are read (the
- * file may grow meanwhile). */
-static void refine_where(lua_State *L, const char *where, const char *path, char *out, size_t len)
-{
-    char file[256], line[KEY_LINE_MAX];
-    snprintf(out, len, "%s", where);
-    /* where is "file:N:", "file:N: " or "file:" */
-    const char *end = where + strlen(where);
-    while (end > where && end[-1] == ' ') end--;
-    if (end == where || end[-1] != ':') return;
-    const char *num = end - 1, *colon = end - 1;
-    while (num > where && num[-1] >= '0' && num[-1] <= '9') num--;
-    if (num < colon && num > where && num[-1] == ':') colon = num - 1;
-    long from = colon < end - 1 ? strtol(num, NULL, 10) : 1, lineno = 0, found = 0;
-    if (colon == where || (size_t)(colon - where) >= sizeof file) return;
-    memcpy(file, where, (size_t)(colon - where));
-    file[colon - where] = 0;
-    size_t read = 0;
-    FILE *f = open_loaded_source(L, file);
-    if (!f) return;
-    const char *key = path, *pos = NULL;   /* pos: where in `line` the search goes on */
-    while (*key) {
-        const char *dot = strchr(key, '.');
-        size_t klen = dot ? (size_t)(dot - key) : strlen(key);
-        char k[64];
-        if (klen == 0 || klen >= sizeof k) break;
-        memcpy(k, key, klen);
-        k[klen] = 0;
-        const char *hit = NULL;
-        while (!(hit = pos ? find_assign(pos, k, klen) : NULL)) {
-            if (read > SANDBOX_MAX_SOURCE || !fgets(line, sizeof line, f)) break;
-            read += strlen(line);
-            pos = ++lineno >= from ? line : NULL;
-        }
-        if (!hit) {
-            found = 0;
-            break;
-        }
-        found = lineno;
-        pos = hit + klen;
-        key = dot ? dot + 1 : key + klen;
-    }
-    fclose(f);
-    if (found && !*key) snprintf(out, len, "%s:%ld: ", file, found);
+    const char *line = strncmp(where, "--set", 5) != 0 ? linemap_where(L, path) : NULL;
+    return line ? line : where;
 }
 
 /* Raises "<where> <body>" as an input error. */
@@ -167,13 +89,12 @@ int lfields_input_error(lua_State *L, const char *where, const char *fmt, ...)
 
 int lfields_field_error(lua_State *L, const char *where, const char *path, const char *fmt, ...)
 {
-    char body[MSG_LEN], at[300];
+    char body[MSG_LEN];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(body, sizeof body, fmt, ap);
     va_end(ap);
-    refine_where(L, where, path, at, sizeof at);
-    return raise_input(L, at, body);
+    return raise_input(L, field_where(L, where, path), body);
 }
 
 int lfields_input_message(lua_State *L, int idx)
@@ -349,12 +270,13 @@ void lfields_fill(lua_State *L, int idx, const Field *fields, void *base, const 
         int skipped = 0;
         for (int i = 0; skip && skip[i] && !skipped; i++) skipped = strcmp(skip[i], key) == 0;
         if (skipped) continue;
+        char path[128];
+        snprintf(path, sizeof path, "%s%s", prefix, key);
+        linemap_at(L, idx, key, path);
         const Field *f = field_find(fields, key);
         if (!f) {
             FieldSuggest sg = { key, NULL, 0 };
             for (const Field *c = fields; c->name; c++) field_suggest(&sg, c->name);
-            char path[128];
-            snprintf(path, sizeof path, "%s%s", prefix, key);
             lfields_field_error(L, where, path, "unknown field %s%s%s%s%s", path, sg.best ? " (did you mean " : "",
                                 sg.best ? prefix : "", sg.best ? sg.best : "", sg.best ? "?)" : "");
         }
@@ -371,6 +293,7 @@ void lfields_to_vehicle(lua_State *L, int idx, Params *p, const Field *meta, voi
     idx = lua_absindex(L, idx);
     lfields_fill(L, idx, params_fields, p, "vehicle.", where, not_params);
     if (lua_getfield(L, idx, VEHICLE_SET_META) != LUA_TNIL && meta) {
+        linemap_at(L, idx, VEHICLE_SET_META, "vehicle." VEHICLE_SET_META);
         if (!lua_istable(L, -1))
             lfields_field_error(L, where, "vehicle." VEHICLE_SET_META, "vehicle.%s: expects a table of fields, got %s",
                                 VEHICLE_SET_META, luaL_typename(L, -1));

@@ -25,6 +25,7 @@
 
 #include "contain.h"
 #include "lfields.h"
+#include "linemap.h"
 #include "luactrl.h"
 #include "sandbox.h"
 #include "status.h"
@@ -53,12 +54,14 @@ int loader_protect(Script *s, lua_State *L, lua_CFunction f, void *ud, int arg, 
 {
     SandboxBudget saved = sandbox_budget_push(L, s->opts.load_budget, per);
     if (arg) arg = lua_absindex(L, arg);
+    linemap_begin(L);
     contain_publish_who(what);
     lua_pushcfunction(L, f);
     lua_pushlightuserdata(L, ud);
     if (arg) lua_pushvalue(L, arg);
     else lua_pushnil(L);
     int rc = lua_pcall(L, 2, 0, 0);
+    linemap_end(L);
     char msg[512];
     const char *fault = sandbox_fault(L);
     if (rc == LUA_ERRMEM) sandbox_errmem_message(L, what, msg, sizeof msg);
@@ -376,6 +379,7 @@ static void merge_params(lua_State *L, const CtrlCtx *c, int self)
             const char *key = lua_type(L, -2) == LUA_TSTRING ? lua_tostring(L, -2) : "?";
             char path[SCENARIO_CTRL_NAME + 128];
             snprintf(path, sizeof path, "%s.%s", c->stem, key);
+            linemap_at(L, -3, key, path);
             lua_pushvalue(L, -2);
             int t = lua_rawget(L, params);
             lua_pop(L, 1);

@@ -10,6 +10,7 @@ lua_src = files(
   'sandbox_lib.c',     # charged string and table functions
   'sandbox_match.c',   # charged pattern matching
   'sandbox_env.c',     # the environment of a sandboxed chunk
+  'linemap.c',         # the line each field of a table was written on
   'script_opts.c',     # a session's options
   'script_state.c',    # the Script behind a lua_State
   'lfields.c',         # tables to structs, input errors

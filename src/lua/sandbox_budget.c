@@ -76,6 +76,20 @@ static double call_time_s(const Sandbox *sb)
 
 static void sandbox_hook(lua_State *L, lua_Debug *ar);
 
+/* The events a thread's hook asks for: the ticks, and Lua's call, line and
+ * return events while someone watches them. */
+static int hook_mask(const Sandbox *sb)
+{
+    return LUA_MASKCOUNT | (sb->on_event ? LUA_MASKCALL | LUA_MASKLINE | LUA_MASKRET : 0);
+}
+
+void sandbox_watch(lua_State *L, void (*f)(lua_State *L, lua_Debug *ar))
+{
+    Sandbox *sb = sandbox_of(L);
+    sb->on_event = f;
+    lua_sethook(L, sandbox_hook, hook_mask(sb), lua_gethookcount(L));
+}
+
 /* Raises the current call's fault from now on: every tick of every
  * thread (the hook of this one fires at once) and every charged call. */
 static int raise_fault(lua_State *L, Sandbox *sb)
@@ -139,11 +153,17 @@ int sandbox_spent(const Sandbox *sb) { return sb->remaining <= 0 || now_s() > sb
 static void sandbox_hook(lua_State *L, lua_Debug *ar)
 {
     Sandbox *sb = sandbox_of(L);
+    if (ar->event != LUA_HOOKCOUNT) {
+        /* no tick: nothing is charged for a watcher's events */
+        if (!sb->on_event) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, lua_gethookcount(L));
+        else if (!sb->faulted) sb->on_event(L, ar);
+        return;
+    }
     int exhausted = lua_gethookcount(L) == 1;
     if (sb->faulted) raise_fault(L, sb);
     if (!exhausted) sb->remaining -= SANDBOX_TICK;
     if (!sandbox_spent(sb)) {
-        if (exhausted) lua_sethook(L, sandbox_hook, LUA_MASKCOUNT, SANDBOX_TICK);
+        if (exhausted) lua_sethook(L, sandbox_hook, hook_mask(sb), SANDBOX_TICK);
         return;
     }
     lua_getinfo(L, "Sl", ar);

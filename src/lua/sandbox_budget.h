@@ -38,6 +38,8 @@ typedef struct Sandbox {
      * back (may be NULL): a watchdog outside the state (contain.h) kills
      * a call that overstays it in C, where no hook can stop it. */
     void (*on_deadline)(double deadline);
+    /* Given Lua's call, line and return events while set (sandbox_watch). */
+    void (*on_event)(lua_State *L, lua_Debug *ar);
 } Sandbox;
 
 /* A budget saved by sandbox_budget_push, to be handed back to _pop. */
@@ -85,6 +87,12 @@ int sandbox_fail(lua_State *L, const char *msg);
  * when the script called the C function through pcall or another C
  * function, where luaL_where(L, 1) gives nothing. */
 void sandbox_where(lua_State *L);
+
+/* Hands Lua's call, line and return events of L's threads to f besides
+ * the count hook's ticks, from now on (f NULL: no more).  A thread that
+ * inherited the events drops them at its next one once f is NULL.  f runs
+ * inside the hook: it may raise errors (memory) but must not call Lua. */
+void sandbox_watch(lua_State *L, void (*f)(lua_State *L, lua_Debug *ar));
 
 /* Raises the current call's fault, if it has one: the first thing a host
  * function that does real work calls. */

@@ -19,6 +19,7 @@
 #include "contain.h"
 #include "lcablab.h"
 #include "lfields.h"
+#include "linemap.h"
 #include "loader.h"
 #include "luactrl.h"
 #include "sandbox.h"
@@ -36,6 +37,7 @@ static int init_protected(lua_State *L)
 {
     script_bind(L, lua_touserdata(L, 1));
     lfields_open(L);
+    linemap_open(L);
     luaopen_cablab(L);
     loader_set_module(L);
     return 0;
