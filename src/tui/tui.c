@@ -38,8 +38,8 @@
 
 #include <curses.h>
 #include <errno.h>
-#include <float.h>
 #include <fcntl.h>
+#include <float.h>
 #include <langinfo.h>
 #include <locale.h>
 #include <math.h>
