@@ -11,9 +11,10 @@
 # call's time limit, and a fresh one runs with that lane passive from
 # t = 0, the fault naming the limit and the script.  A save that makes a
 # plugin's init hang the same way is a death outside any step: the status
-# line names the script.  The child is the TUI's only
-# child process, and the contained one: seccomp filter mode 2 in
-# /proc/PID/status (0 with --trust, where it is only a process).
+# line names the script.  A plugin that hangs by the wall clock kills its
+# replay too: replayed once, then the status line.  The child is the
+# TUI's only child process, and the contained one: seccomp filter mode 2
+# in /proc/PID/status (0 with --trust, where it is only a process).
 #
 # usage: test_tui_kill.sh SOURCE_ROOT COMMAND...   (as test_tui.sh)
 
@@ -89,6 +90,33 @@ check "a hanging init after a save: killed, the status line names the limit and 
     wait_for "^ simulation child killed at t=[0-9.]+ s in [./]*hostile/init_hang\.lua: still running 1\.0 s past the" 15
 keys q
 check "a hanging step: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
+
+# A plugin that hangs by the wall clock, not the simulated time, kills
+# the replay too, earlier: it is replayed once per controller, so that
+# ends on the status line, and no further child is started.
+cat > "$TMP/wall.lua" <<LUA
+return cablab.controller {
+  name = "wall",
+  step = function(self, s)
+    if os.time() >= $(($(date +%s) + 2)) then
+      local x = ("\\0"):rep(2^24)
+      while true do local _ = x < x or x < x or x < x or x < x end
+    end
+    return 0, 0, 0, 0
+  end,
+}
+LUA
+scenario_on_a wall_clock.lua passive wall.lua
+start_tui 160 40 wall_clock.lua
+need "wall clock: starts" wait_for "cab roll acceleration" 10
+check "wall clock: replayed once" wait_for "^ replaying to t=[0-9.]+ s with wall passive from there: \./wall\.lua: killed" 20
+check "wall clock: the replay hangs too, and is killed: the status line names the script" \
+    wait_for "^ simulation child killed at t=0\.00 s in \./wall\.lua: still running 1\.0 s past the time limit of its call; r starts" 20
+sleep 2
+check "wall clock: two seconds later still so, no child" no_child
+check "wall clock: the status line too" wait_for "^ simulation child killed at t=0\.00 s in \./wall\.lua" 1
+keys q
+check "wall clock: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 
 # --trust: still a child process, without the filter
 start_tui 100 40 --trust four.lua
