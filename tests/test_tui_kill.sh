@@ -110,6 +110,7 @@ scenario_on_a wall_clock.lua passive wall.lua
 start_tui 160 40 wall_clock.lua
 need "wall clock: starts" wait_for "cab roll acceleration" 10
 check "wall clock: replayed once" wait_for "^ replaying to t=[0-9.]+ s with wall passive from there: \./wall\.lua: killed" 20
+check "wall clock: the replay does not respond" wait_for "^ simulation not responding: lane 2 wall, step" 5
 check "wall clock: the replay hangs too, and is killed: the status line names the script" \
     wait_for "^ simulation child killed at t=0\.00 s in \./wall\.lua: still running 1\.0 s past the time limit of its call; r starts" 20
 sleep 2

@@ -330,7 +330,8 @@ static void measure(Tui *t, double now)
 }
 
 /* The status line's alert, if any: the child is gone, or stuck in one
- * thing ("simulation not responding: lane 2 hang, step, for 3.1 s"). */
+ * thing ("simulation not responding: lane 2 hang, step, for 3.1 s"), or
+ * replaying its predecessor's run. */
 static void set_alert(Tui *t, double now)
 {
     static const char *const what[] = {
@@ -348,16 +349,16 @@ static void set_alert(Tui *t, double now)
         snprintf(v->alert, sizeof v->alert, "%.380s%s%.200s; r starts a fresh one", t->child.death, *t->words ? "; stderr: " : "",
                  t->words);
         v->alert_keys = "r restart  ? help  q quit  (the other keys need a running simulation)";
-    } else if (t->replay_to > 0) {
-        const ScriptDoom *d = &t->doom[t->ndoom - 1];
-        snprintf(v->alert, sizeof v->alert, "replaying to t=%.2f s with %s passive from there: %s", fmax(d->t, 0),
-                 d->ctrl, d->msg);
     } else if (task != WORKER_IDLE) {
         char who[96] = "";
         if (lane >= 0 && lane < s->nlanes) snprintf(who, sizeof who, "lane %d %s, ", lane + 1, s->lane[lane].name);
         else if (lane >= 0) snprintf(who, sizeof who, "lane %d, ", lane + 1);
         snprintf(v->alert, sizeof v->alert, "simulation not responding: %s%s, for %.1f s", who, what[task], for_s);
         v->alert_keys = "q quit  r kill it and start afresh  (the other keys wait for the simulation)";
+    } else if (t->replay_to > 0) {
+        const ScriptDoom *d = &t->doom[t->ndoom - 1];
+        snprintf(v->alert, sizeof v->alert, "replaying to t=%.2f s with %s passive from there: %s", fmax(d->t, 0),
+                 d->ctrl, d->msg);
     }
 }
 
