@@ -87,6 +87,8 @@ program_tests = [
   # a caught CPU limit, --max-output, module caches, escaped names,
   # outputs that are inputs
   ['test_contain', 'test_contain.sh', 'cli', 240, []],
+  # file names, arguments and a program's rows reach a terminal escaped
+  ['test_termguard', 'test_termguard.sh', 'cli', 60, []],
   # cablab grade on the submissions of tests/grade: verdicts, a class folder
   ['test_grade', 'test_grade.sh', 'cli', 600, []],
   # validate and calibrate against the physics (coherence, sensor) and the

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "termguard.h"
 #include "tui.h"
 
 typedef struct Command {
@@ -76,5 +77,7 @@ static int dispatch(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* the TUI writes its screen to stdout with escape sequences of its own */
+    term_guard(argc >= 2 && strcmp(argv[1], "tui") != 0);
     return cli_checked(dispatch(argc, argv));
 }

@@ -1,6 +1,7 @@
 # The program: the subcommands, front ends over the study engines and the TUI.
 app_src = files(
   'main.c',
+  'termguard.c',
   'cli.c',
   'cmd_modes.c',
   'cmd_road.c',
