@@ -130,5 +130,28 @@ check(len(compared) > 100 and not differ, "cablab.run and run --json agree on %d
 check(want.get("nan_at_5s.fallback") == "true" and "t = 0.400" in want.get("nan_at_5s.faults.1.message", ""),
       "the faulted lane is among them: %s" % want.get("nan_at_5s.faults.1.message"))
 
+# A plugin's bad parameter two runs deep: the message names each place once
+# (the program's scenario, the inner scenario's bad field), not the inner
+# scenario table's line on top of its field's.
+NESTED = {
+    "badp.lua": 'return cablab.controller { name = "badp", params = { g = 1 },\n'
+                '  step = function(self, s, dt) return { 0, 0, 0, 0 } end }\n',
+    "outer.lua": 'return cablab.controller { name = "outer", init = function(self)\n'
+                 '  local s = cablab.scenario { duration = 0.05, settle = 0, controllers = { "badp.lua" },\n'
+                 '    badp = { h = 2 } }\n'
+                 '  cablab.run(s) end,\n'
+                 '  step = function(self, s, dt) return { 0, 0, 0, 0 } end }\n',
+    "nested.lua": 'local s = cablab.scenario { duration = 0.1, settle = 0, controllers = { "outer.lua" } }\n'
+                  'cablab.run(s)\n'
+                  'return cablab.scenario { duration = 0.02, settle = 0 }\n',
+}
+with tempfile.TemporaryDirectory() as tmp:
+    for name, text in NESTED.items():
+        open(os.path.join(tmp, name), "w").write(text)
+    r = subprocess.run([CABLAB, "run", "nested.lua"], capture_output=True, text=True, cwd=tmp)
+places = re.findall(r"[\w./]+\.lua:\d+:", r.stderr)
+check(r.returncode == 2 and "unknown parameter" in r.stderr and places == ["nested.lua:1:", "./outer.lua:3:"],
+      "a nested run's error names each place once (exit %d): %s" % (r.returncode, r.stderr.strip()))
+
 print("test_lua_api: %s (%d failed checks)" % ("passed" if not failed else "FAILED", failed))
 sys.exit(1 if failed else 0)

@@ -11,6 +11,7 @@
  */
 #include "lcablab.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -280,6 +281,20 @@ static Ctrl *run_make(void *ud, const Scenario *scn, const Model *m, const char 
     return loader_ctrl_new(c->s, c->L, 1, scn, m, name, status, err, errlen);
 }
 
+/* The place to raise a failed build's err from: where, or "" when err
+ * already names a line of where's file.  A plugin's parameters are checked
+ * against the scenario table (loader_ctrl_new), so the message names the
+ * table's line or its field's; where again would repeat the file once per
+ * level of nested runs. */
+static const char *build_place(const char *err, const char *where)
+{
+    size_t n = strlen(where);
+    while (n && (where[n - 1] == ' ' || where[n - 1] == ':')) n--;
+    while (n && isdigit((unsigned char)where[n - 1])) n--;
+    if (n < 2 || where[n - 1] != ':') return where;   /* not "file:line:" */
+    return strncmp(err, where, n) == 0 && isdigit((unsigned char)err[n]) ? "" : where;
+}
+
 /* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
  * passive = <the same table>, ... }: the same records as run --json, from
  * the same run (runbuild.h). */
@@ -319,7 +334,7 @@ static int l_run(lua_State *L)
     int rc = *box ? run_steps(*box, o, NULL, NULL, err, sizeof err) : status;
     sandbox_clock_go(L, left);
     run_depth--;
-    if (!*box && rc == EXIT_INPUT) lfields_input_error(L, where, "%s", err);
+    if (!*box && rc == EXIT_INPUT) lfields_input_error(L, build_place(err, where), "%s", err);
     if (!*box) return module_error(L, "%s", err);
     if (rc == EXIT_SCRIPT) {      /* a limit: it ends the program */
         char msg[MSG_LEN + 300];
