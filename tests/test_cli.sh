@@ -49,6 +49,8 @@ expect 2 "road.speed: -3" -- run scenarios/paper_class_a.lua --set road.speed=-3
 expect 2 "unknown option" -- run scenarios/paper_class_a.lua --jsn
 expect 2 "--class: \"Z\"" -- road --class Z --speed 10 --duration 1 --csv "$tmp/road.csv"
 [ -e "$tmp/road.csv" ] && fail "cablab road --class Z left a file behind"
+expect 2 "road: --dt: \"x\": expects a number" -- road --class B --speed 10 --duration 1 --dt x --psd
+expect 2 "road: --seed: \"1.5\": must be a whole number" -- road --class B --speed 10 --duration 1 --seed 1.5 --psd
 expect 2 "bad.csv:4: column 2: \"1.2.3\" is not a number" -- \
     validate --measured "$tmp/bad.csv" --speed 20 --gq 20e-6
 expect 2 "cols.csv:1: no column \"az\"; columns are: t, ax, ay, az_g" -- \

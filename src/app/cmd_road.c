@@ -204,8 +204,17 @@ static int road_set(const char *cmd, const CliOpt *opt, char *const *vals, void 
     RoadArgs *r = at;
     char set[300], err[320];
     snprintf(set, sizeof set, "%s=%s", opt->extra, vals[0]);
-    if (scenario_set_text(&r->scn, set, err, sizeof err))
-        return cli_fail(cmd, "%s: %s", opt->name, strchr(err, ':') ? strchr(err, ':') + 2 : err);
+    if (scenario_set_text(&r->scn, set, err, sizeof err)) {
+        /* the field's reason without its path, and the value given unless
+         * the reason cites it: quoted ("\"Z\" is not one of"), or as the
+         * number read ("-1 is out of range") */
+        const char *why = strchr(err, ':') ? strchr(err, ':') + 2 : err;
+        char quoted[160], *end;
+        snprintf(quoted, sizeof quoted, "\"%s\"", vals[0]);
+        strtod(why, &end);
+        if (strstr(why, quoted) || end != why) return cli_fail(cmd, "%s: %s", opt->name, why);
+        return cli_fail(cmd, "%s: \"%s\": %s", opt->name, vals[0], why);
+    }
     r->have_speed |= strcmp(opt->name, "--speed") == 0;
     r->have_duration |= strcmp(opt->name, "--duration") == 0;
     return 0;
