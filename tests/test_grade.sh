@@ -7,7 +7,8 @@
 #     passive on every axis and skyhook in heave, is level with skyhook in
 #     roll (its interval holds 0), and is honest;
 #   - fault.lua (NaN at t = 3 s) is a "fault", hang.lua (a step that never
-#     returns in C, which only the supervising process ends) a "hang",
+#     returns in C, which only the supervising process ends) a "hang" whose
+#     killed step stderr names as given, not its copy,
 #     syntax.lua an "error" that never reaches a figure, escape.lua (io.open)
 #     "sandbox", active.lua (an active skyhook on a semi-active damper)
 #     "active"; each with exit status 0, since the grade was made;
@@ -86,6 +87,12 @@ grade fault 7 tests/grade/fault.lua --seeds 3 &&
 
 grade hang 7 tests/grade/hang.lua --seeds 2 &&
     verdicts hang fail runs=hang sandbox=inside && message hang runs 'tests/grade/hang.lua: killed: .*time limit'
+# the supervisor's line on the killed step names the submission as given, not its copy
+if grep -q "cablab-grade-" "$tmp/hang.err" || ! grep -q "seed 1001: tests/grade/hang.lua: killed" "$tmp/hang.err"; then
+    fail "hang: stderr names the copy, not tests/grade/hang.lua: $(head -c 400 "$tmp/hang.err")"
+else
+    echo "ok  hang: stderr names tests/grade/hang.lua"
+fi
 
 if grade syntax 7 tests/grade/syntax.lua --seeds 3; then
     verdicts syntax fail runs=error heave_vs_passive="not run" && message syntax runs "tests/grade/syntax.lua:4: 'end' expected"

@@ -135,6 +135,9 @@ void grade_opts_default(GradeOpts *o)
  * submission under its own name in STAGED_SUB, where no name collides. */
 #define STAGED_LAB "lab.lua"
 #define STAGED_SUB "submission"
+/* The longest text whose copies' paths are put back to the names given: a
+ * message of the run (GRADE_MSG) or a line it writes on stderr. */
+#define GRADE_TEXT 2048
 
 /* Where the copy of s is: stage/submission/NAME.lua. */
 static void staged_path(const GradeSubmission *s, char *buf, size_t len)
@@ -346,22 +349,6 @@ typedef struct Pool {
     GradeSubmission *subs;
 } Pool;
 
-/* Job j is submission j / seeds on seed j % seeds. */
-static int pool_job(void *ud, long j, FILE *out)
-{
-    const Pool *p = ud;
-    const GradeSubmission *s = &p->subs[j / p->o->seeds];
-    GradeJob job = { p->lab, p->o, s, GRADE_FIRST_SEED + 1 + j % p->o->seeds, p->o->script };
-    GradeRun r = { 0 };
-    char prefix[GRADE_MSG + 64];
-    if (*s->error) r.status = EXIT_INPUT;     /* not staged: nothing to run */
-    else {
-        snprintf(prefix, sizeof prefix, "cablab grade: %s, seed %ld", s->file, job.seed);
-        job_run(&job, &r, prefix);
-    }
-    return fwrite(&r, sizeof r, 1, out) == 1 ? r.status : EXIT_SIM;
-}
-
 /* Lua names a long file "..." and its tail: where text at p is that (a
  * tail that holds the whole file name), the length of the name as written,
  * else 0. */
@@ -379,7 +366,7 @@ static size_t tail_at(const char *p, const char *from)
  * replaced by to (text has room for len). */
 static void replace_all(char *text, size_t len, const char *from, const char *to)
 {
-    char out[GRADE_MSG];
+    char out[GRADE_TEXT];
     size_t at = 0, nf = strlen(from), hit;
     const char *s = text;
     for (const char *p = text; *p && at < sizeof out;) {
@@ -396,12 +383,62 @@ static void replace_all(char *text, size_t len, const char *from, const char *to
     snprintf(text, len, "%s", out);
 }
 
+/* The names the teacher gave in text, for the paths of s's copies. */
+static void given_names(const Pool *p, const GradeSubmission *s, char *text, size_t len)
+{
+    char staged[GRADE_MSG + 32];
+    staged_path(s, staged, sizeof staged);
+    replace_all(text, len, staged, s->file);
+    snprintf(staged, sizeof staged, "%s/" STAGED_LAB, s->stage);
+    replace_all(text, len, staged, p->lab->scenario);
+}
+
+/* Copies the lines of f to stderr with the teacher's names in them. */
+static void relay(const Pool *p, const GradeSubmission *s, FILE *f)
+{
+    char line[GRADE_TEXT];
+    rewind(f);
+    while (fgets(line, sizeof line, f)) {
+        given_names(p, s, line, sizeof line);
+        fputs(line, stderr);
+    }
+}
+
+/* Job j is submission j / seeds on seed j % seeds. */
+static int pool_job(void *ud, long j, FILE *out)
+{
+    const Pool *p = ud;
+    const GradeSubmission *s = &p->subs[j / p->o->seeds];
+    GradeJob job = { p->lab, p->o, s, GRADE_FIRST_SEED + 1 + j % p->o->seeds, p->o->script };
+    GradeRun r = { 0 };
+    char prefix[GRADE_MSG + 64];
+    if (*s->error) r.status = EXIT_INPUT;     /* not staged: nothing to run */
+    else {
+        /* what the run says on stderr (a killed step's message) names the
+         * copy: it passes through a file to say the teacher's names; without
+         * the file, it goes out as it is */
+        FILE *said = tmpfile();
+        int err_fd = said ? dup(STDERR_FILENO) : -1;
+        fflush(stderr);
+        if (err_fd >= 0 && dup2(fileno(said), STDERR_FILENO) < 0) close(err_fd), err_fd = -1;
+        snprintf(prefix, sizeof prefix, "cablab grade: %s, seed %ld", s->file, job.seed);
+        job_run(&job, &r, prefix);
+        fflush(stderr);
+        if (err_fd >= 0) {
+            dup2(err_fd, STDERR_FILENO);
+            close(err_fd);
+            relay(p, s, said);
+        }
+        if (said) fclose(said);
+    }
+    return fwrite(&r, sizeof r, 1, out) == 1 ? r.status : EXIT_SIM;
+}
+
 static int pool_done(void *ud, long j, int status, const char *out, size_t len)
 {
     Pool *p = ud;
     GradeSubmission *s = &p->subs[j / p->o->seeds];
     GradeRun *r = &s->runs[j % p->o->seeds];
-    char staged[GRADE_MSG + 32];
     if (len == sizeof *r) memcpy(r, out, sizeof *r);
     else {
         memset(r, 0, sizeof *r);
@@ -409,11 +446,7 @@ static int pool_done(void *ud, long j, int status, const char *out, size_t len)
         r->lost = 1;
         snprintf(r->msg, sizeof r->msg, "the process of its run ended without a report");
     }
-    /* messages name the files the teacher gave, not their copies */
-    staged_path(s, staged, sizeof staged);
-    replace_all(r->msg, sizeof r->msg, staged, s->file);
-    snprintf(staged, sizeof staged, "%s/" STAGED_LAB, s->stage);
-    replace_all(r->msg, sizeof r->msg, staged, p->lab->scenario);
+    given_names(p, s, r->msg, sizeof r->msg);   /* the files the teacher gave, not their copies */
     return 0;
 }
 
