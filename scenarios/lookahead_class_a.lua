@@ -10,7 +10,7 @@ local mpc = require "gains.class_a_mpc_lookahead"
 mpc.horizon, mpc.ts, mpc.resolve, mpc.preview, mpc.front_preview = 30, 0.003, 0.001, true, true
 
 return cablab.scenario {
-  name = "Class A at 10 m/s, MPC with a 1 m road look-ahead",
+  name = "Class A, MPC with a 1 m road look-ahead",
   duration = 30, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1, coherence = "independent" },
   vehicle = { lookahead = 1 },

@@ -8,7 +8,7 @@ local mpc = require "gains.bump_mpc"
 mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 
 return cablab.scenario {
-  name = "Paper: 5 cm bump at 15 m/s",
+  name = "Paper: 5 cm bump",
   duration = 5, dt = 0.001, settle = 0.5,
   road = { kind = "bump", height = 0.05, length = 1.0, side = "both", speed = 15, bump_at = 1.0 },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },

@@ -9,7 +9,7 @@ local mpc = require "gains.class_a_mpc"
 mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 
 return cablab.scenario {
-  name = "Paper: class A road at 10 m/s",
+  name = "Paper: class A road",
   duration = 30, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1, coherence = "independent" },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },

@@ -8,7 +8,7 @@ local mpc = require "gains.class_b_mpc"
 mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
 
 return cablab.scenario {
-  name = "Paper: class B road at 5 m/s",
+  name = "Paper: class B road",
   duration = 30, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "B", speed = 5, seed = 2, coherence = "independent" },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },

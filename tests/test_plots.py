@@ -207,8 +207,16 @@ with tempfile.TemporaryDirectory() as tmp:
     bump = ["scenarios/paper_bump.lua", "--set", "road.speed=20", "--set", "duration=3"]
     rc, err, gp = script_of(["run"] + bump + ["--plot", os.path.join(tmp, "bump.png")], tmp, "bump")
     t = title_of(gp)
-    check(rc == 0 and t == "Paper: 5 cm bump at 15 m/s · road.speed=20 · duration=3",
+    check(rc == 0 and t == "Paper: 5 cm bump · road.speed=20 · duration=3",
           "run: the title names the overrides (%s)" % t)
+    # the name must not say a speed the override changes: the header says
+    # the speed once, from the field, and no shipped scenario's name has one
+    head = subprocess.run([CABLAB, "run"] + bump, capture_output=True, text=True).stdout.splitlines()[:2]
+    speeds = [(f, n) for f in sorted(os.listdir("scenarios")) + ["labs/" + f for f in os.listdir("scenarios/labs")]
+              if f.endswith(".lua") for n in re.findall(r'name = "([^"]*)"', open("scenarios/" + f).read())
+              if re.search(r"\d\s*(m/s|km/h)", n)]
+    check(len(head) == 2 and "m/s" not in head[0] and " 20.0 m/s" in head[1] and not speeds,
+          "run: the header says the speed that ran, 20 m/s, once %s; names with a speed: %s" % (head, speeds))
     # a bump across both tracks: roll is round-off, 1e-12, and no panel may
     # be scaled onto it; heave and pitch are motion
     panels = panel_ranges(gp, "trace")
@@ -224,12 +232,12 @@ with tempfile.TemporaryDirectory() as tmp:
     check(any(l.startswith("set label 1 'settle'") for l in gp), "run: the settle line is labelled")
     check(any("set xrange [0:3]" in l for l in gp), "run: the time axis ends with the run (3 s)")
     rc, err, gp = script_of(["psd"] + bump + ["--plot", os.path.join(tmp, "bump_psd.png")], tmp, "bump_psd")
-    check(rc == 0 and title_of(gp) == "Paper: 5 cm bump at 15 m/s · road.speed=20 · duration=3"
+    check(rc == 0 and title_of(gp) == "Paper: 5 cm bump · road.speed=20 · duration=3"
           and sum("'no motion'" in l for l in gp) == 1, "psd: the overrides in the title, roll said to be still")
     rc, err, gp = script_of(["frf", "scenarios/paper_bump.lua", "--set", "road.speed=20", "--points", "60",
                              "--plot", os.path.join(tmp, "bump_frf.png")], tmp, "bump_frf")
     t = title_of(gp) or ""
-    check(rc == 0 and "5 cm bump at 15 m/s · road.speed=20" in t, "frf: the overrides in the title (%s)" % t)
+    check(rc == 0 and "5 cm bump · road.speed=20" in t, "frf: the overrides in the title (%s)" % t)
 
     # --window: the traces of that time only, the axis on it
     rc, err, gp = script_of(["run", "scenarios/paper_class_a.lua", "--set", "duration=4", "--set",

@@ -5,7 +5,7 @@
 --   cablab run scenarios/paper_class_a.lua
 --   cablab run scenarios/paper_class_a.lua --json --set duration=60
 return cablab.scenario {
-  name = "Paper: class A road at 10 m/s",
+  name = "Paper: class A road",
   duration = 30, dt = 0.001, settle = 1,
   road = { kind = "iso8608", class = "A", speed = 10, seed = 1, coherence = "pade" },
   actuator = { mode = "semi-active", soft = 0.2, hard = 3.0 },
