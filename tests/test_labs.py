@@ -12,6 +12,7 @@ that labs 3 and 4 ask the student to make run from another directory.
 Usage: test_labs.py CABLAB (run from the source root).
 """
 import glob
+import json
 import os
 import re
 import shutil
@@ -129,6 +130,9 @@ with tempfile.TemporaryDirectory() as tmp:
         faults = key_faults(key.stdout)
         check(not faults, "lab %d: every question has its expected answer and why, and differs from its baseline %s"
               % (n, faults))
+        # a key that cannot read its run's document prints nan for the figure
+        unread = [l for l in key.stdout.splitlines() if re.search(r"\bnan\b", l, re.I)]
+        check(not unread, "lab %d: every figure of the key was read from its run %s" % (n, unread[:2]))
         nbase = len(re.findall(r"^baseline: ", key.stdout, re.M))
         check(nbase >= 1, "lab %d: %d questions compared with a baseline" % (n, nbase))
         same = same_figures(key.stdout)
@@ -159,6 +163,23 @@ with tempfile.TemporaryDirectory() as tmp:
               % (mass, same_figures(light), key_faults(light)))
         check("(vehicle.cab_mass=%s, vehicle.cab_mass=%g)" % (mass, 1.2 * float(mass)) in light,
               "lab 1 key: 1.2's heading says what ran, the teacher's cab and its own")
+    # the road keys read `road --json`: its bands are the table --psd prints
+    args = ["road", "--class", "B", "--speed", "10", "--duration", "300", "--seed", "1"]
+    table = cablab(*args, "--psd").stdout
+    try:
+        doc = json.loads(cablab(*args, "--json").stdout)
+    except ValueError:
+        doc = {"bands": [], "fit": {}}
+    rows = [[float(x) for x in l.split()] for l in table.splitlines() if re.match(r"^\s+[\d.]+\s+[\d.e+-]+\s", l)]
+    same = len(rows) == len(doc["bands"]) > 3 and all(
+        abs(r[0] - b["n"]) < 1e-4 and abs(r[1] / b["estimate"] - 1) < 1e-3 and abs(r[3] - b["ratio"]) < 0.006
+        for r, b in zip(rows, doc["bands"]))
+    slope = doc["fit"].get("slope") if doc["fit"] else None
+    check(same and slope is not None and ("slope %.3f" % slope) in table,
+          "road --json: the bands and fit that --psd prints (%d rows, slope %s)" % (len(rows), slope))
+    road_key = cablab("lab", "2", "--answers").stdout
+    check(slope is not None and ("slope %.3f against -2" % slope) in road_key,
+          "lab 2.1's key cites the slope of road --json (%s)" % slope)
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
     # lab 5.3's tally of the heave inputs over the seven terms: every row is

@@ -36,8 +36,8 @@ static const struct {
     int (*run)(int argc, char **argv);
     int json;
 } step_commands[] = {
-    { "run", cmd_run, 1 },   { "modes", cmd_modes, 1 }, { "road", cmd_road, 0 },         { "frf", cmd_frf, 1 },
-    { "psd", cmd_psd, 0 },   { "tune", cmd_tune, 0 },   { "surface", cmd_surface, 0 }, { "terms", lab_cmd_terms, 0 },
+    { "run", cmd_run, 1 },   { "modes", cmd_modes, 1 }, { "road", cmd_road, 1 },         { "frf", cmd_frf, 1 },
+    { "psd", cmd_psd, 1 },   { "tune", cmd_tune, 0 },   { "surface", cmd_surface, 0 }, { "terms", lab_cmd_terms, 0 },
 };
 
 static const char usage[] =

@@ -1,7 +1,8 @@
 /*
  * cmd_road.c -- `cablab road`: the road profile under the four wheels as
  * CSV, and optionally its spatial PSD against the ISO 8608 line, printed
- * or drawn against the class lines (one estimate serves both).
+ * (a table or --json) or drawn against the class lines (one estimate
+ * serves all).
  *
  * Options are turned into scenario assignments ("road.speed=10"), so the
  * same field tables validate them as a scenario file would.
@@ -13,6 +14,7 @@
 
 #include "afile.h"
 #include "cli.h"
+#include "json.h"
 #include "plot.h"
 #include "progress.h"
 #include "psd.h"
@@ -21,7 +23,7 @@
 static const char usage[] =
     "usage: cablab road (--class A..H | --gq G | --ruler-mm D) --speed U --duration T\n"
     "                   [--seed S] [--dt DT] [--coherence pade|independent|wavelength]\n"
-    "                   [--csv FILE] [--psd] [--plot FILE]\n"
+    "                   [--csv FILE] [--psd] [--json] [--plot FILE]\n"
     "\n"
     "Generates the ISO 8608 road under the four wheels (1 FL, 2 FR, 3 RR, 4 RL) and\n"
     "writes it as CSV with the header t,q1,q2,q3,q4 (seconds, metres).\n"
@@ -36,9 +38,12 @@ static const char usage[] =
     "  --coherence K    right track from the left (default independent)\n"
     "  --csv FILE       output file, written atomically\n"
     "  --psd            also print the spatial PSD of track 1 (Welch) against G_q(n)\n"
+    "  --json           that PSD as JSON: {\"road\": {\"gq_n0\", \"n0\", \"speed\", \"duration\",\n"
+    "                   \"seed\"}, \"bands\": [{\"n\", \"estimate\", \"iso\", \"ratio\"}],\n"
+    "                   \"fit\": {\"slope\", \"gq_n0\"} or null}\n"
     "  --plot FILE      draw that PSD against the ISO 8608 class lines, log-log, the\n"
     "                   road's class band shaded (.png, .svg or .pdf, 16:9; gnuplot)\n"
-    "  (one of --csv, --psd and --plot is needed)\n"
+    "  (one of --csv, --psd, --json and --plot is needed)\n"
     "  -h, --help       this text\n";
 
 #define PSD_SEGMENT_M 200.0   /* Welch segment length: resolves 0.005 cycles/m */
@@ -113,33 +118,88 @@ static int spatial_psd(Spatial *s, const double *q, size_t n, double dt, double 
  * to mean much. */
 #define FIT_MIN_DISTANCE_M 200.0
 
-/* Prints the estimate in octave bands next to the ISO line, and the level
- * at n0 and slope fitted over 0.05-1 cycles/m. */
-static void print_psd(const Spatial *s, double gq, double n0, double n_max)
+/* The estimate in octave bands next to the ISO line, and the level at n0
+ * and slope fitted over 0.05-1 cycles/m: what --psd prints and --json
+ * writes. */
+#define ROAD_PSD_BANDS 16     /* octaves from 0.0125 cycles/m: past any n_max */
+typedef struct PsdTable {
+    int nbands;
+    double n[ROAD_PSD_BANDS], est[ROAD_PSD_BANDS], iso[ROAD_PSD_BANDS];   /* band centre, mean G_q, line */
+    int fitted;               /* 0: fewer than three bins in the fit's range */
+    double slope, gq_fit;
+} PsdTable;
+
+static void psd_table(const Spatial *s, double gq, double n0, double n_max, PsdTable *t)
 {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
     int m = 0;
-    printf("   n [cycles/m]   G_q estimate [m^3]   ISO line [m^3]   ratio\n");
-    for (double lo = 0.0125; lo < n_max; lo *= 2) {
+    t->nbands = 0;
+    for (double lo = 0.0125; lo < n_max && t->nbands < ROAD_PSD_BANDS; lo *= 2) {
         double sum = 0;
         int k = 0;
         for (size_t i = 1; i < s->nb; i++)
             if (s->n[i] >= lo && s->n[i] < 2 * lo) sum += s->g[i], k++;
         if (!k) continue;
-        double nc = lo * sqrt(2), iso = gq * pow(nc / n0, -2), est = sum / k;
-        printf("   %12.4f   %18.4g   %14.4g   %5.2f\n", nc, est, iso, est / iso);
+        double nc = lo * sqrt(2);
+        t->n[t->nbands] = nc, t->est[t->nbands] = sum / k, t->iso[t->nbands] = gq * pow(nc / n0, -2);
+        t->nbands++;
     }
     for (size_t i = 1; i < s->nb; i++) {
         if (s->n[i] < 0.05 || s->n[i] > 1 || s->g[i] <= 0) continue;
         double x = log10(s->n[i] / n0), y = log10(s->g[i]);
         sx += x, sy += y, sxx += x * x, sxy += x * y, m++;
     }
-    if (m > 2) {
-        double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx), icpt = (sy - slope * sx) / m;
-        printf("fit over 0.05-1 cycles/m: slope %.3f (ISO -2), G_q(n0) %.4g m^3 (set %.4g m^3)\n",
-               slope, pow(10, icpt), gq);
-    }
+    t->fitted = m > 2;
+    t->slope = t->fitted ? (m * sxy - sx * sy) / (m * sxx - sx * sx) : NAN;
+    t->gq_fit = t->fitted ? pow(10, (sy - t->slope * sx) / m) : NAN;
+}
 
+static void print_psd(const PsdTable *t, double gq)
+{
+    printf("   n [cycles/m]   G_q estimate [m^3]   ISO line [m^3]   ratio\n");
+    for (int b = 0; b < t->nbands; b++)
+        printf("   %12.4f   %18.4g   %14.4g   %5.2f\n", t->n[b], t->est[b], t->iso[b], t->est[b] / t->iso[b]);
+    if (t->fitted)
+        printf("fit over 0.05-1 cycles/m: slope %.3f (ISO -2), G_q(n0) %.4g m^3 (set %.4g m^3)\n", t->slope,
+               t->gq_fit, gq);
+}
+
+/* The same as one JSON document, with the road it was estimated on. */
+static void write_json(const PsdTable *t, const RoadCfg *rc, double duration)
+{
+    Json j;
+    json_init(&j, stdout);
+    json_object(&j);
+    json_key(&j, "road");
+    json_object(&j);
+    json_knum(&j, "gq_n0", road_cfg_gq(rc));
+    json_knum(&j, "n0", rc->n0);
+    json_knum(&j, "speed", rc->speed);
+    json_knum(&j, "duration", duration);
+    json_kint(&j, "seed", (long)rc->seed);
+    json_end(&j);
+    json_key(&j, "bands");
+    json_array(&j);
+    for (int b = 0; b < t->nbands; b++) {
+        json_object(&j);
+        json_knum(&j, "n", t->n[b]);
+        json_knum(&j, "estimate", t->est[b]);
+        json_knum(&j, "iso", t->iso[b]);
+        json_knum(&j, "ratio", t->est[b] / t->iso[b]);
+        json_end(&j);
+    }
+    json_end(&j);
+    json_key(&j, "fit");
+    if (t->fitted) {
+        json_object(&j);
+        json_knum(&j, "slope", t->slope);
+        json_knum(&j, "gq_n0", t->gq_fit);
+        json_end(&j);
+    } else {
+        json_null(&j);
+    }
+    json_end(&j);
+    fputc('\n', stdout);
 }
 
 /* ISO 8608 classes A..H; each spans a factor 2 either side of its
@@ -195,7 +255,7 @@ fail:
 typedef struct RoadArgs {
     Scenario scn;
     const char *csv, *plot;
-    int psd, have_speed, have_duration, roughness;
+    int psd, json, have_speed, have_duration, roughness;
 } RoadArgs;
 
 /* An option that is a scenario setting, its path in opt->extra. */
@@ -246,6 +306,7 @@ static const CliOpt options[] = {
     { "--csv", CLI_STR, .off = offsetof(RoadArgs, csv) },
     { "--plot", CLI_STR, .off = offsetof(RoadArgs, plot) },
     { "--psd", CLI_FLAG, .off = offsetof(RoadArgs, psd) },
+    { "--json", CLI_FLAG, .off = offsetof(RoadArgs, json) },
     { .kind = CLI_END },
 };
 
@@ -262,9 +323,10 @@ int cmd_road(int argc, char **argv)
         return cli_fail("road", "add %s%s%s", a.have_speed ? "" : "--speed U (the vehicle's speed, m/s)",
                         a.have_speed || a.have_duration ? "" : " and ",
                         a.have_duration ? "" : "--duration T (the record's length, s)");
-    if (!(a.csv || a.psd || a.plot))
+    if (!(a.csv || a.psd || a.json || a.plot))
         return cli_fail("road", "nothing to write: add --csv FILE, --psd or --plot FILE");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("road", "%s", err);
+    a.psd |= a.json;         /* --json is the estimate's document */
     int psd_asked = a.psd;   /* --plot alone draws the estimate without printing it */
     a.psd |= a.plot != NULL;
     if (a.csv && check_size(a.scn.duration, a.scn.dt)) return EXIT_INPUT;
@@ -314,7 +376,12 @@ int cmd_road(int argc, char **argv)
         rc_exit = EXIT_INPUT;
         goto done;
     }
-    if (psd_asked) print_psd(&sp, road_cfg_gq(&rc), rc.n0, rc.n_max);
+    if (psd_asked) {
+        PsdTable t;
+        psd_table(&sp, road_cfg_gq(&rc), rc.n0, rc.n_max, &t);
+        if (a.json) write_json(&t, &rc, a.scn.duration);
+        else print_psd(&t, road_cfg_gq(&rc));
+    }
     if (a.psd && rc.speed * a.scn.duration < FIT_MIN_DISTANCE_M)
         fprintf(stderr, "cablab road: warning: %.0f m of road is too short for the PSD's level and slope to mean "
                 "much (their longest wave is 20 m); drive at least %.0f m (--duration or --speed)\n",

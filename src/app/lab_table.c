@@ -7,8 +7,9 @@
  * which or whether) and the reason ("why:"), and cites in both the numbers
  * of this run and its baseline's, so that when the scenario or a teacher's
  * --set changes the run, the key's figures and verdicts change with it.
- * Runs are read from their --json documents; tune, road and the lab's own
- * steps have none, and their keys read the lines they print.
+ * Runs are read from their --json documents; tune and the lab's own steps
+ * (surface, terms, the sweep program) have none, and their keys read the
+ * lines they print.
  */
 #include <assert.h>
 #include <math.h>
@@ -269,13 +270,22 @@ static void key_passive(const LabKey *k)
 
 /* ---- lab 2 ---------------------------------------------------------------- */
 
-/* The rows "n  estimate  line  ratio" that `road --psd` printed; their number. */
+/* The octave bands of a `road --json` estimate: rows of n (the band's
+ * centre), estimate, ISO line and ratio; their number. */
 static int road_rows(const LabRun *r, double rows[][4], int max)
 {
+    static const char *const col[4] = { "n", "estimate", "iso", "ratio" };
+    const Jv *b = jv_get(&r->json, "bands");
     int n = 0;
-    for (const char *l = r->out; *l && n < max; l += strcspn(l, "\n") + (l[strcspn(l, "\n")] == '\n'))
-        if (sscanf(l, " %lf %lf %lf %lf", &rows[n][0], &rows[n][1], &rows[n][2], &rows[n][3]) == 4) n++;
+    for (; b && b->t == JV_ARR && n < b->n && n < max; n++)
+        for (int c = 0; c < 4; c++) rows[n][c] = jv_num(&b->items[n], col[c]);
     return n;
+}
+
+/* A number of a `road --json` object ("fit", "road") by key. */
+static double road_num(const LabRun *r, const char *obj, const char *key)
+{
+    return jv_num(jv_get(&r->json, obj), key);
 }
 
 static void key_road_psd(const LabKey *k)
@@ -291,7 +301,7 @@ static void key_road_psd(const LabKey *k)
     double lo = rows[0][0], hi = rows[n - 1][0], mid_dev = 0;
     for (int i = 1; i + 1 < n; i++) mid_dev = fmax(mid_dev, fabs(rows[i][3] - 1));
     lab_expect("on the line within %.0f%% inside; slope %.3f against -2.  Below it at both ends: x%.2f at %.3g "
-               "cycles/m, x%.2f at %.3g cycles/m.", 100 * mid_dev, lab_text_num(k->run->out, "slope ", NULL),
+               "cycles/m, x%.2f at %.3g cycles/m.", 100 * mid_dev, road_num(k->run, "fit", "slope"),
                rows[0][3], lo, rows[n - 1][3], hi);
     lab_why("the profile is the ISO line times n^2/(n^2 + n_min^2) (the cut-on, n_min %.3g: %.2f at %.3g) and "
             "1/(1 + (n/n_max)^4) (the tire's enveloping of short waves, n_max %.3g: %.2f at %.3g).", c.n_min,
@@ -309,8 +319,8 @@ static void key_road_seed(const LabKey *k)
     double worst = 0, at = NAN;
     for (int i = 0; i < n && i < m; i++)
         if (fabs(log(b[i][1] / a[i][1])) > worst) worst = fabs(log(b[i][1] / a[i][1])), at = a[i][0];
-    double g1 = lab_text_num(k->base->out, "G_q(n0) ", NULL), g2 = lab_text_num(k->run->out, "G_q(n0) ", NULL);
-    double length = 300 * 10;   /* the steps' --duration times --speed */
+    double g1 = road_num(k->base, "fit", "gq_n0"), g2 = road_num(k->run, "fit", "gq_n0");
+    double length = road_num(k->run, "road", "speed") * road_num(k->run, "road", "duration");
     lab_expect("the band estimates differ by up to x%.2f (at %.3g cycles/m); the fitted G_q(n0) %.4g against "
                "%.4g m^3 (%+.1f%%).", exp(worst), at, g2, g1, pct(g2, g1));
     lab_why("each band averages the waves the %.0f m of road hold: %.0f waves in the lowest band (%.3g "
@@ -409,35 +419,27 @@ static void key_coherence(const LabKey *k)
             correlations(cor1, sizeof cor1, r, c1));
 }
 
-/* The octave table of `axis` that `psd` printed: rows "lo-hi rms..." with
- * one column per controller, the header naming them.  Returns the rows;
- * lo[k], rms[k][lane]; *lane the column of ctrl (-1 if none). */
+/* The RMS of lane ctrl's `axis` in the octave bands of a `psd --json`
+ * spectrum, as psd prints them: from 0.25 Hz up, [lo, 2 lo), the last
+ * band cut at the highest frequency; the square root of the PSD's sum
+ * times the bin width.  Returns the bands (0 when the lane or the axis is
+ * missing): lo[k], hi[k], rms[k]. */
 #define PSD_MAX_BANDS 12
-static int psd_bands(const LabRun *r, const char *axis, const char *ctrl, int *lane, double lo[],
-                     double rms[][SIM_MAX_LANES])
+static int psd_bands(const LabRun *r, const char *axis, const char *ctrl, double lo[], double hi[], double rms[])
 {
-    char head[64];
-    snprintf(head, sizeof head, "%s acceleration RMS", axis);
-    const char *l = strstr(r->out, head);
+    const Jv *f = jv_get(&r->json, "freq_hz"), *res = jv_get(&r->json, "results"), *p = NULL;
+    for (int i = 0; res && res->t == JV_ARR && i < res->n; i++)
+        if (jv_str(&res->items[i], "controller") && strcmp(jv_str(&res->items[i], "controller"), ctrl) == 0)
+            p = jv_get(&res->items[i], axis);
+    if (!f || f->t != JV_ARR || f->n < 2 || !p || p->t != JV_ARR || p->n != f->n) return 0;
+    double df = f->items[1].num - f->items[0].num, top = f->items[f->n - 1].num;
     int n = 0;
-    *lane = -1;
-    l = l ? strstr(l, "band [Hz]") : NULL;
-    if (!l) return 0;
-    l += strlen("band [Hz]");
-    for (int c = 0; *l != '\n' && c < SIM_MAX_LANES; c++) {
-        l += strspn(l, " ");
-        size_t w = strcspn(l, " \n");
-        if (w == strlen(ctrl) && strncmp(l, ctrl, w) == 0) *lane = c;
-        l += w;
-    }
-    for (l = strchr(l, '\n'); l && n < PSD_MAX_BANDS; l = strchr(l + 1, '\n')) {
-        char *e;
-        double hi;
-        if (sscanf(l + 1, " %lf-%lf", &lo[n], &hi) != 2) break;
-        e = strchr((char *)l + 1, '-');
-        strtod(e + 1, &e);
-        for (int c = 0; c < SIM_MAX_LANES; c++) rms[n][c] = strtod(e, &e);
-        n++;
+    for (double l = 0.25; l < top && n < PSD_MAX_BANDS; l *= 2, n++) {
+        double sum = 0;
+        lo[n] = l, hi[n] = fmin(2 * l, top);
+        for (int k = 0; k < f->n; k++)
+            if (f->items[k].num >= l && f->items[k].num < hi[n]) sum += p->items[k].num * df;
+        rms[n] = sqrt(sum);
     }
     return n;
 }
@@ -448,15 +450,14 @@ static void key_psd_where(const LabKey *k)
     int ok = !scn_modes(k->run, modes);
     char list[512] = "";
     for (int a = 0; a < 3; a++) {
-        double lo[PSD_MAX_BANDS], rms[PSD_MAX_BANDS][SIM_MAX_LANES], all = 0;
-        int lane, best = 0, n = psd_bands(k->run, axis_name[a], "passive", &lane, lo, rms);
-        for (int b = 0; b < n && lane >= 0; b++) {
-            all += rms[b][lane] * rms[b][lane];
-            if (rms[b][lane] > rms[best][lane]) best = b;
+        double lo[PSD_MAX_BANDS] = { NAN }, hi[PSD_MAX_BANDS] = { NAN }, rms[PSD_MAX_BANDS] = { NAN }, all = 0;
+        int best = 0, n = psd_bands(k->run, axis_name[a], "passive", lo, hi, rms);
+        for (int b = 0; b < n; b++) {
+            all += rms[b] * rms[b];
+            if (rms[b] > rms[best]) best = b;
         }
         snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s %.2f-%.2f Hz (%.0f%% of its variance)",
-                 a ? ", " : "", axis_name[a], lo[best], 2 * lo[best],
-                 lane >= 0 ? 100 * rms[best][lane] * rms[best][lane] / all : NAN);
+                 a ? ", " : "", axis_name[a], lo[best], hi[best], n ? 100 * rms[best] * rms[best] / all : NAN);
     }
     lab_expect("the passive cab's largest octave: %s.", list);
     lab_why("the cab moves where its modes are: cab heave %.2f Hz, frame heave %.2f, cab pitch %.2f, frame "
@@ -781,15 +782,15 @@ static void key_fuzzy_wide(const LabKey *k)
 
 static void key_psd_differ(const LabKey *k)
 {
-    double lo[PSD_MAX_BANDS], rms[PSD_MAX_BANDS][SIM_MAX_LANES], most = 0, at = NAN;
-    int pid, fz, n = psd_bands(k->run, "heave", "pid", &pid, lo, rms);
-    psd_bands(k->run, "heave", "fuzzy_pid", &fz, lo, rms);
-    for (int b = 0; b < n && pid >= 0 && fz >= 0; b++) {
-        double d = pct(rms[b][fz], rms[b][pid]);
-        if (fabs(d) > fabs(most)) most = d, at = lo[b];
+    double lo[PSD_MAX_BANDS], hi[PSD_MAX_BANDS], pid[PSD_MAX_BANDS], fz[PSD_MAX_BANDS], most = 0;
+    int n = psd_bands(k->run, "heave", "pid", lo, hi, pid), at = -1;
+    if (psd_bands(k->run, "heave", "fuzzy_pid", lo, hi, fz) != n) n = 0;
+    for (int b = 0; b < n; b++) {
+        double d = pct(fz[b], pid[b]);
+        if (fabs(d) > fabs(most)) most = d, at = b;
     }
-    lab_expect("heave differs most in the %.2f-%.2f Hz octave: the fuzzy PID %+.2f%% against the PID.", at, 2 * at,
-               most);
+    lab_expect("heave differs most in the %.2f-%.2f Hz octave: the fuzzy PID %+.2f%% against the PID.",
+               at >= 0 ? lo[at] : NAN, at >= 0 ? hi[at] : NAN, most);
     lab_why("the scheduling changes the gain when ec is large, and ec = -acceleration is largest where the "
             "acceleration spectrum is: the octave that holds the cab's and frame's heave modes.");
 }
