@@ -126,6 +126,8 @@ with tempfile.TemporaryDirectory() as tmp:
         check(len(qs) >= 3, "lab %d: %d questions answered" % (n, len(qs)))
         missing = [q for q in qs if "**%s**" % q not in text]
         check(not missing, "lab %d: the handout asks every question the key answers (missing %s)" % (n, missing))
+        unanswered = [q for q in re.findall(r"^\*\*(\d+\.\d+)\*\*", text, re.M) if q not in qs]
+        check(not unanswered, "lab %d: the key answers every question of the handout (not %s)" % (n, unanswered))
         check("--plot" in text.split("**Figure.**")[-1], "lab %d: the handout ends with its --plot figure" % n)
         faults = key_faults(key.stdout)
         check(not faults, "lab %d: every question has its expected answer and why, and differs from its baseline %s"

@@ -14,6 +14,7 @@
 #include <assert.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "iso2631.h"
@@ -567,6 +568,41 @@ static void key_hard_end(const LabKey *k)
                                  "nothing" : "the skyhook asks for more than the hard end when the cab moves fast");
 }
 
+/* The value of the step's last `--set key=...`, NAN when it has none. */
+static double step_set(const LabRun *r, const char *key)
+{
+    double v = NAN;
+    size_t n = strlen(key);
+    for (int i = 0; r->argv[i] && r->argv[i + 1]; i++)
+        if (strcmp(r->argv[i], "--set") == 0 && strncmp(r->argv[i + 1], key, n) == 0 && r->argv[i + 1][n] == '=')
+            v = atof(r->argv[i + 1] + n + 1);
+    return v;
+}
+
+/* 3.5: what the TUI's RMS table shows at the end of the scenario after the
+ * gain was changed and saved: a reload that changes a controller restarts
+ * every RMS, counted again after the settle time, so the headless run with
+ * the new gain and the settle time moved past the save counts the same
+ * seconds of the same road. */
+static void key_tui_reload(const LabKey *k)
+{
+    const LabRun *r = k->run, *b = k->base;
+    double save = r->scn.settle - b->scn.settle, c = step_set(r, "skyhook.c_sky");
+    char list[512] = "";
+    for (int a = 0; a < 3; a++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s passive %.4f, skyhook %.4f (%+.0f%%)",
+                 a ? "; " : "", axis_name[a], axis_rms(r, "passive", a), axis_rms(r, "skyhook", a),
+                 pct(axis_rms(r, "skyhook", a), axis_rms(r, "passive", a)));
+    lab_expect("saved at t = %.0f s with c_sky %.0f, the table at t = %.0f s (RMS from t=%.1f s, counted from "
+               "%.0f s): %s.", save, c, r->scn.duration, save, r->scn.settle, list);
+    lab_why("the reload replaces the skyhook's lane only, on the road that goes on, and restarts both lanes' "
+            "RMS: over these %.0f s the skyhook's heave is %+.0f%% against passive, where the file's gain gave "
+            "%+.0f%% over 3.1's %.0f s, and its clipped fraction %.3f against %.3f.", r->scn.duration - r->scn.settle,
+            pct(axis_rms(r, "skyhook", 0), axis_rms(r, "passive", 0)),
+            pct(axis_rms(b, "skyhook", 0), axis_rms(b, "passive", 0)), b->scn.duration - b->scn.settle,
+            lab_num(r, "skyhook", "clip_fraction"), lab_num(b, "skyhook", "clip_fraction"));
+}
+
 /* ---- lab 4 ---------------------------------------------------------------- */
 
 static void key_pid_file(const LabKey *k)
@@ -1010,6 +1046,8 @@ const Lab lab_table[] = {
           key_soft_end, 0 },
         { "3.4 a wider band at the hard end alone", { "run", "@S", "--set", "actuator.hard=5" }, LAB_SETS_ALL, 1,
           key_hard_end, 0 },
+        { "3.5 the TUI, c_sky doubled and saved at t = 5 s: the same run headless",
+          { "run", "@S", "--set", "skyhook.c_sky=10000", "--set", "settle=6" }, LAB_SETS_ALL, 1, key_tui_reload, 0 },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, LAB_SETS_ALL, 0, NULL, 0 },
     } },
     { "PID tuning by hand and by cablab tune", "docs/labs/lab4.md", "scenarios/labs/lab4_pid.lua", {
