@@ -13,6 +13,7 @@ Usage: test_labs.py CABLAB (run from the source root).
 """
 import glob
 import json
+import math
 import os
 import re
 import shutil
@@ -108,6 +109,7 @@ for s in scenarios:
     r = cablab("run", s, "--set", "duration=3")
     check(r.returncode == 0 and "heave rms" in r.stdout, "cablab run %s: exit %d" % (s, r.returncode))
 
+keys = {}
 with tempfile.TemporaryDirectory() as tmp:
     n = 1
     while True:
@@ -119,6 +121,7 @@ with tempfile.TemporaryDirectory() as tmp:
         check(os.path.isfile(handout) and os.path.isfile(scenario), "lab %d: %s and %s exist" % (n, handout, scenario))
         fig = os.path.join(tmp, "lab%d.png" % n)
         key = cablab("lab", str(n), "--answers", "--plot", fig, cwd=tmp)
+        keys[n] = key.stdout
         check(key.returncode == 0, "lab %d --answers exits 0 %s" % (n, key.stderr[-300:]))
         check(os.path.getsize(fig) > 10000 if os.path.exists(fig) else False, "lab %d: its figure is drawn" % n)
         text = open(handout).read()
@@ -182,6 +185,36 @@ with tempfile.TemporaryDirectory() as tmp:
     road_key = cablab("lab", "2", "--answers").stdout
     check(slope is not None and ("slope %.3f against -2" % slope) in road_key,
           "lab 2.1's key cites the slope of road --json (%s)" % slope)
+    # the whys that a model derives: figures the test derives again from
+    # the modes and from the key's own numbers
+    def why(lab, question):
+        sec = [sec for h, sec in sections(keys.get(lab, "")) if h.startswith(question)]
+        m = re.search(r"^why: +(.*?)(?=^\S|\Z)", sec[0], re.M | re.S) if sec else None
+        return " ".join(m.group(1).split()) if m else ""
+
+    modes = json.loads(cablab("modes", "--json").stdout)["modes"]
+    f_heave = [m["freq_hz"] for m in modes if m["dominant"] == "cab heave"][0]
+    w = why(6, "6.4")
+    check("is %.2f of its acceleration weight" % (50 / (2 * math.pi * f_heave) ** 2) in w,
+          "6.4's why: q_vel 50 against q_acc 1 at the cab heave mode, %.2f (%s)" % (50 / (2 * math.pi * f_heave) ** 2, w))
+    w = why(6, "6.3")
+    check("(2 f H) %.0f%% of the time at the cab heave mode" % (100 * 2 * f_heave * 0.1) in w,
+          "6.3's why: a plan of 20 x 5 ms spans a reversal at the heave mode (%s)" % w)
+    w = why(6, "6.8")
+    check("in %.1f%% of the steps at the cab heave mode" % (100 * 2 * f_heave * 0.005) in w,
+          "6.8's why: a 5 ms step holds a reversal at the heave mode (%s)" % w)
+    w = why(6, "6.7")
+    check(w.startswith("measured, not derived"), "6.7's why says it is measured (%s)" % w)
+    w = why(3, "3.2")
+    m = re.search(r"at c_sky (\d+) a request passes the hard end once the cab moves (\d+\.\d+) times .* at (\d+) "
+                  r"already at (\d+\.\d+)", w)
+    check(m is not None and abs(float(m.group(2)) / float(m.group(4)) - float(m.group(3)) / float(m.group(1))) < 0.1,
+          "3.2's why: the cab-to-mount velocity past the hard end falls as 1/c_sky (%s)" % w)
+    w, e = why(4, "4.3 by the optimiser"), [sec for h, sec in sections(keys.get(4, "")) if h.startswith("4.3 by")]
+    m = re.search(r"damping ratio kp / 2 sqrt\(k m\) of (\d+\.\d+) -> (\d+\.\d+)", w)
+    x = re.search(r"heave kp x(\d+(?:\.\d+)?)", e[0]) if e else None
+    check(m is not None and x is not None and abs(float(m.group(2)) / float(m.group(1)) - float(x.group(1))) < 0.1,
+          "4.3's why: the damping ratio moves as the tuned heave kp (%s)" % w)
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
     # lab 5.3's tally of the heave inputs over the seven terms: every row is

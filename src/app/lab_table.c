@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "element.h"
 #include "iso2631.h"
 #include "lab.h"
 #include "linear.h"
@@ -501,10 +502,18 @@ static void key_sweep(const LabKey *k)
     lab_expect("the lowest heave at c_sky %.0f: %.4f m/s^2 (%+.0f%% against passive); at %.0f it is %.4f, and "
                "the clipped fraction %.3f at the best against %.3f at %.0f.", row[best][0], row[best][1],
                row[best][3], row[n - 1][0], row[n - 1][1], row[best][4], row[n - 1][4], row[n - 1][0]);
-    lab_why("the more the gain, the more the requests lie beyond the band's hard end or on the wrong side "
-            "(clipped %.0f%% of the time at %.0f N s/m): the damper then switches between its ends instead of "
-            "following the skyhook, and the switching feeds the frame's motion back into the cab.",
-            100 * row[n - 1][4], row[n - 1][0]);
+    /* the sweep's scenario is the defaults' truck and band (lua/lab_skyhook_sweep.lua) */
+    Scenario d;
+    Model m;
+    char err[256];
+    scenario_default(&d);
+    double cm = model_init(&m, &d.vehicle, err, sizeof err) ? NAN : damper_slope0(&m.damper[E_MOUNT]);
+    lab_why("the damper holds -c_sky v_cab only between %.2g and %.2g times its passive c_m v_mount (front c_m "
+            "%.0f N s/m): at c_sky %.0f a request passes the hard end once the cab moves %.1f times as fast as "
+            "the mount, at %.0f already at %.1f, so more is clipped (%.3f -> %.3f) and the force stops "
+            "following the skyhook.", d.actuator.soft, d.actuator.hard, cm, row[best][0],
+            d.actuator.hard * cm / row[best][0], row[n - 1][0], d.actuator.hard * cm / row[n - 1][0], row[best][4],
+            row[n - 1][4]);
 }
 
 static void key_active(const LabKey *k)
@@ -654,10 +663,16 @@ static void key_tune_pid(const LabKey *k)
                "%.3f, roll %.3f.  The gains against the start: %s.  Up most: %s (x%.2g); down most: %s "
                "(x%.2g).", t.j0, t.j, t.rms[0] / t.ref[0], t.rms[1] / t.ref[1], t.rms[2] / t.ref[2], ch, gain[up],
                x[up], gain[down], x[down]);
-    lab_why("e = -velocity, so kp is a skyhook damping of the axis: more of it brakes the cab's motion until "
-            "the band clips it; ec = -acceleration, so kd adds apparent inertia, which lowers the mode's "
-            "frequency but fights the semi-active band at every sign change; the optimiser drives down what "
-            "only clips.");
+    /* the cab alone on its four mounts: kp a damper, kd a mass */
+    const Params *v = &k->run->scn.vehicle;
+    double km = 2 * (v->k_mount_front + v->k_mount_rear), crit = 2 * sqrt(km * v->m_cab);
+    Mode modes[NQ];
+    double f = scn_modes(k->run, modes) ? NAN : mode_hz(modes, "cab heave");
+    lab_why("kp on -velocity is a skyhook damper: heave kp %.0f -> %.0f N s/m on the %.0f kg cab on %.0f kN/m "
+            "of mounts adds a damping ratio kp / 2 sqrt(k m) of %.2f -> %.2f.  kd on -acceleration is a mass: "
+            "heave kd %.0f -> %.0f kg moves the cab heave mode %.2f Hz by sqrt(m / (m + kd)), to %.2f -> %.2f Hz.",
+            g->kp[0], kp[0], v->m_cab, km / 1e3, g->kp[0] / crit, kp[0] / crit, g->kd[0], kd[0], f,
+            f * sqrt(v->m_cab / (v->m_cab + g->kd[0])), f * sqrt(v->m_cab / (v->m_cab + kd[0])));
 }
 
 static void key_tune_mean(const LabKey *k)
@@ -879,29 +894,71 @@ static void key_horizon(const LabKey *k)
     key_mpc_change(k, why);
 }
 
+/* The share of intervals of length h in which a velocity oscillating at f
+ * Hz changes sign: it does so 2 f times a second. */
+static double reversals(double f, double h) { return fmin(1, 2 * f * h); }
+
+/* 6.3: a plan that spans a reversal of the mount's velocity counts, past
+ * it, on forces a damper can only give with the band at every step. */
+static void why_band_horizon(const LabKey *k, const Mode *modes, char *buf, size_t len)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    double h = m->horizon * m->ts, fh = mode_hz(modes, "cab heave"), fp = mode_hz(modes, "frame pitch");
+    snprintf(buf, len, "with the band at the first step only, the plan may push later: a plan of %.0f ms spans a "
+             "reversal of the mount's velocity (2 f H) %.0f%% of the time at the cab heave mode (%.2f Hz), %.0f%% "
+             "at the frame pitch mode (%.2f Hz), and its first move is chosen for forces the damper cannot give "
+             "after it.", 1e3 * h, 100 * reversals(fh, h), fh, 100 * reversals(fp, h), fp);
+}
+
+/* 6.4: q_vel v^2 against q_acc (2 pi f v)^2 at the modes. */
+static void why_q_vel(const LabKey *k, const Mode *modes, char *buf, size_t len)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    double fh = mode_hz(modes, "cab heave"), fr = mode_hz(modes, "cab roll");
+    snprintf(buf, len, "a velocity weights q_vel v^2 against q_acc (2 pi f v)^2: at the cab heave mode (%.2f Hz) "
+             "heave's q_vel %.3g is %.2f of its acceleration weight, at the cab roll mode (%.2f Hz) roll's %.3g is "
+             "%.1f times it, so the slow modes are damped most, like the skyhook, at the price of the faster "
+             "accelerations.", fh, m->q_vel[0], m->q_vel[0] / (m->q_acc[0] * pow(2 * M_PI * fh, 2)), fr,
+             m->q_vel[2], m->q_vel[2] / (m->q_acc[2] * pow(2 * M_PI * fr, 2)));
+}
+
+/* 6.8: a request held for the re-solve period at an edge meets a reversal
+ * of the mount's velocity, where the edge crosses zero, in 2 f h of them. */
+static void why_edge_request(const LabKey *k, const Mode *modes, char *buf, size_t len)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    double h = m->resolve > 0 ? m->resolve : m->ts, fh = mode_hz(modes, "cab heave"),
+           fw = mode_hz(modes, "front wheels heave");
+    snprintf(buf, len, "the request is held for %.0f ms, while the band moves with the mount's velocity: at an "
+             "edge asked for as it is, the force falls inside the band as the velocity moves on, and the "
+             "velocity reverses within the step in %.1f%% of the steps at the cab heave mode (%.2f Hz), %.0f%% "
+             "at the front wheel hop (%.1f Hz).", 1e3 * h, 100 * reversals(fh, h), fh, 100 * reversals(fw, h), fw);
+}
+
 /* Why an MPC setting of lab 6 moves the ride, by the setting a step changes. */
 static const struct {
-    const char *set, *why;
+    const char *set;
+    void (*why)(const LabKey *k, const Mode *modes, char *buf, size_t len);
 } mpc_why[] = {
-    { "mpc.band_horizon=", "unconstrained after the first step, the MPC plans forces the damper cannot give "
-                           "later (pushing, or beyond the hard end), and its first move is chosen for that "
-                           "plan: it acts as if it were active, and the band then clips what it asked for." },
-    { "mpc.q_vel=", "a weight on acceleration alone lets velocity drift; the cab's displacement and velocity "
-                    "are what make the next seconds' accelerations, so weighing velocity damps the mode itself, "
-                    "like the skyhook, at the price of the faster accelerations." },
-    { "mpc.edge_request=", "the request is held for the step: a mount whose velocity crosses zero during it "
-                           "sees the band move, and a request beyond the edge stays at the edge's new place, "
-                           "where one at the old edge falls inside the band, a different force." },
+    { "mpc.band_horizon=", why_band_horizon },
+    { "mpc.q_vel=", why_q_vel },
+    { "mpc.edge_request=", why_edge_request },
 };
 
-/* 6.3, 6.4, 6.8: what the step's setting changed, and why (mpc_why). */
+/* 6.3, 6.4, 6.8: what the step's setting changed, and why (mpc_why), from
+ * the modes of the step's truck. */
 static void key_mpc_setting(const LabKey *k)
 {
-    const char *why = NULL;
-    for (int i = 0; k->run->argv[i]; i++)
-        for (size_t w = 0; w < sizeof mpc_why / sizeof mpc_why[0]; w++)
-            if (strncmp(k->run->argv[i], mpc_why[w].set, strlen(mpc_why[w].set)) == 0) why = mpc_why[w].why;
-    assert(why);   /* a step of the table sets one of them */
+    Mode modes[NQ];
+    char why[768];
+    size_t w = sizeof mpc_why / sizeof mpc_why[0];
+    for (int i = 0; k->run->argv[i] && w == sizeof mpc_why / sizeof mpc_why[0]; i++)
+        for (size_t c = 0; c < sizeof mpc_why / sizeof mpc_why[0]; c++)
+            if (strncmp(k->run->argv[i], mpc_why[c].set, strlen(mpc_why[c].set)) == 0) w = c;
+    assert(w < sizeof mpc_why / sizeof mpc_why[0]);   /* a step of the table sets one of them */
+    if (scn_modes(k->run, modes))
+        for (int i = 0; i < NQ; i++) modes[i] = (Mode){ .freq_hz = NAN };
+    mpc_why[w].why(k, modes, why, sizeof why);
     key_mpc_change(k, why);
 }
 
@@ -948,9 +1005,11 @@ static void key_tune_trade(const LabKey *k)
                r.rms[0] / r.ref[0] > 1 && h.rms[2] / h.ref[2] > r.rms[2] / r.ref[2]
                    ? "No: each axis goes below skyhook only at the other's cost."
                    : "Here one set does well on both.");
-    lab_why("heave is the mounts' sum, roll left against right: a mount that brakes heave while the cab rolls "
-            "pushes the roll on, and the same four semi-active forces, each only braking its own mount, "
-            "cannot do both at once.");
+    lab_why("measured, not derived from a model: roll x%.3f and heave x%.3f of skyhook's tuned for roll, heave "
+            "x%.3f and roll x%.3f tuned for heave.  The "
+            "reason: heave is the mounts' sum, roll left against right, and a semi-active mount only brakes its "
+            "own velocity, heave's plus or minus roll's, so a force that brakes one axis pushes the other on.",
+            r.rms[2] / r.ref[2], r.rms[0] / r.ref[0], h.rms[0] / h.ref[0], h.rms[2] / h.ref[2]);
 }
 
 /* ---- lab 7 ---------------------------------------------------------------- */
