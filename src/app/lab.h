@@ -4,8 +4,10 @@
  *
  * A lab is a list of steps, each a question of the handout, the cablab
  * command that answers it and a key: a function that prints what the
- * answer is ("expected:") and why ("why:"), both from the numbers the
- * command printed, so the key follows the scenario and never goes stale.
+ * answer is ("expected:") and why ("why:"), both from the numbers of the
+ * command's --json document (its printed lines where it has none: tune,
+ * the lab's own steps) and from the models of the step's scenario, so the
+ * key follows the scenario and never goes stale.
  * cmd_lab.c runs the steps (the engine); lab_table.c holds the table and
  * its keys; lab_linear.c the linearised ride the lab 2 keys compare with;
  * lab_terms.c lab 5.3's count of the fuzzy inputs over the terms.
