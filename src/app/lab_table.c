@@ -7,14 +7,17 @@
  * which or whether) and the reason ("why:"), and cites in both the numbers
  * of this run and its baseline's, so that when the scenario or a teacher's
  * --set changes the run, the key's figures and verdicts change with it.
- * Runs are read from their --json documents; tune, road and the lab's own
- * steps have none, and their keys read the lines they print.
+ * Runs are read from their --json documents; tune and the lab's own steps
+ * (surface, terms, the sweep program) have none, and their keys read the
+ * lines they print.
  */
 #include <assert.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "element.h"
 #include "iso2631.h"
 #include "lab.h"
 #include "linear.h"
@@ -269,13 +272,22 @@ static void key_passive(const LabKey *k)
 
 /* ---- lab 2 ---------------------------------------------------------------- */
 
-/* The rows "n  estimate  line  ratio" that `road --psd` printed; their number. */
+/* The octave bands of a `road --json` estimate: rows of n (the band's
+ * centre), estimate, ISO line and ratio; their number. */
 static int road_rows(const LabRun *r, double rows[][4], int max)
 {
+    static const char *const col[4] = { "n", "estimate", "iso", "ratio" };
+    const Jv *b = jv_get(&r->json, "bands");
     int n = 0;
-    for (const char *l = r->out; *l && n < max; l += strcspn(l, "\n") + (l[strcspn(l, "\n")] == '\n'))
-        if (sscanf(l, " %lf %lf %lf %lf", &rows[n][0], &rows[n][1], &rows[n][2], &rows[n][3]) == 4) n++;
+    for (; b && b->t == JV_ARR && n < b->n && n < max; n++)
+        for (int c = 0; c < 4; c++) rows[n][c] = jv_num(&b->items[n], col[c]);
     return n;
+}
+
+/* A number of a `road --json` object ("fit", "road") by key. */
+static double road_num(const LabRun *r, const char *obj, const char *key)
+{
+    return jv_num(jv_get(&r->json, obj), key);
 }
 
 static void key_road_psd(const LabKey *k)
@@ -291,7 +303,7 @@ static void key_road_psd(const LabKey *k)
     double lo = rows[0][0], hi = rows[n - 1][0], mid_dev = 0;
     for (int i = 1; i + 1 < n; i++) mid_dev = fmax(mid_dev, fabs(rows[i][3] - 1));
     lab_expect("on the line within %.0f%% inside; slope %.3f against -2.  Below it at both ends: x%.2f at %.3g "
-               "cycles/m, x%.2f at %.3g cycles/m.", 100 * mid_dev, lab_text_num(k->run->out, "slope ", NULL),
+               "cycles/m, x%.2f at %.3g cycles/m.", 100 * mid_dev, road_num(k->run, "fit", "slope"),
                rows[0][3], lo, rows[n - 1][3], hi);
     lab_why("the profile is the ISO line times n^2/(n^2 + n_min^2) (the cut-on, n_min %.3g: %.2f at %.3g) and "
             "1/(1 + (n/n_max)^4) (the tire's enveloping of short waves, n_max %.3g: %.2f at %.3g).", c.n_min,
@@ -309,8 +321,8 @@ static void key_road_seed(const LabKey *k)
     double worst = 0, at = NAN;
     for (int i = 0; i < n && i < m; i++)
         if (fabs(log(b[i][1] / a[i][1])) > worst) worst = fabs(log(b[i][1] / a[i][1])), at = a[i][0];
-    double g1 = lab_text_num(k->base->out, "G_q(n0) ", NULL), g2 = lab_text_num(k->run->out, "G_q(n0) ", NULL);
-    double length = 300 * 10;   /* the steps' --duration times --speed */
+    double g1 = road_num(k->base, "fit", "gq_n0"), g2 = road_num(k->run, "fit", "gq_n0");
+    double length = road_num(k->run, "road", "speed") * road_num(k->run, "road", "duration");
     lab_expect("the band estimates differ by up to x%.2f (at %.3g cycles/m); the fitted G_q(n0) %.4g against "
                "%.4g m^3 (%+.1f%%).", exp(worst), at, g2, g1, pct(g2, g1));
     lab_why("each band averages the waves the %.0f m of road hold: %.0f waves in the lowest band (%.3g "
@@ -409,35 +421,27 @@ static void key_coherence(const LabKey *k)
             correlations(cor1, sizeof cor1, r, c1));
 }
 
-/* The octave table of `axis` that `psd` printed: rows "lo-hi rms..." with
- * one column per controller, the header naming them.  Returns the rows;
- * lo[k], rms[k][lane]; *lane the column of ctrl (-1 if none). */
+/* The RMS of lane ctrl's `axis` in the octave bands of a `psd --json`
+ * spectrum, as psd prints them: from 0.25 Hz up, [lo, 2 lo), the last
+ * band cut at the highest frequency; the square root of the PSD's sum
+ * times the bin width.  Returns the bands (0 when the lane or the axis is
+ * missing): lo[k], hi[k], rms[k]. */
 #define PSD_MAX_BANDS 12
-static int psd_bands(const LabRun *r, const char *axis, const char *ctrl, int *lane, double lo[],
-                     double rms[][SIM_MAX_LANES])
+static int psd_bands(const LabRun *r, const char *axis, const char *ctrl, double lo[], double hi[], double rms[])
 {
-    char head[64];
-    snprintf(head, sizeof head, "%s acceleration RMS", axis);
-    const char *l = strstr(r->out, head);
+    const Jv *f = jv_get(&r->json, "freq_hz"), *res = jv_get(&r->json, "results"), *p = NULL;
+    for (int i = 0; res && res->t == JV_ARR && i < res->n; i++)
+        if (jv_str(&res->items[i], "controller") && strcmp(jv_str(&res->items[i], "controller"), ctrl) == 0)
+            p = jv_get(&res->items[i], axis);
+    if (!f || f->t != JV_ARR || f->n < 2 || !p || p->t != JV_ARR || p->n != f->n) return 0;
+    double df = f->items[1].num - f->items[0].num, top = f->items[f->n - 1].num;
     int n = 0;
-    *lane = -1;
-    l = l ? strstr(l, "band [Hz]") : NULL;
-    if (!l) return 0;
-    l += strlen("band [Hz]");
-    for (int c = 0; *l != '\n' && c < SIM_MAX_LANES; c++) {
-        l += strspn(l, " ");
-        size_t w = strcspn(l, " \n");
-        if (w == strlen(ctrl) && strncmp(l, ctrl, w) == 0) *lane = c;
-        l += w;
-    }
-    for (l = strchr(l, '\n'); l && n < PSD_MAX_BANDS; l = strchr(l + 1, '\n')) {
-        char *e;
-        double hi;
-        if (sscanf(l + 1, " %lf-%lf", &lo[n], &hi) != 2) break;
-        e = strchr((char *)l + 1, '-');
-        strtod(e + 1, &e);
-        for (int c = 0; c < SIM_MAX_LANES; c++) rms[n][c] = strtod(e, &e);
-        n++;
+    for (double l = 0.25; l < top && n < PSD_MAX_BANDS; l *= 2, n++) {
+        double sum = 0;
+        lo[n] = l, hi[n] = fmin(2 * l, top);
+        for (int k = 0; k < f->n; k++)
+            if (f->items[k].num >= l && f->items[k].num < hi[n]) sum += p->items[k].num * df;
+        rms[n] = sqrt(sum);
     }
     return n;
 }
@@ -448,15 +452,14 @@ static void key_psd_where(const LabKey *k)
     int ok = !scn_modes(k->run, modes);
     char list[512] = "";
     for (int a = 0; a < 3; a++) {
-        double lo[PSD_MAX_BANDS], rms[PSD_MAX_BANDS][SIM_MAX_LANES], all = 0;
-        int lane, best = 0, n = psd_bands(k->run, axis_name[a], "passive", &lane, lo, rms);
-        for (int b = 0; b < n && lane >= 0; b++) {
-            all += rms[b][lane] * rms[b][lane];
-            if (rms[b][lane] > rms[best][lane]) best = b;
+        double lo[PSD_MAX_BANDS] = { NAN }, hi[PSD_MAX_BANDS] = { NAN }, rms[PSD_MAX_BANDS] = { NAN }, all = 0;
+        int best = 0, n = psd_bands(k->run, axis_name[a], "passive", lo, hi, rms);
+        for (int b = 0; b < n; b++) {
+            all += rms[b] * rms[b];
+            if (rms[b] > rms[best]) best = b;
         }
         snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s %.2f-%.2f Hz (%.0f%% of its variance)",
-                 a ? ", " : "", axis_name[a], lo[best], 2 * lo[best],
-                 lane >= 0 ? 100 * rms[best][lane] * rms[best][lane] / all : NAN);
+                 a ? ", " : "", axis_name[a], lo[best], hi[best], n ? 100 * rms[best] * rms[best] / all : NAN);
     }
     lab_expect("the passive cab's largest octave: %s.", list);
     lab_why("the cab moves where its modes are: cab heave %.2f Hz, frame heave %.2f, cab pitch %.2f, frame "
@@ -499,10 +502,18 @@ static void key_sweep(const LabKey *k)
     lab_expect("the lowest heave at c_sky %.0f: %.4f m/s^2 (%+.0f%% against passive); at %.0f it is %.4f, and "
                "the clipped fraction %.3f at the best against %.3f at %.0f.", row[best][0], row[best][1],
                row[best][3], row[n - 1][0], row[n - 1][1], row[best][4], row[n - 1][4], row[n - 1][0]);
-    lab_why("the more the gain, the more the requests lie beyond the band's hard end or on the wrong side "
-            "(clipped %.0f%% of the time at %.0f N s/m): the damper then switches between its ends instead of "
-            "following the skyhook, and the switching feeds the frame's motion back into the cab.",
-            100 * row[n - 1][4], row[n - 1][0]);
+    /* the sweep's scenario is the defaults' truck and band (lua/lab_skyhook_sweep.lua) */
+    Scenario d;
+    Model m;
+    char err[256];
+    scenario_default(&d);
+    double cm = model_init(&m, &d.vehicle, err, sizeof err) ? NAN : damper_slope0(&m.damper[E_MOUNT]);
+    lab_why("the damper holds -c_sky v_cab only between %.2g and %.2g times its passive c_m v_mount (front c_m "
+            "%.0f N s/m): at c_sky %.0f a request passes the hard end once the cab moves %.1f times as fast as "
+            "the mount, at %.0f already at %.1f, so more is clipped (%.3f -> %.3f) and the force stops "
+            "following the skyhook.", d.actuator.soft, d.actuator.hard, cm, row[best][0],
+            d.actuator.hard * cm / row[best][0], row[n - 1][0], d.actuator.hard * cm / row[n - 1][0], row[best][4],
+            row[n - 1][4]);
 }
 
 static void key_active(const LabKey *k)
@@ -566,6 +577,41 @@ static void key_hard_end(const LabKey *k)
                                  "nothing" : "the skyhook asks for more than the hard end when the cab moves fast");
 }
 
+/* The value of the step's last `--set key=...`, NAN when it has none. */
+static double step_set(const LabRun *r, const char *key)
+{
+    double v = NAN;
+    size_t n = strlen(key);
+    for (int i = 0; r->argv[i] && r->argv[i + 1]; i++)
+        if (strcmp(r->argv[i], "--set") == 0 && strncmp(r->argv[i + 1], key, n) == 0 && r->argv[i + 1][n] == '=')
+            v = atof(r->argv[i + 1] + n + 1);
+    return v;
+}
+
+/* 3.5: what the TUI's RMS table shows at the end of the scenario after the
+ * gain was changed and saved: a reload that changes a controller restarts
+ * every RMS, counted again after the settle time, so the headless run with
+ * the new gain and the settle time moved past the save counts the same
+ * seconds of the same road. */
+static void key_tui_reload(const LabKey *k)
+{
+    const LabRun *r = k->run, *b = k->base;
+    double save = r->scn.settle - b->scn.settle, c = step_set(r, "skyhook.c_sky");
+    char list[512] = "";
+    for (int a = 0; a < 3; a++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s%s passive %.4f, skyhook %.4f (%+.0f%%)",
+                 a ? "; " : "", axis_name[a], axis_rms(r, "passive", a), axis_rms(r, "skyhook", a),
+                 pct(axis_rms(r, "skyhook", a), axis_rms(r, "passive", a)));
+    lab_expect("saved at t = %.0f s with c_sky %.0f, the table at t = %.0f s (RMS from t=%.1f s, counted from "
+               "%.0f s): %s.", save, c, r->scn.duration, save, r->scn.settle, list);
+    lab_why("the reload replaces the skyhook's lane only, on the road that goes on, and restarts both lanes' "
+            "RMS: over these %.0f s the skyhook's heave is %+.0f%% against passive, where the file's gain gave "
+            "%+.0f%% over 3.1's %.0f s, and its clipped fraction %.3f against %.3f.", r->scn.duration - r->scn.settle,
+            pct(axis_rms(r, "skyhook", 0), axis_rms(r, "passive", 0)),
+            pct(axis_rms(b, "skyhook", 0), axis_rms(b, "passive", 0)), b->scn.duration - b->scn.settle,
+            lab_num(r, "skyhook", "clip_fraction"), lab_num(b, "skyhook", "clip_fraction"));
+}
+
 /* ---- lab 4 ---------------------------------------------------------------- */
 
 static void key_pid_file(const LabKey *k)
@@ -617,10 +663,16 @@ static void key_tune_pid(const LabKey *k)
                "%.3f, roll %.3f.  The gains against the start: %s.  Up most: %s (x%.2g); down most: %s "
                "(x%.2g).", t.j0, t.j, t.rms[0] / t.ref[0], t.rms[1] / t.ref[1], t.rms[2] / t.ref[2], ch, gain[up],
                x[up], gain[down], x[down]);
-    lab_why("e = -velocity, so kp is a skyhook damping of the axis: more of it brakes the cab's motion until "
-            "the band clips it; ec = -acceleration, so kd adds apparent inertia, which lowers the mode's "
-            "frequency but fights the semi-active band at every sign change; the optimiser drives down what "
-            "only clips.");
+    /* the cab alone on its four mounts: kp a damper, kd a mass */
+    const Params *v = &k->run->scn.vehicle;
+    double km = 2 * (v->k_mount_front + v->k_mount_rear), crit = 2 * sqrt(km * v->m_cab);
+    Mode modes[NQ];
+    double f = scn_modes(k->run, modes) ? NAN : mode_hz(modes, "cab heave");
+    lab_why("kp on -velocity is a skyhook damper: heave kp %.0f -> %.0f N s/m on the %.0f kg cab on %.0f kN/m "
+            "of mounts adds a damping ratio kp / 2 sqrt(k m) of %.2f -> %.2f.  kd on -acceleration is a mass: "
+            "heave kd %.0f -> %.0f kg moves the cab heave mode %.2f Hz by sqrt(m / (m + kd)), to %.2f -> %.2f Hz.",
+            g->kp[0], kp[0], v->m_cab, km / 1e3, g->kp[0] / crit, kp[0] / crit, g->kd[0], kd[0], f,
+            f * sqrt(v->m_cab / (v->m_cab + g->kd[0])), f * sqrt(v->m_cab / (v->m_cab + kd[0])));
 }
 
 static void key_tune_mean(const LabKey *k)
@@ -781,15 +833,15 @@ static void key_fuzzy_wide(const LabKey *k)
 
 static void key_psd_differ(const LabKey *k)
 {
-    double lo[PSD_MAX_BANDS], rms[PSD_MAX_BANDS][SIM_MAX_LANES], most = 0, at = NAN;
-    int pid, fz, n = psd_bands(k->run, "heave", "pid", &pid, lo, rms);
-    psd_bands(k->run, "heave", "fuzzy_pid", &fz, lo, rms);
-    for (int b = 0; b < n && pid >= 0 && fz >= 0; b++) {
-        double d = pct(rms[b][fz], rms[b][pid]);
-        if (fabs(d) > fabs(most)) most = d, at = lo[b];
+    double lo[PSD_MAX_BANDS], hi[PSD_MAX_BANDS], pid[PSD_MAX_BANDS], fz[PSD_MAX_BANDS], most = 0;
+    int n = psd_bands(k->run, "heave", "pid", lo, hi, pid), at = -1;
+    if (psd_bands(k->run, "heave", "fuzzy_pid", lo, hi, fz) != n) n = 0;
+    for (int b = 0; b < n; b++) {
+        double d = pct(fz[b], pid[b]);
+        if (fabs(d) > fabs(most)) most = d, at = b;
     }
-    lab_expect("heave differs most in the %.2f-%.2f Hz octave: the fuzzy PID %+.2f%% against the PID.", at, 2 * at,
-               most);
+    lab_expect("heave differs most in the %.2f-%.2f Hz octave: the fuzzy PID %+.2f%% against the PID.",
+               at >= 0 ? lo[at] : NAN, at >= 0 ? hi[at] : NAN, most);
     lab_why("the scheduling changes the gain when ec is large, and ec = -acceleration is largest where the "
             "acceleration spectrum is: the octave that holds the cab's and frame's heave modes.");
 }
@@ -842,29 +894,71 @@ static void key_horizon(const LabKey *k)
     key_mpc_change(k, why);
 }
 
+/* The share of intervals of length h in which a velocity oscillating at f
+ * Hz changes sign: it does so 2 f times a second. */
+static double reversals(double f, double h) { return fmin(1, 2 * f * h); }
+
+/* 6.3: a plan that spans a reversal of the mount's velocity counts, past
+ * it, on forces a damper can only give with the band at every step. */
+static void why_band_horizon(const LabKey *k, const Mode *modes, char *buf, size_t len)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    double h = m->horizon * m->ts, fh = mode_hz(modes, "cab heave"), fp = mode_hz(modes, "frame pitch");
+    snprintf(buf, len, "with the band at the first step only, the plan may push later: a plan of %.0f ms spans a "
+             "reversal of the mount's velocity (2 f H) %.0f%% of the time at the cab heave mode (%.2f Hz), %.0f%% "
+             "at the frame pitch mode (%.2f Hz), and its first move is chosen for forces the damper cannot give "
+             "after it.", 1e3 * h, 100 * reversals(fh, h), fh, 100 * reversals(fp, h), fp);
+}
+
+/* 6.4: q_vel v^2 against q_acc (2 pi f v)^2 at the modes. */
+static void why_q_vel(const LabKey *k, const Mode *modes, char *buf, size_t len)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    double fh = mode_hz(modes, "cab heave"), fr = mode_hz(modes, "cab roll");
+    snprintf(buf, len, "a velocity weights q_vel v^2 against q_acc (2 pi f v)^2: at the cab heave mode (%.2f Hz) "
+             "heave's q_vel %.3g is %.2f of its acceleration weight, at the cab roll mode (%.2f Hz) roll's %.3g is "
+             "%.1f times it, so the slow modes are damped most, like the skyhook, at the price of the faster "
+             "accelerations.", fh, m->q_vel[0], m->q_vel[0] / (m->q_acc[0] * pow(2 * M_PI * fh, 2)), fr,
+             m->q_vel[2], m->q_vel[2] / (m->q_acc[2] * pow(2 * M_PI * fr, 2)));
+}
+
+/* 6.8: a request held for the re-solve period at an edge meets a reversal
+ * of the mount's velocity, where the edge crosses zero, in 2 f h of them. */
+static void why_edge_request(const LabKey *k, const Mode *modes, char *buf, size_t len)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc");
+    double h = m->resolve > 0 ? m->resolve : m->ts, fh = mode_hz(modes, "cab heave"),
+           fw = mode_hz(modes, "front wheels heave");
+    snprintf(buf, len, "the request is held for %.0f ms, while the band moves with the mount's velocity: at an "
+             "edge asked for as it is, the force falls inside the band as the velocity moves on, and the "
+             "velocity reverses within the step in %.1f%% of the steps at the cab heave mode (%.2f Hz), %.0f%% "
+             "at the front wheel hop (%.1f Hz).", 1e3 * h, 100 * reversals(fh, h), fh, 100 * reversals(fw, h), fw);
+}
+
 /* Why an MPC setting of lab 6 moves the ride, by the setting a step changes. */
 static const struct {
-    const char *set, *why;
+    const char *set;
+    void (*why)(const LabKey *k, const Mode *modes, char *buf, size_t len);
 } mpc_why[] = {
-    { "mpc.band_horizon=", "unconstrained after the first step, the MPC plans forces the damper cannot give "
-                           "later (pushing, or beyond the hard end), and its first move is chosen for that "
-                           "plan: it acts as if it were active, and the band then clips what it asked for." },
-    { "mpc.q_vel=", "a weight on acceleration alone lets velocity drift; the cab's displacement and velocity "
-                    "are what make the next seconds' accelerations, so weighing velocity damps the mode itself, "
-                    "like the skyhook, at the price of the faster accelerations." },
-    { "mpc.edge_request=", "the request is held for the step: a mount whose velocity crosses zero during it "
-                           "sees the band move, and a request beyond the edge stays at the edge's new place, "
-                           "where one at the old edge falls inside the band, a different force." },
+    { "mpc.band_horizon=", why_band_horizon },
+    { "mpc.q_vel=", why_q_vel },
+    { "mpc.edge_request=", why_edge_request },
 };
 
-/* 6.3, 6.4, 6.8: what the step's setting changed, and why (mpc_why). */
+/* 6.3, 6.4, 6.8: what the step's setting changed, and why (mpc_why), from
+ * the modes of the step's truck. */
 static void key_mpc_setting(const LabKey *k)
 {
-    const char *why = NULL;
-    for (int i = 0; k->run->argv[i]; i++)
-        for (size_t w = 0; w < sizeof mpc_why / sizeof mpc_why[0]; w++)
-            if (strncmp(k->run->argv[i], mpc_why[w].set, strlen(mpc_why[w].set)) == 0) why = mpc_why[w].why;
-    assert(why);   /* a step of the table sets one of them */
+    Mode modes[NQ];
+    char why[768];
+    size_t w = sizeof mpc_why / sizeof mpc_why[0];
+    for (int i = 0; k->run->argv[i] && w == sizeof mpc_why / sizeof mpc_why[0]; i++)
+        for (size_t c = 0; c < sizeof mpc_why / sizeof mpc_why[0]; c++)
+            if (strncmp(k->run->argv[i], mpc_why[c].set, strlen(mpc_why[c].set)) == 0) w = c;
+    assert(w < sizeof mpc_why / sizeof mpc_why[0]);   /* a step of the table sets one of them */
+    if (scn_modes(k->run, modes))
+        for (int i = 0; i < NQ; i++) modes[i] = (Mode){ .freq_hz = NAN };
+    mpc_why[w].why(k, modes, why, sizeof why);
     key_mpc_change(k, why);
 }
 
@@ -911,9 +1005,11 @@ static void key_tune_trade(const LabKey *k)
                r.rms[0] / r.ref[0] > 1 && h.rms[2] / h.ref[2] > r.rms[2] / r.ref[2]
                    ? "No: each axis goes below skyhook only at the other's cost."
                    : "Here one set does well on both.");
-    lab_why("heave is the mounts' sum, roll left against right: a mount that brakes heave while the cab rolls "
-            "pushes the roll on, and the same four semi-active forces, each only braking its own mount, "
-            "cannot do both at once.");
+    lab_why("measured, not derived from a model: roll x%.3f and heave x%.3f of skyhook's tuned for roll, heave "
+            "x%.3f and roll x%.3f tuned for heave.  The "
+            "reason: heave is the mounts' sum, roll left against right, and a semi-active mount only brakes its "
+            "own velocity, heave's plus or minus roll's, so a force that brakes one axis pushes the other on.",
+            r.rms[2] / r.ref[2], r.rms[0] / r.ref[0], h.rms[0] / h.ref[0], h.rms[2] / h.ref[2]);
 }
 
 /* ---- lab 7 ---------------------------------------------------------------- */
@@ -1009,6 +1105,8 @@ const Lab lab_table[] = {
           key_soft_end, 0 },
         { "3.4 a wider band at the hard end alone", { "run", "@S", "--set", "actuator.hard=5" }, LAB_SETS_ALL, 1,
           key_hard_end, 0 },
+        { "3.5 the TUI, c_sky doubled and saved at t = 5 s: the same run headless",
+          { "run", "@S", "--set", "skyhook.c_sky=10000", "--set", "settle=6" }, LAB_SETS_ALL, 1, key_tui_reload, 0 },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, LAB_SETS_ALL, 0, NULL, 0 },
     } },
     { "PID tuning by hand and by cablab tune", "docs/labs/lab4.md", "scenarios/labs/lab4_pid.lua", {
