@@ -139,14 +139,11 @@ static void write_json(const Spectra *s, Sim *sim)
 /* One panel per cab axis side by side, log-log, one colour per controller
  * and the legend above them; an axis no controller moves (roll on a bump
  * across both tracks) is said to be still rather than drawn as round-off. */
-static int write_plot(const Spectra *s, Sim *sim, const char *path, char *const *sets, int nsets, char *err,
-                      size_t errlen)
+static void write_plot(Plot *p, const Spectra *s, Sim *sim, char *const *sets, int nsets)
 {
     enum { NAX = 3 };
     const double left = 0.06, right = 0.985, gap = 0.06, top = 0.78, bottom = 0.14;
     char q[1100], text[1024], unit[32];
-    Plot *p = plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, errlen);
-    if (!p) return -1;
     plot_block_begin(p, "psd");
     for (size_t k = 1; k < s->nbins; k++) {   /* bin 0 (DC) has no place on a log axis */
         double row[1 + 3 * SIM_MAX_LANES];
@@ -197,7 +194,6 @@ static int write_plot(const Spectra *s, Sim *sim, const char *path, char *const 
     }
     plot_legend(p, s->nlanes, names, styles);
     plot_cmd(p, "unset multiplot");
-    return plot_close(p, err, errlen);
 }
 
 typedef struct PsdArgs {
@@ -215,24 +211,25 @@ static const CliOpt options[] = {
     { .kind = CLI_END },
 };
 
-int cmd_psd(int argc, char **argv)
-{
-    PsdArgs a = { .fmax = PSD_FMAX };
-    const CliScenario *sa = &a.sa;
+/* The command's work, contained (run_guarded): the figure goes to the Plot
+ * the parent opened, and keep (the reply) says it was drawn. */
+typedef struct PsdJob {
+    const PsdArgs *a;
     ScriptOpts opts;
+    Plot *plot;          /* --plot, NULL without */
+} PsdJob;
+
+static int psd_body(void *ud, void *reply)
+{
+    const PsdJob *job = ud;
+    const PsdArgs *a = job->a;
+    const CliScenario *sa = &a->sa;
+    int *keep = reply;
     char err[512];
-    int rc = cli_parse("psd", usage, options, argc, argv, &a);
-
-    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
-    if (!sa->path) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
-    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("psd", "%s", err);
-    script_opts_default(&opts);
-    opts.trust = sa->trust;
-
     Run *run = NULL;
     PlotTrace tr;
     Spectra s = { 0 };
-    rc = run_open(&run, sa->path, &opts, sa->sets, sa->nsets, err, sizeof err);
+    int rc = run_open(&run, sa->path, &job->opts, sa->sets, sa->nsets, err, sizeof err);
     Sim *sim = rc ? NULL : run_sim(run);
     if (!rc && !sim) {
         snprintf(err, sizeof err, "%s is a program, not a scenario table", sa->path);
@@ -252,21 +249,41 @@ int cmd_psd(int argc, char **argv)
         fprintf(stderr, "cablab psd: %zu samples after the settle time: too few for a spectrum "
                         "(a longer duration, or a shorter settle)\n", tr.n);
         rc = EXIT_INPUT;
-    } else if (spectra_compute(&s, &tr, scn->dt, a.fmax)) {
+    } else if (spectra_compute(&s, &tr, scn->dt, a->fmax)) {
         fprintf(stderr, "cablab psd: out of memory\n");
         rc = EXIT_SIM;
     } else {
-        if (a.plot && write_plot(&s, sim, a.plot, sa->sets, sa->nsets, err, sizeof err)) {
-            fprintf(stderr, "cablab psd: %s\n", err);
-            rc = EXIT_INPUT;
-        } else if (a.json) {
-            write_json(&s, sim);
-        } else {
-            write_table(&s, sim);
-        }
+        if (job->plot) write_plot(job->plot, &s, sim, sa->sets, sa->nsets), *keep = 1;
+        if (a->json) write_json(&s, sim);
+        else write_table(&s, sim);
     }
     spectra_free(&s);
     plot_trace_free(&tr);
     run_free(run);
+    return rc;
+}
+
+int cmd_psd(int argc, char **argv)
+{
+    PsdArgs a = { .fmax = PSD_FMAX };
+    PsdJob job = { .a = &a };
+    char err[512];
+    int rc = cli_parse("psd", usage, options, argc, argv, &a), keep = 0;
+
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (!a.sa.path) return cli_fail("psd", "which scenario? e.g. cablab psd scenarios/paper_class_a.lua");
+    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("psd", "%s", err);
+    script_opts_default(&job.opts);
+    job.opts.trust = a.sa.trust;
+    if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
+        fprintf(stderr, "cablab psd: %s\n", err);
+        return EXIT_INPUT;
+    }
+    rc = run_guarded(&job.opts, psd_body, &job, &keep, sizeof keep, "cablab psd");
+    if (job.plot && !keep) plot_abort(job.plot);
+    else if (job.plot && plot_close(job.plot, err, sizeof err)) {
+        fprintf(stderr, "cablab psd: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
     return rc;
 }

@@ -347,7 +347,7 @@ int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud
         }
         if (!end.killed) return end.status;
         contain_message(&end, msg, sizeof msg);
-        if (end.lane < 0 || !*end.ctrl || opts->ndoom == SIM_MAX_LANES) {
+        if (!doom || end.lane < 0 || !*end.ctrl || opts->ndoom == SIM_MAX_LANES) {
             fprintf(stderr, "%s: %s; the run is lost\n", prefix, msg);
             return EXIT_SCRIPT;
         }
@@ -360,4 +360,13 @@ int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud
                 end.t, end.ctrl);
         if (retry && retry(ud)) return EXIT_INPUT;
     }
+}
+
+int run_guarded(const ScriptOpts *opts, ContainBody body, void *ud, void *reply, size_t reply_len,
+                const char *prefix)
+{
+    ScriptOpts o = *opts;
+    if (!o.trust) return run_contained(&o, NULL, body, ud, reply, reply_len, NULL, prefix);
+    if (reply) memset(reply, 0, reply_len);     /* as a contained body finds it */
+    return body(ud, reply);
 }
