@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "plot.h"
 #include "report.h"
+#include "run.h"
 
 #define MAX_SETS 64
 
@@ -96,12 +97,73 @@ static void print_stderr(void *ud, const char *line)
     script_put_line(stderr, line);
 }
 
-int cmd_bound(int argc, char **argv)
+/* The command's work, contained (run_guarded): the figure goes to the Plot
+ * the parent opened, and keep (the reply) says it was drawn. */
+typedef struct BoundJob {
+    const BoundArgs *a;
+    Plot *plot;          /* --plot, NULL without */
+} BoundJob;
+
+static int bound_body(void *ud, void *reply)
 {
-    BoundArgs a;
+    const BoundJob *job = ud;
+    const BoundArgs *a = job->a;
+    int *keep = reply;
     Run *run = NULL;
     BoundLane *bl = NULL;
     char err[512];
+    int rc = run_open(&run, a->scenario, &a->opts, a->sets, a->nsets, err, sizeof err);
+    if (rc) goto fail;
+    if (!run_sim(run)) {
+        snprintf(err, sizeof err, "%s is a program, not a scenario table: there is no road to bound", a->scenario);
+        rc = EXIT_INPUT;
+        goto fail;
+    }
+    if (a->has_window) {
+        Scenario *scn = run_scenario(run);
+        if (a->t1 > scn->duration + 0.5 * scn->dt) {
+            snprintf(err, sizeof err, "--window %g:%g: the run lasts %g s", a->t0, a->t1, scn->duration);
+            rc = EXIT_INPUT;
+            goto fail;
+        }
+        scn->duration = a->t1;
+        scn->settle = a->t0;
+    }
+    if ((rc = bound_lane_attach(run, &a->cfg, &bl, err, sizeof err))) goto fail;
+    Sim *sim = run_sim(run);
+    PlotTrace trace;
+    const Scenario *scn = sim_scenario(sim);
+    plot_trace_init(&trace, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, 0, 0);
+    rc = run_to_end(run, a->plot ? plot_trace_row : NULL, &trace);
+    const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
+    if (stopped) fprintf(stderr, "cablab bound: %s\n", stopped);
+    ReportSets sets = { a->sets, a->nsets };
+    if (a->json) {
+        report_json(stdout, sim, stopped, sets);
+    } else {
+        report_table(stdout, sim, sets);
+        bound_lane_print(stdout, bl);
+    }
+    if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
+    char title[1024];
+    PlotView view = { plot_title(title, sizeof title, scn->name, a->sets, a->nsets), scn->settle, 0, scn->duration };
+    if (job->plot && !rc) plot_run_draw(job->plot, sim, &trace, &view), *keep = 1;
+    plot_trace_free(&trace);
+    bound_lane_free(bl);
+    run_free(run);
+    return rc;
+fail:
+    fprintf(stderr, "cablab bound: %s\n", err);
+    run_free(run);
+    return rc;
+}
+
+int cmd_bound(int argc, char **argv)
+{
+    BoundArgs a;
+    BoundJob job = { .a = &a };
+    char err[512];
+    int keep = 0;
     memset(&a, 0, sizeof a);
     bound_lane_cfg_default(&a.cfg);
     script_opts_default(&a.opts);
@@ -110,50 +172,15 @@ int cmd_bound(int argc, char **argv)
     if (!a.scenario) return cli_fail("bound", "which scenario? e.g. cablab bound scenarios/paper_class_a.lua");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("bound", "%s", err);
     if (a.json) a.opts.print = print_stderr;
-    if ((rc = run_open(&run, a.scenario, &a.opts, a.sets, a.nsets, err, sizeof err))) goto fail;
-    if (!run_sim(run)) {
-        snprintf(err, sizeof err, "%s is a program, not a scenario table: there is no road to bound", a.scenario);
-        rc = EXIT_INPUT;
-        goto fail;
-    }
-    if (a.has_window) {
-        Scenario *scn = run_scenario(run);
-        if (a.t1 > scn->duration + 0.5 * scn->dt) {
-            snprintf(err, sizeof err, "--window %g:%g: the run lasts %g s", a.t0, a.t1, scn->duration);
-            rc = EXIT_INPUT;
-            goto fail;
-        }
-        scn->duration = a.t1;
-        scn->settle = a.t0;
-    }
-    if ((rc = bound_lane_attach(run, &a.cfg, &bl, err, sizeof err))) goto fail;
-    Sim *sim = run_sim(run);
-    PlotTrace trace;
-    const Scenario *scn = sim_scenario(sim);
-    plot_trace_init(&trace, (int)(scn->duration / scn->dt / PLOT_TRACE_POINTS) + 1, 0, 0);
-    rc = run_to_end(run, a.plot ? plot_trace_row : NULL, &trace);
-    const char *stopped = rc == EXIT_SIM || rc == EXIT_SCRIPT ? sim_error(sim) : NULL;
-    if (stopped) fprintf(stderr, "cablab bound: %s\n", stopped);
-    ReportSets sets = { a.sets, a.nsets };
-    if (a.json) {
-        report_json(stdout, sim, stopped, sets);
-    } else {
-        report_table(stdout, sim, sets);
-        bound_lane_print(stdout, bl);
-    }
-    if (report_faults(stderr, sim) && !rc) rc = EXIT_SCRIPT;
-    char title[1024];
-    PlotView view = { plot_title(title, sizeof title, scn->name, a.sets, a.nsets), scn->settle, 0, scn->duration };
-    if (a.plot && !rc && plot_run(a.plot, sim, &trace, &view, err, sizeof err)) {
+    if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
         fprintf(stderr, "cablab bound: %s\n", err);
-        rc = EXIT_INPUT;
+        return EXIT_INPUT;
     }
-    plot_trace_free(&trace);
-    bound_lane_free(bl);
-    run_free(run);
-    return rc;
-fail:
-    fprintf(stderr, "cablab bound: %s\n", err);
-    run_free(run);
+    rc = run_guarded(&a.opts, bound_body, &job, &keep, sizeof keep, "cablab bound");
+    if (job.plot && !keep) plot_abort(job.plot);
+    else if (job.plot && plot_close(job.plot, err, sizeof err)) {
+        fprintf(stderr, "cablab bound: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
     return rc;
 }

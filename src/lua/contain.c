@@ -155,6 +155,10 @@ int contain_enter(const ContainLimits *lim)
     if (set_limit(RLIMIT_FSIZE, CONTAIN_MAX_FILE, CONTAIN_MAX_FILE) ||
         set_limit(RLIMIT_NOFILE, CONTAIN_MAX_FDS, CONTAIN_MAX_FDS) || set_limit(RLIMIT_CORE, 0, 0))
         return -1;
+    /* the filter refuses threads: Ipopt's linear solver (MUMPS) orders
+     * with SCOTCH, which would start some, fail and end the process, so
+     * it is told to work in this one */
+    if (setenv("SCOTCH_PTHREAD_NUMBER", "1", 1)) return -1;
     return install_filter();
 }
 
