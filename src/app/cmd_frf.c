@@ -139,15 +139,9 @@ static void write_json(const Frf *r)
     fputc('\n', stdout);
 }
 
-static int write_csv(const Frf *r, const char *path)
+/* The table of responses into f (an atomic file the parent opened). */
+static void write_csv(FILE *f, const Frf *r)
 {
-    AFile af;
-    char err[512];
-    FILE *f = afile_open(&af, path, err, sizeof err);
-    if (!f) {
-        fprintf(stderr, "cablab frf: %s\n", err);
-        return EXIT_INPUT;
-    }
     fputs("freq_hz", f);
     for (int o = 0; o < FRF_NOUT; o++)
         for (int i = 0; i < FRF_NIN; i++)
@@ -160,11 +154,6 @@ static int write_csv(const Frf *r, const char *path)
             for (int i = 0; i < FRF_NIN; i++) fprintf(f, ",%.6g,%.5g", r->mag[o][i][k], r->phase[o][i][k]);
         fputc('\n', f);
     }
-    if (afile_commit(&af, err, sizeof err)) {
-        fprintf(stderr, "cablab frf: %s\n", err);
-        return EXIT_INPUT;
-    }
-    return EXIT_OK;
 }
 
 /* Line widths of q1..q4 and "all", drawn in that order: a wide line under a
@@ -209,18 +198,18 @@ static void panel_title(const Frf *r, int o, double floor_mag, char *buf, size_t
  * beside each cab acceleration the "all" input's ISO 2631 weighted
  * response, dashed.  A response under the figure's floor (FRF_PLOT_DECADES
  * below the output's largest) is round-off and is not drawn. */
-static int write_plot(const Frf *r, const char *path, const char *name, char *const *sets, int nsets)
+static int write_plot(Plot *p, const Frf *r, const char *name, char *const *sets, int nsets)
 {
     static const int cols[] = { FRF_HEAVE_ACC, FRF_PITCH_ACC, FRF_ROLL_ACC, FRF_TRAVEL1, FRF_TIRE1 };
     enum { NCOLS = sizeof cols / sizeof cols[0] };
     const double left = 0.085, right = 0.99, gap = 0.06, top = 0.72, mid = 0.45, bottom = 0.11;
-    char err[512], text[1100], q[2300];
+    char text[1100], q[2300];
     double *ph = malloc(r->n * sizeof *ph);
-    Plot *p = ph ? plot_open(path, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err) : NULL;
-    if (!p) {
-        if (!ph) snprintf(err, sizeof err, "--plot: out of memory");
+    double *row = ph ? malloc((1 + 2 * NCOLS * FRF_NIN + NCOLS) * r->n * sizeof *row) : NULL;
+    if (!row) {
         free(ph);
-        goto fail;
+        fprintf(stderr, "cablab frf: --plot: out of memory\n");
+        return EXIT_SIM;
     }
     double floor_mag[NCOLS];
     for (int c = 0; c < NCOLS; c++) {
@@ -232,13 +221,6 @@ static int write_plot(const Frf *r, const char *path, const char *name, char *co
     /* per column and input: magnitude, and the phase unwrapped where the
      * magnitude is above the floor (NaN elsewhere) */
     plot_block_begin(p, "frf");
-    double *row = malloc((1 + 2 * NCOLS * FRF_NIN + NCOLS) * r->n * sizeof *row);
-    if (!row) {
-        plot_abort(p);
-        free(ph);
-        snprintf(err, sizeof err, "--plot: out of memory");
-        goto fail;
-    }
     enum { W = 1 + 2 * NCOLS * FRF_NIN + NCOLS };   /* the weighted "all" of each column last */
     for (size_t k = 0; k < r->n; k++) row[k * W] = r->f[k];
     for (int c = 0; c < NCOLS; c++) {
@@ -312,11 +294,7 @@ static int write_plot(const Frf *r, const char *path, const char *name, char *co
     plot_cmd(p, "unset multiplot");
     free(row);
     free(ph);
-    if (plot_close(p, err, sizeof err)) goto fail;
     return EXIT_OK;
-fail:
-    fprintf(stderr, "cablab frf: %s\n", err);
-    return EXIT_INPUT;
 }
 
 static void write_table(const Frf *r)
@@ -355,24 +333,32 @@ static const CliOpt options[] = {
     { .kind = CLI_END },
 };
 
-int cmd_frf(int argc, char **argv)
+/* The command's work, contained (run_guarded) when a scenario is loaded:
+ * the series and the figure go to the outputs the parent opened. */
+typedef struct FrfJob {
+    const FrfArgs *a;
+    ScriptOpts opts;
+    FILE *csv;           /* --csv, NULL without */
+    Plot *plot;          /* --plot, NULL without */
+} FrfJob;
+
+/* What the work tells the parent: which outputs are whole. */
+typedef struct FrfReply {
+    int keep_csv, keep_plot;
+} FrfReply;
+
+static int frf_body(void *ud, void *reply)
 {
-    FrfArgs a = { .fmin = FRF_FMIN, .fmax = FRF_FMAX, .points = FRF_POINTS };
-    const CliScenario *sa = &a.sa;
+    const FrfJob *job = ud;
+    const FrfArgs *a = job->a;
+    const CliScenario *sa = &a->sa;
+    FrfReply *keep = reply;
     char err[512];
-    int rc = cli_parse("frf", usage, options, argc, argv, &a);
-
-    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
-    if (a.fmin >= a.fmax) return cli_fail("frf", "--fmin %g must be below --fmax %g", a.fmin, a.fmax);
-    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("frf", "%s", err);
-
+    int rc = EXIT_OK;
     Scenario scn;
     if (sa->path) {
         Script *script = NULL;
-        ScriptOpts opts;
-        script_opts_default(&opts);
-        opts.trust = sa->trust;
-        rc = run_load(sa->path, &opts, sa->sets, sa->nsets, &script, &scn, err, sizeof err);
+        rc = run_load(sa->path, &job->opts, sa->sets, sa->nsets, &script, &scn, err, sizeof err);
         if (!rc && script_is_program(script)) {
             snprintf(err, sizeof err, "%s is a program, not a scenario table", sa->path);
             rc = EXIT_INPUT;
@@ -388,15 +374,53 @@ int cmd_frf(int argc, char **argv)
         return rc;
     }
 
-    Frf r = { .n = (size_t)a.points };
-    rc = frf_compute(&r, &scn, sa->path != NULL, a.fmin, a.fmax, err, sizeof err);
+    Frf r = { .n = (size_t)a->points };
+    rc = frf_compute(&r, &scn, sa->path != NULL, a->fmin, a->fmax, err, sizeof err);
     if (rc) fprintf(stderr, "cablab frf: %s\n", err);
-    if (!rc && a.csv) rc = write_csv(&r, a.csv);
-    if (!rc && a.plot) rc = write_plot(&r, a.plot, sa->path ? scn.name : "default truck", sa->sets, sa->nsets);
+    if (!rc && job->csv) write_csv(job->csv, &r), keep->keep_csv = 1;
+    if (!rc && job->plot && !(rc = write_plot(job->plot, &r, sa->path ? scn.name : "default truck", sa->sets, sa->nsets)))
+        keep->keep_plot = 1;
     if (!rc) {
-        if (a.json) write_json(&r);
+        if (a->json) write_json(&r);
         else write_table(&r);
     }
     frf_free(&r);
+    return rc;
+}
+
+int cmd_frf(int argc, char **argv)
+{
+    FrfArgs a = { .fmin = FRF_FMIN, .fmax = FRF_FMAX, .points = FRF_POINTS };
+    FrfJob job = { .a = &a };
+    FrfReply keep = { 0 };
+    AFile af;
+    char err[512];
+    int rc = cli_parse("frf", usage, options, argc, argv, &a);
+
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (a.fmin >= a.fmax) return cli_fail("frf", "--fmin %g must be below --fmax %g", a.fmin, a.fmax);
+    if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("frf", "%s", err);
+    script_opts_default(&job.opts);
+    /* the default truck runs no script */
+    job.opts.trust = a.sa.trust || !a.sa.path;
+    if (a.csv && !(job.csv = afile_open(&af, a.csv, err, sizeof err))) {
+        fprintf(stderr, "cablab frf: %s\n", err);
+        return EXIT_INPUT;
+    }
+    if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
+        fprintf(stderr, "cablab frf: %s\n", err);
+        rc = EXIT_INPUT;
+    }
+    if (!rc) rc = run_guarded(&job.opts, frf_body, &job, &keep, sizeof keep, "cablab frf");
+    if (job.plot && !keep.keep_plot) plot_abort(job.plot);
+    else if (job.plot && plot_close(job.plot, err, sizeof err)) {
+        fprintf(stderr, "cablab frf: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
+    if (job.csv && !keep.keep_csv) afile_abort(&af);
+    else if (job.csv && afile_commit(&af, err, sizeof err)) {
+        fprintf(stderr, "cablab frf: %s\n", err);
+        if (!rc) rc = EXIT_INPUT;
+    }
     return rc;
 }
