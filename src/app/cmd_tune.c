@@ -25,7 +25,9 @@
  * are simulated at once on the machine's cores (sweep_pool, -j) and kept;
  * the search then reads them in its own order, counting each as one
  * evaluation as if it had run there, so -j changes the time and nothing
- * else.
+ * else.  Without --trust the whole search runs in one contained process
+ * (run_guarded), which may start no other: the batch then runs there, one
+ * simulation after the other, a few of the search's evaluations.
  */
 #include <errno.h>
 #include <gsl/gsl_multimin.h>
@@ -63,7 +65,7 @@ static const char usage[] =
     "usage: cablab tune SCENARIO --controller NAME [--param PATH[=VALUE]]...\n"
     "                   [--objective mean|max] [--reference NAME[,NAME]...] [--iso]\n"
     "                   [--axes AXIS[,AXIS]...] [--evaluations N] [--seeds N]\n"
-    "                   [--set KEY=VALUE]... [--out FILE]\n"
+    "                   [--set KEY=VALUE]... [--out FILE] [-j N] [--trust]\n"
     "\n"
     "Tunes a controller on the scenario's road by Nelder-Mead (GSL nmsimplex2),\n"
     "minimising J over the ratios rms / rms_ref of the cab heave, pitch and\n"
@@ -94,7 +96,11 @@ static const char usage[] =
     "  --set K=V        scenario overrides, e.g. duration=20 to tune faster\n"
     "  --out FILE       write the Lua table there (atomically) instead of stdout\n"
     "  -j N             simulations at a time for the references and the first\n"
-    "                   simplex, one process each (default: every core)\n"
+    "                   simplex, one process each (default: every core); without\n"
+    "                   --trust the search runs in one contained process, and they\n"
+    "                   run one after the other there\n"
+    "  --trust          full Lua libraries for the scenario and plugins\n"
+    "                   (docs/security.md)\n"
     "  -h, --help       this text\n";
 
 /* One tuned scalar: entry `index` of the field at `path`. */
@@ -142,7 +148,7 @@ typedef struct Tune {
     /* the rest of the command line, as cli_parse leaves it */
     const char *scenario, *out, *reference;
     char *params[MAX_PARAMS], *sets[MAX_SETS];
-    int nparams, nsets, jobs, iso;
+    int nparams, nsets, jobs, iso, trust;
 } Tune;
 
 /* The current values of the field at path (built-in sections only). */
@@ -414,6 +420,28 @@ static int batch_done(void *ud, long job, int status, const char *out, size_t le
     return ok ? 0 : -1;
 }
 
+/* The batch in this process, one job after the other, handed back as the
+ * pool hands it: a contained process may start no other (contain.h), and
+ * the batch is a few of the search's evaluations.  0, or batch_done's -1. */
+static int batch_here(Tune *t, Progress *progress)
+{
+    long n = t->nruns + t->nahead;
+    for (long k = 0; k < n; k++) {
+        char *buf = NULL;
+        size_t len = 0;
+        FILE *f = open_memstream(&buf, &len);
+        if (!f) return snprintf(t->err, sizeof t->err, "out of memory"), -1;
+        int status = batch_job(t, k, f);
+        fclose(f);
+        progress_update(progress, k + 1, n, NULL);
+        int stop = batch_done(t, k, status, buf, len);
+        free(buf);
+        if (stop) return stop;
+        t->err[0] = '\0';    /* a point's failure is its own (batch_done kept it) */
+    }
+    return 0;
+}
+
 /* The references and the points the search starts with, as nmsimplex2
  * makes them: x0 (evaluated twice, for J at the start and by the
  * minimiser's set), then x0 with step_i added to entry i, as many as the
@@ -428,7 +456,8 @@ static int simulate_ahead(Tune *t, const gsl_vector *x, const gsl_vector *step, 
     t->err[0] = '\0';
     Progress progress;
     progress_begin(&progress, "tune", "simulation");
-    int rc = sweep_pool(jobs, t->nruns + t->nahead, batch_job, batch_done, t, &progress);
+    int rc = contain_board ? batch_here(t, &progress)
+                           : sweep_pool(jobs, t->nruns + t->nahead, batch_job, batch_done, t, &progress);
     progress_end(&progress);
     if (rc && !t->err[0])
         snprintf(t->err, sizeof t->err, "starting the simulations: %s", strerror(errno));
@@ -498,8 +527,108 @@ static const CliOpt options[] = {
     { "--evaluations", CLI_INT, .off = offsetof(Tune, max_evals), .lo = 2, .hi = 1e6 },
     { "--seeds", CLI_WHOLE, .off = offsetof(Tune, seeds), .lo = 1, .hi = MAX_SEEDS },
     { "-j", CLI_INT, .off = offsetof(Tune, jobs), .lo = 1, .hi = MAX_JOBS },
+    { "--trust", CLI_FLAG, .off = offsetof(Tune, trust) },
     { .kind = CLI_END },
 };
+
+/* The search as its contained process (run_guarded) sees it: the result
+ * goes to the file the parent opened, or to stdout. */
+typedef struct TuneJob {
+    Tune *t;
+    ScriptOpts opts;
+    FILE *out;           /* --out, NULL without */
+    int argc;
+    char **argv;
+} TuneJob;
+
+/* What the search tells the parent: whether out holds the result, and the
+ * objective before and after. */
+typedef struct TuneReply {
+    int keep;
+    double j0, best;
+} TuneReply;
+
+static int tune_body(void *ud, void *reply)
+{
+    TuneJob *job = ud;
+    Tune *t = job->t;
+    TuneReply *r = reply;
+    int rc;
+    rc = run_open(&t->run, t->scenario, &job->opts, t->sets, t->nsets, t->err, sizeof t->err);
+    if (!rc && !run_sim(t->run)) {
+        snprintf(t->err, sizeof t->err, "%s is a program, not a scenario table: nothing to tune", t->scenario);
+        rc = EXIT_INPUT;
+    }
+    if (rc) {
+        fprintf(stderr, "cablab tune: %s\n", t->err);
+        goto done;
+    }
+    t->seed0 = run_scenario(t->run)->road.seed;
+    /* without --param, the controller's own defaults */
+    const Builtin *b = t->nparams ? NULL : builtin_find(t->name);
+    if (!t->nparams && !(b && b->tunable && b->tunable[0])) {
+        rc = b ? cli_fail("tune", "%s has no gains to tune", t->name)
+               : cli_fail("tune", "name the parameters of %s and their start values with --param, "
+                          "e.g. --param skyhook.c_sky=5000", t->name);
+        goto done;
+    }
+    for (int i = 0; i < t->nparams; i++)
+        if ((rc = add_param(t, t->params[i]))) goto done;
+    for (int i = 0; b && b->tunable[i] && i < MAX_PARAMS; i++)
+        if ((rc = add_param(t, b->tunable[i]))) goto done;
+    if (t->np == 0) {
+        rc = cli_fail("tune", "no positive parameter to tune");
+        goto done;
+    }
+    gsl_multimin_fminimizer *mm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)t->np);
+    gsl_vector *x = gsl_vector_alloc((size_t)t->np), *step = gsl_vector_alloc((size_t)t->np);
+    gsl_multimin_function fn = { objective, (size_t)t->np, t };
+    double j0 = 0;
+    for (int i = 0; i < t->np; i++) gsl_vector_set(x, (size_t)i, log(t->p[i].value));
+    gsl_vector_set_all(step, INITIAL_STEP);
+    t->best = INFINITY;
+    if (simulate_ahead(t, x, step, t->jobs)) {
+        fprintf(stderr, "cablab tune: %s\n", t->err);
+        rc = EXIT_SIM;
+        goto done_min;
+    }
+    set_base(t);
+    fprintf(stderr, "cablab tune: J = %s over %s of %s%s%s\n", t->worst ? "the largest" : "the mean", t->axes_text, t->jdef,
+            t->nfig > METRICS_NAXES ? " " : "", t->nfig > METRICS_NAXES ? ISO_TEXT : "");
+    progress_begin(&t->progress, "tune", "evaluation");
+    j0 = objective(x, t);
+    if (j0 >= FAILED_J) {
+        progress_end(&t->progress);
+        fprintf(stderr, "cablab tune: the starting point does not run: %s\n", t->err);
+        rc = EXIT_INPUT;
+        goto done_min;
+    }
+    gsl_multimin_fminimizer_set(mm, &fn, x, step);
+    while (t->evals < t->max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
+        if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
+    progress_end(&t->progress);
+    for (int a = 0; a < t->nfig; a++) {
+        char ratio[32] = "not in J: no motion";
+        if (counts(t, a)) snprintf(ratio, sizeof ratio, "x%.3f", t->best_fig[a] / t->base[a]);
+        else if (!(t->axes >> (a % METRICS_NAXES) & 1)) snprintf(ratio, sizeof ratio, "not in J: --axes");
+        fprintf(stderr, "cablab tune: %-8s  %s %.4f  best reference %.4f (%s)  %s\n", fig_name[a], t->name,
+                t->best_fig[a], t->base[a], t->ref[t->base_from[a]], ratio);
+    }
+    if (t->failed) fprintf(stderr, "cablab tune: %d of %d simulations failed (last: %s)\n", t->failed, t->evals, t->err);
+    for (int i = 0; i < t->np; i++) t->p[i].value = t->best_x[i];
+    apply(t);
+done_min:
+    gsl_multimin_fminimizer_free(mm);
+    gsl_vector_free(x);
+    gsl_vector_free(step);
+    if (rc) goto done;
+
+    write_result(job->out ? job->out : stdout, t, job->argc, job->argv, j0);
+    *r = (TuneReply){ job->out != NULL, j0, t->best };
+done:
+    run_free(t->run);
+    return rc;
+}
 
 int cmd_tune(int argc, char **argv)
 {
@@ -516,6 +645,7 @@ int cmd_tune(int argc, char **argv)
     script_opts_default(&opts);
     if ((rc = cli_parse("tune", usage, options, argc, argv, &t))) return rc == CLI_HELPED ? EXIT_OK : rc;
     t.nfig = t.iso ? NFIG : METRICS_NAXES;
+    opts.trust = t.trust;
     if (!t.scenario || !t.name)
         return cli_fail("tune", "which %s? e.g. cablab tune scenarios/paper_class_a.lua --controller pid",
                         t.scenario ? "controller (--controller NAME)" : t.name ? "scenario" : "scenario and controller");
@@ -531,89 +661,18 @@ int cmd_tune(int argc, char **argv)
         return EXIT_INPUT;
     }
 
-    rc = run_open(&t.run, t.scenario, &opts, t.sets, t.nsets, t.err, sizeof t.err);
-    if (!rc && !run_sim(t.run)) {
-        snprintf(t.err, sizeof t.err, "%s is a program, not a scenario table: nothing to tune", t.scenario);
-        rc = EXIT_INPUT;
+    TuneJob job = { &t, opts, outf, argc, argv };
+    TuneReply r;
+    rc = run_guarded(&opts, tune_body, &job, &r, sizeof r, "cablab tune");
+    if (!outf) return rc;
+    if (rc || !r.keep) {
+        afile_abort(&af);
+        return rc ? rc : EXIT_SCRIPT;
     }
-    if (rc) {
+    if (afile_commit(&af, t.err, sizeof t.err)) {
         fprintf(stderr, "cablab tune: %s\n", t.err);
-        goto done;
+        return EXIT_INPUT;
     }
-    t.seed0 = run_scenario(t.run)->road.seed;
-    /* without --param, the controller's own defaults */
-    const Builtin *b = t.nparams ? NULL : builtin_find(t.name);
-    if (!t.nparams && !(b && b->tunable && b->tunable[0])) {
-        rc = b ? cli_fail("tune", "%s has no gains to tune", t.name)
-               : cli_fail("tune", "name the parameters of %s and their start values with --param, "
-                          "e.g. --param skyhook.c_sky=5000", t.name);
-        goto done;
-    }
-    for (int i = 0; i < t.nparams; i++)
-        if ((rc = add_param(&t, t.params[i]))) goto done;
-    for (int i = 0; b && b->tunable[i] && i < MAX_PARAMS; i++)
-        if ((rc = add_param(&t, b->tunable[i]))) goto done;
-    if (t.np == 0) {
-        rc = cli_fail("tune", "no positive parameter to tune");
-        goto done;
-    }
-    gsl_multimin_fminimizer *mm = gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, (size_t)t.np);
-    gsl_vector *x = gsl_vector_alloc((size_t)t.np), *step = gsl_vector_alloc((size_t)t.np);
-    gsl_multimin_function fn = { objective, (size_t)t.np, &t };
-    double j0 = 0;
-    for (int i = 0; i < t.np; i++) gsl_vector_set(x, (size_t)i, log(t.p[i].value));
-    gsl_vector_set_all(step, INITIAL_STEP);
-    t.best = INFINITY;
-    if (simulate_ahead(&t, x, step, t.jobs)) {
-        fprintf(stderr, "cablab tune: %s\n", t.err);
-        rc = EXIT_SIM;
-        goto done_min;
-    }
-    set_base(&t);
-    fprintf(stderr, "cablab tune: J = %s over %s of %s%s%s\n", t.worst ? "the largest" : "the mean", t.axes_text, t.jdef,
-            t.nfig > METRICS_NAXES ? " " : "", t.nfig > METRICS_NAXES ? ISO_TEXT : "");
-    progress_begin(&t.progress, "tune", "evaluation");
-    j0 = objective(x, &t);
-    if (j0 >= FAILED_J) {
-        progress_end(&t.progress);
-        fprintf(stderr, "cablab tune: the starting point does not run: %s\n", t.err);
-        rc = EXIT_INPUT;
-        goto done_min;
-    }
-    gsl_multimin_fminimizer_set(mm, &fn, x, step);
-    while (t.evals < t.max_evals && gsl_multimin_fminimizer_iterate(mm) == GSL_SUCCESS)
-        if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(mm), 1e-3) == GSL_SUCCESS) break;
-    progress_end(&t.progress);
-    for (int a = 0; a < t.nfig; a++) {
-        char ratio[32] = "not in J: no motion";
-        if (counts(&t, a)) snprintf(ratio, sizeof ratio, "x%.3f", t.best_fig[a] / t.base[a]);
-        else if (!(t.axes >> (a % METRICS_NAXES) & 1)) snprintf(ratio, sizeof ratio, "not in J: --axes");
-        fprintf(stderr, "cablab tune: %-8s  %s %.4f  best reference %.4f (%s)  %s\n", fig_name[a], t.name,
-                t.best_fig[a], t.base[a], t.ref[t.base_from[a]], ratio);
-    }
-    if (t.failed) fprintf(stderr, "cablab tune: %d of %d simulations failed (last: %s)\n", t.failed, t.evals, t.err);
-    for (int i = 0; i < t.np; i++) t.p[i].value = t.best_x[i];
-    apply(&t);
-done_min:
-    gsl_multimin_fminimizer_free(mm);
-    gsl_vector_free(x);
-    gsl_vector_free(step);
-    if (rc) goto done;
-
-    if (outf) {
-        write_result(outf, &t, argc, argv, j0);
-        outf = NULL;
-        if (afile_commit(&af, t.err, sizeof t.err)) {
-            fprintf(stderr, "cablab tune: %s\n", t.err);
-            rc = EXIT_INPUT;
-            goto done;
-        }
-        fprintf(stderr, "cablab tune: wrote %s (J %.4f -> %.4f)\n", t.out, j0, t.best);
-    } else {
-        write_result(stdout, &t, argc, argv, j0);
-    }
-done:
-    if (outf) afile_abort(&af);
-    run_free(t.run);
-    return rc;
+    fprintf(stderr, "cablab tune: wrote %s (J %.4f -> %.4f)\n", t.out, r.j0, r.best);
+    return EXIT_OK;
 }
