@@ -176,7 +176,8 @@ int cmd_bound(int argc, char **argv)
         fprintf(stderr, "cablab bound: %s\n", err);
         return EXIT_INPUT;
     }
-    rc = run_guarded(&a.opts, bound_body, &job, &keep, sizeof keep, "cablab bound");
+    rc = run_guarded(&a.opts, bound_body, &job, &keep, sizeof keep, err, sizeof err);
+    if (*err) fprintf(stderr, "cablab bound: %s\n", err);
     if (job.plot && !keep) plot_abort(job.plot);
     else if (job.plot && plot_close(job.plot, err, sizeof err)) {
         fprintf(stderr, "cablab bound: %s\n", err);

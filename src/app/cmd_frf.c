@@ -409,9 +409,11 @@ int cmd_frf(int argc, char **argv)
     }
     if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
         fprintf(stderr, "cablab frf: %s\n", err);
-        rc = EXIT_INPUT;
+        if (job.csv) afile_abort(&af);
+        return EXIT_INPUT;
     }
-    if (!rc) rc = run_guarded(&job.opts, frf_body, &job, &keep, sizeof keep, "cablab frf");
+    rc = run_guarded(&job.opts, frf_body, &job, &keep, sizeof keep, err, sizeof err);
+    if (*err) fprintf(stderr, "cablab frf: %s\n", err);
     if (job.plot && !keep.keep_plot) plot_abort(job.plot);
     else if (job.plot && plot_close(job.plot, err, sizeof err)) {
         fprintf(stderr, "cablab frf: %s\n", err);

@@ -279,7 +279,8 @@ int cmd_psd(int argc, char **argv)
         fprintf(stderr, "cablab psd: %s\n", err);
         return EXIT_INPUT;
     }
-    rc = run_guarded(&job.opts, psd_body, &job, &keep, sizeof keep, "cablab psd");
+    rc = run_guarded(&job.opts, psd_body, &job, &keep, sizeof keep, err, sizeof err);
+    if (*err) fprintf(stderr, "cablab psd: %s\n", err);
     if (job.plot && !keep) plot_abort(job.plot);
     else if (job.plot && plot_close(job.plot, err, sizeof err)) {
         fprintf(stderr, "cablab psd: %s\n", err);

@@ -663,7 +663,9 @@ int cmd_tune(int argc, char **argv)
 
     TuneJob job = { &t, opts, outf, argc, argv };
     TuneReply r;
-    rc = run_guarded(&opts, tune_body, &job, &r, sizeof r, "cablab tune");
+    char err[512];       /* not t.err: the search's own, with --trust in this process */
+    rc = run_guarded(&opts, tune_body, &job, &r, sizeof r, err, sizeof err);
+    if (*err) fprintf(stderr, "cablab tune: %s\n", err);
     if (!outf) return rc;
     if (rc || !r.keep) {
         afile_abort(&af);

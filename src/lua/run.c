@@ -8,6 +8,7 @@
  */
 #include "run.h"
 
+#include <assert.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -347,7 +348,7 @@ int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud
         }
         if (!end.killed) return end.status;
         contain_message(&end, msg, sizeof msg);
-        if (!doom || end.lane < 0 || !*end.ctrl || opts->ndoom == SIM_MAX_LANES) {
+        if (end.lane < 0 || !*end.ctrl || opts->ndoom == SIM_MAX_LANES) {
             fprintf(stderr, "%s: %s; the run is lost\n", prefix, msg);
             return EXIT_SCRIPT;
         }
@@ -362,11 +363,20 @@ int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud
     }
 }
 
-int run_guarded(const ScriptOpts *opts, ContainBody body, void *ud, void *reply, size_t reply_len,
-                const char *prefix)
+int run_guarded(const ScriptOpts *opts, ContainBody body, void *ud, void *reply, size_t reply_len, char *err,
+                size_t errlen)
 {
-    ScriptOpts o = *opts;
-    if (!o.trust) return run_contained(&o, NULL, body, ud, reply, reply_len, NULL, prefix);
-    if (reply) memset(reply, 0, reply_len);     /* as a contained body finds it */
-    return body(ud, reply);
+    assert(errlen > 0);
+    *err = '\0';
+    if (opts->trust) {
+        if (reply) memset(reply, 0, reply_len);     /* as a contained body finds it */
+        return body(ud, reply);
+    }
+    ContainLimits lim = { opts->max_cpu_s, opts->mem_cap };
+    ContainEnd end;
+    fflush(NULL);     /* every stream: the child's copy of a buffer would write it again */
+    if (contain_run(&lim, body, ud, reply, reply_len, &end))
+        return snprintf(err, errlen, "starting the contained process: %s", strerror(errno)), EXIT_SCRIPT;
+    if (end.killed) contain_message(&end, err, errlen);
+    return end.status;
 }

@@ -113,21 +113,22 @@ int run_reload(Run *r, RunReload *what, char *err, size_t errlen);
  * SIM_MAX_LANES), after retry(ud) (may be NULL; nonzero gives up with
  * EXIT_INPUT) has undone what the dead one wrote.  Messages go to stderr
  * after prefix ("cablab run").  Returns body's status, or EXIT_SCRIPT when
- * the run was lost (a death elsewhere), with a message.  doom NULL: every
- * death loses the run (work that is more than one top-level simulation,
- * where a controller failing from one step on would not be the run that
- * died). */
+ * the run was lost (a death elsewhere), with a message. */
 int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud, void *reply, size_t reply_len,
                   int (*retry)(void *ud), const char *prefix);
 
 /* The Lua work of a command other than run (psd, tune, frf, bound, a
  * vehicle set's load): body(ud, reply) in a contained process with the
- * limits of *opts, any death of it one message after prefix and
- * EXIT_SCRIPT; with opts->trust, body in this process.  The outputs body
+ * limits of *opts, or with opts->trust in this one; the outputs body
  * writes are opened by the caller before and committed after, as for
- * run_contained.  Returns body's status. */
-int run_guarded(const ScriptOpts *opts, ContainBody body, void *ud, void *reply, size_t reply_len,
-                const char *prefix);
+ * run_contained.  Returns body's status, with err "" (body said what went
+ * wrong itself); or, when the process died, EXIT_SCRIPT and in err the
+ * one line that says so (contain_message: the script, the limit).  A
+ * death is not retried: the work is more than one top-level run, so a
+ * controller failing from the step it died in on would not be the run
+ * that died. */
+int run_guarded(const ScriptOpts *opts, ContainBody body, void *ud, void *reply, size_t reply_len, char *err,
+                size_t errlen);
 
 /* The files to watch: the scenario, every file its last load read, and
  * those of the last failed reload (fixing one of them recovers). */
