@@ -5,7 +5,10 @@
  * The roads of one estimate are independent runs of the passive truck, so
  * they are spread over VAL_THREADS threads; each run is the same whatever
  * thread takes it (its road comes from its seed alone), so the result does
- * not depend on the thread count.
+ * not depend on the thread count.  A vehicle set (--vehicle) is a script:
+ * it is loaded in a contained process (run_guarded), and what comes back
+ * is checked field by field as any untrusted input, so the threads and the
+ * simulations stay in this process.
  */
 #include "validation.h"
 
@@ -17,6 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "run.h"
+#include "sandbox.h"
 #include "script.h"
 #include "sim.h"
 #include "status.h"
@@ -233,28 +238,92 @@ double val_accuracy_pct(double measured, double simulated)
     return measured > 0 ? (1 - fabs(measured - simulated) / measured) * 100 : NAN;
 }
 
+/* A vehicle set's load, as its contained process sees it. */
+typedef struct VehicleLoad {
+    const char *name;
+    Params p;            /* the set is read over these */
+    ValSetup v;
+} VehicleLoad;
+
+/* What the process hands back: untrusted bytes, each field checked again
+ * by its setter before anything uses them (copy_checked). */
+typedef struct VehicleReply {
+    Params p;
+    ValSetup v;
+    char msg[MSG_LEN];
+} VehicleReply;
+
+static int vehicle_body(void *ud, void *reply)
+{
+    const VehicleLoad *l = ud;
+    VehicleReply *r = reply;
+    ScriptOpts o;
+    script_opts_default(&o);
+    Script *s = script_new(&o, r->msg, sizeof r->msg);
+    if (!s) return EXIT_SCRIPT;
+    r->p = l->p;
+    r->v = l->v;
+    int rc = script_load_vehicle(s, l->name, &r->p, val_meta_fields(), &r->v, r->msg, sizeof r->msg);
+    script_free(s);
+    return rc;
+}
+
+/* Every field of table from src into dst through its setter, so that
+ * each holds a value its range and kind allow (the kinds these records
+ * have: numbers, vectors, choices; any other fails).  0, or -1 with a
+ * message. */
+static int copy_checked(const Field *table, void *dst, const void *src, char *err, size_t errlen)
+{
+    for (const Field *f = table; f->name; f++) {
+        const char *at = (const char *)src + f->offset;
+        int rc, n = 0, i;
+        switch (f->kind) {
+        case FIELD_VEC:
+            rc = field_set_vec(f, dst, (const double *)(const void *)at, f->n, "", err, errlen);
+            break;
+        case FIELD_ENUM:
+            memcpy(&i, at, sizeof i);
+            while (f->choices[n]) n++;
+            rc = i >= 0 && i < n ? field_set_text(f, dst, f->choices[i], "", err, errlen)
+                                 : (snprintf(err, errlen, "%s: choice %d of %d", f->name, i, n), -1);
+            break;
+        default:
+            rc = field_set_num(f, dst, field_get_num(f, src), "", err, errlen);
+        }
+        if (rc) return -1;
+    }
+    return 0;
+}
+
 int val_load_vehicle(const char *name, Params *p, ValSetup *v, char *err, size_t errlen)
 {
+    VehicleLoad l = { name, *p, *v };
+    VehicleReply r;
     ScriptOpts o;
-    char msg[MSG_LEN];
+    char msg[MSG_LEN], esc[MSG_LEN];
     script_opts_default(&o);
-    Script *s = script_new(&o, msg, sizeof msg);
-    if (!s) {
-        snprintf(err, errlen, "--vehicle: %s", msg);
-        return EXIT_SCRIPT;
-    }
-    ValSetup tmp = *v;
-    int rc = script_load_vehicle(s, name, p, val_meta_fields(), &tmp, msg, sizeof msg);
-    script_free(s);
+    /* a vehicle set is a script: its load runs contained (run.h) */
+    int rc = run_guarded(&o, vehicle_body, &l, &r, sizeof r, msg, sizeof msg);
     if (rc) {
-        snprintf(err, errlen, "--vehicle: %s", msg);
+        r.msg[sizeof r.msg - 1] = '\0';
+        sandbox_escape_text(esc, sizeof esc, *msg ? msg : r.msg);
+        snprintf(err, errlen, "--vehicle: %s", esc);
         return rc;
+    }
+    Params q = *p;
+    ValSetup tmp = *v;
+    const char *bad = NULL;
+    if (copy_checked(params_fields, &q, &r.p, msg, sizeof msg) ||
+        copy_checked(val_meta_fields(), &tmp, &r.v, msg, sizeof msg) || (bad = params_check(&q))) {
+        snprintf(err, errlen, "--vehicle %s: its load handed back %s", name, bad ? bad : msg);
+        return EXIT_SCRIPT;
     }
     if (fabs(tmp.sensor[0]) > CAB_FLOOR_HALF_LENGTH_M) {
         snprintf(err, errlen, "--vehicle %s: %s.sensor x = %g m lies outside the cab (+-%g m)", name,
                  VEHICLE_SET_META, tmp.sensor[0], CAB_FLOOR_HALF_LENGTH_M);
         return EXIT_INPUT;
     }
+    *p = q;
     *v = tmp;
     return EXIT_OK;
 }
