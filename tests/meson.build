@@ -87,6 +87,10 @@ program_tests = [
   # a caught CPU limit, --max-output, module caches, escaped names,
   # outputs that are inputs
   ['test_contain', 'test_contain.sh', 'cli', 240, []],
+  # the same layer for psd, tune, frf, bound, validate and calibrate: a
+  # hang in C and a SIGKILL end in exit 3 and no output, and the contained
+  # results equal --trust's
+  ['test_contain_cmds', 'test_contain_cmds.sh', 'cli', 300, []],
   # cablab grade on the submissions of tests/grade: verdicts, a class folder
   ['test_grade', 'test_grade.sh', 'cli', 600, []],
   # validate and calibrate against the physics (coherence, sensor) and the
