@@ -8,6 +8,7 @@
 #include "bound.h"
 #include "boundlane.h"
 #include "cli.h"
+#include "guarded.h"
 #include "plot.h"
 #include "report.h"
 #include "run.h"
@@ -97,7 +98,7 @@ static void print_stderr(void *ud, const char *line)
     script_put_line(stderr, line);
 }
 
-/* The command's work, contained (run_guarded): the figure goes to the Plot
+/* The command's work, contained (guarded_run): the figure goes to the Plot
  * the parent opened, and keep (the reply) says it was drawn. */
 typedef struct BoundJob {
     const BoundArgs *a;
@@ -172,16 +173,5 @@ int cmd_bound(int argc, char **argv)
     if (!a.scenario) return cli_fail("bound", "which scenario? e.g. cablab bound scenarios/paper_class_a.lua");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("bound", "%s", err);
     if (a.json) a.opts.print = print_stderr;
-    if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
-        fprintf(stderr, "cablab bound: %s\n", err);
-        return EXIT_INPUT;
-    }
-    rc = run_guarded(&a.opts, bound_body, &job, &keep, sizeof keep, err, sizeof err);
-    if (*err) fprintf(stderr, "cablab bound: %s\n", err);
-    if (job.plot && !keep) plot_abort(job.plot);
-    else if (job.plot && plot_close(job.plot, err, sizeof err)) {
-        fprintf(stderr, "cablab bound: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
-    }
-    return rc;
+    return guarded_run("bound", a.plot, &job.plot, &a.opts, bound_body, &job, &keep, sizeof keep, &keep);
 }

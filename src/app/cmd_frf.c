@@ -17,6 +17,7 @@
 #include "afile.h"
 #include "cli.h"
 #include "frf.h"
+#include "guarded.h"
 #include "json.h"
 #include "plot.h"
 #include "run.h"
@@ -333,7 +334,7 @@ static const CliOpt options[] = {
     { .kind = CLI_END },
 };
 
-/* The command's work, contained (run_guarded) when a scenario is loaded:
+/* The command's work, contained (guarded_run) when a scenario is loaded:
  * the series and the figure go to the outputs the parent opened. */
 typedef struct FrfJob {
     const FrfArgs *a;
@@ -407,18 +408,7 @@ int cmd_frf(int argc, char **argv)
         fprintf(stderr, "cablab frf: %s\n", err);
         return EXIT_INPUT;
     }
-    if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
-        fprintf(stderr, "cablab frf: %s\n", err);
-        if (job.csv) afile_abort(&af);
-        return EXIT_INPUT;
-    }
-    rc = run_guarded(&job.opts, frf_body, &job, &keep, sizeof keep, err, sizeof err);
-    if (*err) fprintf(stderr, "cablab frf: %s\n", err);
-    if (job.plot && !keep.keep_plot) plot_abort(job.plot);
-    else if (job.plot && plot_close(job.plot, err, sizeof err)) {
-        fprintf(stderr, "cablab frf: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
-    }
+    rc = guarded_run("frf", a.plot, &job.plot, &job.opts, frf_body, &job, &keep, sizeof keep, &keep.keep_plot);
     if (job.csv && !keep.keep_csv) afile_abort(&af);
     else if (job.csv && afile_commit(&af, err, sizeof err)) {
         fprintf(stderr, "cablab frf: %s\n", err);

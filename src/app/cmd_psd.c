@@ -17,6 +17,7 @@
 #include "json.h"
 #include "plot.h"
 #include "psd.h"
+#include "guarded.h"
 #include "run.h"
 
 /* Longest Welch segment [s] (a power of two of steps: 8.192 s at 1 ms): a
@@ -211,7 +212,7 @@ static const CliOpt options[] = {
     { .kind = CLI_END },
 };
 
-/* The command's work, contained (run_guarded): the figure goes to the Plot
+/* The command's work, contained (guarded_run): the figure goes to the Plot
  * the parent opened, and keep (the reply) says it was drawn. */
 typedef struct PsdJob {
     const PsdArgs *a;
@@ -275,16 +276,5 @@ int cmd_psd(int argc, char **argv)
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("psd", "%s", err);
     script_opts_default(&job.opts);
     job.opts.trust = a.sa.trust;
-    if (a.plot && !(job.plot = plot_open(a.plot, PLOT_WIDTH, PLOT_HEIGHT, err, sizeof err))) {
-        fprintf(stderr, "cablab psd: %s\n", err);
-        return EXIT_INPUT;
-    }
-    rc = run_guarded(&job.opts, psd_body, &job, &keep, sizeof keep, err, sizeof err);
-    if (*err) fprintf(stderr, "cablab psd: %s\n", err);
-    if (job.plot && !keep) plot_abort(job.plot);
-    else if (job.plot && plot_close(job.plot, err, sizeof err)) {
-        fprintf(stderr, "cablab psd: %s\n", err);
-        if (!rc) rc = EXIT_INPUT;
-    }
-    return rc;
+    return guarded_run("psd", a.plot, &job.plot, &job.opts, psd_body, &job, &keep, sizeof keep, &keep);
 }

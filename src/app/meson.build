@@ -17,6 +17,7 @@ app_src = files(
   'val_report.c',
   'cmd_frf.c',
   'cmd_psd.c',
+  'guarded.c',
   'cmd_lab.c',
   'cmd_grade.c',
   'cmd_plot.c',
