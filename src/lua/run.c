@@ -363,20 +363,45 @@ int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud
     }
 }
 
+/* run_guarded's body in the child: the caller's, then a mark after the
+ * caller's reply that it returned (a library that calls exit does not). */
+typedef struct Guard {
+    ContainBody body;
+    void *ud;
+    size_t len;
+} Guard;
+
+static int guard_body(void *ud, void *reply)
+{
+    const Guard *g = ud;
+    int rc = g->body(g->ud, reply);
+    ((unsigned char *)reply)[g->len] = 1;
+    return rc;
+}
+
 int run_guarded(const ScriptOpts *opts, ContainBody body, void *ud, void *reply, size_t reply_len, char *err,
                 size_t errlen)
 {
     assert(errlen > 0);
     *err = '\0';
-    if (opts->trust) {
-        if (reply) memset(reply, 0, reply_len);     /* as a contained body finds it */
-        return body(ud, reply);
-    }
+    if (reply) memset(reply, 0, reply_len);     /* as a contained body finds it */
+    if (opts->trust) return body(ud, reply);
     ContainLimits lim = { opts->max_cpu_s, opts->mem_cap };
     ContainEnd end;
+    Guard g = { body, ud, reply ? reply_len : 0 };
+    unsigned char *back = malloc(g.len + 1);
+    if (!back) return snprintf(err, errlen, "out of memory"), EXIT_SCRIPT;
     fflush(NULL);     /* every stream: the child's copy of a buffer would write it again */
-    if (contain_run(&lim, body, ud, reply, reply_len, &end))
-        return snprintf(err, errlen, "starting the contained process: %s", strerror(errno)), EXIT_SCRIPT;
-    if (end.killed) contain_message(&end, err, errlen);
-    return end.status;
+    int rc = EXIT_SCRIPT;
+    if (contain_run(&lim, guard_body, &g, back, g.len + 1, &end))
+        snprintf(err, errlen, "starting the contained process: %s", strerror(errno));
+    else if (end.killed)
+        contain_message(&end, err, errlen);
+    else if (!back[g.len])
+        snprintf(err, errlen, "the contained process ended (exit status %d) before its work was done", end.status);
+    else
+        rc = end.status;
+    if (reply) memcpy(reply, back, g.len);
+    free(back);
+    return rc;
 }

@@ -123,7 +123,8 @@ int run_contained(ScriptOpts *opts, ScriptDoom *doom, ContainBody body, void *ud
  * writes are opened by the caller before and committed after, as for
  * run_contained.  Returns body's status, with err "" (body said what went
  * wrong itself); or, when the process died, EXIT_SCRIPT and in err the
- * one line that says so (contain_message: the script, the limit).  A
+ * one line that says so (contain_message: the script, the limit), also
+ * when it ended without body returning (a library that called exit).  A
  * death is not retried: the work is more than one top-level run, so a
  * controller failing from the step it died in on would not be the run
  * that died. */
