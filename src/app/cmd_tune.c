@@ -541,10 +541,9 @@ typedef struct TuneJob {
     char **argv;
 } TuneJob;
 
-/* What the search tells the parent: whether out holds the result, and the
- * objective before and after. */
+/* What the search tells the parent, for its last line: the objective
+ * before and after. */
 typedef struct TuneReply {
-    int keep;
     double j0, best;
 } TuneReply;
 
@@ -624,7 +623,7 @@ done_min:
     if (rc) goto done;
 
     write_result(job->out ? job->out : stdout, t, job->argc, job->argv, j0);
-    *r = (TuneReply){ job->out != NULL, j0, t->best };
+    *r = (TuneReply){ j0, t->best };
 done:
     run_free(t->run);
     return rc;
@@ -667,9 +666,9 @@ int cmd_tune(int argc, char **argv)
     rc = run_guarded(&opts, tune_body, &job, &r, sizeof r, err, sizeof err);
     if (*err) fprintf(stderr, "cablab tune: %s\n", err);
     if (!outf) return rc;
-    if (rc || !r.keep) {
+    if (rc) {     /* the search failed or its process died: no file */
         afile_abort(&af);
-        return rc ? rc : EXIT_SCRIPT;
+        return rc;
     }
     if (afile_commit(&af, t.err, sizeof t.err)) {
         fprintf(stderr, "cablab tune: %s\n", t.err);
