@@ -91,6 +91,8 @@ program_tests = [
   # hang in C and a SIGKILL end in exit 3 and no output, and the contained
   # results equal --trust's
   ['test_contain_cmds', 'test_contain_cmds.sh', 'cli', 300, []],
+  # file names, arguments and a program's rows reach a terminal escaped
+  ['test_termguard', 'test_termguard.sh', 'cli', 60, []],
   # cablab grade on the submissions of tests/grade: verdicts, a class folder
   ['test_grade', 'test_grade.sh', 'cli', 600, []],
   # validate and calibrate against the physics (coherence, sensor) and the
