@@ -45,12 +45,13 @@ static void figures_of(const Lane *l, double fig[BOUND_NFIG])
     for (int a = 0; a < BOUND_NAXES; a++) fig[a] = r.rms[a], fig[BOUND_NAXES + a] = r.wrms[a];
 }
 
-static int case_open(Case *c, double duration, double settle)
+static int case_open_road(Case *c, double duration, double settle, const char *const *road)
 {
     Scenario s;
     char err[256];
     int status;
     scenario_default(&s);
+    for (; road && *road; road++) CHECK(scenario_set_text(&s, *road, err, sizeof err) == 0, "%s: %s", *road, err);
     s.duration = duration;
     s.settle = settle;
     s.ncontrollers = 0;
@@ -70,6 +71,8 @@ static int case_open(Case *c, double duration, double settle)
     figures_of(sim_lane(c->sim, 0), c->base);
     return 0;
 }
+
+static int case_open(Case *c, double duration, double settle) { return case_open_road(c, duration, settle, NULL); }
 
 static void case_close(Case *c)
 {
@@ -109,15 +112,20 @@ static void test_forward_is_the_sim(void)
 
 /* The adjoint gradient against central differences, on both plants, with
  * the weighted figures, at a schedule inside the band where the clip and
- * the band's ends are met as the road goes. */
-static void test_gradient(BoundPlant plant)
+ * the band's ends are met as the road goes.  tied: a reference without
+ * roll (roll's figures zeroed), so that left and right share a multiplier. */
+static void test_gradient(BoundPlant plant, int tied)
 {
     Case c;
     char err[256];
     if (case_open(&c, 1.5, 0.3)) return;
     BoundSpec sp = spec_of(&c, plant, 10, 1);
+    if (tied) sp.base[BOUND_ROLL] = sp.base[BOUND_NAXES + BOUND_ROLL] = 0;
     Bound *b = bound_new(&sp, err, sizeof err);
     CHECK(b != NULL, "bound_new: %s", err);
+    CHECK(bound_tied(b) == tied, "left and right tied exactly when the reference does not roll");
+    CHECK(bound_nvars(b) == bound_intervals(b) * (tied ? NMOUNT / 2 : NMOUNT), "the variables of %s schedule",
+          tied ? "a tied" : "an untied");
     long n = bound_nvars(b);
     double *r = malloc(sizeof(double) * (size_t)n), *g = malloc(sizeof(double) * (size_t)n);
     srand(7);
@@ -141,8 +149,8 @@ static void test_gradient(BoundPlant plant)
         r[i] = keep;
         worst = fmax(worst, err / gmax);
     }
-    printf("gradient (%s plant): %ld multipliers, largest |dJ/dr| %.3g, worst |fd - adjoint| / max %.2g\n",
-           plant == BOUND_LINEAR ? "linear" : "nonlinear", n, gmax, worst);
+    printf("gradient (%s plant%s): %ld multipliers, largest |dJ/dr| %.3g, worst |fd - adjoint| / max %.2g\n",
+           plant == BOUND_LINEAR ? "linear" : "nonlinear", tied ? ", tied" : "", n, gmax, worst);
     CHECK(gmax > 1e-6, "the gradient is not zero");
     CHECK(worst < 1e-5, "adjoint gradient = finite differences (worst %g of the largest entry)", worst);
     free(r);
@@ -193,6 +201,87 @@ static void test_solve_and_replay(void)
     CHECK_REL(jr, info.j, 0.01, "replayed J = predicted J within 1 %");
     sim_free(sim);
     free(r);
+    bound_free(b);
+    case_close(&c);
+}
+
+/* Several starts (bound_solve_starts): each start's scout is the single
+ * solve with the scout's budget, the winner is the best of them, and it
+ * goes on from there, so that the result is never worse than the best
+ * single start. */
+static void test_starts(void)
+{
+    enum { NSTART = 3, SCOUT = 8, CAP = 24 };
+    static const double level[NSTART] = { 1.0, 0.5, 2.0 };    /* passive, soft, hard-ish */
+    Case c;
+    char err[256];
+    if (case_open(&c, 2.5, 0.5)) return;
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 5, 0);
+    Bound *b = bound_new(&sp, err, sizeof err);
+    long n = bound_nvars(b);
+    double *x[NSTART], *one = malloc(sizeof(double) * (size_t)n), single[NSTART];
+    BoundSolveCfg scout_cfg = { SCOUT, 1e-6 }, cfg = { CAP, 1e-6 };
+    BoundInfo scout[NSTART], info;
+    int argmin = 0;
+    for (int i = 0; i < NSTART; i++) {
+        x[i] = malloc(sizeof(double) * (size_t)n);
+        for (long k = 0; k < n; k++) x[i][k] = one[k] = level[i];
+        bound_solve(b, one, &scout_cfg, &info);
+        single[i] = info.j;
+        if (single[i] < single[argmin]) argmin = i;
+    }
+    int win = bound_solve_starts(b, x, NSTART, &cfg, SCOUT, scout, &info);
+    printf("starts: single J %.4f %.4f %.4f after %d iterations; several: start %d wins, J %.4f after %d\n", single[0],
+           single[1], single[2], SCOUT, win, info.j, info.iterations);
+    CHECK(win == argmin, "the winner is the best scout (%d, not %d)", win, argmin);
+    for (int i = 0; i < NSTART; i++)
+        CHECK_REL(scout[i].j, single[i], 1e-12, "a scout is the single start with the scout's budget");
+    CHECK(info.j <= single[argmin], "several starts (%.6f) no worse than the best single one (%.6f)", info.j,
+          single[argmin]);
+    CHECK(info.iterations > SCOUT, "the winner went on past its scout (%d iterations)", info.iterations);
+    double jx = bound_eval(b, x[win], NULL, NULL);
+    CHECK_REL(jx, info.j, 1e-12, "the winner's variables hold the result");
+    for (int i = 0; i < NSTART; i++) free(x[i]);
+    free(one);
+    bound_free(b);
+    case_close(&c);
+}
+
+/* A bump across both tracks: passive does not roll, so left and right are
+ * tied, and from a start that treats them differently the schedule found
+ * rolls the cab no more than passive does, while it lowers heave and
+ * pitch. */
+static void test_symmetric_road(void)
+{
+    static const char *const bump[] = { "road.kind=bump", "road.side=both", "road.speed=15", "road.bump_at=0.3",
+                                        NULL };
+    Case c;
+    char err[256];
+    if (case_open_road(&c, 1.5, 0.2, bump)) return;
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 10, 0);
+    printf("bump: passive roll RMS %.3g rad/s^2\n", sp.base[BOUND_ROLL]);
+    CHECK(sp.base[BOUND_ROLL] < BOUND_ROUND_OFF, "passive does not roll on it (%g)", sp.base[BOUND_ROLL]);
+    Bound *b = bound_new(&sp, err, sizeof err);
+    CHECK(bound_tied(b), "left and right are tied");
+    long nint = bound_intervals(b);
+    double *r = malloc(sizeof(double) * NMOUNT * (size_t)nint), *x = malloc(sizeof(double) * NMOUNT * (size_t)nint);
+    srand(3);
+    for (long j = 0; j < nint; j++)      /* left soft, right hard, and noise (FL, FR, RR, RL) */
+        for (int i = 0; i < NMOUNT; i++) r[j * NMOUNT + i] = (i == 0 || i == 3 ? 0.5 : 2.5) + 0.2 * rand() / (double)RAND_MAX;
+    bound_variables(b, r, x);
+    BoundSolveCfg cfg = { 20, 1e-6 };
+    BoundInfo info;
+    CHECK(bound_solve(b, x, &cfg, &info) == 0, "the solve starts");
+    printf("  bound J %.4f: heave %.4f pitch %.4f (passive %.4f %.4f), roll %.3g\n", info.j, info.fig[BOUND_HEAVE],
+           info.fig[BOUND_PITCH], sp.base[BOUND_HEAVE], sp.base[BOUND_PITCH], info.fig[BOUND_ROLL]);
+    CHECK(info.j < 0.95, "the bound lowers heave and pitch (J %g)", info.j);
+    CHECK(info.fig[BOUND_ROLL] < BOUND_ROUND_OFF, "its cab does not roll (%g rad/s^2)", info.fig[BOUND_ROLL]);
+    bound_schedule(b, x, r);
+    int asym = 0;
+    for (long j = 0; j < nint; j++) asym += r[j * NMOUNT] != r[j * NMOUNT + 1] || r[j * NMOUNT + 2] != r[j * NMOUNT + 3];
+    CHECK(asym == 0, "every axle's two mounts share their multiplier (%d intervals differ)", asym);
+    free(r);
+    free(x);
     bound_free(b);
     case_close(&c);
 }
@@ -306,8 +395,11 @@ int main(void)
 {
     test_second_method();
     test_forward_is_the_sim();
-    test_gradient(BOUND_LINEAR);
-    test_gradient(BOUND_NONLINEAR);
+    test_gradient(BOUND_LINEAR, 0);
+    test_gradient(BOUND_NONLINEAR, 0);
+    test_gradient(BOUND_NONLINEAR, 1);
     test_solve_and_replay();
+    test_starts();
+    test_symmetric_road();
     return tu_done("test_bound");
 }

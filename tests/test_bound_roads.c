@@ -3,7 +3,10 @@
  * of each paper road, with every shipped controller beside it: its
  * objective is below every controller's, the simulation's replay of it
  * agrees with what the optimiser predicted within 1 %, and no damper
- * force of the replay ever leaves its band.
+ * force of the replay ever leaves its band.  On the bump, the same under
+ * both tracks, the replay's roll stays at passive's: none, to round-off
+ * (left and right are tied, bound.h), whichever of the starts (the best
+ * three controllers, the MPC among them) won.
  */
 #include <math.h>
 #include <stdio.h>
@@ -47,7 +50,7 @@ static double objective(Sim *sim, int i)
     return j / n;
 }
 
-static void check_road(const char *path)
+static void check_road(const char *path, int symmetric)
 {
     char *sets[] = { SHIPPED, "duration=2.5", "settle=0.5" };
     char err[512];
@@ -72,6 +75,15 @@ static void check_road(const char *path)
            band.worst);
     CHECK_REL(rep, pred, 0.01, "replayed J = predicted within 1 %");
     CHECK(band.worst <= 1e-9, "%s: the replay never leaves the band (%g N)", path, band.worst);
+    MetricsResult rb, rp;
+    metrics_result(&sim_lane(sim, band.lane)->metrics, &rb);
+    metrics_result(&sim_lane(sim, sim_passive_lane(sim))->metrics, &rp);
+    printf("  roll RMS: passive %.3g, bound %.3g rad/s^2\n", rp.rms[BOUND_ROLL], rb.rms[BOUND_ROLL]);
+    CHECK((rp.rms[BOUND_ROLL] < BOUND_ROUND_OFF) == symmetric, "%s: passive rolls exactly when the tracks differ",
+          path);
+    if (symmetric)
+        CHECK(rb.rms[BOUND_ROLL] < BOUND_ROUND_OFF, "%s: the bound does not roll the cab (%g rad/s^2)", path,
+              rb.rms[BOUND_ROLL]);
     for (int i = 0; i < sim_nlanes(sim) - 1; i++) {
         if (i == sim_passive_lane(sim)) continue;
         double j = objective(sim, i);
@@ -85,8 +97,8 @@ done:
 
 int main(void)
 {
-    check_road("scenarios/paper_class_a.lua");
-    check_road("scenarios/paper_class_b.lua");
-    check_road("scenarios/paper_bump.lua");
+    check_road("scenarios/paper_class_a.lua", 0);
+    check_road("scenarios/paper_class_b.lua", 0);
+    check_road("scenarios/paper_bump.lua", 1);
     return tu_done("test_bound_roads");
 }

@@ -16,15 +16,16 @@
 static const char usage[] =
     "usage: cablab bound SCENARIO [--window T0:T1] [--iso] [--json] [--plot FILE]\n"
     "                    [--axes AXIS[,AXIS]...] [--grid MS] [--iterations N]\n"
-    "                    [--set KEY=VALUE]... [--trust]\n"
+    "                    [--starts N] [--set KEY=VALUE]... [--trust]\n"
     "\n"
     "The clairvoyant semi-active optimum on the scenario's road: the damper\n"
     "schedule that minimises the ride objective of `cablab tune` (the mean over\n"
     "cab heave, pitch and roll of rms / rms_passive) with the whole road known in\n"
     "advance and every damper inside its band [soft, hard] x passive at every\n"
     "instant.  A nonlinear program in one multiplier of the passive force per mount\n"
-    "and control interval, solved by Ipopt from the best controller's schedule,\n"
-    "then replayed in the simulation as the lane \"bound\".  Prints the run table\n"
+    "and control interval (left and right tied on a road the same under both\n"
+    "tracks), solved by Ipopt from the best controllers' schedules, then replayed\n"
+    "in the simulation as the lane \"bound\".  Prints the run table\n"
     "with that lane and each controller's share of the possible reduction,\n"
     "(passive - controller) / (passive - bound), per axis.\n"
     "\n"
@@ -41,6 +42,9 @@ static const char usage[] =
     "  --grid MS       control interval in ms, a whole number of steps (default:\n"
     "                  one step, a request every step as the controllers make)\n"
     "  --iterations N  Ipopt iterations at most (default 300)\n"
+    "  --starts N      start from the schedules of the best N controllers (default\n"
+    "                  3, at most 8), each with a sixth of the iterations, the\n"
+    "                  best then on to the cap\n"
     "  --set K=V       override a scenario field, as in run\n"
     "  --trust         full Lua libraries for the scenario's scripts\n"
     "  -h, --help      this text\n"
@@ -85,6 +89,7 @@ static const CliOpt options[] = {
     { "--plot", CLI_STR, .off = offsetof(BoundArgs, plot) },
     { "--grid", CLI_NUM, .off = offsetof(BoundArgs, cfg.grid_ms), .lo = 1e-3, .hi = 1e4 },
     { "--iterations", CLI_WHOLE, .off = offsetof(BoundArgs, cfg.max_iter), .lo = 0, .hi = 1e6 },
+    { "--starts", CLI_WHOLE, .off = offsetof(BoundArgs, cfg.starts), .lo = 1, .hi = BOUND_LANE_MAX_STARTS },
     { "--set", CLI_LIST, .off = offsetof(BoundArgs, sets), .max = MAX_SETS, .count = offsetof(BoundArgs, nsets) },
     { "--trust", CLI_FLAG, .off = offsetof(BoundArgs, opts.trust) },
     { .kind = CLI_END },

@@ -27,6 +27,8 @@
 struct Bound {
     BoundSpec s;
     long nint, nvar, ncount;
+    int tied;                    /* left and right share a multiplier (bound_tied) */
+    int nper;                    /* multipliers per interval: NMOUNT, or an axle's one when tied */
     int counted[BOUND_NFIG];     /* figure f enters J */
     int nfig;                    /* how many do */
     double *x;                   /* (nsteps + 1) x NX states */
@@ -119,7 +121,9 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     }
     b->s = *s;
     b->nint = (s->nsteps + s->grid - 1) / s->grid;
-    b->nvar = b->nint * NMOUNT;
+    b->tied = s->base[BOUND_ROLL] < BOUND_ROUND_OFF;
+    b->nper = b->tied ? NMOUNT / 2 : NMOUNT;
+    b->nvar = b->nint * b->nper;
     b->ncount = s->nsteps - s->first;
     for (int f = 0; f < BOUND_NFIG; f++) {
         unsigned axes = s->axes ? s->axes : (1u << BOUND_NAXES) - 1;
@@ -164,6 +168,7 @@ void bound_free(Bound *b)
 
 long bound_nvars(const Bound *b) { return b->nvar; }
 long bound_intervals(const Bound *b) { return b->nint; }
+int bound_tied(const Bound *b) { return b->tied; }
 const double *bound_outputs(const Bound *b) { return b->y; }
 
 /* ---- the step and its adjoint ------------------------------------------ */
@@ -334,12 +339,35 @@ static void plant_step_vjp(const Bound *b, long k, const double *x, const double
 
 /* ---- the objective ----------------------------------------------------- */
 
-static const double *sched(const Bound *b, const double *r, long k) { return r + (k / b->s.grid) * NMOUNT; }
+/* The mounts in the order of params.h (FL, FR, RR, RL): the multiplier
+ * each takes of its interval's row when the tracks are tied, its axle's. */
+static const int axle_of[NMOUNT] = { 0, 0, 1, 1 };
+
+static int var_of(const Bound *b, int mount) { return b->tied ? axle_of[mount] : mount; }
+
+/* Step k's multiplier of every mount. */
+static void sched(const Bound *b, const double *x, long k, double r[NMOUNT])
+{
+    const double *row = x + (k / b->s.grid) * b->nper;
+    for (int i = 0; i < NMOUNT; i++) r[i] = row[var_of(b, i)];
+}
+
+void bound_schedule(const Bound *b, const double *x, double *r)
+{
+    for (long j = 0; j < b->nint; j++) sched(b, x, j * b->s.grid, r + j * NMOUNT);
+}
+
+void bound_variables(const Bound *b, const double *r, double *x)
+{
+    memset(x, 0, sizeof(double) * (size_t)b->nvar);
+    for (long j = 0; j < b->nint; j++)
+        for (int i = 0; i < NMOUNT; i++) x[j * b->nper + var_of(b, i)] += r[j * NMOUNT + i] * b->nper / NMOUNT;
+}
 
 double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG])
 {
     const long n = b->s.nsteps;
-    double sq[BOUND_NFIG] = { 0 }, u[NMOUNT], f[BOUND_NFIG];
+    double sq[BOUND_NFIG] = { 0 }, u[NMOUNT], f[BOUND_NFIG], rk[NMOUNT];
     double *x = b->x;
     if (b->s.plant == BOUND_NONLINEAR) {
         memcpy(x, b->s.model->q0, sizeof(double) * NQ);
@@ -351,7 +379,8 @@ double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG
     for (long k = 0; k < n; k++) {
         double *xk = x + (size_t)k * NX, *xn = xk + NX, *y = b->y + (size_t)k * BOUND_NFIG;
         memcpy(xn, xk, sizeof(double) * NX);
-        request(b, xk, sched(b, r, k), u);
+        sched(b, r, k, rk);
+        request(b, xk, rk, u);
         plant_step(b, k, xn, u, y);
         for (int a = 0; a < BOUND_NAXES; a++) y[BOUND_NAXES + a] = filter_run(&b->weight[a], y[a]);
         if (k < b->s.first) continue;
@@ -391,14 +420,18 @@ double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG
             memcpy(mu, nm, sizeof(double) * (size_t)ns);
         }
     }
-    double lam[NX] = { 0 }, xbar[NX], ubar[NMOUNT];
+    double lam[NX] = { 0 }, xbar[NX], ubar[NMOUNT], rbar[NMOUNT];
     memset(grad, 0, sizeof(double) * (size_t)b->nvar);
     for (long k = n - 1; k >= 0; k--) {
-        const double *xk = x + (size_t)k * NX, *rk = sched(b, r, k);
+        const double *xk = x + (size_t)k * NX;
+        double *gk = grad + (k / b->s.grid) * b->nper;
         memset(ubar, 0, sizeof ubar);
+        memset(rbar, 0, sizeof rbar);
+        sched(b, r, k, rk);
         request(b, xk, rk, u);
         plant_step_vjp(b, k, xk, u, xk + NX, b->ybar + (size_t)k * BOUND_NFIG, lam, xbar, ubar);
-        request_vjp(b, xk, rk, ubar, xbar, grad + (k / b->s.grid) * NMOUNT);
+        request_vjp(b, xk, rk, ubar, xbar, rbar);
+        for (int i = 0; i < NMOUNT; i++) gk[var_of(b, i)] += rbar[i];
         memcpy(lam, xbar, sizeof lam);
     }
     return j;
@@ -504,6 +537,9 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     AddIpoptNumOption(nlp, "bound_frac", BOUND_PUSH);
     AddIpoptNumOption(nlp, "mu_init", BOUND_MU_INIT);
     AddIpoptStrOption(nlp, "mu_strategy", "adaptive");
+    /* a tied variable carries two mounts' gradient: halving J keeps Ipopt's
+     * steps those of the untied program on a symmetric schedule */
+    AddIpoptNumOption(nlp, "obj_scaling_factor", (double)b->nper / NMOUNT);
     SetIntermediateCallback(nlp, ip_iter);
     b->info = in;
     double obj;
@@ -520,6 +556,38 @@ done:
     free(hi);
     free(x);
     return rc;
+}
+
+int bound_solve_starts(Bound *b, double *const *x, int n, const BoundSolveCfg *cfg, int scout_iter,
+                       BoundInfo *scout, BoundInfo *info)
+{
+    assert(n >= 1 && scout_iter >= 0);
+    BoundSolveCfg first = { n > 1 && scout_iter < cfg->max_iter ? scout_iter : cfg->max_iter, cfg->tol };
+    double cpu = 0;
+    long evals = 0;
+    int best = -1;
+    for (int i = 0; i < n; i++) {
+        if (bound_solve(b, x[i], &first, &scout[i]) == 0 && (best < 0 || scout[i].j < scout[best].j)) best = i;
+        cpu += scout[i].cpu_s;
+        evals += scout[i].evaluations;
+    }
+    *info = scout[best < 0 ? 0 : best];
+    if (best >= 0 && first.max_iter < cfg->max_iter) {
+        /* the winner goes on from where its scout stopped, to the cap */
+        BoundSolveCfg rest = { cfg->max_iter - first.max_iter, cfg->tol };
+        BoundInfo more;
+        if (bound_solve(b, x[best], &rest, &more) == 0) {
+            info->status = more.status;
+            info->iterations += more.iterations;
+            info->j = more.j;
+            memcpy(info->fig, more.fig, sizeof more.fig);
+        }
+        cpu += more.cpu_s;
+        evals += more.evaluations;
+    }
+    info->cpu_s = cpu;
+    info->evaluations = evals;
+    return best;
 }
 
 void bound_box(const BoundSpec *s, double *lo, double *hi)

@@ -21,8 +21,11 @@
  * truck: the mean over the counted figures f of fig_f / base_f, fig_f the
  * RMS of the cab heave, pitch and roll acceleration (and with iso their
  * ISO 2631-1 weighted RMS) over the counted samples, base_f the passive
- * truck's.  A figure whose base is round-off (no roll on a symmetric bump)
- * is left out.
+ * truck's.  A figure whose base is round-off is left out; when it is roll
+ * (the road is the same under both tracks, as on the bump), the left and
+ * right mounts of each axle share one multiplier, so that the schedule is
+ * mirror-symmetric like the road and the truck, and cannot buy heave or
+ * pitch with a roll the objective does not see (bound_tied).
  *
  * Single shooting: the whole road is simulated from the equilibrium, and
  * the gradient is the exact adjoint of the discrete step (RK4 of
@@ -46,6 +49,7 @@
  * their ISO 2631-1 weighted RMS (heave Wk, pitch and roll We). */
 #define BOUND_NAXES 3
 #define BOUND_NFIG (2 * BOUND_NAXES)
+enum { BOUND_HEAVE, BOUND_PITCH, BOUND_ROLL };
 
 /* Below this a reference figure is round-off, not motion: not counted. */
 #define BOUND_ROUND_OFF 1e-9
@@ -85,15 +89,25 @@ int bound_check_actuator(const ActuatorCfg *act, char *err, size_t errlen);
 Bound *bound_new(const BoundSpec *s, char *err, size_t errlen);
 void bound_free(Bound *b);
 
-/* Multipliers of a schedule: intervals x NMOUNT, interval-major
- * (r[j * NMOUNT + i] is mount i's over interval j). */
+/* The program's variables: bound_nvars of them, interval-major, NMOUNT
+ * per interval (x[j * NMOUNT + i] is mount i's multiplier over interval
+ * j), or when tied two, front axle then rear.  A schedule is always
+ * bound_intervals x NMOUNT multipliers, interval-major. */
 long bound_nvars(const Bound *b);
 long bound_intervals(const Bound *b);
 
-/* J at schedule r; grad (may be NULL) gets dJ/dr (bound_nvars entries),
- * fig (may be NULL) the BOUND_NFIG figures.  r must lie in the box.
+/* 1 when the reference does not roll, so that left and right are tied. */
+int bound_tied(const Bound *b);
+
+/* Variables x into schedule r, and a schedule into the variables nearest
+ * it (a tied pair gets the mean of its two). */
+void bound_schedule(const Bound *b, const double *x, double *r);
+void bound_variables(const Bound *b, const double *r, double *x);
+
+/* J at variables x; grad (may be NULL) gets dJ/dx (bound_nvars entries),
+ * fig (may be NULL) the BOUND_NFIG figures.  x must lie in the box.
  * Returns J, or NAN if the state went non-finite. */
-double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG]);
+double bound_eval(Bound *b, const double *x, double *grad, double fig[BOUND_NFIG]);
 
 /* Cab accelerations of the last bound_eval, nsteps x BOUND_NAXES. */
 const double *bound_outputs(const Bound *b);
@@ -119,11 +133,23 @@ typedef struct BoundInfo {
     double cpu_s;      /* process CPU time the solve took */
 } BoundInfo;
 
-/* Minimises J from the schedule in r (in the box), which gets the best
- * schedule any evaluation met: never worse than the start.  Returns 0, or
- * -1 when Ipopt could not start or the start does not simulate (r is then
+/* Minimises J from the variables in x (in the box), which get the best
+ * point any evaluation met: never worse than the start.  Returns 0, or -1
+ * when Ipopt could not start or the start does not simulate (x is then
  * unchanged); info (may be NULL) is filled either way. */
-int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info);
+int bound_solve(Bound *b, double *x, const BoundSolveCfg *cfg, BoundInfo *info);
+
+/* Several starts, since the program is not convex and where Ipopt ends
+ * depends on where it starts: each of the n points x[i] (variables, in
+ * the box) gets scout_iter iterations, each left with its scout's best
+ * in x[i] and its figures in scout[i]; the best of them then goes on to
+ * cfg->max_iter iterations in all.  With one start (or scout_iter >=
+ * max_iter) every start runs to the cap.  Returns the index of the
+ * winner, whose x holds the result (never worse than any scout's), with
+ * info its figures (j_start its start's, iterations its own, cpu_s and
+ * evaluations those of the whole); -1 when no start simulates. */
+int bound_solve_starts(Bound *b, double *const *x, int n, const BoundSolveCfg *cfg, int scout_iter,
+                       BoundInfo *scout, BoundInfo *info);
 
 /* What the replay writes into its result beside the metrics (may be NULL):
  * the caller's figures of the solve, called with ud from the Ctrl's emit. */

@@ -5,14 +5,16 @@
  * records the road heights under the wheels at every step and the damper
  * multiplier every controller applied (its force over the passive force,
  * at the step's start, as the optimiser parametrises a schedule).  The
- * controller with the lowest objective gives the start, averaged over each
- * control interval; Ipopt improves it (bound.h); then the scenario is
+ * controllers with the lowest objectives give the starts, each averaged
+ * over each control interval; Ipopt gives each a short budget and takes
+ * the best on to the cap (bound_solve_starts); then the scenario is
  * built again from t = 0 and the optimum rides along as one more lane, so
  * that every figure of it in the table, the JSON and the plot is what the
  * simulation did with the schedule, not what the optimiser said.
  */
 #include "boundlane.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,12 +25,15 @@
 
 #define MAX_ITER_DEFAULT 300     /* enough on a 30 s road (docs/controllers.md) */
 #define BOUND_TOL 1e-7           /* Ipopt's; the iteration cap ends most solves first */
+#define STARTS_DEFAULT 3         /* the best three controllers' schedules (docs/controllers.md) */
+#define SCOUT_SHARE 6            /* each start's short budget: a sixth of the cap, 50 of 300 */
 
 static const char *const axis_name[BOUND_NFIG] = { "heave", "pitch", "roll", "heave_wk", "pitch_we", "roll_we" };
 
 void bound_lane_cfg_default(BoundLaneCfg *c)
 {
-    *c = (BoundLaneCfg){ .grid_ms = 0, .max_iter = MAX_ITER_DEFAULT, .axes = (1u << BOUND_NAXES) - 1 };
+    *c = (BoundLaneCfg){ .grid_ms = 0, .max_iter = MAX_ITER_DEFAULT, .starts = STARTS_DEFAULT,
+                         .axes = (1u << BOUND_NAXES) - 1 };
 }
 
 struct BoundLane {
@@ -36,9 +41,13 @@ struct BoundLane {
     Sim *sim;                    /* the replay's (borrowed from the Run) */
     int lane;                    /* of the replay in sim */
     long grid, nint;
-    char start[64];              /* the controller the solve started from */
-    double j_start_ctrl;         /* its objective in the first run */
-    BoundInfo info;
+    int nstarts, winner;         /* the starts tried, the one whose solve won */
+    int start_lane[BOUND_LANE_MAX_STARTS];   /* their lanes in the first run */
+    char start[BOUND_LANE_MAX_STARTS][64];   /* their controllers */
+    double j_ctrl[BOUND_LANE_MAX_STARTS];    /* their objectives there */
+    BoundInfo scout[BOUND_LANE_MAX_STARTS];  /* each after its short budget */
+    int tied;                    /* left and right tied (bound_tied) */
+    BoundInfo info;              /* the whole solve */
 };
 
 /* What the first run records: road heights and each lane's multipliers. */
@@ -116,6 +125,12 @@ static double lane_objective(Sim *sim, int lane, int ref, const BoundLaneCfg *cf
     return n ? j / n : NAN;
 }
 
+/* Each start's short budget; with one start there is none. */
+static int scout_iterations(const BoundLaneCfg *cfg, int nstarts)
+{
+    return nstarts > 1 ? cfg->max_iter / SCOUT_SHARE : 0;
+}
+
 static int fail(char *err, size_t errlen, int status, const char *msg)
 {
     snprintf(err, errlen, "%s", msg);
@@ -131,8 +146,20 @@ static void bound_emit(void *ud, Emit *e)
     e->open(e, "bound", 0);
     e->num(e, "objective_predicted", pred);
     e->num(e, "objective_replayed", rep);
-    e->str(e, "start", bl->start);
-    e->num(e, "objective_start", bl->j_start_ctrl);
+    e->str(e, "start", bl->start[bl->winner]);
+    e->num(e, "objective_start", bl->j_ctrl[bl->winner]);
+    e->boolean(e, "tracks_tied", bl->tied);
+    e->num(e, "scout_iterations", scout_iterations(&bl->cfg, bl->nstarts));
+    e->open(e, "starts", 1);
+    for (int i = 0; i < bl->nstarts; i++) {
+        e->open(e, NULL, 0);
+        e->str(e, "controller", bl->start[i]);
+        e->num(e, "objective_controller", bl->j_ctrl[i]);
+        e->num(e, "objective_scout", bl->scout[i].j);
+        e->num(e, "solve_cpu_s", bl->scout[i].cpu_s);
+        e->close(e);
+    }
+    e->close(e);
     e->num(e, "grid_ms", (double)bl->grid * sim_scenario(bl->sim)->dt * 1e3);
     e->num(e, "multipliers", (double)(bl->nint * NMOUNT));
     e->num(e, "iterations", bl->info.iterations);
@@ -172,10 +199,11 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     Scenario *scn = run_scenario(run);
     Record rec = { 0 };
     Bound *b = NULL;
-    double *r = NULL;
+    double *r = NULL, *x[BOUND_LANE_MAX_STARTS] = { NULL };
     BoundLane *bl = calloc(1, sizeof *bl);
     int rc;
     *out = NULL;
+    assert(cfg->starts >= 1 && cfg->starts <= BOUND_LANE_MAX_STARTS);
     if (!bl) return fail(err, errlen, EXIT_SCRIPT, "out of memory");
     bl->cfg = *cfg;
     if (bound_check_actuator(&scn->actuator, err, errlen)) {
@@ -220,16 +248,24 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
         goto done;
     }
 
-    /* the start: the controller of the lowest objective */
-    int ref = sim_passive_lane(sim), best = ref;
-    double base[BOUND_NFIG];
-    double jbest = lane_objective(sim, ref, ref, cfg, base);
+    /* the starts: the controllers of the lowest objectives, best first */
+    int ref = sim_passive_lane(sim);
+    double base[BOUND_NFIG], jl[SIM_MAX_LANES];
+    lane_objective(sim, ref, ref, cfg, base);
+    for (int i = 0; i < sim_nlanes(sim); i++) jl[i] = lane_objective(sim, i, ref, cfg, NULL);
     for (int i = 0; i < sim_nlanes(sim); i++) {
-        double j = lane_objective(sim, i, ref, cfg, NULL);
-        if (j < jbest && !sim_lane(sim, i)->fallback) jbest = j, best = i;
+        if (sim_lane(sim, i)->fallback && i != ref) continue;
+        int at = bl->nstarts;
+        while (at > 0 && jl[i] < bl->j_ctrl[at - 1]) at--;
+        if (at >= cfg->starts) continue;
+        int last = bl->nstarts < cfg->starts ? bl->nstarts++ : cfg->starts - 1;
+        memmove(bl->start_lane + at + 1, bl->start_lane + at, sizeof(int) * (size_t)(last - at));
+        memmove(bl->j_ctrl + at + 1, bl->j_ctrl + at, sizeof(double) * (size_t)(last - at));
+        bl->start_lane[at] = i;
+        bl->j_ctrl[at] = jl[i];
     }
-    snprintf(bl->start, sizeof bl->start, "%s", sim_lane(sim, best)->ctrl->name);
-    bl->j_start_ctrl = jbest;
+    for (int i = 0; i < bl->nstarts; i++)
+        snprintf(bl->start[i], sizeof bl->start[i], "%s", sim_lane(sim, bl->start_lane[i])->ctrl->name);
 
     char berr[256];
     BoundSpec spec = { .model = sim_model(sim), .act = scn->actuator, .plant = BOUND_NONLINEAR, .dt = scn->dt,
@@ -243,30 +279,51 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
         goto done;
     }
     bl->nint = bound_intervals(b);
-    if (!(r = malloc(sizeof(double) * (size_t)bound_nvars(b)))) {
+    bl->tied = bound_tied(b);
+    r = malloc(sizeof(double) * NMOUNT * (size_t)bl->nint);
+    for (int i = 0; i < bl->nstarts; i++)
+        if (!(x[i] = malloc(sizeof(double) * (size_t)bound_nvars(b)))) break;
+    if (!r || !x[bl->nstarts - 1]) {
         rc = fail(err, errlen, EXIT_SCRIPT, "out of memory");
         goto done;
     }
     double lo, hi;
     bound_box(&spec, &lo, &hi);
-    for (long j = 0; j < bl->nint; j++)
-        for (int m = 0; m < NMOUNT; m++) {
-            double sum = 0;
-            long k0 = j * bl->grid, k1 = k0 + bl->grid < rec.n ? k0 + bl->grid : rec.n;
-            for (long k = k0; k < k1; k++) sum += fmin(hi, fmax(lo, rec.r[best][(size_t)k * NMOUNT + m]));
-            r[j * NMOUNT + m] = sum / (double)(k1 - k0);
-        }
-    if (!cfg->quiet)
-        fprintf(stderr, "cablab bound: %ld multipliers (%g ms grid) from %s's schedule (J %.4f), Ipopt up to %d iterations\n",
-                bound_nvars(b), (double)bl->grid * scn->dt * 1e3, bl->start, jbest, cfg->max_iter);
+    for (int i = 0; i < bl->nstarts; i++) {
+        const double *ri = rec.r[bl->start_lane[i]];
+        for (long j = 0; j < bl->nint; j++)
+            for (int m = 0; m < NMOUNT; m++) {
+                double sum = 0;
+                long k0 = j * bl->grid, k1 = k0 + bl->grid < rec.n ? k0 + bl->grid : rec.n;
+                for (long k = k0; k < k1; k++) sum += fmin(hi, fmax(lo, ri[(size_t)k * NMOUNT + m]));
+                r[j * NMOUNT + m] = sum / (double)(k1 - k0);
+            }
+        bound_variables(b, r, x[i]);
+    }
+    int scout = scout_iterations(cfg, bl->nstarts);
+    if (!cfg->quiet) {
+        fprintf(stderr, "cablab bound: %ld multipliers (%g ms grid%s) from the schedules of", bound_nvars(b),
+                (double)bl->grid * scn->dt * 1e3, bl->tied ? ", left and right tied" : "");
+        for (int i = 0; i < bl->nstarts; i++) fprintf(stderr, "%s %s (J %.4f)", i ? "," : "", bl->start[i], bl->j_ctrl[i]);
+        if (bl->nstarts > 1) fprintf(stderr, ", %d Ipopt iterations each, then the best", scout);
+        fprintf(stderr, " up to %d iterations\n", cfg->max_iter);
+    }
     BoundSolveCfg sc = { cfg->max_iter, BOUND_TOL };
-    if (bound_solve(b, r, &sc, &bl->info)) {
-        rc = fail(err, errlen, EXIT_SIM, "the optimiser could not start (the starting schedule does not simulate)");
+    bl->winner = bound_solve_starts(b, x, bl->nstarts, &sc, scout, bl->scout, &bl->info);
+    if (bl->winner < 0) {
+        rc = fail(err, errlen, EXIT_SIM, "the optimiser could not start (no starting schedule simulates)");
         goto done;
     }
-    if (!cfg->quiet)
-        fprintf(stderr, "cablab bound: J %.4f -> %.4f in %d iterations (%ld simulations, %.1f s CPU)\n",
-                bl->info.j_start, bl->info.j, bl->info.iterations, bl->info.evaluations, bl->info.cpu_s);
+    if (!cfg->quiet) {
+        if (bl->nstarts > 1)
+            for (int i = 0; i < bl->nstarts; i++)
+                fprintf(stderr, "cablab bound: from %s J %.4f -> %.4f in %d iterations (%.1f s CPU)\n", bl->start[i],
+                        bl->scout[i].j_start, bl->scout[i].j, bl->scout[i].iterations, bl->scout[i].cpu_s);
+        fprintf(stderr, "cablab bound: from %s J %.4f -> %.4f in %d iterations (%ld simulations, %.1f s CPU in all)\n",
+                bl->start[bl->winner], bl->info.j_start, bl->info.j, bl->info.iterations, bl->info.evaluations,
+                bl->info.cpu_s);
+    }
+    bound_schedule(b, x[bl->winner], r);
 
     /* the replay: the same scenario from t = 0, the schedule one more lane */
     if ((rc = run_rebuild(run, err, errlen))) goto done;
@@ -283,6 +340,7 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
 done:
     bound_free(b);
     free(r);
+    for (int i = 0; i < BOUND_LANE_MAX_STARTS; i++) free(x[i]);
     record_free(&rec);
     free(bl);
     return rc;
@@ -304,9 +362,16 @@ void bound_lane_print(FILE *f, BoundLane *bl)
     for (int a = 0; a < BOUND_NAXES; a++)
         if (bl->cfg.axes >> a & 1) snprintf(axes + strlen(axes), sizeof axes - strlen(axes), "%s%s", axes[0] ? "," : "", axis_name[a]);
     fprintf(f, "\nbound: J = %.4f replayed, %.4f predicted (mean of rms / passive over %s%s); from %s (%.4f),\n"
-               "       %ld multipliers on a %g ms grid, %d Ipopt iterations, %.1f s CPU\n",
-            rep, pred, axes, bl->cfg.iso ? " and their ISO 2631 weighted" : "", bl->start, bl->j_start_ctrl,
-            bl->nint * NMOUNT, (double)bl->grid * sim_scenario(bl->sim)->dt * 1e3, bl->info.iterations, bl->info.cpu_s);
+               "       %ld multipliers on a %g ms grid%s, %d Ipopt iterations, %.1f s CPU\n",
+            rep, pred, axes, bl->cfg.iso ? " and their ISO 2631 weighted" : "", bl->start[bl->winner],
+            bl->j_ctrl[bl->winner], bl->nint * (bl->tied ? NMOUNT / 2 : NMOUNT),
+            (double)bl->grid * sim_scenario(bl->sim)->dt * 1e3, bl->tied ? " (left and right tied)" : "",
+            bl->info.iterations, bl->info.cpu_s);
+    if (bl->nstarts > 1) {
+        fprintf(f, "starts (J after %d iterations each):", scout_iterations(&bl->cfg, bl->nstarts));
+        for (int i = 0; i < bl->nstarts; i++) fprintf(f, "%s %s %.4f", i ? "," : "", bl->start[i], bl->scout[i].j);
+        fputc('\n', f);
+    }
     int ref = sim_passive_lane(bl->sim), nf = bl->cfg.iso ? BOUND_NFIG : BOUND_NAXES;
     MetricsResult p, b;
     metrics_result(&sim_lane(bl->sim, ref)->metrics, &p);

@@ -10,9 +10,13 @@
 
 #include "run.h"
 
+#define BOUND_LANE_MAX_STARTS 8
+
 typedef struct BoundLaneCfg {
     double grid_ms;      /* control interval [ms]: a whole number of steps; 0: one step */
     int max_iter;        /* Ipopt iterations */
+    int starts;          /* the best this many controllers' schedules are the starts
+                          * (1 .. BOUND_LANE_MAX_STARTS) */
     int iso;             /* the ISO 2631 weighted figures enter the objective */
     unsigned axes;       /* bit a: cab axis a (heave, pitch, roll) counts */
     int quiet;           /* no progress lines on stderr */
@@ -28,8 +32,9 @@ int bound_lane_axes(const char *list, unsigned *mask, char *err, size_t errlen);
 typedef struct BoundLane BoundLane;
 
 /* Runs r's scenario once (its controllers and passive, which is added when
- * it is not listed), solves for the optimum from the schedule of the
- * controller that did best on the objective, then rebuilds r's Sim from
+ * it is not listed), solves for the optimum from the schedules of the
+ * cfg->starts controllers that did best on the objective (each a short
+ * budget, the best on to the cap: bound_solve_starts), then rebuilds r's Sim from
  * t = 0 with the replay as a last lane named "bound": run it to the end
  * as any run.  Returns EXIT_OK with *out set (the caller's to free, after
  * the Sim's last report), or a status with a message and *out NULL; r's
