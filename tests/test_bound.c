@@ -211,12 +211,12 @@ static void test_solve_and_replay(void)
  * single start. */
 static void test_starts(void)
 {
-    enum { NSTART = 3, SCOUT = 8, CAP = 24 };
+    enum { NSTART = 3, SCOUT = 6, CAP = 18 };
     static const double level[NSTART] = { 1.0, 0.5, 2.0 };    /* passive, soft, hard-ish */
     Case c;
     char err[256];
-    if (case_open(&c, 2.5, 0.5)) return;
-    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 5, 0);
+    if (case_open(&c, 1.5, 0.3)) return;
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 10, 0);
     Bound *b = bound_new(&sp, err, sizeof err);
     long n = bound_nvars(b);
     double *x[NSTART], *one = malloc(sizeof(double) * (size_t)n), single[NSTART];

@@ -6,7 +6,8 @@
 # (passive - bound).  The bound is `cablab bound` on the whole road (the
 # objective of `cablab tune`, all three axes), and with AXES=1 also the
 # bound of each axis alone (--axes AXIS), the most a damper schedule can
-# take off that axis whatever the others do.
+# take off that axis whatever the others do, with each controller's share
+# of that room ("alone").
 #
 #   tools/bound_tables.sh            # markdown on stdout
 #   ITER=300 AXES=1 tools/bound_tables.sh
@@ -59,31 +60,43 @@ res = {r["controller"]: r for r in doc["results"]}
 axes = ("heave", "pitch", "roll")
 p, b = res["passive"]["rms"], res["bound"]["rms"]
 info = res["bound"]["bound"]
-alone = {}
+alone, alone_info = {}, {}
 for f in single:
     d = {r["controller"]: r for r in json.load(open(f))["results"]}
     a = d["bound"]["bound"]["axes"][0]
-    alone[a] = d["bound"]["rms"][a]
+    alone[a], alone_info[a] = d["bound"]["rms"][a], d["bound"]["bound"]
+def share(v, a, lim):
+    """(passive - v) / (passive - lim) on axis a, or - without room"""
+    return "-" if lim is None or p[a] - lim < 1e-9 else "%.0f %%" % (100 * (p[a] - v) / (p[a] - lim))
 print("\n%s (%s), %g s counted from %g s:\n" % (doc["scenario"]["name"], scenario,
       doc["scenario"]["duration"] - doc["scenario"].get("settle", 0), doc["scenario"].get("settle", 0)))
-print("| | heave m/s^2 | share | pitch rad/s^2 | share | roll rad/s^2 | share |")
-print("|---|---|---|---|---|---|---|")
+print("| | heave m/s^2 | share | alone | pitch rad/s^2 | share | alone | roll rad/s^2 | share | alone |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 def cell(name, a):
     v = res[name]["rms"][a]
     if p[a] < 1e-9 or name == "passive":
-        return "%.4f | -" % v
-    red = 100 * (p[a] - v) / p[a]
-    share = "-" if name in ("passive", "bound") or p[a] - b[a] < 1e-9 else "%.0f %%" % (100 * (p[a] - v) / (p[a] - b[a]))
-    return "%.4f (%+.0f %%) | %s" % (v, -red, share)
+        return "%.4f | - | -" % v
+    if name == "bound":
+        return "%.4f (%+.0f %%) | - | %s" % (v, -100 * (p[a] - v) / p[a], share(v, a, alone.get(a)))
+    return "%.4f (%+.0f %%) | %s | %s" % (v, -100 * (p[a] - v) / p[a], share(v, a, b[a]), share(v, a, alone.get(a)))
 for name in res:
     if name != "bound":
         print("| %s | %s |" % (name, " | ".join(cell(name, a) for a in axes)))
 print("| **bound** | %s |" % " | ".join(cell("bound", a) for a in axes))
 if alone:
     print("| bound of the axis alone | %s |" % " | ".join(
-        ("%.4f (%+.0f %%) | -" % (alone[a], -100 * (p[a] - alone[a]) / p[a])) if a in alone else "- | -" for a in axes))
-print("\nBound: J = %.4f replayed (%.4f predicted), from %s (J %.4f); %d multipliers, %d Ipopt iterations, %.0f s CPU."
-      % (info["objective_replayed"], info["objective_predicted"], info["start"], info["objective_start"],
-         info["multipliers"], info["iterations"], info["solve_cpu_s"]))
+        ("%.4f (%+.0f %%) | - | -" % (alone[a], -100 * (p[a] - alone[a]) / p[a])) if a in alone else "- | - | -"
+        for a in axes))
+def solve_line(i):
+    starts = ", ".join("%s %.4f" % (s["controller"], s["objective_scout"]) for s in i.get("starts", []))
+    return ("J = %.4f replayed (%.4f predicted), from %s (J %.4f)%s; %d multipliers%s, %d Ipopt iterations, %.0f s CPU"
+            % (i["objective_replayed"], i["objective_predicted"], i["start"], i["objective_start"],
+               " of the starts %s after %g iterations each" % (starts, i["scout_iterations"]) if starts else "",
+               i["multipliers"], " (left and right tied)" if i.get("tracks_tied") else "", i["iterations"],
+               i["solve_cpu_s"]))
+print("\nBound: %s." % solve_line(info))
+for a in axes:
+    if a in alone_info:
+        print("%s alone: %s." % (a.capitalize(), solve_line(alone_info[a])))
 PY
 done

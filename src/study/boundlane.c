@@ -40,7 +40,7 @@ struct BoundLane {
     BoundLaneCfg cfg;
     Sim *sim;                    /* the replay's (borrowed from the Run) */
     int lane;                    /* of the replay in sim */
-    long grid, nint;
+    long grid, nint, nvars;      /* control interval [steps], intervals, the program's variables */
     int nstarts, winner;         /* the starts tried, the one whose solve won */
     int start_lane[BOUND_LANE_MAX_STARTS];   /* their lanes in the first run */
     char start[BOUND_LANE_MAX_STARTS][64];   /* their controllers */
@@ -161,7 +161,7 @@ static void bound_emit(void *ud, Emit *e)
     }
     e->close(e);
     e->num(e, "grid_ms", (double)bl->grid * sim_scenario(bl->sim)->dt * 1e3);
-    e->num(e, "multipliers", (double)(bl->nint * NMOUNT));
+    e->num(e, "multipliers", (double)bl->nvars);
     e->num(e, "iterations", bl->info.iterations);
     e->num(e, "evaluations", (double)bl->info.evaluations);
     e->num(e, "solve_cpu_s", bl->info.cpu_s);
@@ -280,6 +280,7 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     }
     bl->nint = bound_intervals(b);
     bl->tied = bound_tied(b);
+    bl->nvars = bound_nvars(b);
     r = malloc(sizeof(double) * NMOUNT * (size_t)bl->nint);
     for (int i = 0; i < bl->nstarts; i++)
         if (!(x[i] = malloc(sizeof(double) * (size_t)bound_nvars(b)))) break;
@@ -364,7 +365,7 @@ void bound_lane_print(FILE *f, BoundLane *bl)
     fprintf(f, "\nbound: J = %.4f replayed, %.4f predicted (mean of rms / passive over %s%s); from %s (%.4f),\n"
                "       %ld multipliers on a %g ms grid%s, %d Ipopt iterations, %.1f s CPU\n",
             rep, pred, axes, bl->cfg.iso ? " and their ISO 2631 weighted" : "", bl->start[bl->winner],
-            bl->j_ctrl[bl->winner], bl->nint * (bl->tied ? NMOUNT / 2 : NMOUNT),
+            bl->j_ctrl[bl->winner], bl->nvars,
             (double)bl->grid * sim_scenario(bl->sim)->dt * 1e3, bl->tied ? " (left and right tied)" : "",
             bl->info.iterations, bl->info.cpu_s);
     if (bl->nstarts > 1) {
