@@ -88,7 +88,8 @@ if alone:
         ("%.4f (%+.0f %%) | - | -" % (alone[a], -100 * (p[a] - alone[a]) / p[a])) if a in alone else "- | - | -"
         for a in axes))
 def solve_line(i):
-    starts = ", ".join("%s %.4f" % (s["controller"], s["objective_scout"]) for s in i.get("starts", []))
+    several = i.get("starts", []) if len(i.get("starts", [])) > 1 else []
+    starts = ", ".join("%s %.4f" % (s["controller"], s["objective_scout"]) for s in several)
     return ("J = %.4f replayed (%.4f predicted), from %s (J %.4f)%s; %d multipliers%s, %d Ipopt iterations, %.0f s CPU"
             % (i["objective_replayed"], i["objective_predicted"], i["start"], i["objective_start"],
                " of the starts %s after %g iterations each" % (starts, i["scout_iterations"]) if starts else "",
