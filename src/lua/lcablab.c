@@ -11,6 +11,7 @@
  */
 #include "lcablab.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -21,6 +22,7 @@
 
 #include "emit.h"
 #include "lfields.h"
+#include "linemap.h"
 #include "linear.h"
 #include "loader.h"
 #include "luactrl.h"
@@ -45,6 +47,7 @@ static void read_controllers(lua_State *L, int idx, Scenario *scn, const char *w
         lua_pop(L, 1);
         return;
     }
+    linemap_at(L, idx, "controllers", "controllers");
     if (!lua_istable(L, -1))
         lfields_field_error(L, where, "controllers", "controllers: expects a list of names, got %s",
                             luaL_typename(L, -1));
@@ -98,6 +101,7 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         if (lua_type(L, -2) != LUA_TSTRING)
             lfields_input_error(L, where, "scenario: unexpected list entry (fields are name = value)");
         const char *key = lua_tostring(L, -2);
+        linemap_at(L, idx, key, key);
         const ScenarioSection *sec = scenario_section(key);
         int vehicle = sec && sec->fields == params_fields;
         if (vehicle && lua_type(L, -1) == LUA_TSTRING) {   /* vehicle = "NAME": a named set */
@@ -120,7 +124,10 @@ void lcablab_to_scenario(lua_State *L, int idx, Scenario *scn, const char *where
         }
     }
     for (const Field *f = scenario_section("")->fields; f->name; f++) {
-        if (lua_getfield(L, idx, f->name) != LUA_TNIL) lfields_set(L, f, scn, -1, "", where);
+        if (lua_getfield(L, idx, f->name) != LUA_TNIL) {
+            linemap_at(L, idx, f->name, f->name);
+            lfields_set(L, f, scn, -1, "", where);
+        }
         lua_pop(L, 1);
     }
     if (scenario_check(scn, err, sizeof err)) lfields_input_error(L, where, "%s", err);
@@ -280,6 +287,20 @@ static Ctrl *run_make(void *ud, const Scenario *scn, const Model *m, const char 
     return loader_ctrl_new(c->s, c->L, 1, scn, m, name, status, err, errlen);
 }
 
+/* The place to raise a failed build's err from: where, or "" when err
+ * already names a line of where's file.  A plugin's parameters are checked
+ * against the scenario table (loader_ctrl_new), so the message names the
+ * table's line or its field's; where again would repeat the file once per
+ * level of nested runs. */
+static const char *build_place(const char *err, const char *where)
+{
+    size_t n = strlen(where);
+    while (n && (where[n - 1] == ' ' || where[n - 1] == ':')) n--;
+    while (n && isdigit((unsigned char)where[n - 1])) n--;
+    if (n < 2 || where[n - 1] != ':') return where;   /* not "file:line:" */
+    return strncmp(err, where, n) == 0 && isdigit((unsigned char)err[n]) ? "" : where;
+}
+
 /* cablab.run(scenario) -> { {controller = "passive", rms = {...}, ...}, ...,
  * passive = <the same table>, ... }: the same records as run --json, from
  * the same run (runbuild.h). */
@@ -319,7 +340,7 @@ static int l_run(lua_State *L)
     int rc = *box ? run_steps(*box, o, NULL, NULL, err, sizeof err) : status;
     sandbox_clock_go(L, left);
     run_depth--;
-    if (!*box && rc == EXIT_INPUT) lfields_input_error(L, where, "%s", err);
+    if (!*box && rc == EXIT_INPUT) lfields_input_error(L, build_place(err, where), "%s", err);
     if (!*box) return module_error(L, "%s", err);
     if (rc == EXIT_SCRIPT) {      /* a limit: it ends the program */
         char msg[MSG_LEN + 300];

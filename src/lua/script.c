@@ -19,6 +19,7 @@
 #include "contain.h"
 #include "lcablab.h"
 #include "lfields.h"
+#include "linemap.h"
 #include "loader.h"
 #include "luactrl.h"
 #include "sandbox.h"
@@ -31,11 +32,13 @@ const char *script_file(const Script *s, int i) { return i >= 0 && i < s->nfiles
 int script_is_program(const Script *s) { return s->program; }
 
 void script_put_line(FILE *f, const char *line) { sandbox_put_line(f, line); }
+size_t script_escape_text(char *dst, size_t len, const char *src) { return sandbox_escape_text(dst, len, src); }
 
 static int init_protected(lua_State *L)
 {
     script_bind(L, lua_touserdata(L, 1));
     lfields_open(L);
+    linemap_open(L);
     luaopen_cablab(L);
     loader_set_module(L);
     return 0;
