@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # test_contain_cmds.sh -- the second layer (docs/security.md) for the
-# commands other than run: psd, tune, frf, bound, validate and calibrate
-# run their Lua work in a contained process.  For each of them:
+# commands other than run: psd, tune, frf, bound, fuzzy, validate and
+# calibrate run their Lua work in a contained process.  For each of them:
 #   - a script that hangs in C where the sandbox cannot see it (the
 #     comparison of two 16 MiB strings of NULs, between two ticks of the
 #     hook) at the top of the scenario, or of the --vehicle set: exit 3,
@@ -30,6 +30,7 @@ cmds=(
     "tune|$tmp/gains.lua|tune $tmp/hang.lua --controller pid --out $tmp/gains.lua"
     "frf|$tmp/frf.csv|frf $tmp/hang.lua --csv $tmp/frf.csv"
     "bound|$tmp/bound.png|bound $tmp/hang.lua --plot $tmp/bound.png"
+    "fuzzy|$tmp/fuzzy.fll|fuzzy $tmp/hang.lua --export-fll $tmp/fuzzy.fll"
     "validate||validate --vehicle $tmp/hang_vehicle.lua --measured-rms 0.3 --speed 40 --ruler-mm 3"
     "calibrate|$tmp/set.lua|calibrate --vehicle $tmp/hang_vehicle.lua --point 40:0.3 --ruler-mm 3 --out $tmp/set.lua"
 )
@@ -122,6 +123,7 @@ short=(--set duration=3 --set settle=0.5)
 same "psd" psd scenarios/paper_class_a.lua "${short[@]}" --json
 same "frf" frf scenarios/paper_class_a.lua --points 50 --json
 same "bound" bound scenarios/paper_class_a.lua "${short[@]}" --iterations 5 --json
+same "fuzzy" fuzzy scenarios/paper_class_a.lua --eval heave 0.1 0.2
 same "tune" tune scenarios/paper_class_a.lua --controller plugins/skyhook.lua --param skyhook.c_sky=5000 \
     "${short[@]}" --evaluations 6
 

@@ -1,6 +1,7 @@
 /*
  * cmd_fuzzy.c -- `cablab fuzzy`: the fuzzy PID's inference system, exported
- * to fuzzylite's FLL format or evaluated at a point.
+ * to fuzzylite's FLL format or evaluated at a point.  A scenario's load is
+ * Lua, so with one the work runs in a contained process (run_guarded).
  */
 #include <math.h>
 #include <stdio.h>
@@ -14,7 +15,7 @@
 
 static const char usage[] =
     "usage: cablab fuzzy [SCENARIO] (--export-fll FILE [--axis heave|pitch|roll]\n"
-    "                    | --eval AXIS E EC) [--set KEY=VALUE]...\n"
+    "                    | --eval AXIS E EC) [--set KEY=VALUE]... [--trust]\n"
     "\n"
     "The fuzzy gain scheduler of the fuzzy PID controller: seven triangular terms\n"
     "per variable, Mamdani min/max inference, centroid defuzzification.  The rule\n"
@@ -26,6 +27,8 @@ static const char usage[] =
     "  --eval AXIS E EC   print dKp dKi dKd for error E and error rate EC on AXIS,\n"
     "                     by direct inference and through the lookup table\n"
     "  --set K=V          e.g. --set fuzzy_pid.lut_size=241\n"
+    "  --trust            full Lua libraries for the scenario, loaded in this\n"
+    "                     process (docs/security.md)\n"
     "  -h, --help         this text\n";
 
 static int axis_index(const char *s)
@@ -51,6 +54,7 @@ typedef struct FuzzyArgs {
     const char *scenario, *out, *eval_axis;
     char *sets[FUZZY_MAX_SETS];
     int nsets, axis;          /* --axis, -1: all three */
+    int trust;
     double e, ec;
 } FuzzyArgs;
 
@@ -77,32 +81,41 @@ static const CliOpt options[] = {
     { "--axis", CLI_CALL, .call = axis_opt },
     { "--eval", CLI_CALL, .nvalues = 3, .call = eval_opt },
     { "--set", CLI_LIST, .off = offsetof(FuzzyArgs, sets), .max = FUZZY_MAX_SETS, .count = offsetof(FuzzyArgs, nsets) },
+    { "--trust", CLI_FLAG, .off = offsetof(FuzzyArgs, trust) },
     { .kind = CLI_END },
 };
 
-int cmd_fuzzy(int argc, char **argv)
+/* What the work needs: the command line, and --export-fll's file, opened
+ * by the caller so that a contained process can write it. */
+typedef struct FuzzyJob {
+    const FuzzyArgs *a;
+    FILE *out;
+} FuzzyJob;
+
+/* The scenario's fuzzy system (its load is the only Lua here), evaluated
+ * and exported; says itself what went wrong.  With a scenario it runs in
+ * the contained process (run_guarded). */
+static int fuzzy_body(void *ud, void *reply)
 {
-    FuzzyArgs a = { .axis = -1 };
+    const FuzzyJob *j = ud;
+    const FuzzyArgs *a = j->a;
     char err[512];
-    int rc = cli_parse("fuzzy", usage, options, argc, argv, &a);
     Script *script = NULL;
     Scenario scn;
+    int rc = EXIT_OK;
+    (void)reply;
 
-    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
-    if (!a.out && !a.eval_axis) return cli_fail("fuzzy", "--export-fll FILE or --eval AXIS E EC is needed");
-    if (a.eval_axis && axis_index(a.eval_axis) < 0)
-        return cli_fail("fuzzy", "--eval: \"%s\" is not an axis (heave, pitch or roll)", a.eval_axis);
-
-    if (a.scenario) {
+    if (a->scenario) {
         ScriptOpts opts;
         script_opts_default(&opts);
-        if ((rc = run_load(a.scenario, &opts, a.sets, a.nsets, &script, &scn, err, sizeof err))) goto fail;
+        opts.trust = a->trust;
+        if ((rc = run_load(a->scenario, &opts, a->sets, a->nsets, &script, &scn, err, sizeof err))) goto done;
     } else {
         scenario_default(&scn);
-        for (int i = 0; i < a.nsets; i++)
-            if (scenario_set_text(&scn, a.sets[i], err, sizeof err)) {
+        for (int i = 0; i < a->nsets; i++)
+            if (scenario_set_text(&scn, a->sets[i], err, sizeof err)) {
                 rc = EXIT_INPUT;
-                goto fail;
+                goto done;
             }
     }
     const FuzzyCfg *fz = &((const FuzzyPidCfg *)scenario_ctrl_cfg(&scn, "fuzzy_pid"))->fuzzy;
@@ -110,44 +123,63 @@ int cmd_fuzzy(int argc, char **argv)
     if (bad) {
         snprintf(err, sizeof err, "%s", bad);
         rc = EXIT_INPUT;
-        goto fail;
+        goto done;
     }
-    if (a.eval_axis) {
+    if (a->eval_axis) {
         double direct[3], table[3];
         FuzzyLut *lut = fuzzy_lut_new(fz);
-        fuzzy_infer(fz, axis_index(a.eval_axis), a.e, a.ec, direct);
-        snap_zero(fz, axis_index(a.eval_axis), direct);
-        printf("%s e=%g ec=%g\n  direct inference  dKp %.6g  dKi %.6g  dKd %.6g\n", a.eval_axis, a.e, a.ec, direct[0],
-               direct[1], direct[2]);
+        fuzzy_infer(fz, axis_index(a->eval_axis), a->e, a->ec, direct);
+        snap_zero(fz, axis_index(a->eval_axis), direct);
+        printf("%s e=%g ec=%g\n  direct inference  dKp %.6g  dKi %.6g  dKd %.6g\n", a->eval_axis, a->e, a->ec,
+               direct[0], direct[1], direct[2]);
         if (lut) {
-            fuzzy_lut_eval(lut, axis_index(a.eval_axis), a.e, a.ec, table);
-            snap_zero(fz, axis_index(a.eval_axis), table);
+            fuzzy_lut_eval(lut, axis_index(a->eval_axis), a->e, a->ec, table);
+            snap_zero(fz, axis_index(a->eval_axis), table);
             printf("  lookup table      dKp %.6g  dKi %.6g  dKd %.6g\n", table[0], table[1], table[2]);
         }
         fuzzy_lut_free(lut);
     }
-    if (a.out) {
-        AFile af;
-        FILE *f = afile_open(&af, a.out, err, sizeof err);
-        if (!f) {
-            rc = EXIT_INPUT;
-            goto fail;
-        }
-        if ((a.axis >= 0 ? fuzzy_export_fll(fz, a.axis, f) : fuzzy_export_fll_all(fz, f)) != 0) {
-            afile_abort(&af);
-            snprintf(err, sizeof err, "%s: write error", a.out);
-            rc = EXIT_INPUT;
-            goto fail;
-        }
-        if (afile_commit(&af, err, sizeof err)) {
-            rc = EXIT_INPUT;
-            goto fail;
-        }
+    if (j->out && ((a->axis >= 0 ? fuzzy_export_fll(fz, a->axis, j->out) : fuzzy_export_fll_all(fz, j->out)) != 0 ||
+                   fflush(j->out) != 0)) {
+        snprintf(err, sizeof err, "%s: write error", a->out);
+        rc = EXIT_INPUT;
     }
+done:
+    if (rc) fprintf(stderr, "cablab fuzzy: %s\n", err);
     script_free(script);
-    return EXIT_OK;
-fail:
-    fprintf(stderr, "cablab fuzzy: %s\n", err);
-    script_free(script);
+    return rc;
+}
+
+int cmd_fuzzy(int argc, char **argv)
+{
+    FuzzyArgs a = { .axis = -1 };
+    char err[512];
+    AFile af;
+    int rc = cli_parse("fuzzy", usage, options, argc, argv, &a);
+
+    if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
+    if (!a.out && !a.eval_axis) return cli_fail("fuzzy", "--export-fll FILE or --eval AXIS E EC is needed");
+    if (a.eval_axis && axis_index(a.eval_axis) < 0)
+        return cli_fail("fuzzy", "--eval: \"%s\" is not an axis (heave, pitch or roll)", a.eval_axis);
+    FuzzyJob job = { &a, NULL };
+    if (a.out && !(job.out = afile_open(&af, a.out, err, sizeof err))) {
+        fprintf(stderr, "cablab fuzzy: %s\n", err);
+        return EXIT_INPUT;
+    }
+    if (a.scenario) {
+        ScriptOpts opts;
+        script_opts_default(&opts);
+        opts.trust = a.trust;
+        fflush(NULL);
+        rc = run_guarded(&opts, fuzzy_body, &job, NULL, 0, err, sizeof err);
+        if (err[0]) fprintf(stderr, "cablab fuzzy: %s\n", err);
+    } else {
+        rc = fuzzy_body(&job, NULL);
+    }
+    if (job.out && rc) afile_abort(&af);
+    else if (job.out && afile_commit(&af, err, sizeof err)) {
+        fprintf(stderr, "cablab fuzzy: %s\n", err);
+        rc = EXIT_INPUT;
+    }
     return rc;
 }
