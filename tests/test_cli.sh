@@ -102,6 +102,7 @@ expect 2 "unexpected argument \"x\"" -- modes x
 expect 2 "--speed needs a value" -- road --class B --duration 2 --psd --speed
 expect 2 "unknown option \"--clas\"" -- road --clas B --speed 10 --duration 2 --psd
 expect 2 "--scenario needs a value" -- bench --scenario
+expect 2 "give --trust too if you trust the file" -- bench --scenario scenarios/paper_bump.lua
 expect 2 "--evaluations: 1 is out of range" -- tune $a --controller pid --evaluations 1
 expect 2 "--controller needs a value" -- tune $a --controller
 expect 2 "--eval needs 3 values" -- fuzzy --eval heave 0.1

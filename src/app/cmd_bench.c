@@ -69,7 +69,7 @@
 #define TARGET_COST_RATIO 1.10        /* a whole run contained, against --trust */
 
 static const char usage[] =
-    "usage: cablab bench [--json] [--scenario FILE]\n"
+    "usage: cablab bench [--json] [--scenario FILE --trust]\n"
     "\n"
     "Measures on this machine: model steps per second (and against the old path,\n"
     "which evaluated the element forces three times a step), the real-time\n"
@@ -86,7 +86,10 @@ static const char usage[] =
     "  --json          one JSON document: {\"qp\": {\"median_us\", \"max_us\",\n"
     "                  \"iterations_mean\", ...}, \"controllers\": [{\"controller\",\n"
     "                  \"realtime_factor\", \"step_us_mean\"}], \"four_controller_60s_s\", ...}\n"
-    "  --scenario F    the scenario whose road, truck and gains are used\n"
+    "  --scenario F    the scenario whose road, truck and gains are used (default\n"
+    "                  the shipped paper class A scenario)\n"
+    "  --trust         needed with --scenario: the timings run the file's scripts\n"
+    "                  in this process, outside the contained one\n"
     "  -h, --help      this text\n";
 
 static double wall_s(void)
@@ -377,12 +380,13 @@ static int cost_of(CostRun *c, CostTime *out, char *err, size_t errlen)
 
 typedef struct BenchArgs {
     const char *scenario;
-    int json;
+    int json, trust;
 } BenchArgs;
 
 static const CliOpt options[] = {
     { "--json", CLI_FLAG, .off = offsetof(BenchArgs, json) },
     { "--scenario", CLI_STR, .off = offsetof(BenchArgs, scenario) },
+    { "--trust", CLI_FLAG, .off = offsetof(BenchArgs, trust) },
     { .kind = CLI_END },
 };
 
@@ -400,6 +404,11 @@ int cmd_bench(int argc, char **argv)
     double wall, four_s = 0, steps_per_s = 0;
 
     if ((rc = cli_parse("bench", usage, options, argc, argv, &a))) return rc == CLI_HELPED ? EXIT_OK : rc;
+    /* the timings run the scenario's scripts in this process: the shipped
+     * scenario is the program's own, another file must be trusted */
+    if (a.scenario != run_default_scenario() && !a.trust)
+        return cli_fail("bench", "--scenario %s: bench runs its scripts in its own process, uncontained; "
+                        "give --trust too if you trust the file", a.scenario);
     const char *scenario = a.scenario;
     script_opts_default(&opts);
     if ((rc = run_open(&run, scenario, &opts, NULL, 0, err, sizeof err))) goto fail;
