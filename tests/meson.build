@@ -42,12 +42,14 @@ foreach t : lua_tests
 endforeach
 
 # The TUI through tmux, as `cablab tui` (each script skips with 77 when
-# tmux is missing).
+# tmux is missing).  Alone on a quiet machine the longest (test_tui_hang,
+# test_tui_kill, test_tui_replay) take 20-26 s; 180 s leaves room for a
+# loaded one (test_tui_kill took over 60 s beside a sanitizer build).
 tui_tests = ['test_tui', 'test_tui_screen', 'test_tui_reload', 'test_tui_same', 'test_tui_hang', 'test_tui_leak', 'test_tui_small', 'test_tui_kill', 'test_tui_replay']
 foreach t : tui_tests
   test(t, find_program(t + '.sh'),
     args : [meson.project_source_root(), cablab_exe, 'tui'],
-    depends : cablab_exe, timeout : 60, is_parallel : false, suite : 'tui')
+    depends : cablab_exe, timeout : 180, is_parallel : false, suite : 'tui')
 endforeach
 
 # The option parser every command reads its command line with
