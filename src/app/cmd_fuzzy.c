@@ -48,13 +48,10 @@ static void snap_zero(const FuzzyCfg *c, int axis, double out[3])
         if (fabs(out[o]) < ROUND_OFF * c->axis[axis].out_range[o]) out[o] = 0;
 }
 
-#define FUZZY_MAX_SETS 32
-
 typedef struct FuzzyArgs {
-    const char *scenario, *out, *eval_axis;
-    char *sets[FUZZY_MAX_SETS];
-    int nsets, axis;          /* --axis, -1: all three */
-    int trust;
+    CliScenario sa;           /* the scenario is optional here */
+    const char *out, *eval_axis;
+    int axis;                 /* --axis, -1: all three */
     double e, ec;
 } FuzzyArgs;
 
@@ -76,12 +73,10 @@ static int eval_opt(const char *cmd, const CliOpt *opt, char *const *vals, void 
 }
 
 static const CliOpt options[] = {
-    { "scenario", CLI_STR, .off = offsetof(FuzzyArgs, scenario) },
+    { .kind = CLI_GROUP, .off = offsetof(FuzzyArgs, sa), .group = cli_scenario_options },
     { "--export-fll", CLI_STR, .off = offsetof(FuzzyArgs, out) },
     { "--axis", CLI_CALL, .call = axis_opt },
     { "--eval", CLI_CALL, .nvalues = 3, .call = eval_opt },
-    { "--set", CLI_LIST, .off = offsetof(FuzzyArgs, sets), .max = FUZZY_MAX_SETS, .count = offsetof(FuzzyArgs, nsets) },
-    { "--trust", CLI_FLAG, .off = offsetof(FuzzyArgs, trust) },
     { .kind = CLI_END },
 };
 
@@ -105,15 +100,15 @@ static int fuzzy_body(void *ud, void *reply)
     int rc = EXIT_OK;
     (void)reply;
 
-    if (a->scenario) {
+    if (a->sa.path) {
         ScriptOpts opts;
         script_opts_default(&opts);
-        opts.trust = a->trust;
-        if ((rc = run_load(a->scenario, &opts, a->sets, a->nsets, &script, &scn, err, sizeof err))) goto done;
+        opts.trust = a->sa.trust;
+        if ((rc = run_load(a->sa.path, &opts, a->sa.sets, a->sa.nsets, &script, &scn, err, sizeof err))) goto done;
     } else {
         scenario_default(&scn);
-        for (int i = 0; i < a->nsets; i++)
-            if (scenario_set_text(&scn, a->sets[i], err, sizeof err)) {
+        for (int i = 0; i < a->sa.nsets; i++)
+            if (scenario_set_text(&scn, a->sa.sets[i], err, sizeof err)) {
                 rc = EXIT_INPUT;
                 goto done;
             }
@@ -166,10 +161,10 @@ int cmd_fuzzy(int argc, char **argv)
         fprintf(stderr, "cablab fuzzy: %s\n", err);
         return EXIT_INPUT;
     }
-    if (a.scenario) {
+    if (a.sa.path) {
         ScriptOpts opts;
         script_opts_default(&opts);
-        opts.trust = a.trust;
+        opts.trust = a.sa.trust;
         fflush(NULL);
         rc = run_guarded(&opts, fuzzy_body, &job, NULL, 0, err, sizeof err);
         if (err[0]) fprintf(stderr, "cablab fuzzy: %s\n", err);
