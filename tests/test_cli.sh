@@ -128,6 +128,13 @@ json_ok() {  # json_ok WHAT: stdout of the last command parses as JSON
 }
 "$cablab" run "$tmp/name.lua" --json >"$tmp/json" 2>"$tmp/err" || fail "run --json: exit $?: $(cat "$tmp/err")"
 json_ok "run --json with quotes, backslashes and a control byte in the name"
+"$cablab" tune "$tmp/name.lua" --controller pid --evaluations 3 --json >"$tmp/json" 2>"$tmp/err" ||
+    fail "tune --json: exit $?: $(cat "$tmp/err")"
+json_ok "tune --json with quotes, backslashes and a control byte in the name"
+# refused in the search's process, or before it: no document, as without --json
+expect 2 "--param pid.kp takes 3 numbers" -- tune $a --controller pid --param pid.kp=6000,1500 --json
+expect 2 "tune: passive has no gains to tune" -- tune $a --controller passive --json
+expect 2 "--out $a: that is the scenario" -- tune $a --controller pid --out $a --json
 "$cablab" validate --measured docs/examples/measured_20kmh.csv --speed 20 --ruler-mm 3 --json >"$tmp/json" 2>"$tmp/err" ||
     fail "validate --json: exit $?: $(cat "$tmp/err")"
 json_ok "validate --json"
@@ -165,6 +172,13 @@ if [ -w /dev/full ]; then
     if [ "$rc" -ne 2 ]; then fail "run --json > /dev/full: exit $rc, want 2"
     elif ! grep -q "writing the output failed" "$tmp/err"; then fail "run --json > /dev/full: $(cat "$tmp/err")"
     else echo "ok  2  $(cat "$tmp/err")"
+    fi
+    "$cablab" tune scenarios/paper_class_a.lua --controller pid --set duration=2 --evaluations 2 --json \
+        >/dev/full 2>"$tmp/err"
+    rc=$?
+    if [ "$rc" -ne 2 ] || ! grep -q "writing the output failed" "$tmp/err"; then
+        fail "tune --json > /dev/full: exit $rc, want 2: $(cat "$tmp/err")"
+    else echo "ok  2  tune --json: $(tail -1 "$tmp/err")"
     fi
 fi
 

@@ -89,6 +89,10 @@ step="step_attack.lua: killed: still running .* past the time limit of its call"
 timeout -s KILL 60 "$cablab" tune "$tmp/steps/bad.lua" --controller plugins/step_attack.lua \
     --param step_attack.gain=1 --evaluations 3 --set step_attack.attack=strcmp --out "$tmp/steps/gains.lua" >"$tmp/out" 2>"$tmp/err"
 check "tune: a hanging step" $? "$tmp/steps/gains.lua" "^cablab tune: .*$step"
+timeout -s KILL 60 "$cablab" tune "$tmp/steps/bad.lua" --controller plugins/step_attack.lua \
+    --param step_attack.gain=1 --evaluations 3 --set step_attack.attack=strcmp --json >"$tmp/out" 2>"$tmp/err"
+check "tune --json: a hanging step" $? "" "^cablab tune: .*$step"
+[ -s "$tmp/out" ] && fail "tune --json: a search that died wrote on stdout: $(head -c 200 "$tmp/out")"
 timeout -s KILL 60 "$cablab" psd "$tmp/steps/bad.lua" --set step_attack.attack=strcmp >"$tmp/out" 2>"$tmp/err"
 check "psd: a hanging step" $? "" "^cablab psd: .*$step"
 timeout -s KILL 60 "$cablab" bound "$tmp/steps/bad.lua" --set step_attack.attack=strcmp --json >"$tmp/out" 2>"$tmp/err"
@@ -126,6 +130,8 @@ same "bound" bound scenarios/paper_class_a.lua "${short[@]}" --iterations 5 --js
 same "fuzzy" fuzzy scenarios/paper_class_a.lua --eval heave 0.1 0.2
 same "tune" tune scenarios/paper_class_a.lua --controller plugins/skyhook.lua --param skyhook.c_sky=5000 \
     "${short[@]}" --evaluations 6
+same "tune --json" tune scenarios/paper_class_a.lua --controller plugins/skyhook.lua --param skyhook.c_sky=5000 \
+    "${short[@]}" --evaluations 6 --json
 
 # the outputs the parent opens are filled by the contained process
 "$cablab" frf scenarios/paper_class_a.lua --points 50 --csv "$tmp/ok.csv" >/dev/null 2>"$tmp/err" &&

@@ -4,6 +4,9 @@
 # to Lua, and in the field tables of docs/cli.md are the same set; and the
 # sensor view a Lua controller gets is the table of docs/controllers.md.
 #
+# The `tune --json` document's key paths are the tables of its section
+# in docs/cli.md.
+#
 # usage: test_schema.sh CABLAB   (run from the source root)
 CABLAB=$1
 command -v python3 >/dev/null || { echo "SKIP: no python3 to read JSON"; exit 77; }
@@ -15,10 +18,15 @@ trap 'rm -rf "$TMP"' EXIT INT TERM
 "$CABLAB" run tests/schema/keys_program.lua > "$TMP/lua.txt" 2>/dev/null
 [ -s "$TMP/lua.txt" ] || { echo "FAIL: the Lua program printed nothing"; exit 1; }
 
+"$CABLAB" tune scenarios/paper_class_a.lua --controller pid --set duration=2 --evaluations 3 --json \
+    >"$TMP/tune.json" 2>/dev/null
+[ -s "$TMP/tune.json" ] || { echo "FAIL: tune --json wrote nothing"; exit 1; }
+
 "$CABLAB" run tests/schema/sensors.lua 2>/dev/null | grep '^sensor ' > "$TMP/sensors.txt"
 [ -s "$TMP/sensors.txt" ] || { echo "FAIL: the sensor plugin printed nothing"; exit 1; }
 
-python3 - "$TMP/run.json" "$TMP/lua.txt" docs/cli.md "$TMP/sensors.txt" docs/controllers.md <<'PY'
+failed=0
+python3 - "$TMP/run.json" "$TMP/lua.txt" docs/cli.md "$TMP/sensors.txt" docs/controllers.md <<'PY' || failed=1
 import json, re, sys
 
 def walk(v, prefix, out):
@@ -101,3 +109,50 @@ else:
     print("ok: %d sensor fields, the same for a plugin and in docs/controllers.md" % len(seen))
 sys.exit(0 if ok else 1)
 PY
+
+# tune --json against "#### The `tune --json` document" and the table of
+# its figure objects: "`a.b`, `.c`" means a.b and a.c, "[i]" an array
+python3 - "$TMP/tune.json" docs/cli.md <<'PY' || failed=1
+import json, re, sys
+
+def walk(v, prefix, out):
+    """Key paths of v: objects by name, an array as [] (of scalars: the array itself)."""
+    if isinstance(v, dict):
+        for k, x in v.items():
+            walk(x, prefix + ("." if prefix else "") + k, out)
+    elif isinstance(v, list) and v and isinstance(v[0], (dict, list)):
+        for x in v:
+            walk(x, prefix + "[]", out)
+    else:
+        out.add(prefix)
+
+doc = json.load(open(sys.argv[1]))
+got = set()
+walk(doc, "", got)
+tables, heading = {}, None
+for line in open(sys.argv[2], encoding="utf-8"):
+    head = re.match(r"^#+ (.*)", line)
+    if head:
+        heading = head.group(1)
+        continue
+    if heading and "tune --json" in heading and line.startswith("| `"):
+        base = ""
+        for n in re.findall(r"`([^`]+)`", line.split("|")[1]):
+            if n.startswith("."):
+                n = base + n
+            else:
+                base = n.rsplit(".", 1)[0] if "." in n else ""
+            tables.setdefault(heading, []).append(n.replace("[i]", "[]"))
+top = tables.get("The `tune --json` document", [])
+each = tables.get("`figures.GROUP.KEY` of `tune --json`", [])
+docs = {n for n in top if not n.startswith("figures.")}
+docs |= {n + "." + f for n in top if n.startswith("figures.") for f in each}
+if got != docs or not each:
+    for p in sorted(got - docs):
+        print("FAIL: tune --json has %s, docs/cli.md does not" % p)
+    for p in sorted(docs - got):
+        print("FAIL: docs/cli.md has %s, tune --json does not" % p)
+    sys.exit(1)
+print("ok: %d key paths, the same in tune --json and docs/cli.md" % len(got))
+PY
+exit $failed

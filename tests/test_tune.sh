@@ -4,8 +4,10 @@
 # references on that axis (as `cablab run --json` measures them on the
 # same road), and names the reference it came from; --iso adds the ISO 2631
 # weighted axes against passive; --seeds judges on several roads; --axes
-# keeps J to the axes named; a malformed --reference, --seeds or --axes is
-# refused.
+# keeps J to the axes named; --json's document holds what the text says
+# (the tuned values of the Lua table, J, the figures of stderr) and what
+# the runs measure (the start values, passive's figures); a malformed
+# --reference, --seeds or --axes is refused.
 #
 # usage: test_tune.sh CABLAB   (run from the source root, where scenarios/ is)
 set -u
@@ -134,6 +136,68 @@ EOF
 else
     fail "tune --axes roll did not run: $(cat "$tmp/tune.err")"
 fi
+# --json: the same search as the text, in numbers.  Against the Lua table
+# (5 digits), its header's J (4), stderr's figures and ratios (4 and 3),
+# and run --json's settings and passive figures on the same road.
+args=(scenarios/paper_class_a.lua --controller pid --reference passive,plugins/skyhook.lua --iso --evaluations 6
+      --set duration=2 -j 2)
+if "$cablab" tune "${args[@]}" >"$tmp/gains.lua" 2>"$tmp/tune.err" &&
+   "$cablab" tune "${args[@]}" --json --out "$tmp/out.lua" >"$tmp/tune.json" 2>"$tmp/json.err" &&
+   "$cablab" run scenarios/paper_class_a.lua --json --set duration=2 --set controllers=passive >"$tmp/run.json"; then
+    verdict "tune --json: the text's values, J tuned <= J start" "$tmp/tune.json" "$tmp/gains.lua" "$tmp/tune.err" \
+        "$tmp/run.json" "$tmp/out.lua" <<'EOF'
+import json, re, sys
+doc, lua, err = json.load(open(sys.argv[1])), open(sys.argv[2]).read(), open(sys.argv[3]).read()
+run, out = json.load(open(sys.argv[4])), open(sys.argv[5]).read()
+bad = []
+def near(a, b, digits):
+    """a printed as b: to `digits` significant digits, or (digits <= 0) to 10^digits."""
+    return abs(a - b) <= 0.6 * 10 ** -digits * abs(b) if digits > 0 else abs(a - b) <= 0.6 * 10 ** digits
+table = {m.group(1): [float(x) for x in m.group(2).strip("{} ").split(",")]
+         for m in re.finditer(r"^  (\w+) = (\{[^}]*\}|[^,\n]+),$", lua, re.M)}
+params = {p["path"]: p for p in doc["params"]}
+if sorted("pid." + k for k in table) != sorted(params):
+    bad.append("fields: Lua %s, JSON %s" % (sorted(table), sorted(params)))
+for key, values in table.items():
+    p = params.get("pid." + key, {})
+    tuned, start = p.get("tuned", []), p.get("start", [])
+    if len(tuned) != len(values) or not all(near(a, b, 5) for a, b in zip(tuned, values)):
+        bad.append("pid.%s tuned %s, the Lua table %s" % (key, tuned, values))
+    if start != run["scenario"]["settings"]["pid"][key]:
+        bad.append("pid.%s start %s, the scenario's %s" % (key, start, run["scenario"]["settings"]["pid"][key]))
+m = re.search(r": ([0-9.]+) at the start, ([0-9.]+) tuned", lua)
+if not m or not near(doc["j_start"], float(m.group(1)), -4) or not near(doc["j_tuned"], float(m.group(2)), -4):
+    bad.append("J %s -> %s, the header says %s" % (doc["j_start"], doc["j_tuned"], m and m.groups()))
+if not doc["j_tuned"] <= doc["j_start"]:
+    bad.append("J tuned %s above J at the start %s" % (doc["j_tuned"], doc["j_start"]))
+names = {"heave": ("rms", "heave"), "pitch": ("rms", "pitch"), "roll": ("rms", "roll"),
+         "heave Wk": ("iso2631", "heave_wk"), "pitch We": ("iso2631", "pitch_we"), "roll We": ("iso2631", "roll_we")}
+lines = list(re.finditer(r"^cablab tune: (\w+(?: W[ek])?) +pid ([0-9.]+) +best reference ([0-9.]+) \((\S+)\)  x([0-9.]+)$",
+                         err, re.M))
+if len(lines) != 6:
+    bad.append("%d figure lines on stderr, want 6" % len(lines))
+refs = doc["objective"]["references"]
+for l in lines:
+    g, k = names[l.group(1)]
+    f = doc["figures"][g][k]
+    base = f["references"][refs.index(f["best_reference"])] if g == "rms" else f["passive"]
+    if not (near(f["tuned"], float(l.group(2)), -4) and near(base, float(l.group(3)), -4)
+            and f["best_reference"] == l.group(4) and near(f["ratio"], float(l.group(5)), -3) and f["in_j"]):
+        bad.append("%s: %s, stderr %s" % (l.group(1), f, l.group(0)))
+    if g == "rms" and base != min(f["references"]):
+        bad.append("%s: the best reference %s is not the lowest of %s" % (l.group(1), base, f["references"]))
+    passive = run["results"][0][g][k]
+    if not near(f["passive"], passive, 9) or f["passive"] != f["references"][refs.index("passive")]:
+        bad.append("%s: passive %s, run --json %s, references %s" % (l.group(1), f["passive"], passive, f["references"]))
+strip = lambda t: [l for l in t.splitlines() if not l.startswith("--   cablab")]
+if strip(out) != strip(lua):
+    bad.append("--json --out wrote another Lua table than the text run printed")
+print("\n".join(bad))
+EOF
+else
+    fail "tune --json did not run: $(cat "$tmp/tune.err" "$tmp/json.err" 2>/dev/null)"
+fi
+
 for bad in yaw "" heave,,roll; do
     expect 2 "--axes" -- tune scenarios/paper_class_a.lua --controller pid --axes "$bad"
 done

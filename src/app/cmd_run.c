@@ -113,13 +113,6 @@ typedef struct RunArgs {
     double max_output_mb;           /* what a program's cablab.output rows may hold; 0: no limit */
 } RunArgs;
 
-/* With --json (or --csv -), stdout holds one document: scripts print to stderr. */
-static void print_stderr(void *ud, const char *line)
-{
-    (void)ud;
-    script_put_line(stderr, line);
-}
-
 static int sweep_opt(const char *cmd, const CliOpt *opt, char *const *vals, void *at)
 {
     char err[512];
@@ -192,7 +185,7 @@ static int parse(int argc, char **argv, RunArgs *a)
     if (rc) return rc;
     if (a->mem_mb) a->opts.mem_cap = (size_t)a->mem_mb << 20;
     if (a->step_ms >= 0) a->opts.step_limit_s = a->step_ms * 1e-3;
-    if (a->json || a->jsonl) a->opts.print = print_stderr;
+    if (a->json || a->jsonl) a->opts.print = script_print_stderr;
     char err[512];
     if (!a->scenario) return cli_fail("run", "which scenario? e.g. cablab run scenarios/paper_class_a.lua");
     if (a->plot && plot_check_path(a->plot, err, sizeof err)) return cli_fail("run", "%s", err);
@@ -211,8 +204,8 @@ static int parse(int argc, char **argv, RunArgs *a)
         snprintf(spec, sizeof spec, "%s=1:%ld", SWEEP_SEED_KEY, a->seeds);
         if (sweep_add(&a->sweep, spec, err, sizeof err)) return cli_fail("run", "--seeds: %s", err);
     }
-    if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = print_stderr;   /* stdout is the series */
-    if (a->out && strcmp(a->out, "-") == 0) a->opts.print = print_stderr;   /* stdout is the rows */
+    if (a->csv && strcmp(a->csv, "-") == 0) a->opts.print = script_print_stderr;   /* stdout is the series */
+    if (a->out && strcmp(a->out, "-") == 0) a->opts.print = script_print_stderr;   /* stdout is the rows */
     return 0;
 }
 

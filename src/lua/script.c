@@ -32,6 +32,7 @@ const char *script_file(const Script *s, int i) { return i >= 0 && i < s->nfiles
 int script_is_program(const Script *s) { return s->program; }
 
 void script_put_line(FILE *f, const char *line) { sandbox_put_line(f, line); }
+void script_print_stderr(void *ud, const char *line) { (void)ud, sandbox_put_line(stderr, line); }
 size_t script_escape_text(char *dst, size_t len, const char *src) { return sandbox_escape_text(dst, len, src); }
 
 static int init_protected(lua_State *L)

@@ -77,6 +77,10 @@ const char *script_file(const Script *s, int i);
  * user's terminal); a file or pipe gets the bytes as they are. */
 void script_put_line(FILE *f, const char *line);
 
+/* A ScriptOpts.print for a command whose stdout holds its document
+ * (--json): each line to stderr by script_put_line; ud unused. */
+void script_print_stderr(void *ud, const char *line);
+
 /* Copies src into dst (len bytes, always NUL-terminated) with every byte a
  * terminal would obey written as a Lua escape; the length written. */
 size_t script_escape_text(char *dst, size_t len, const char *src);
