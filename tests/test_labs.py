@@ -7,7 +7,8 @@ whose numbers the handout asks, and draws the closing figure with --plot;
 every question of a key has its expected answer and its why; a question
 that changes another (its baseline) prints other figures than it, and no
 two questions print the same figures (a question that changes nothing);
-the key is computed, so a changed parameter changes it; and the copies
+the key is computed, so a changed parameter changes it; the tune keys
+read the document of `tune --json`; and the copies
 that labs 3 and 4 ask the student to make run from another directory.
 Usage: test_labs.py CABLAB (run from the source root).
 """
@@ -16,6 +17,7 @@ import json
 import math
 import os
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -215,6 +217,40 @@ with tempfile.TemporaryDirectory() as tmp:
     x = re.search(r"heave kp x(\d+(?:\.\d+)?)", e[0]) if e else None
     check(m is not None and x is not None and abs(float(m.group(2)) / float(m.group(1)) - float(x.group(1))) < 0.1,
           "4.3's why: the damping ratio moves as the tuned heave kp (%s)" % w)
+    # the tune keys read `tune --json`: the same command's document gives
+    # the key's J and ratios, the gains 4.4 runs with (the Lua table's 5
+    # digits) and lab 7's gain
+    def tune_doc(lab, question):
+        sec = [sec for h, sec in sections(keys.get(lab, "")) if h.startswith(question)]
+        cmd = re.search(r"^\$ cablab (tune .*)$", sec[0], re.M) if sec else None
+        r = cablab(*shlex.split(cmd.group(1)), "--json") if cmd else None
+        try:
+            return json.loads(r.stdout), split_key(sec[0])[1]
+        except (AttributeError, ValueError):
+            return None, ""
+
+    doc, key = tune_doc(4, "4.3 by the optimiser")
+    if doc:
+        rms = doc["figures"]["rms"]
+        want = "J %.4f at the start (the built-in gains) -> %.4f tuned; per axis rms/passive heave %.3f, pitch %.3f, " \
+               "roll %.3f." % (doc["j_start"], doc["j_tuned"], rms["heave"]["ratio"], rms["pitch"]["ratio"],
+                              rms["roll"]["ratio"])
+        sets = ["--set %s=%s" % (p["path"], ",".join("%.5g" % v for v in p["tuned"])) for p in doc["params"]]
+        run44 = [sec for h, sec in sections(keys.get(4, "")) if h.startswith("4.4 the gains of 4.3")]
+    check(doc is not None and want in " ".join(key.split()) and doc["j_tuned"] <= doc["j_start"],
+          "lab 4.3's key: J and the ratios of tune --json (%s)" % (want if doc else "no document"))
+    check(doc is not None and run44 and all(s in run44[0] for s in sets),
+          "lab 4.4 runs with the gains of 4.3's tune --json (%s)" % (sets if doc else "no document"))
+    doc, key = tune_doc(7, "7.3")
+    gain = [p for p in doc["params"] if p["path"] == "mine.gain"] if doc else []
+    want = "gain %.0f (from %.0f): J %.4f -> %.4f" % (gain[0]["tuned"], gain[0]["start"], doc["j_start"],
+                                                     doc["j_tuned"]) if gain else "?"
+    check(want in " ".join(key.split()), "lab 7.3's key: the gain and J of tune --json (%s)" % want)
+    doc, key = tune_doc(6, "6.6")
+    f = doc["figures"]["rms"] if doc else {}
+    want = "heave %.4f against skyhook's %.4f" % (f["heave"]["tuned"], f["heave"]["references"][0]) if f else "?"
+    check(f and f["heave"]["in_j"] and not f["roll"]["in_j"] and want in " ".join(key.split()),
+          "lab 6.6's key: heave against the skyhook's of tune --json (%s)" % want)
     clip = cablab("lab", "3", "--answers").stdout
     check(re.search(r"^value .* clipped$", clip, re.M) is not None, "lab 3.2's sweep prints the clipped fraction")
     # lab 5.3's tally of the heave inputs over the seven terms: every row is

@@ -37,7 +37,7 @@ static const struct {
     int json;
 } step_commands[] = {
     { "run", cmd_run, 1 },   { "modes", cmd_modes, 1 }, { "road", cmd_road, 1 },         { "frf", cmd_frf, 1 },
-    { "psd", cmd_psd, 1 },   { "tune", cmd_tune, 0 },   { "surface", cmd_surface, 0 }, { "terms", lab_cmd_terms, 0 },
+    { "psd", cmd_psd, 1 },   { "tune", cmd_tune, 1 },   { "surface", cmd_surface, 0 }, { "terms", lab_cmd_terms, 0 },
 };
 
 static const char usage[] =
@@ -115,16 +115,6 @@ double lab_num(const LabRun *r, const char *ctrl, const char *path)
         p += n + (p[n] == '.');
     }
     return v && (v->t == JV_NUM || v->t == JV_BOOL) ? v->num : NAN;
-}
-
-double lab_text_num(const char *text, const char *after, const char **end)
-{
-    const char *at = text ? strstr(text, after) : NULL;
-    char *e = NULL;
-    double x = at ? strtod(at + strlen(after), &e) : NAN;
-    if (at && e == at + strlen(after)) x = NAN;
-    if (end) *end = at && !isnan(x) ? e : NULL;
-    return x;
 }
 
 /* ---- running a step ------------------------------------------------------- */
@@ -246,26 +236,23 @@ static int scale_arg(const StepEnv *e, const char *arg, LabRun *r, int *argc)
     return 0;
 }
 
-/* "@TN": what step N's tune printed, "  NAME = { a, b },", as --set pairs
- * of the tuned controller's section. */
+/* "@TN": the fields step N's tune found (its --json "params"), as --set
+ * pairs, a vector's entries comma-separated, to the 5 digits of the Lua
+ * table a student copies them from. */
 static void tuned_args(const StepEnv *e, int n, LabRun *r, int *argc)
 {
-    assert(n >= 1 && n <= LAB_MAX_STEPS && e->runs[n - 1].out);   /* a tune that ran before */
-    const LabRun *t = &e->runs[n - 1];
-    const char *ctrl = "";
-    for (int k = 0; t->argv[k] && t->argv[k + 1]; k++)
-        if (strcmp(t->argv[k], "--controller") == 0) ctrl = t->argv[k + 1];
-    const char *base = strrchr(ctrl, '/') ? strrchr(ctrl, '/') + 1 : ctrl;
-    int len = (int)strcspn(base, ".");
-    for (const char *l = t->out; l && *l; l += strcspn(l, "\n") + (l[strcspn(l, "\n")] == '\n')) {
-        char name[64], vals[512];
-        if (sscanf(l, " %63[a-z_0-9] = { %511[^}] }", name, vals) != 2 &&
-            sscanf(l, " %63[a-z_0-9] = %511[^,\n]", name, vals) != 2)
-            continue;
-        for (char *c = vals; *c; c++)
-            if (*c == ' ') memmove(c, c + 1, strlen(c)), c--;
+    assert(n >= 1 && n <= LAB_MAX_STEPS && e->runs[n - 1].argv);   /* a tune that ran before */
+    const Jv *p = jv_get(&e->runs[n - 1].json, "params");
+    for (int i = 0; p && p->t == JV_ARR && i < p->n; i++) {
+        const char *path = jv_str(&p->items[i], "path");
+        const Jv *v = jv_get(&p->items[i], "tuned");
+        char vals[512] = "";
+        for (int k = 0; v && v->t == JV_ARR && k < v->n; k++)
+            snprintf(vals + strlen(vals), sizeof vals - strlen(vals), "%s%.5g", k ? "," : "", v->items[k].num);
+        if (v && v->t == JV_NUM) snprintf(vals, sizeof vals, "%.5g", v->num);
+        if (!path || !*vals) continue;
         add_arg(r, argc, "--set");
-        add_arg(r, argc, "%.*s.%s=%s", len, base, name, vals);
+        add_arg(r, argc, "%s=%s", path, vals);
     }
 }
 

@@ -5,9 +5,9 @@
  * A lab is a list of steps, each a question of the handout, the cablab
  * command that answers it and a key: a function that prints what the
  * answer is ("expected:") and why ("why:"), both from the numbers of the
- * command's --json document (its printed lines where it has none: tune,
- * the lab's own steps) and from the models of the step's scenario, so the
- * key follows the scenario and never goes stale.
+ * command's --json document (its printed lines where it has none: the
+ * lab's own steps) and from the models of the step's scenario, so the key
+ * follows the scenario and never goes stale.
  * cmd_lab.c runs the steps (the engine); lab_table.c holds the table and
  * its keys; lab_linear.c the linearised ride the lab 2 keys compare with;
  * lab_terms.c lab 5.3's count of the fuzzy inputs over the terms.
@@ -48,8 +48,8 @@ typedef void (*LabKeyFn)(const LabKey *k);
 
 /* In args: "@S" is the lab's scenario, "@D/..." a path in the data dir,
  * "@P" the --plot file; "KEY=@xF" is F times KEY's value in the lab's
- * scenario with the teacher's sets; "@TN" the settings that step N's tune
- * found, as --set pairs. */
+ * scenario with the teacher's sets; "@TN" the fields that step N's tune
+ * found (its --json document's "params"), as --set pairs. */
 typedef struct LabStep {
     const char *question;
     const char *args[LAB_STEP_MAX_ARGS];   /* the command and its arguments, NULL-ended */
@@ -79,10 +79,6 @@ const Jv *lab_lane(const LabRun *r, const char *ctrl);
 /* A number of lane ctrl by a dotted path ("rms.heave", "liftoffs"); NAN
  * when the run, the lane or the path is missing. */
 double lab_num(const LabRun *r, const char *ctrl, const char *path);
-
-/* The number that follows the first occurrence of `after` in text, NAN
- * when there is none; *end (may be NULL) is where it ended. */
-double lab_text_num(const char *text, const char *after, const char **end);
 
 /* Lab 5.3's step `terms SCENARIO [--set K=V]...`: the shares of the run's
  * steps whose fuzzy_pid heave inputs lie nearest each term (lab_terms.c).

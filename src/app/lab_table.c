@@ -7,9 +7,9 @@
  * which or whether) and the reason ("why:"), and cites in both the numbers
  * of this run and its baseline's, so that when the scenario or a teacher's
  * --set changes the run, the key's figures and verdicts change with it.
- * Runs are read from their --json documents; tune and the lab's own steps
- * (surface, terms, the sweep program) have none, and their keys read the
- * lines they print.
+ * Runs are read from their --json documents (tune's too); the lab's own
+ * steps (surface, terms, the sweep program) have none, and their keys read
+ * the lines they print.
  */
 #include <assert.h>
 #include <math.h>
@@ -122,47 +122,43 @@ static double jv_at(const Jv *o, const char *key, int k)
     return a && a->t == JV_ARR && k >= 0 && k < a->n ? a->items[k].num : NAN;
 }
 
-/* What a tune printed: J at the start and tuned (its comment line), and
- * per axis (its summary on stderr) the tuned RMS and the best reference's. */
+/* What a `tune --json` found: J at the start and tuned, and per axis the
+ * tuned RMS and the best reference's (the one its ratio divides by). */
 typedef struct Tuned {
     double j0, j, rms[3], ref[3];
 } Tuned;
 
 static Tuned tuned(const LabRun *r)
 {
-    Tuned t;
-    const char *at = strstr(r->out, "at the start");
-    const char *l = at;
-    while (l && l > r->out && l[-1] != ':') l--;
-    t.j0 = l ? strtod(l, NULL) : NAN;
-    t.j = lab_text_num(r->out, "at the start, ", NULL);
+    Tuned t = { jv_num(&r->json, "j_start"), jv_num(&r->json, "j_tuned"), { NAN, NAN, NAN }, { NAN, NAN, NAN } };
+    const Jv *rms = jv_get(jv_get(&r->json, "figures"), "rms");
+    const Jv *refs = jv_get(jv_get(&r->json, "objective"), "references");
     for (int a = 0; a < 3; a++) {
-        char label[32];
-        snprintf(label, sizeof label, "cablab tune: %-9s", axis_name[a]);
-        /* "heave     mpc 0.2323  best reference 0.2537 (...)" */
-        const char *line = strstr(r->err, label), *num = line ? line + strlen(label) : NULL;
-        if (num) num += strspn(num, " "), num += strcspn(num, " ");   /* past the controller's name */
-        t.rms[a] = num ? strtod(num, NULL) : NAN;
-        t.ref[a] = line ? lab_text_num(line, "best reference ", NULL) : NAN;
+        const Jv *f = jv_get(rms, axis_name[a]);
+        const char *best = jv_str(f, "best_reference");
+        t.rms[a] = jv_num(f, "tuned");
+        for (int k = 0; best && refs && refs->t == JV_ARR && k < refs->n; k++)
+            if (refs->items[k].t == JV_STR && strcmp(refs->items[k].str, best) == 0) t.ref[a] = jv_at(f, "references", k);
     }
     return t;
 }
 
-/* The vector `name = { a, b, c }` that a tune printed; its length, 0 if none. */
-static int tuned_vec(const LabRun *r, const char *name, double v[3])
+/* The value of field path ("pid.kp", "mine.gain") of a `tune --json`,
+ * which ("start" or "tuned"), into v (at most max numbers); how many, 0 if
+ * none. */
+static int tune_values(const LabRun *r, const char *path, const char *which, double *v, int max)
 {
-    char pat[32];
-    snprintf(pat, sizeof pat, "  %s = {", name);
-    const char *p = strstr(r->out, pat);
-    int n = 0;
-    for (p = p ? p + strlen(pat) : NULL; p && n < 3;) {
-        char *e;
-        v[n] = strtod(p, &e);
-        if (e == p) break;
-        n++;
-        p = e + strspn(e, ", ");
+    const Jv *p = jv_get(&r->json, "params");
+    for (int i = 0; p && p->t == JV_ARR && i < p->n; i++) {
+        const char *name = jv_str(&p->items[i], "path");
+        const Jv *x = jv_get(&p->items[i], which);
+        if (!name || strcmp(name, path) || !x) continue;
+        if (x->t == JV_NUM) return v[0] = x->num, 1;
+        int n = 0;
+        for (; x->t == JV_ARR && n < x->n && n < max; n++) v[n] = x->items[n].num;
+        return n;
     }
-    return n;
+    return 0;
 }
 
 /* ---- lab 1 ---------------------------------------------------------------- */
@@ -646,7 +642,7 @@ static void key_tune_pid(const LabKey *k)
     Tuned t = tuned(k->run);
     const PidCfg *g = scenario_ctrl_cfg_const(&k->run->scn, "pid");
     double kp[3], kd[3];
-    int np = tuned_vec(k->run, "kp", kp), nd = tuned_vec(k->run, "kd", kd);
+    int np = tune_values(k->run, "pid.kp", "tuned", kp, 3), nd = tune_values(k->run, "pid.kd", "tuned", kd, 3);
     char ch[512] = "";
     for (int a = 0; a < 3 && np == 3 && nd == 3; a++)
         snprintf(ch + strlen(ch), sizeof ch - strlen(ch), "%s%s kp x%.2g, kd x%.2g", a ? "; " : "", axis_name[a],
@@ -1042,8 +1038,11 @@ static void key_mine_gain(const LabKey *k)
 static void key_tune_mine(const LabKey *k)
 {
     Tuned t = tuned(k->run);
-    lab_expect("gain %.0f (from 4000): J %.4f -> %.4f; heave x%.3f, pitch x%.3f, roll x%.3f of passive.",
-               lab_text_num(k->run->out, "gain = ", NULL), t.j0, t.j, t.rms[0] / t.ref[0], t.rms[1] / t.ref[1],
+    double gain = NAN, start = NAN;
+    tune_values(k->run, "mine.gain", "tuned", &gain, 1);
+    tune_values(k->run, "mine.gain", "start", &start, 1);
+    lab_expect("gain %.0f (from %.0f): J %.4f -> %.4f; heave x%.3f, pitch x%.3f, roll x%.3f of passive.", gain,
+               start, t.j0, t.j, t.rms[0] / t.ref[0], t.rms[1] / t.ref[1],
                t.rms[2] / t.ref[2]);
     lab_why("a Lua parameter is tuned like a built-in gain, in log space from its start value.  J is the mean "
             "of the three ratios: the gain buys heave (x%.3f) and roll at pitch's cost (x%.3f), since mine.lua "
