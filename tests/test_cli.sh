@@ -131,6 +131,15 @@ json_ok "run --json with quotes, backslashes and a control byte in the name"
 "$cablab" tune "$tmp/name.lua" --controller pid --evaluations 3 --json >"$tmp/json" 2>"$tmp/err" ||
     fail "tune --json: exit $?: $(cat "$tmp/err")"
 json_ok "tune --json with quotes, backslashes and a control byte in the name"
+# a scenario's print goes to stderr when stdout is the document
+scenario prints 'print("a line of the scenario")
+return cablab.scenario { duration = 2, settle = 0.5, controllers = { "passive", "pid" } }'
+for c in "tune $tmp/prints.lua --controller pid --evaluations 2" "psd $tmp/prints.lua"; do
+    # shellcheck disable=SC2086 # c is a command line of words
+    "$cablab" $c --json >"$tmp/json" 2>"$tmp/err" || fail "${c%% *} --json: exit $?: $(cat "$tmp/err")"
+    json_ok "${c%% *} --json of a scenario that prints"
+    grep -q "a line of the scenario" "$tmp/err" || fail "${c%% *} --json: the scenario's print is not on stderr"
+done
 # refused in the search's process, or before it: no document, as without --json
 expect 2 "--param pid.kp takes 3 numbers" -- tune $a --controller pid --param pid.kp=6000,1500 --json
 expect 2 "tune: passive has no gains to tune" -- tune $a --controller passive --json

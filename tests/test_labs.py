@@ -8,7 +8,8 @@ every question of a key has its expected answer and its why; a question
 that changes another (its baseline) prints other figures than it, and no
 two questions print the same figures (a question that changes nothing);
 the key is computed, so a changed parameter changes it; the tune keys
-read the document of `tune --json`; and the copies
+read the document of `tune --json`, the psd keys its octaves; and the
+copies
 that labs 3 and 4 ask the student to make run from another directory.
 Usage: test_labs.py CABLAB (run from the source root).
 """
@@ -194,6 +195,55 @@ with tempfile.TemporaryDirectory() as tmp:
         m = re.search(r"^why: +(.*?)(?=^\S|\Z)", sec[0], re.M | re.S) if sec else None
         return " ".join(m.group(1).split()) if m else ""
 
+    # the psd keys read `psd --json`: its octaves are the table psd prints,
+    # and their squares add up to the spectrum's integral over the bands
+    args = ["psd", "scenarios/labs/lab5_fuzzy.lua"]
+    table = cablab(*args).stdout
+    try:
+        doc = json.loads(cablab(*args, "--json").stdout)
+    except ValueError:
+        doc = {"results": [], "freq_hz": [0, 1]}
+    text, bad = {}, []
+    for block in table.split("\n\n"):
+        head = re.match(r"^(\w+) acceleration RMS .*\n +band \[Hz\] +(.*)\n", block)
+        if head:
+            names = head.group(2).split()
+            rows = re.findall(r"^ +([\d.]+)-([\d.]+) +(.*)$", block, re.M)
+            for c, name in enumerate(names):
+                text[(name, head.group(1))] = [(lo, hi, row.split()[c]) for lo, hi, row in rows]
+    f = doc["freq_hz"]
+    df = f[1] - f[0]
+    for r in doc["results"]:
+        for axis in ("heave", "pitch", "roll"):
+            oct_, rows = r["octaves"][axis], text.get((r["controller"], axis), [])
+            if len(oct_) != len(rows) or len(rows) < 5:
+                bad.append("%s %s: %d octaves, %d rows" % (r["controller"], axis, len(oct_), len(rows)))
+                continue
+            for o, (lo, hi, rms) in zip(oct_, rows):
+                if ("%.2f" % o["lo_hz"], "%.2f" % o["hi_hz"], "%.4g" % o["rms"]) != (lo, hi, rms):
+                    bad.append("%s %s: %s against the row %s-%s %s" % (r["controller"], axis, o, lo, hi, rms))
+            squares = sum(o["rms"] ** 2 for o in oct_)
+            rows_sq = sum(float(rms) ** 2 for _, _, rms in rows)
+            inside = sum(p * df for fk, p in zip(f, r[axis]) if oct_[0]["lo_hz"] <= fk < oct_[-1]["hi_hz"])
+            if abs(rows_sq / squares - 1) > 1e-3 or abs(inside / squares - 1) > 1e-9:
+                bad.append("%s %s: sum of squares %.6g, of the rows %.6g, the spectrum over the bands %.6g"
+                           % (r["controller"], axis, squares, rows_sq, inside))
+    check(len(doc["results"]) == 3 and not bad,
+          "psd --json: its octaves are the printed table, and add in squares to the spectrum's integral %s" % bad[:3])
+    # 5.4's key: the octave of the largest difference and its share of the
+    # PID's heave variance, from that document
+    lanes = {r["controller"]: r["octaves"]["heave"] for r in doc["results"]}
+    w = why(5, "5.4")
+    if "pid" in lanes and "fuzzy_pid" in lanes:
+        d = [abs(z["rms"] / p["rms"] - 1) for p, z in zip(lanes["pid"], lanes["fuzzy_pid"])]
+        at = d.index(max(d))
+        var = sum(p["rms"] ** 2 for p in lanes["pid"])
+        want = "the %.2f-%.2f Hz octave holds %.1f%% of the PID's heave variance" % (
+            lanes["pid"][at]["lo_hz"], lanes["pid"][at]["hi_hz"], 100 * lanes["pid"][at]["rms"] ** 2 / var)
+    else:
+        want = "?"
+    check(w.startswith("measured") and want in w, "5.4's why: measured, the octave of psd --json's largest difference "
+          "and its share (%s; %s)" % (want, w))
     modes = json.loads(cablab("modes", "--json").stdout)["modes"]
     f_heave = [m["freq_hz"] for m in modes if m["dominant"] == "cab heave"][0]
     w = why(6, "6.4")

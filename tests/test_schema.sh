@@ -4,8 +4,8 @@
 # to Lua, and in the field tables of docs/cli.md are the same set; and the
 # sensor view a Lua controller gets is the table of docs/controllers.md.
 #
-# The `tune --json` document's key paths are the tables of its section
-# in docs/cli.md.
+# The key paths of the `tune --json` and `psd --json` documents are the
+# tables of their sections in docs/cli.md.
 #
 # usage: test_schema.sh CABLAB   (run from the source root)
 CABLAB=$1
@@ -21,6 +21,8 @@ trap 'rm -rf "$TMP"' EXIT INT TERM
 "$CABLAB" tune scenarios/paper_class_a.lua --controller pid --set duration=2 --evaluations 3 --json \
     >"$TMP/tune.json" 2>/dev/null
 [ -s "$TMP/tune.json" ] || { echo "FAIL: tune --json wrote nothing"; exit 1; }
+"$CABLAB" psd scenarios/paper_class_a.lua --set duration=3 --set settle=0.5 --json >"$TMP/psd.json" 2>/dev/null
+[ -s "$TMP/psd.json" ] || { echo "FAIL: psd --json wrote nothing"; exit 1; }
 
 "$CABLAB" run tests/schema/sensors.lua 2>/dev/null | grep '^sensor ' > "$TMP/sensors.txt"
 [ -s "$TMP/sensors.txt" ] || { echo "FAIL: the sensor plugin printed nothing"; exit 1; }
@@ -110,9 +112,11 @@ else:
 sys.exit(0 if ok else 1)
 PY
 
-# tune --json against "#### The `tune --json` document" and the table of
-# its figure objects: "`a.b`, `.c`" means a.b and a.c, "[i]" an array
-python3 - "$TMP/tune.json" docs/cli.md <<'PY' || failed=1
+# tune --json and psd --json against the tables of their sections
+# ("#### The `CMD --json` document"): "`a.b`, `.c`" means a.b and a.c,
+# "[i]" an array, AXIS each of heave, pitch and roll; tune's figure objects
+# have a table of their own
+python3 - "$TMP/tune.json" "$TMP/psd.json" docs/cli.md <<'PY' || failed=1
 import json, re, sys
 
 def walk(v, prefix, out):
@@ -126,33 +130,38 @@ def walk(v, prefix, out):
     else:
         out.add(prefix)
 
-doc = json.load(open(sys.argv[1]))
-got = set()
-walk(doc, "", got)
 tables, heading = {}, None
-for line in open(sys.argv[2], encoding="utf-8"):
+for line in open(sys.argv[3], encoding="utf-8"):
     head = re.match(r"^#+ (.*)", line)
     if head:
         heading = head.group(1)
         continue
-    if heading and "tune --json" in heading and line.startswith("| `"):
+    if heading and " --json`" in heading and line.startswith("| `"):
         base = ""
         for n in re.findall(r"`([^`]+)`", line.split("|")[1]):
             if n.startswith("."):
                 n = base + n
             else:
                 base = n.rsplit(".", 1)[0] if "." in n else ""
-            tables.setdefault(heading, []).append(n.replace("[i]", "[]"))
+            n = re.sub(r"\[[ik]\]", "[]", n)
+            tables.setdefault(heading, []).extend(n.replace("AXIS", a) for a in ("heave", "pitch", "roll")
+                                                  if "AXIS" in n or a == "heave")
 top = tables.get("The `tune --json` document", [])
 each = tables.get("`figures.GROUP.KEY` of `tune --json`", [])
-docs = {n for n in top if not n.startswith("figures.")}
-docs |= {n + "." + f for n in top if n.startswith("figures.") for f in each}
-if got != docs or not each:
-    for p in sorted(got - docs):
-        print("FAIL: tune --json has %s, docs/cli.md does not" % p)
-    for p in sorted(docs - got):
-        print("FAIL: docs/cli.md has %s, tune --json does not" % p)
-    sys.exit(1)
-print("ok: %d key paths, the same in tune --json and docs/cli.md" % len(got))
+tune = {n for n in top if not n.startswith("figures.")}
+tune |= {n + "." + f for n in top if n.startswith("figures.") for f in each}
+ok = True
+for name, path, docs in (("tune", sys.argv[1], tune), ("psd", sys.argv[2], set(tables.get("The `psd --json` document", [])))):
+    got = set()
+    walk(json.load(open(path)), "", got)
+    if got != docs or not docs:
+        ok = False
+        for p in sorted(got - docs):
+            print("FAIL: %s --json has %s, docs/cli.md does not" % (name, p))
+        for p in sorted(docs - got):
+            print("FAIL: docs/cli.md has %s, %s --json does not" % (p, name))
+    else:
+        print("ok: %d key paths, the same in %s --json and docs/cli.md" % (len(got), name))
+sys.exit(0 if ok else 1)
 PY
 exit $failed

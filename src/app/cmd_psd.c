@@ -37,7 +37,9 @@ static const char usage[] =
     "where it loses.\n"
     "\n"
     "  --json          {\"freq_hz\": [...], \"units\": {...}, \"results\": [{\"controller\",\n"
-    "                  \"heave\": [...], \"pitch\": [...], \"roll\": [...]}]}\n"
+    "                  \"heave\": [...], \"pitch\": [...], \"roll\": [...], \"octaves\":\n"
+    "                  {\"heave\": [{\"lo_hz\", \"hi_hz\", \"rms\"}, ...], ...}}]}: the spectra\n"
+    "                  and the band table\n"
     "  --plot FILE     the three spectra side by side, one colour per controller\n"
     "                  (.png, .svg or .pdf, 16:9; gnuplot)\n"
     "  --fmax F        highest frequency reported [Hz] (default 30)\n"
@@ -88,17 +90,30 @@ static double band_rms(const Spectra *s, int i, int a, double lo, double hi)
     return sqrt(sum);
 }
 
+/* The octave bands both writers report: from PSD_BAND_LO up, [lo, 2 lo),
+ * the last cut at the highest frequency reported.  Their number. */
+#define PSD_BAND_LO 0.25     /* Hz: under the roll mode's 0.7, above the Welch resolution */
+#define PSD_MAX_BANDS 24     /* 0.25 Hz doubled 24 times is past any --fmax (1e5) */
+static int octaves(const Spectra *s, double lo[PSD_MAX_BANDS], double hi[PSD_MAX_BANDS])
+{
+    double top = s->f[s->nbins - 1];
+    int n = 0;
+    for (double l = PSD_BAND_LO; l < top && n < PSD_MAX_BANDS; l *= 2, n++) lo[n] = l, hi[n] = fmin(2 * l, top);
+    return n;
+}
+
 static void write_table(const Spectra *s, Sim *sim)
 {
     static const char *const unit[3] = { "m/s^2", "rad/s^2", "rad/s^2" };
+    double lo[PSD_MAX_BANDS], hi[PSD_MAX_BANDS];
+    int nb = octaves(s, lo, hi);
     for (int a = 0; a < 3; a++) {
         printf("%s acceleration RMS [%s] by octave band\n  band [Hz]   ", axis_key[a], unit[a]);
         for (int i = 0; i < s->nlanes; i++) printf(" %12.12s", sim_lane(sim, i)->ctrl->name);
         printf("\n");
-        for (double lo = 0.25; lo < s->f[s->nbins - 1]; lo *= 2) {
-            double hi = fmin(2 * lo, s->f[s->nbins - 1]);
-            printf("  %5.2f-%-5.2f", lo, hi);
-            for (int i = 0; i < s->nlanes; i++) printf(" %12.4g", band_rms(s, i, a, lo, hi));
+        for (int b = 0; b < nb; b++) {
+            printf("  %5.2f-%-5.2f", lo[b], hi[b]);
+            for (int i = 0; i < s->nlanes; i++) printf(" %12.4g", band_rms(s, i, a, lo[b], hi[b]));
             printf("\n");
         }
         printf("\n");
@@ -107,6 +122,8 @@ static void write_table(const Spectra *s, Sim *sim)
 
 static void write_json(const Spectra *s, Sim *sim)
 {
+    double lo[PSD_MAX_BANDS], hi[PSD_MAX_BANDS];
+    int nb = octaves(s, lo, hi);
     Json j;
     json_init(&j, stdout);
     json_object(&j);
@@ -130,6 +147,22 @@ static void write_json(const Spectra *s, Sim *sim)
             for (size_t k = 0; k < s->nbins; k++) json_num(&j, s->p[i][a][k]);
             json_end(&j);
         }
+        /* the text's band table: each band's edges and the lane's RMS there */
+        json_key(&j, "octaves");
+        json_object(&j);
+        for (int a = 0; a < 3; a++) {
+            json_key(&j, axis_key[a]);
+            json_array(&j);
+            for (int b = 0; b < nb; b++) {
+                json_object(&j);
+                json_knum(&j, "lo_hz", lo[b]);
+                json_knum(&j, "hi_hz", hi[b]);
+                json_knum(&j, "rms", band_rms(s, i, a, lo[b], hi[b]));
+                json_end(&j);
+            }
+            json_end(&j);
+        }
+        json_end(&j);
         json_end(&j);
     }
     json_end(&j);
@@ -276,5 +309,6 @@ int cmd_psd(int argc, char **argv)
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("psd", "%s", err);
     script_opts_default(&job.opts);
     job.opts.trust = a.sa.trust;
+    if (a.json) job.opts.print = script_print_stderr;     /* stdout is the document */
     return guarded_run("psd", a.plot, &job.plot, &job.opts, psd_body, &job, &keep, sizeof keep, &keep);
 }

@@ -417,27 +417,18 @@ static void key_coherence(const LabKey *k)
             correlations(cor1, sizeof cor1, r, c1));
 }
 
-/* The RMS of lane ctrl's `axis` in the octave bands of a `psd --json`
- * spectrum, as psd prints them: from 0.25 Hz up, [lo, 2 lo), the last
- * band cut at the highest frequency; the square root of the PSD's sum
- * times the bin width.  Returns the bands (0 when the lane or the axis is
- * missing): lo[k], hi[k], rms[k]. */
-#define PSD_MAX_BANDS 12
+/* The octave bands of lane ctrl's `axis` in a `psd --json` document (its
+ * "octaves", the table psd prints): lo[k], hi[k], rms[k].  Returns the
+ * bands (0 when the lane or the axis is missing). */
+#define PSD_MAX_BANDS 24     /* as psd's: more than any --fmax makes */
 static int psd_bands(const LabRun *r, const char *axis, const char *ctrl, double lo[], double hi[], double rms[])
 {
-    const Jv *f = jv_get(&r->json, "freq_hz"), *res = jv_get(&r->json, "results"), *p = NULL;
-    for (int i = 0; res && res->t == JV_ARR && i < res->n; i++)
-        if (jv_str(&res->items[i], "controller") && strcmp(jv_str(&res->items[i], "controller"), ctrl) == 0)
-            p = jv_get(&res->items[i], axis);
-    if (!f || f->t != JV_ARR || f->n < 2 || !p || p->t != JV_ARR || p->n != f->n) return 0;
-    double df = f->items[1].num - f->items[0].num, top = f->items[f->n - 1].num;
+    const Jv *b = jv_get(jv_get(lab_lane(r, ctrl), "octaves"), axis);
     int n = 0;
-    for (double l = 0.25; l < top && n < PSD_MAX_BANDS; l *= 2, n++) {
-        double sum = 0;
-        lo[n] = l, hi[n] = fmin(2 * l, top);
-        for (int k = 0; k < f->n; k++)
-            if (f->items[k].num >= l && f->items[k].num < hi[n]) sum += p->items[k].num * df;
-        rms[n] = sqrt(sum);
+    for (; b && b->t == JV_ARR && n < b->n && n < PSD_MAX_BANDS; n++) {
+        lo[n] = jv_num(&b->items[n], "lo_hz");
+        hi[n] = jv_num(&b->items[n], "hi_hz");
+        rms[n] = jv_num(&b->items[n], "rms");
     }
     return n;
 }
@@ -827,19 +818,51 @@ static void key_fuzzy_wide(const LabKey *k)
             ok ? d[3][6] : NAN, scale, ok ? scale * d[3][0] : NAN, ok ? scale * d[3][6] : NAN, f->pid.kp[0]);
 }
 
+/* The modes of modes[] in [lo, hi) Hz, as "modes in it: rear wheels roll
+ * 18.55 Hz, ..."; "no mode in it" when there is none. */
+static const char *modes_in(char *buf, size_t len, const Mode *modes, double lo, double hi)
+{
+    int n = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < NQ; i++)
+        if (modes[i].freq_hz >= lo && modes[i].freq_hz < hi)
+            snprintf(buf + strlen(buf), len - strlen(buf), "%s%s %.2f Hz", n++ ? ", " : "modes in it: ",
+                     modes[i].dominant, modes[i].freq_hz);
+    if (!n) snprintf(buf, len, "no mode in it");
+    return buf;
+}
+
+/* 5.4, measured: the octave where the fuzzy PID's heave differs most from
+ * the PID's, against the one that holds most of the heave, with their
+ * shares of the variance and the modes in them. */
 static void key_psd_differ(const LabKey *k)
 {
-    double lo[PSD_MAX_BANDS], hi[PSD_MAX_BANDS], pid[PSD_MAX_BANDS], fz[PSD_MAX_BANDS], most = 0;
-    int n = psd_bands(k->run, "heave", "pid", lo, hi, pid), at = -1;
+    double lo[PSD_MAX_BANDS], hi[PSD_MAX_BANDS], pid[PSD_MAX_BANDS], fz[PSD_MAX_BANDS], most = 0, var = 0;
+    int n = psd_bands(k->run, "heave", "pid", lo, hi, pid), at = -1, big = 0;
     if (psd_bands(k->run, "heave", "fuzzy_pid", lo, hi, fz) != n) n = 0;
     for (int b = 0; b < n; b++) {
         double d = pct(fz[b], pid[b]);
         if (fabs(d) > fabs(most)) most = d, at = b;
+        if (pid[b] > pid[big]) big = b;
+        var += pid[b] * pid[b];
     }
     lab_expect("heave differs most in the %.2f-%.2f Hz octave: the fuzzy PID %+.2f%% against the PID.",
                at >= 0 ? lo[at] : NAN, at >= 0 ? hi[at] : NAN, most);
-    lab_why("the scheduling changes the gain when ec is large, and ec = -acceleration is largest where the "
-            "acceleration spectrum is: the octave that holds the cab's and frame's heave modes.");
+    const FuzzyPidCfg *f = k->run->has_scn ? scenario_ctrl_cfg_const(&k->run->scn, "fuzzy_pid") : NULL;
+    Mode modes[NQ];
+    char in_at[256] = "", in_big[256] = "";
+    if (n && at >= 0 && !scn_modes(k->run, modes)) {
+        modes_in(in_at, sizeof in_at, modes, lo[at], hi[at]);
+        modes_in(in_big, sizeof in_big, modes, lo[big], hi[big]);
+    }
+    lab_why("measured, octave by octave: the %.2f-%.2f Hz octave holds %.1f%% of the PID's heave variance (%s); "
+            "where the heave is largest, %.2f-%.2f Hz (%.0f%% of the variance; %s), the fuzzy PID is %+.2f%% against "
+            "the PID.  The scheduling moves heave's kp by at most %.1f%% of K0 (dKp +-%.0f against %.0f, as in "
+            "5.2), so every octave differs by little, and the largest share need not lie where the motion is.",
+            at >= 0 ? lo[at] : NAN, at >= 0 ? hi[at] : NAN, at >= 0 ? 100 * pid[at] * pid[at] / var : NAN, in_at,
+            n ? lo[big] : NAN, n ? hi[big] : NAN, n ? 100 * pid[big] * pid[big] / var : NAN, in_big,
+            n ? pct(fz[big], pid[big]) : NAN, f ? 100 * f->fuzzy.axis[0].out_range[0] / f->pid.kp[0] : NAN,
+            f ? f->fuzzy.axis[0].out_range[0] : NAN, f ? f->pid.kp[0] : NAN);
 }
 
 /* ---- lab 6 ---------------------------------------------------------------- */
