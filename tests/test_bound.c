@@ -2,7 +2,9 @@
  * test_bound.c -- the semi-active optimum (bound.c): its forward pass is
  * the simulation's, its gradient the derivative of its objective, its
  * optimum is reached by a second method too, and the schedule it finds
- * does in the simulation what it predicted, inside the band.
+ * does in the simulation what it predicted, inside the band; with
+ * ceilings on figures it meets them where they can be met, and comes
+ * nearer to them where they cannot.
  */
 #include <math.h>
 #include <stdio.h>
@@ -155,6 +157,109 @@ static void test_gradient(BoundPlant plant, int tied)
     CHECK(worst < 1e-5, "adjoint gradient = finite differences (worst %g of the largest entry)", worst);
     free(r);
     free(g);
+    bound_free(b);
+    case_close(&c);
+}
+
+/* Each ceiling's gradient (bound_ceilings) against central differences of
+ * its value, on the nonlinear truck with a raw and a weighted figure
+ * capped, between evaluations of J that share the forward pass. */
+static void test_ceiling_gradient(void)
+{
+    Case c;
+    char err[256];
+    if (case_open(&c, 1.5, 0.3)) return;
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 10, 1);
+    sp.ceiling[BOUND_PITCH] = 0.5 * c.base[BOUND_PITCH];
+    sp.ceiling[BOUND_NAXES + BOUND_ROLL] = 0.7 * c.base[BOUND_NAXES + BOUND_ROLL];
+    Bound *b = bound_new(&sp, err, sizeof err);
+    CHECK(b != NULL && bound_nceilings(b) == 2, "two ceilings: %s", b ? "" : err);
+    long n = bound_nvars(b);
+    double *r = malloc(sizeof(double) * (size_t)n), *jac = malloc(sizeof(double) * 2 * (size_t)n);
+    double *gj = malloc(sizeof(double) * (size_t)n), g[2], fig[BOUND_NFIG];
+    srand(11);
+    for (long i = 0; i < n; i++) r[i] = 0.4 + 2.2 * rand() / (double)RAND_MAX;
+    bound_eval(b, r, gj, fig);
+    CHECK(bound_ceilings(b, r, g, jac) == 0, "the ceilings evaluate");
+    CHECK_NEAR(g[0], fig[BOUND_PITCH] / sp.ceiling[BOUND_PITCH] - 1, 1e-12, "the pitch ceiling's value");
+    CHECK_NEAR(g[1], fig[BOUND_NAXES + BOUND_ROLL] / sp.ceiling[BOUND_NAXES + BOUND_ROLL] - 1, 1e-12,
+               "the weighted roll ceiling's value");
+    CHECK_NEAR(bound_over(b, fig), fmax(g[0], g[1]), 1e-12, "bound_over is the larger excess");
+    double worst = 0, gmax = 0;
+    for (int row = 0; row < 2; row++) {
+        const double *jr = jac + (size_t)row * (size_t)n;
+        double rowmax = 0;
+        for (long i = 0; i < n; i++) rowmax = fmax(rowmax, fabs(jr[i]));
+        gmax = fmax(gmax, rowmax);
+        static const double steps[2] = { 1e-5, 1e-6 };
+        for (long i = row; i < n; i += 5) {
+            double keep = r[i], e = INFINITY, gp[2], gm[2];
+            for (int s = 0; s < 2; s++) {
+                r[i] = keep + steps[s];
+                bound_ceilings(b, r, gp, NULL);
+                r[i] = keep - steps[s];
+                bound_ceilings(b, r, gm, NULL);
+                e = fmin(e, fabs((gp[row] - gm[row]) / (2 * steps[s]) - jr[i]));
+            }
+            r[i] = keep;
+            worst = fmax(worst, e / rowmax);
+        }
+    }
+    printf("ceiling gradients: largest entry %.3g, worst |fd - adjoint| / max %.2g\n", gmax, worst);
+    CHECK(gmax > 1e-6, "the ceilings' gradients are not zero");
+    CHECK(worst < 1e-5, "ceiling gradients = finite differences (worst %g of the row's largest entry)", worst);
+    /* J's gradient after the ceilings' passes is still J's */
+    double *gj2 = malloc(sizeof(double) * (size_t)n), d = 0;
+    bound_eval(b, r, gj2, NULL);
+    for (long i = 0; i < n; i++) d = fmax(d, fabs(gj2[i] - gj[i]));
+    CHECK(d == 0, "J's gradient is the same before and after the ceilings' (%g)", d);
+    free(r), free(jac), free(gj), free(gj2);
+    bound_free(b);
+    case_close(&c);
+}
+
+/* With ceilings: one the unconstrained optimum misses but the schedule can
+ * meet is met, at some cost in J; one no damper can meet (heave at a
+ * hundredth of passive) is missed by less than the start missed it, and
+ * the result says so. */
+static void test_ceilings(void)
+{
+    Case c;
+    char err[256];
+    if (case_open(&c, 1.5, 0.3)) return;
+    BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 10, 0);
+    BoundSolveCfg cfg = { 40, 1e-6 };
+    BoundInfo free_info, cap_info, far_info;
+    Bound *b = bound_new(&sp, err, sizeof err);
+    long n = bound_nvars(b);
+    double *r = malloc(sizeof(double) * (size_t)n);
+    for (long i = 0; i < n; i++) r[i] = 1;
+    bound_solve(b, r, &cfg, &free_info);
+    bound_free(b);
+
+    /* heave 10 % below what the free optimum left it at */
+    sp.ceiling[BOUND_HEAVE] = 0.9 * free_info.fig[BOUND_HEAVE];
+    b = bound_new(&sp, err, sizeof err);
+    for (long i = 0; i < n; i++) r[i] = 1;
+    bound_solve(b, r, &cfg, &cap_info);
+    printf("ceilings: free J %.4f heave %.4f; heave at most %.4f: J %.4f heave %.4f (over %.2g)\n", free_info.j,
+           free_info.fig[BOUND_HEAVE], sp.ceiling[BOUND_HEAVE], cap_info.j, cap_info.fig[BOUND_HEAVE], cap_info.over);
+    CHECK(cap_info.over <= BOUND_CEILING_TOL, "a ceiling within reach is met (over %g)", cap_info.over);
+    CHECK(cap_info.fig[BOUND_HEAVE] <= sp.ceiling[BOUND_HEAVE] * (1 + BOUND_CEILING_TOL), "heave under its ceiling");
+    CHECK(cap_info.j > free_info.j, "the ceiling costs J (%.4f against %.4f free)", cap_info.j, free_info.j);
+    CHECK_REL(bound_eval(b, r, NULL, NULL), cap_info.j, 1e-12, "the variables hold the result");
+    bound_free(b);
+
+    sp.ceiling[BOUND_HEAVE] = 0.01 * c.base[BOUND_HEAVE];
+    b = bound_new(&sp, err, sizeof err);
+    for (long i = 0; i < n; i++) r[i] = 1;
+    bound_solve(b, r, &cfg, &far_info);
+    double start_over = 1 / 0.01 - 1;    /* passive's heave against a hundredth of it */
+    printf("  heave at most a hundredth of passive: over %.2f (the start %.2f), heave %.4f\n", far_info.over,
+           start_over, far_info.fig[BOUND_HEAVE]);
+    CHECK(far_info.over > BOUND_CEILING_TOL, "an unreachable ceiling is reported missed (over %g)", far_info.over);
+    CHECK(far_info.over < start_over, "the result is nearer to it than the start (%g, %g)", far_info.over, start_over);
+    free(r);
     bound_free(b);
     case_close(&c);
 }
@@ -398,6 +503,8 @@ int main(void)
     test_gradient(BOUND_LINEAR, 0);
     test_gradient(BOUND_NONLINEAR, 0);
     test_gradient(BOUND_NONLINEAR, 1);
+    test_ceiling_gradient();
+    test_ceilings();
     test_solve_and_replay();
     test_starts();
     test_symmetric_road();

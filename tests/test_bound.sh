@@ -3,7 +3,9 @@
 # the JSON document holds the lane "bound" among the results with its
 # solve and each controller's share of the possible reduction, consistent
 # with the RMS figures of the same document; the table prints the shares;
-# bad options and actuators the bound cannot model are refused with exit 2.
+# with --below the ceilings are the named controller's figures less the
+# margin, and "met" says what the replayed figures say; bad options and
+# actuators the bound cannot model are refused with exit 2.
 #
 # usage: test_bound.sh CABLAB   (run from the source root, where scenarios/ is)
 set -u
@@ -51,7 +53,31 @@ if "$cablab" bound scenarios/paper_bump.lua --window 0.5:2 --iterations 5 --axes
         || fail "bound's table: $(cat "$tmp/table")"
 else fail "bound --axes heave: $(cat "$tmp/err")"; fi
 
+if "$cablab" bound scenarios/paper_class_a.lua --window 0.5:2 --iterations 20 --json --below skyhook --margin 5 \
+    "${quick[@]}" >"$tmp/ceil.json" 2>"$tmp/err"; then
+    check "$tmp/ceil.json"
+    python3 - "$tmp/ceil.json" <<'PY' || fail "the ceilings of bound --below skyhook --margin 5"
+import json, sys
+doc = json.load(open(sys.argv[1]))
+res = {r["controller"]: r for r in doc["results"]}
+c = res["bound"]["bound"]["ceilings"]
+assert c["below"] == ["skyhook"] and c["margin_pct"] == 5, c
+figs = {f["figure"]: f for f in c["figures"]}
+assert sorted(figs) == ["heave", "pitch", "roll"], figs
+for a, f in figs.items():
+    assert abs(f["ceiling"] - 0.95 * res["skyhook"]["rms"][a]) < 1e-9 * f["ceiling"], (a, f)
+    assert abs(f["replayed"] - res["bound"]["rms"][a]) < 1e-9 * f["replayed"], (a, f)
+    assert abs(f["predicted"] - f["replayed"]) < 0.01 * f["replayed"], (a, f)
+met = all(f["replayed"] <= f["ceiling"] * (1 + 1e-4) for f in figs.values())
+assert c["met"] == met, (c["met"], figs)
+print("ok  ceilings 5 %% below skyhook, met %s as the replay says" % met)
+PY
+else fail "bound --below: $(cat "$tmp/err")"; fi
+
 a=scenarios/paper_class_a.lua
+expect 2 "is not a controller of the run" -- bound $a --window 0:1 --below skyhook,nosuch --set controllers=passive,plugins/skyhook.lua
+expect 2 "give --below too" -- bound $a --margin 5
+expect 2 "--margin" -- bound $a --below pid --margin 120
 expect 2 "T1 must come after T0" -- bound $a --window 3:1
 expect 2 "--window" -- bound $a --window 3
 expect 2 "--window" -- bound $a --window a:2

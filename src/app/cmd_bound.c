@@ -18,7 +18,8 @@
 static const char usage[] =
     "usage: cablab bound SCENARIO [--window T0:T1] [--iso] [--json] [--plot FILE]\n"
     "                    [--axes AXIS[,AXIS]...] [--grid MS] [--iterations N]\n"
-    "                    [--starts N] [--set KEY=VALUE]... [--trust]\n"
+    "                    [--starts N] [--below NAME[,NAME]... [--margin PCT]]\n"
+    "                    [--set KEY=VALUE]... [--trust]\n"
     "\n"
     "The clairvoyant semi-active optimum on the scenario's road: the damper\n"
     "schedule that minimises the ride objective of `cablab tune` (the mean over\n"
@@ -47,6 +48,10 @@ static const char usage[] =
     "  --starts N      start from the schedules of the best N controllers (default\n"
     "                  3, at most 8), each with a sixth of the iterations, the\n"
     "                  best then on to the cap\n"
+    "  --below NAMES   a ceiling on every figure the objective counts: the lowest\n"
+    "                  of these controllers' (e.g. skyhook,lqr) on this road, less\n"
+    "                  --margin; says whether any schedule meets them all at once\n"
+    "  --margin PCT    how far below them, in per cent (default 0)\n"
     "  --set K=V       override a scenario field, as in run\n"
     "  --trust         full Lua libraries for the scenario's scripts\n"
     "  -h, --help      this text\n"
@@ -92,6 +97,8 @@ static const CliOpt options[] = {
     { "--grid", CLI_NUM, .off = offsetof(BoundArgs, cfg.grid_ms), .lo = 1e-3, .hi = 1e4 },
     { "--iterations", CLI_WHOLE, .off = offsetof(BoundArgs, cfg.max_iter), .lo = 0, .hi = 1e6 },
     { "--starts", CLI_WHOLE, .off = offsetof(BoundArgs, cfg.starts), .lo = 1, .hi = BOUND_LANE_MAX_STARTS },
+    { "--below", CLI_STR, .off = offsetof(BoundArgs, cfg.below) },
+    { "--margin", CLI_NUM, .off = offsetof(BoundArgs, cfg.margin), .lo = 0, .hi = 99 },
     { "--set", CLI_LIST, .off = offsetof(BoundArgs, sets), .max = MAX_SETS, .count = offsetof(BoundArgs, nsets) },
     { "--trust", CLI_FLAG, .off = offsetof(BoundArgs, opts.trust) },
     { .kind = CLI_END },
@@ -176,6 +183,7 @@ int cmd_bound(int argc, char **argv)
     int rc = cli_parse("bound", usage, options, argc, argv, &a);
     if (rc) return rc == CLI_HELPED ? EXIT_OK : rc;
     if (!a.scenario) return cli_fail("bound", "which scenario? e.g. cablab bound scenarios/paper_class_a.lua");
+    if (a.cfg.margin > 0 && !a.cfg.below) return cli_fail("bound", "--margin is how far below the controllers of --below: give --below too");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("bound", "%s", err);
     if (a.json) a.opts.print = print_stderr;
     return guarded_run("bound", a.plot, &job.plot, &a.opts, bound_body, &job, &keep, sizeof keep, &keep);

@@ -10,6 +10,10 @@
  * through the tire's lift-off, the bump stop and the band's clip as the
  * forward pass took them.  The ISO weightings are linear filters, so their
  * adjoint is the transposed state-space system run backwards in time.
+ *
+ * The last forward pass is kept with the point it was taken at: Ipopt asks
+ * for J, its gradient, the ceilings and their gradients at the same point,
+ * and each of those is then one backward pass over it.
  */
 #include "bound.h"
 
@@ -34,6 +38,10 @@ struct Bound {
     double *x;                   /* (nsteps + 1) x NX states */
     double *y;                   /* nsteps x BOUND_NFIG: accelerations, then weighted */
     double *ybar;                /* nsteps x BOUND_NFIG, backward pass */
+    double *at;                  /* the variables of the forward pass in x and y */
+    int at_ok;                   /* at holds them (and fwd is its figures) */
+    double fwd[BOUND_NFIG];
+    int nceil, ceil_fig[BOUND_NFIG];   /* the figures with a ceiling */
     Filter weight[BOUND_NAXES];
     int fn[BOUND_NAXES];         /* states of each weighting */
     double fA[BOUND_NAXES][FILTER_MAX_STATES * FILTER_MAX_STATES];
@@ -43,7 +51,7 @@ struct Bound {
     double Cy[BOUND_NAXES][NX], Du[BOUND_NAXES][NMOUNT], Dw[BOUND_NAXES][NWHEEL];
     double c0[NMOUNT];           /* its mount damper slopes [N s/m] */
     /* the solve: the best point any evaluation met */
-    double best_j, *best_r;
+    double best_j, best_over, *best_r;
     long evals;
     BoundInfo *info;             /* of the solve under way */
 };
@@ -126,6 +134,15 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     b->nvar = b->nint * b->nper;
     b->ncount = s->nsteps - s->first;
     for (int f = 0; f < BOUND_NFIG; f++) {
+        if (s->ceiling[f] == 0) continue;
+        if (!(s->ceiling[f] > 0 && isfinite(s->ceiling[f]))) {
+            snprintf(err, errlen, "a ceiling on a figure must be a positive number, not %g", s->ceiling[f]);
+            free(b);
+            return NULL;
+        }
+        b->ceil_fig[b->nceil++] = f;
+    }
+    for (int f = 0; f < BOUND_NFIG; f++) {
         unsigned axes = s->axes ? s->axes : (1u << BOUND_NAXES) - 1;
         b->counted[f] = (f < BOUND_NAXES || s->iso) && (axes >> (f % BOUND_NAXES) & 1) && s->base[f] >= BOUND_ROUND_OFF;
         b->nfig += b->counted[f];
@@ -134,7 +151,8 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     b->y = malloc(sizeof(double) * BOUND_NFIG * (size_t)s->nsteps);
     b->ybar = malloc(sizeof(double) * BOUND_NFIG * (size_t)s->nsteps);
     b->best_r = malloc(sizeof(double) * (size_t)b->nvar);
-    if (!b->x || !b->y || !b->ybar || !b->best_r) {
+    b->at = malloc(sizeof(double) * (size_t)b->nvar);
+    if (!b->x || !b->y || !b->ybar || !b->best_r || !b->at) {
         snprintf(err, errlen, "out of memory for a schedule of %ld steps", s->nsteps);
         goto fail;
     }
@@ -163,6 +181,7 @@ void bound_free(Bound *b)
     free(b->y);
     free(b->ybar);
     free(b->best_r);
+    free(b->at);
     free(b);
 }
 
@@ -364,10 +383,14 @@ void bound_variables(const Bound *b, const double *r, double *x)
         for (int i = 0; i < NMOUNT; i++) x[j * b->nper + var_of(b, i)] += r[j * NMOUNT + i] * b->nper / NMOUNT;
 }
 
-double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG])
+/* The simulation of schedule r into b->x and b->y, and its figures into
+ * b->fwd; nothing to do when the last pass was at r.  Returns 0, or -1 if
+ * the state went non-finite. */
+static int forward(Bound *b, const double *r)
 {
     const long n = b->s.nsteps;
-    double sq[BOUND_NFIG] = { 0 }, u[NMOUNT], f[BOUND_NFIG], rk[NMOUNT];
+    if (b->at_ok && memcmp(b->at, r, sizeof(double) * (size_t)b->nvar) == 0) goto done;
+    double sq[BOUND_NFIG] = { 0 }, u[NMOUNT], rk[NMOUNT];
     double *x = b->x;
     if (b->s.plant == BOUND_NONLINEAR) {
         memcpy(x, b->s.model->q0, sizeof(double) * NQ);
@@ -386,28 +409,34 @@ double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG
         if (k < b->s.first) continue;
         for (int g = 0; g < BOUND_NFIG; g++) sq[g] += y[g] * y[g];
     }
-    double j = 0;
-    for (int g = 0; g < BOUND_NFIG; g++) {
-        f[g] = sqrt(sq[g] / (double)b->ncount);
-        if (b->counted[g]) j += f[g] / b->s.base[g];
-    }
-    j /= b->nfig;
-    if (fig) memcpy(fig, f, sizeof f);
-    if (!isfinite(j)) return NAN;
-    if (!grad) return j;
+    for (int g = 0; g < BOUND_NFIG; g++) b->fwd[g] = sqrt(sq[g] / (double)b->ncount);
+    memcpy(b->at, r, sizeof(double) * (size_t)b->nvar);
+    b->at_ok = 1;
+    b->evals++;
+done:
+    for (int g = 0; g < BOUND_NFIG; g++)
+        if (!isfinite(b->fwd[g])) return -1;
+    return 0;
+}
 
-    /* dJ/dy for every counted sample, the weighted ones through the
+/* grad = d(sum_f w_f fig_f)/dr at the forward pass at r (forward first):
+ * one backward pass. */
+static void adjoint(Bound *b, const double *r, const double w[BOUND_NFIG], double *grad)
+{
+    const long n = b->s.nsteps;
+    const double *f = b->fwd, *x = b->x;
+    double u[NMOUNT], rk[NMOUNT];
+    /* dfig/dy for every counted sample, the weighted ones through the
      * weighting's adjoint (the transposed filter, backwards in time) */
     memset(b->ybar, 0, sizeof(double) * BOUND_NFIG * (size_t)n);
     for (long k = b->s.first; k < n; k++)
         for (int g = 0; g < BOUND_NFIG; g++)
-            if (b->counted[g] && f[g] > 0)
-                b->ybar[(size_t)k * BOUND_NFIG + g] =
-                    b->y[(size_t)k * BOUND_NFIG + g] / (b->nfig * b->s.base[g] * f[g] * (double)b->ncount);
+            if (w[g] != 0 && f[g] > 0)
+                b->ybar[(size_t)k * BOUND_NFIG + g] = w[g] * b->y[(size_t)k * BOUND_NFIG + g] / (f[g] * (double)b->ncount);
     for (int a = 0; a < BOUND_NAXES; a++) {
         double mu[FILTER_MAX_STATES] = { 0 }, nm[FILTER_MAX_STATES];
         int ns = b->fn[a];
-        if (!b->counted[BOUND_NAXES + a]) continue;
+        if (w[BOUND_NAXES + a] == 0) continue;
         for (long k = n - 1; k >= 0; k--) {
             double *yb = b->ybar + (size_t)k * BOUND_NFIG, yw = yb[BOUND_NAXES + a], s = b->fD[a] * yw;
             for (int i = 0; i < ns; i++) s += b->fB[a][i] * mu[i];
@@ -434,16 +463,64 @@ double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG
         for (int i = 0; i < NMOUNT; i++) gk[var_of(b, i)] += rbar[i];
         memcpy(lam, xbar, sizeof lam);
     }
+}
+
+double bound_eval(Bound *b, const double *r, double *grad, double fig[BOUND_NFIG])
+{
+    if (forward(b, r)) {
+        if (fig) memcpy(fig, b->fwd, sizeof b->fwd);
+        return NAN;
+    }
+    double j = 0, w[BOUND_NFIG];
+    for (int g = 0; g < BOUND_NFIG; g++) {
+        w[g] = b->counted[g] ? 1 / (b->nfig * b->s.base[g]) : 0;
+        j += w[g] * b->fwd[g];
+    }
+    if (fig) memcpy(fig, b->fwd, sizeof b->fwd);
+    if (grad) adjoint(b, r, w, grad);
     return j;
+}
+
+int bound_nceilings(const Bound *b) { return b->nceil; }
+
+int bound_ceilings(Bound *b, const double *x, double *g, double *jac)
+{
+    if (forward(b, x)) return -1;
+    for (int i = 0; i < b->nceil; i++) {
+        int f = b->ceil_fig[i];
+        double w[BOUND_NFIG] = { 0 };
+        w[f] = 1 / b->s.ceiling[f];
+        if (g) g[i] = b->fwd[f] * w[f] - 1;
+        if (jac) adjoint(b, x, w, jac + (size_t)i * (size_t)b->nvar);
+    }
+    return 0;
+}
+
+double bound_over(const Bound *b, const double fig[BOUND_NFIG])
+{
+    double over = b->nceil ? -INFINITY : 0;
+    for (int i = 0; i < b->nceil; i++) over = fmax(over, fig[b->ceil_fig[i]] / b->s.ceiling[b->ceil_fig[i]] - 1);
+    return over;
 }
 
 /* ---- Ipopt ------------------------------------------------------------- */
 
-static void keep_best(Bound *b, const double *r, double j)
+/* Point (j1, over1) is better than (j0, over0): meeting the ceilings
+ * first, then the lower J; of two that miss them, the nearer. */
+static int better(double j1, double over1, double j0, double over0)
 {
-    b->evals++;
-    if (isfinite(j) && j < b->best_j) {
+    int met1 = over1 <= BOUND_CEILING_TOL, met0 = over0 <= BOUND_CEILING_TOL;
+    if (!isfinite(j1)) return 0;
+    if (met1 != met0) return met1;
+    return met1 ? j1 < j0 : over1 < over0;
+}
+
+static void keep_best(Bound *b, const double *r, double j, const double fig[BOUND_NFIG])
+{
+    double over = bound_over(b, fig);
+    if (better(j, over, b->best_j, b->best_over)) {
         b->best_j = j;
+        b->best_over = over;
         memcpy(b->best_r, r, sizeof(double) * (size_t)b->nvar);
     }
 }
@@ -451,31 +528,33 @@ static void keep_best(Bound *b, const double *r, double j)
 static Bool ip_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
 {
     Bound *b = ud;
+    double fig[BOUND_NFIG];
     (void)n, (void)new_x;
-    *obj = bound_eval(b, x, NULL, NULL);
-    keep_best(b, x, *obj);
+    *obj = bound_eval(b, x, NULL, fig);
+    keep_best(b, x, *obj, fig);
     return isfinite(*obj);
 }
 
 static Bool ip_grad(Index n, Number *x, Bool new_x, Number *g, UserDataPtr ud)
 {
-    Bound *b = ud;
     (void)n, (void)new_x;
-    double j = bound_eval(b, x, g, NULL);
-    keep_best(b, x, j);
-    return isfinite(j);
+    return isfinite(bound_eval(ud, x, g, NULL));
 }
 
 static Bool ip_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr ud)
 {
-    (void)n, (void)x, (void)new_x, (void)m, (void)g, (void)ud;
-    return TRUE;
+    (void)n, (void)new_x, (void)m;
+    return bound_ceilings(ud, x, g, NULL) == 0;
 }
 
+/* Dense: every multiplier moves every figure. */
 static Bool ip_jac(Index n, Number *x, Bool new_x, Index m, Index nele, Index *ir, Index *jc, Number *v,
                    UserDataPtr ud)
 {
-    (void)n, (void)x, (void)new_x, (void)m, (void)nele, (void)ir, (void)jc, (void)v, (void)ud;
+    (void)new_x, (void)nele;
+    if (v) return bound_ceilings(ud, x, NULL, v) == 0;
+    for (Index i = 0; i < m; i++)
+        for (Index j = 0; j < n; j++) ir[i * n + j] = i, jc[i * n + j] = j;
     return TRUE;
 }
 
@@ -515,18 +594,21 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     int rc = -1;
     memset(in, 0, sizeof *in);
     double t0 = now_cpu();
-    b->best_j = INFINITY;
+    b->best_j = b->best_over = INFINITY;
     b->evals = 0;
+    int m = b->nceil;
+    double glo[BOUND_NFIG], ghi[BOUND_NFIG] = { 0 }, fig[BOUND_NFIG];
+    for (int i = 0; i < m; i++) glo[i] = -2e19;     /* below Ipopt's -1e19: no lower end */
     if (!lo || !hi || !x) goto done;
     for (long i = 0; i < b->nvar; i++) {
         bound_box(&b->s, &lo[i], &hi[i]);
         x[i] = fmin(hi[i], fmax(lo[i], r[i]));
     }
-    in->j_start = bound_eval(b, x, NULL, NULL);
-    keep_best(b, x, in->j_start);
+    in->j_start = bound_eval(b, x, NULL, fig);
+    keep_best(b, x, in->j_start, fig);
     if (!isfinite(in->j_start)) goto done;
-    double none[1] = { 0 };     /* no constraints: Ipopt still wants their arrays */
-    nlp = CreateIpoptProblem((Index)b->nvar, lo, hi, 0, none, none, 0, 0, 0, ip_f, ip_g, ip_grad, ip_jac, ip_h);
+    nlp = CreateIpoptProblem((Index)b->nvar, lo, hi, m, glo, ghi, (Index)(m * b->nvar), 0, 0, ip_f, ip_g, ip_grad,
+                             ip_jac, ip_h);
     if (!nlp) goto done;
     AddIpoptStrOption(nlp, "hessian_approximation", "limited-memory");
     AddIpoptStrOption(nlp, "sb", "yes");
@@ -537,6 +619,7 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     AddIpoptNumOption(nlp, "bound_frac", BOUND_PUSH);
     AddIpoptNumOption(nlp, "mu_init", BOUND_MU_INIT);
     AddIpoptStrOption(nlp, "mu_strategy", "adaptive");
+    AddIpoptNumOption(nlp, "constr_viol_tol", BOUND_CEILING_TOL);
     /* a tied variable carries two mounts' gradient: halving J keeps Ipopt's
      * steps those of the untied program on a symmetric schedule */
     AddIpoptNumOption(nlp, "obj_scaling_factor", (double)b->nper / NMOUNT);
@@ -547,6 +630,7 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     /* Ipopt relaxes the bounds by a few 1e-8: back into the box */
     for (long i = 0; i < b->nvar; i++) r[i] = fmin(hi[i], fmax(lo[i], b->best_r[i]));
     in->j = bound_eval(b, r, NULL, in->fig);
+    in->over = bound_over(b, in->fig);
     rc = 0;
 done:
     in->evaluations = b->evals;
@@ -567,7 +651,9 @@ int bound_solve_starts(Bound *b, double *const *x, int n, const BoundSolveCfg *c
     long evals = 0;
     int best = -1;
     for (int i = 0; i < n; i++) {
-        if (bound_solve(b, x[i], &first, &scout[i]) == 0 && (best < 0 || scout[i].j < scout[best].j)) best = i;
+        if (bound_solve(b, x[i], &first, &scout[i]) == 0 &&
+            (best < 0 || better(scout[i].j, scout[i].over, scout[best].j, scout[best].over)))
+            best = i;
         cpu += scout[i].cpu_s;
         evals += scout[i].evaluations;
     }
@@ -580,6 +666,7 @@ int bound_solve_starts(Bound *b, double *const *x, int n, const BoundSolveCfg *c
             info->status = more.status;
             info->iterations += more.iterations;
             info->j = more.j;
+            info->over = more.over;
             memcpy(info->fig, more.fig, sizeof more.fig);
         }
         cpu += more.cpu_s;

@@ -27,11 +27,19 @@
  * mirror-symmetric like the road and the truck, and cannot buy heave or
  * pitch with a roll the objective does not see (bound_tied).
  *
+ * Ceilings (BoundSpec.ceiling) turn the question round: the least J with each
+ * figure that has a ceiling at most that, fig_f <= ceiling_f, e.g. every axis 5 % below
+ * the better of two controllers.  When no schedule Ipopt finds meets them,
+ * the one that comes nearest is returned, and BoundInfo.over says by how
+ * much it misses.
+ *
  * Single shooting: the whole road is simulated from the equilibrium, and
  * the gradient is the exact adjoint of the discrete step (RK4 of
  * model_step, every clip and branch of the force laws included), so it
- * costs about three simulations whatever the number of multipliers.
- * Ipopt (limited-memory quasi-Newton, bounds only) solves the program.
+ * costs about three simulations whatever the number of multipliers; each
+ * ceiling's gradient is one more backward pass over the same forward one.
+ * Ipopt (limited-memory quasi-Newton, bounds, and the ceilings as inequality
+ * constraints) solves the program.
  *
  * A Bound is not shared between threads; the model and road it is given
  * are borrowed and must outlive it.
@@ -75,6 +83,7 @@ typedef struct BoundSpec {
     unsigned axes;               /* bit a: axis a (and its weighted figure) counts;
                                   * 0: all three */
     double base[BOUND_NFIG];     /* the reference's figures (the passive truck's) */
+    double ceiling[BOUND_NFIG];  /* the most figure f may be (> 0), or 0: none */
 } BoundSpec;
 
 typedef struct Bound Bound;
@@ -85,7 +94,7 @@ int bound_check_actuator(const ActuatorCfg *act, char *err, size_t errlen);
 
 /* Checks the spec and allocates the workspace.  NULL with a message naming
  * what is wrong (an active or lagged actuator, a window without samples,
- * no figure with motion) or "out of memory". */
+ * no figure with motion, a ceiling not a positive number) or "out of memory". */
 Bound *bound_new(const BoundSpec *s, char *err, size_t errlen);
 void bound_free(Bound *b);
 
@@ -109,8 +118,25 @@ void bound_variables(const Bound *b, const double *r, double *x);
  * Returns J, or NAN if the state went non-finite. */
 double bound_eval(Bound *b, const double *x, double *grad, double fig[BOUND_NFIG]);
 
-/* Cab accelerations of the last bound_eval, nsteps x BOUND_NAXES. */
+/* Cab accelerations of the last bound_eval, nsteps x BOUND_NFIG (the
+ * accelerations, then their weighted values). */
 const double *bound_outputs(const Bound *b);
+
+/* The ceilings as constraints g_i(x) = fig_f / ceiling_f - 1 <= 0, one per
+ * figure with a ceiling, in figure order: bound_nceilings of them.  g (may be NULL) gets
+ * their values at x, jac (may be NULL) their gradients, row i of
+ * bound_nvars entries.  Shares the forward pass of a bound_eval at the
+ * same x.  Returns 0, or -1 if the state went non-finite. */
+int bound_nceilings(const Bound *b);
+int bound_ceilings(Bound *b, const double *x, double *g, double *jac);
+
+/* How far the figures fig miss the ceilings: the largest fig_f /
+ * ceiling_f - 1 (<= 0 when all are met), 0 without ceilings. */
+double bound_over(const Bound *b, const double fig[BOUND_NFIG]);
+
+/* A ceiling counts as met up to this relative excess (Ipopt's constraint
+ * tolerance on g): 1e-4 of it is below a table's four digits. */
+#define BOUND_CEILING_TOL 1e-4
 
 /* The box of the multipliers: on the nonlinear truck [soft, hard] widened
  * by BOUND_REACH x (hard - soft) on either side (half a width reproduces
@@ -127,14 +153,18 @@ typedef struct BoundSolveCfg {
 typedef struct BoundInfo {
     int status;        /* Ipopt's ApplicationReturnStatus */
     int iterations;
-    long evaluations;  /* simulations, gradients included */
+    long evaluations;  /* simulations (forward passes); a gradient is one backward
+                        * pass over the forward pass at its point */
     double j_start, j; /* objective at the start and at the returned schedule */
     double fig[BOUND_NFIG];
+    double over;       /* bound_over of fig: <= BOUND_CEILING_TOL when the ceilings are met */
     double cpu_s;      /* process CPU time the solve took */
 } BoundInfo;
 
 /* Minimises J from the variables in x (in the box), which get the best
- * point any evaluation met: never worse than the start.  Returns 0, or -1
+ * point any evaluation met: never worse than the start.  With ceilings, a
+ * point that meets them beats one that does not, and of two that do not
+ * the one nearer wins.  Returns 0, or -1
  * when Ipopt could not start or the start does not simulate (x is then
  * unchanged); info (may be NULL) is filled either way. */
 int bound_solve(Bound *b, double *x, const BoundSolveCfg *cfg, BoundInfo *info);
@@ -144,7 +174,8 @@ int bound_solve(Bound *b, double *x, const BoundSolveCfg *cfg, BoundInfo *info);
  * the box) gets scout_iter iterations, each left with its scout's best
  * in x[i] and its figures in scout[i]; the best of them then goes on to
  * cfg->max_iter iterations in all.  With one start (or scout_iter >=
- * max_iter) every start runs to the cap.  Returns the index of the
+ * max_iter) every start runs to the cap.  The best is ranked as
+ * bound_solve ranks points (ceilings met first, then J).  Returns the index of the
  * winner, whose x holds the result (never worse than any scout's), with
  * info its figures (j_start its start's, iterations its own, cpu_s and
  * evaluations those of the whole); -1 when no start simulates. */

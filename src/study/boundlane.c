@@ -11,6 +11,11 @@
  * built again from t = 0 and the optimum rides along as one more lane, so
  * that every figure of it in the table, the JSON and the plot is what the
  * simulation did with the schedule, not what the optimiser said.
+ *
+ * With --below the first run also sets the ceilings (bound.h): each figure
+ * the objective counts at most the lowest the named controllers reached on
+ * it, less the margin, so that the solve answers whether any damper
+ * schedule is that much better than all of them on every axis at once.
  */
 #include "boundlane.h"
 
@@ -47,6 +52,7 @@ struct BoundLane {
     double j_ctrl[BOUND_LANE_MAX_STARTS];    /* their objectives there */
     BoundInfo scout[BOUND_LANE_MAX_STARTS];  /* each after its short budget */
     int tied;                    /* left and right tied (bound_tied) */
+    double ceiling[BOUND_NFIG];  /* of --below, 0 where none */
     BoundInfo info;              /* the whole solve */
 };
 
@@ -106,23 +112,70 @@ int bound_lane_axes(const char *list, unsigned *mask, char *err, size_t errlen)
     return 0;
 }
 
-/* The objective of a lane's result against the passive one (bound.h). */
-static double lane_objective(Sim *sim, int lane, int ref, const BoundLaneCfg *cfg, double fig[BOUND_NFIG])
+/* A lane's figures in the order of bound.h. */
+static void lane_figures(Sim *sim, int lane, double fig[BOUND_NFIG])
 {
-    MetricsResult r, p;
+    MetricsResult r;
     metrics_result(&sim_lane(sim, lane)->metrics, &r);
-    metrics_result(&sim_lane(sim, ref)->metrics, &p);
-    double j = 0;
+    for (int a = 0; a < BOUND_NAXES; a++) fig[a] = r.rms[a], fig[BOUND_NAXES + a] = r.wrms[a];
+}
+
+/* Figure f enters the objective, base the reference's figures. */
+static int counts(const BoundLaneCfg *cfg, int f, const double base[BOUND_NFIG])
+{
+    return (f < BOUND_NAXES || cfg->iso) && (cfg->axes >> (f % BOUND_NAXES) & 1) && base[f] >= BOUND_ROUND_OFF;
+}
+
+/* The objective of a lane's result against the passive one (bound.h). */
+static double lane_objective(Sim *sim, int lane, int ref, const BoundLaneCfg *cfg)
+{
+    double v[BOUND_NFIG], base[BOUND_NFIG], j = 0;
     int n = 0;
-    for (int f = 0; f < BOUND_NFIG; f++) {
-        int a = f % BOUND_NAXES;
-        double v = f < BOUND_NAXES ? r.rms[a] : r.wrms[a], base = f < BOUND_NAXES ? p.rms[a] : p.wrms[a];
-        if (fig) fig[f] = base;
-        if ((f >= BOUND_NAXES && !cfg->iso) || !(cfg->axes >> a & 1) || base < BOUND_ROUND_OFF) continue;
-        j += v / base;
-        n++;
-    }
+    lane_figures(sim, lane, v);
+    lane_figures(sim, ref, base);
+    for (int f = 0; f < BOUND_NFIG; f++)
+        if (counts(cfg, f, base)) j += v[f] / base[f], n++;
     return n ? j / n : NAN;
+}
+
+/* The lanes of the controllers cfg->below names into lanes (at most
+ * SIM_MAX_LANES); their number, or -1 with a message naming the one that
+ * is not in the run. */
+static int below_lanes(Sim *sim, const char *list, int lanes[SIM_MAX_LANES], char *err, size_t errlen)
+{
+    char buf[512], *rest = buf;
+    int n = 0;
+    snprintf(buf, sizeof buf, "%s", list);
+    for (char *tok; (tok = strsep(&rest, ","));) {
+        int i = 0;
+        while (i < sim_nlanes(sim) && strcmp(sim_lane(sim, i)->ctrl->name, tok)) i++;
+        if (i == sim_nlanes(sim) || n == SIM_MAX_LANES) {
+            int len = snprintf(err, errlen, "--below %s: \"%s\" is not a controller of the run (it has", list, tok);
+            for (int l = 0; l < sim_nlanes(sim) && len > 0 && (size_t)len < errlen; l++)
+                len += snprintf(err + len, errlen - (size_t)len, "%s %s", l ? "," : "", sim_lane(sim, l)->ctrl->name);
+            if (len > 0 && (size_t)len < errlen) snprintf(err + len, errlen - (size_t)len, ")");
+            return -1;
+        }
+        lanes[n++] = i;
+    }
+    return n;
+}
+
+/* Each counted figure's ceiling: the lowest of the named lanes', less the
+ * margin. */
+static void below_ceilings(Sim *sim, const BoundLaneCfg *cfg, const int *lanes, int n, const double base[BOUND_NFIG],
+                           double ceiling[BOUND_NFIG])
+{
+    for (int f = 0; f < BOUND_NFIG; f++) {
+        ceiling[f] = 0;
+        if (!counts(cfg, f, base)) continue;
+        double low = INFINITY, fig[BOUND_NFIG];
+        for (int i = 0; i < n; i++) {
+            lane_figures(sim, lanes[i], fig);
+            low = fmin(low, fig[f]);
+        }
+        ceiling[f] = (1 - cfg->margin / 100) * low;
+    }
 }
 
 /* Each start's short budget; with one start there is none. */
@@ -135,6 +188,16 @@ static int fail(char *err, size_t errlen, int status, const char *msg)
 {
     snprintf(err, errlen, "%s", msg);
     return status;
+}
+
+/* The replay's figures into rep; 1 when they meet every ceiling. */
+static int ceilings_met(const BoundLane *bl, double rep[BOUND_NFIG])
+{
+    int met = 1;
+    lane_figures(bl->sim, bl->lane, rep);
+    for (int f = 0; f < BOUND_NFIG; f++)
+        if (bl->ceiling[f] > 0) met &= rep[f] <= (1 + BOUND_CEILING_TOL) * bl->ceiling[f];
+    return met;
 }
 
 /* The replay's own figures in its result: the solve, and the shares. */
@@ -191,6 +254,29 @@ static void bound_emit(void *ud, Emit *e)
         e->close(e);
     }
     e->close(e);
+    if (bl->cfg.below) {
+        double rep[BOUND_NFIG];
+        e->open(e, "ceilings", 0);
+        char names[512], *rest = names;
+        snprintf(names, sizeof names, "%s", bl->cfg.below);
+        e->open(e, "below", 1);
+        for (char *tok; (tok = strsep(&rest, ","));) e->str(e, NULL, tok);
+        e->close(e);
+        e->num(e, "margin_pct", bl->cfg.margin);
+        e->boolean(e, "met", ceilings_met(bl, rep));
+        e->open(e, "figures", 1);
+        for (int f = 0; f < BOUND_NFIG; f++) {
+            if (bl->ceiling[f] == 0) continue;
+            e->open(e, NULL, 0);
+            e->str(e, "figure", axis_name[f]);
+            e->num(e, "ceiling", bl->ceiling[f]);
+            e->num(e, "predicted", bl->info.fig[f]);
+            e->num(e, "replayed", rep[f]);
+            e->close(e);
+        }
+        e->close(e);
+        e->close(e);
+    }
     e->close(e);
 }
 
@@ -228,6 +314,11 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
 
     /* the first run: the road and what every controller did on it */
     Sim *sim = run_sim(run);
+    int below[SIM_MAX_LANES], nbelow = 0;
+    if (cfg->below && (nbelow = below_lanes(sim, cfg->below, below, err, errlen)) < 0) {
+        rc = EXIT_INPUT;
+        goto done;
+    }
     rec.n = lround(scn->duration / scn->dt);
     rec.road = malloc(sizeof(double) * NWHEEL * (size_t)(rec.n + 1));
     for (int i = 0; i < sim_nlanes(sim); i++) {
@@ -251,8 +342,9 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     /* the starts: the controllers of the lowest objectives, best first */
     int ref = sim_passive_lane(sim);
     double base[BOUND_NFIG], jl[SIM_MAX_LANES];
-    lane_objective(sim, ref, ref, cfg, base);
-    for (int i = 0; i < sim_nlanes(sim); i++) jl[i] = lane_objective(sim, i, ref, cfg, NULL);
+    lane_figures(sim, ref, base);
+    for (int i = 0; i < sim_nlanes(sim); i++) jl[i] = lane_objective(sim, i, ref, cfg);
+    if (nbelow) below_ceilings(sim, cfg, below, nbelow, base, bl->ceiling);
     for (int i = 0; i < sim_nlanes(sim); i++) {
         if (sim_lane(sim, i)->fallback && i != ref) continue;
         int at = bl->nstarts;
@@ -274,6 +366,7 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     spec.first = lround(ceil(scn->settle / scn->dt - 1.5));
     if (spec.first < 0) spec.first = 0;
     memcpy(spec.base, base, sizeof base);
+    memcpy(spec.ceiling, bl->ceiling, sizeof bl->ceiling);
     if (!(b = bound_new(&spec, berr, sizeof berr))) {
         rc = fail(err, errlen, EXIT_INPUT, berr);
         goto done;
@@ -302,6 +395,12 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
         bound_variables(b, r, x[i]);
     }
     int scout = scout_iterations(cfg, bl->nstarts);
+    if (!cfg->quiet && nbelow) {
+        fprintf(stderr, "cablab bound: ceilings %g %% below the lowest of %s:", cfg->margin, cfg->below);
+        for (int f = 0, any = 0; f < BOUND_NFIG; f++)
+            if (bl->ceiling[f] > 0) fprintf(stderr, "%s %s %.4f", any++ ? "," : "", axis_name[f], bl->ceiling[f]);
+        fputc('\n', stderr);
+    }
     if (!cfg->quiet) {
         fprintf(stderr, "cablab bound: %ld multipliers (%g ms grid%s) from the schedules of", bound_nvars(b),
                 (double)bl->grid * scn->dt * 1e3, bl->tied ? ", left and right tied" : "");
@@ -318,8 +417,9 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     if (!cfg->quiet) {
         if (bl->nstarts > 1)
             for (int i = 0; i < bl->nstarts; i++)
-                fprintf(stderr, "cablab bound: from %s J %.4f -> %.4f in %d iterations (%.1f s CPU)\n", bl->start[i],
-                        bl->scout[i].j_start, bl->scout[i].j, bl->scout[i].iterations, bl->scout[i].cpu_s);
+                fprintf(stderr, "cablab bound: from %s J %.4f -> %.4f in %d iterations (%.1f s CPU)%s\n", bl->start[i],
+                        bl->scout[i].j_start, bl->scout[i].j, bl->scout[i].iterations, bl->scout[i].cpu_s,
+                        bl->scout[i].over > BOUND_CEILING_TOL ? ", ceilings missed" : "");
         fprintf(stderr, "cablab bound: from %s J %.4f -> %.4f in %d iterations (%ld simulations, %.1f s CPU in all)\n",
                 bl->start[bl->winner], bl->info.j_start, bl->info.j, bl->info.iterations, bl->info.evaluations,
                 bl->info.cpu_s);
@@ -352,7 +452,7 @@ void bound_lane_free(BoundLane *bl) { free(bl); }
 void bound_lane_objective(const BoundLane *bl, double *predicted, double *replayed)
 {
     *predicted = bl->info.j;
-    *replayed = lane_objective(bl->sim, bl->lane, sim_passive_lane(bl->sim), &bl->cfg, NULL);
+    *replayed = lane_objective(bl->sim, bl->lane, sim_passive_lane(bl->sim), &bl->cfg);
 }
 
 void bound_lane_print(FILE *f, BoundLane *bl)
@@ -394,5 +494,15 @@ void bound_lane_print(FILE *f, BoundLane *bl)
         }
         fputc('\n', f);
     }
+    if (!bl->cfg.below) return;
+    double fig[BOUND_NFIG];
+    int met = ceilings_met(bl, fig);
+    fprintf(f, "ceilings, %g %% below the lowest of %s on each figure J counts:\n", bl->cfg.margin, bl->cfg.below);
+    for (int k = 0; k < BOUND_NFIG; k++)
+        if (bl->ceiling[k] > 0)
+            fprintf(f, "  %-9s at most %.4f: the bound %.4f (%+.1f %%)\n", axis_name[k], bl->ceiling[k], fig[k],
+                    100 * (fig[k] / bl->ceiling[k] - 1));
+    fprintf(f, "  %s\n", met ? "all met: a damper schedule does that on this road"
+                             : "not all met: no schedule the solve found does that on this road");
 }
 
