@@ -53,7 +53,9 @@ if "$cablab" bound scenarios/paper_bump.lua --window 0.5:2 --iterations 5 --axes
         || fail "bound's table: $(cat "$tmp/table")"
 else fail "bound --axes heave: $(cat "$tmp/err")"; fi
 
-if "$cablab" bound scenarios/paper_class_a.lua --window 0.5:2 --iterations 20 --json --below skyhook --margin 5 \
+# 3 s: 12000 multipliers, where MUMPS's automatic ordering of the dense
+# ceiling rows outgrew the contained process's memory after one iteration
+if "$cablab" bound scenarios/paper_class_a.lua --window 0.5:3 --iterations 20 --json --below skyhook --margin 5 \
     "${quick[@]}" >"$tmp/ceil.json" 2>"$tmp/err"; then
     check "$tmp/ceil.json"
     python3 - "$tmp/ceil.json" <<'PY' || fail "the ceilings of bound --below skyhook --margin 5"
@@ -61,6 +63,7 @@ import json, sys
 doc = json.load(open(sys.argv[1]))
 res = {r["controller"]: r for r in doc["results"]}
 c = res["bound"]["bound"]["ceilings"]
+assert res["bound"]["bound"]["iterations"] > 10, res["bound"]["bound"]["iterations"]
 assert c["below"] == ["skyhook"] and c["margin_pct"] == 5, c
 figs = {f["figure"]: f for f in c["figures"]}
 assert sorted(figs) == ["heave", "pitch", "roll"], figs

@@ -582,6 +582,7 @@ static Bool ip_iter(Index alg_mod, Index iter, Number obj, Number inf_pr, Number
  * class A road (docs/controllers.md): these reach J 0.443 in 200
  * iterations where Ipopt's defaults (0.01, 0.1, monotone) reach 0.465. */
 #define BOUND_PUSH 1e-3
+#define BOUND_MUMPS_QAMD 6    /* Ipopt's mumps_pivot_order for QAMD */
 #define BOUND_MU_INIT 1e-3
 
 int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
@@ -620,6 +621,11 @@ int bound_solve(Bound *b, double *r, const BoundSolveCfg *cfg, BoundInfo *info)
     AddIpoptNumOption(nlp, "mu_init", BOUND_MU_INIT);
     AddIpoptStrOption(nlp, "mu_strategy", "adaptive");
     AddIpoptNumOption(nlp, "constr_viol_tol", BOUND_CEILING_TOL);
+    /* the ceilings' rows are dense: with MUMPS's automatic ordering one
+     * front took every variable (1 GB on 12000 multipliers, and the
+     * contained process's memory limit ended the solve); the quasi-dense
+     * AMD orders them last, and costs the box-only program nothing */
+    AddIpoptIntOption(nlp, "mumps_pivot_order", BOUND_MUMPS_QAMD);
     /* a tied variable carries two mounts' gradient: halving J keeps Ipopt's
      * steps those of the untied program on a symmetric schedule */
     AddIpoptNumOption(nlp, "obj_scaling_factor", (double)b->nper / NMOUNT);
