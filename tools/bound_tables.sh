@@ -7,12 +7,15 @@
 # objective of `cablab tune`, all three axes), and with AXES=1 also the
 # bound of each axis alone (--axes AXIS), the most a damper schedule can
 # take off that axis whatever the others do, with each controller's share
-# of that room ("alone").
+# of that room ("alone").  With BELOW=NAMES (and MARGIN=PCT, default 5)
+# also the solve with every axis under a ceiling PCT below the best of
+# those controllers (--below), and a line saying whether it met them.
 #
 #   tools/bound_tables.sh            # markdown on stdout
 #   ITER=300 AXES=1 tools/bound_tables.sh
 #   WINDOW=1:11 tools/bound_tables.sh   # a stretch of the random roads
 #                                       # (the bump's 5 s run stays whole)
+#   BELOW=skyhook,lqr MARGIN=5 ...      # can a schedule be 5 % below both?
 #   OUT=DIR KEEP=1 ...                  # reuse the JSON already in DIR
 #                                       # (its axes-alone solves included)
 #   CABLAB=build/src/app/cablab-copy ...
@@ -48,13 +51,16 @@ for case in class_a class_b bump; do
       solve "$out/${case}_$axis.json" --axes "$axis"
     done
   fi
+  below=$out/${case}_below.json
+  [ -n "${BELOW:-}" ] && solve "$below" --below "$BELOW" --margin "${MARGIN:-5}"
   # the axes alone: whatever of them OUT holds (AXES=1 solved them now)
   for axis in heave pitch roll; do
     [ -s "$out/${case}_$axis.json" ] && runs+=("$out/${case}_$axis.json")
   done
-  python3 - "$scenario" "${runs[@]}" <<'PY'
+  [ -s "$below" ] || below=
+  python3 - "$scenario" "$below" "${runs[@]}" <<'PY'
 import json, sys
-scenario, main, *single = sys.argv[1:]
+scenario, below, main, *single = sys.argv[1:]
 doc = json.load(open(main))
 res = {r["controller"]: r for r in doc["results"]}
 axes = ("heave", "pitch", "roll")
@@ -99,5 +105,12 @@ print("\nBound: %s." % solve_line(info))
 for a in axes:
     if a in alone_info:
         print("%s alone: %s." % (a.capitalize(), solve_line(alone_info[a])))
+if below:
+    d = {r["controller"]: r for r in json.load(open(below))["results"]}["bound"]["bound"]
+    c = d["ceilings"]
+    figs = ", ".join("%s %.4f (ceiling %.4f, %+.1f %%)" % (f["figure"], f["replayed"], f["ceiling"],
+                     100 * (f["replayed"] / f["ceiling"] - 1)) for f in c["figures"])
+    print("%g %% below the better of %s on every axis: %s; %s. %s."
+          % (c["margin_pct"], " and ".join(c["below"]), "met" if c["met"] else "not met", figs, solve_line(d)))
 PY
 done
