@@ -104,12 +104,6 @@ static const CliOpt options[] = {
     { .kind = CLI_END },
 };
 
-static void print_stderr(void *ud, const char *line)
-{
-    (void)ud;
-    script_put_line(stderr, line);
-}
-
 /* The command's work, contained (guarded_run): the figure goes to the Plot
  * the parent opened, and keep (the reply) says it was drawn. */
 typedef struct BoundJob {
@@ -185,6 +179,6 @@ int cmd_bound(int argc, char **argv)
     if (!a.scenario) return cli_fail("bound", "which scenario? e.g. cablab bound scenarios/paper_class_a.lua");
     if (a.cfg.margin > 0 && !a.cfg.below) return cli_fail("bound", "--margin is how far below the controllers of --below: give --below too");
     if (a.plot && plot_check_path(a.plot, err, sizeof err)) return cli_fail("bound", "%s", err);
-    if (a.json) a.opts.print = print_stderr;
+    if (a.json) a.opts.print = script_print_stderr;     /* stdout is the document */
     return guarded_run("bound", a.plot, &job.plot, &a.opts, bound_body, &job, &keep, sizeof keep, &keep);
 }
