@@ -172,7 +172,7 @@ static void check_front_preview(void)
          *blind[] = { "duration=10", "controllers=passive,mpc", "vehicle.lookahead=0" };
     double without[3] = { 0 }, with[3] = { 0 };
     CHECK(mpc_rms(path, plain, 3, without, err, sizeof err) == EXIT_OK, "class A without preview: %s", err);
-    CHECK(mpc_rms(path, seeing, 2, with, err, sizeof err) == EXIT_OK, "class A with a 1 m look-ahead: %s", err);
+    CHECK(mpc_rms(path, seeing, 2, with, err, sizeof err) == EXIT_OK, "class A with a 6 m look-ahead: %s", err);
     for (int a = 0; a < 3; a++) {
         printf("  front preview, axis %d: %.4f against %.4f without\n", a, with[a], without[a]);
         CHECK(with[a] < without[a], "front preview lowers the MPC's RMS on axis %d: %.4f, %.4f without", a, with[a],
@@ -184,10 +184,12 @@ static void check_front_preview(void)
 
 /* The run of path with passive, mpc, skyhook and the clipped LQR: the
  * MPC below passive on every ISO 2631 weighted axis and, where beat is
- * set, below the better of the two clipped laws on every axis that moves.
- * On the bump of the default truck it is not (docs/controllers.md): the
- * comparison is printed, not held. */
-static void check_best(const char *path, int beat)
+ * set, at least the fraction margin below the better of the two clipped
+ * laws on every axis that moves.  On the bump of the default truck it is
+ * not below them (docs/controllers.md): the comparison is printed, not
+ * held.  With a 6 m road look-ahead it is 5 % below them on every axis
+ * (8-10 % on this road, 6-9 % over 20 roads). */
+static void check_best(const char *path, int beat, double margin)
 {
     static const char *const names[4] = { "passive", "mpc", "skyhook", "lqr" };
     char err[512], *sets[] = { "controllers=passive,mpc,plugins/skyhook.lua,plugins/lqr.lua" };
@@ -201,8 +203,9 @@ static void check_best(const char *path, int beat)
         printf("  %-32s axis %d: mpc %.4f, skyhook %.4f, lqr %.4f (%+.1f%%); ISO %.4f, passive %.4f\n", path, a,
                r[1].rms[a], r[2].rms[a], r[3].rms[a], 100 * (r[1].rms[a] / best - 1), r[1].wrms[a], r[0].wrms[a]);
         if (beat)
-            CHECK(r[1].rms[a] < best, "%s: mpc cab RMS on axis %d %.4f, not below the better clipped law's %.4f",
-                  path, a, r[1].rms[a], best);
+            CHECK(r[1].rms[a] < (1 - margin) * best,
+                  "%s: mpc cab RMS on axis %d %.4f, not %g %% below the better clipped law's %.4f", path, a,
+                  r[1].rms[a], 100 * margin, best);
         CHECK(r[1].wrms[a] < r[0].wrms[a], "%s: mpc ISO weighted RMS on axis %d %.4f, not below passive's %.4f",
               path, a, r[1].wrms[a], r[0].wrms[a]);
     }
@@ -211,9 +214,10 @@ static void check_best(const char *path, int beat)
 int main(void)
 {
     check_front_preview();
-    check_best("scenarios/paper_class_a.lua", 1);
-    check_best("scenarios/paper_class_b.lua", 1);
-    check_best("scenarios/paper_bump.lua", 0);
+    check_best("scenarios/paper_class_a.lua", 1, 0);
+    check_best("scenarios/paper_class_b.lua", 1, 0);
+    check_best("scenarios/paper_bump.lua", 0, 0);
+    check_best("scenarios/lookahead_class_a.lua", 1, 0.05);
     check_scenario("scenarios/paper_class_a.lua", NULL, 1);
     check_scenario("scenarios/paper_class_b.lua", NULL, 1);
     check_scenario("scenarios/paper_bump.lua", NULL, 0);
