@@ -49,7 +49,8 @@ else fail "run --bound --json: $(cat "$tmp/err")"; fi
 if "$cablab" bound scenarios/paper_bump.lua --window 0.5:2 --iterations 5 --axes heave "${quick[@]}" \
     >"$tmp/table" 2>"$tmp/err"; then
     grep -q "share of the possible reduction" "$tmp/table" && grep -q "^  skyhook " "$tmp/table" \
-        && grep -q "over heave)" "$tmp/table" && echo "ok  the table prints the shares" \
+        && grep -q "over heave)" "$tmp/table" && grep -q "iterations (stopped at the iteration cap)" "$tmp/table" \
+        && echo "ok  the table prints the shares and how the solve ended" \
         || fail "bound's table: $(cat "$tmp/table")"
 else fail "bound --axes heave: $(cat "$tmp/err")"; fi
 
@@ -64,6 +65,7 @@ doc = json.load(open(sys.argv[1]))
 res = {r["controller"]: r for r in doc["results"]}
 c = res["bound"]["bound"]["ceilings"]
 assert res["bound"]["bound"]["iterations"] > 10, res["bound"]["bound"]["iterations"]
+assert res["bound"]["bound"]["solver_status"] == "stopped at the iteration cap", res["bound"]["bound"]["solver_status"]
 assert c["below"] == ["skyhook"] and c["margin_pct"] == 5, c
 figs = {f["figure"]: f for f in c["figures"]}
 assert sorted(figs) == ["heave", "pitch", "roll"], figs

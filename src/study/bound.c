@@ -683,6 +683,31 @@ int bound_solve_starts(Bound *b, double *const *x, int n, const BoundSolveCfg *c
     return best;
 }
 
+/* Ipopt's ApplicationReturnStatus codes (IpReturnCodes_inc.h) a solve
+ * can end with, in words. */
+static const struct {
+    int status;
+    const char *text;
+} status_text[] = {
+    { Solve_Succeeded, "converged" },
+    { Solved_To_Acceptable_Level, "converged to an acceptable level" },
+    { Infeasible_Problem_Detected, "found the ceilings locally infeasible" },
+    { Search_Direction_Becomes_Too_Small, "stopped: its step became too small" },
+    { Diverging_Iterates, "stopped: the iterates diverged" },
+    { Maximum_Iterations_Exceeded, "stopped at the iteration cap" },
+    { Restoration_Failed, "stopped: its restoration phase failed" },
+    { Error_In_Step_Computation, "stopped: a step could not be computed" },
+    { Invalid_Number_Detected, "stopped: a simulation went non-finite" },
+    { Insufficient_Memory, "stopped: out of memory" },
+};
+
+const char *bound_status_text(int status)
+{
+    for (size_t i = 0; i < sizeof status_text / sizeof status_text[0]; i++)
+        if (status_text[i].status == status) return status_text[i].text;
+    return "stopped on an Ipopt error";
+}
+
 void bound_box(const BoundSpec *s, double *lo, double *hi)
 {
     /* the linear plant has no clip: its box is the band */

@@ -182,6 +182,10 @@ int bound_solve(Bound *b, double *x, const BoundSolveCfg *cfg, BoundInfo *info);
 int bound_solve_starts(Bound *b, double *const *x, int n, const BoundSolveCfg *cfg, int scout_iter,
                        BoundInfo *scout, BoundInfo *info);
 
+/* Ipopt's status in words ("stopped at the iteration cap"), for the
+ * report: a solve that ended there found a bound, not the optimum. */
+const char *bound_status_text(int status);
+
 /* What the replay writes into its result beside the metrics (may be NULL):
  * the caller's figures of the solve, called with ud from the Ctrl's emit. */
 typedef void (*BoundEmit)(void *ud, Emit *e);

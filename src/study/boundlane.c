@@ -228,6 +228,7 @@ static void bound_emit(void *ud, Emit *e)
     e->num(e, "iterations", bl->info.iterations);
     e->num(e, "evaluations", (double)bl->info.evaluations);
     e->num(e, "solve_cpu_s", bl->info.cpu_s);
+    e->str(e, "solver_status", bound_status_text(bl->info.status));
     e->boolean(e, "iso", bl->cfg.iso);
     e->open(e, "axes", 1);
     for (int a = 0; a < BOUND_NAXES; a++)
@@ -463,11 +464,11 @@ void bound_lane_print(FILE *f, BoundLane *bl)
     for (int a = 0; a < BOUND_NAXES; a++)
         if (bl->cfg.axes >> a & 1) snprintf(axes + strlen(axes), sizeof axes - strlen(axes), "%s%s", axes[0] ? "," : "", axis_name[a]);
     fprintf(f, "\nbound: J = %.4f replayed, %.4f predicted (mean of rms / passive over %s%s); from %s (%.4f),\n"
-               "       %ld multipliers on a %g ms grid%s, %d Ipopt iterations, %.1f s CPU\n",
+               "       %ld multipliers on a %g ms grid%s, %d Ipopt iterations (%s), %.1f s CPU\n",
             rep, pred, axes, bl->cfg.iso ? " and their ISO 2631 weighted" : "", bl->start[bl->winner],
             bl->j_ctrl[bl->winner], bl->nvars,
             (double)bl->grid * sim_scenario(bl->sim)->dt * 1e3, bl->tied ? " (left and right tied)" : "",
-            bl->info.iterations, bl->info.cpu_s);
+            bl->info.iterations, bound_status_text(bl->info.status), bl->info.cpu_s);
     if (bl->nstarts > 1) {
         fprintf(f, "starts (J after %d iterations each):", scout_iterations(&bl->cfg, bl->nstarts));
         for (int i = 0; i < bl->nstarts; i++) fprintf(f, "%s %s %.4f", i ? "," : "", bl->start[i], bl->scout[i].j);
