@@ -230,6 +230,14 @@ static void test_ceilings(void)
     BoundSpec sp = spec_of(&c, BOUND_NONLINEAR, 10, 0);
     BoundSolveCfg cfg = { 40, 1e-6 };
     BoundInfo free_info, cap_info, far_info;
+    static const double bad[] = { -0.1, NAN, INFINITY };
+    for (int i = 0; i < 3; i++) {
+        sp.ceiling[BOUND_PITCH] = bad[i];
+        Bound *no = bound_new(&sp, err, sizeof err);
+        CHECK(no == NULL && strstr(err, "ceiling"), "a ceiling of %g refused: %s", bad[i], no ? "(accepted)" : err);
+        bound_free(no);
+    }
+    sp.ceiling[BOUND_PITCH] = 0;
     Bound *b = bound_new(&sp, err, sizeof err);
     long n = bound_nvars(b);
     double *r = malloc(sizeof(double) * (size_t)n);

@@ -134,15 +134,6 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     b->nvar = b->nint * b->nper;
     b->ncount = s->nsteps - s->first;
     for (int f = 0; f < BOUND_NFIG; f++) {
-        if (s->ceiling[f] == 0) continue;
-        if (!(s->ceiling[f] > 0 && isfinite(s->ceiling[f]))) {
-            snprintf(err, errlen, "a ceiling on a figure must be a positive number, not %g", s->ceiling[f]);
-            free(b);
-            return NULL;
-        }
-        b->ceil_fig[b->nceil++] = f;
-    }
-    for (int f = 0; f < BOUND_NFIG; f++) {
         unsigned axes = s->axes ? s->axes : (1u << BOUND_NAXES) - 1;
         b->counted[f] = (f < BOUND_NAXES || s->iso) && (axes >> (f % BOUND_NAXES) & 1) && s->base[f] >= BOUND_ROUND_OFF;
         b->nfig += b->counted[f];
@@ -159,6 +150,14 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     if (b->nfig == 0) {
         snprintf(err, errlen, "the reference does not move on any axis: there is nothing to reduce");
         goto fail;
+    }
+    for (int f = 0; f < BOUND_NFIG; f++) {
+        if (s->ceiling[f] == 0) continue;
+        if (!(s->ceiling[f] > 0 && isfinite(s->ceiling[f]))) {
+            snprintf(err, errlen, "a ceiling on a figure must be a positive number, not %g", s->ceiling[f]);
+            goto fail;
+        }
+        b->ceil_fig[b->nceil++] = f;
     }
     for (int a = 0; a < BOUND_NAXES; a++) {
         if (iso_weighting_design(&b->weight[a], axis_weighting[a], 1 / s->dt)) {
