@@ -82,6 +82,7 @@ else fail "bound --below: $(cat "$tmp/err")"; fi
 a=scenarios/paper_class_a.lua
 expect 2 "is not a controller of the run" -- bound $a --window 0:1 --below skyhook,nosuch --set controllers=passive,plugins/skyhook.lua
 expect 2 "give --below too" -- bound $a --margin 5
+expect 2 "too long a list" -- bound $a --window 0:1 --below "$(printf 'skyhook,%.0s' $(seq 80))skyhook"
 expect 2 "--margin" -- bound $a --below pid --margin 120
 expect 2 "T1 must come after T0" -- bound $a --window 3:1
 expect 2 "--window" -- bound $a --window 3

@@ -105,6 +105,12 @@ done:
     return rc;
 }
 
+int bound_counts(unsigned axes, int iso, int f, const double base[])
+{
+    if (!axes) axes = (1u << BOUND_NAXES) - 1;
+    return (f < BOUND_NAXES || iso) && (axes >> (f % BOUND_NAXES) & 1) && base[f] >= BOUND_ROUND_OFF;
+}
+
 int bound_check_actuator(const ActuatorCfg *act, char *err, size_t errlen)
 {
     if (act->mode != ACT_SEMI_ACTIVE)
@@ -134,8 +140,7 @@ Bound *bound_new(const BoundSpec *s, char *err, size_t errlen)
     b->nvar = b->nint * b->nper;
     b->ncount = s->nsteps - s->first;
     for (int f = 0; f < BOUND_NFIG; f++) {
-        unsigned axes = s->axes ? s->axes : (1u << BOUND_NAXES) - 1;
-        b->counted[f] = (f < BOUND_NAXES || s->iso) && (axes >> (f % BOUND_NAXES) & 1) && s->base[f] >= BOUND_ROUND_OFF;
+        b->counted[f] = bound_counts(s->axes, s->iso, f, s->base);
         b->nfig += b->counted[f];
     }
     b->x = malloc(sizeof(double) * NX * (size_t)(s->nsteps + 1));

@@ -62,6 +62,11 @@ enum { BOUND_HEAVE, BOUND_PITCH, BOUND_ROLL };
 /* Below this a reference figure is round-off, not motion: not counted. */
 #define BOUND_ROUND_OFF 1e-9
 
+/* 1 when figure f enters J: a cab axis of axes (bit a: axis a; 0: all
+ * three), its weighted figure only with iso, and the reference's figure
+ * base[f] is motion.  The one rule of the objective, for its callers too. */
+int bound_counts(unsigned axes, int iso, int f, const double base[]);
+
 typedef enum {
     BOUND_NONLINEAR,   /* the truck of model.c, stepped as sim.c steps it */
     BOUND_LINEAR       /* its linearisation (linear.c), zero-order hold at dt:

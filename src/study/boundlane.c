@@ -52,6 +52,7 @@ struct BoundLane {
     double j_ctrl[BOUND_LANE_MAX_STARTS];    /* their objectives there */
     BoundInfo scout[BOUND_LANE_MAX_STARTS];  /* each after its short budget */
     int tied;                    /* left and right tied (bound_tied) */
+    int below[SIM_MAX_LANES], nbelow;   /* the lanes --below names */
     double ceiling[BOUND_NFIG];  /* of --below, 0 where none */
     BoundInfo info;              /* the whole solve */
 };
@@ -120,12 +121,6 @@ static void lane_figures(Sim *sim, int lane, double fig[BOUND_NFIG])
     for (int a = 0; a < BOUND_NAXES; a++) fig[a] = r.rms[a], fig[BOUND_NAXES + a] = r.wrms[a];
 }
 
-/* Figure f enters the objective, base the reference's figures. */
-static int counts(const BoundLaneCfg *cfg, int f, const double base[BOUND_NFIG])
-{
-    return (f < BOUND_NAXES || cfg->iso) && (cfg->axes >> (f % BOUND_NAXES) & 1) && base[f] >= BOUND_ROUND_OFF;
-}
-
 /* The objective of a lane's result against the passive one (bound.h). */
 static double lane_objective(Sim *sim, int lane, int ref, const BoundLaneCfg *cfg)
 {
@@ -134,7 +129,7 @@ static double lane_objective(Sim *sim, int lane, int ref, const BoundLaneCfg *cf
     lane_figures(sim, lane, v);
     lane_figures(sim, ref, base);
     for (int f = 0; f < BOUND_NFIG; f++)
-        if (counts(cfg, f, base)) j += v[f] / base[f], n++;
+        if (bound_counts(cfg->axes, cfg->iso, f, base)) j += v[f] / base[f], n++;
     return n ? j / n : NAN;
 }
 
@@ -145,6 +140,7 @@ static int below_lanes(Sim *sim, const char *list, int lanes[SIM_MAX_LANES], cha
 {
     char buf[512], *rest = buf;
     int n = 0;
+    if (strlen(list) >= sizeof buf) return snprintf(err, errlen, "--below \"%.40s...\": too long a list", list), -1;
     snprintf(buf, sizeof buf, "%s", list);
     for (char *tok; (tok = strsep(&rest, ","));) {
         int i = 0;
@@ -168,7 +164,7 @@ static void below_ceilings(Sim *sim, const BoundLaneCfg *cfg, const int *lanes, 
 {
     for (int f = 0; f < BOUND_NFIG; f++) {
         ceiling[f] = 0;
-        if (!counts(cfg, f, base)) continue;
+        if (!bound_counts(cfg->axes, cfg->iso, f, base)) continue;
         double low = INFINITY, fig[BOUND_NFIG];
         for (int i = 0; i < n; i++) {
             lane_figures(sim, lanes[i], fig);
@@ -258,10 +254,8 @@ static void bound_emit(void *ud, Emit *e)
     if (bl->cfg.below) {
         double rep[BOUND_NFIG];
         e->open(e, "ceilings", 0);
-        char names[512], *rest = names;
-        snprintf(names, sizeof names, "%s", bl->cfg.below);
         e->open(e, "below", 1);
-        for (char *tok; (tok = strsep(&rest, ","));) e->str(e, NULL, tok);
+        for (int i = 0; i < bl->nbelow; i++) e->str(e, NULL, sim_lane(bl->sim, bl->below[i])->ctrl->name);
         e->close(e);
         e->num(e, "margin_pct", bl->cfg.margin);
         e->boolean(e, "met", ceilings_met(bl, rep));
@@ -315,8 +309,7 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
 
     /* the first run: the road and what every controller did on it */
     Sim *sim = run_sim(run);
-    int below[SIM_MAX_LANES], nbelow = 0;
-    if (cfg->below && (nbelow = below_lanes(sim, cfg->below, below, err, errlen)) < 0) {
+    if (cfg->below && (bl->nbelow = below_lanes(sim, cfg->below, bl->below, err, errlen)) < 0) {
         rc = EXIT_INPUT;
         goto done;
     }
@@ -345,7 +338,7 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
     double base[BOUND_NFIG], jl[SIM_MAX_LANES];
     lane_figures(sim, ref, base);
     for (int i = 0; i < sim_nlanes(sim); i++) jl[i] = lane_objective(sim, i, ref, cfg);
-    if (nbelow) below_ceilings(sim, cfg, below, nbelow, base, bl->ceiling);
+    if (bl->nbelow) below_ceilings(sim, cfg, bl->below, bl->nbelow, base, bl->ceiling);
     for (int i = 0; i < sim_nlanes(sim); i++) {
         if (sim_lane(sim, i)->fallback && i != ref) continue;
         int at = bl->nstarts;
@@ -396,7 +389,7 @@ int bound_lane_attach(Run *run, const BoundLaneCfg *cfg, BoundLane **out, char *
         bound_variables(b, r, x[i]);
     }
     int scout = scout_iterations(cfg, bl->nstarts);
-    if (!cfg->quiet && nbelow) {
+    if (!cfg->quiet && bl->nbelow) {
         fprintf(stderr, "cablab bound: ceilings %g %% below the lowest of %s:", cfg->margin, cfg->below);
         for (int f = 0, any = 0; f < BOUND_NFIG; f++)
             if (bl->ceiling[f] > 0) fprintf(stderr, "%s %s %.4f", any++ ? "," : "", axis_name[f], bl->ceiling[f]);
