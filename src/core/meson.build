@@ -19,6 +19,7 @@ core_src = files(
   'alloc.c',
   'pid.c',
   'mpc.c',
+  'mpc_block.c',
   'mpc_ltv.c',
   'lqr.c',
   'psd.c',

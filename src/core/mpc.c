@@ -36,6 +36,7 @@
 #include "iso2631.h"
 #include "linear.h"
 #include "lqr.h"
+#include "mpc_block.h"
 #include "mpc_gemv.h"
 #include "mpc_ltv.h"
 #include "qp.h"
@@ -116,7 +117,9 @@ typedef struct Packed {
 typedef struct Mpc {
     MpcCfg cfg;
     ActuatorCfg act;
-    int N, nu, n, m, nsub;
+    int N, nu, nv, n, m, nsub;       /* steps, forces over the steps (N NMOUNT), the QP's forces (M NMOUNT,
+                                      * moves of the blocks bl), its variables (nv + slacks), rows */
+    MpcBlocks bl;
     int shift;                       /* re-solving every ts: shift the last plan by a step */
     double dt;
     double c_lin[NMOUNT];            /* the linear model's damper [N s/m] */
@@ -126,9 +129,10 @@ typedef struct Mpc {
     double *Gx, *Gw, *Vx, *Vw;       /* build only: gradient and mount velocity maps */
     double *Tx, *Tw, *Fx, *Fw;       /* build only: travel [mm] and tire load [kN] maps */
     double *Vu;                      /* mount velocity at steps 0..N-1 from the plan */
+    double *Uf;                      /* the plan's forces at steps 0..N-1 (nu): the QP's moves spread */
     /* Everything that moves with the measurement, as one map Off z (z's
-     * blocks: z_at): rows are the gradient, the travel and tire-load
-     * offsets and the free mount velocities. */
+     * blocks: z_at): rows are the gradient (nv), the travel and tire-load
+     * offsets and the free mount velocities (nu each; off_at). */
     double *Off, *z, *off;
     int noff;
     double *A, *lo, *hi, *lb, *ub, *g, *U, *vpred;
@@ -148,9 +152,9 @@ typedef struct Mpc {
     Build *b;                        /* the linear model, for the plan's defects */
     MpcLtv *ltv;                     /* the side table (also measures the LTI prediction's error) */
     int use_ltv;                     /* mpc.model = "ltv" */
-    double *Ge;                      /* nu x N NX: gradient per unit defect of x_1..x_N */
+    double *Ge;                      /* nv x N NX: gradient per unit defect of x_1..x_N */
     double *W, *Xl, *Xn, *E;         /* road w_0..w_N-1; LTI and LTV plan x_0..x_N; defects x_1..x_N */
-    double *gdef, *odef;             /* the defects' share of the gradient (nu) and of the travel and
+    double *gdef, *odef;             /* the defects' share of the gradient (nv) and of the travel and
                                       * tire-load offsets (2 nu), kept for the re-solves that reuse them */
     double *gprev, *oprev;           /* gdef and odef of the linearisation before */
     int relin, lin_age, lin_span;    /* re-solves a linearisation may serve, since the last one, and
@@ -173,7 +177,7 @@ void mpc_cfg_default(MpcCfg *c)
         .q_acc = { 1, 1, 1 }, .q_vel = { 0, 0, 0 }, .q_iso = { 0, 0, 0 }, .q_travel = 0, .r = 0.01,
         .terminal = 1, .band_horizon = 1, .edge_request = 1, .preview = 0, .front_preview = 0, .tire_rows = 0,
         .rho_travel = 10, .rho_tire = 0.1,
-        .max_iter = 200, .model = MPC_MODEL_LTV, .relinearise = 0, .fast = MPC_GEMV_NATIVE,
+        .max_iter = 200, .model = MPC_MODEL_LTV, .relinearise = 0, .fast = MPC_GEMV_NATIVE, .moves = 0,
     };
 }
 
@@ -188,6 +192,8 @@ static const char *const model_names[] = { "lti", "ltv", NULL };
 
 const Field mpc_fields[] = {
     { "horizon", FIELD_INT, offsetof(MpcCfg, horizon), 1, 1, 100, NULL, "steps", "prediction horizon N" },
+    { "moves", FIELD_INT, offsetof(MpcCfg, moves), 1, 0, 100, NULL, "",
+      "free moves per mount over the horizon, at most horizon (move blocking; 0: one a step)" },
     NUM("ts", ts, 1e-4, 0.1, "s", "sample time of the prediction model"),
     NUM("resolve", resolve, 0, 0.1, "s", "re-solve period, a multiple of dt; 0 = ts"),
     VEC("q_acc", q_acc, "weights on cab heave, pitch, roll acceleration"),
@@ -540,20 +546,22 @@ static void add_outer(const Mpc *p, double *G, const double *a, const double *ro
 
 /* H and the gradient maps from the stage outputs of cost_outputs and
  * sqrt(r) u_k, k = 0..N-1, and the terminal cost
- * [x_N - Xss w_N-1; f_N]' P [...].  Returns 0, or -1 out of memory. */
+ * [x_N - Xss w_N-1; f_N]' P [...], over every step's forces, then folded
+ * onto the moves (T' H T, T' of each map).  Returns 0, or -1 out of
+ * memory. */
 static int cost(Mpc *p, const Build *b)
 {
-    const int N = p->N, nu = p->nu, n = p->n, nf = p->iso.n, na = NX + nf;
+    const int N = p->N, nu = p->nu, nv = p->nv, n = p->n, nf = p->iso.n, na = NX + nf;
     const Cols c = cols_of(p);
     const size_t L = (size_t)c.len;
     const Iso *iso = &p->iso;
     double *G = calloc((size_t)nu * L, sizeof *G), *Y = calloc(NY * L, sizeof *Y), *row = calloc(L, sizeof *row);
     double *F = calloc((size_t)nf * L + 1, sizeof *F), *Fn = calloc((size_t)nf * L + 1, sizeof *Fn);
-    double *Z = calloc((size_t)na * L, sizeof *Z);
+    double *Z = calloc((size_t)na * L, sizeof *Z), *Gb = calloc((size_t)nv * L, sizeof *Gb);
     CostOut outs[MAX_COST_OUT];
     const int no = cost_outputs(b, &p->cfg, iso, outs);
     int rc = -1;
-    if (!G || !Y || !row || !F || !Fn || !Z) goto done;
+    if (!G || !Y || !row || !F || !Fn || !Z || !Gb) goto done;
     for (int f = 0; f < nf; f++) F[f * L + (size_t)(c.f + f)] = 1;   /* f_0 */
     for (int k = 0; k < N; k++) {
         /* each output at stage k: its truck part through the prediction,
@@ -597,10 +605,12 @@ static int cost(Mpc *p, const Build *b)
             add_outer(p, G, Z + a * L, row, 1);
         }
     }
-    for (int i = 0; i < nu; i++) {
-        const double *g = G + (size_t)i * L;
-        for (int j = 0; j < nu; j++) p->H[i * n + j] = g[c.u + j];
-        p->H[i * n + i] += p->cfg.r;
+    mpc_blocks_sum_rows(&p->bl, NMOUNT, G, c.len, Gb);
+    for (int i = 0; i < nv; i++) {
+        const double *g = Gb + (size_t)i * L;
+        const int j = i / NMOUNT;
+        mpc_blocks_sum(&p->bl, NMOUNT, g + c.u, p->H + (size_t)i * (size_t)n);
+        p->H[i * n + i] += p->cfg.r * (p->bl.start[j + 1] - p->bl.start[j]);
         memcpy(p->Gx + (size_t)i * NX, g + c.x, NX * sizeof *g);
         memcpy(p->Gw + (size_t)i * (size_t)nu, g + c.w, (size_t)nu * sizeof *g);
         memcpy(p->Ge + (size_t)i * (size_t)(N * NX), g + c.e, (size_t)(N * NX) * sizeof *g);
@@ -608,32 +618,33 @@ static int cost(Mpc *p, const Build *b)
     }
     /* slacks: 1/2 rho s^2 + rho s */
     const double rho[2] = { p->cfg.rho_travel, p->cfg.rho_tire };
-    for (int s = 0; s < NSLACK; s++) p->H[(nu + s) * n + nu + s] = rho[s / NMOUNT];
+    for (int s = 0; s < NSLACK; s++) p->H[(nv + s) * n + nv + s] = rho[s / NMOUNT];
     /* keep H exactly symmetric */
     for (int i = 0; i < n; i++)
         for (int j = 0; j < i; j++) p->H[i * n + j] = p->H[j * n + i] = 0.5 * (p->H[i * n + j] + p->H[j * n + i]);
     rc = 0;
 done:
-    free(G), free(Y), free(row), free(F), free(Fn), free(Z);
+    free(G), free(Y), free(row), free(F), free(Fn), free(Z), free(Gb);
     return rc;
 }
 
-/* The rows that never change: travel and tire load at steps 1..N. */
+/* The rows that never change: travel and tire load at steps 1..N, over
+ * the moves. */
 static void fixed_rows(Mpc *p, const Build *b)
 {
-    const int N = p->N, nu = p->nu, n = p->n;
+    const int N = p->N, nu = p->nu, nv = p->nv, n = p->n;
     double *ou = malloc((size_t)NMOUNT * (size_t)nu * sizeof *ou);
     for (int k = 1; k <= N; k++) {
         int base = NMOUNT * (k - 1);
         rows_at(b, N, k, &b->Ct[0][0], NMOUNT, NULL, p->Tx + base * NX, ou, p->Tw + base * nu);
         for (int i = 0; i < NMOUNT; i++) {
-            memcpy(p->A + (size_t)(base + i) * (size_t)n, ou + i * nu, (size_t)nu * sizeof *ou);
-            qp_set_soft(p->qp, base + i, nu + i);
+            mpc_blocks_sum(&p->bl, NMOUNT, ou + i * nu, p->A + (size_t)(base + i) * (size_t)n);
+            qp_set_soft(p->qp, base + i, nv + i);
         }
         rows_at(b, N, k, &b->Cf[0][0], NMOUNT, b->Df, p->Fx + base * NX, ou, p->Fw + base * nu);
         for (int i = 0; i < NMOUNT && p->cfg.tire_rows; i++) {
-            memcpy(p->A + (size_t)(nu + base + i) * (size_t)n, ou + i * nu, (size_t)nu * sizeof *ou);
-            qp_set_soft(p->qp, nu + base + i, nu + NMOUNT + i);
+            mpc_blocks_sum(&p->bl, NMOUNT, ou + i * nu, p->A + (size_t)(nu + base + i) * (size_t)n);
+            qp_set_soft(p->qp, nu + base + i, nv + NMOUNT + i);
         }
     }
     for (int k = 0; k < N; k++)
@@ -654,6 +665,15 @@ static int z_at(const Mpc *p, int block)
     return at;
 }
 
+/* Off's rows and the offsets alike: the gradient (nv rows), then the
+ * travel, tire-load and free mount velocity rows (nu each); where family
+ * f starts (OFF_END: the rows). */
+enum { OFF_G, OFF_T, OFF_F, OFF_V, OFF_END };
+static int off_at(const Mpc *p, int f)
+{
+    return f == OFF_G ? 0 : p->nv + (f - OFF_T) * p->nu;
+}
+
 /* Folds the four maps of (x0, f0, W) into Off over z: the road held at its
  * present heights sums the W columns of each wheel; with preview the rear
  * wheels' columns also act on their difference from that.  Only the
@@ -662,9 +682,9 @@ static void assemble_offsets(Mpc *p)
 {
     const int nu = p->nu, nf = p->iso.n, zr = z_at(p, Z_ROAD), zb = z_at(p, Z_REAR), zf = z_at(p, Z_FRONT);
     const double *mx[4] = { p->Gx, p->Tx, p->Fx, p->Vx }, *mw[4] = { p->Gw, p->Tw, p->Fw, p->Vw };
-    for (int f = 0; f < 4; f++)
-        for (int r = 0; r < nu; r++) {
-            double *row = p->Off + (size_t)(f * nu + r) * (size_t)p->noff;
+    for (int f = 0; f < OFF_END; f++)
+        for (int r = 0; r < (f == OFF_G ? p->nv : nu); r++) {
+            double *row = p->Off + (size_t)(off_at(p, f) + r) * (size_t)p->noff;
             const double *wrow = mw[f] + (size_t)r * (size_t)nu;
             memcpy(row, mx[f] + (size_t)r * NX, NX * sizeof *row);
             if (f == 0) memcpy(row + z_at(p, Z_F), p->Gf + (size_t)r * (size_t)nf, (size_t)nf * sizeof *row);
@@ -812,12 +832,12 @@ static void plan_defects(Mpc *p)
     const Build *b = p->b;
     memcpy(p->Xl, p->z, NX * sizeof *p->Xl);
     memcpy(p->Xn, p->z, NX * sizeof *p->Xn);
-    lti_plan(p, p->U, p->Xl);
+    lti_plan(p, p->Uf, p->Xl);
     for (int k = 0; k < N; k++)
-        mpc_ltv_step(p->ltv, p->Xn + NX * k, p->U + NMOUNT * k, p->W + NWHEEL * k, p->Xn + NX * (k + 1), NULL);
+        mpc_ltv_step(p->ltv, p->Xn + NX * k, p->Uf + NMOUNT * k, p->W + NWHEEL * k, p->Xn + NX * (k + 1), NULL);
     for (int j = 0; j < N * NX; j++) p->E[j] = p->Xn[NX + j] - p->Xl[NX + j];
     if (p->cfg.fast) packed_apply(&p->ge_pk, p->E, p->gdef, 0);
-    else matvec(p->Ge, nu, N * NX, N * NX, p->E, p->gdef, 0);
+    else matvec(p->Ge, p->nv, N * NX, N * NX, p->E, p->gdef, 0);
     for (int k = 1; k <= N; k++) {
         const double *e = p->E + NX * (k - 1);
         mount_rows(p, b->Ct, e, p->odef + NMOUNT * (k - 1), 0);
@@ -834,16 +854,16 @@ static void plan_defects(Mpc *p)
  * entry and of the travel limit. */
 static void relin_span(Mpc *p)
 {
-    const int nu = p->nu;
+    const int nu = p->nu, nv = p->nv;
     double dg = 0, dt = 0, gmax = 0;
-    for (int r = 0; r < nu; r++) {
+    for (int r = 0; r < nv; r++) {
         dg = fmax(dg, fabs(p->gdef[r] - p->gprev[r]));
-        dt = fmax(dt, fabs(p->odef[r] - p->oprev[r]));
         gmax = fmax(gmax, fabs(p->g[r] + p->gdef[r]));
     }
+    for (int r = 0; r < nu; r++) dt = fmax(dt, fabs(p->odef[r] - p->oprev[r]));
     const double per = (double)p->relin / (double)(p->lin_age > 0 ? p->lin_age : 1);
     p->lin_span = p->have_lin && dg * per <= RELIN_TOL * gmax && dt * per <= RELIN_TOL * p->s_max_mm ? p->relin : 1;
-    memcpy(p->gprev, p->gdef, (size_t)nu * sizeof *p->gprev);
+    memcpy(p->gprev, p->gdef, (size_t)nv * sizeof *p->gprev);
     memcpy(p->oprev, p->odef, (size_t)nu * sizeof *p->oprev);
     p->have_lin = 1;
     p->lin_age = 0;
@@ -921,44 +941,69 @@ static int off_cols(const Mpc *p)
 static int pack_fast(Mpc *p)
 {
     const int nu = p->nu, cols = off_cols(p), zb = z_at(p, Z_REAR), zf = z_at(p, Z_FRONT);
+    const int rows = off_at(p, p->cfg.tire_rows ? OFF_V : OFF_F);
     unsigned char *zero = calloc((size_t)p->noff, 1);
     int rc = -1;
     if (!zero) return -1;
     for (int j = zb; j < zf && !p->cfg.preview; j++) zero[j] = 1;
     for (int j = zf; j < p->noff && !p->cfg.front_preview; j++) zero[j] = 1;
-    if (pack(&p->off_pk, p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, zero)) goto done;
-    if (!p->use_ltv && pack(&p->voff_pk, p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, zero))
+    if (pack(&p->off_pk, p->Off, rows, cols, p->noff, zero)) goto done;
+    if (!p->use_ltv &&
+        pack(&p->voff_pk, p->Off + (size_t)off_at(p, OFF_V) * (size_t)p->noff, nu, cols, p->noff, zero))
         goto done;
-    rc = pack(&p->ge_pk, p->Ge, nu, p->N * NX, p->N * NX, NULL);
+    rc = pack(&p->ge_pk, p->Ge, p->nv, p->N * NX, p->N * NX, NULL);
 done:
     free(zero);
     return rc;
 }
 
+/* The bounds of mount i's move at step k: the exact band (or force
+ * limit) at the first step, the band at the predicted mount velocity over
+ * the rest of the horizon (lin: the linear damper's force now). */
+static void step_bounds(const Mpc *p, const Sensors *s, int i, int k, double lin, double *lo, double *hi)
+{
+    if (p->act.mode != ACT_SEMI_ACTIVE) {
+        double shift = k ? 0 : s->mount_passive[i] - lin;
+        *lo = (-p->act.f_max + shift) * U_SCALE;
+        *hi = (p->act.f_max + shift) * U_SCALE;
+    } else if (k == 0) {
+        *lo = (s->band_lo[i] - lin) * U_SCALE;
+        *hi = (s->band_hi[i] - lin) * U_SCALE;
+    } else if (p->cfg.band_horizon) {
+        band_at(p, i, p->vpred[NMOUNT * k + i], lo, hi);
+    } else {
+        *lo = -INFINITY, *hi = INFINITY;
+    }
+}
+
 static void solve(Mpc *p, const Sensors *s)
 {
-    const int N = p->N, nu = p->nu, n = p->n, semi = p->act.mode == ACT_SEMI_ACTIVE;
+    const int nu = p->nu, nv = p->nv, n = p->n;
     double t_step = now_s();
     for (int j = 0; j < NQ; j++) p->z[j] = s->q[j], p->z[NQ + j] = s->qd[j];
     memcpy(p->z + z_at(p, Z_F), p->xf, (size_t)p->iso.n * sizeof *p->z);
     road_forecast(p, s);
     road_horizon(p);
     /* without preview the preview columns of Off are zero: leave them out */
+    double *tof = p->off + off_at(p, OFF_T), *fof = p->off + off_at(p, OFF_F), *voff = p->off + off_at(p, OFF_V);
     if (p->cfg.fast) {
         /* the free mount velocities serve the LTI model only */
         packed_apply(&p->off_pk, p->z, p->off, 0);
-        if (!p->use_ltv) packed_apply(&p->voff_pk, p->z, p->off + 3 * nu, 0);
+        if (!p->use_ltv) packed_apply(&p->voff_pk, p->z, voff, 0);
     } else {
         int cols = off_cols(p);
-        matvec(p->Off, p->cfg.tire_rows ? 3 * nu : 2 * nu, cols, p->noff, p->z, p->off, 0);
-        matvec(p->Off + (size_t)(3 * nu) * (size_t)p->noff, nu, cols, p->noff, p->z, p->off + 3 * nu, 0);
+        matvec(p->Off, off_at(p, p->cfg.tire_rows ? OFF_V : OFF_F), cols, p->noff, p->z, p->off, 0);
+        matvec(p->Off + (size_t)off_at(p, OFF_V) * (size_t)p->noff, nu, cols, p->noff, p->z, voff, 0);
     }
-    double *tof = p->off + nu, *fof = p->off + 2 * nu;
-    const double *voff = p->off + 3 * nu;
-    memcpy(p->g, p->off, (size_t)nu * sizeof *p->g);
-    for (int i = 0; i < NSLACK; i++) p->g[nu + i] = i < NMOUNT ? p->cfg.rho_travel : p->cfg.rho_tire;
-    /* the last plan, moved on by a step, is where this one starts from */
-    if (p->have_plan && p->shift) memmove(p->U, p->U + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->U);
+    memcpy(p->g, p->off, (size_t)nv * sizeof *p->g);
+    for (int i = 0; i < NSLACK; i++) p->g[nv + i] = i < NMOUNT ? p->cfg.rho_travel : p->cfg.rho_tire;
+    /* the last plan, moved on by a step, is where this one starts from:
+     * each move from its block's first step */
+    if (p->have_plan && p->shift) {
+        memmove(p->Uf, p->Uf + NMOUNT, (size_t)(nu - NMOUNT) * sizeof *p->Uf);
+        for (int j = 0; j < p->bl.M; j++)
+            memcpy(p->U + NMOUNT * j, p->Uf + NMOUNT * p->bl.start[j], NMOUNT * sizeof *p->U);
+    }
     if (p->use_ltv) {
         /* within a model step the re-solves may share one linearisation:
          * its defects, and the band's predicted velocities */
@@ -967,12 +1012,13 @@ static void solve(Mpc *p, const Sensors *s)
             relin_span(p);
             p->lins++;
         }
-        for (int r = 0; r < nu; r++) p->g[r] += p->gdef[r], tof[r] += p->odef[r];
+        for (int r = 0; r < nv; r++) p->g[r] += p->gdef[r];
+        for (int r = 0; r < nu; r++) tof[r] += p->odef[r];
         for (int r = 0; r < nu && p->cfg.tire_rows; r++) fof[r] += p->odef[nu + r];
     } else {
         /* predicted mount velocities: free response plus the last plan */
         memcpy(p->vpred, voff, (size_t)nu * sizeof *p->vpred);
-        if (p->have_plan) matvec(p->Vu, nu, nu, nu, p->U, p->vpred, 1);
+        if (p->have_plan) matvec(p->Vu, nu, nu, nu, p->Uf, p->vpred, 1);
     }
     /* travel and tire rows: only their offsets move */
     for (int r = 0; r < nu; r++) {
@@ -980,22 +1026,18 @@ static void solve(Mpc *p, const Sensors *s)
         if (p->cfg.tire_rows)
             p->lo[nu + r] = -p->f_static_kn[r % NMOUNT] - fof[r], p->hi[nu + r] = p->f_static_kn[r % NMOUNT] - fof[r];
     }
-    /* bounds: the exact band (or force limit) at the first step, the band
-     * at the predicted mount velocity over the rest of the horizon */
-    for (int j = 0; j < n; j++) p->lb[j] = j < nu ? -INFINITY : 0, p->ub[j] = INFINITY;
+    /* a move's bounds hold at every step of its block */
+    for (int j = nv; j < n; j++) p->lb[j] = 0, p->ub[j] = INFINITY;
     for (int i = 0; i < NMOUNT; i++) {
         double lin = p->c_lin[i] * s->mount_vel[i];
-        if (semi) {
-            p->lb[i] = (s->band_lo[i] - lin) * U_SCALE;
-            p->ub[i] = (s->band_hi[i] - lin) * U_SCALE;
-            for (int k = 1; k < N && p->cfg.band_horizon; k++)
-                band_at(p, i, p->vpred[NMOUNT * k + i], &p->lb[NMOUNT * k + i], &p->ub[NMOUNT * k + i]);
-        } else {
-            for (int k = 0; k < N; k++) {
-                double shift = k ? 0 : s->mount_passive[i] - lin;
-                p->lb[NMOUNT * k + i] = (-p->act.f_max + shift) * U_SCALE;
-                p->ub[NMOUNT * k + i] = (p->act.f_max + shift) * U_SCALE;
+        for (int j = 0; j < p->bl.M; j++) {
+            double lo = -INFINITY, hi = INFINITY;
+            for (int k = p->bl.start[j]; k < p->bl.start[j + 1]; k++) {
+                double l, h;
+                step_bounds(p, s, i, k, lin, &l, &h);
+                lo = fmax(lo, l), hi = fmin(hi, h);
             }
+            p->lb[NMOUNT * j + i] = lo, p->ub[NMOUNT * j + i] = hi;
         }
     }
     QpInfo info;
@@ -1010,6 +1052,7 @@ static void solve(Mpc *p, const Sensors *s)
          * first step: a safe command, if not the optimal one */
         for (int i = 0; i < NMOUNT; i++) p->u_model[i] = p->U[i] / U_SCALE;
         if (st == QP_OK && p->cfg.edge_request) edge_request(p);
+        mpc_blocks_expand(&p->bl, NMOUNT, p->U, p->Uf);
         p->have_plan = 1;
         p->capped += st == QP_MAX_ITER;
     } else {
@@ -1018,6 +1061,7 @@ static void solve(Mpc *p, const Sensors *s)
         for (int i = 0; i < NMOUNT; i++) p->u_model[i] = s->mount_passive[i] - p->c_lin[i] * s->mount_vel[i];
         p->have_plan = p->have_lin = 0;
         memset(p->U, 0, (size_t)n * sizeof *p->U);
+        memset(p->Uf, 0, (size_t)nu * sizeof *p->Uf);
     }
 }
 
@@ -1072,6 +1116,7 @@ static void mpc_reset(Ctrl *c)
     memset(p->u_model, 0, sizeof p->u_model);
     memset(p->xf, 0, sizeof p->xf);
     memset(p->U, 0, (size_t)p->n * sizeof *p->U);   /* the LTV plan starts passive */
+    memset(p->Uf, 0, (size_t)p->nu * sizeof *p->Uf);
 }
 
 static void mpc_free(Ctrl *c)
@@ -1082,7 +1127,8 @@ static void mpc_free(Ctrl *c)
     free(p->H), free(p->Gx), free(p->Gw), free(p->Vx), free(p->Vu), free(p->Vw);
     free(p->Tx), free(p->Tw), free(p->Fx), free(p->Fw), free(p->Off), free(p->z), free(p->off);
     free(p->A), free(p->lo), free(p->hi), free(p->lb), free(p->ub), free(p->g), free(p->U), free(p->zmul);
-    free(p->vpred), free(p->times), free(p->step_times);
+    free(p->vpred), free(p->times), free(p->step_times), free(p->Uf);
+    mpc_blocks_free(&p->bl);
     if (p->b) free(p->b->Sx), free(p->b->Su), free(p->b->Sw), free(p->b->P);
     free(p->Gf);
     free(p->b), free(p->ltv), free(p->Ge), free(p->W), free(p->Xl), free(p->Xn), free(p->E);
@@ -1109,6 +1155,7 @@ static void mpc_emit(Ctrl *c, Emit *e)
     mpc_stats(c, &st);
     e->open(e, "qp", 0);
     e->num(e, "horizon", p->cfg.horizon);
+    e->num(e, "moves", p->bl.M);
     e->num(e, "ts", p->cfg.ts);
     e->num(e, "solves", (double)st.solves);
     e->num(e, "fallbacks", (double)st.fallbacks);
@@ -1145,6 +1192,15 @@ static void percentiles(float *tmp, const float *t, long n, double *median, doub
     qsort(tmp, (size_t)n, sizeof *tmp, cmp_float);
     *median = 1e6 * tmp[n / 2];
     *p99 = 1e6 * tmp[n * 99 / 100];
+}
+
+int mpc_plan(const Ctrl *c, double *u, int n)
+{
+    if (!c || c->ops != &mpc_ops) return -1;
+    const Mpc *p = c->state;
+    if (n < p->nu) return -1;
+    for (int j = 0; j < p->nu; j++) u[j] = p->Uf[j] / U_SCALE;
+    return p->N;
 }
 
 int mpc_stats(const Ctrl *c, MpcStats *st)
@@ -1226,7 +1282,13 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     const int nf = p->iso.n;
-    const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, n = p->n = nu + NSLACK;
+    if (c->moves > c->horizon) {
+        snprintf(err, errlen, "mpc.moves: %d moves over a horizon of %d steps; give at most mpc.horizon, or 0 "
+                 "for one a step", c->moves, c->horizon);
+        goto fail;
+    }
+    if (mpc_blocks_init(&p->bl, c->horizon, c->moves)) goto oom;
+    const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, nv = p->nv = NMOUNT * p->bl.M, n = p->n = nv + NSLACK;
     p->m = c->tire_rows ? 2 * nu : nu;
     for (int i = 0; i < NMOUNT; i++) {
         const Damper *d = &m->damper[E_MOUNT + i];
@@ -1259,16 +1321,16 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
                  "(mpc.q_acc, mpc.q_vel, mpc.q_iso, mpc.q_travel, mpc.r); change them or set mpc.terminal = false");
         goto fail;
     }
-    if (ALLOC(p->H, n * n) || ALLOC(p->Gx, nu * NX) || ALLOC(p->Gw, nu * nu) || ALLOC(p->Vx, nu * NX) ||
+    if (ALLOC(p->H, n * n) || ALLOC(p->Gx, nv * NX) || ALLOC(p->Gw, nv * nu) || ALLOC(p->Vx, nu * NX) ||
         ALLOC(p->Vu, nu * nu) || ALLOC(p->Vw, nu * nu) || ALLOC(p->Tx, nu * NX) || ALLOC(p->Tw, nu * nu) ||
         ALLOC(p->Fx, nu * NX) || ALLOC(p->Fw, nu * nu) || ALLOC(p->A, p->m * n) || ALLOC(p->lo, p->m) ||
         ALLOC(p->hi, p->m) || ALLOC(p->lb, n) || ALLOC(p->ub, n) || ALLOC(p->g, n) || ALLOC(p->U, n) || ALLOC(p->zmul, n) ||
-        ALLOC(p->Off, 4 * nu * z_at(p, Z_END)) || ALLOC(p->z, z_at(p, Z_END)) ||
-        ALLOC(p->Gf, nu * nf + 1) ||
-        ALLOC(p->off, 4 * nu) || ALLOC(p->vpred, nu) ||
-        ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nu * N * NX) ||
+        ALLOC(p->Uf, nu) || ALLOC(p->Off, off_at(p, OFF_END) * z_at(p, Z_END)) || ALLOC(p->z, z_at(p, Z_END)) ||
+        ALLOC(p->Gf, nv * nf + 1) ||
+        ALLOC(p->off, off_at(p, OFF_END)) || ALLOC(p->vpred, nu) ||
+        ALLOC(p->times, MAX_TIMES) || ALLOC(p->step_times, MAX_TIMES) || ALLOC(p->Ge, nv * N * NX) ||
         ALLOC(p->W, NWHEEL * N) || ALLOC(p->Xl, NX * (N + 1)) || ALLOC(p->Xn, NX * (N + 1)) ||
-        ALLOC(p->E, NX * N) || ALLOC(p->gdef, nu) || ALLOC(p->odef, 2 * nu) || ALLOC(p->gprev, nu) ||
+        ALLOC(p->E, NX * N) || ALLOC(p->gdef, nv) || ALLOC(p->odef, 2 * nu) || ALLOC(p->gprev, nv) ||
         ALLOC(p->oprev, nu) || ALLOC(p->pe.x, (N + 1) * NX) || ALLOC(p->pe.w, (N + 1) * N * NWHEEL) ||
         ALLOC(p->pe.road, (N + 1) * NWHEEL) || ALLOC(p->pe.u, (N + 1) * NMOUNT) || ALLOC(p->pe.acc, (N + 1) * NY) ||
         ALLOC(p->ltv, 1) || !(p->qp = qp_new(n, p->m)))

@@ -45,6 +45,7 @@
 
 typedef struct MpcCfg {
     int horizon;            /* N steps */
+    int moves;              /* free moves per mount over the horizon (mpc_block.h); 0: one a step */
     double ts;              /* sample time of the prediction model [s] */
     double resolve;         /* re-solve period [s], a multiple of dt; 0 = ts */
     double q_acc[3];        /* weights on cab heave, pitch, roll acceleration */
@@ -111,6 +112,12 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
  * u = -K [q; qd] (N per m, rad, m/s, rad/s, deviations from equilibrium),
  * u on top of the linear damper c v.  Returns 0, or -1 with a message. */
 int mpc_lqr_gain(const MpcCfg *c, const Model *m, double K[NMOUNT][NX], char *err, size_t errlen);
+
+/* The forces the last solve planned for steps 0..N-1 of its horizon, in N
+ * on top of the linear damper, mount after mount a step (n >= N NMOUNT
+ * entries): what tests check the QP's optimum against.  Returns N, or -1
+ * if c is not an MPC controller or n is too small. */
+int mpc_plan(const Ctrl *c, double *u, int n);
 
 /* Solve statistics so far; -1 if c is not an MPC controller. */
 int mpc_stats(const Ctrl *c, MpcStats *st);
