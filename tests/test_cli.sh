@@ -169,7 +169,7 @@ grep -q -- "-0%" "$tmp/out" && fail "a table shows -0%"
 grep "^roll  rms" "$tmp/out" | grep -q '\*' && fail "a best is marked on the bump's roll, which does not move"
 "$cablab" run scenarios/paper_class_a.lua --set duration=2 --set road.gq_n0=1e-4 --json >"$tmp/json" 2>/dev/null
 if command -v python3 >/dev/null; then
-    python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["scenario"]; assert s["road"]["class"]=="B" and s["overrides"]==["duration=2","road.gq_n0=1e-4"] and s["settings"]["mpc"]["horizon"]==15' "$tmp/json" ||
+    python3 -c 'import json,sys; s=json.load(open(sys.argv[1]))["scenario"]; assert s["road"]["class"]=="B" and s["overrides"]==["duration=2","road.gq_n0=1e-4"] and s["settings"]["mpc"]["horizon"]==30 and s["settings"]["mpc"]["moves"]==12' "$tmp/json" ||
         fail "run --json does not record the class, the overrides and the settings"
 fi
 echo "ok  0  headers and tables say what ran"
@@ -219,7 +219,7 @@ expect 2 "not strictly convex (raise mpc.r)" -- \
     run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9 --set mpc.q_vel=0,0,0 \
     --set mpc.q_iso=0,0,0 --set mpc.terminal=false
 # More moves than the horizon has steps is refused by name.
-expect 2 "mpc.moves: 40 moves over a horizon of 15 steps" -- \
+expect 2 "mpc.moves: 40 moves over a horizon of 30 steps" -- \
     run scenarios/paper_class_a.lua --set mpc.moves=40 --set duration=2
 scenario lqr 'return cablab.lqr(nil, { q_acc = { 1e9, 1, 1 }, r = 1e-9 })'
 expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- run "$tmp/lqr.lua"

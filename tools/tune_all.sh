@@ -8,8 +8,11 @@
 # better of clipped skyhook and LQR on each axis, and with --iso also
 # against passive's ISO 2631 weighted heave, pitch and roll, so J < 1 beats
 # both rivals on every axis without giving up the ride as weighted.
-# The mpc also tunes its ISO weights q_iso (from the gains file's values), and
-# gets 300 simulations: ten weights take more than the PID's two.
+# The mpc also tunes its ISO weights q_iso (from the gains file's values).
+# Its rounds differ by road: on class A, 200 simulations each on four 10 s
+# roads (seeds 1-4: gains that hold over roads, not one road's); on the bump
+# (one road whatever the seed) 200 of 5 s; on class B 300 of 15 s, its
+# round before the long horizon (docs/controllers.md, "Reached, and not").
 # CONTROLLERS="mpc" redoes one controller only; EVALS sets the simulations each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,12 +25,17 @@ for case in class_a class_b bump; do
   for ctrl in $controllers; do
     against=(--reference passive --iso)
     n=${evals:-80}
+    rounds=(--set duration=$dur)
     if [ "$ctrl" = mpc ]; then
       against=(--reference plugins/skyhook.lua,plugins/lqr.lua --iso
                --param mpc.q_acc --param mpc.q_vel --param mpc.r --param mpc.q_iso)
-      n=${evals:-300}
+      case $case in
+        class_a) n=${evals:-200} rounds=(--seeds 4 --set duration=10) ;;
+        bump) n=${evals:-200} ;;
+        *) n=${evals:-300} ;;
+      esac
     fi
     "$cablab" tune "$scenario" --controller "$ctrl" --objective max "${against[@]}" --evaluations "$n" \
-      --set duration=$dur --out "scenarios/gains/${case}_${ctrl}.lua"
+      "${rounds[@]}" --out "scenarios/gains/${case}_${ctrl}.lua"
   done
 done

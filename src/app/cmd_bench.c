@@ -15,11 +15,12 @@
  *   MPC QP                   median, 99th percentile and max warm solve
  *                            time (wall time), iterations, from an MPC run
  *   MPC step by horizon      median and 99th percentile of a whole MPC
- *                            sample and of its QP, N = 10, 20, 40, 80
+ *                            sample and of its QP, N = 10, 20, 40, 80, a
+ *                            move a step
  *   MPC old path             the step median and mean as shipped against the
  *                            old path (mpc.fast=false, every re-solve
- *                            linearised), in the same run, and the fast
- *                            loops alone
+ *                            linearised, a move a step), in the same run,
+ *                            and the fast loops alone
  *   four controllers, 60 s   passive, pid, fuzzy_pid, mpc in lockstep
  *   isolation                a Lua skyhook alone and the whole scenario,
  *                            untrusted in a contained process (contain.h)
@@ -76,12 +77,12 @@ static const char usage[] =
     "factor of each controller of the scenario (default scenarios/paper_class_a.lua),\n"
     "the MPC's QP solve time (median, 99th percentile and max of the warm-started\n"
     "solves, wall time) and iterations, the time of a whole MPC sample and of\n"
-    "its QP at horizons 10, 20, 40 and 80, the sample as shipped against the\n"
-    "MPC's old path (mpc.fast=false mpc.relinearise=1) and their ratio, a 60 s run of\n"
-    "passive, pid, fuzzy_pid and mpc together, the cost of running scripts\n"
-    "contained (the Lua skyhook alone, then the whole scenario, in a sandboxed\n"
-    "process against --trust in this one), and the peak resident memory, each\n"
-    "against its target.\n"
+    "its QP at horizons 10, 20, 40 and 80 (a move a step), the sample as shipped\n"
+    "against the MPC's old path (mpc.fast=false mpc.relinearise=1 mpc.moves=0) and\n"
+    "their ratio, a 60 s run of passive, pid, fuzzy_pid and mpc together, the\n"
+    "cost of running scripts contained (the Lua skyhook alone, then the whole\n"
+    "scenario, in a sandboxed process against --trust in this one), and the peak\n"
+    "resident memory, each against its target.\n"
     "\n"
     "  --json          one JSON document: {\"qp\": {\"median_us\", \"max_us\",\n"
     "                  \"iterations_mean\", ...}, \"controllers\": [{\"controller\",\n"
@@ -259,16 +260,18 @@ static int fast_path(Run *r, const MpcCfg *mpc, FastPath *fp, char *err, size_t 
 {
     const char *only_mpc[] = { "mpc" };
     double med[FP_N][FAST_ROUNDS], mean[FP_N][FAST_ROUNDS], qp[2][FAST_ROUNDS], ratio[2][FAST_ROUNDS], wall;
-    char shipped[2][48];
+    char shipped[3][48];
     snprintf(shipped[0], sizeof shipped[0], "mpc.fast=%s", mpc->fast ? "true" : "false");
     snprintf(shipped[1], sizeof shipped[1], "mpc.relinearise=%d", mpc->relinearise);
-    const char *sets[FP_N][2] = { { "mpc.fast=false", "mpc.relinearise=1" },
-                                  { "mpc.fast=true", "mpc.relinearise=1" },
-                                  { shipped[0], shipped[1] } };
+    snprintf(shipped[2], sizeof shipped[2], "mpc.moves=%d", mpc->moves);
+    /* the old path: the plain loops, every re-solve linearised, a move a step */
+    const char *sets[FP_N][3] = { { "mpc.fast=false", "mpc.relinearise=1", "mpc.moves=0" },
+                                  { "mpc.fast=true", "mpc.relinearise=1", "mpc.moves=0" },
+                                  { shipped[0], shipped[1], shipped[2] } };
     for (int k = 0; k < FP_N * FAST_ROUNDS; k++) {
         int v = k % FP_N, round = k / FP_N, rc;
         MpcStats st;
-        for (int i = 0; i < 2; i++)
+        for (int i = 0; i < 3; i++)
             if (scenario_set_text(run_scenario(r), sets[v][i], err, errlen)) return EXIT_INPUT;
         if ((rc = timed_run(r, only_mpc, 1, SWEEP_RUN_S, &wall, err, errlen))) return rc;
         mpc_stats(sim_lane(run_sim(r), 0)->ctrl, &st);
@@ -437,14 +440,16 @@ int cmd_bench(int argc, char **argv)
         res[nres].rtf = BENCH_RUN_S / wall;
         res[nres++].step_us = mr.step_us_mean;
     }
-    /* how a sample's cost grows with the horizon, the MPC alone; the
-     * scenario's other settings (ts, preview, gains) stay */
+    /* how a sample's cost grows with the horizon, the MPC alone with a
+     * move a step; the scenario's other settings (ts, preview, gains) stay */
     const char *only_mpc[] = { "mpc" };
     for (int k = 0; k <= NSWEEP && mpc; k++) {
-        /* the last pass puts the scenario's own horizon back */
-        char set[64];
+        /* the last pass puts the scenario's own horizon and moves back */
+        char set[64], moves[64];
         snprintf(set, sizeof set, "mpc.horizon=%d", k < NSWEEP ? sweep_horizons[k] : mpc->horizon);
-        if (scenario_set_text(run_scenario(run), set, err, sizeof err)) {
+        snprintf(moves, sizeof moves, "mpc.moves=%d", k < NSWEEP ? 0 : mpc->moves);
+        if (scenario_set_text(run_scenario(run), set, err, sizeof err) ||
+            scenario_set_text(run_scenario(run), moves, err, sizeof err)) {
             rc = EXIT_INPUT;
             goto fail;
         }
@@ -562,10 +567,10 @@ int cmd_bench(int argc, char **argv)
                mp.step_ns, mp.old_step_ns, mp.ratio, mp.repeat_ns, 100 * mp.share, mp.predicted);
         for (int i = 0; i < nres; i++)
             printf("%-24s x%-8.1f real time, %.2f us per step\n", res[i].name, res[i].rtf, res[i].step_us);
-        printf("MPC QP (N = %d, %d vars)  median %.1f us (target < %.0f), 99th percentile %.1f us (target < %.0f),\n"
+        printf("MPC QP (N = %d, %d vars) median %.1f us (target < %.0f), 99th percentile %.1f us (target < %.0f),\n"
                "                         max %.1f us (target < %.0f), %.1f iterations, %ld solves,\n"
                "                         %ld capped, %ld fallbacks, cold start %.0f us\n",
-               mpc->horizon, 4 * mpc->horizon + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99, TARGET_QP_P99_US,
+               mpc->horizon, 4 * (mpc->moves ? mpc->moves : mpc->horizon) + 8, qp.us_median, TARGET_QP_MEDIAN_US, qp.us_p99, TARGET_QP_P99_US,
                qp.us_max, TARGET_QP_MAX_US, qp.iterations_mean, qp.solves, qp.capped, qp.fallbacks, qp.cold_us_max);
         printf("MPC step (whole sample)  median %.1f us (target < %.0f at N = 20), 99th percentile %.1f us\n",
                qp.step_us_median, TARGET_STEP_MEDIAN_US, qp.step_us_p99);
@@ -575,7 +580,8 @@ int cmd_bench(int argc, char **argv)
                    sweep[k].us_p99);
         if (mpc)
             printf("MPC speed-up, N = %-3d   step median %.1f us shipped against %.1f us on the old path (mpc.fast=false,\n"
-                   "                         mpc.relinearise=1): x%.2f (target >= %.0f); the fast loops alone %.1f us;\n"
+                   "                         mpc.relinearise=1, mpc.moves=0): x%.2f (target >= %.0f); the fast loops\n"
+                   "                         alone %.1f us;\n"
                    "                         step mean %.1f us against %.1f us: x%.2f; QP median %.1f us against %.1f us,\n"
                    "                         QP p99 %.1f us (target < %.0f)\n",
                    mpc->horizon, fp.step_us, fp.old_step_us, fp.ratio, TARGET_FAST_RATIO, fp.loops_step_us,
