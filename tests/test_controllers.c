@@ -188,7 +188,7 @@ static void check_front_preview(void)
  * laws on every axis that moves.  On the bump of the default truck it is
  * not below them (docs/controllers.md): the comparison is printed, not
  * held.  With a 6 m road look-ahead it is 5 % below them on every axis
- * (8-10 % on this road, 6-9 % over 20 roads). */
+ * (8-10 % on this road, 5.5-9 % over 20 roads). */
 static void check_best(const char *path, int beat, double margin)
 {
     static const char *const names[4] = { "passive", "mpc", "skyhook", "lqr" };

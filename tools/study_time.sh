@@ -8,8 +8,9 @@
 # (docs/batch.md).
 #   tools/study_time.sh                 the study as shipped
 #   FAST=false tools/study_time.sh      the MPC's old path: its old loops, every
-#                                       re-solve linearised (mpc.fast=false
-#                                       mpc.relinearise=1)
+#                                       re-solve linearised, a move a step
+#                                       (mpc.fast=false mpc.relinearise=1
+#                                       mpc.moves=0)
 #   SEEDS=10 tools/study_time.sh        a tenth of it
 #   CABLAB=build/src/app/cablab-copy tools/study_time.sh
 #                                       a copy of the program, so that a rebuild
@@ -22,9 +23,10 @@ seeds=${SEEDS:-100}
 jobs=${JOBS:-2}
 fast=${FAST:-true}
 # the old path is today's fast path's reference: the plain loops, a
-# linearisation of the plan every re-solve; otherwise the scenarios' own
+# linearisation of the plan every re-solve, a move a step; otherwise the
+# scenarios' own
 mpc=()
-[ "$fast" = false ] && mpc=(--set mpc.fast=false --set mpc.relinearise=1)
+[ "$fast" = false ] && mpc=(--set mpc.fast=false --set mpc.relinearise=1 --set mpc.moves=0)
 [ -x "$cablab" ] || { echo "study_time.sh: build first (ninja -C build)" >&2; exit 2; }
 echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), $(nproc) cores"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
