@@ -218,9 +218,6 @@ expect 2 "(mpc.q_acc, mpc.q_vel, mpc.q_iso, mpc.q_travel, mpc.r)" -- \
 expect 2 "not strictly convex (raise mpc.r)" -- \
     run scenarios/paper_class_a.lua --set mpc.q_acc=1e9,1,1 --set mpc.r=1e-9 --set mpc.q_vel=0,0,0 \
     --set mpc.q_iso=0,0,0 --set mpc.terminal=false
-# More moves than the horizon has steps is refused by name.
-expect 2 "mpc.moves: 40 moves over a horizon of 30 steps" -- \
-    run scenarios/paper_class_a.lua --set mpc.moves=40 --set duration=2
 scenario lqr 'return cablab.lqr(nil, { q_acc = { 1e9, 1, 1 }, r = 1e-9 })'
 expect 2 "lqr.lua:1: lqr: the Riccati equation has no stabilising solution" -- run "$tmp/lqr.lua"
 

@@ -486,19 +486,19 @@ static void test_fast_path(void)
 /* The blocks of every horizon up to 100 in every number of moves: the
  * first block one step (the applied move sees its step's exact band), none
  * empty, lengths never shrinking, the horizon covered; a move a step when
- * moves is 0 or N.  Folding the spread moves gives each move times its
+ * moves is 0, N or more.  Folding the spread moves gives each move times its
  * block's length (T' T = diag of the lengths). */
 static void test_blocks(void)
 {
     long bad = 0, cases = 0;
     for (int N = 1; N <= 100; N++)
-        for (int M = 0; M <= N; M++, cases++) {
+        for (int M = 0; M <= N + 2; M++, cases++) {
             MpcBlocks bl;
             if (mpc_blocks_init(&bl, N, M)) {
                 bad++;
                 continue;
             }
-            int ok = bl.M == (M ? M : N) && bl.start[0] == 0 && bl.start[bl.M] == N;
+            int ok = bl.M == (M && M < N ? M : N) && bl.start[0] == 0 && bl.start[bl.M] == N;
             for (int j = 0; j < bl.M; j++) {
                 int len = bl.start[j + 1] - bl.start[j];
                 ok &= len >= 1 && (j == 0 ? bl.M == 1 || len == 1 : len >= bl.start[j] - bl.start[j - 1]);
@@ -749,8 +749,8 @@ static void test_blocked_band(const Model *m)
     lq_free(&lq);
 }
 
-/* Move blocking.  With a move a step it is no blocking, to the bit, on
- * both prediction models.  A 0.6 s horizon (30 steps of 20 ms) in 8 moves
+/* Move blocking.  With a move a step (moves = N, or more) it is no
+ * blocking, to the bit, on both prediction models.  A 0.6 s horizon (30 steps of 20 ms) in 8 moves
  * per mount asks, on the states the same horizon with a move a step
  * drives, for nearly its first moves, and far nearer than the same
  * horizon in one move (the blocks' maps folded wrongly, or the wrong
@@ -763,7 +763,8 @@ static void test_blocking(void)
     b.moves = c.horizon;
     same_forces(&c, &b, "a move a step against no blocking, ltv");
     c.model = b.model = MPC_MODEL_LTI, c.preview = b.preview = 0, c.tire_rows = b.tire_rows = 1;
-    same_forces(&c, &b, "a move a step against no blocking, lti, tire rows");
+    b.moves = c.horizon + 5;   /* more moves than steps: a move a step */
+    same_forces(&c, &b, "more moves than steps against no blocking, lti, tire rows");
     paper_cfg(&c);
     c.horizon = 30, c.ts = 0.02;
     Shadow few, one;

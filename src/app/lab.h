@@ -26,7 +26,7 @@
 typedef enum { LAB_SETS_NONE, LAB_SETS_ALL, LAB_SETS_VEHICLE } LabSets;
 
 #define LAB_STEP_MAX_ARGS 24   /* lab 6's tune steps: 22 words and the NULL */
-#define LAB_MAX_STEPS 9
+#define LAB_MAX_STEPS 10       /* lab 6: nine questions and its figure */
 
 /* What one step printed, and its --json document when its command has one. */
 typedef struct LabRun {

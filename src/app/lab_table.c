@@ -23,6 +23,7 @@
 #include "linear.h"
 #include "model.h"
 #include "mpc.h"
+#include "mpc_block.h"
 #include "pid.h"
 #include "sim.h"
 
@@ -913,6 +914,31 @@ static void key_horizon(const LabKey *k)
     key_mpc_change(k, why);
 }
 
+/* 6.9: a long horizon in few moves: the reach of its steps against the
+ * size of its QP, whose variables are the moves (4 a move and 8 slacks). */
+static void key_moves(const LabKey *k)
+{
+    const MpcCfg *m = scenario_ctrl_cfg_const(&k->run->scn, "mpc"),
+                 *b = scenario_ctrl_cfg_const(&k->base->scn, "mpc");
+    Mode modes[NQ];
+    double f = scn_modes(k->run, modes) ? NAN : mode_hz(modes, "cab heave");
+    MpcBlocks bl;
+    int last = 0, moves = m->moves ? m->moves : m->horizon;
+    if (mpc_blocks_init(&bl, m->horizon, m->moves) == 0) {
+        last = bl.start[bl.M] - bl.start[bl.M - 1];
+        mpc_blocks_free(&bl);
+    }
+    char why[640];
+    snprintf(why, sizeof why, "%d steps of %.0f ms see %.0f ms ahead, %.2f of the cab heave period (%.2f Hz), "
+             "but the QP chooses %d moves a mount, held over blocks of 1 to %d steps: %d variables against "
+             "%d for the %d steps of the baseline (a move a step over %d steps would be %d; its time grows "
+             "faster than the variables squared, `cablab bench`'s N = 80).  The cost still sees every step, so "
+             "the reach is kept; what the blocks give up is freedom late in the plan, which is planned again "
+             "before it is applied.", m->horizon, 1e3 * m->ts, 1e3 * m->horizon * m->ts, m->horizon * m->ts * f,
+             f, moves, last, 4 * moves + 8, 4 * b->horizon + 8, b->horizon, m->horizon, 4 * m->horizon + 8);
+    key_mpc_change(k, why);
+}
+
 /* The share of intervals of length h in which a velocity oscillating at f
  * Hz changes sign: it does so 2 f times a second. */
 static double reversals(double f, double h) { return fmin(1, 2 * f * h); }
@@ -1170,6 +1196,8 @@ const Lab lab_table[] = {
         { "6.7 tuned for roll alone", { TRADE_STEP("roll") }, LAB_SETS_ALL, 6, key_tune_trade, 0 },
         { "6.8 the first move asked for as it is", { "run", "@S", "--set", "mpc.edge_request=false" },
           LAB_SETS_ALL, 1, key_mpc_setting, 0 },
+        { "6.9 four times the horizon in 10 moves",
+          { "run", "@S", "--set", "mpc.horizon=80", "--set", "mpc.moves=10" }, LAB_SETS_ALL, 1, key_moves, 0 },
         { "figure: time traces and RMS bars", { "run", "@S", "--plot", "@P" }, LAB_SETS_ALL, 0, NULL, 0 },
     } },
     { "your own controller in Lua", "docs/labs/lab7.md", "scenarios/labs/lab7_own.lua", {

@@ -193,7 +193,7 @@ static const char *const model_names[] = { "lti", "ltv", NULL };
 const Field mpc_fields[] = {
     { "horizon", FIELD_INT, offsetof(MpcCfg, horizon), 1, 1, 100, NULL, "steps", "prediction horizon N" },
     { "moves", FIELD_INT, offsetof(MpcCfg, moves), 1, 0, 100, NULL, "",
-      "free moves per mount over the horizon, at most horizon (move blocking; 0: one a step)" },
+      "most free moves per mount over the horizon (move blocking); 0, or horizon and more: one a step" },
     NUM("ts", ts, 1e-4, 0.1, "s", "sample time of the prediction model"),
     NUM("resolve", resolve, 0, 0.1, "s", "re-solve period, a multiple of dt; 0 = ts"),
     VEC("q_acc", q_acc, "weights on cab heave, pitch, roll acceleration"),
@@ -1282,11 +1282,6 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
         goto fail;
     }
     const int nf = p->iso.n;
-    if (c->moves > c->horizon) {
-        snprintf(err, errlen, "mpc.moves: %d moves over a horizon of %d steps; give at most mpc.horizon, or 0 "
-                 "for one a step", c->moves, c->horizon);
-        goto fail;
-    }
     if (mpc_blocks_init(&p->bl, c->horizon, c->moves)) goto oom;
     const int N = p->N = c->horizon, nu = p->nu = NMOUNT * N, nv = p->nv = NMOUNT * p->bl.M, n = p->n = nv + NSLACK;
     p->m = c->tire_rows ? 2 * nu : nu;

@@ -45,7 +45,8 @@
 
 typedef struct MpcCfg {
     int horizon;            /* N steps */
-    int moves;              /* free moves per mount over the horizon (mpc_block.h); 0: one a step */
+    int moves;              /* most free moves per mount over the horizon (mpc_block.h); 0, or horizon
+                             * and more: one a step */
     double ts;              /* sample time of the prediction model [s] */
     double resolve;         /* re-solve period [s], a multiple of dt; 0 = ts */
     double q_acc[3];        /* weights on cab heave, pitch, roll acceleration */

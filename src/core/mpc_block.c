@@ -12,7 +12,7 @@
 
 int mpc_blocks_init(MpcBlocks *bl, int N, int moves)
 {
-    const int M = moves > 0 ? moves : N, K = M - 1, extra = N - M;
+    const int M = moves > 0 && moves < N ? moves : N, K = M - 1, extra = N - M;
     bl->N = N, bl->M = M;
     bl->start = malloc((size_t)(M + 1) * sizeof *bl->start);
     if (!bl->start) return -1;

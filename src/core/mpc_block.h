@@ -24,9 +24,8 @@ typedef struct MpcBlocks {
     int *start;      /* M + 1 entries: block j holds steps start[j] .. start[j + 1] - 1 */
 } MpcBlocks;
 
-/* The blocks of `moves` moves over N steps (moves = 0 or N: every step is
- * its own block).  Returns 0, or -1 out of memory; moves must lie in
- * 0..N. */
+/* The blocks of at most `moves` moves over N steps (moves = 0, or N and
+ * more: every step is its own block).  Returns 0, or -1 out of memory. */
 int mpc_blocks_init(MpcBlocks *bl, int N, int moves);
 void mpc_blocks_free(MpcBlocks *bl);
 
