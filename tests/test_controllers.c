@@ -187,8 +187,9 @@ static void check_front_preview(void)
  * set, at least the fraction margin below the better of the two clipped
  * laws on every axis that moves.  On the bump of the default truck it is
  * not below them (docs/controllers.md): the comparison is printed, not
- * held.  With a 6 m road look-ahead it is 5 % below them on every axis
- * (8-10 % on this road, 5.5-9 % over 20 roads). */
+ * held.  On class A, planning 0.6 s, it is 3 % below them on every axis
+ * (4.1-6.4 % on this road).  With a 6 m road look-ahead it is 5 % below
+ * them on every axis (8-10 % on this road, 5.5-9 % over 20 roads). */
 static void check_best(const char *path, int beat, double margin)
 {
     static const char *const names[4] = { "passive", "mpc", "skyhook", "lqr" };
@@ -214,7 +215,7 @@ static void check_best(const char *path, int beat, double margin)
 int main(void)
 {
     check_front_preview();
-    check_best("scenarios/paper_class_a.lua", 1, 0);
+    check_best("scenarios/paper_class_a.lua", 1, 0.03);
     check_best("scenarios/paper_class_b.lua", 1, 0);
     check_best("scenarios/paper_bump.lua", 0, 0);
     check_best("scenarios/lookahead_class_a.lua", 1, 0.05);
