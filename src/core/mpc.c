@@ -6,6 +6,10 @@
  * loads as affine functions of (x0, U, W), the Hessian and the gradient
  * maps.  A sample then costs a few matrix-vector products and one QP solve.
  *
+ * With move blocking (mpc.moves, mpc_block.h) these are built over every
+ * step's forces and folded onto the moves once, so the QP is that of the
+ * moves while the cost still sees every step.
+ *
  * Units inside the QP are chosen so that its numbers are near one: forces
  * in kN, travel in mm, tire loads in kN.
  *

@@ -2,7 +2,8 @@
  * mpc.h -- model predictive control of the four cab mounts (paper 3.4).
  *
  * Every ts seconds the controller predicts N steps of the linearised truck
- * (zero-order hold), and chooses the mount forces that minimise the cab
+ * (zero-order hold), and chooses the mount forces (a move a step, or held
+ * over blocks of steps: mpc.moves, mpc_block.h) that minimise the cab
  * accelerations and velocities plus an input weight, with the infinite-
  * horizon Riccati cost as terminal weight, subject to the semi-active band
  * at every step of the horizon (exact at the first step; at the later ones
