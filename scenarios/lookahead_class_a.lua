@@ -9,7 +9,7 @@
 -- drive the same truck and road without using it.
 --   cablab run scenarios/lookahead_class_a.lua
 local mpc = require "gains.class_a_mpc_lookahead"
-mpc.horizon, mpc.ts, mpc.moves, mpc.resolve, mpc.relinearise = 30, 0.02, 12, 0.001, 4
+mpc.horizon, mpc.ts, mpc.moves, mpc.resolve = 30, 0.02, 12, 0.001
 mpc.preview, mpc.front_preview = true, true
 
 return cablab.scenario {

@@ -6,10 +6,8 @@
 -- Try it one-sided (a roll input): --set road.side=left
 local mpc = require "gains.bump_mpc"
 -- A 0.6 s horizon, 30 stages of 20 ms in 12 moves a mount (move blocking),
--- re-solved every 1 ms, a linearisation of the plan shared by at most 4
--- re-solves (docs/controllers.md, "Reached, and not").
+-- re-solved every 1 ms (docs/controllers.md, "Reached, and not").
 mpc.horizon, mpc.ts, mpc.moves, mpc.resolve, mpc.preview = 30, 0.02, 12, 0.001, true
-mpc.relinearise = 4
 
 return cablab.scenario {
   name = "Paper: 5 cm bump",

@@ -67,6 +67,13 @@
  * re-solve relinearises; at 0.05 the bump's pitch RMS moved by 0.9 %
  * against relinearising every solve, at 0.1 by 0.3 % (docs/controllers.md). */
 #define RELIN_TOL 0.1
+/* By default a linearisation serves at most this long a span of re-solves,
+ * even where the model step is longer: the rule above was measured on 4 ms
+ * steps, and on 20 ms stages re-solved every 1 ms it let one serve up to
+ * 20, which with the gains first tuned for them moved the pitch RMS by
+ * 0.8 % (class A) against relinearising every re-solve (0.3 % with the
+ * gains shipped).  With 4 ms every paper road stays within 0.4 %. */
+#define RELIN_MAX_S 0.004
 _Static_assert(NWHEEL == 4 && NMOUNT == 4, "the fast stage's inputs are four columns (mpc_gemv4c)");
 
 /* The linear model and its output rows; the stacked predictions Sx, Su, Sw
@@ -217,7 +224,8 @@ const Field mpc_fields[] = {
     { "model", FIELD_ENUM, offsetof(MpcCfg, model), 1, 0, 0, model_names, "",
       "prediction: lti (one linearisation) or ltv (along the last plan, real dampers and tires)" },
     { "relinearise", FIELD_INT, offsetof(MpcCfg, relinearise), 1, 0, 100, NULL, "solves",
-      "re-solves sharing one linearisation of the ltv plan, at most ts/resolve (0: ts/resolve; 1: every one)" },
+      "re-solves sharing one linearisation of the ltv plan, at most ts/resolve (0: ts/resolve, at most 4 ms of "
+      "them; 1: every one)" },
     FLAG("fast", fast, "the same figures, sooner: products four rows at a time, zero columns left out"),
     { 0 }
 };
@@ -1039,7 +1047,8 @@ static void solve(Mpc *p, const Sensors *s)
             for (int k = p->bl.start[j]; k < p->bl.start[j + 1]; k++) {
                 double l, h;
                 step_bounds(p, s, i, k, lin, &l, &h);
-                lo = fmax(lo, l), hi = fmin(hi, h);
+                if (l > lo) lo = l;   /* not fmax: a libm call a step of the horizon */
+                if (h < hi) hi = h;
             }
             p->lb[NMOUNT * j + i] = lo, p->ub[NMOUNT * j + i] = hi;
         }
@@ -1266,9 +1275,9 @@ Ctrl *mpc_new(const MpcCfg *c, const Model *m, const ActuatorCfg *act, double dt
     /* the last plan moves on by one model step per solve only when the two agree */
     p->shift = fabs(period - c->ts) <= 1e-9 * c->ts;
     /* a linearisation serves the re-solves of one model step at most: the
-     * plan's stages do not move between them */
-    const int per_step = (int)lround(c->ts / period);
-    p->relin = c->relinearise ? c->relinearise : per_step;
+     * plan's stages do not move between them; by default RELIN_MAX_S of them */
+    const int per_step = (int)lround(c->ts / period), span = (int)fmax(1, floor(RELIN_MAX_S / period + 1e-9));
+    p->relin = c->relinearise ? c->relinearise : per_step < span ? per_step : span;
     if (p->relin > per_step) {
         snprintf(err, errlen, "mpc.relinearise: %d re-solves span more than one model step (mpc.ts / mpc.resolve "
                  "= %d)", c->relinearise, per_step);

@@ -71,7 +71,8 @@ typedef struct MpcCfg {
     int model;              /* MPC_MODEL_LTI or MPC_MODEL_LTV (mpc_ltv.h) */
     int relinearise;        /* re-solves that share one linearisation of the LTV plan (its
                              * defects and the band's predicted velocities), at most ts / resolve;
-                             * 0: ts / resolve, once a model step; 1: every re-solve (the old path) */
+                             * 0: ts / resolve, once a model step, but at most 4 ms of re-solves
+                             * (RELIN_MAX_S); 1: every re-solve (the old path) */
     int fast;               /* the same arithmetic, reorganised: products four rows at a time,
                              * zero columns left out (the same bits; off: the old loops, which
                              * cablab bench measures against); on by default where the build
