@@ -32,19 +32,19 @@ nval=$(screen | grep '^ heave m/s^2' | grep -Eo '[0-9]+\.[0-9]+' | wc -l)
 check "a heave RMS per controller ($nval of $ncol)" [ "$nval" -eq "$ncol" ]
 check "best value marked" sh -c "screen() { $T capture-pane -p -t tui; }; screen | grep '^ heave' | grep -q '\*'"
 
-t1=$(sim_t); c1=$(screen | sed -n 2,12p); sleep 1
-t2=$(sim_t); c2=$(screen | sed -n 2,12p)
-check "time moves ($t1 -> $t2)" less "$t1" "$t2"
+t1=$(sim_t); c1=$(screen | sed -n 2,12p)
+check "time moves (past $t1 s)" until_t "$t1" 5
+sleep 0.5; c2=$(screen | sed -n 2,12p)
 check "traces change" [ "$c1" != "$c2" ]
 
 keys Space
 check "pause shown" wait_for "PAUSED"
+check "pause stops time" until_true 5 steady
 p1=$(sim_t); sleep 0.7; p2=$(sim_t)
-check "pause stops time ($p1 = $p2)" [ "$p1" = "$p2" ]
+check "and it stays stopped ($p1 = $p2)" [ "$p1" = "$p2" ]
 keys Space
 check "run again" wait_gone "PAUSED"
-sleep 0.3
-check "time moves after pause" less "$p2" "$(sim_t)"
+check "time moves after pause" until_t "$p2" 5
 
 keys +
 check "speed x2" wait_for " x2 "
@@ -73,8 +73,7 @@ check "road class down" wait_for " road $road "
 # when.  Paused, so that no step counts after the restart: every cell is
 # "-" (settling) and the header's time is the one on the status line.
 check "RMS figures again after the settling time (c and C restarted them)" wait_for '^ heave m/s\^2 +[0-9]+\.[0-9]+' 5
-keys Space
-need "paused for the RMS restart" wait_for "PAUSED"
+need "paused for the RMS restart" pause
 tp=$(sim_t)
 keys c
 check "c: the header says the RMS counts from t=$tp s" wait_for "^ RMS from t=[0-9]+\.[0-9] s +1 passive" 3
@@ -134,8 +133,8 @@ keys ?
 check "help closes" wait_gone "cablab keys"
 
 keys r
-sleep 0.2
-check "restart brings time back" less "$(sim_t)" "$b"
+back() { t=$(sim_t); [ -n "$t" ] && less "$t" "$b"; }
+check "restart brings time back (before $b s)" until_true 5 back
 
 keys q
 check "q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]

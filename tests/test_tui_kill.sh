@@ -93,12 +93,19 @@ check "a hanging step: q exits with status 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 
 # A plugin that hangs by the wall clock, not the simulated time, kills
 # the replay too, earlier: it is replayed once per controller, so that
-# ends on the status line, and no further child is started.
-cat > "$TMP/wall.lua" <<LUA
+# ends on the status line, and no further child is started.  The hang
+# must begin while the first child is running the plugin's steps, or it
+# is a hang from the first step (checked above): the deadline is MARGIN
+# whole seconds after the file is written, and the run must be past
+# 0.1 s of simulated time before it.  A machine too loaded for that
+# tries again with twice the margin.
+wall_plugin() {
+    deadline=$(($(date +%s) + $1))
+    cat > "$TMP/wall.lua" <<LUA
 return cablab.controller {
   name = "wall",
   step = function(self, s)
-    if os.time() >= $(($(date +%s) + 2)) then
+    if os.time() >= $deadline then
       local x = ("\\0"):rep(2^24)
       while true do local _ = x < x or x < x or x < x or x < x end
     end
@@ -106,9 +113,17 @@ return cablab.controller {
   end,
 }
 LUA
+}
+before_deadline() { [ "$(date +%s)" -lt "$deadline" ]; }
 scenario_on_a wall_clock.lua passive wall.lua
-start_tui 160 40 wall_clock.lua
-need "wall clock: starts" wait_for "cab roll acceleration" 10
+margin=3 ran=0
+for try in 1 2 3; do
+    wall_plugin "$margin"
+    start_tui 160 40 wall_clock.lua
+    wait_for "cab roll acceleration" 10 && until_t 0.1 "$margin" && before_deadline && { ran=1; break; }
+    margin=$((margin * 2))
+done
+need "wall clock: starts, and runs the plugin before its deadline (margin $margin s)" [ "$ran" = 1 ]
 check "wall clock: replayed once" wait_for "^ replaying to t=[0-9.]+ s with wall passive from there: \./wall\.lua: killed" 20
 check "wall clock: the replay does not respond" wait_for "^ simulation not responding: lane 2 wall, step" 5
 check "wall clock: the replay hangs too, and is killed: the status line names the script" \

@@ -65,8 +65,7 @@ row=$(heave_row)
 t1=$(sim_t)
 check "and further" until_t "$(awk -v t="${t1:-0}" 'BEGIN { print t + 1 }')" 30
 check "the figures move on (was: $row)" [ "$(heave_row)" != "$row" ]
-keys Space
-sleep 0.5
+need "paused" pause
 t=$(sim_t)
 screen > "$TMP/screen"
 need "paused at a time ($t)" [ -n "$t" ]

@@ -31,8 +31,7 @@ need "runs to 5 s" until_t 5
 save_again
 sleep 1
 need "runs to 8 s" until_t 8
-keys space
-sleep 0.5
+need "paused" pause
 t=$(sim_t)
 screen > "$TMP/screen"
 keys q

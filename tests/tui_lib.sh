@@ -133,6 +133,13 @@ until_t() {
     return 1
 }
 
+# steady: the simulated time on the status line stays the same for 0.3 s.
+steady() { a=$(sim_t); sleep 0.3; [ -n "$a" ] && [ "$a" = "$(sim_t)" ]; }
+# pause: Space, then until PAUSED shows and the simulated time stands
+# still (the simulation may finish the tick it is in, and its snapshot
+# reach the screen after the status line says PAUSED); 1 if not in 5 s.
+pause() { keys Space; wait_for "PAUSED" 5 && until_true 5 steady; }
+
 # wait_exit [SECONDS]: until the TUI has exited; prints its EXIT= line.
 wait_exit() {
     n=$(( ${1:-5} * 10 ))
