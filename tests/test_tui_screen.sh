@@ -32,17 +32,15 @@ check "quits with 0 after the resizes" [ "$(wait_exit 5)" = "EXIT=0" ]
 
 start_tui 100 40 --ascii "$SCN"
 need "--ascii draws" wait_for "cab roll acceleration" 10
-sleep 0.5
+check "--ascii traces in glyphs" until_true 5 glyphs
 check "--ascii has no braille" no_braille
-check "--ascii traces in glyphs" glyphs
 keys q
 check "--ascii quits with 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 
 TUI_ENV="LANG=C LC_ALL=C" start_tui 100 40 "$SCN"
 need "C locale draws" wait_for "cab roll acceleration" 10
-sleep 0.5
+check "C locale traces in glyphs" until_true 5 glyphs
 check "C locale falls back to ASCII" no_braille
-check "C locale traces in glyphs" glyphs
 keys q
 check "C locale quits with 0" [ "$(wait_exit 5)" = "EXIT=0" ]
 
