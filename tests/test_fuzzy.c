@@ -265,6 +265,21 @@ static void test_lut(void)
         CHECK_NEAR(nodes, 0, 1e-12, what);
         fuzzy_lut_free(t);
     }
+    /* The table keeps one surface and each axis's ranges: axes whose every
+     * range differs must each still meet their own inference. */
+    c.lut_size = 121;
+    c.axis[FUZZY_PITCH] = (FuzzyAxisCfg){0.45, 0.08, {250, 15, 3}};
+    c.axis[FUZZY_ROLL] = (FuzzyAxisCfg){0.3, 0.02, {120, 9, 2}};
+    FuzzyLut *t = fuzzy_lut_new(&c);
+    CHECK(t != NULL, "LUT with a range of its own on every axis built");
+    if (t) {
+        double worst, rms, nodes;
+        lut_error(&c, t, &worst, &rms, &nodes);
+        CHECK_NEAR(worst, 0, 0.03, "a range of its own on every axis: worst error / range");
+        CHECK_NEAR(nodes, 0, 1e-12, "a range of its own on every axis: error at the nodes");
+        fuzzy_lut_free(t);
+    }
+    fuzzy_cfg_default(&c);
     c.lut_size = 60;
     CHECK(fuzzy_lut_new(&c) == NULL, "lut_size 60 (not 12 k + 1) refused by lut_new");
     CHECK(fuzzy_cfg_check(&c) != NULL, "... and by cfg_check: %s", fuzzy_cfg_check(&c));

@@ -210,38 +210,46 @@ void fuzzy_infer(const FuzzyCfg *c, int axis, double e, double ec, double d[FUZZ
     }
 }
 
+/* The axes share the rule base and differ only in their ranges: each
+ * term's centre and half-width are a fixed fraction of its range, so the
+ * inference is one surface of the inputs over their ranges, scaled by the
+ * output's range.  The table keeps that surface once, on the unit square,
+ * and each axis's ranges beside it: a third of the work to build (it was a
+ * fifth of a 5 s run's time) and of the memory. */
 struct FuzzyLut {
     int n;                                       /* grid points per input */
     double e_range[FUZZY_NAXES], ec_range[FUZZY_NAXES];
-    double v[];      /* [axis][output][e node][ec node] */
+    double out_range[FUZZY_NAXES][FUZZY_NOUT];
+    double v[];      /* [output][e node][ec node], all ranges 1 */
 };
 
-/* Offset of node (i, j) of one axis's output o in v[]. */
-static size_t lut_index(int n, int axis, int o, int i, int j)
+/* Offset of node (i, j) of output o in v[]. */
+static size_t lut_index(int n, int o, int i, int j)
 {
-    return ((size_t)(axis * FUZZY_NOUT + o) * (size_t)n + (size_t)i) * (size_t)n + (size_t)j;
+    return ((size_t)o * (size_t)n + (size_t)i) * (size_t)n + (size_t)j;
 }
 
 FuzzyLut *fuzzy_lut_new(const FuzzyCfg *c)
 {
     int n = c->lut_size;
     if (!lut_size_ok(n)) return NULL;
-    size_t cells = (size_t)FUZZY_NAXES * FUZZY_NOUT * (size_t)n * (size_t)n;
+    size_t cells = (size_t)FUZZY_NOUT * (size_t)n * (size_t)n;
     FuzzyLut *t = malloc(sizeof *t + cells * sizeof(double));
     if (!t) return NULL;
     t->n = n;
     for (int ax = 0; ax < FUZZY_NAXES; ax++) {
-        double re = c->axis[ax].e_range, rc = c->axis[ax].ec_range;
-        t->e_range[ax] = re;
-        t->ec_range[ax] = rc;
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) {
-                double d[FUZZY_NOUT];
-                fuzzy_infer(c, ax, -re + 2 * re * i / (n - 1), -rc + 2 * rc * j / (n - 1), d);
-                for (int o = 0; o < FUZZY_NOUT; o++)
-                    t->v[lut_index(n, ax, o, i, j)] = d[o];
-            }
+        t->e_range[ax] = c->axis[ax].e_range;
+        t->ec_range[ax] = c->axis[ax].ec_range;
+        for (int o = 0; o < FUZZY_NOUT; o++) t->out_range[ax][o] = c->axis[ax].out_range[o];
     }
+    FuzzyCfg unit = *c;
+    unit.axis[0] = (FuzzyAxisCfg){ .e_range = 1, .ec_range = 1, .out_range = {1, 1, 1} };
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double d[FUZZY_NOUT];
+            fuzzy_infer(&unit, 0, -1 + 2.0 * i / (n - 1), -1 + 2.0 * j / (n - 1), d);
+            for (int o = 0; o < FUZZY_NOUT; o++) t->v[lut_index(n, o, i, j)] = d[o];
+        }
     return t;
 }
 
@@ -279,8 +287,8 @@ void fuzzy_lut_eval(const FuzzyLut *t, int axis, double e, double ec, double d[F
     int a = i % m, b = j % m;
     int diag = a == b ? 1 : a + b == m - 1 ? -1 : 0;   /* m even: never both */
     for (int o = 0; o < FUZZY_NOUT; o++) {
-        const double *g = t->v + lut_index(n, axis, o, i, j);
-        d[o] = cell_interp(g[0], g[n], g[1], g[n + 1], u, v, diag);
+        const double *g = t->v + lut_index(n, o, i, j);
+        d[o] = t->out_range[axis][o] * cell_interp(g[0], g[n], g[1], g[n + 1], u, v, diag);
     }
 }
 
