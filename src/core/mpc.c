@@ -543,13 +543,16 @@ static void stage_row(const Mpc *p, const Build *b, int k, const double *crow, c
     }
 }
 
-/* G += w a_u row': a cost term's share of the Hessian (G's u columns) and
- * of every gradient map (the other columns); a = row for a squared output. */
-static void add_outer(const Mpc *p, double *G, const double *a, const double *row, double w)
+/* G += w (T' a_u) row': a cost term's share of the Hessian (G's u
+ * columns) and of every gradient map (the other columns), its rows folded
+ * onto the moves before the product, so that it costs nv rows, not nu;
+ * a = row for a squared output, ab nv doubles of scratch. */
+static void add_outer(const Mpc *p, double *G, const double *a, const double *row, double w, double *ab)
 {
     const Cols c = cols_of(p);
-    for (int i = 0; i < p->nu; i++) {
-        double s = w * a[c.u + i];
+    mpc_blocks_sum(&p->bl, NMOUNT, a + c.u, ab);
+    for (int i = 0; i < p->nv; i++) {
+        double s = w * ab[i];
         if (s == 0) continue;
         double *g = G + (size_t)i * (size_t)c.len;
         for (int j = 0; j < c.len; j++) g[j] += s * row[j];
@@ -567,13 +570,13 @@ static int cost(Mpc *p, const Build *b)
     const Cols c = cols_of(p);
     const size_t L = (size_t)c.len;
     const Iso *iso = &p->iso;
-    double *G = calloc((size_t)nu * L, sizeof *G), *Y = calloc(NY * L, sizeof *Y), *row = calloc(L, sizeof *row);
+    double *G = calloc((size_t)nv * L, sizeof *G), *Y = calloc(NY * L, sizeof *Y), *row = calloc(L, sizeof *row);
     double *F = calloc((size_t)nf * L + 1, sizeof *F), *Fn = calloc((size_t)nf * L + 1, sizeof *Fn);
-    double *Z = calloc((size_t)na * L, sizeof *Z), *Gb = calloc((size_t)nv * L, sizeof *Gb);
+    double *Z = calloc((size_t)na * L, sizeof *Z), *ab = calloc((size_t)nv, sizeof *ab);
     CostOut outs[MAX_COST_OUT];
     const int no = cost_outputs(b, &p->cfg, iso, outs);
     int rc = -1;
-    if (!G || !Y || !row || !F || !Fn || !Z || !Gb) goto done;
+    if (!G || !Y || !row || !F || !Fn || !Z || !ab) goto done;
     for (int f = 0; f < nf; f++) F[f * L + (size_t)(c.f + f)] = 1;   /* f_0 */
     for (int k = 0; k < N; k++) {
         /* each output at stage k: its truck part through the prediction,
@@ -583,7 +586,7 @@ static int cost(Mpc *p, const Build *b)
             for (int f = 0; f < nf; f++)
                 if (outs[o].f[f] != 0)
                     for (size_t j = 0; j < L; j++) row[j] += outs[o].f[f] * F[f * L + j];
-            add_outer(p, G, row, row, outs[o].w);
+            add_outer(p, G, row, row, outs[o].w, ab);
         }
         /* the filters' input, the cab accelerations: f_k+1 = A f_k + B acc_k */
         for (int r = 0; r < NY && nf; r++) stage_row(p, b, k, b->Cy[r], b->Du[r], b->Dw[r], Y + r * L);
@@ -614,12 +617,11 @@ static int cost(Mpc *p, const Build *b)
                 if (w == 0) continue;
                 for (size_t j = 0; j < L; j++) row[j] += w * Z[q * L + j];
             }
-            add_outer(p, G, Z + a * L, row, 1);
+            add_outer(p, G, Z + a * L, row, 1, ab);
         }
     }
-    mpc_blocks_sum_rows(&p->bl, NMOUNT, G, c.len, Gb);
     for (int i = 0; i < nv; i++) {
-        const double *g = Gb + (size_t)i * L;
+        const double *g = G + (size_t)i * L;
         const int j = i / NMOUNT;
         mpc_blocks_sum(&p->bl, NMOUNT, g + c.u, p->H + (size_t)i * (size_t)n);
         p->H[i * n + i] += p->cfg.r * (p->bl.start[j + 1] - p->bl.start[j]);
@@ -636,7 +638,7 @@ static int cost(Mpc *p, const Build *b)
         for (int j = 0; j < i; j++) p->H[i * n + j] = p->H[j * n + i] = 0.5 * (p->H[i * n + j] + p->H[j * n + i]);
     rc = 0;
 done:
-    free(G), free(Y), free(row), free(F), free(Fn), free(Z), free(Gb);
+    free(G), free(Y), free(row), free(F), free(Fn), free(Z), free(ab);
     return rc;
 }
 

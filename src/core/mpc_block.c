@@ -54,17 +54,3 @@ void mpc_blocks_expand(const MpcBlocks *bl, int w, const double *in, double *out
         for (int k = bl->start[j]; k < bl->start[j + 1]; k++)
             memcpy(out + (size_t)w * (size_t)k, in + (size_t)w * (size_t)j, (size_t)w * sizeof *out);
 }
-
-void mpc_blocks_sum_rows(const MpcBlocks *bl, int w, const double *in, int len, double *out)
-{
-    const size_t L = (size_t)len;
-    for (int j = 0; j < bl->M; j++)
-        for (int i = 0; i < w; i++) {
-            double *o = out + ((size_t)w * (size_t)j + (size_t)i) * L;
-            memcpy(o, in + ((size_t)w * (size_t)bl->start[j] + (size_t)i) * L, L * sizeof *o);
-            for (int k = bl->start[j] + 1; k < bl->start[j + 1]; k++) {
-                const double *r = in + ((size_t)w * (size_t)k + (size_t)i) * L;
-                for (size_t c = 0; c < L; c++) o[c] += r[c];
-            }
-        }
-}

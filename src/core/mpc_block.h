@@ -37,8 +37,4 @@ void mpc_blocks_sum(const MpcBlocks *bl, int w, const double *in, double *out);
  * spread over their steps (T v). */
 void mpc_blocks_expand(const MpcBlocks *bl, int w, const double *in, double *out);
 
-/* The M w rows of len columns folded from the N w rows of in, each move's
- * row the sum of its steps' rows (T' M; out does not alias in). */
-void mpc_blocks_sum_rows(const MpcBlocks *bl, int w, const double *in, int len, double *out);
-
 #endif
