@@ -206,7 +206,7 @@ static void test_symmetry_and_clamping(void)
 /* Worst and RMS |LUT - direct| / output range over a 601 x 601 grid whose
  * step (0.0034 R) is no multiple of the LUT's, reaching 2% beyond the
  * ranges; and the worst error at the LUT's own nodes, which must be 0. */
-static void lut_error(const FuzzyCfg *c, const FuzzyLut *t, double *worst, double *rms,
+static void lut_error(const FuzzyCfg *c, FuzzyLut *t, double *worst, double *rms,
                       double *at_nodes)
 {
     const int np = 307, n = c->lut_size;

@@ -214,10 +214,13 @@ void fuzzy_infer(const FuzzyCfg *c, int axis, double e, double ec, double d[FUZZ
  * term's centre and half-width are a fixed fraction of its range, so the
  * inference is one surface of the inputs over their ranges, scaled by the
  * output's range.  The table keeps that surface once, on the unit square,
- * and each axis's ranges beside it: a third of the work to build (it was a
- * fifth of a 5 s run's time) and of the memory. */
+ * and each axis's ranges beside it.  A node is inferred the first time a
+ * cell of it is evaluated (NaN until then: the inference never gives NaN):
+ * a run visits a small part of the square, and building all of it was a
+ * fifth of a 5 s run's time. */
 struct FuzzyLut {
     int n;                                       /* grid points per input */
+    FuzzyCfg unit;                               /* the rules, axis 0's ranges all 1 */
     double e_range[FUZZY_NAXES], ec_range[FUZZY_NAXES];
     double out_range[FUZZY_NAXES][FUZZY_NOUT];
     double v[];      /* [output][e node][ec node], all ranges 1 */
@@ -229,6 +232,16 @@ static size_t lut_index(int n, int o, int i, int j)
     return ((size_t)o * (size_t)n + (size_t)i) * (size_t)n + (size_t)j;
 }
 
+/* Infers node (i, j) if it is not yet known. */
+static void lut_node(FuzzyLut *t, int i, int j)
+{
+    const int n = t->n;
+    if (!isnan(t->v[lut_index(n, 0, i, j)])) return;
+    double d[FUZZY_NOUT];
+    fuzzy_infer(&t->unit, 0, -1 + 2.0 * i / (n - 1), -1 + 2.0 * j / (n - 1), d);
+    for (int o = 0; o < FUZZY_NOUT; o++) t->v[lut_index(n, o, i, j)] = d[o];
+}
+
 FuzzyLut *fuzzy_lut_new(const FuzzyCfg *c)
 {
     int n = c->lut_size;
@@ -237,19 +250,14 @@ FuzzyLut *fuzzy_lut_new(const FuzzyCfg *c)
     FuzzyLut *t = malloc(sizeof *t + cells * sizeof(double));
     if (!t) return NULL;
     t->n = n;
+    t->unit = *c;
+    t->unit.axis[0] = (FuzzyAxisCfg){ .e_range = 1, .ec_range = 1, .out_range = { 1, 1, 1 } };
     for (int ax = 0; ax < FUZZY_NAXES; ax++) {
         t->e_range[ax] = c->axis[ax].e_range;
         t->ec_range[ax] = c->axis[ax].ec_range;
         for (int o = 0; o < FUZZY_NOUT; o++) t->out_range[ax][o] = c->axis[ax].out_range[o];
     }
-    FuzzyCfg unit = *c;
-    unit.axis[0] = (FuzzyAxisCfg){ .e_range = 1, .ec_range = 1, .out_range = {1, 1, 1} };
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++) {
-            double d[FUZZY_NOUT];
-            fuzzy_infer(&unit, 0, -1 + 2.0 * i / (n - 1), -1 + 2.0 * j / (n - 1), d);
-            for (int o = 0; o < FUZZY_NOUT; o++) t->v[lut_index(n, o, i, j)] = d[o];
-        }
+    for (size_t k = 0; k < cells; k++) t->v[k] = NAN;
     return t;
 }
 
@@ -278,12 +286,13 @@ static double cell_interp(double g00, double g10, double g01, double g11,
     }
 }
 
-void fuzzy_lut_eval(const FuzzyLut *t, int axis, double e, double ec, double d[FUZZY_NOUT])
+void fuzzy_lut_eval(FuzzyLut *t, int axis, double e, double ec, double d[FUZZY_NOUT])
 {
     int n = t->n, m = (n - 1) / NSEG, i, j;
     double u, v;
     locate(t->e_range[axis], e, n - 1, &i, &u);
     locate(t->ec_range[axis], ec, n - 1, &j, &v);
+    lut_node(t, i, j), lut_node(t, i + 1, j), lut_node(t, i, j + 1), lut_node(t, i + 1, j + 1);
     int a = i % m, b = j % m;
     int diag = a == b ? 1 : a + b == m - 1 ? -1 : 0;   /* m even: never both */
     for (int o = 0; o < FUZZY_NOUT; o++) {

@@ -73,7 +73,8 @@ double fuzzy_membership(double range, int term, double x);
 void fuzzy_infer(const FuzzyCfg *c, int axis, double e, double ec, double d[FUZZY_NOUT]);
 
 /* The inference of all axes and outputs sampled on a lut_size x lut_size
- * grid spanning each axis's input ranges (grid ends on the range ends).
+ * grid spanning each axis's input ranges (grid ends on the range ends),
+ * each node inferred the first time an evaluation needs it.
  *
  * The min in the rules gives the inference surface creases along the lines
  * where two memberships are equal: the diagonals of each term cell (between
@@ -91,8 +92,10 @@ typedef struct FuzzyLut FuzzyLut;
 /* NULL if out of memory or lut_size is not 12 k + 1 in 13..1201. */
 FuzzyLut *fuzzy_lut_new(const FuzzyCfg *c);
 void fuzzy_lut_free(FuzzyLut *t);              /* NULL is fine */
-/* Interpolates in the grid; inputs clamped as in fuzzy_infer. */
-void fuzzy_lut_eval(const FuzzyLut *t, int axis, double e, double ec, double d[FUZZY_NOUT]);
+/* Interpolates in the grid, inferring the cell's nodes not yet known (so
+ * the table is not shared between threads); inputs clamped as in
+ * fuzzy_infer. */
+void fuzzy_lut_eval(FuzzyLut *t, int axis, double e, double ec, double d[FUZZY_NOUT]);
 
 /* Resolution written into the exported Centroid defuzzifier.  fuzzylite
  * integrates with the midpoint rule at this many points, so its answers
