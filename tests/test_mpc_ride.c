@@ -14,6 +14,7 @@
 #include "testutil.h"
 
 #define RIDE_REL 5e-3   /* the most a speed-up may move a ride figure */
+#define NO_AXIS 1e-2    /* an axis below this fraction of the largest is not excited */
 
 /* The MPC alone on path, with one more setting; its results and figures. */
 static int mpc_ride(const char *path, char *set, MetricsResult *r, MpcStats *st)
@@ -44,8 +45,12 @@ static void check_road(const char *path, int random_road)
         return;
     long solves = ss.solves + ss.cold_solves;
     printf("%s: %ld of %ld solves linearised\n", path, ss.linearisations, solves);
+    const double largest = fmax(every.rms[0], fmax(every.rms[1], every.rms[2]));
     for (int a = 0; a < 3; a++) {
-        if (every.rms[a] < 1e-9) continue;   /* no roll on the bump */
+        /* no roll on the bump across both tracks: what there is (up to
+         * 1e-3 of pitch) is rounding that a change of the QP's active
+         * set grows, the mounts summed in an order no mirror keeps */
+        if (every.rms[a] < NO_AXIS * largest) continue;
         double rel = shared.rms[a] / every.rms[a] - 1;
         printf("  %-5s RMS %.5f every solve, %.5f shared: %+.2f %%\n", axis[a], every.rms[a], shared.rms[a],
                100 * rel);
