@@ -5,7 +5,10 @@
 -- (docs/controllers.md).
 --   cablab run scenarios/paper_class_b.lua
 local mpc = require "gains.class_b_mpc"
-mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
+-- A 0.6 s horizon, 30 stages of 20 ms in 12 moves a mount, as on class A,
+-- re-solved every 1 ms; its gains were tuned on 20 other roads than the
+-- 20 the comparisons run over (docs/controllers.md, "Reached, and not").
+mpc.horizon, mpc.ts, mpc.moves, mpc.resolve, mpc.preview = 30, 0.02, 12, 0.001, true
 
 return cablab.scenario {
   name = "Paper: class B road",

@@ -11,8 +11,10 @@
 # The mpc also tunes its ISO weights q_iso (from the gains file's values).
 # Its rounds differ by road: on class A, 200 simulations each on four 10 s
 # roads (seeds 1-4: gains that hold over roads, not one road's); on the bump
-# (one road whatever the seed) 200 of 5 s; on class B 300 of 15 s, its
-# round before the long horizon (docs/controllers.md, "Reached, and not").
+# (one road whatever the seed) 200 of 5 s; on class B 120 on twenty 10 s
+# roads, seeds 101-120, none of the 20 the docs compare over (its roll
+# varies from road to road more than four roads average out;
+# docs/controllers.md, "Reached, and not").
 # CONTROLLERS="mpc" redoes one controller only; EVALS sets the simulations each.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,7 +34,7 @@ for case in class_a class_b bump; do
       case $case in
         class_a) n=${evals:-200} rounds=(--seeds 4 --set duration=10) ;;
         bump) n=${evals:-200} ;;
-        *) n=${evals:-300} ;;
+        class_b) n=${evals:-120} rounds=(--seeds 20 --set road.seed=101 --set duration=10) ;;
       esac
     fi
     "$cablab" tune "$scenario" --controller "$ctrl" --objective max "${against[@]}" --evaluations "$n" \
