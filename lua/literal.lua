@@ -18,7 +18,7 @@ function M.case(scenario, gains)
   s.pid = require(literal .. "pid")
   s.fuzzy_pid = require(literal .. "fuzzy_pid")
   -- the MPC as its literal gains were tuned: 15 stages of 4 ms re-solved
-  -- every 1 ms, rear preview (the shipped class A and bump plan further)
+  -- every 1 ms, rear preview (the shipped cases plan 0.6 s)
   local mpc = require(literal .. "mpc")
   mpc.horizon, mpc.ts, mpc.resolve, mpc.preview = 15, 0.004, 0.001, true
   s.mpc = mpc
