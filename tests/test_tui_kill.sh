@@ -74,12 +74,27 @@ check "a hanging step: the run goes on" until_t 0.5 10
 keys ?
 check "a hanging step: the help opens" wait_for "cablab keys" 3
 keys Escape
-cat > "$TMP/hostile/init_hang.lua" <<'LUA'
+# The hangs from here on compare a 24 MiB string of NULs with itself
+# (32 MiB passes the scripts' 64 MiB while it is built): 24 Mi calls of
+# strcoll in C, about 0.15 s a comparison, and two instructions each, so
+# the instruction hook ticks once in some 50 of them (about 7 s) and only
+# the supervising process sees the call's time run out.  (A loop
+# with fewer comparisons to its instructions let the hook tick within the
+# second between the call's time limit and the kill on a fast machine: the
+# child then ends the call itself, and the lane's fault replaces the kill
+# these checks wait for.)
+HANG='local x = ("\0"):rep(3 * 2^23)
+    while true do
+      if x < x then end if x < x then end if x < x then end if x < x then end
+      if x < x then end if x < x then end if x < x then end if x < x then end
+      if x < x then end if x < x then end if x < x then end if x < x then end
+      if x < x then end if x < x then end if x < x then end if x < x then end
+    end'
+cat > "$TMP/hostile/init_hang.lua" <<LUA
 return cablab.controller {
   name = "init_hang",
   init = function(self)
-    local s = ("\0"):rep(2^24)
-    while true do local _ = s < s or s < s or s < s or s < s end
+    $HANG
   end,
   step = function(self) return 0, 0, 0, 0 end,
 }
@@ -106,8 +121,7 @@ return cablab.controller {
   name = "wall",
   step = function(self, s)
     if os.time() >= $deadline then
-      local x = ("\\0"):rep(2^24)
-      while true do local _ = x < x or x < x or x < x or x < x end
+      $HANG
     end
     return 0, 0, 0, 0
   end,
