@@ -133,8 +133,8 @@ scenario_on_a wall_clock.lua passive wall.lua
 # wall_try: one start of the wall-clock scenario, through the kill of the
 # replay.  0 when every stage came; 1 when the child ended a hang itself
 # (the hook ticked within the second before the kill: the lane's fault,
-# not the supervisor's path); 2 when a stage failed otherwise.  STAGE
-# names the stage reached.
+# not the supervisor's path); 2 when a stage failed otherwise.  STAGE is
+# the stage it got to: 1 start, 2 replay, 3 not responding, 4 kill.
 self_ended() { screen | grep -Eq "^ fault: wall: .*time limit exceeded"; }
 wall_try() {
     margin=3 ran=0
@@ -144,17 +144,17 @@ wall_try() {
         wait_for "cab roll acceleration" 10 && until_t 0.1 "$margin" && before_deadline && { ran=1; break; }
         margin=$((margin * 2))
     done
-    STAGE=start
+    STAGE=1
     [ "$ran" = 1 ] || return 2
-    STAGE=replayed
+    STAGE=2
     wait_for "^ replaying to t=[0-9.]+ s with wall passive from there: \./wall\.lua: killed" 20 ||
         { self_ended && return 1; return 2; }
-    STAGE=not_responding
+    STAGE=3
     wait_for "^ simulation not responding: lane 2 wall, step" 5 || { self_ended && return 1; return 2; }
-    STAGE=killed
+    STAGE=4
     wait_for "^ simulation child killed at t=0\.00 s in \./wall\.lua: still running 1\.0 s past the time limit of its call; r starts" 20 ||
         { self_ended && return 1; return 2; }
-    STAGE=done
+    STAGE=5
     return 0
 }
 # The hook's phase against the call's start is chance: a few starts, so
@@ -166,10 +166,10 @@ while :; do
     [ "$rc" = 1 ] && [ "$attempts" -lt 6 ] || break
     echo "  (start $attempts: the child ended the hang itself at stage $STAGE; again)"
 done
-reached() { [ "$rc" = 0 ] || [ "$STAGE" != "$1" ]; }
-need "wall clock: starts, and runs the plugin before its deadline (margin $margin s, start $attempts)" reached start
-check "wall clock: replayed once" reached replayed
-check "wall clock: the replay does not respond" reached not_responding
+reached() { [ "$rc" = 0 ] || [ "$STAGE" -gt "$1" ]; }
+need "wall clock: starts, and runs the plugin before its deadline (margin $margin s, start $attempts)" reached 1
+check "wall clock: replayed once" reached 2
+check "wall clock: the replay does not respond" reached 3
 check "wall clock: the replay hangs too, and is killed: the status line names the script" [ "$rc" = 0 ]
 sleep 2
 check "wall clock: two seconds later still so, no child" no_child
